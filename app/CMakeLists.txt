@@ -1,0 +1,3 @@
+# SPDX-License-Identifier: MIT
+add_executable(seedlings-cli cli_main.cpp)
+target_link_libraries(seedlings-cli PRIVATE seedlings_engine CLI11::CLI11)

@@ -1,0 +1,49 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Re-renders an image from a SampleCache after any transfer-function, matte or light-colour
+// change: small LUTs baked per change, then front-to-back compositing of the stored samples with
+// early termination. Whole image or a list of dirty rays; bit-identical for any thread count.
+#include <cstdint>
+#include <vector>
+
+#include "engine/image.h"
+#include "engine/reference_renderer.h"
+#include "engine/sample_cache.h"
+
+namespace seed {
+
+// Per-change tables (a few KiB, stay in L1): value code -> premultiplied-ready rgb and
+// step-corrected opacity; gradient code -> opacity factor.
+struct CompositeLuts {
+  float r[256], g[256], b[256], a[256];
+  float gradientFactor[256];
+  bool useGradient = false;
+};
+CompositeLuts bakeLuts(const SampleCache& cache, const TransferFunction& tf);
+
+class Compositor {
+ public:
+  // Prepares LUTs and per-light colour terms for the given maps. Cheap (microseconds).
+  Compositor(const SampleCache& cache, const Shading& shading, const MapSettings& maps,
+             RenderMode mode = RenderMode::Composite);
+  // Every ray into `image` (resized to the view).
+  void compositeAll(Image& image, int threads = 0) const;
+  // Only the listed ray indices (y * width + x); image must already have the view's size.
+  void compositeRays(const std::vector<uint32_t>& rays, Image& image, int threads = 0) const;
+  // Samples visited in the last call (for statistics; summed across threads).
+  int64_t lastSamplesVisited() const { return lastVisited_; }
+
+ private:
+  glm::vec4 compositeRay(int64_t ray, int64_t& visited) const noexcept;
+  glm::vec4 mipRay(int64_t ray) const noexcept;
+  const SampleCache& cache_;
+  Shading shading_;
+  MapSettings maps_;
+  RenderMode mode_;
+  CompositeLuts luts_;
+  std::vector<glm::vec3> lightColor_;  // color * intensity / 255 per light
+  bool matte_ = false;
+  mutable int64_t lastVisited_ = 0;
+};
+
+}  // namespace seed

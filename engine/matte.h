@@ -1,0 +1,36 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Seed mattes (paper section 2.1 and 4): a seed highlights a sphere,
+//   alpha(p) = mn + (mx - mn) * beta(d, r),  beta = cos^2(pi/2 * d/r) for d < r, else 0,
+// multiplying each sample's transfer-function opacity. Computed from sample positions, never stored.
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace seed {
+
+enum class CutSide { None, KeepBehind, KeepFront };
+
+struct Seed {
+  glm::vec3 positionVoxel{0.0f};  // continuous voxel index (i, j, k)
+  float mn = 0.1f;                // matte far from the seed, [0, 1]; mn > mx is allowed
+  float mx = 1.0f;                // matte at the seed, [0, 1]
+  float radiusMm = 20.0f;         // r >= 0; r == 0 gives mn everywhere
+  bool enabled = true;
+  // Cut-away: a plane through the seed facing the viewer; KeepBehind removes what lies between
+  // the plane and the eye, KeepFront removes what lies behind it.
+  CutSide cut = CutSide::None;
+  bool operator==(const Seed&) const = default;
+};
+
+// beta(d, r); 0 for r <= 0 or d >= r.
+float matteBeta(float distanceMm, float radiusMm);
+
+// Combined matte of all enabled seeds at a volume-frame point: max over seeds of
+// mn + (mx - mn) * beta, times 0 where any enabled cut-away removes the point. 1 with no seeds.
+// towardEyeMm is the unit view-frame z axis (for cut-aways).
+float evalMatte(const std::vector<Seed>& seeds, glm::vec3 spacingMm, glm::vec3 pointMm,
+                glm::vec3 towardEyeMm);
+bool anySeedActive(const std::vector<Seed>& seeds);
+
+}  // namespace seed

@@ -1,0 +1,115 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// The run-length-encoded per-sample cache of map-independent data (paper section 2.2).
+// Per ray: runs of stored samples separated by skipped runs of a-priori transparent samples.
+// Per stored sample, structure of arrays, only the channels the session needs:
+//   value      u8  quantized over the volume's value range (always)
+//   diffuse    u8  per light, |n.l|                         (always, one per light)
+//   specular   u8  per light, |n.h|^shininess               (always, one per light)
+//   gradient   u8  |grad| over [0, max |grad|]              (only if the TF uses it)
+//   distance   u8  seedling distance, quantized to a maximum radius (growth; filled later)
+// The cache never stops at opacity 1 (maps change later); the compositor does.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/camera.h"
+#include "engine/progress.h"
+#include "engine/reference_renderer.h"
+#include "engine/render_settings.h"
+#include "engine/result.h"
+#include "engine/sampler.h"
+
+namespace seed {
+
+struct CacheChannels {
+  bool gradientMagnitude = false;
+  bool distance = false;
+  bool operator==(const CacheChannels&) const = default;
+};
+
+struct CacheBuildOptions {
+  uint64_t memoryBudgetBytes = 4ull << 30;  // refuse (Error) a cache that would need more
+  int threads = 0;
+  Progress* progress = nullptr;
+};
+
+// One encoded run: `skip` transparent samples, then `count` stored ones. Runs longer than 65535
+// are split (a run may have count 0).
+struct CacheRun {
+  uint16_t skip = 0;
+  uint16_t count = 0;
+};
+
+struct CacheStats {
+  int64_t rays = 0, raysHit = 0;
+  int64_t samplesTotal = 0;   // samples inside the box along all rays
+  int64_t samplesKept = 0;    // stored
+  int64_t runs = 0;
+  uint64_t encodedBytes = 0;  // channels + runs + per-ray records
+  uint64_t raw3Bytes = 0;     // the paper's layout: 3 bytes per sample, no encoding
+  double ratio = 0;           // raw3Bytes / encodedBytes
+  int minKeptPerRay = 0, maxKeptPerRay = 0;  // over rays that hit the box
+  double meanKeptPerRay = 0;
+  std::vector<std::string> channels;
+};
+
+class SampleCache {
+ public:
+  static Result<SampleCache> build(const Sampler& sampler, const ViewGeometry& view,
+                                   const Sampling& sampling, const Shading& shading,
+                                   CacheChannels channels, const CacheBuildOptions& options = {});
+  SampleCache(SampleCache&&) = default;
+  SampleCache& operator=(SampleCache&&) = default;
+  SampleCache(const SampleCache&) = delete;
+
+  // False if these settings change map-independent data (step, transparent range, light
+  // directions, shininess, a gradient channel the TF now needs): the cache must be rebuilt.
+  bool compatibleWith(const Sampling& sampling, const Shading& shading,
+                      const TransferFunction& tf) const;
+
+  const ViewGeometry& view() const { return view_; }
+  const Sampling& sampling() const { return sampling_; }
+  const CacheChannels& channels() const { return channels_; }
+  int lightCount() const { return lightCount_; }
+  float stepMm() const { return stepMm_; }
+  float valueMin() const { return valueMin_; }      // value code 0
+  float valueScale() const { return valueScale_; }  // value = valueMin + code * valueScale
+  float gradientScale() const { return gradScale_; }  // |grad| = code * gradientScale
+  glm::vec3 spacingMm() const { return spacing_; }
+  CacheStats stats() const;
+
+  // Per-ray access for the compositor. Samples of ray r are [firstSample, firstSample+kept).
+  struct RayRecord {
+    uint64_t firstSample = 0;
+    uint32_t firstRun = 0;
+    uint32_t runCount = 0;
+    float tNear = 0;
+  };
+  const std::vector<RayRecord>& rays() const { return rays_; }
+  const std::vector<CacheRun>& runs() const { return runs_; }
+  const uint8_t* values() const { return value_.data(); }
+  const uint8_t* diffuse(int light) const { return diffuse_[light].data(); }
+  const uint8_t* specular(int light) const { return specular_[light].data(); }
+  const uint8_t* gradients() const { return grad_.data(); }
+  uint8_t* distances() { return dist_.data(); }
+  const uint8_t* distances() const { return dist_.data(); }
+
+ private:
+  SampleCache(const ViewGeometry& view) : view_(view) {}
+  ViewGeometry view_;
+  Sampling sampling_;
+  std::vector<glm::vec3> lightDirs_;
+  float shininess_ = 0;
+  CacheChannels channels_;
+  int lightCount_ = 0;
+  float stepMm_ = 0, valueMin_ = 0, valueScale_ = 1, gradScale_ = 1;
+  glm::vec3 spacing_{1.0f};
+  int64_t samplesTotal_ = 0;
+  std::vector<RayRecord> rays_;
+  std::vector<CacheRun> runs_;
+  std::vector<uint8_t> value_, grad_, dist_;
+  std::vector<std::vector<uint8_t>> diffuse_, specular_;
+};
+
+}  // namespace seed

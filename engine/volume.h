@@ -1,0 +1,78 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// A 3-D scalar volume as loaded: native voxel type, grid geometry, value statistics.
+// Immutable after construction; shared as std::shared_ptr<const Volume>.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace seed {
+
+enum class ScalarType : uint8_t { U8, I16, U16, F32 };
+const char* scalarTypeName(ScalarType t);   // "uint8", "int16", "uint16", "float32"
+size_t scalarTypeBytes(ScalarType t);
+
+struct VolumeGeometry {
+  glm::ivec3 dims{0};                 // voxels along i, j, k; each >= 1
+  glm::dvec3 spacingMm{1.0};          // each > 0
+  glm::dvec3 originMm{0.0};           // world position of voxel (0,0,0)
+  glm::dmat3 direction{1.0};          // columns: world directions of the i, j, k axes
+  bool operator==(const VolumeGeometry&) const = default;
+  int64_t voxelCount() const { return int64_t(dims.x) * dims.y * dims.z; }
+};
+
+struct Histogram {
+  double minValue = 0, maxValue = 0;  // bin range (the finite value range)
+  std::vector<uint64_t> counts;       // equal-width bins over [minValue, maxValue]
+};
+
+class Volume {
+ public:
+  // Takes ownership of `bytes` (x fastest, then y, then z), native-endian, of `type`.
+  // SEED_CHECKs that bytes.size() == voxelCount * scalarTypeBytes(type) and dims >= 1.
+  Volume(VolumeGeometry geometry, ScalarType type, std::vector<uint8_t> bytes, std::string name);
+  static Volume fromFloats(VolumeGeometry geometry, const std::vector<float>& values, std::string name);
+
+  Volume(Volume&&) = default;
+  Volume& operator=(Volume&&) = default;
+  Volume(const Volume&) = delete;
+  Volume& operator=(const Volume&) = delete;
+
+  const VolumeGeometry& geometry() const { return geometry_; }
+  const glm::ivec3& dims() const { return geometry_.dims; }
+  const glm::dvec3& spacingMm() const { return geometry_.spacingMm; }
+  ScalarType type() const { return type_; }
+  const std::string& name() const { return name_; }
+  const std::vector<uint8_t>& bytes() const { return bytes_; }
+
+  int64_t index(int i, int j, int k) const {
+    return (int64_t(k) * geometry_.dims.y + j) * geometry_.dims.x + i;
+  }
+  // Native value converted to double; NaN/Inf float voxels come back as they are.
+  double at(int64_t index) const;
+  double at(int i, int j, int k) const { return at(index(i, j, k)); }
+
+  // Range over finite voxels; {0,0} when none is finite. nonFiniteCount counts NaN/Inf voxels.
+  double minValue() const { return min_; }
+  double maxValue() const { return max_; }
+  int64_t nonFiniteCount() const { return nonFinite_; }
+  const Histogram& histogram() const { return histogram_; }  // 256 bins over [min, max]
+
+  // All voxels as float, NaN/Inf replaced by minValue() (defined samples everywhere).
+  std::vector<float> toFloats() const;
+
+ private:
+  void computeStatistics();
+  VolumeGeometry geometry_;
+  ScalarType type_;
+  std::vector<uint8_t> bytes_;
+  std::string name_;
+  double min_ = 0, max_ = 0;
+  int64_t nonFinite_ = 0;
+  Histogram histogram_;
+};
+
+}  // namespace seed

@@ -1,0 +1,52 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Reading and writing volumes. Every failure is an Error{file, field, reason}; no reader throws,
+// crashes or returns a silently wrong volume. ITK is used only inside volume_io_itk.cpp.
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include <glm/glm.hpp>
+
+#include "engine/result.h"
+#include "engine/volume.h"
+
+namespace seed {
+
+struct ReadOptions {
+  uint64_t memoryBudgetBytes = 4ull << 30;  // refuse volumes whose voxels need more than this
+};
+
+// Headerless raw voxels.
+struct RawSpec {
+  glm::ivec3 dims{0};
+  ScalarType type = ScalarType::U8;
+  glm::dvec3 spacingMm{1.0};
+  bool bigEndian = false;
+  uint64_t headerBytes = 0;  // bytes to skip before the voxels
+  bool operator==(const RawSpec&) const = default;
+};
+
+// By extension: .nii .nii.gz .nrrd .nhdr .mha .mhd (ITK), .den (VolPack), or a directory of a
+// DICOM series (ITK/GDCM). Other scalar types are converted: i8 -> i16, u32/i32/f64 -> f32.
+// Multi-component pixels are refused.
+Result<Volume> readVolume(const std::filesystem::path& file, const ReadOptions& options = {});
+Result<Volume> readRawVolume(const std::filesystem::path& file, const RawSpec& spec,
+                             const ReadOptions& options = {});
+Result<Volume> readDenVolume(const std::filesystem::path& file, const ReadOptions& options = {});
+
+// Writes by extension (.nii, .nii.gz, .nrrd, .mha) through ITK; to a temporary name, then renamed.
+Status writeVolume(const Volume& volume, const std::filesystem::path& file);
+Status writeDenVolume(const Volume& volume, const std::filesystem::path& file);  // u8 only
+
+// Known data set aliases: "ch2" (mricron-data's templates/ch2.nii.gz) and "brainsmall"
+// (libvolpack1-dev's examples/brainsmall.den). Empty path if `alias` is not one of them.
+std::filesystem::path resolveAlias(const std::string& alias);
+
+namespace detail {
+Result<Volume> readWithItk(const std::filesystem::path& file, const ReadOptions& options);
+Status writeWithItk(const Volume& volume, const std::filesystem::path& file);
+}  // namespace detail
+
+}  // namespace seed

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# Main job on the default vessel phantom (no file needed). With a display and the GUI built it
+# opens the workbench; headless it renders the default scene into out/ and writes a report.
+set -euo pipefail
+cd "$(dirname "$0")"
+scripts/install-deps.sh
+scripts/build.sh >/dev/null
+bin=${BUILD_DIR:-build}/app
+session=${1:-assets/sessions/phantom.json}
+if [ -n "${DISPLAY:-}" ] && [ -x "$bin/seedlings" ]; then
+  exec "$bin/seedlings" "$session"
+fi
+mkdir -p out
+"$bin/seedlings-cli" render "$session" -o out/phantom.png
+"$bin/seedlings-cli" render "$session" --mip -o out/phantom_mip.png
+"$bin/seedlings-cli" render "$session" --set /activeTransferFunction='"translucent"' -o out/phantom_translucent.png
+{
+  echo "# Seedlings default run ($(date -u +%F))"
+  echo; echo "Session: $session"; echo
+  echo '## Cache statistics'; echo '```'; "$bin/seedlings-cli" cache-stats "$session"; echo '```'
+  echo '## Benchmark'; echo '```'; "$bin/seedlings-cli" bench "$session" --json; echo '```'
+} > out/report.md
+echo "wrote out/phantom.png out/phantom_mip.png out/phantom_translucent.png out/report.md"

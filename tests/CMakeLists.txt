@@ -1,0 +1,11 @@
+# SPDX-License-Identifier: MIT
+find_package(GTest REQUIRED)
+include(GoogleTest)
+file(GLOB engine_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/engine/*_test.cpp)
+add_executable(engine_tests ${engine_tests})
+target_link_libraries(engine_tests PRIVATE seedlings_engine GTest::gtest_main)
+target_compile_definitions(engine_tests PRIVATE
+  SEEDLINGS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SEEDLINGS_CLI="$<TARGET_FILE:seedlings-cli>")
+add_dependencies(engine_tests seedlings-cli)
+gtest_discover_tests(engine_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
