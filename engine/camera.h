@@ -12,7 +12,7 @@ namespace seed {
 enum class Projection { Orthographic, Perspective };
 
 struct CameraPose {
-  float azimuthDeg = 0;     // about the volume's k axis; 0 looks along +j... see viewFromVolume
+  float azimuthDeg = 0;     // about the volume's k axis; 0 puts the eye on the +j side
   float elevationDeg = 0;   // above the i-j plane, [-89, 89]
   float zoom = 1;           // > 0; 1 frames the bounding sphere
   int width = 512, height = 512;  // pixels, >= 1
@@ -29,7 +29,8 @@ struct Ray {
   bool hits() const { return tFar > tNear; }
 };
 
-// The volume box is [0, (dims-1)*spacing] (voxel centres; trilinear interpolation's domain).
+// The volume box is the voxels' full extent, [-0.5, dims - 0.5] * spacing; samples beyond the
+// outermost voxel centres take the border value (clamped interpolation).
 class ViewGeometry {
  public:
   ViewGeometry(const CameraPose& pose, const VolumeGeometry& volume);
@@ -45,7 +46,9 @@ class ViewGeometry {
   glm::vec3 towardEyeMm() const { return back_; }   // view direction is -towardEye
   glm::vec3 centerMm() const { return center_; }
   glm::vec3 eyeMm() const { return eye_; }           // perspective only
+  glm::vec3 boxMinMm() const { return boxMin_; }
   glm::vec3 boxMaxMm() const { return boxMax_; }
+  float boundingRadiusMm() const { return radius_; }
   // Light direction (toward the light) in the volume frame.
   glm::vec3 volumeFromView(glm::vec3 v) const { return v.x * right_ + v.y * up_ + v.z * back_; }
   // Pixel (fractional, y down) where a volume-frame point projects; z = depth along the view.
@@ -53,7 +56,8 @@ class ViewGeometry {
 
  private:
   CameraPose pose_;
-  glm::vec3 right_, up_, back_, center_, eye_, boxMax_;
+  glm::vec3 right_, up_, back_, center_, eye_, boxMin_, boxMax_;
+  float radius_ = 1;
   float halfWidthMm_ = 1, halfHeightMm_ = 1, tanHalfFov_ = 0;
 };
 

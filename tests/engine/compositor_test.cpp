@@ -1,0 +1,196 @@
+// SPDX-License-Identifier: MIT
+#include "engine/compositor.h"
+
+#include <cmath>
+#include <cstring>
+
+#include <gtest/gtest.h>
+
+#include "tests/engine/test_scenes.h"
+
+namespace seed {
+namespace {
+
+using testing::blobTf;
+using testing::blobVolume;
+using testing::smallPose;
+
+struct Scene {
+  Sampler sampler;
+  ViewGeometry view;
+  Sampling sampling;
+  Shading shading;
+};
+
+Scene makeScene(std::shared_ptr<const Volume> vol, CameraPose pose, float step = 1.0f) {
+  Sampling sampling;
+  sampling.stepVoxels = step;
+  sampling.transparent = {true, -1e9f, 120.0f};
+  const VolumeGeometry g = vol->geometry();
+  return Scene{Sampler(std::move(vol), 2), ViewGeometry(pose, g), sampling, testing::twoLights()};
+}
+
+// The cache path differs from the oracle only by 8-bit quantization of value, diffuse and
+// specular. Over these scenes that stays below 1.5/255 RMSE and 12/255 at worst (steep opacity
+// ramps over one value code): tolerances from measured errors with about 2x margin.
+void expectMatchesReference(const Scene& s, const MapSettings& maps, const SampleCache& cache,
+                            double minPsnr = 45.0, double maxAbs = 0.05) {
+  Image img;
+  Compositor(cache, s.shading, maps).compositeAll(img, 2);
+  const Image ref = renderReference(s.sampler, s.view, s.sampling, s.shading, maps, RenderMode::Composite, 2);
+  const ImageDifference d = compareImages(img, ref);
+  EXPECT_TRUE(d.finite);
+  EXPECT_GT(d.psnrDb, minPsnr) << "rmse " << d.rmse;
+  EXPECT_LT(d.maxAbs, maxAbs);
+}
+
+TEST(Compositor, MatchesTheReferenceForSeveralTfsWithoutRebuilding) {
+  Scene s = makeScene(blobVolume(), smallPose(64, 56));
+  TransferFunction withGradient = blobTf(false);
+  withGradient.gradientOpacity = {{0, 0.2f}, {60, 1.0f}};
+  auto cache = SampleCache::build(s.sampler, s.view, s.sampling, s.shading, {true, false});
+  ASSERT_TRUE(cache.ok());
+  for (const TransferFunction& tf : {blobTf(false), blobTf(true), withGradient}) {
+    ASSERT_TRUE(cache->compatibleWith(s.sampling, s.shading, tf));
+    expectMatchesReference(s, MapSettings{tf, {}}, *cache);
+  }
+}
+
+TEST(Compositor, MattesAndCutAwaysMatchTheReference) {
+  Scene s = makeScene(blobVolume(), smallPose(64, 56));
+  auto cache = SampleCache::build(s.sampler, s.view, s.sampling, s.shading, {});
+  ASSERT_TRUE(cache.ok());
+  Seed a;
+  a.positionVoxel = {14, 14, 16};
+  a.radiusMm = 9;
+  a.mn = 0.05f;
+  Seed b = a;
+  b.positionVoxel = {26, 22, 14};
+  b.mn = 0.0f;
+  b.mx = 0.6f;
+  b.cut = CutSide::KeepBehind;
+  Seed hole = a;
+  hole.mn = 1.0f;
+  hole.mx = 0.0f;
+  for (const std::vector<Seed>& seeds : {std::vector<Seed>{a}, std::vector<Seed>{a, b},
+                                         std::vector<Seed>{hole}}) {
+    expectMatchesReference(s, MapSettings{blobTf(false), seeds}, *cache);
+  }
+}
+
+TEST(Compositor, AnisotropicSpacingAndPerspectiveFromInside) {
+  CameraPose pose = smallPose(48, 48);
+  pose.projection = Projection::Perspective;
+  pose.distanceScale = 0.4f;  // the eye sits inside the volume
+  pose.fovDeg = 70;
+  Scene s = makeScene(blobVolume({40, 36, 12}, {0.8, 0.8, 2.5}), pose, 0.5f);
+  auto cache = SampleCache::build(s.sampler, s.view, s.sampling, s.shading, {});
+  ASSERT_TRUE(cache.ok());
+  expectMatchesReference(s, MapSettings{blobTf(false), {}}, *cache);
+}
+
+TEST(Compositor, BitIdenticalForAnyThreadCount) {
+  Scene s = makeScene(blobVolume(), smallPose(64, 56));
+  Seed seed;
+  seed.positionVoxel = {20, 18, 16};
+  const MapSettings maps{blobTf(true), {seed}};
+  auto c1 = SampleCache::build(s.sampler, s.view, s.sampling, s.shading, {}, {4ull << 30, 1});
+  auto c3 = SampleCache::build(s.sampler, s.view, s.sampling, s.shading, {}, {4ull << 30, 3});
+  ASSERT_TRUE(c1.ok() && c3.ok());
+  Image a, b;
+  Compositor(*c1, s.shading, maps).compositeAll(a, 1);
+  Compositor(*c3, s.shading, maps).compositeAll(b, 3);
+  EXPECT_EQ(0, std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(glm::vec4)));
+  const Image r1 = renderReference(s.sampler, s.view, s.sampling, s.shading, maps, RenderMode::Composite, 1);
+  const Image r3 = renderReference(s.sampler, s.view, s.sampling, s.shading, maps, RenderMode::Composite, 3);
+  EXPECT_EQ(0, std::memcmp(r1.pixels.data(), r3.pixels.data(), r1.pixels.size() * sizeof(glm::vec4)));
+}
+
+TEST(Compositor, DirtyRaysEqualTheFullImageThere) {
+  Scene s = makeScene(blobVolume(), smallPose(40, 40));
+  auto cache = SampleCache::build(s.sampler, s.view, s.sampling, s.shading, {});
+  ASSERT_TRUE(cache.ok());
+  Image full, part;
+  Compositor(*cache, s.shading, MapSettings{blobTf(true), {}}).compositeAll(full);
+  Compositor(*cache, s.shading, MapSettings{blobTf(false), {}}).compositeAll(part);
+  std::vector<uint32_t> dirty;
+  for (uint32_t r = 0; r < 1600; r += 7) dirty.push_back(r);
+  Compositor(*cache, s.shading, MapSettings{blobTf(true), {}}).compositeRays(dirty, part, 2);
+  for (uint32_t r = 0; r < 1600; ++r) {
+    if (r % 7 == 0) {
+      EXPECT_EQ(part.pixels[r], full.pixels[r]) << r;
+    }
+  }
+}
+
+TEST(Compositor, MipMatchesTheReference) {
+  Scene s = makeScene(blobVolume(), smallPose(48, 40));
+  auto cache = SampleCache::build(s.sampler, s.view, s.sampling, s.shading, {});
+  ASSERT_TRUE(cache.ok());
+  Image mip;
+  Compositor(*cache, s.shading, MapSettings{}, RenderMode::Mip).compositeAll(mip);
+  const Image ref = renderReference(s.sampler, s.view, s.sampling, s.shading, MapSettings{}, RenderMode::Mip);
+  const ImageDifference d = compareImages(mip, ref);
+  EXPECT_LE(d.maxAbs, 0.5 / 255 + 1e-6);  // one value code of rounding
+}
+
+TEST(Compositor, OpacityZeroAndOne) {
+  Scene s = makeScene(blobVolume(), smallPose(32, 32));
+  s.sampling.earlyTermination = 1.0f;
+  auto cache = SampleCache::build(s.sampler, s.view, s.sampling, s.shading, {});
+  ASSERT_TRUE(cache.ok());
+  MapSettings zero;
+  zero.transfer.opacity = {{0, 0}, {1000, 0}};
+  Image img;
+  Compositor(*cache, s.shading, zero).compositeAll(img);
+  for (const auto& p : img.pixels) EXPECT_EQ(p, glm::vec4(s.shading.background, 0.0f));
+  MapSettings one;
+  one.transfer.opacity = {{0, 1}, {1000, 1}};
+  Compositor(*cache, s.shading, one).compositeAll(img);
+  const ImageDifference d = compareImages(
+      img, renderReference(s.sampler, s.view, s.sampling, s.shading, one));
+  EXPECT_LT(d.maxAbs, 0.02);
+  int opaque = 0;
+  for (const auto& p : img.pixels) opaque += p.a == 1.0f;
+  EXPECT_GT(opaque, 100);
+}
+
+TEST(Compositor, EmptyAndConstantVolumes) {
+  VolumeGeometry g;
+  g.dims = {8, 8, 8};
+  for (float value : {0.0f, 500.0f}) {
+    auto vol = std::make_shared<const Volume>(
+        Volume::fromFloats(g, std::vector<float>(512, value), "const"));
+    Scene s = makeScene(vol, smallPose(16, 16));
+    auto cache = SampleCache::build(s.sampler, s.view, s.sampling, s.shading, {});
+    ASSERT_TRUE(cache.ok());
+    Image img;
+    Compositor(*cache, s.shading, MapSettings{blobTf(false), {}}).compositeAll(img);
+    const Image ref = renderReference(s.sampler, s.view, s.sampling, s.shading, MapSettings{blobTf(false), {}});
+    const ImageDifference d = compareImages(img, ref);
+    EXPECT_TRUE(d.finite);
+    EXPECT_LT(d.maxAbs, 0.02) << value;
+    if (value == 0.0f) {
+      EXPECT_EQ(cache->stats().samplesKept, 0);  // all transparent
+    }
+  }
+}
+
+TEST(Compositor, NanVoxelsNeverReachTheImage) {
+  VolumeGeometry g;
+  g.dims = {10, 10, 10};
+  std::vector<float> v(1000, 600.0f);
+  for (int i = 0; i < 1000; i += 3) v[i] = NAN;
+  v[5] = INFINITY;
+  auto vol = std::make_shared<const Volume>(Volume::fromFloats(g, v, "nan"));
+  Scene s = makeScene(vol, smallPose(16, 16));
+  auto cache = SampleCache::build(s.sampler, s.view, s.sampling, s.shading, {true, false});
+  ASSERT_TRUE(cache.ok());
+  Image img;
+  Compositor(*cache, s.shading, MapSettings{blobTf(false), {}}).compositeAll(img);
+  for (const auto& p : img.pixels)
+    ASSERT_TRUE(std::isfinite(p.r) && std::isfinite(p.g) && std::isfinite(p.b) && std::isfinite(p.a));
+}
+
+}  // namespace
+}  // namespace seed
