@@ -37,6 +37,7 @@ Result<Volume> readRawVolume(const std::filesystem::path& file, const RawSpec& s
 Result<Volume> readDenVolume(const std::filesystem::path& file, const ReadOptions& options = {});
 
 // Writes by extension (.nii, .nii.gz, .nrrd, .mha) through ITK; to a temporary name, then renamed.
+// "x.dcmdir" makes a new directory with one MR DICOM file per k slice (u8/i16/u16 only).
 Status writeVolume(const Volume& volume, const std::filesystem::path& file);
 Status writeDenVolume(const Volume& volume, const std::filesystem::path& file);  // u8 only
 

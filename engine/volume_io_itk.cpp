@@ -1,3 +1,606 @@
 // SPDX-License-Identifier: MIT
-// The only file that sees ITK headers (filled in by the IO work).
+// The only file that sees ITK headers. Every ITK exception and bad_alloc stops here.
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cstdio>
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <mutex>
+#include <new>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
 #include "engine/volume_io.h"
+
+#include <itk_zlib.h>
+#include <itkGDCMImageIO.h>
+#include <itkGDCMImageIOFactory.h>
+#include <itkGDCMSeriesFileNames.h>
+#include <itkImage.h>
+#include <itkImageFileWriter.h>
+#include <itkImageIOBase.h>
+#include <itkImageIOFactory.h>
+#include <itkImageRegionConstIterator.h>
+#include <itkImageSeriesReader.h>
+#include <itkMetaDataObject.h>
+#include <itkMetaImageIOFactory.h>
+#include <itkNiftiImageIOFactory.h>
+#include <itkNrrdImageIOFactory.h>
+
+namespace seed::detail {
+namespace {
+
+namespace fs = std::filesystem;
+using itk::IOComponentEnum;
+
+// ITK's automatic factory registration needs its CMake use-file; we register by hand, once.
+void registerFactories() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    itk::NiftiImageIOFactory::RegisterOneFactory();
+    itk::NrrdImageIOFactory::RegisterOneFactory();
+    itk::MetaImageIOFactory::RegisterOneFactory();
+    itk::GDCMImageIOFactory::RegisterOneFactory();
+  });
+}
+
+// The type a file's component type is stored as in a Volume, or false if it is not a real scalar.
+bool targetType(IOComponentEnum c, ScalarType& out) {
+  switch (c) {
+    case IOComponentEnum::UCHAR: out = ScalarType::U8; return true;
+    case IOComponentEnum::CHAR:
+    case IOComponentEnum::SHORT: out = ScalarType::I16; return true;
+    case IOComponentEnum::USHORT: out = ScalarType::U16; return true;
+    case IOComponentEnum::UINT:
+    case IOComponentEnum::INT:
+    case IOComponentEnum::ULONG:
+    case IOComponentEnum::LONG:
+    case IOComponentEnum::LONGLONG:
+    case IOComponentEnum::ULONGLONG:
+    case IOComponentEnum::FLOAT:
+    case IOComponentEnum::DOUBLE: out = ScalarType::F32; return true;
+    default: return false;
+  }
+}
+
+template <typename Src, typename Dst>
+void convertInto(const uint8_t* src, uint8_t* dst, size_t n) {
+  for (size_t i = 0; i < n; ++i) {
+    Src s;
+    std::memcpy(&s, src + i * sizeof(Src), sizeof(Src));
+    const Dst d = static_cast<Dst>(s);
+    std::memcpy(dst + i * sizeof(Dst), &d, sizeof(Dst));
+  }
+}
+
+// Converts native voxels of component type `c` to `target` (same bytes when no change is needed).
+std::vector<uint8_t> convertVoxels(std::vector<uint8_t> native, IOComponentEnum c,
+                                   ScalarType target, size_t n) {
+  std::vector<uint8_t> out;
+  switch (c) {
+    case IOComponentEnum::UCHAR:
+    case IOComponentEnum::SHORT:
+    case IOComponentEnum::USHORT:
+    case IOComponentEnum::FLOAT: return native;
+    default: break;
+  }
+  out.resize(n * scalarTypeBytes(target));
+  switch (c) {
+    case IOComponentEnum::CHAR: convertInto<int8_t, int16_t>(native.data(), out.data(), n); break;
+    case IOComponentEnum::UINT: convertInto<uint32_t, float>(native.data(), out.data(), n); break;
+    case IOComponentEnum::INT: convertInto<int32_t, float>(native.data(), out.data(), n); break;
+    case IOComponentEnum::ULONG:
+    case IOComponentEnum::ULONGLONG:
+      convertInto<uint64_t, float>(native.data(), out.data(), n);
+      break;
+    case IOComponentEnum::LONG:
+    case IOComponentEnum::LONGLONG: convertInto<int64_t, float>(native.data(), out.data(), n); break;
+    case IOComponentEnum::DOUBLE: convertInto<double, float>(native.data(), out.data(), n); break;
+    default: SEED_CHECK(false);
+  }
+  return out;
+}
+
+// ".nii.gz" counts as one extension; lower case.
+std::string lowerExtension(const fs::path& file) {
+  std::string name = file.filename().string();
+  for (char& c : name) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (name.size() > 7 && name.compare(name.size() - 7, 7, ".nii.gz") == 0) return ".nii.gz";
+  const size_t dot = name.find_last_of('.');
+  return dot == std::string::npos || dot == 0 ? std::string() : name.substr(dot);
+}
+
+// Same wording as volume_io.cpp's budget check, so callers see one message for every format.
+std::optional<Error> checkBudget(const std::string& name, const glm::ivec3& dims, ScalarType type,
+                                 uint64_t bytes, const ReadOptions& options) {
+  if (bytes <= options.memoryBudgetBytes) return std::nullopt;
+  return Error{name, "dims",
+               std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" + std::to_string(dims.z) +
+                   " " + scalarTypeName(type) + " voxels need " + std::to_string(bytes) +
+                   " bytes, over the memory budget of " + std::to_string(options.memoryBudgetBytes) +
+                   " bytes"};
+}
+
+bool isNifti(const fs::path& file) {
+  const std::string ext = lowerExtension(file);
+  return ext == ".nii" || ext == ".nii.gz" || ext == ".hdr" || ext == ".img";
+}
+
+
+// nifti1_io, under ITK, silently turns pixdim <= 0 into 1, NaN/Inf float voxels into 0, and a
+// short .nii.gz into a zero-padded volume. So for single-file NIfTI-1 we read the header
+// ourselves, check pixdim, read float32 voxels ourselves and check that the data is all there.
+struct NiftiHeader {
+  bool swapped = false;
+  int16_t dim[8] = {};
+  int16_t datatype = 0, bitpix = 0;
+  float pixdim[8] = {};
+  float voxOffset = 0, sclSlope = 0, sclInter = 0;
+};
+
+class GzFile {
+ public:
+  explicit GzFile(const std::string& name) : f_(gzopen(name.c_str(), "rb")) {}
+  ~GzFile() {
+    if (f_) gzclose(f_);
+  }
+  GzFile(const GzFile&) = delete;
+  GzFile& operator=(const GzFile&) = delete;
+  bool ok() const { return f_ != nullptr; }
+  // Bytes actually read from decompressed `offset`; -1 on a corrupt stream. `dst` may be null.
+  int64_t readAt(uint64_t offset, uint8_t* dst, uint64_t size) {
+    if (gzseek(f_, z_off_t(offset), SEEK_SET) < 0) return 0;
+    std::vector<uint8_t> scratch(dst ? 0 : (1u << 20));
+    uint64_t done = 0;
+    while (done < size) {
+      const unsigned chunk = unsigned(std::min<uint64_t>(size - done, dst ? (1u << 30) : scratch.size()));
+      const int got = gzread(f_, dst ? dst + done : scratch.data(), chunk);
+      if (got < 0) {
+        int code = 0;
+        gzerror(f_, &code);
+        return code == Z_BUF_ERROR ? int64_t(done) : -1;  // Z_BUF_ERROR: the stream just ends
+      }
+      if (got == 0) break;
+      done += unsigned(got);
+    }
+    return int64_t(done);
+  }
+
+ private:
+  gzFile f_;
+};
+
+template <typename T>
+T swapped(T v) {
+  uint8_t b[sizeof(T)];
+  std::memcpy(b, &v, sizeof(T));
+  std::reverse(b, b + sizeof(T));
+  std::memcpy(&v, b, sizeof(T));
+  return v;
+}
+
+// Empty optional when the file is not a single-file NIfTI-1 (left entirely to ITK).
+std::optional<NiftiHeader> readNiftiHeader(const std::string& name) {
+  GzFile f(name);
+  if (!f.ok()) return std::nullopt;
+  uint8_t raw[348];
+  if (f.readAt(0, raw, sizeof raw) != int64_t(sizeof raw)) return std::nullopt;
+  if (std::memcmp(raw + 344, "n+1", 4) != 0) return std::nullopt;
+  int32_t sizeofHdr;
+  std::memcpy(&sizeofHdr, raw, 4);
+  NiftiHeader h;
+  if (sizeofHdr != 348) {
+    if (swapped(sizeofHdr) != 348) return std::nullopt;
+    h.swapped = true;
+  }
+  auto get = [&](auto& out, size_t offset) {
+    std::memcpy(&out, raw + offset, sizeof out);
+    if (h.swapped) out = swapped(out);
+  };
+  for (int i = 0; i < 8; ++i) get(h.dim[i], 40 + 2 * i);
+  get(h.datatype, 70);
+  get(h.bitpix, 72);
+  for (int i = 0; i < 8; ++i) get(h.pixdim[i], 76 + 4 * i);
+  get(h.voxOffset, 108);
+  get(h.sclSlope, 112);
+  get(h.sclInter, 116);
+  return h;
+}
+
+constexpr int16_t kNiftiFloat32 = 16;
+
+// Geometry and type of an opened ImageIO, validated; `voxelFiles` > 1 stacks 2-D slices (DICOM).
+struct Header {
+  VolumeGeometry geometry;
+  IOComponentEnum component = IOComponentEnum::UNKNOWNCOMPONENTTYPE;
+  ScalarType type = ScalarType::U8;
+};
+
+Result<Header> validateHeader(const fs::path& file, itk::ImageIOBase& io, size_t sliceFiles,
+                              const ReadOptions& options) {
+  const std::string name = file.string();
+  Header h;
+  const unsigned nd = io.GetNumberOfDimensions();
+  if (nd < 2) return Error{name, "dimensions", "need a 2-D or 3-D image, got " + std::to_string(nd) + "-D"};
+  for (unsigned d = 3; d < nd; ++d) {
+    if (io.GetDimensions(d) != 1)
+      return Error{name, "dim[" + std::to_string(d + 1) + "]",
+                   "only 3-D scalar volumes are supported, but axis " + std::to_string(d) +
+                       " has " + std::to_string(io.GetDimensions(d)) + " samples"};
+  }
+  if (io.GetPixelType() != itk::IOPixelEnum::SCALAR || io.GetNumberOfComponents() != 1) {
+    return Error{name, "pixel type",
+                 "only single-component scalar voxels are supported, got " +
+                     itk::ImageIOBase::GetPixelTypeAsString(io.GetPixelType()) + " with " +
+                     std::to_string(io.GetNumberOfComponents()) + " components of " +
+                     itk::ImageIOBase::GetComponentTypeAsString(io.GetComponentType())};
+  }
+  h.component = io.GetComponentType();
+  if (!targetType(h.component, h.type))
+    return Error{name, "component type",
+                 "unsupported voxel type " +
+                     itk::ImageIOBase::GetComponentTypeAsString(h.component)};
+  const bool nifti = isNifti(file);
+  const unsigned nSpatial = std::min(nd, 3u);
+  for (unsigned d = 0; d < 3; ++d) {
+    uint64_t size = 1;
+    double spacing = 1.0, origin = 0.0;
+    if (d < nSpatial) {
+      size = io.GetDimensions(d);
+      spacing = io.GetSpacing(d);
+      origin = io.GetOrigin(d);
+    } else if (sliceFiles > 1) {
+      size = sliceFiles;  // the series reader computes the real slice spacing; this is provisional
+    }
+    const std::string dimField = nifti ? "dim[" + std::to_string(d + 1) + "]" : "size[" + std::to_string(d) + "]";
+    const std::string spacingField =
+        nifti ? "pixdim[" + std::to_string(d + 1) + "]" : "spacing[" + std::to_string(d) + "]";
+    if (size < 1) return Error{name, dimField, "each dimension must be >= 1, got 0"};
+    if (size > uint64_t(std::numeric_limits<int>::max()))
+      return Error{name, dimField, "dimension too large: " + std::to_string(size)};
+    if (!(spacing > 0.0) || !std::isfinite(spacing)) {
+      std::ostringstream os;
+      os << "voxel spacing must be > 0 and finite, got " << spacing;
+      return Error{name, spacingField, os.str()};
+    }
+    if (!std::isfinite(origin)) return Error{name, "origin[" + std::to_string(d) + "]", "origin must be finite"};
+    h.geometry.dims[d] = int(size);
+    h.geometry.spacingMm[d] = spacing;
+    h.geometry.originMm[d] = origin;
+    if (d < nSpatial) {
+      const std::vector<double> axis = io.GetDirection(d);
+      glm::dvec3 column(0.0);
+      for (unsigned r = 0; r < std::min<size_t>(3, axis.size()); ++r) column[r] = axis[r];
+      h.geometry.direction[d] = column;
+    }
+  }
+  // Peak memory: native buffer plus the converted one when the type changes.
+  const uint64_t voxels = uint64_t(h.geometry.voxelCount());
+  const uint64_t nativeBytes = voxels * io.GetComponentSize();
+  const uint64_t outBytes = voxels * scalarTypeBytes(h.type);
+  const bool converts = h.component != IOComponentEnum::UCHAR && h.component != IOComponentEnum::SHORT &&
+                        h.component != IOComponentEnum::USHORT && h.component != IOComponentEnum::FLOAT;
+  const uint64_t peak = converts ? nativeBytes + outBytes : outBytes;
+  if (auto e = checkBudget(name, h.geometry.dims, h.type, peak, options)) return *e;
+  return h;
+}
+
+Result<Volume> readSingleFile(const fs::path& file, const ReadOptions& options) {
+  const std::string name = file.string();
+  itk::ImageIOBase::Pointer io =
+      itk::ImageIOFactory::CreateImageIO(name.c_str(), itk::IOFileModeEnum::ReadMode);
+  if (!io) return Error{name, "", "not a readable NIfTI, NRRD or MetaImage file (no ITK reader accepts it)"};
+  io->SetFileName(name);
+  try {
+    io->ReadImageInformation();
+  } catch (const itk::ExceptionObject& e) {
+    return Error{name, "header", std::string("cannot read header: ") + e.GetDescription()};
+  }
+  std::optional<NiftiHeader> nifti;
+  if (isNifti(file)) nifti = readNiftiHeader(name);
+  if (nifti) {
+    for (int d = 1; d <= std::min<int>(3, nifti->dim[0]); ++d) {
+      const float p = nifti->pixdim[d];
+      if (!(p > 0.0f) || !std::isfinite(p)) {
+        std::ostringstream os;
+        os << "voxel spacing must be > 0 and finite, got " << p;
+        return Error{name, "pixdim[" + std::to_string(d) + "]", os.str()};
+      }
+    }
+  }
+  Result<Header> header = validateHeader(file, *io, 1, options);
+  if (!header) return header.error();
+  const Header& h = header.value();
+  const size_t n = size_t(h.geometry.voxelCount());
+  std::vector<uint8_t> native(n * io->GetComponentSize());
+  if (nifti) {
+    // All of the voxel block must be present, whatever the type.
+    const uint64_t offset = uint64_t(nifti->voxOffset);
+    const uint64_t need = uint64_t(n) * uint64_t(std::max<int16_t>(nifti->bitpix, 8) / 8);
+    GzFile f(name);
+    const bool ownFloatRead = nifti->datatype == kNiftiFloat32 && h.component == IOComponentEnum::FLOAT &&
+                              (nifti->sclSlope == 0.0f || (nifti->sclSlope == 1.0f && nifti->sclInter == 0.0f));
+    const int64_t got = f.ok() ? f.readAt(offset, ownFloatRead ? native.data() : nullptr, need) : -1;
+    if (got < 0) return Error{name, "voxels", "corrupt compressed data"};
+    if (uint64_t(got) < need)
+      return Error{name, "voxels",
+                   "file truncated: " + std::to_string(need) + " voxel bytes expected after byte " +
+                       std::to_string(offset) + ", file holds " + std::to_string(got)};
+    if (ownFloatRead) {
+      if (nifti->swapped) {
+        for (size_t i = 0; i < n; ++i) {
+          uint32_t v;
+          std::memcpy(&v, &native[4 * i], 4);
+          v = swapped(v);
+          std::memcpy(&native[4 * i], &v, 4);
+        }
+      }
+      return Volume(h.geometry, h.type, std::move(native), file.filename().string());
+    }
+  }
+  itk::ImageIORegion region(io->GetNumberOfDimensions());
+  for (unsigned d = 0; d < io->GetNumberOfDimensions(); ++d) {
+    region.SetIndex(d, 0);
+    region.SetSize(d, io->GetDimensions(d));
+  }
+  io->SetIORegion(region);
+  try {
+    io->Read(native.data());
+  } catch (const itk::ExceptionObject& e) {
+    return Error{name, "voxels", std::string("cannot read voxel data (truncated or corrupt file?): ") +
+                                     e.GetDescription()};
+  }
+  std::vector<uint8_t> bytes = convertVoxels(std::move(native), h.component, h.type, n);
+  return Volume(h.geometry, h.type, std::move(bytes), file.filename().string());
+}
+
+template <typename T>
+Result<Volume> readSeriesAs(const fs::path& dir, const std::vector<std::string>& files, ScalarType type,
+                            itk::GDCMImageIO* io) {
+  using ImageT = itk::Image<T, 3>;
+  auto reader = itk::ImageSeriesReader<ImageT>::New();
+  reader->SetImageIO(io);
+  reader->SetFileNames(files);
+  reader->Update();
+  typename ImageT::Pointer image = reader->GetOutput();
+  const auto size = image->GetLargestPossibleRegion().GetSize();
+  VolumeGeometry g;
+  for (unsigned d = 0; d < 3; ++d) {
+    g.dims[d] = int(size[d]);
+    g.spacingMm[d] = image->GetSpacing()[d];
+    g.originMm[d] = image->GetOrigin()[d];
+    for (unsigned r = 0; r < 3; ++r) g.direction[d][r] = image->GetDirection()[r][d];
+    if (!(g.spacingMm[d] > 0.0) || !std::isfinite(g.spacingMm[d])) {
+      std::ostringstream os;
+      os << "voxel spacing must be > 0 and finite, got " << g.spacingMm[d];
+      return Error{dir.string(), "spacing[" + std::to_string(d) + "]", os.str()};
+    }
+  }
+  std::vector<uint8_t> bytes(size_t(g.voxelCount()) * sizeof(T));
+  std::memcpy(bytes.data(), image->GetBufferPointer(), bytes.size());
+  return Volume(g, type, std::move(bytes), dir.filename().empty() ? dir.parent_path().filename().string()
+                                                                  : dir.filename().string());
+}
+
+Result<Volume> readDicomSeries(const fs::path& dir, const ReadOptions& options) {
+  const std::string name = dir.string();
+  auto names = itk::GDCMSeriesFileNames::New();
+  names->SetUseSeriesDetails(true);
+  names->SetDirectory(name);
+  const std::vector<std::string> uids = names->GetSeriesUIDs();
+  if (uids.empty()) return Error{name, "", "directory holds no DICOM series"};
+  // Several series: take the one with the most slices (deterministic: first on ties).
+  std::vector<std::string> files;
+  for (const std::string& uid : uids) {
+    std::vector<std::string> f = names->GetFileNames(uid);
+    if (f.size() > files.size()) files = std::move(f);
+  }
+  if (files.empty()) return Error{name, "", "DICOM series has no readable slices"};
+  auto io = itk::GDCMImageIO::New();
+  io->SetFileName(files.front());
+  try {
+    io->ReadImageInformation();
+  } catch (const itk::ExceptionObject& e) {
+    return Error{files.front(), "header", std::string("cannot read DICOM header: ") + e.GetDescription()};
+  }
+  if (io->GetNumberOfDimensions() >= 3 && io->GetDimensions(2) > 1 && files.size() > 1)
+    return Error{name, "", "series of multi-frame DICOM files is not supported"};
+  Result<Header> header = validateHeader(dir, *io, files.size(), options);
+  if (!header) return header.error();
+  try {
+    switch (header->type) {
+      case ScalarType::U8: return readSeriesAs<uint8_t>(dir, files, ScalarType::U8, io);
+      case ScalarType::I16: return readSeriesAs<int16_t>(dir, files, ScalarType::I16, io);
+      case ScalarType::U16: return readSeriesAs<uint16_t>(dir, files, ScalarType::U16, io);
+      case ScalarType::F32: return readSeriesAs<float>(dir, files, ScalarType::F32, io);
+    }
+  } catch (const itk::ExceptionObject& e) {
+    return Error{name, "voxels", std::string("cannot read DICOM series: ") + e.GetDescription()};
+  }
+  return Error{name, "", "unreachable"};
+}
+
+template <typename T>
+typename itk::Image<T, 3>::Pointer toItkImage(const Volume& v) {
+  using ImageT = itk::Image<T, 3>;
+  auto image = ImageT::New();
+  typename ImageT::SizeType size;
+  typename ImageT::SpacingType spacing;
+  typename ImageT::PointType origin;
+  typename ImageT::DirectionType direction;
+  const VolumeGeometry& g = v.geometry();
+  for (unsigned d = 0; d < 3; ++d) {
+    size[d] = g.dims[d];
+    spacing[d] = g.spacingMm[d];
+    origin[d] = g.originMm[d];
+    for (unsigned r = 0; r < 3; ++r) direction[r][d] = g.direction[d][r];
+  }
+  image->SetRegions(typename ImageT::RegionType(size));
+  image->SetSpacing(spacing);
+  image->SetOrigin(origin);
+  image->SetDirection(direction);
+  image->Allocate();
+  std::memcpy(image->GetBufferPointer(), v.bytes().data(), v.bytes().size());
+  return image;
+}
+
+std::string tempSuffix() {
+  static std::atomic<int> counter{0};
+  return ".tmp" + std::to_string(::getpid()) + "_" + std::to_string(counter.fetch_add(1));
+}
+
+template <typename T>
+void writeFileAs(const Volume& v, const std::string& path) {
+  using ImageT = itk::Image<T, 3>;
+  auto writer = itk::ImageFileWriter<ImageT>::New();
+  writer->SetFileName(path);
+  writer->SetInput(toItkImage<T>(v));
+  writer->SetUseCompression(lowerExtension(path) == ".nii.gz");
+  writer->Update();
+}
+
+// One DICOM file per k slice, sharing study and series UIDs. Each slice is written as a 3-D
+// image one voxel thick, so GDCM takes position, orientation and spacing from its geometry.
+template <typename T>
+void writeDicomAs(const Volume& v, const fs::path& dir) {
+  using SliceT = itk::Image<T, 3>;
+  const VolumeGeometry& g = v.geometry();
+  const std::string uidRoot =
+      "1.2.826.0.1.3680043.10.1." + std::to_string(::getpid()) + "." +
+      std::to_string(std::chrono::system_clock::now().time_since_epoch().count() % 1000000000);
+  const std::string studyUid = uidRoot + ".1", seriesUid = uidRoot + ".2";
+  const size_t sliceVoxels = size_t(g.dims.x) * g.dims.y;
+  for (int k = 0; k < g.dims.z; ++k) {
+    auto slice = SliceT::New();
+    typename SliceT::SizeType size;
+    size[0] = g.dims.x;
+    size[1] = g.dims.y;
+    size[2] = 1;
+    slice->SetRegions(typename SliceT::RegionType(size));
+    typename SliceT::SpacingType spacing;
+    typename SliceT::PointType origin;
+    typename SliceT::DirectionType direction;
+    const glm::dvec3 position = g.originMm + g.direction[2] * (double(k) * g.spacingMm.z);
+    for (unsigned d = 0; d < 3; ++d) {
+      spacing[d] = g.spacingMm[d];
+      origin[d] = position[d];
+      for (unsigned r = 0; r < 3; ++r) direction[r][d] = g.direction[d][r];
+    }
+    slice->SetSpacing(spacing);
+    slice->SetOrigin(origin);
+    slice->SetDirection(direction);
+    slice->Allocate();
+    std::memcpy(slice->GetBufferPointer(), v.bytes().data() + k * sliceVoxels * sizeof(T),
+                sliceVoxels * sizeof(T));
+    itk::MetaDataDictionary& dict = slice->GetMetaDataDictionary();
+    // MR Image Storage: unlike Secondary Capture it carries position, orientation and spacing.
+    itk::EncapsulateMetaData<std::string>(dict, "0008|0060", "MR");
+    itk::EncapsulateMetaData<std::string>(dict, "0008|0016", "1.2.840.10008.5.1.4.1.1.4");
+    itk::EncapsulateMetaData<std::string>(dict, "0020|000d", studyUid);
+    itk::EncapsulateMetaData<std::string>(dict, "0020|000e", seriesUid);
+    itk::EncapsulateMetaData<std::string>(dict, "0008|0018", seriesUid + "." + std::to_string(k + 1));
+    itk::EncapsulateMetaData<std::string>(dict, "0020|0013", std::to_string(k + 1));
+    auto io = itk::GDCMImageIO::New();
+    io->KeepOriginalUIDOn();
+    auto writer = itk::ImageFileWriter<SliceT>::New();
+    writer->SetImageIO(io);
+    char fileName[32];
+    std::snprintf(fileName, sizeof fileName, "slice_%05d.dcm", k);
+    writer->SetFileName((dir / fileName).string());
+    writer->SetInput(slice);
+    writer->Update();
+  }
+}
+
+Status writeDicomSeries(const Volume& v, const fs::path& dir) {
+  const std::string name = dir.string();
+  if (v.type() == ScalarType::F32)
+    return Error{name, "type", "DICOM output supports uint8, int16 and uint16 voxels, not float32"};
+  std::error_code ec;
+  if (fs::exists(dir, ec)) return Error{name, "", "DICOM output directory already exists"};
+  const fs::path parent = dir.parent_path().empty() ? fs::path(".") : dir.parent_path();
+  const fs::path temp = parent / (dir.filename().string() + tempSuffix());
+  if (!fs::create_directory(temp, ec)) return Error{name, "", "cannot create directory " + temp.string()};
+  try {
+    switch (v.type()) {
+      case ScalarType::U8: writeDicomAs<uint8_t>(v, temp); break;
+      case ScalarType::I16: writeDicomAs<int16_t>(v, temp); break;
+      case ScalarType::U16: writeDicomAs<uint16_t>(v, temp); break;
+      case ScalarType::F32: break;
+    }
+  } catch (const itk::ExceptionObject& e) {
+    fs::remove_all(temp, ec);
+    return Error{name, "", std::string("cannot write DICOM series: ") + e.GetDescription()};
+  }
+  fs::rename(temp, dir, ec);
+  if (ec) {
+    fs::remove_all(temp, ec);
+    return Error{name, "", "cannot rename the temporary directory into place"};
+  }
+  return okStatus();
+}
+
+}  // namespace
+
+Result<Volume> readWithItk(const fs::path& file, const ReadOptions& options) {
+  try {
+    registerFactories();
+    std::error_code ec;
+    if (fs::is_directory(file, ec)) return readDicomSeries(file, options);
+    return readSingleFile(file, options);
+  } catch (const itk::ExceptionObject& e) {
+    return Error{file.string(), "", std::string("ITK: ") + e.GetDescription()};
+  } catch (const std::bad_alloc&) {
+    return Error{file.string(), "", "out of memory while reading"};
+  } catch (const std::exception& e) {
+    return Error{file.string(), "", e.what()};
+  }
+}
+
+Status writeWithItk(const Volume& volume, const fs::path& file) {
+  const std::string name = file.string();
+  try {
+    registerFactories();
+    if (lowerExtension(file) == ".dcmdir") return writeDicomSeries(volume, file);
+    const std::string ext = lowerExtension(file);
+    if (ext != ".nii" && ext != ".nii.gz" && ext != ".nrrd" && ext != ".mha")
+      return Error{name, "", "cannot write '" + ext + "' files; use .nii, .nii.gz, .nrrd, .mha, .den or .dcmdir"};
+    std::string stem = file.filename().string();
+    stem.resize(stem.size() - ext.size());
+    const fs::path temp = file.parent_path() / (stem + tempSuffix() + ext);
+    try {
+      switch (volume.type()) {
+        case ScalarType::U8: writeFileAs<uint8_t>(volume, temp.string()); break;
+        case ScalarType::I16: writeFileAs<int16_t>(volume, temp.string()); break;
+        case ScalarType::U16: writeFileAs<uint16_t>(volume, temp.string()); break;
+        case ScalarType::F32: writeFileAs<float>(volume, temp.string()); break;
+      }
+    } catch (...) {
+      std::error_code ec;
+      fs::remove(temp, ec);
+      throw;
+    }
+    std::error_code ec;
+    fs::rename(temp, file, ec);
+    if (ec) {
+      fs::remove(temp, ec);
+      return Error{name, "", "cannot rename the temporary file into place: " + ec.message()};
+    }
+    return okStatus();
+  } catch (const itk::ExceptionObject& e) {
+    return Error{name, "", std::string("cannot write: ") + e.GetDescription()};
+  } catch (const std::bad_alloc&) {
+    return Error{name, "", "out of memory while writing"};
+  } catch (const std::exception& e) {
+    return Error{name, "", e.what()};
+  }
+}
+
+}  // namespace seed::detail
