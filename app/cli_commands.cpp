@@ -1,0 +1,336 @@
+// SPDX-License-Identifier: MIT
+#include "app/cli_commands.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <functional>
+#include <map>
+#include <optional>
+
+#include <nlohmann/json.hpp>
+
+#include "engine/compositor.h"
+#include "engine/image.h"
+#include "engine/parallel.h"
+#include "engine/progress_bar.h"
+#include "engine/reference_renderer.h"
+#include "engine/sample_cache.h"
+#include "engine/sampler.h"
+#include "engine/session.h"
+
+namespace seed::cli {
+namespace {
+
+using json = nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+int fail(const Error& e) {
+  std::fprintf(stderr, "%s\n", e.message().c_str());
+  return kExitBadInput;
+}
+
+double msSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+double median(std::vector<double> v) {
+  SEED_CHECK(!v.empty());
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// Median wall time of `runs` calls of f, in ms.
+double medianMs(int runs, const std::function<void()>& f) {
+  std::vector<double> times;
+  for (int i = 0; i < runs; ++i) {
+    const auto start = Clock::now();
+    f();
+    times.push_back(msSince(start));
+  }
+  return median(times);
+}
+
+int effectiveThreads(const Session& s) { return s.threads > 0 ? s.threads : defaultThreadCount(); }
+
+CacheBuildOptions buildOptions(const Session& s, Progress* progress) {
+  CacheBuildOptions o;
+  o.memoryBudgetBytes = s.memoryBudgetBytes;
+  o.threads = s.threads;
+  o.progress = progress;
+  return o;
+}
+
+// Builds the cache with a progress bar; the error (e.g. memory budget) is returned.
+Result<SampleCache> buildCache(const Sampler& sampler, const ViewGeometry& view, const Session& s,
+                               CacheChannels channels) {
+  std::optional<Result<SampleCache>> cache;
+  runWithProgressBar("cache", [&](Progress* p) {
+    cache.emplace(SampleCache::build(sampler, view, s.sampling, s.shading, channels, buildOptions(s, p)));
+  });
+  return std::move(*cache);
+}
+
+Image reference(const Sampler& sampler, const ViewGeometry& view, const Session& s,
+                const MapSettings& maps, RenderMode mode) {
+  Image image;
+  runWithProgressBar("reference", [&](Progress* p) {
+    image = renderReference(sampler, view, s.sampling, s.shading, maps, mode, s.threads, p);
+  });
+  return image;
+}
+
+// Exact percentiles over the finite voxels (nth_element on a float copy).
+std::vector<double> percentiles(const Volume& v, const std::vector<double>& ps) {
+  std::vector<float> values;
+  values.reserve(size_t(v.geometry().voxelCount()));
+  for (int64_t i = 0; i < v.geometry().voxelCount(); ++i) {
+    const double x = v.at(i);
+    if (std::isfinite(x)) values.push_back(float(x));
+  }
+  std::vector<double> out;
+  for (double p : ps) {
+    if (values.empty()) {
+      out.push_back(0);
+      continue;
+    }
+    const size_t k = std::min(values.size() - 1, size_t(std::llround(p / 100.0 * double(values.size() - 1))));
+    std::nth_element(values.begin(), values.begin() + k, values.end());
+    out.push_back(values[k]);
+  }
+  return out;
+}
+
+json cacheStatsJson(const CacheStats& st) {
+  return {{"rays", st.rays},
+          {"rays_hit", st.raysHit},
+          {"samples_total", st.samplesTotal},
+          {"samples_kept", st.samplesKept},
+          {"samples_skipped", st.samplesTotal - st.samplesKept},
+          {"runs", st.runs},
+          {"encoded_bytes", st.encodedBytes},
+          {"raw3_bytes", st.raw3Bytes},
+          {"ratio", st.ratio},
+          {"kept_per_ray", {{"min", st.minKeptPerRay}, {"mean", st.meanKeptPerRay}, {"max", st.maxKeptPerRay}}},
+          {"channels", st.channels}};
+}
+
+std::string joined(const std::vector<std::string>& v) {
+  std::string s;
+  for (const std::string& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+// A slightly different TF each repeat, so every timed composite really re-bakes its LUTs.
+TransferFunction nudged(const TransferFunction& tf, int repeat) {
+  TransferFunction out = tf;
+  const float scale = 1.0f - 1e-3f * float(repeat + 1);
+  for (OpacityPoint& p : out.opacity) p.opacity *= scale;
+  return out;
+}
+
+}  // namespace
+
+int runInfo(const CommonOptions& o) {
+  Result<LoadedSession> ls = openSessionOrVolume(o.input, o.sets);
+  if (!ls) return fail(ls.error());
+  const Volume& v = *ls->volume;
+  const VolumeGeometry& g = v.geometry();
+  const std::vector<double> pct = percentiles(v, {1, 50, 99});
+  const Histogram& h = v.histogram();
+  const auto peak = std::max_element(h.counts.begin(), h.counts.end());
+  const double binWidth = h.counts.empty() ? 0 : (h.maxValue - h.minValue) / double(h.counts.size());
+  const double peakValue = h.counts.empty() ? 0 : h.minValue + (double(peak - h.counts.begin()) + 0.5) * binWidth;
+  const double voxels = double(g.voxelCount());
+  if (o.json) {
+    json j = {{"name", v.name()},
+              {"source", ls->session.dataset.source},
+              {"dims", {g.dims.x, g.dims.y, g.dims.z}},
+              {"spacing", {g.spacingMm.x, g.spacingMm.y, g.spacingMm.z}},
+              {"origin", {g.originMm.x, g.originMm.y, g.originMm.z}},
+              {"type", scalarTypeName(v.type())},
+              {"voxels", g.voxelCount()},
+              {"bytes", v.bytes().size()},
+              {"range", {v.minValue(), v.maxValue()}},
+              {"nonfinite", v.nonFiniteCount()},
+              {"percentiles", {{"p1", pct[0]}, {"p50", pct[1]}, {"p99", pct[2]}}},
+              {"histogram",
+               {{"bins", h.counts.size()},
+                {"peak_value", peakValue},
+                {"peak_fraction", h.counts.empty() ? 0.0 : double(*peak) / voxels}}}};
+    std::printf("%s\n", j.dump(2).c_str());
+    return kExitOk;
+  }
+  std::printf("name       %s\n", v.name().c_str());
+  std::printf("source     %s\n", ls->session.dataset.source.c_str());
+  std::printf("dims       %d x %d x %d (%lld voxels)\n", g.dims.x, g.dims.y, g.dims.z,
+              static_cast<long long>(g.voxelCount()));
+  std::printf("spacing    %g x %g x %g mm\n", g.spacingMm.x, g.spacingMm.y, g.spacingMm.z);
+  std::printf("type       %s (%zu bytes)\n", scalarTypeName(v.type()), v.bytes().size());
+  std::printf("range      [%g, %g]\n", v.minValue(), v.maxValue());
+  std::printf("percentile p1 %g, p50 %g, p99 %g\n", pct[0], pct[1], pct[2]);
+  if (!h.counts.empty())
+    std::printf("histogram  %zu bins, peak at %g holds %.1f%% of voxels\n", h.counts.size(), peakValue,
+                100.0 * double(*peak) / voxels);
+  std::printf("nonfinite  %lld\n", static_cast<long long>(v.nonFiniteCount()));
+  return kExitOk;
+}
+
+int runRender(const CommonOptions& o, const RenderOptions& r) {
+  Result<LoadedSession> ls = openSessionOrVolume(o.input, o.sets);
+  if (!ls) return fail(ls.error());
+  const Session& s = ls->session;
+  const auto start = Clock::now();
+  const Sampler sampler(ls->volume, s.threads);
+  const ViewGeometry view(s.camera, ls->volume->geometry());
+  const MapSettings maps{s.activeTf(), s.seeds};
+  const RenderMode mode = r.mip ? RenderMode::Mip : RenderMode::Composite;
+  Image image;
+  if (r.reference) {
+    image = reference(sampler, view, s, maps, mode);
+  } else {
+    Result<SampleCache> cache = buildCache(sampler, view, s, CacheChannels{s.activeTf().usesGradient(), false});
+    if (!cache) return fail(cache.error());
+    Compositor(*cache, s.shading, maps, mode).compositeAll(image, s.threads);
+  }
+  const double ms = msSince(start);
+  Status written = writePng(image, r.output);
+  if (!written) return fail(written.error());
+  std::printf("%s: %dx%d, %s, %.1f ms\n", r.output.c_str(), image.width, image.height,
+              r.reference ? "reference" : "cache + compositor", ms);
+  return kExitOk;
+}
+
+int runCacheStats(const CommonOptions& o) {
+  Result<LoadedSession> ls = openSessionOrVolume(o.input, o.sets);
+  if (!ls) return fail(ls.error());
+  const Session& s = ls->session;
+  const Sampler sampler(ls->volume, s.threads);
+  const ViewGeometry view(s.camera, ls->volume->geometry());
+  const auto start = Clock::now();
+  Result<SampleCache> cache = buildCache(sampler, view, s, CacheChannels{s.activeTf().usesGradient(), false});
+  if (!cache) return fail(cache.error());
+  const double buildMs = msSince(start);
+  const CacheStats st = cache->stats();
+  if (o.json) {
+    json j = cacheStatsJson(st);
+    j["build_ms"] = buildMs;
+    j["width"] = s.camera.width;
+    j["height"] = s.camera.height;
+    j["step_voxels"] = s.sampling.stepVoxels;
+    std::printf("%s\n", j.dump(2).c_str());
+    return kExitOk;
+  }
+  const double total = std::max<double>(1, double(st.samplesTotal));
+  std::printf("image      %dx%d, step %g voxels, %lld rays hit the box\n", s.camera.width, s.camera.height,
+              s.sampling.stepVoxels, static_cast<long long>(st.raysHit));
+  std::printf("samples    %lld total, %lld kept (%.1f%%), %lld skipped\n",
+              static_cast<long long>(st.samplesTotal), static_cast<long long>(st.samplesKept),
+              100.0 * double(st.samplesKept) / total, static_cast<long long>(st.samplesTotal - st.samplesKept));
+  std::printf("runs       %lld\n", static_cast<long long>(st.runs));
+  std::printf("kept/ray   min %d, mean %.1f, max %d\n", st.minKeptPerRay, st.meanKeptPerRay, st.maxKeptPerRay);
+  std::printf("bytes      %llu encoded vs %llu raw (3 B/sample): ratio %.2f\n",
+              static_cast<unsigned long long>(st.encodedBytes), static_cast<unsigned long long>(st.raw3Bytes),
+              st.ratio);
+  std::printf("channels   %s\n", joined(st.channels).c_str());
+  std::printf("build      %.1f ms\n", buildMs);
+  return kExitOk;
+}
+
+int runBench(const CommonOptions& o, int repeats) {
+  repeats = std::max(1, repeats);
+  Result<LoadedSession> ls = openSessionOrVolume(o.input, o.sets);
+  if (!ls) return fail(ls.error());
+  const Session& s = ls->session;
+
+  auto samplerStart = Clock::now();
+  const Sampler sampler(ls->volume, s.threads);
+  const double samplerMs = msSince(samplerStart);
+  const ViewGeometry view(s.camera, ls->volume->geometry());
+
+  // One cache serves every measured TF, so it carries every channel any of them needs.
+  std::vector<std::string> measured;
+  for (const char* name : {"opaque", "translucent"})
+    if (s.transferFunctions.count(name)) measured.push_back(name);
+  if (std::find(measured.begin(), measured.end(), s.activeTransferFunction) == measured.end())
+    measured.push_back(s.activeTransferFunction);
+  CacheChannels channels;
+  for (const std::string& name : measured)
+    channels.gradientMagnitude = channels.gradientMagnitude || s.transferFunctions.at(name).usesGradient();
+
+  std::optional<Result<SampleCache>> cache;
+  const int buildRuns = std::min(repeats, 3);
+  const double buildMs = medianMs(buildRuns, [&] {
+    cache.reset();
+    cache.emplace(SampleCache::build(sampler, view, s.sampling, s.shading, channels, buildOptions(s, nullptr)));
+  });
+  if (!*cache) return fail(cache->error());
+  const SampleCache& c = cache->value();
+
+  Image image;
+  std::map<std::string, double> recompositeMs;
+  for (const std::string& name : measured) {
+    const TransferFunction& tf = s.transferFunctions.at(name);
+    int repeat = 0;
+    recompositeMs[name] = medianMs(repeats, [&] {
+      const Compositor compositor(c, s.shading, MapSettings{nudged(tf, repeat++), s.seeds});
+      compositor.compositeAll(image, s.threads);
+    });
+  }
+  const MapSettings maps{s.activeTf(), s.seeds};
+  Compositor(c, s.shading, maps).compositeAll(image, s.threads);
+  Image ref;
+  const double referenceMs = medianMs(3, [&] {
+    ref = renderReference(sampler, view, s.sampling, s.shading, maps, RenderMode::Composite, s.threads);
+  });
+  const ImageDifference diff = compareImages(ref, image);
+
+  const CacheStats st = c.stats();
+  const double activeMs = recompositeMs.at(s.activeTransferFunction);
+  auto msOrNull = [&](const char* name) -> json {
+    auto it = recompositeMs.find(name);
+    return it == recompositeMs.end() ? json(nullptr) : json(it->second);
+  };
+  json j = {{"source", s.dataset.source},
+            {"width", s.camera.width},
+            {"height", s.camera.height},
+            {"step_voxels", s.sampling.stepVoxels},
+            {"threads", effectiveThreads(s)},
+            {"repeats", repeats},
+            {"active_transfer_function", s.activeTransferFunction},
+            {"sampler_ms", samplerMs},
+            {"cache_build_ms", buildMs},
+            {"recomposite_ms", activeMs},
+            {"recomposite_opaque_ms", msOrNull("opaque")},
+            {"recomposite_translucent_ms", msOrNull("translucent")},
+            {"reference_ms", referenceMs},
+            {"speedup", activeMs > 0 ? referenceMs / activeMs : 0.0},
+            {"cache_bytes", st.encodedBytes},
+            {"raw3_bytes", st.raw3Bytes},
+            {"ratio", st.ratio},
+            {"samples_total", st.samplesTotal},
+            {"samples_kept", st.samplesKept},
+            {"channels", st.channels},
+            {"cache_vs_reference", {{"rmse", diff.rmse}, {"max_abs", diff.maxAbs},
+                                    {"psnr_db", std::isfinite(diff.psnrDb) ? json(diff.psnrDb) : json("inf")}}}};
+  if (o.json) {
+    std::printf("%s\n", j.dump(2).c_str());
+    return kExitOk;
+  }
+  std::printf("%s, %dx%d, step %g, %d threads, medians of %d\n", s.dataset.source.c_str(), s.camera.width,
+              s.camera.height, s.sampling.stepVoxels, effectiveThreads(s), repeats);
+  std::printf("sampler          %9.2f ms\n", samplerMs);
+  std::printf("cache build      %9.2f ms\n", buildMs);
+  for (const auto& [name, ms] : recompositeMs) std::printf("recomposite %-12s %6.2f ms\n", name.c_str(), ms);
+  std::printf("reference        %9.2f ms (speedup %.1fx for \"%s\")\n", referenceMs,
+              activeMs > 0 ? referenceMs / activeMs : 0.0, s.activeTransferFunction.c_str());
+  std::printf("cache            %llu B (raw3 %llu B, ratio %.2f), %lld of %lld samples kept\n",
+              static_cast<unsigned long long>(st.encodedBytes), static_cast<unsigned long long>(st.raw3Bytes),
+              st.ratio, static_cast<long long>(st.samplesKept), static_cast<long long>(st.samplesTotal));
+  std::printf("cache vs ref     rmse %.4f, max |d| %.4f, psnr %.1f dB\n", diff.rmse, diff.maxAbs, diff.psnrDb);
+  return kExitOk;
+}
+
+}  // namespace seed::cli

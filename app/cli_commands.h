@@ -1,0 +1,35 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// The seedlings-cli subcommands. Each opens its input with openSessionOrVolume, calls the
+// engine and prints a report; each returns a process exit code (kExit*). Errors go to stderr as
+// "file: field: reason".
+#include <string>
+#include <vector>
+
+namespace seed::cli {
+
+constexpr int kExitOk = 0;
+constexpr int kExitInternal = 1;  // a bug or an exhausted machine (bad_alloc, ...)
+constexpr int kExitBadInput = 2;  // bad file, session field, --set value or flag
+
+struct CommonOptions {
+  std::string input;              // SESSION.json, a volume path, an alias or "phantom"
+  std::vector<std::string> sets;  // "--set /json/pointer=VALUE", applied in order
+  bool json = false;              // machine-readable report on stdout
+};
+
+int runInfo(const CommonOptions& options);
+
+struct RenderOptions {
+  std::string output;  // PNG path
+  bool mip = false;
+  bool reference = false;  // the oracle (no cache) instead of cache + compositor
+};
+int runRender(const CommonOptions& options, const RenderOptions& render);
+
+int runCacheStats(const CommonOptions& options);
+
+// Median timings over `repeats` runs (>= 1) of each measured step.
+int runBench(const CommonOptions& options, int repeats);
+
+}  // namespace seed::cli
