@@ -3,7 +3,9 @@
 
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <limits>
@@ -550,6 +552,46 @@ TEST_F(VolumeIo, TwoDimensionalImageBecomesOneSlice) {
   Result<Volume> fourD = readVolume(path("4d.mha"));
   ASSERT_FALSE(fourD.ok());
   EXPECT_EQ(fourD.error().field, "dim[4]");
+}
+
+
+TEST_F(VolumeIo, TruncatedNrrdAndMetaImageAreErrors) {
+  const Volume v = makeVolume(ScalarType::I16, {20, 20, 20});
+  for (const char* name : {"cut.nrrd", "cut.mha"}) {
+    SCOPED_TRACE(name);
+    ASSERT_TRUE(writeVolume(v, path(name)).ok());
+    const std::string whole = readFileBytes(path(name));
+    writeFile(path(name), whole.substr(0, whole.size() - 1000));
+    Result<Volume> cut = readVolume(path(name));
+    ASSERT_FALSE(cut.ok());
+    EXPECT_EQ(cut.error().file, path(name).string());
+    EXPECT_EQ(cut.error().field, "voxels") << cut.error().message();
+  }
+  // Detached header: the data file is one voxel short.
+  writeFile(path("d.mhd"), "ObjectType = Image\nNDims = 3\nDimSize = 2 2 2\nElementType = MET_SHORT\n"
+                           "ElementDataFile = d.raw\n");
+  writeFile(path("d.raw"), std::string(14, '\0'));
+  Result<Volume> detached = readVolume(path("d.mhd"));
+  ASSERT_FALSE(detached.ok());
+  EXPECT_EQ(detached.error().field, "voxels");
+  EXPECT_TRUE(contains(detached.error().reason, "16 voxel bytes")) << detached.error().reason;
+  writeFile(path("d.raw"), std::string(16, '\0'));
+  EXPECT_TRUE(readVolume(path("d.mhd")).ok());
+}
+
+TEST_F(VolumeIo, ReadsAreTimedOnTheRealData) {
+  // Not an assert on time: reports the cost of loading each Debian data set.
+  for (const char* alias : {"ch2", "brainsmall"}) {
+    const fs::path file = resolveAlias(alias);
+    if (!fs::exists(file)) continue;
+    const auto start = std::chrono::steady_clock::now();
+    Result<Volume> v = readVolume(file);
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    ASSERT_TRUE(v.ok()) << v.error().message();
+    std::printf("[ timing ] %s: %s %dx%dx%d read in %.1f ms\n", alias, scalarTypeName(v->type()),
+                v->dims().x, v->dims().y, v->dims().z, ms);
+  }
 }
 
 }  // namespace
