@@ -1,4 +1,11 @@
 // SPDX-License-Identifier: MIT
+// No fused multiply-adds in this file (g++ contracts a*b+c even in ISO C++ mode wherever FMA is
+// available, e.g. on aarch64 or with -march=native), so the bytes match on every platform.
+#if defined(__clang__)
+#pragma clang fp contract(off)
+#elif defined(__GNUC__)
+#pragma GCC optimize("fp-contract=off")
+#endif
 #include "engine/phantom.h"
 
 #include <algorithm>
@@ -14,8 +21,7 @@ namespace {
 
 // Same bytes on every platform: mt19937_64's raw output is fixed by the standard, and everything
 // downstream uses only + - * / sqrt floor frexp (correctly rounded or exact in IEEE 754), never
-// std::*_distribution or libm transcendentals, whose results differ between libraries. The
-// build is ISO C++ (no -ffast-math, fp-contract off), so no fused multiply-adds sneak in.
+// std::*_distribution or libm transcendentals, whose results differ between libraries.
 
 constexpr double kVesselSignal = 1000.0;
 constexpr double kTissueSignal = 150.0;
