@@ -29,10 +29,28 @@ Compositor::Compositor(const SampleCache& cache, const Shading& shading, const M
                        RenderMode mode)
     : cache_(cache), shading_(shading), maps_(maps), mode_(mode), luts_(bakeLuts(cache, maps.transfer)) {
   SEED_CHECK_EQ(int(shading.lights.size()), cache.lightCount());
+  SEED_CHECK_GE(cache.lightCount(), 1);
   for (const Light& l : shading.lights) lightColor_.push_back(l.color * (l.intensity / 255.0f));
   matte_ = anySeedActive(maps.seeds);
+  const Material& m = shading.material;
+  const float* lut[3] = {luts_.r, luts_.g, luts_.b};
+  for (int c = 0; c < 256; ++c) {
+    Entry& e = entries_[c];
+    for (int ch = 0; ch < 3; ++ch) {
+      e.ambient[ch] = lut[ch][c] * m.ambient;
+      e.diffuse[ch] = lut[ch][c] * m.diffuse * lightColor_[0][ch];
+    }
+    e.ambient[3] = 1.0f;
+    e.diffuse[3] = 0.0f;
+    alpha_[c] = luts_.a[c];
+  }
+  for (int ch = 0; ch < 3; ++ch) specular0_[ch] = m.specular * lightColor_[0][ch];
+  specular0_[3] = 0.0f;
 }
 
+// The hot loop: one specialisation per (matte, gradient factor, single light) so the common
+// case carries no branches for features it does not use. Front to back in transmittance form.
+template <bool kMatte, bool kGradient, bool kOneLight>
 glm::vec4 Compositor::compositeRay(int64_t r, int64_t& visited) const noexcept {
   const auto& rays = cache_.rays();
   const SampleCache::RayRecord& rec = rays[r];
@@ -42,62 +60,76 @@ glm::vec4 Compositor::compositeRay(int64_t r, int64_t& visited) const noexcept {
   const CacheRun* runEnd = run + rec.runCount;
   const uint8_t* val = cache_.values();
   const uint8_t* grad = cache_.gradients();
-  const int lights = cache_.lightCount();
   const uint8_t* dif0 = cache_.diffuse(0);
   const uint8_t* spe0 = cache_.specular(0);
-  const Material& m = shading_.material;
-  const float term = cache_.sampling().earlyTermination;
-  const glm::vec3 lc0 = lightColor_[0];
+  const float stopAt = cache_.sampling().earlyTermination;
 
-  // Sample positions are needed only for mattes.
-  Ray ray;
-  if (matte_) {
+  Ray ray;  // sample positions are needed only for mattes
+  if constexpr (kMatte) {
     const int w = cache_.view().width();
     ray = cache_.view().ray(int(r % w), int(r / w));
   }
   const float step = cache_.stepMm();
   const glm::vec3 toEye = cache_.view().towardEyeMm();
   const glm::vec3 spacing = cache_.spacingMm();
+  const V4 spec = specular0_;
 
-  float cr = 0, cg = 0, cb = 0, a = 0;
+  V4 acc = {0, 0, 0, 0};  // premultiplied colour; lane 3 is the accumulated opacity
   uint64_t s = rec.firstSample;
-  int64_t k = 0;
-  int64_t seen = 0;
+  [[maybe_unused]] int64_t k = 0;
   for (; run != runEnd; ++run) {
-    k += run->skip;
+    if constexpr (kMatte) k += run->skip;
     const uint64_t end = s + run->count;
-    for (; s < end; ++s, ++k) {
+    visited += run->count;
+    for (; s < end; ++s) {
       const uint8_t code = val[s];
-      float alpha = luts_.a[code];
-      ++seen;
-      if (alpha <= 0.0f) continue;
-      if (luts_.useGradient) alpha *= luts_.gradientFactor[grad[s]];
-      if (matte_) {
-        const glm::vec3 p = ray.originMm + ray.dirMm * (rec.tNear + (float(k) + 0.5f) * step);
-        alpha *= evalMatte(maps_.seeds, spacing, p, toEye);
+      float alpha = alpha_[code];
+      if constexpr (kMatte) {
+        const float kk = float(k++);
         if (alpha <= 0.0f) continue;
+        const glm::vec3 p = ray.originMm + ray.dirMm * (rec.tNear + (kk + 0.5f) * step);
+        alpha *= evalMatte(maps_.seeds, spacing, p, toEye);
       }
-      float dr = lc0.r * dif0[s], dg = lc0.g * dif0[s], db = lc0.b * dif0[s];
-      float sr = lc0.r * spe0[s], sg = lc0.g * spe0[s], sb = lc0.b * spe0[s];
-      for (int l = 1; l < lights; ++l) {
-        const glm::vec3 lc = lightColor_[l];
-        const float d = cache_.diffuse(l)[s], sp = cache_.specular(l)[s];
-        dr += lc.r * d; dg += lc.g * d; db += lc.b * d;
-        sr += lc.r * sp; sg += lc.g * sp; sb += lc.b * sp;
+      if (alpha <= 0.0f) continue;
+      if constexpr (kGradient) alpha *= luts_.gradientFactor[grad[s]];
+      const float w = (1.0f - acc[3]) * alpha;
+      V4 c;
+      if constexpr (kOneLight) {
+        const Entry& e = entries_[code];
+        c = e.ambient + e.diffuse * float(dif0[s]) + spec * float(spe0[s]);
+      } else {
+        const Material& m = shading_.material;
+        V4 dsum = {0, 0, 0, 0}, ssum = {0, 0, 0, 0};
+        for (int l = 0; l < cache_.lightCount(); ++l) {
+          const V4 lc = {lightColor_[l].r, lightColor_[l].g, lightColor_[l].b, 0.0f};
+          dsum += lc * float(cache_.diffuse(l)[s]);
+          ssum += lc * float(cache_.specular(l)[s]);
+        }
+        const V4 rgb = {luts_.r[code], luts_.g[code], luts_.b[code], 0.0f};
+        c = rgb * (m.ambient + m.diffuse * dsum) + m.specular * ssum;
+        c[3] = 1.0f;
       }
-      const float w = (1.0f - a) * alpha;
-      cr += w * (luts_.r[code] * (m.ambient + m.diffuse * dr) + m.specular * sr);
-      cg += w * (luts_.g[code] * (m.ambient + m.diffuse * dg) + m.specular * sg);
-      cb += w * (luts_.b[code] * (m.ambient + m.diffuse * db) + m.specular * sb);
-      a += w;
-      if (a >= term) {
-        visited += seen;
-        return glm::vec4(cr + (1 - a) * bg.r, cg + (1 - a) * bg.g, cb + (1 - a) * bg.b, a);
+      acc += w * c;
+      if (acc[3] >= stopAt) {
+        visited -= int64_t(end - s - 1);
+        break;
       }
     }
+    if (acc[3] >= stopAt) break;
   }
-  visited += seen;
-  return glm::vec4(cr + (1 - a) * bg.r, cg + (1 - a) * bg.g, cb + (1 - a) * bg.b, a);
+  const float t = 1.0f - acc[3];
+  return glm::vec4(acc[0] + t * bg.r, acc[1] + t * bg.g, acc[2] + t * bg.b, acc[3]);
+}
+
+glm::vec4 Compositor::shadeRay(int64_t r, int64_t& visited) const noexcept {
+  const bool one = cache_.lightCount() == 1;
+  const bool grad = luts_.useGradient;
+  if (matte_) {
+    if (grad) return one ? compositeRay<true, true, true>(r, visited) : compositeRay<true, true, false>(r, visited);
+    return one ? compositeRay<true, false, true>(r, visited) : compositeRay<true, false, false>(r, visited);
+  }
+  if (grad) return one ? compositeRay<false, true, true>(r, visited) : compositeRay<false, true, false>(r, visited);
+  return one ? compositeRay<false, false, true>(r, visited) : compositeRay<false, false, false>(r, visited);
 }
 
 glm::vec4 Compositor::mipRay(int64_t r) const noexcept {
@@ -118,7 +150,7 @@ void Compositor::compositeAll(Image& image, int threads) const {
   parallelFor(view.rayCount(), threads, 2048, [&](int64_t b, int64_t e) {
     int64_t v = 0;
     for (int64_t r = b; r < e; ++r)
-      image.pixels[r] = mode_ == RenderMode::Mip ? mipRay(r) : compositeRay(r, v);
+      image.pixels[r] = mode_ == RenderMode::Mip ? mipRay(r) : shadeRay(r, v);
     visited += v;
   });
   lastVisited_ = visited;
@@ -132,7 +164,7 @@ void Compositor::compositeRays(const std::vector<uint32_t>& rays, Image& image, 
     int64_t v = 0;
     for (int64_t i = b; i < e; ++i) {
       const uint32_t r = rays[i];
-      image.pixels[r] = mode_ == RenderMode::Mip ? mipRay(r) : compositeRay(r, v);
+      image.pixels[r] = mode_ == RenderMode::Mip ? mipRay(r) : shadeRay(r, v);
     }
     visited += v;
   });

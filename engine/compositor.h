@@ -33,8 +33,18 @@ class Compositor {
   // Samples visited in the last call (for statistics; summed across threads).
   int64_t lastSamplesVisited() const { return lastVisited_; }
 
+  // Per value code, shading folded in: colour = ambient + diffuse * D + specular * S, as four
+  // lanes (r, g, b, 1) so the fourth lane of the accumulated colour is the opacity.
+  typedef float V4 __attribute__((vector_size(16)));
+  struct alignas(32) Entry {
+    V4 ambient;   // rgb * ka, and 1 in the fourth lane
+    V4 diffuse;   // rgb * kd * light colour / 255 (first light), 0 in the fourth lane
+  };
+
  private:
+  template <bool kMatte, bool kGradient, bool kOneLight>
   glm::vec4 compositeRay(int64_t ray, int64_t& visited) const noexcept;
+  glm::vec4 shadeRay(int64_t ray, int64_t& visited) const noexcept;
   glm::vec4 mipRay(int64_t ray) const noexcept;
   const SampleCache& cache_;
   Shading shading_;
@@ -42,6 +52,9 @@ class Compositor {
   RenderMode mode_;
   CompositeLuts luts_;
   std::vector<glm::vec3> lightColor_;  // color * intensity / 255 per light
+  Entry entries_[256];
+  float alpha_[256];                   // step-corrected opacity per value code
+  V4 specular0_{0, 0, 0, 0};           // ks * first light colour / 255
   bool matte_ = false;
   mutable int64_t lastVisited_ = 0;
 };
