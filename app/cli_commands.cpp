@@ -239,6 +239,18 @@ int runCacheStats(const CommonOptions& o) {
   return kExitOk;
 }
 
+int runSession(const CommonOptions& o, const std::string& output) {
+  Result<LoadedSession> ls = openSessionOrVolume(o.input, o.sets);
+  if (!ls) return fail(ls.error());
+  if (output.empty()) {
+    std::printf("%s\n", toJson(ls->session).dump(2).c_str());
+    return kExitOk;
+  }
+  Status saved = saveSession(ls->session, output);
+  if (!saved) return fail(saved.error());
+  return kExitOk;
+}
+
 int runBench(const CommonOptions& o, int repeats) {
   repeats = std::max(1, repeats);
   Result<LoadedSession> ls = openSessionOrVolume(o.input, o.sets);
@@ -273,6 +285,7 @@ int runBench(const CommonOptions& o, int repeats) {
   std::map<std::string, double> recompositeMs;
   for (const std::string& name : measured) {
     const TransferFunction& tf = s.transferFunctions.at(name);
+    Compositor(c, s.shading, MapSettings{tf, s.seeds}).compositeAll(image, s.threads);  // warm-up
     int repeat = 0;
     recompositeMs[name] = medianMs(repeats, [&] {
       const Compositor compositor(c, s.shading, MapSettings{nudged(tf, repeat++), s.seeds});

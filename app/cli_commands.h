@@ -29,6 +29,10 @@ int runRender(const CommonOptions& options, const RenderOptions& render);
 
 int runCacheStats(const CommonOptions& options);
 
+// The resolved session (defaults filled in, --set applied) as JSON: to stdout, or saved to
+// `output` when it is not empty. The way to start a session file from a volume.
+int runSession(const CommonOptions& options, const std::string& output);
+
 // Median timings over `repeats` runs (>= 1) of each measured step.
 int runBench(const CommonOptions& options, int repeats);
 

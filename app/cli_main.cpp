@@ -50,6 +50,13 @@ int main(int argc, char** argv) {
   CLI::App* stats = app.add_subcommand("cache-stats", "build the sample cache and report its size");
   addCommon(stats, statsOpts, "SESSION", true);
 
+  CommonOptions sessionOpts;
+  std::string sessionOut;
+  CLI::App* sessionCmd = app.add_subcommand(
+      "session", "print the resolved session JSON (defaults filled in, --set applied)");
+  addCommon(sessionCmd, sessionOpts, "SESSION", false);
+  sessionCmd->add_option("-o,--output", sessionOut, "save to this .json instead of printing");
+
   int repeats = 5;
   CLI::App* bench = app.add_subcommand(
       "bench", "median times: cache build, re-composite after a TF change, reference render");
@@ -69,6 +76,7 @@ int main(int argc, char** argv) {
     if (renderCmd->parsed()) return runRender(renderOpts, render);
     if (stats->parsed()) return runCacheStats(statsOpts);
     if (bench->parsed()) return runBench(benchOpts, repeats);
+    if (sessionCmd->parsed()) return runSession(sessionOpts, sessionOut);
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "seedlings-cli: internal error: out of memory\n");
     return kExitInternal;

@@ -514,6 +514,61 @@ bool isBuiltinSource(const std::string& s) { return s == "phantom" || s == "slab
 
 constexpr int kAnalyticSize = 64;
 
+// One-line form: {"a": 1, "b": [1, 2]}.
+void writeInline(const json& j, std::string& out) {
+  if (j.is_object()) {
+    out += '{';
+    bool first = true;
+    for (const auto& [key, value] : j.items()) {
+      out += first ? "" : ", ";
+      first = false;
+      out += json(key).dump() + ": ";
+      writeInline(value, out);
+    }
+    out += '}';
+  } else if (j.is_array()) {
+    out += '[';
+    for (size_t i = 0; i < j.size(); ++i) {
+      out += i ? ", " : "";
+      writeInline(j[i], out);
+    }
+    out += ']';
+  } else {
+    out += j.dump();
+  }
+}
+
+// Scalars, arrays of scalars, and small objects of those (points, lights) fit on one line.
+bool fitsOnOneLine(const json& j) {
+  if (j.is_primitive()) return true;
+  auto flat = [](const json& x) {
+    return x.is_primitive() ||
+           (x.is_array() && std::all_of(x.begin(), x.end(), [](const json& e) { return e.is_primitive(); }));
+  };
+  if (j.is_array()) return flat(j);
+  if (!std::all_of(j.begin(), j.end(), flat)) return false;
+  std::string s;
+  writeInline(j, s);
+  return s.size() <= 96;
+}
+
+// Two-space indented JSON that keeps points and vectors on one line, so session files stay
+// short enough to edit by hand. Same value as dump(2).
+void writePretty(const json& j, int indent, std::string& out) {
+  if (fitsOnOneLine(j) || j.empty()) return writeInline(j, out);
+  const std::string pad(size_t(indent + 2), ' ');
+  const bool object = j.is_object();
+  out += object ? "{\n" : "[\n";
+  size_t i = 0;
+  for (auto it = j.begin(); it != j.end(); ++it, ++i) {
+    out += pad;
+    if (object) out += json(it.key()).dump() + ": ";
+    writePretty(*it, indent + 2, out);
+    out += i + 1 < j.size() ? ",\n" : "\n";
+  }
+  out += std::string(size_t(indent), ' ') + (object ? "}" : "]");
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------
@@ -571,7 +626,9 @@ Result<Session> loadSession(const std::filesystem::path& file) {
 
 Status saveSession(const Session& session, const std::filesystem::path& file) {
   namespace fs = std::filesystem;
-  const std::string text = toJson(session).dump(2) + "\n";
+  std::string text;
+  writePretty(toJson(session), 0, text);
+  text += "\n";
   fs::path tmp = file;
   tmp += ".tmp";
   {
