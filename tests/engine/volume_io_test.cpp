@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -10,6 +11,7 @@
 #include <fstream>
 #include <limits>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -491,6 +493,7 @@ TEST_F(VolumeIo, MultiComponentAndComplexVoxelsAreRefused) {
   Result<Volume> c = readVolume(path("complex.nii"));
   ASSERT_FALSE(c.ok());
   EXPECT_EQ(c.error().field, "pixel type") << c.error().message();
+  EXPECT_TRUE(contains(c.error().reason, "complex")) << c.error().reason;
 }
 
 TEST_F(VolumeIo, MemoryBudgetIsCheckedBeforeAllocating) {
@@ -577,6 +580,33 @@ TEST_F(VolumeIo, TruncatedNrrdAndMetaImageAreErrors) {
   EXPECT_TRUE(contains(detached.error().reason, "16 voxel bytes")) << detached.error().reason;
   writeFile(path("d.raw"), std::string(16, '\0'));
   EXPECT_TRUE(readVolume(path("d.mhd")).ok());
+}
+
+TEST_F(VolumeIo, DetachedNrrdHeaderReads) {
+  writeFile(path("d.nhdr"), "NRRD0004\ntype: short\ndimension: 3\nsizes: 2 2 2\nspacings: 0.5 0.5 2\n"
+                            "endian: big\nencoding: raw\ndata file: d.raw\n\n");
+  writeFile(path("d.raw"), std::string("\x00\x01\x00\x02\x00\x03\x00\x04\x00\x05\x00\x06\x00\x07\xff\xff", 16));
+  Result<Volume> v = readVolume(path("d.nhdr"));
+  ASSERT_TRUE(v.ok()) << v.error().message();
+  EXPECT_EQ(v->type(), ScalarType::I16);
+  EXPECT_EQ(v->spacingMm(), glm::dvec3(0.5, 0.5, 2.0));
+  EXPECT_EQ(v->at(0), 1.0);
+  EXPECT_EQ(v->at(1, 1, 1), -1.0);
+}
+
+TEST_F(VolumeIo, ConcurrentReadsRegisterFactoriesOnce) {
+  const Volume v = makeVolume(ScalarType::U16, {8, 8, 8});
+  ASSERT_TRUE(writeVolume(v, path("c.nrrd")).ok());
+  ASSERT_TRUE(writeVolume(v, path("c.nii")).ok());
+  std::vector<std::thread> threads;
+  std::atomic<int> good{0};
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&, t] {
+      Result<Volume> r = readVolume(path(t % 2 ? "c.nrrd" : "c.nii"));
+      if (r.ok() && r->bytes() == v.bytes()) good.fetch_add(1);
+    });
+  for (std::thread& t : threads) t.join();
+  EXPECT_EQ(good.load(), 4);
 }
 
 TEST_F(VolumeIo, ReadsAreTimedOnTheRealData) {
