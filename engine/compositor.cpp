@@ -32,6 +32,21 @@ Compositor::Compositor(const SampleCache& cache, const Shading& shading, const M
   SEED_CHECK_GE(cache.lightCount(), 1);
   for (const Light& l : shading.lights) lightColor_.push_back(l.color * (l.intensity / 255.0f));
   matte_ = anySeedActive(maps.seeds);
+  SEED_CHECK_LE(int(maps.seedlings.size()), cache.channels().seedlings);
+  for (int i = 0; i < int(maps.seedlings.size()); ++i) {
+    const SeedlingMatte& sm = maps.seedlings[i];
+    if (!sm.enabled) continue;
+    SeedlingLut lut;
+    lut.channel = i;
+    const float r = std::min(sm.radiusMm, cache.channels().maxDistanceMm);
+    for (int c = 0; c < 256; ++c) {
+      const float beta = c == 255 ? 0.0f : matteBeta(c * cache.distanceScale(), r);
+      lut.matte[c] = std::clamp(sm.mn + (sm.mx - sm.mn) * beta, 0.0f, 1.0f);
+      lut.tint[c] = std::clamp(sm.tintStrength, 0.0f, 1.0f) * beta;
+    }
+    lut.tintColor = V4{sm.tint.r, sm.tint.g, sm.tint.b, 0.0f};
+    seedlingLuts_.push_back(lut);
+  }
   const Material& m = shading.material;
   const float* lut[3] = {luts_.r, luts_.g, luts_.b};
   for (int c = 0; c < 256; ++c) {
@@ -50,7 +65,7 @@ Compositor::Compositor(const SampleCache& cache, const Shading& shading, const M
 
 // The hot loop: one specialisation per (matte, gradient factor, single light) so the common
 // case carries no branches for features it does not use. Front to back in transmittance form.
-template <bool kMatte, bool kGradient, bool kOneLight>
+template <bool kMatte, bool kSeedling, bool kGradient, bool kOneLight>
 glm::vec4 Compositor::compositeRay(int64_t r, int64_t& visited) const noexcept {
   const auto& rays = cache_.rays();
   const SampleCache::RayRecord& rec = rays[r];
@@ -84,11 +99,18 @@ glm::vec4 Compositor::compositeRay(int64_t r, int64_t& visited) const noexcept {
     for (; s < end; ++s) {
       const uint8_t code = val[s];
       float alpha = alpha_[code];
+      [[maybe_unused]] float tintWeight = 0.0f;
+      [[maybe_unused]] const SeedlingLut* tintLut = nullptr;
       if constexpr (kMatte) {
         const float kk = float(k++);
         if (alpha <= 0.0f) continue;
+        float other = -1.0f;
+        if constexpr (kSeedling) other = seedlingMatte(s, tintWeight, tintLut);
         const glm::vec3 p = ray.originMm + ray.dirMm * (rec.tNear + (kk + 0.5f) * step);
-        alpha *= evalMatte(maps_.seeds, spacing, p, toEye);
+        alpha *= evalMatte(maps_.seeds, spacing, p, toEye, other);
+      } else if constexpr (kSeedling) {
+        if (alpha <= 0.0f) continue;
+        alpha *= seedlingMatte(s, tintWeight, tintLut);
       }
       if (alpha <= 0.0f) continue;
       if constexpr (kGradient) alpha *= luts_.gradientFactor[grad[s]];
@@ -109,6 +131,9 @@ glm::vec4 Compositor::compositeRay(int64_t r, int64_t& visited) const noexcept {
         c = rgb * (m.ambient + m.diffuse * dsum) + m.specular * ssum;
         c[3] = 1.0f;
       }
+      if constexpr (kSeedling) {
+        if (tintWeight > 0.0f) c = c + tintWeight * (tinted(*tintLut, s) - c);
+      }
       acc += w * c;
       if (acc[3] >= stopAt) {
         visited -= int64_t(end - s - 1);
@@ -124,12 +149,48 @@ glm::vec4 Compositor::compositeRay(int64_t r, int64_t& visited) const noexcept {
 glm::vec4 Compositor::shadeRay(int64_t r, int64_t& visited) const noexcept {
   const bool one = cache_.lightCount() == 1;
   const bool grad = luts_.useGradient;
+  const bool sl = !seedlingLuts_.empty();
+  // Dispatch to the 16 specialisations of compositeRay.
+#define SEED_DISPATCH(M, S)                                                      \
+  if (grad) return one ? compositeRay<M, S, true, true>(r, visited)              \
+                       : compositeRay<M, S, true, false>(r, visited);            \
+  return one ? compositeRay<M, S, false, true>(r, visited)                       \
+             : compositeRay<M, S, false, false>(r, visited);
   if (matte_) {
-    if (grad) return one ? compositeRay<true, true, true>(r, visited) : compositeRay<true, true, false>(r, visited);
-    return one ? compositeRay<true, false, true>(r, visited) : compositeRay<true, false, false>(r, visited);
+    if (sl) { SEED_DISPATCH(true, true) }
+    SEED_DISPATCH(true, false)
   }
-  if (grad) return one ? compositeRay<false, true, true>(r, visited) : compositeRay<false, true, false>(r, visited);
-  return one ? compositeRay<false, false, true>(r, visited) : compositeRay<false, false, false>(r, visited);
+  if (sl) { SEED_DISPATCH(false, true) }
+  SEED_DISPATCH(false, false)
+#undef SEED_DISPATCH
+}
+
+float Compositor::seedlingMatte(uint64_t s, float& tintWeight, const SeedlingLut*& tintLut) const noexcept {
+  float best = 0.0f;
+  for (const SeedlingLut& lut : seedlingLuts_) {
+    const uint8_t code = cache_.distances(lut.channel)[s];
+    const float m = lut.matte[code];
+    if (m > best || tintLut == nullptr) {
+      best = std::max(best, m);
+      tintWeight = lut.tint[code];
+      tintLut = &lut;
+    }
+  }
+  return best;
+}
+
+// The shaded colour of sample s had its transfer-function colour been the seedling's tint.
+Compositor::V4 Compositor::tinted(const SeedlingLut& lut, uint64_t s) const noexcept {
+  const Material& m = shading_.material;
+  V4 dsum = {0, 0, 0, 0}, ssum = {0, 0, 0, 0};
+  for (int l = 0; l < cache_.lightCount(); ++l) {
+    const V4 lc = {lightColor_[l].r, lightColor_[l].g, lightColor_[l].b, 0.0f};
+    dsum += lc * float(cache_.diffuse(l)[s]);
+    ssum += lc * float(cache_.specular(l)[s]);
+  }
+  V4 c = lut.tintColor * (m.ambient + m.diffuse * dsum) + m.specular * ssum;
+  c[3] = 1.0f;
+  return c;
 }
 
 glm::vec4 Compositor::mipRay(int64_t r) const noexcept {

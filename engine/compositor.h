@@ -42,7 +42,7 @@ class Compositor {
   };
 
  private:
-  template <bool kMatte, bool kGradient, bool kOneLight>
+  template <bool kMatte, bool kSeedling, bool kGradient, bool kOneLight>
   glm::vec4 compositeRay(int64_t ray, int64_t& visited) const noexcept;
   glm::vec4 shadeRay(int64_t ray, int64_t& visited) const noexcept;
   glm::vec4 mipRay(int64_t ray) const noexcept;
@@ -56,6 +56,16 @@ class Compositor {
   float alpha_[256];                   // step-corrected opacity per value code
   V4 specular0_{0, 0, 0, 0};           // ks * first light colour / 255
   bool matte_ = false;
+  // Seedling mattes: per enabled seedling, distance code -> matte and tint weight.
+  struct SeedlingLut {
+    int channel;
+    float matte[256];
+    float tint[256];
+    V4 tintColor;  // tint rgb, 0
+  };
+  std::vector<SeedlingLut> seedlingLuts_;
+  float seedlingMatte(uint64_t sample, float& tintWeight, const SeedlingLut*& tintLut) const noexcept;
+  V4 tinted(const SeedlingLut& lut, uint64_t sample) const noexcept;
   mutable int64_t lastVisited_ = 0;
 };
 

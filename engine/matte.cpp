@@ -17,8 +17,8 @@ bool anySeedActive(const std::vector<Seed>& seeds) {
 }
 
 float evalMatte(const std::vector<Seed>& seeds, glm::vec3 spacingMm, glm::vec3 p,
-                glm::vec3 towardEye) {
-  float best = -1.0f;
+                glm::vec3 towardEye, float otherMatte) {
+  float best = otherMatte;
   for (const Seed& s : seeds) {
     if (!s.enabled) continue;
     const glm::vec3 rel = p - s.positionVoxel * spacingMm;

@@ -23,14 +23,28 @@ struct Seed {
   bool operator==(const Seed&) const = default;
 };
 
+// The matte of a grown seedling (paper section 4): the same formula, with d the distance from a
+// sample to the seedling's nearest voxel, read from the cache's distance channel. `tint` is
+// blended into the sample colour by tintStrength * beta so several seedlings stay apart.
+struct SeedlingMatte {
+  float mn = 0.05f;
+  float mx = 1.0f;
+  float radiusMm = 4.0f;   // clamped to the cache's maximum distance (no rebuild up to it)
+  glm::vec3 tint{1.0f, 0.85f, 0.3f};
+  float tintStrength = 0.0f;  // [0, 1]
+  bool enabled = true;
+  bool operator==(const SeedlingMatte&) const = default;
+};
+
 // beta(d, r); 0 for r <= 0 or d >= r.
 float matteBeta(float distanceMm, float radiusMm);
 
 // Combined matte of all enabled seeds at a volume-frame point: max over seeds of
-// mn + (mx - mn) * beta, times 0 where any enabled cut-away removes the point. 1 with no seeds.
+// mn + (mx - mn) * beta (and over `otherMatte`, e.g. seedling mattes, when >= 0), 0 where any
+// enabled cut-away removes the point; 1 with no seeds and no other matte.
 // towardEyeMm is the unit view-frame z axis (for cut-aways).
 float evalMatte(const std::vector<Seed>& seeds, glm::vec3 spacingMm, glm::vec3 pointMm,
-                glm::vec3 towardEyeMm);
+                glm::vec3 towardEyeMm, float otherMatte = -1.0f);
 bool anySeedActive(const std::vector<Seed>& seeds);
 
 }  // namespace seed

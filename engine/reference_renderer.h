@@ -22,6 +22,7 @@ enum class RenderMode { Composite, Mip };
 struct MapSettings {
   TransferFunction transfer;
   std::vector<Seed> seeds;
+  std::vector<SeedlingMatte> seedlings;  // one per distance channel of the cache
   bool operator==(const MapSettings&) const = default;
 };
 

@@ -132,8 +132,13 @@ Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometr
   if (runOffset > 0xffffffffull) return Error{"", "sampling.stepVoxels", "too many runs for one cache"};
 
   const uint64_t kept = sampleOffset;
+  if (channels.seedlings < 0 || channels.seedlings > 64)
+    return Error{"", "seedlings", "between 0 and 64 seedlings per cache"};
+  if (channels.seedlings > 0 && !(channels.maxDistanceMm > 0.0f && std::isfinite(channels.maxDistanceMm)))
+    return Error{"", "maxDistanceMm", "must be a finite number > 0"};
+  cache.distScale_ = channels.maxDistanceMm / 254.0f;
   const int bytesPerSample = 1 + 2 * cache.lightCount_ + (channels.gradientMagnitude ? 1 : 0) +
-                             (channels.distance ? 1 : 0);
+                             channels.seedlings;
   const uint64_t need = kept * bytesPerSample + runOffset * sizeof(CacheRun) +
                         uint64_t(rayCount + 1) * sizeof(RayRecord);
   if (need > options.memoryBudgetBytes) {
@@ -149,7 +154,7 @@ Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometr
     cache.diffuse_.assign(cache.lightCount_, std::vector<uint8_t>(kept));
     cache.specular_.assign(cache.lightCount_, std::vector<uint8_t>(kept));
     if (channels.gradientMagnitude) cache.grad_.resize(kept);
-    if (channels.distance) cache.dist_.assign(kept, 255);
+    cache.dist_.assign(channels.seedlings, std::vector<uint8_t>(kept, 255));
   } catch (const std::bad_alloc&) {
     return Error{"", "memoryBudgetBytes", "out of memory allocating " + mib(need) + " of cache"};
   }
@@ -225,7 +230,7 @@ CacheStats SampleCache::stats() const {
   st.samplesKept = int64_t(value_.size());
   st.runs = int64_t(runs_.size());
   const int bytesPerSample = 1 + 2 * lightCount_ + (channels_.gradientMagnitude ? 1 : 0) +
-                             (channels_.distance ? 1 : 0);
+                             channels_.seedlings;
   st.encodedBytes = uint64_t(st.samplesKept) * bytesPerSample + runs_.size() * sizeof(CacheRun) +
                     rays_.size() * sizeof(RayRecord);
   st.raw3Bytes = uint64_t(samplesTotal_) * 3;
@@ -248,7 +253,7 @@ CacheStats SampleCache::stats() const {
     st.channels.push_back("specular" + std::to_string(l) + ":u8");
   }
   if (channels_.gradientMagnitude) st.channels.push_back("gradient:u8");
-  if (channels_.distance) st.channels.push_back("distance:u8");
+  for (int i = 0; i < channels_.seedlings; ++i) st.channels.push_back("distance" + std::to_string(i) + ":u8");
   return st;
 }
 

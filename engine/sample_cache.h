@@ -7,7 +7,8 @@
 //   diffuse    u8  per light, |n.l|                         (always, one per light)
 //   specular   u8  per light, |n.h|^shininess               (always, one per light)
 //   gradient   u8  |grad| over [0, max |grad|]              (only if the TF uses it)
-//   distance   u8  seedling distance, quantized to a maximum radius (growth; filled later)
+//   distance   u8  per seedling: distance to its nearest voxel over [0, maxDistanceMm];
+//                  255 = farther (or none yet). Updated incrementally by applyDistances.
 // The cache never stops at opacity 1 (maps change later); the compositor does.
 #include <cstdint>
 #include <string>
@@ -24,8 +25,22 @@ namespace seed {
 
 struct CacheChannels {
   bool gradientMagnitude = false;
-  bool distance = false;
+  int seedlings = 0;             // distance channels, one per seedling
+  float maxDistanceMm = 12.0f;   // distance quantization range: the largest matte radius
   bool operator==(const CacheChannels&) const = default;
+};
+
+// New voxels of one seedling, in growth order (continuous voxel indices of voxel centres).
+struct DistanceUpdates {
+  int seedling = 0;
+  std::vector<glm::ivec3> voxels;
+};
+
+// Rays whose stored samples changed (ray index y * width + x, ascending, no repeats).
+struct DirtyRays {
+  std::vector<uint32_t> rays;
+  int64_t samplesVisited = 0;  // candidate samples tested
+  int64_t samplesChanged = 0;
 };
 
 struct CacheBuildOptions {
@@ -79,6 +94,14 @@ class SampleCache {
   glm::vec3 spacingMm() const { return spacing_; }
   CacheStats stats() const;
 
+  // Z-buffer-like min update of a seedling's distance channel for new voxels: touches only rays
+  // passing within maxDistanceMm of a voxel and only those rays' samples in that range.
+  // Deterministic for any thread count (min is order-free; threads own disjoint image rows).
+  DirtyRays applyDistances(const DistanceUpdates& updates, int threads = 0);
+  // Sets a seedling's distances to "none" (255); returns the rays that had any.
+  DirtyRays clearDistances(int seedling);
+  float distanceScale() const { return distScale_; }  // code = round(d / distanceScale)
+
   // Per-ray access for the compositor. Samples of ray r are [firstSample, firstSample+kept).
   struct RayRecord {
     uint64_t firstSample = 0;
@@ -92,8 +115,10 @@ class SampleCache {
   const uint8_t* diffuse(int light) const { return diffuse_[light].data(); }
   const uint8_t* specular(int light) const { return specular_[light].data(); }
   const uint8_t* gradients() const { return grad_.data(); }
-  uint8_t* distances() { return dist_.data(); }
-  const uint8_t* distances() const { return dist_.data(); }
+  const uint8_t* distances(int seedling) const { return dist_[seedling].data(); }
+  // Snapshot and restore of one distance channel (timeline checkpoints).
+  const std::vector<uint8_t>& distanceChannel(int seedling) const { return dist_[seedling]; }
+  DirtyRays restoreDistances(int seedling, const std::vector<uint8_t>& channel);
 
  private:
   SampleCache(const ViewGeometry& view) : view_(view) {}
@@ -103,12 +128,13 @@ class SampleCache {
   float shininess_ = 0;
   CacheChannels channels_;
   int lightCount_ = 0;
-  float stepMm_ = 0, valueMin_ = 0, valueScale_ = 1, gradScale_ = 1;
+  float stepMm_ = 0, valueMin_ = 0, valueScale_ = 1, gradScale_ = 1, distScale_ = 1;
   glm::vec3 spacing_{1.0f};
   int64_t samplesTotal_ = 0;
   std::vector<RayRecord> rays_;
   std::vector<CacheRun> runs_;
-  std::vector<uint8_t> value_, grad_, dist_;
+  std::vector<uint8_t> value_, grad_;
+  std::vector<std::vector<uint8_t>> dist_;
   std::vector<std::vector<uint8_t>> diffuse_, specular_;
 };
 

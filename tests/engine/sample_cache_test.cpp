@@ -96,7 +96,7 @@ TEST(SampleCache, ChannelsAreOnlyThoseAskedFor) {
   Sampler sampler(blobVolume());
   const ViewGeometry view(smallPose(16, 16), sampler.volume().geometry());
   auto plain = SampleCache::build(sampler, view, Sampling{}, Shading{}, {});
-  auto full = SampleCache::build(sampler, view, Sampling{}, testing::twoLights(), {true, true});
+  auto full = SampleCache::build(sampler, view, Sampling{}, testing::twoLights(), {true, 1});
   ASSERT_TRUE(plain.ok() && full.ok());
   EXPECT_EQ(plain->stats().channels, (std::vector<std::string>{"value:u8", "diffuse0:u8", "specular0:u8"}));
   EXPECT_EQ(full->stats().channels.size(), 7u);

@@ -1,0 +1,184 @@
+// SPDX-License-Identifier: MIT
+// Incremental seedling distances in the sample cache (paper section 4: "only rays representing
+// pixels which pass near the new voxel need to be processed ... as in a Z-buffer algorithm").
+#include <algorithm>
+#include <cmath>
+
+#include "engine/parallel.h"
+#include "engine/sample_cache.h"
+
+namespace seed {
+namespace {
+
+// Image-space footprint of a sphere: pixel rectangle guaranteed to hold every ray that passes
+// within radius of the centre.
+struct Footprint {
+  int x0, x1, y0, y1;  // inclusive; empty when x0 > x1
+};
+
+Footprint footprint(const ViewGeometry& view, glm::vec3 centerMm, float radiusMm) {
+  const glm::vec3 q = view.project(centerMm);
+  float rPx;
+  const CameraPose& pose = view.pose();
+  // Pixels per mm at the sphere's depth, from projecting an offset along the image axes.
+  const glm::vec3 qx = view.project(centerMm + view.rightMm() * radiusMm);
+  const glm::vec3 qy = view.project(centerMm + view.upMm() * radiusMm);
+  rPx = std::max(std::fabs(qx.x - q.x), std::fabs(qy.y - q.y));
+  if (pose.projection == Projection::Perspective) {
+    // A sphere near the eye projects larger than its centre's scale suggests; near/behind the
+    // eye take the whole image.
+    const float depth = q.z;
+    if (depth <= radiusMm * 1.05f) return {0, pose.width - 1, 0, pose.height - 1};
+    rPx *= depth / std::sqrt(std::max(1e-12f, depth * depth - radiusMm * radiusMm));
+  }
+  rPx += 1.0f;
+  Footprint f;
+  f.x0 = std::max(0, int(std::floor(q.x - rPx)));
+  f.x1 = std::min(pose.width - 1, int(std::ceil(q.x + rPx)));
+  f.y0 = std::max(0, int(std::floor(q.y - rPx)));
+  f.y1 = std::min(pose.height - 1, int(std::ceil(q.y + rPx)));
+  return f;
+}
+
+}  // namespace
+
+DirtyRays SampleCache::applyDistances(const DistanceUpdates& updates, int threads) {
+  DirtyRays dirty;
+  SEED_CHECK(updates.seedling >= 0 && updates.seedling < channels_.seedlings);
+  if (updates.voxels.empty()) return dirty;
+  uint8_t* dist = dist_[updates.seedling].data();
+  const float maxD = channels_.maxDistanceMm, maxD2 = maxD * maxD;
+  const float invScale = 1.0f / distScale_;
+  // code c covers distances in [(c - 0.5), (c + 0.5)) * scale: a new distance improves the code
+  // only if d < (old - 0.5) * scale, i.e. d^2 < improve2[old].
+  float improve2[256];
+  for (int c = 0; c < 256; ++c) {
+    const float d = std::max(0.0f, (c - 0.5f) * distScale_);
+    improve2[c] = c == 0 ? -1.0f : (c == 255 ? maxD2 : d * d);
+  }
+  const int width = view_.width(), height = view_.height();
+  struct Item {
+    glm::vec3 centerMm;
+    Footprint fp;
+  };
+  std::vector<Item> items;
+  items.reserve(updates.voxels.size());
+  int minY = height, maxY = -1;
+  for (const glm::ivec3& v : updates.voxels) {
+    const glm::vec3 c = glm::vec3(v) * spacing_;
+    const Footprint fp = footprint(view_, c, maxD);
+    if (fp.x0 > fp.x1 || fp.y0 > fp.y1) continue;
+    items.push_back({c, fp});
+    minY = std::min(minY, fp.y0);
+    maxY = std::max(maxY, fp.y1);
+  }
+  if (items.empty()) return dirty;
+
+  // Each thread owns a band of rows: no two threads touch one ray, so no races and any thread
+  // count gives the same bytes.
+  const int rows = maxY - minY + 1;
+  std::vector<std::vector<uint32_t>> dirtyPerRow(rows);
+  std::vector<int64_t> visitedPerRow(rows, 0), changedPerRow(rows, 0);
+  parallelFor(rows, threads, 1, [&](int64_t r0, int64_t r1) {
+    std::vector<uint8_t> rowTouched(width);
+    for (int row = int(r0); row < r1; ++row) {
+      const int y = minY + row;
+      std::fill(rowTouched.begin(), rowTouched.end(), 0);
+      int64_t visited = 0, changed = 0;
+      for (const Item& it : items) {
+        if (y < it.fp.y0 || y > it.fp.y1) continue;
+        for (int x = it.fp.x0; x <= it.fp.x1; ++x) {
+          const int64_t r = int64_t(y) * width + x;
+          const RayRecord& rec = rays_[r];
+          if (rec.runCount == 0) continue;
+          const Ray ray = view_.ray(x, y);
+          const glm::vec3 oc = it.centerMm - ray.originMm;
+          const float t0 = glm::dot(oc, ray.dirMm);
+          const float b2 = std::max(0.0f, glm::dot(oc, oc) - t0 * t0);
+          if (b2 >= maxD2) continue;
+          const float h = std::sqrt(maxD2 - b2);
+          // Samples k with t_k = tNear + (k + 0.5) step inside [t0 - h, t0 + h].
+          const float kLo = std::ceil((t0 - h - rec.tNear) / stepMm_ - 0.5f);
+          const float kHi = std::floor((t0 + h - rec.tNear) / stepMm_ - 0.5f);
+          if (kHi < 0.0f || kHi < kLo) continue;
+          const int64_t k0 = int64_t(std::max(0.0f, kLo)), k1 = int64_t(kHi);
+          // Walk the runs to the stored samples in [k0, k1].
+          int64_t k = 0;
+          uint64_t s = rec.firstSample;
+          bool any = false;
+          const CacheRun* run = runs_.data() + rec.firstRun;
+          const CacheRun* end = run + rec.runCount;
+          for (; run != end && k <= k1; ++run) {
+            k += run->skip;
+            const int64_t runEnd = k + run->count;  // exclusive
+            if (runEnd > k0) {
+              const int64_t a = std::max(k, k0), b = std::min(runEnd - 1, k1);
+              uint64_t idx = s + uint64_t(a - k);
+              for (int64_t kk = a; kk <= b; ++kk, ++idx) {
+                const float dt = rec.tNear + (float(kk) + 0.5f) * stepMm_ - t0;
+                const float d2 = b2 + dt * dt;
+                ++visited;
+                const uint8_t old = dist[idx];
+                if (d2 < improve2[old]) {
+                  const float q = std::sqrt(d2) * invScale + 0.5f;
+                  const uint8_t code = q >= 254.0f ? 254 : uint8_t(q);
+                  if (code < old) {
+                    dist[idx] = code;
+                    any = true;
+                    ++changed;
+                  }
+                }
+              }
+            }
+            s += run->count;
+            k = runEnd;
+          }
+          if (any) rowTouched[x] = 1;
+        }
+      }
+      for (int x = 0; x < width; ++x)
+        if (rowTouched[x]) dirtyPerRow[row].push_back(uint32_t(int64_t(y) * width + x));
+      visitedPerRow[row] = visited;
+      changedPerRow[row] = changed;
+    }
+  });
+  for (int row = 0; row < rows; ++row) {
+    dirty.rays.insert(dirty.rays.end(), dirtyPerRow[row].begin(), dirtyPerRow[row].end());
+    dirty.samplesVisited += visitedPerRow[row];
+    dirty.samplesChanged += changedPerRow[row];
+  }
+  return dirty;
+}
+
+namespace {
+DirtyRays raysWhere(const std::vector<SampleCache::RayRecord>& rays,
+                    const std::vector<uint8_t>& before, const std::vector<uint8_t>& after) {
+  DirtyRays dirty;
+  for (size_t r = 0; r + 1 < rays.size(); ++r) {
+    const uint64_t b = rays[r].firstSample, e = rays[r + 1].firstSample;
+    bool differs = false;
+    for (uint64_t s = b; s < e && !differs; ++s) differs = before[s] != after[s];
+    dirty.samplesVisited += int64_t(e - b);
+    if (differs) dirty.rays.push_back(uint32_t(r));
+  }
+  return dirty;
+}
+}  // namespace
+
+DirtyRays SampleCache::clearDistances(int seedling) {
+  SEED_CHECK(seedling >= 0 && seedling < channels_.seedlings);
+  std::vector<uint8_t> cleared(dist_[seedling].size(), 255);
+  DirtyRays dirty = raysWhere(rays_, dist_[seedling], cleared);
+  dist_[seedling].swap(cleared);
+  return dirty;
+}
+
+DirtyRays SampleCache::restoreDistances(int seedling, const std::vector<uint8_t>& channel) {
+  SEED_CHECK(seedling >= 0 && seedling < channels_.seedlings);
+  SEED_CHECK_EQ(channel.size(), dist_[seedling].size());
+  DirtyRays dirty = raysWhere(rays_, dist_[seedling], channel);
+  dist_[seedling] = channel;
+  return dirty;
+}
+
+}  // namespace seed
