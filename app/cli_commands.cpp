@@ -63,6 +63,12 @@ CacheBuildOptions buildOptions(const Session& s, Progress* progress) {
   return o;
 }
 
+CacheChannels channelsFor(const TransferFunction& tf) {
+  CacheChannels channels;
+  channels.gradientMagnitude = tf.usesGradient();
+  return channels;
+}
+
 // Builds the cache with a progress bar; the error (e.g. memory budget) is returned.
 Result<SampleCache> buildCache(const Sampler& sampler, const ViewGeometry& view, const Session& s,
                                CacheChannels channels) {
@@ -191,7 +197,7 @@ int runRender(const CommonOptions& o, const RenderOptions& r) {
   if (r.reference) {
     image = reference(sampler, view, s, maps, mode);
   } else {
-    Result<SampleCache> cache = buildCache(sampler, view, s, CacheChannels{s.activeTf().usesGradient(), false});
+    Result<SampleCache> cache = buildCache(sampler, view, s, channelsFor(s.activeTf()));
     if (!cache) return fail(cache.error());
     Compositor(*cache, s.shading, maps, mode).compositeAll(image, s.threads);
   }
@@ -210,7 +216,7 @@ int runCacheStats(const CommonOptions& o) {
   const Sampler sampler(ls->volume, s.threads);
   const ViewGeometry view(s.camera, ls->volume->geometry());
   const auto start = Clock::now();
-  Result<SampleCache> cache = buildCache(sampler, view, s, CacheChannels{s.activeTf().usesGradient(), false});
+  Result<SampleCache> cache = buildCache(sampler, view, s, channelsFor(s.activeTf()));
   if (!cache) return fail(cache.error());
   const double buildMs = msSince(start);
   const CacheStats st = cache->stats();
@@ -334,10 +340,11 @@ int runBench(const CommonOptions& o, int repeats) {
   }
   std::printf("%s, %dx%d, step %g, %d threads, medians of %d\n", s.dataset.source.c_str(), s.camera.width,
               s.camera.height, s.sampling.stepVoxels, effectiveThreads(s), repeats);
-  std::printf("sampler          %9.2f ms\n", samplerMs);
-  std::printf("cache build      %9.2f ms\n", buildMs);
-  for (const auto& [name, ms] : recompositeMs) std::printf("recomposite %-12s %6.2f ms\n", name.c_str(), ms);
-  std::printf("reference        %9.2f ms (speedup %.1fx for \"%s\")\n", referenceMs,
+  std::printf("sampler                 %9.2f ms\n", samplerMs);
+  std::printf("cache build             %9.2f ms\n", buildMs);
+  for (const auto& [name, ms] : recompositeMs)
+    std::printf("%-24s%9.2f ms\n", ("recomposite " + name).c_str(), ms);
+  std::printf("reference               %9.2f ms (speedup %.1fx for \"%s\")\n", referenceMs,
               activeMs > 0 ? referenceMs / activeMs : 0.0, s.activeTransferFunction.c_str());
   std::printf("cache            %llu B (raw3 %llu B, ratio %.2f), %lld of %lld samples kept\n",
               static_cast<unsigned long long>(st.encodedBytes), static_cast<unsigned long long>(st.raw3Bytes),
