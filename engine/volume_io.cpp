@@ -47,10 +47,10 @@ std::optional<Error> checkBudget(const std::string& name, const glm::ivec3& dims
                                  uint64_t bytes, const ReadOptions& options) {
   if (bytes <= options.memoryBudgetBytes) return std::nullopt;
   return Error{name, "dims",
-               std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" + std::to_string(dims.z) +
-                   " " + scalarTypeName(type) + " voxels need " + std::to_string(bytes) +
-                   " bytes, over the memory budget of " + std::to_string(options.memoryBudgetBytes) +
-                   " bytes"};
+               std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" +
+                   std::to_string(dims.z) + " " + scalarTypeName(type) + " voxels need " +
+                   std::to_string(bytes) + " bytes, over the memory budget of " +
+                   std::to_string(options.memoryBudgetBytes) + " bytes"};
 }
 
 uint16_t swap16(uint16_t v) { return uint16_t((v >> 8) | (v << 8)); }
@@ -105,7 +105,8 @@ Result<Volume> readVolume(const fs::path& file, const ReadOptions& options) {
                    "(headerless data: use a raw spec)"};
 }
 
-Result<Volume> readRawVolume(const fs::path& file, const RawSpec& spec, const ReadOptions& options) {
+Result<Volume> readRawVolume(const fs::path& file, const RawSpec& spec,
+                             const ReadOptions& options) {
   const std::string name = file.string();
   std::error_code ec;
   if (!fs::exists(file, ec)) return Error{name, "", "no such file"};
@@ -114,8 +115,9 @@ Result<Volume> readRawVolume(const fs::path& file, const RawSpec& spec, const Re
       return Error{name, "dims[" + std::to_string(d) + "]",
                    "each dimension must be >= 1, got " + std::to_string(spec.dims[d])};
     if (!(spec.spacingMm[d] > 0.0) || !std::isfinite(spec.spacingMm[d]))
-      return Error{name, "spacing[" + std::to_string(d) + "]",
-                   "voxel spacing must be > 0 and finite, got " + std::to_string(spec.spacingMm[d])};
+      return Error{
+          name, "spacing[" + std::to_string(d) + "]",
+          "voxel spacing must be > 0 and finite, got " + std::to_string(spec.spacingMm[d])};
   }
   VolumeGeometry g;
   g.dims = spec.dims;
@@ -133,10 +135,10 @@ Result<Volume> readRawVolume(const fs::path& file, const RawSpec& spec, const Re
                      std::to_string(fileBytes) + " bytes"};
   if (fileBytes > expected)
     return Error{name, "voxels",
-                 "file has " + std::to_string(fileBytes - expected) + " trailing bytes: " +
-                     std::to_string(expected) + " bytes expected (" + dimsText(g.dims) + " " +
-                     scalarTypeName(spec.type) + "), file has " + std::to_string(fileBytes) +
-                     "; check dims, type and header bytes"};
+                 "file has " + std::to_string(fileBytes - expected) +
+                     " trailing bytes: " + std::to_string(expected) + " bytes expected (" +
+                     dimsText(g.dims) + " " + scalarTypeName(spec.type) + "), file has " +
+                     std::to_string(fileBytes) + "; check dims, type and header bytes"};
   try {
     std::vector<uint8_t> bytes(voxelBytes);
     if (!readBytes(file, spec.headerBytes, bytes.data(), voxelBytes))
@@ -186,8 +188,9 @@ Result<Volume> readDenVolume(const fs::path& file, const ReadOptions& options) {
   } else if (fields[0] == kDenVersionSwapped) {
     swap = true;
   } else {
-    return Error{name, "map_version",
-                 "not a VolPack .den file: map_version must be 1, got " + std::to_string(fields[0])};
+    return Error{
+        name, "map_version",
+        "not a VolPack .den file: map_version must be 1, got " + std::to_string(fields[0])};
   }
   if (swap) {
     for (int16_t& f : fields) f = int16_t(swap16(uint16_t(f)));
@@ -232,8 +235,9 @@ Status writeVolume(const Volume& volume, const fs::path& file) {
 Status writeDenVolume(const Volume& volume, const fs::path& file) {
   const std::string name = file.string();
   if (volume.type() != ScalarType::U8)
-    return Error{name, "type",
-                 std::string(".den holds uint8 voxels only, volume is ") + scalarTypeName(volume.type())};
+    return Error{
+        name, "type",
+        std::string(".den holds uint8 voxels only, volume is ") + scalarTypeName(volume.type())};
   const glm::ivec3 d = volume.dims();
   if (d.x > std::numeric_limits<int16_t>::max() || d.y > std::numeric_limits<int16_t>::max() ||
       d.z > std::numeric_limits<int16_t>::max())
@@ -259,7 +263,8 @@ Status writeDenVolume(const Volume& volume, const fs::path& file) {
     if (!out) return Error{name, "", "cannot create " + temp.string()};
     out.write(reinterpret_cast<const char*>(fields.data()), kDenShorts * 2);
     out.write(reinterpret_cast<const char*>(&mapLength), 4);
-    out.write(reinterpret_cast<const char*>(volume.bytes().data()), std::streamsize(volume.bytes().size()));
+    out.write(reinterpret_cast<const char*>(volume.bytes().data()),
+              std::streamsize(volume.bytes().size()));
     out.close();
     if (!out) {
       std::error_code ec;

@@ -1,27 +1,5 @@
 // SPDX-License-Identifier: MIT
 // The only file that sees ITK headers. Every ITK exception and bad_alloc stops here.
-#include <unistd.h>
-
-#include <algorithm>
-#include <cctype>
-#include <chrono>
-#include <cstdio>
-#include <atomic>
-#include <cmath>
-#include <cstdlib>
-#include <cstring>
-#include <fstream>
-#include <limits>
-#include <mutex>
-#include <new>
-#include <optional>
-#include <sstream>
-#include <string>
-#include <vector>
-
-#include "engine/volume_io.h"
-
-#include <itk_zlib.h>
 #include <itkGDCMImageIO.h>
 #include <itkGDCMImageIOFactory.h>
 #include <itkGDCMSeriesFileNames.h>
@@ -35,6 +13,27 @@
 #include <itkMetaImageIOFactory.h>
 #include <itkNiftiImageIOFactory.h>
 #include <itkNrrdImageIOFactory.h>
+#include <itk_zlib.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <mutex>
+#include <new>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "engine/volume_io.h"
 
 namespace seed::detail {
 namespace {
@@ -56,10 +55,16 @@ void registerFactories() {
 // The type a file's component type is stored as in a Volume, or false if it is not a real scalar.
 bool targetType(IOComponentEnum c, ScalarType& out) {
   switch (c) {
-    case IOComponentEnum::UCHAR: out = ScalarType::U8; return true;
+    case IOComponentEnum::UCHAR:
+      out = ScalarType::U8;
+      return true;
     case IOComponentEnum::CHAR:
-    case IOComponentEnum::SHORT: out = ScalarType::I16; return true;
-    case IOComponentEnum::USHORT: out = ScalarType::U16; return true;
+    case IOComponentEnum::SHORT:
+      out = ScalarType::I16;
+      return true;
+    case IOComponentEnum::USHORT:
+      out = ScalarType::U16;
+      return true;
     case IOComponentEnum::UINT:
     case IOComponentEnum::INT:
     case IOComponentEnum::ULONG:
@@ -67,8 +72,11 @@ bool targetType(IOComponentEnum c, ScalarType& out) {
     case IOComponentEnum::LONGLONG:
     case IOComponentEnum::ULONGLONG:
     case IOComponentEnum::FLOAT:
-    case IOComponentEnum::DOUBLE: out = ScalarType::F32; return true;
-    default: return false;
+    case IOComponentEnum::DOUBLE:
+      out = ScalarType::F32;
+      return true;
+    default:
+      return false;
   }
 }
 
@@ -90,22 +98,35 @@ std::vector<uint8_t> convertVoxels(std::vector<uint8_t> native, IOComponentEnum 
     case IOComponentEnum::UCHAR:
     case IOComponentEnum::SHORT:
     case IOComponentEnum::USHORT:
-    case IOComponentEnum::FLOAT: return native;
-    default: break;
+    case IOComponentEnum::FLOAT:
+      return native;
+    default:
+      break;
   }
   out.resize(n * scalarTypeBytes(target));
   switch (c) {
-    case IOComponentEnum::CHAR: convertInto<int8_t, int16_t>(native.data(), out.data(), n); break;
-    case IOComponentEnum::UINT: convertInto<uint32_t, float>(native.data(), out.data(), n); break;
-    case IOComponentEnum::INT: convertInto<int32_t, float>(native.data(), out.data(), n); break;
+    case IOComponentEnum::CHAR:
+      convertInto<int8_t, int16_t>(native.data(), out.data(), n);
+      break;
+    case IOComponentEnum::UINT:
+      convertInto<uint32_t, float>(native.data(), out.data(), n);
+      break;
+    case IOComponentEnum::INT:
+      convertInto<int32_t, float>(native.data(), out.data(), n);
+      break;
     case IOComponentEnum::ULONG:
     case IOComponentEnum::ULONGLONG:
       convertInto<uint64_t, float>(native.data(), out.data(), n);
       break;
     case IOComponentEnum::LONG:
-    case IOComponentEnum::LONGLONG: convertInto<int64_t, float>(native.data(), out.data(), n); break;
-    case IOComponentEnum::DOUBLE: convertInto<double, float>(native.data(), out.data(), n); break;
-    default: SEED_CHECK(false);
+    case IOComponentEnum::LONGLONG:
+      convertInto<int64_t, float>(native.data(), out.data(), n);
+      break;
+    case IOComponentEnum::DOUBLE:
+      convertInto<double, float>(native.data(), out.data(), n);
+      break;
+    default:
+      SEED_CHECK(false);
   }
   return out;
 }
@@ -124,17 +145,16 @@ std::optional<Error> checkBudget(const std::string& name, const glm::ivec3& dims
                                  uint64_t bytes, const ReadOptions& options) {
   if (bytes <= options.memoryBudgetBytes) return std::nullopt;
   return Error{name, "dims",
-               std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" + std::to_string(dims.z) +
-                   " " + scalarTypeName(type) + " voxels need " + std::to_string(bytes) +
-                   " bytes, over the memory budget of " + std::to_string(options.memoryBudgetBytes) +
-                   " bytes"};
+               std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" +
+                   std::to_string(dims.z) + " " + scalarTypeName(type) + " voxels need " +
+                   std::to_string(bytes) + " bytes, over the memory budget of " +
+                   std::to_string(options.memoryBudgetBytes) + " bytes"};
 }
 
 bool isNifti(const fs::path& file) {
   const std::string ext = lowerExtension(file);
   return ext == ".nii" || ext == ".nii.gz" || ext == ".hdr" || ext == ".img";
 }
-
 
 // nifti1_io, under ITK, silently turns pixdim <= 0 into 1, NaN/Inf float voxels into 0, and a
 // short .nii.gz into a zero-padded volume. So for single-file NIfTI-1 we read the header
@@ -162,7 +182,8 @@ class GzFile {
     std::vector<uint8_t> scratch(dst ? 0 : (1u << 20));
     uint64_t done = 0;
     while (done < size) {
-      const unsigned chunk = unsigned(std::min<uint64_t>(size - done, dst ? (1u << 30) : scratch.size()));
+      const unsigned chunk =
+          unsigned(std::min<uint64_t>(size - done, dst ? (1u << 30) : scratch.size()));
       const int got = gzread(f_, dst ? dst + done : scratch.data(), chunk);
       if (got < 0) {
         int code = 0;
@@ -218,7 +239,6 @@ std::optional<NiftiHeader> readNiftiHeader(const std::string& name) {
 
 constexpr int16_t kNiftiFloat32 = 16;
 
-
 // MetaIO reports a short data block on stderr and still succeeds, so an uncompressed
 // MetaImage's data size is checked here, from the text header, before reading.
 std::optional<Error> checkMetaImageData(const fs::path& file, uint64_t needBytes) {
@@ -263,13 +283,16 @@ std::optional<Error> checkMetaImageData(const fs::path& file, uint64_t needBytes
     if (dataFile.find(' ') != std::string::npos || dataFile.find('%') != std::string::npos ||
         dataFile == "LIST")
       return std::nullopt;  // slice lists and patterns: left to MetaIO
-    const fs::path data = fs::path(dataFile).is_absolute() ? fs::path(dataFile) : file.parent_path() / dataFile;
+    const fs::path data =
+        fs::path(dataFile).is_absolute() ? fs::path(dataFile) : file.parent_path() / dataFile;
     const uint64_t size = fs::file_size(data, ec);
-    if (ec) return Error{file.string(), "ElementDataFile", "cannot open data file " + data.string()};
+    if (ec)
+      return Error{file.string(), "ElementDataFile", "cannot open data file " + data.string()};
     available = size;
     where = "in " + data.string();
   }
-  if (headerSize > 0) available = available > uint64_t(headerSize) ? available - uint64_t(headerSize) : 0;
+  if (headerSize > 0)
+    available = available > uint64_t(headerSize) ? available - uint64_t(headerSize) : 0;
   if (available >= needBytes) return std::nullopt;
   return Error{file.string(), "voxels",
                "file truncated: " + std::to_string(needBytes) + " voxel bytes expected " + where +
@@ -288,7 +311,8 @@ Result<Header> validateHeader(const fs::path& file, itk::ImageIOBase& io, size_t
   const std::string name = file.string();
   Header h;
   const unsigned nd = io.GetNumberOfDimensions();
-  if (nd < 2) return Error{name, "dimensions", "need a 2-D or 3-D image, got " + std::to_string(nd) + "-D"};
+  if (nd < 2)
+    return Error{name, "dimensions", "need a 2-D or 3-D image, got " + std::to_string(nd) + "-D"};
   for (unsigned d = 3; d < nd; ++d) {
     if (io.GetDimensions(d) != 1)
       return Error{name, "dim[" + std::to_string(d + 1) + "]",
@@ -304,9 +328,9 @@ Result<Header> validateHeader(const fs::path& file, itk::ImageIOBase& io, size_t
   }
   h.component = io.GetComponentType();
   if (!targetType(h.component, h.type))
-    return Error{name, "component type",
-                 "unsupported voxel type " +
-                     itk::ImageIOBase::GetComponentTypeAsString(h.component)};
+    return Error{
+        name, "component type",
+        "unsupported voxel type " + itk::ImageIOBase::GetComponentTypeAsString(h.component)};
   const bool nifti = isNifti(file);
   const unsigned nSpatial = std::min(nd, 3u);
   for (unsigned d = 0; d < 3; ++d) {
@@ -319,7 +343,8 @@ Result<Header> validateHeader(const fs::path& file, itk::ImageIOBase& io, size_t
     } else if (sliceFiles > 1) {
       size = sliceFiles;  // the series reader computes the real slice spacing; this is provisional
     }
-    const std::string dimField = nifti ? "dim[" + std::to_string(d + 1) + "]" : "size[" + std::to_string(d) + "]";
+    const std::string dimField =
+        nifti ? "dim[" + std::to_string(d + 1) + "]" : "size[" + std::to_string(d) + "]";
     const std::string spacingField =
         nifti ? "pixdim[" + std::to_string(d + 1) + "]" : "spacing[" + std::to_string(d) + "]";
     if (size < 1) return Error{name, dimField, "each dimension must be >= 1, got 0"};
@@ -330,7 +355,8 @@ Result<Header> validateHeader(const fs::path& file, itk::ImageIOBase& io, size_t
       os << "voxel spacing must be > 0 and finite, got " << spacing;
       return Error{name, spacingField, os.str()};
     }
-    if (!std::isfinite(origin)) return Error{name, "origin[" + std::to_string(d) + "]", "origin must be finite"};
+    if (!std::isfinite(origin))
+      return Error{name, "origin[" + std::to_string(d) + "]", "origin must be finite"};
     h.geometry.dims[d] = int(size);
     h.geometry.spacingMm[d] = spacing;
     h.geometry.originMm[d] = origin;
@@ -345,8 +371,9 @@ Result<Header> validateHeader(const fs::path& file, itk::ImageIOBase& io, size_t
   const uint64_t voxels = uint64_t(h.geometry.voxelCount());
   const uint64_t nativeBytes = voxels * io.GetComponentSize();
   const uint64_t outBytes = voxels * scalarTypeBytes(h.type);
-  const bool converts = h.component != IOComponentEnum::UCHAR && h.component != IOComponentEnum::SHORT &&
-                        h.component != IOComponentEnum::USHORT && h.component != IOComponentEnum::FLOAT;
+  const bool converts =
+      h.component != IOComponentEnum::UCHAR && h.component != IOComponentEnum::SHORT &&
+      h.component != IOComponentEnum::USHORT && h.component != IOComponentEnum::FLOAT;
   const uint64_t peak = converts ? nativeBytes + outBytes : outBytes;
   if (auto e = checkBudget(name, h.geometry.dims, h.type, peak, options)) return *e;
   return h;
@@ -356,7 +383,9 @@ Result<Volume> readSingleFile(const fs::path& file, const ReadOptions& options) 
   const std::string name = file.string();
   itk::ImageIOBase::Pointer io =
       itk::ImageIOFactory::CreateImageIO(name.c_str(), itk::IOFileModeEnum::ReadMode);
-  if (!io) return Error{name, "", "not a readable NIfTI, NRRD or MetaImage file (no ITK reader accepts it)"};
+  if (!io)
+    return Error{name, "",
+                 "not a readable NIfTI, NRRD or MetaImage file (no ITK reader accepts it)"};
   io->SetFileName(name);
   try {
     io->ReadImageInformation();
@@ -385,9 +414,11 @@ Result<Volume> readSingleFile(const fs::path& file, const ReadOptions& options) 
     const uint64_t offset = uint64_t(nifti->voxOffset);
     const uint64_t need = uint64_t(n) * uint64_t(std::max<int16_t>(nifti->bitpix, 8) / 8);
     GzFile f(name);
-    const bool ownFloatRead = nifti->datatype == kNiftiFloat32 && h.component == IOComponentEnum::FLOAT &&
-                              (nifti->sclSlope == 0.0f || (nifti->sclSlope == 1.0f && nifti->sclInter == 0.0f));
-    const int64_t got = f.ok() ? f.readAt(offset, ownFloatRead ? native.data() : nullptr, need) : -1;
+    const bool ownFloatRead =
+        nifti->datatype == kNiftiFloat32 && h.component == IOComponentEnum::FLOAT &&
+        (nifti->sclSlope == 0.0f || (nifti->sclSlope == 1.0f && nifti->sclInter == 0.0f));
+    const int64_t got =
+        f.ok() ? f.readAt(offset, ownFloatRead ? native.data() : nullptr, need) : -1;
     if (got < 0) return Error{name, "voxels", "corrupt compressed data"};
     if (uint64_t(got) < need)
       return Error{name, "voxels",
@@ -418,16 +449,17 @@ Result<Volume> readSingleFile(const fs::path& file, const ReadOptions& options) 
   try {
     io->Read(native.data());
   } catch (const itk::ExceptionObject& e) {
-    return Error{name, "voxels", std::string("cannot read voxel data (truncated or corrupt file?): ") +
-                                     e.GetDescription()};
+    return Error{
+        name, "voxels",
+        std::string("cannot read voxel data (truncated or corrupt file?): ") + e.GetDescription()};
   }
   std::vector<uint8_t> bytes = convertVoxels(std::move(native), h.component, h.type, n);
   return Volume(h.geometry, h.type, std::move(bytes), file.filename().string());
 }
 
 template <typename T>
-Result<Volume> readSeriesAs(const fs::path& dir, const std::vector<std::string>& files, ScalarType type,
-                            itk::GDCMImageIO* io) {
+Result<Volume> readSeriesAs(const fs::path& dir, const std::vector<std::string>& files,
+                            ScalarType type, itk::GDCMImageIO* io) {
   using ImageT = itk::Image<T, 3>;
   auto reader = itk::ImageSeriesReader<ImageT>::New();
   reader->SetImageIO(io);
@@ -449,8 +481,9 @@ Result<Volume> readSeriesAs(const fs::path& dir, const std::vector<std::string>&
   }
   std::vector<uint8_t> bytes(size_t(g.voxelCount()) * sizeof(T));
   std::memcpy(bytes.data(), image->GetBufferPointer(), bytes.size());
-  return Volume(g, type, std::move(bytes), dir.filename().empty() ? dir.parent_path().filename().string()
-                                                                  : dir.filename().string());
+  return Volume(
+      g, type, std::move(bytes),
+      dir.filename().empty() ? dir.parent_path().filename().string() : dir.filename().string());
 }
 
 Result<Volume> readDicomSeries(const fs::path& dir, const ReadOptions& options) {
@@ -472,7 +505,8 @@ Result<Volume> readDicomSeries(const fs::path& dir, const ReadOptions& options) 
   try {
     io->ReadImageInformation();
   } catch (const itk::ExceptionObject& e) {
-    return Error{files.front(), "header", std::string("cannot read DICOM header: ") + e.GetDescription()};
+    return Error{files.front(), "header",
+                 std::string("cannot read DICOM header: ") + e.GetDescription()};
   }
   if (io->GetNumberOfDimensions() >= 3 && io->GetDimensions(2) > 1 && files.size() > 1)
     return Error{name, "", "series of multi-frame DICOM files is not supported"};
@@ -480,10 +514,14 @@ Result<Volume> readDicomSeries(const fs::path& dir, const ReadOptions& options) 
   if (!header) return header.error();
   try {
     switch (header->type) {
-      case ScalarType::U8: return readSeriesAs<uint8_t>(dir, files, ScalarType::U8, io);
-      case ScalarType::I16: return readSeriesAs<int16_t>(dir, files, ScalarType::I16, io);
-      case ScalarType::U16: return readSeriesAs<uint16_t>(dir, files, ScalarType::U16, io);
-      case ScalarType::F32: return readSeriesAs<float>(dir, files, ScalarType::F32, io);
+      case ScalarType::U8:
+        return readSeriesAs<uint8_t>(dir, files, ScalarType::U8, io);
+      case ScalarType::I16:
+        return readSeriesAs<int16_t>(dir, files, ScalarType::I16, io);
+      case ScalarType::U16:
+        return readSeriesAs<uint16_t>(dir, files, ScalarType::U16, io);
+      case ScalarType::F32:
+        return readSeriesAs<float>(dir, files, ScalarType::F32, io);
     }
   } catch (const itk::ExceptionObject& e) {
     return Error{name, "voxels", std::string("cannot read DICOM series: ") + e.GetDescription()};
@@ -569,7 +607,8 @@ void writeDicomAs(const Volume& v, const fs::path& dir) {
     itk::EncapsulateMetaData<std::string>(dict, "0008|0016", "1.2.840.10008.5.1.4.1.1.4");
     itk::EncapsulateMetaData<std::string>(dict, "0020|000d", studyUid);
     itk::EncapsulateMetaData<std::string>(dict, "0020|000e", seriesUid);
-    itk::EncapsulateMetaData<std::string>(dict, "0008|0018", seriesUid + "." + std::to_string(k + 1));
+    itk::EncapsulateMetaData<std::string>(dict, "0008|0018",
+                                          seriesUid + "." + std::to_string(k + 1));
     itk::EncapsulateMetaData<std::string>(dict, "0020|0013", std::to_string(k + 1));
     auto io = itk::GDCMImageIO::New();
     io->KeepOriginalUIDOn();
@@ -591,13 +630,21 @@ Status writeDicomSeries(const Volume& v, const fs::path& dir) {
   if (fs::exists(dir, ec)) return Error{name, "", "DICOM output directory already exists"};
   const fs::path parent = dir.parent_path().empty() ? fs::path(".") : dir.parent_path();
   const fs::path temp = parent / (dir.filename().string() + tempSuffix());
-  if (!fs::create_directory(temp, ec)) return Error{name, "", "cannot create directory " + temp.string()};
+  if (!fs::create_directory(temp, ec))
+    return Error{name, "", "cannot create directory " + temp.string()};
   try {
     switch (v.type()) {
-      case ScalarType::U8: writeDicomAs<uint8_t>(v, temp); break;
-      case ScalarType::I16: writeDicomAs<int16_t>(v, temp); break;
-      case ScalarType::U16: writeDicomAs<uint16_t>(v, temp); break;
-      case ScalarType::F32: break;
+      case ScalarType::U8:
+        writeDicomAs<uint8_t>(v, temp);
+        break;
+      case ScalarType::I16:
+        writeDicomAs<int16_t>(v, temp);
+        break;
+      case ScalarType::U16:
+        writeDicomAs<uint16_t>(v, temp);
+        break;
+      case ScalarType::F32:
+        break;
     }
   } catch (const itk::ExceptionObject& e) {
     fs::remove_all(temp, ec);
@@ -635,16 +682,26 @@ Status writeWithItk(const Volume& volume, const fs::path& file) {
     if (lowerExtension(file) == ".dcmdir") return writeDicomSeries(volume, file);
     const std::string ext = lowerExtension(file);
     if (ext != ".nii" && ext != ".nii.gz" && ext != ".nrrd" && ext != ".mha")
-      return Error{name, "", "cannot write '" + ext + "' files; use .nii, .nii.gz, .nrrd, .mha, .den or .dcmdir"};
+      return Error{
+          name, "",
+          "cannot write '" + ext + "' files; use .nii, .nii.gz, .nrrd, .mha, .den or .dcmdir"};
     std::string stem = file.filename().string();
     stem.resize(stem.size() - ext.size());
     const fs::path temp = file.parent_path() / (stem + tempSuffix() + ext);
     try {
       switch (volume.type()) {
-        case ScalarType::U8: writeFileAs<uint8_t>(volume, temp.string()); break;
-        case ScalarType::I16: writeFileAs<int16_t>(volume, temp.string()); break;
-        case ScalarType::U16: writeFileAs<uint16_t>(volume, temp.string()); break;
-        case ScalarType::F32: writeFileAs<float>(volume, temp.string()); break;
+        case ScalarType::U8:
+          writeFileAs<uint8_t>(volume, temp.string());
+          break;
+        case ScalarType::I16:
+          writeFileAs<int16_t>(volume, temp.string());
+          break;
+        case ScalarType::U16:
+          writeFileAs<uint16_t>(volume, temp.string());
+          break;
+        case ScalarType::F32:
+          writeFileAs<float>(volume, temp.string());
+          break;
       }
     } catch (...) {
       std::error_code ec;

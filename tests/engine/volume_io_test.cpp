@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "engine/volume_io.h"
 
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -13,8 +14,6 @@
 #include <string>
 #include <thread>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 namespace seed {
 namespace {
@@ -82,7 +81,9 @@ Volume makeVolume(ScalarType type, glm::ivec3 dims, const VolumeGeometry* geomet
   std::vector<uint8_t> bytes(size_t(n) * scalarTypeBytes(type));
   for (int64_t i = 0; i < n; ++i) {
     switch (type) {
-      case ScalarType::U8: bytes[i] = uint8_t((i * 37 + 11) % 256); break;
+      case ScalarType::U8:
+        bytes[i] = uint8_t((i * 37 + 11) % 256);
+        break;
       case ScalarType::I16: {
         const int16_t v = int16_t((i * 7919) % 65536 - 32768);
         std::memcpy(&bytes[2 * i], &v, 2);
@@ -109,7 +110,8 @@ void expectGeometryNear(const VolumeGeometry& a, const VolumeGeometry& b, double
   for (int d = 0; d < 3; ++d) {
     EXPECT_NEAR(a.spacingMm[d], b.spacingMm[d], tol) << "spacing " << d;
     EXPECT_NEAR(a.originMm[d], b.originMm[d], tol * 10) << "origin " << d;
-    for (int r = 0; r < 3; ++r) EXPECT_NEAR(a.direction[d][r], b.direction[d][r], tol) << d << "," << r;
+    for (int r = 0; r < 3; ++r)
+      EXPECT_NEAR(a.direction[d][r], b.direction[d][r], tol) << d << "," << r;
   }
 }
 
@@ -352,12 +354,14 @@ TEST_F(VolumeIo, MissingFileAndUnknownExtension) {
   Result<Volume> unknown = readVolume(path("data.xyz"));
   ASSERT_FALSE(unknown.ok());
   EXPECT_EQ(unknown.error().file, path("data.xyz").string());
-  EXPECT_TRUE(contains(unknown.error().reason, "unknown volume format '.xyz'")) << unknown.error().reason;
+  EXPECT_TRUE(contains(unknown.error().reason, "unknown volume format '.xyz'"))
+      << unknown.error().reason;
 
   const Status badWrite = writeVolume(makeVolume(ScalarType::U8, {2, 2, 2}), path("out.xyz"));
   ASSERT_FALSE(badWrite.ok());
   EXPECT_TRUE(contains(badWrite.error().reason, ".xyz")) << badWrite.error().reason;
-  const Status noDir = writeVolume(makeVolume(ScalarType::U8, {2, 2, 2}), path("no/such/dir/a.nii"));
+  const Status noDir =
+      writeVolume(makeVolume(ScalarType::U8, {2, 2, 2}), path("no/such/dir/a.nii"));
   EXPECT_FALSE(noDir.ok());
 }
 
@@ -445,14 +449,15 @@ TEST_F(VolumeIo, TruncatedNiftiIsAnErrorNotACrash) {
 
 TEST_F(VolumeIo, ZeroAndNegativeSpacingAreRefused) {
   const std::string voxels(24, '\5');
-  writeMha(path("zero.mha"), "NDims = 3\nDimSize = 4 3 2\nElementSpacing = 1 0 1\nElementType = MET_UCHAR\n",
-           voxels);
+  writeMha(path("zero.mha"),
+           "NDims = 3\nDimSize = 4 3 2\nElementSpacing = 1 0 1\nElementType = MET_UCHAR\n", voxels);
   Result<Volume> zero = readVolume(path("zero.mha"));
   ASSERT_FALSE(zero.ok());
   EXPECT_EQ(zero.error().field, "spacing[1]");
   EXPECT_TRUE(contains(zero.error().reason, "got 0")) << zero.error().reason;
 
-  writeMha(path("neg.mha"), "NDims = 3\nDimSize = 4 3 2\nElementSpacing = 1 1 -2\nElementType = MET_UCHAR\n",
+  writeMha(path("neg.mha"),
+           "NDims = 3\nDimSize = 4 3 2\nElementSpacing = 1 1 -2\nElementType = MET_UCHAR\n",
            voxels);
   Result<Volume> negative = readVolume(path("neg.mha"));
   ASSERT_FALSE(negative.ok());
@@ -526,24 +531,30 @@ TEST_F(VolumeIo, OtherScalarTypesAreConverted) {
       {"MET_CHAR", asBytes(i8), ScalarType::I16, {-128, -1, 0, 127}},
       {"MET_INT", asBytes(i32), ScalarType::F32, {-70000, 0, 5, 16777216}},
       {"MET_UINT", asBytes(u32), ScalarType::F32, {0, 1, double(float(4000000000u)), 65536}},
-      {"MET_DOUBLE", asBytes(f64), ScalarType::F32, {0.5, double(float(-1e30)), 3.25, std::nan("")}},
+      {"MET_DOUBLE",
+       asBytes(f64),
+       ScalarType::F32,
+       {0.5, double(float(-1e30)), 3.25, std::nan("")}},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.metType);
-    writeMha(path("c.mha"), std::string("NDims = 3\nDimSize = 2 2 1\nElementType = ") + c.metType + "\n",
-             c.bytes);
+    writeMha(path("c.mha"),
+             std::string("NDims = 3\nDimSize = 2 2 1\nElementType = ") + c.metType + "\n", c.bytes);
     Result<Volume> v = readVolume(path("c.mha"));
     ASSERT_TRUE(v.ok()) << v.error().message();
     EXPECT_EQ(v->type(), c.expected);
     for (int i = 0; i < 4; ++i) {
-      if (std::isnan(c.values[i])) EXPECT_TRUE(std::isnan(v->at(i)));
-      else EXPECT_EQ(v->at(i), c.values[i]) << i;
+      if (std::isnan(c.values[i]))
+        EXPECT_TRUE(std::isnan(v->at(i)));
+      else
+        EXPECT_EQ(v->at(i), c.values[i]) << i;
     }
   }
 }
 
 TEST_F(VolumeIo, TwoDimensionalImageBecomesOneSlice) {
-  writeMha(path("flat.mha"), "NDims = 2\nDimSize = 3 2\nElementSpacing = 0.5 0.25\nElementType = MET_USHORT\n",
+  writeMha(path("flat.mha"),
+           "NDims = 2\nDimSize = 3 2\nElementSpacing = 0.5 0.25\nElementType = MET_USHORT\n",
            asBytes(std::vector<uint16_t>{1, 2, 3, 4, 5, 60000}));
   Result<Volume> v = readVolume(path("flat.mha"));
   ASSERT_TRUE(v.ok()) << v.error().message();
@@ -551,12 +562,12 @@ TEST_F(VolumeIo, TwoDimensionalImageBecomesOneSlice) {
   EXPECT_EQ(v->spacingMm(), glm::dvec3(0.5, 0.25, 1.0));
   EXPECT_EQ(v->at(2, 1, 0), 60000.0);
 
-  writeMha(path("4d.mha"), "NDims = 4\nDimSize = 2 2 1 2\nElementType = MET_UCHAR\n", std::string(8, '\0'));
+  writeMha(path("4d.mha"), "NDims = 4\nDimSize = 2 2 1 2\nElementType = MET_UCHAR\n",
+           std::string(8, '\0'));
   Result<Volume> fourD = readVolume(path("4d.mha"));
   ASSERT_FALSE(fourD.ok());
   EXPECT_EQ(fourD.error().field, "dim[4]");
 }
-
 
 TEST_F(VolumeIo, TruncatedNrrdAndMetaImageAreErrors) {
   const Volume v = makeVolume(ScalarType::I16, {20, 20, 20});
@@ -571,8 +582,9 @@ TEST_F(VolumeIo, TruncatedNrrdAndMetaImageAreErrors) {
     EXPECT_EQ(cut.error().field, "voxels") << cut.error().message();
   }
   // Detached header: the data file is one voxel short.
-  writeFile(path("d.mhd"), "ObjectType = Image\nNDims = 3\nDimSize = 2 2 2\nElementType = MET_SHORT\n"
-                           "ElementDataFile = d.raw\n");
+  writeFile(path("d.mhd"),
+            "ObjectType = Image\nNDims = 3\nDimSize = 2 2 2\nElementType = MET_SHORT\n"
+            "ElementDataFile = d.raw\n");
   writeFile(path("d.raw"), std::string(14, '\0'));
   Result<Volume> detached = readVolume(path("d.mhd"));
   ASSERT_FALSE(detached.ok());
@@ -583,9 +595,11 @@ TEST_F(VolumeIo, TruncatedNrrdAndMetaImageAreErrors) {
 }
 
 TEST_F(VolumeIo, DetachedNrrdHeaderReads) {
-  writeFile(path("d.nhdr"), "NRRD0004\ntype: short\ndimension: 3\nsizes: 2 2 2\nspacings: 0.5 0.5 2\n"
-                            "endian: big\nencoding: raw\ndata file: d.raw\n\n");
-  writeFile(path("d.raw"), std::string("\x00\x01\x00\x02\x00\x03\x00\x04\x00\x05\x00\x06\x00\x07\xff\xff", 16));
+  writeFile(path("d.nhdr"),
+            "NRRD0004\ntype: short\ndimension: 3\nsizes: 2 2 2\nspacings: 0.5 0.5 2\n"
+            "endian: big\nencoding: raw\ndata file: d.raw\n\n");
+  writeFile(path("d.raw"),
+            std::string("\x00\x01\x00\x02\x00\x03\x00\x04\x00\x05\x00\x06\x00\x07\xff\xff", 16));
   Result<Volume> v = readVolume(path("d.nhdr"));
   ASSERT_TRUE(v.ok()) << v.error().message();
   EXPECT_EQ(v->type(), ScalarType::I16);
