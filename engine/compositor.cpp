@@ -67,8 +67,7 @@ Compositor::Compositor(const SampleCache& cache, const Shading& shading, const M
 // case carries no branches for features it does not use. Front to back in transmittance form.
 template <bool kMatte, bool kSeedling, bool kGradient, bool kOneLight>
 glm::vec4 Compositor::compositeRay(int64_t r, int64_t& visited) const noexcept {
-  const auto& rays = cache_.rays();
-  const SampleCache::RayRecord& rec = rays[r];
+  const SampleCache::RaySpan rec = cache_.ray(r);
   const glm::vec3 bg = shading_.background;
   if (rec.runCount == 0) return glm::vec4(bg, 0.0f);
   const CacheRun* run = cache_.runs().data() + rec.firstRun;
@@ -106,7 +105,7 @@ glm::vec4 Compositor::compositeRay(int64_t r, int64_t& visited) const noexcept {
         if (alpha <= 0.0f) continue;
         float other = -1.0f;
         if constexpr (kSeedling) other = seedlingMatte(s, tintWeight, tintLut);
-        const glm::vec3 p = ray.originMm + ray.dirMm * (rec.tNear + (kk + 0.5f) * step);
+        const glm::vec3 p = ray.originMm + ray.dirMm * (ray.tNear + (kk + 0.5f) * step);
         alpha *= evalMatte(maps_.seeds, spacing, p, toEye, other);
       } else if constexpr (kSeedling) {
         if (alpha <= 0.0f) continue;
@@ -194,8 +193,8 @@ Compositor::V4 Compositor::tinted(const SeedlingLut& lut, uint64_t s) const noex
 }
 
 glm::vec4 Compositor::mipRay(int64_t r) const noexcept {
-  const auto& rays = cache_.rays();
-  const uint64_t b = rays[r].firstSample, e = rays[r + 1].firstSample;
+  const SampleCache::RaySpan rec = cache_.ray(r);
+  const uint64_t b = rec.firstSample, e = rec.endSample;
   if (b == e) return glm::vec4(shading_.background, 0.0f);
   const uint8_t* val = cache_.values();
   uint8_t mx = 0;

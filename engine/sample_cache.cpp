@@ -118,16 +118,23 @@ Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometr
   });
   if (cancelled(options.progress)) return Error{"", "", "cancelled"};
 
-  // Prefix sums into ray records (with a sentinel record at the end).
-  cache.rays_.resize(rayCount + 1);
+  // Bitmap of non-empty rays, rank counts and dense records (with a sentinel at the end).
+  const size_t words = size_t((rayCount + 63) / 64);
+  cache.rayBits_.assign(words, 0);
+  cache.rayRank_.assign(words, 0);
+  int64_t nonEmpty = 0;
+  for (int64_t r = 0; r < rayCount; ++r) nonEmpty += keptPerRay[r] > 0;
+  cache.records_.reserve(nonEmpty + 1);
   uint64_t sampleOffset = 0, runOffset = 0;
-  for (int64_t r = 0; r <= rayCount; ++r) {
-    cache.rays_[r].firstSample = sampleOffset;
-    cache.rays_[r].firstRun = uint32_t(runOffset);
-    cache.rays_[r].runCount = runsPerRay[r];
+  for (int64_t r = 0; r < rayCount; ++r) {
+    if ((r & 63) == 0) cache.rayRank_[r >> 6] = uint32_t(cache.records_.size());
+    if (keptPerRay[r] == 0) continue;
+    cache.rayBits_[r >> 6] |= uint64_t(1) << (r & 63);
+    cache.records_.push_back({sampleOffset, uint32_t(runOffset)});
     sampleOffset += keptPerRay[r];
     runOffset += runsPerRay[r];
   }
+  cache.records_.push_back({sampleOffset, uint32_t(runOffset)});
   for (int64_t t : totalPerRow) cache.samplesTotal_ += t;
   if (runOffset > 0xffffffffull) return Error{"", "sampling.stepVoxels", "too many runs for one cache"};
 
@@ -140,7 +147,7 @@ Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometr
   const int bytesPerSample = 1 + 2 * cache.lightCount_ + (channels.gradientMagnitude ? 1 : 0) +
                              channels.seedlings;
   const uint64_t need = kept * bytesPerSample + runOffset * sizeof(CacheRun) +
-                        uint64_t(rayCount + 1) * sizeof(RayRecord);
+                        cache.records_.size() * sizeof(RayRecord) + words * 12;
   if (need > options.memoryBudgetBytes) {
     std::ostringstream os;
     os << "the cache needs " << mib(need) << " (" << kept << " samples kept at a step of "
@@ -172,10 +179,9 @@ Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometr
       if (cancelled(options.progress)) return;
       for (int x = 0; x < width; ++x) {
         const int64_t r = int64_t(y) * width + x;
-        const RayRecord& rec = cache.rays_[r];
+        const RaySpan rec = cache.ray(r);
         if (rec.runCount == 0) continue;
         const Ray ray = view.ray(x, y);
-        cache.rays_[r].tNear = ray.tNear;
         const int n = sampleCount(ray, step);
         RunWriter runs;
         CacheRun* runOut = cache.runs_.data() + rec.firstRun;
@@ -203,7 +209,7 @@ Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometr
           ++s;
         }
         runs.finish(emit);
-        SEED_CHECK_EQ(s, cache.rays_[r + 1].firstSample);
+        SEED_CHECK_EQ(s, rec.endSample);
         SEED_CHECK_EQ(runOut - cache.runs_.data(), int64_t(rec.firstRun) + rec.runCount);
       }
       reportProgress(options.progress, (rowsDone.fetch_add(1) + 1) / rows2);
@@ -225,20 +231,20 @@ bool SampleCache::compatibleWith(const Sampling& sampling, const Shading& shadin
 
 CacheStats SampleCache::stats() const {
   CacheStats st;
-  st.rays = int64_t(rays_.size()) - 1;
+  st.rays = view_.rayCount();
   st.samplesTotal = samplesTotal_;
   st.samplesKept = int64_t(value_.size());
   st.runs = int64_t(runs_.size());
   const int bytesPerSample = 1 + 2 * lightCount_ + (channels_.gradientMagnitude ? 1 : 0) +
                              channels_.seedlings;
   st.encodedBytes = uint64_t(st.samplesKept) * bytesPerSample + runs_.size() * sizeof(CacheRun) +
-                    rays_.size() * sizeof(RayRecord);
+                    records_.size() * sizeof(RayRecord) + rayBits_.size() * sizeof(uint64_t) +
+                    rayRank_.size() * sizeof(uint32_t);
   st.raw3Bytes = uint64_t(samplesTotal_) * 3;
   st.ratio = st.encodedBytes ? double(st.raw3Bytes) / st.encodedBytes : 0;
   int64_t lo = INT64_MAX, hi = 0, hitKept = 0;
-  for (int64_t r = 0; r < st.rays; ++r) {
-    if (rays_[r].runCount == 0) continue;  // misses and all-transparent rays
-    const int64_t k = int64_t(rays_[r + 1].firstSample - rays_[r].firstSample);
+  for (size_t i = 0; i + 1 < records_.size(); ++i) {  // rays with stored samples
+    const int64_t k = int64_t(records_[i + 1].firstSample - records_[i].firstSample);
     ++st.raysHit;
     lo = std::min(lo, k);
     hi = std::max(hi, k);

@@ -102,14 +102,23 @@ class SampleCache {
   DirtyRays clearDistances(int seedling);
   float distanceScale() const { return distScale_; }  // code = round(d / distanceScale)
 
-  // Per-ray access for the compositor. Samples of ray r are [firstSample, firstSample+kept).
-  struct RayRecord {
-    uint64_t firstSample = 0;
-    uint32_t firstRun = 0;
-    uint32_t runCount = 0;
-    float tNear = 0;
+  // Per-ray access. Only rays with stored samples have a record (a bitmap with rank counts
+  // finds it), so empty space costs 1 bit per ray. Samples of a ray are [firstSample, endSample),
+  // its runs [firstRun, firstRun + runCount); an empty span for rays with nothing stored.
+  struct RaySpan {
+    uint64_t firstSample = 0, endSample = 0;
+    uint32_t firstRun = 0, runCount = 0;
   };
-  const std::vector<RayRecord>& rays() const { return rays_; }
+  RaySpan ray(int64_t r) const noexcept {
+    const uint64_t word = rayBits_[size_t(r) >> 6];
+    const uint64_t bit = uint64_t(1) << (r & 63);
+    if (!(word & bit)) return RaySpan{};
+    const uint32_t i = rayRank_[size_t(r) >> 6] + uint32_t(__builtin_popcountll(word & (bit - 1)));
+    const RayRecord& a = records_[i];
+    const RayRecord& b = records_[i + 1];
+    return RaySpan{a.firstSample, b.firstSample, a.firstRun, b.firstRun - a.firstRun};
+  }
+  int64_t rayCount() const { return view_.rayCount(); }
   const std::vector<CacheRun>& runs() const { return runs_; }
   const uint8_t* values() const { return value_.data(); }
   const uint8_t* diffuse(int light) const { return diffuse_[light].data(); }
@@ -131,7 +140,13 @@ class SampleCache {
   float stepMm_ = 0, valueMin_ = 0, valueScale_ = 1, gradScale_ = 1, distScale_ = 1;
   glm::vec3 spacing_{1.0f};
   int64_t samplesTotal_ = 0;
-  std::vector<RayRecord> rays_;
+  struct RayRecord {
+    uint64_t firstSample = 0;
+    uint32_t firstRun = 0;
+  };
+  std::vector<uint64_t> rayBits_;  // bit r: ray r has stored samples
+  std::vector<uint32_t> rayRank_;  // records before word w
+  std::vector<RayRecord> records_; // one per non-empty ray, plus a sentinel
   std::vector<CacheRun> runs_;
   std::vector<uint8_t> value_, grad_;
   std::vector<std::vector<uint8_t>> dist_;

@@ -89,17 +89,17 @@ DirtyRays SampleCache::applyDistances(const DistanceUpdates& updates, int thread
         if (y < it.fp.y0 || y > it.fp.y1) continue;
         for (int x = it.fp.x0; x <= it.fp.x1; ++x) {
           const int64_t r = int64_t(y) * width + x;
-          const RayRecord& rec = rays_[r];
+          const RaySpan rec = ray(r);
           if (rec.runCount == 0) continue;
-          const Ray ray = view_.ray(x, y);
-          const glm::vec3 oc = it.centerMm - ray.originMm;
-          const float t0 = glm::dot(oc, ray.dirMm);
+          const Ray line = view_.ray(x, y);
+          const glm::vec3 oc = it.centerMm - line.originMm;
+          const float t0 = glm::dot(oc, line.dirMm);
           const float b2 = std::max(0.0f, glm::dot(oc, oc) - t0 * t0);
           if (b2 >= maxD2) continue;
           const float h = std::sqrt(maxD2 - b2);
           // Samples k with t_k = tNear + (k + 0.5) step inside [t0 - h, t0 + h].
-          const float kLo = std::ceil((t0 - h - rec.tNear) / stepMm_ - 0.5f);
-          const float kHi = std::floor((t0 + h - rec.tNear) / stepMm_ - 0.5f);
+          const float kLo = std::ceil((t0 - h - line.tNear) / stepMm_ - 0.5f);
+          const float kHi = std::floor((t0 + h - line.tNear) / stepMm_ - 0.5f);
           if (kHi < 0.0f || kHi < kLo) continue;
           const int64_t k0 = int64_t(std::max(0.0f, kLo)), k1 = int64_t(kHi);
           // Walk the runs to the stored samples in [k0, k1].
@@ -115,7 +115,7 @@ DirtyRays SampleCache::applyDistances(const DistanceUpdates& updates, int thread
               const int64_t a = std::max(k, k0), b = std::min(runEnd - 1, k1);
               uint64_t idx = s + uint64_t(a - k);
               for (int64_t kk = a; kk <= b; ++kk, ++idx) {
-                const float dt = rec.tNear + (float(kk) + 0.5f) * stepMm_ - t0;
+                const float dt = line.tNear + (float(kk) + 0.5f) * stepMm_ - t0;
                 const float d2 = b2 + dt * dt;
                 ++visited;
                 const uint8_t old = dist[idx];
@@ -151,11 +151,12 @@ DirtyRays SampleCache::applyDistances(const DistanceUpdates& updates, int thread
 }
 
 namespace {
-DirtyRays raysWhere(const std::vector<SampleCache::RayRecord>& rays,
-                    const std::vector<uint8_t>& before, const std::vector<uint8_t>& after) {
+DirtyRays raysWhere(const SampleCache& cache, const std::vector<uint8_t>& before,
+                    const std::vector<uint8_t>& after) {
   DirtyRays dirty;
-  for (size_t r = 0; r + 1 < rays.size(); ++r) {
-    const uint64_t b = rays[r].firstSample, e = rays[r + 1].firstSample;
+  for (int64_t r = 0; r < cache.rayCount(); ++r) {
+    const SampleCache::RaySpan span = cache.ray(r);
+    const uint64_t b = span.firstSample, e = span.endSample;
     bool differs = false;
     for (uint64_t s = b; s < e && !differs; ++s) differs = before[s] != after[s];
     dirty.samplesVisited += int64_t(e - b);
@@ -168,7 +169,7 @@ DirtyRays raysWhere(const std::vector<SampleCache::RayRecord>& rays,
 DirtyRays SampleCache::clearDistances(int seedling) {
   SEED_CHECK(seedling >= 0 && seedling < channels_.seedlings);
   std::vector<uint8_t> cleared(dist_[seedling].size(), 255);
-  DirtyRays dirty = raysWhere(rays_, dist_[seedling], cleared);
+  DirtyRays dirty = raysWhere(*this, dist_[seedling], cleared);
   dist_[seedling].swap(cleared);
   return dirty;
 }
@@ -176,7 +177,7 @@ DirtyRays SampleCache::clearDistances(int seedling) {
 DirtyRays SampleCache::restoreDistances(int seedling, const std::vector<uint8_t>& channel) {
   SEED_CHECK(seedling >= 0 && seedling < channels_.seedlings);
   SEED_CHECK_EQ(channel.size(), dist_[seedling].size());
-  DirtyRays dirty = raysWhere(rays_, dist_[seedling], channel);
+  DirtyRays dirty = raysWhere(*this, dist_[seedling], channel);
   dist_[seedling] = channel;
   return dirty;
 }

@@ -23,7 +23,7 @@ std::vector<uint8_t> bruteForceCodes(const SampleCache& cache, const std::vector
   for (int y = 0; y < view.height(); ++y)
     for (int x = 0; x < view.width(); ++x) {
       const int64_t r = int64_t(y) * view.width() + x;
-      const auto& rec = cache.rays()[r];
+      const auto rec = cache.ray(r);
       const Ray ray = view.ray(x, y);
       int64_t k = 0;
       uint64_t s = rec.firstSample;
@@ -31,7 +31,7 @@ std::vector<uint8_t> bruteForceCodes(const SampleCache& cache, const std::vector
         const CacheRun run = cache.runs()[rec.firstRun + i];
         k += run.skip;
         for (int c = 0; c < run.count; ++c, ++k, ++s) {
-          const glm::vec3 p = ray.originMm + ray.dirMm * (rec.tNear + (k + 0.5f) * cache.stepMm());
+          const glm::vec3 p = ray.originMm + ray.dirMm * (ray.tNear + (k + 0.5f) * cache.stepMm());
           double best = 1e30;
           for (const glm::ivec3& v : voxels)
             best = std::min(best, double(glm::length(p - glm::vec3(v) * cache.spacingMm())));
@@ -101,9 +101,10 @@ void checkIncrementalEqualsFromScratch(Projection projection, float distanceScal
     EXPECT_LE(off, int64_t(got.size() / 1000) + 2) << "rng seed " << rngSeed;
     // Dirty rays are exactly the rays whose bytes changed.
     std::vector<uint32_t> changed;
-    for (size_t r = 0; r + 1 < cache->rays().size(); ++r) {
+    for (int64_t r = 0; r < cache->rayCount(); ++r) {
       bool diff = false;
-      for (uint64_t s = cache->rays()[r].firstSample; s < cache->rays()[r + 1].firstSample; ++s)
+      const auto span = cache->ray(r);
+      for (uint64_t s = span.firstSample; s < span.endSample; ++s)
         diff |= before[s] != got[s];
       if (diff) changed.push_back(uint32_t(r));
     }

@@ -35,7 +35,7 @@ TEST(SampleCache, RunLengthEncodingRoundTrips) {
         expected[k] = !sampling.transparent.contains(
             sampler.value((ray.originMm + ray.dirMm * (ray.tNear + (k + 0.5f) * step)) /
                           sampler.spacingMm()));
-      const auto& rec = cache->rays()[r];
+      const auto rec = cache->ray(r);
       int64_t k = 0;
       uint64_t s = rec.firstSample;
       for (uint32_t i = 0; i < rec.runCount; ++i) {
@@ -46,7 +46,7 @@ TEST(SampleCache, RunLengthEncodingRoundTrips) {
           decoded[k] = true;
         }
       }
-      EXPECT_EQ(s, cache->rays()[r + 1].firstSample);
+      EXPECT_EQ(s, rec.endSample);
       EXPECT_EQ(decoded, expected) << "ray " << x << "," << y;
       stored += std::count(expected.begin(), expected.end(), true);
     }
