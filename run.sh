@@ -5,13 +5,17 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 scripts/install-deps.sh
-scripts/build.sh >/dev/null
+mkdir -p out
+if ! scripts/build.sh >out/build.log 2>&1; then
+  tail -n 30 out/build.log >&2
+  echo "run.sh: build failed; full log in out/build.log" >&2
+  exit 1
+fi
 bin=${BUILD_DIR:-build}/app
 session=${1:-assets/sessions/phantom.json}
 if [ -n "${DISPLAY:-}" ] && [ -x "$bin/seedlings" ]; then
   exec "$bin/seedlings" "$session"
 fi
-mkdir -p out
 "$bin/seedlings-cli" render "$session" -o out/phantom.png
 "$bin/seedlings-cli" render "$session" --mip -o out/phantom_mip.png
 "$bin/seedlings-cli" render "$session" --set /activeTransferFunction='"translucent"' -o out/phantom_translucent.png
