@@ -1,0 +1,248 @@
+// SPDX-License-Identifier: MIT
+// Panels in a headless ImGui frame loop (no backend): mouse input is written to ImGuiIO and the
+// tests assert how the engine value structs change.
+#include <functional>
+
+#include <gtest/gtest.h>
+#include <imgui.h>
+
+#include "ui/matte_panel.h"
+#include "ui/playback_panel.h"
+#include "ui/transfer_function_panel.h"
+
+namespace seed::ui {
+namespace {
+
+class Headless : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ImGui::CreateContext();
+    ImGuiIO& io = ImGui::GetIO();
+    io.IniFilename = nullptr;
+    unsigned char* pixels = nullptr;
+    int w = 0, h = 0;
+    io.Fonts->GetTexDataAsRGBA32(&pixels, &w, &h);
+    io.DisplaySize = ImVec2(800, 600);
+    io.DeltaTime = 1.0f / 60.0f;
+  }
+  void TearDown() override { ImGui::DestroyContext(); }
+
+  // One frame with `body` inside a fixed window at the origin; returns its result.
+  bool frame(const std::function<bool()>& body) {
+    ImGui::NewFrame();
+    ImGui::SetNextWindowPos(ImVec2(0, 0));
+    ImGui::SetNextWindowSize(ImVec2(600, 500));
+    ImGui::Begin("test", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize);
+    const bool r = body();
+    ImGui::End();
+    ImGui::Render();
+    return r;
+  }
+  void mouse(ImVec2 pos, bool left, bool right = false) {
+    ImGuiIO& io = ImGui::GetIO();
+    io.MousePos = pos;
+    io.MouseDown[0] = left;
+    io.MouseDown[1] = right;
+  }
+};
+
+TransferFunction ramp() {
+  TransferFunction tf;
+  tf.opacity = {{0.0f, 0.0f}, {50.0f, 0.2f}, {100.0f, 0.8f}};
+  tf.color = {{0.0f, glm::vec3(1.0f)}, {100.0f, glm::vec3(1.0f, 0.0f, 0.0f)}};
+  return tf;
+}
+
+Histogram hist() {
+  Histogram h;
+  h.minValue = 0;
+  h.maxValue = 100;
+  h.counts.assign(64, 10);
+  return h;
+}
+
+TEST_F(Headless, DraggingATfPointChangesItsOpacity) {
+  TransferFunction tf = ramp();
+  const Histogram h = hist();
+  TfEditorState st;
+  auto draw = [&] { return editTransferFunction("tf", tf, h, st); };
+  mouse(ImVec2(-100, -100), false);
+  EXPECT_FALSE(frame(draw));
+  EXPECT_FALSE(frame(draw));
+  const ImVec2 p = tfCanvasPos(st, 50.0f, 0.2f);
+  const float canvasH = st.canvasMax.y - st.canvasMin.y;
+  ASSERT_GT(canvasH, 50.0f);
+  mouse(p, false);
+  frame(draw);
+  mouse(p, true);  // press on the point: selects it
+  frame(draw);
+  EXPECT_EQ(st.selected, 1);
+  // Drag up by 30% of the canvas: opacity 0.2 -> 0.5, value unchanged.
+  mouse(ImVec2(p.x, p.y - 0.3f * canvasH), true);
+  EXPECT_TRUE(frame(draw));
+  mouse(ImVec2(p.x, p.y - 0.3f * canvasH), false);
+  frame(draw);
+  ASSERT_EQ(tf.opacity.size(), 3u);
+  EXPECT_NEAR(tf.opacity[1].opacity, 0.5f, 0.02f);
+  EXPECT_NEAR(tf.opacity[1].value, 50.0f, 1.0f);
+  EXPECT_EQ(tf.opacity[0], (OpacityPoint{0.0f, 0.0f}));
+  EXPECT_EQ(tf.opacity[2], (OpacityPoint{100.0f, 0.8f}));
+}
+
+TEST_F(Headless, DragStopsAtTheNeighboursSoPointsStaySorted) {
+  TransferFunction tf = ramp();
+  const Histogram h = hist();
+  TfEditorState st;
+  auto draw = [&] { return editTransferFunction("tf", tf, h, st); };
+  mouse(ImVec2(-100, -100), false);
+  frame(draw);
+  const ImVec2 p = tfCanvasPos(st, 50.0f, 0.2f);
+  mouse(p, false);
+  frame(draw);
+  mouse(p, true);
+  frame(draw);
+  mouse(tfCanvasPos(st, 95.0f, 0.2f), true);  // past nothing: fine
+  frame(draw);
+  mouse(ImVec2(st.canvasMax.x + 200, p.y), true);  // beyond the right neighbour
+  frame(draw);
+  mouse(ImVec2(st.canvasMax.x + 200, p.y), false);
+  frame(draw);
+  ASSERT_EQ(tf.opacity.size(), 3u);
+  EXPECT_LE(tf.opacity[1].value, tf.opacity[2].value);
+  EXPECT_NEAR(tf.opacity[1].value, 100.0f, 1e-3f);
+}
+
+TEST_F(Headless, ClickingEmptyCanvasAddsASortedPoint) {
+  TransferFunction tf = ramp();
+  const Histogram h = hist();
+  TfEditorState st;
+  auto draw = [&] { return editTransferFunction("tf", tf, h, st); };
+  mouse(ImVec2(-100, -100), false);
+  frame(draw);
+  const ImVec2 p = tfCanvasPos(st, 75.0f, 0.9f);
+  mouse(p, false);
+  frame(draw);
+  mouse(p, true);
+  EXPECT_TRUE(frame(draw));
+  mouse(p, false);
+  frame(draw);
+  ASSERT_EQ(tf.opacity.size(), 4u);
+  EXPECT_EQ(st.selected, 2);
+  EXPECT_NEAR(tf.opacity[2].value, 75.0f, 1.0f);
+  EXPECT_NEAR(tf.opacity[2].opacity, 0.9f, 0.02f);
+  for (size_t i = 1; i < tf.opacity.size(); ++i) EXPECT_LE(tf.opacity[i - 1].value, tf.opacity[i].value);
+}
+
+TEST_F(Headless, RightClickDeletesAPoint) {
+  TransferFunction tf = ramp();
+  const Histogram h = hist();
+  TfEditorState st;
+  auto draw = [&] { return editTransferFunction("tf", tf, h, st); };
+  mouse(ImVec2(-100, -100), false);
+  frame(draw);
+  const ImVec2 p = tfCanvasPos(st, 100.0f, 0.8f);
+  mouse(ImVec2(p.x - 2, p.y), false);
+  frame(draw);
+  mouse(ImVec2(p.x - 2, p.y), false, true);
+  EXPECT_TRUE(frame(draw));
+  mouse(ImVec2(p.x - 2, p.y), false, false);
+  frame(draw);
+  ASSERT_EQ(tf.opacity.size(), 2u);
+  EXPECT_EQ(tf.opacity[1], (OpacityPoint{50.0f, 0.2f}));
+}
+
+TEST_F(Headless, LogOpacityAxisGivesFineControlNearZero) {
+  TfEditorState st;
+  st.canvasMin = ImVec2(0, 0);
+  st.canvasMax = ImVec2(100, 100);
+  st.valueLo = 0;
+  st.valueHi = 1;
+  st.logOpacity = true;
+  // Half the height is opacity 10^-2 on a 4-decade axis; linear would be 0.5.
+  float v, a;
+  tfCanvasValue(st, ImVec2(50, 50), v, a);
+  EXPECT_NEAR(a, 1e-2f, 1e-4f);
+  EXPECT_NEAR(tfCanvasPos(st, 0.5f, 1e-3f).y, 75.0f, 1e-3f);
+  st.logOpacity = false;
+  tfCanvasValue(st, ImVec2(50, 50), v, a);
+  EXPECT_NEAR(a, 0.5f, 1e-6f);
+}
+
+TEST_F(Headless, PresetReplacesTheTransferFunction) {
+  TransferFunction tf = ramp();
+  TransferFunction expected;
+  ASSERT_TRUE(presetTransferFunction("ct-bone", 0.0f, 100.0f, expected));
+  // Open the combo by clicking it, then click the entry of "ct-bone".
+  const std::vector<std::string> names = presetNames();
+  const int index = int(std::find(names.begin(), names.end(), "ct-bone") - names.begin());
+  ASSERT_LT(index, int(names.size()));
+  ImVec2 comboPos;
+  auto draw = [&] {
+    comboPos = ImGui::GetCursorScreenPos();
+    return chooseTfPreset("presets", tf, 0.0f, 100.0f);
+  };
+  mouse(ImVec2(-100, -100), false);
+  frame(draw);
+  const ImVec2 click(comboPos.x + 20, comboPos.y + 8);
+  mouse(click, false);
+  frame(draw);
+  mouse(click, true);
+  frame(draw);
+  mouse(click, false);
+  frame(draw);
+  frame(draw);  // the popup lays out
+  const float itemH = ImGui::GetTextLineHeightWithSpacing();
+  const float popupTop = comboPos.y + ImGui::GetFrameHeight();
+  const ImVec2 item(comboPos.x + 20, popupTop + ImGui::GetStyle().WindowPadding.y + (float(index) + 0.5f) * itemH);
+  mouse(item, false);
+  frame(draw);
+  mouse(item, true);
+  frame(draw);
+  mouse(item, false);
+  bool changed = frame(draw);
+  changed |= frame(draw);
+  EXPECT_TRUE(changed);
+  EXPECT_EQ(tf, expected);
+}
+
+TEST_F(Headless, SeedRadiusSliderIsLimitedToTheCacheRange) {
+  std::vector<Seed> seeds(1);
+  seeds[0].radiusMm = 5.0f;
+  int selected = 0;
+  MatteKind kind = MatteKind::SeedSphere;
+  SeedlingMatte sm;
+  sm.radiusMm = 50.0f;  // over the cache range: clamped
+  mouse(ImVec2(-100, -100), false);
+  kind = MatteKind::Seedling;
+  EXPECT_TRUE(frame([&] { return editMattes(kind, seeds, selected, 40.0f, sm, 12.0f); }));
+  EXPECT_FLOAT_EQ(sm.radiusMm, 12.0f);
+  EXPECT_FLOAT_EQ(seeds[0].radiusMm, 5.0f);
+}
+
+TEST_F(Headless, PlaybackButtonsReportActions) {
+  PlaybackControls c;
+  PlaybackView v;
+  v.canGrow = true;
+  ImVec2 start;
+  auto draw = [&] {
+    start = ImGui::GetCursorScreenPos();
+    return editPlayback("pb", c, v) == PlaybackAction::Grow;
+  };
+  mouse(ImVec2(-100, -100), false);
+  frame(draw);
+  const ImVec2 grow(start.x + 10, start.y + 8);
+  mouse(grow, false);
+  frame(draw);
+  mouse(grow, true);
+  frame(draw);
+  mouse(grow, false);
+  EXPECT_TRUE(frame(draw));  // a button fires on release
+  v.canGrow = false;          // disabled: no action
+  mouse(grow, true);
+  frame(draw);
+  mouse(grow, false);
+  EXPECT_FALSE(frame(draw));
+}
+
+}  // namespace
+}  // namespace seed::ui

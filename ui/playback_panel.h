@@ -1,0 +1,41 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Seedling playback: grow, pause, step, scrub over recorded steps, speed, reset, record video,
+// per-seedling list. The panel edits controls and reports what was asked; the app acts on it.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+namespace seed::ui {
+
+struct PlaybackControls {
+  int voxelsPerFrame = 200;       // growth speed, >= 1
+  int64_t scrubStep = 0;          // the step to show, [0, timeline steps]
+  std::string videoFile = "growth.mp4";
+  bool operator==(const PlaybackControls&) const = default;
+};
+
+struct SeedlingRow {
+  std::string label;
+  glm::vec3 tint{1.0f};
+  int64_t voxels = 0;
+};
+
+// What the app reports back to the panel.
+struct PlaybackView {
+  int64_t timelineSteps = 0;      // recorded voxels
+  int64_t shownStep = 0;          // voxels applied to the image
+  bool growing = false;
+  bool recording = false;
+  bool canGrow = false;           // a seed exists and the cache has a distance channel
+  std::string status;             // e.g. "queue empty"
+  std::vector<SeedlingRow> seedlings;
+};
+
+enum class PlaybackAction { None, Grow, Pause, Step, Scrub, Reset, RecordStart, RecordStop };
+
+PlaybackAction editPlayback(const char* id, PlaybackControls& controls, const PlaybackView& view);
+
+}  // namespace seed::ui
