@@ -9,3 +9,4 @@ target_compile_definitions(engine_tests PRIVATE
   SEEDLINGS_CLI="$<TARGET_FILE:seedlings-cli>")
 add_dependencies(engine_tests seedlings-cli)
 gtest_discover_tests(engine_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+add_subdirectory(ui)

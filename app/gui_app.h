@@ -1,0 +1,119 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// The workbench window's contents: a tiled layout (left panels | picker | live image | right
+// panels) with draggable splitters, the View menu, and the scripted-actions runner used by tests
+// and --bench-ui. GUI thread only; all engine work goes through the Workbench's worker.
+#include <array>
+#include <chrono>
+#include <deque>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <imgui.h>
+
+#include "app/gui_gl.h"
+#include "app/gui_picker.h"
+#include "app/workbench.h"
+#include "app/workbench_growth.h"
+#include "ui/matte_panel.h"
+#include "ui/playback_panel.h"
+#include "ui/session_panel.h"
+#include "ui/stats_panel.h"
+#include "ui/transfer_function_panel.h"
+
+namespace seed::gui {
+
+enum Panel { kSessionPanel, kTfPanel, kMattePanel, kPriorityPanel, kPlaybackPanel, kStatsPanel, kPanelCount };
+
+// Kept between runs in <config>/layout.json.
+struct Layout {
+  float leftWidth = 400, rightWidth = 360, pickerFraction = 0.5f;
+  std::array<bool, kPanelCount> show{true, true, true, true, true, true};
+};
+std::filesystem::path configDir();  // $SEEDLINGS_CONFIG_DIR, else $XDG_CONFIG_HOME or ~/.config /seedlings
+Layout loadLayout(const std::filesystem::path& file);  // defaults when missing or unreadable
+void saveLayout(const Layout& layout, const std::filesystem::path& file);
+
+struct ScriptLine {
+  int line = 0;
+  std::vector<std::string> words;
+};
+Result<std::vector<ScriptLine>> readScript(const std::filesystem::path& file);
+
+class GuiApp {
+ public:
+  GuiApp(std::unique_ptr<Workbench> workbench, Layout layout);
+  ~GuiApp();
+  void setScript(std::vector<ScriptLine> script, bool bench);
+  // Per frame, in this order: injectInput (after the backend's NewFrame, before ImGui's),
+  // draw (between NewFrame and Render), afterRender (after the draw data is rendered).
+  void injectInput();
+  void draw();
+  void afterRender(int framebufferWidth, int framebufferHeight);
+  bool quit() const { return quit_; }
+  int exitCode() const { return exitCode_; }
+  const Layout& layout() const { return layout_; }
+
+ private:
+  RenderRequest request() const;
+  void drawPanels(Panel first, Panel last);
+  void drawPanel(Panel p);
+  void drawPicker(ImVec2 size);
+  void drawLive(ImVec2 size);
+  void plantSeed(glm::vec3 voxel);
+  void runScript();
+  bool scriptIdle() const;
+  void fail(const std::string& message);
+
+  std::unique_ptr<Workbench> wb_;
+  Session edit_;
+  Layout layout_;
+  ui::TfEditorState tfState_;
+  ui::MatteKind matteKind_ = ui::MatteKind::SeedSphere;
+  int selectedSeed_ = -1;
+  SeedlingMatte seedlingMatte_;
+  std::unique_ptr<GrowthEditor> growthEditor_;
+  ui::PlaybackControls playback_;
+  ui::SessionPanelState sessionPanel_;
+  std::string status_;
+  IsosurfaceSettings iso_;
+  std::unique_ptr<IsosurfaceWorker> isoWorker_;
+  PickerView picker_;
+  Texture live_;
+  uint64_t uploadedVersion_ = 0, uploadedRequest_ = 0, postedVersion_ = 0;
+  ImVec2 liveMin_{0, 0}, liveSize_{0, 0};
+  std::vector<glm::ivec3> seedlingMarkers_;
+  int frameIndex_ = 0;
+
+  // Frame timing.
+  using Clock = std::chrono::steady_clock;
+  Clock::time_point lastFrame_ = Clock::now();
+  std::deque<double> frameMs_;
+  std::vector<double> imageUpdateTimes_;
+
+  // Script.
+  std::vector<ScriptLine> script_;
+  size_t pc_ = 0;
+  int waitFrames_ = 0;
+  int clickPhase_ = -1;
+  ImVec2 clickPos_{0, 0};
+  std::string pendingScreenshot_;
+  Clock::time_point waitStart_;
+  bool waiting_ = false;
+  bool bench_ = false;
+  struct BenchPhase {
+    std::string name;
+    std::vector<double> frameMs;
+    std::vector<double> imageTimes;  // seconds, image uploads
+    double startS = 0, endS = 0;
+  };
+  std::vector<BenchPhase> benchPhases_;
+  int benchDragFrames_ = 0, benchScrubFrames_ = 0, benchGrowFrames_ = 0, benchScrubTotal_ = 0;
+  bool quit_ = false;
+  int exitCode_ = 0;
+};
+
+}  // namespace seed::gui

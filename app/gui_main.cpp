@@ -1,0 +1,134 @@
+// SPDX-License-Identifier: MIT
+// seedlings: the GLFW + OpenGL 3.3 core + Dear ImGui workbench. Loop as in Dear ImGui's
+// example_glfw_opengl3: poll, skip when iconified, NewFrame x3, panels, Render, draw, swap.
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <GLFW/glfw3.h>
+#include <imgui.h>
+#include <backends/imgui_impl_glfw.h>
+#include <backends/imgui_impl_opengl3.h>
+
+#include "app/gui_app.h"
+
+namespace {
+
+std::vector<seed::gui::ScriptLine> benchScript() {
+  const char* lines[] = {
+      "wait-idle 120", "bench-phase drag", "bench-drag 90", "wait-idle", "bench-end",
+      "click-slice 0.5 0.5", "wait-frames 2", "matte seedling", "wait-idle",
+      "bench-phase grow", "bench-grow 90 300", "wait-idle", "bench-end",
+      "bench-phase scrub", "bench-scrub 90", "wait-idle", "bench-end", "bench-print", "quit"};
+  std::vector<seed::gui::ScriptLine> out;
+  int n = 0;
+  for (const char* l : lines) {
+    seed::gui::ScriptLine s{++n, {}};
+    std::string w;
+    for (const char* c = l;; ++c) {
+      if (*c == ' ' || *c == 0) {
+        if (!w.empty()) s.words.push_back(w);
+        w.clear();
+        if (*c == 0) break;
+      } else {
+        w += *c;
+      }
+    }
+    out.push_back(s);
+  }
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App cli{"seedlings: volume seedlings workbench"};
+  std::string input = "phantom", script, bench;
+  std::vector<std::string> sets;
+  int width = 1600, height = 1000;
+  cli.add_option("input", input, "SESSION.json, a volume file, an alias or \"phantom\" (default)");
+  cli.add_option("--script", script, "run scripted actions from FILE (tests)");
+  cli.add_option("--bench-ui", bench, "run a fixed drag/grow/scrub on SESSION, print frame times as JSON, exit");
+  cli.add_option("--set", sets, "session override /json/pointer=VALUE");
+  cli.add_option("--window-width", width, "window width in pixels");
+  cli.add_option("--window-height", height, "window height in pixels");
+  CLI11_PARSE(cli, argc, argv);
+  if (!bench.empty()) input = bench;
+
+  auto wb = seed::gui::Workbench::open(input, sets);
+  if (!wb) {
+    std::fprintf(stderr, "%s: %s: %s\n", wb.error().file.c_str(), wb.error().field.c_str(), wb.error().reason.c_str());
+    return 2;
+  }
+  std::vector<seed::gui::ScriptLine> lines;
+  if (!script.empty()) {
+    auto parsed = seed::gui::readScript(script);
+    if (!parsed) {
+      std::fprintf(stderr, "%s: %s\n", parsed.error().file.c_str(), parsed.error().reason.c_str());
+      return 2;
+    }
+    lines = std::move(*parsed);
+  } else if (!bench.empty()) {
+    lines = benchScript();
+  }
+  const bool scripted = !lines.empty();
+
+  glfwSetErrorCallback([](int code, const char* text) { std::fprintf(stderr, "glfw error %d: %s\n", code, text); });
+  if (!glfwInit()) return 1;
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
+  glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
+  glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
+  GLFWwindow* window = glfwCreateWindow(width, height, "Seedlings", nullptr, nullptr);
+  if (!window) {
+    std::fprintf(stderr, "seedlings: cannot create an OpenGL 3.3 core window (is DISPLAY set?)\n");
+    glfwTerminate();
+    return 1;
+  }
+  glfwMakeContextCurrent(window);
+  glfwSwapInterval(scripted ? 0 : 1);
+
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGuiIO& io = ImGui::GetIO();
+  io.IniFilename = nullptr;  // the tiled layout is ours (layout.json)
+  ImGui::StyleColorsDark();
+  ImGui_ImplGlfw_InitForOpenGL(window, true);
+  ImGui_ImplOpenGL3_Init("#version 330 core");
+
+  const std::filesystem::path layoutFile = seed::gui::configDir() / "layout.json";
+  int exitCode = 0;
+  {
+    seed::gui::GuiApp app(std::move(*wb), seed::gui::loadLayout(layoutFile));
+    if (scripted) app.setScript(std::move(lines), !bench.empty());
+    while (!glfwWindowShouldClose(window) && !app.quit()) {
+      glfwPollEvents();
+      if (!scripted && glfwGetWindowAttrib(window, GLFW_ICONIFIED)) {
+        glfwWaitEventsTimeout(0.05);
+        continue;
+      }
+      ImGui_ImplOpenGL3_NewFrame();
+      ImGui_ImplGlfw_NewFrame();
+      app.injectInput();
+      ImGui::NewFrame();
+      app.draw();
+      ImGui::Render();
+      int w = 0, h = 0;
+      glfwGetFramebufferSize(window, &w, &h);
+      glViewport(0, 0, w, h);
+      glClearColor(0.1f, 0.1f, 0.12f, 1.0f);
+      glClear(GL_COLOR_BUFFER_BIT);
+      ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
+      app.afterRender(w, h);
+      glfwSwapBuffers(window);
+    }
+    if (!scripted) seed::gui::saveLayout(app.layout(), layoutFile);
+    exitCode = app.exitCode();
+  }
+  ImGui_ImplOpenGL3_Shutdown();
+  ImGui_ImplGlfw_Shutdown();
+  ImGui::DestroyContext();
+  glfwDestroyWindow(window);
+  glfwTerminate();
+  return exitCode;
+}
