@@ -7,6 +7,7 @@
 #include <climits>
 #include <cmath>
 #include <cstring>
+#include <memory>
 #include <type_traits>
 #include <utility>
 
@@ -38,6 +39,7 @@ int edgeBetween(int a, int b) {
 struct CaseTable {
   std::array<uint16_t, 257> start{};  // case c's triangles: edges[start[c], start[c + 1])
   std::vector<uint8_t> edges;         // three cube edges per triangle, in winding order
+  std::array<uint8_t, 256> triangles{};
 };
 
 CaseTable buildCaseTable() {
@@ -109,6 +111,7 @@ CaseTable buildCaseTable() {
     }
   }
   table.start[256] = uint16_t(table.edges.size());
+  for (int cs = 0; cs < 256; ++cs) table.triangles[cs] = uint8_t((table.start[cs + 1] - table.start[cs]) / 3);
   return table;
 }
 
@@ -118,162 +121,206 @@ const CaseTable& caseTable() {
 }
 
 // ---- Slabs ------------------------------------------------------------------------------
-// The grid's cell layers are cut into slabs of a fixed thickness (never the thread count), each
-// meshed on its own: a slab owns the vertices on its bottom plane and inside, and refers to its
-// top plane's vertices by their rank in the next slab, which numbers that plane first.
+// The grid's cell layers are cut into slabs of a fixed thickness (never the thread count).
+// Pass 1 counts each slab's vertices and triangles, pass 2 writes them straight into the mesh.
+// A slab owns the vertices of its bottom plane and its interior; its top plane's vertices
+// belong to the next slab, which numbers that plane first and in the same order, so both slabs
+// can name them without talking to each other.
 
 constexpr int kSlabLayers = 8;
-constexpr uint32_t kForeign = 0x80000000u;
-
-struct SlabMesh {
-  std::vector<glm::vec3> positions, normals;
-  std::vector<uint32_t> indices;  // local ids; kForeign | rank for the next slab's vertices
-};
 
 class Grid {
  public:
-  Grid(const float* v, glm::ivec3 dims, glm::vec3 spacing) : v_(v), d_(dims), s_(spacing) {}
-  float at(int i, int j, int k) const { return v_[(int64_t(k) * d_.y + j) * d_.x + i]; }
-  const float* plane(int k) const { return v_ + int64_t(k) * d_.y * d_.x; }
+  Grid(const float* v, glm::ivec3 dims, glm::vec3 spacing) : v_(v), d_(dims), s_(spacing) {
+    for (int a = 0; a < 3; ++a) {
+      inv_[a] = 1.0f / spacing[a];
+      invTwo_[a] = 0.5f / spacing[a];
+    }
+    stride_ = {1, d_.x, int64_t(d_.x) * d_.y};
+  }
+  float operator[](int64_t idx) const { return v_[idx]; }
   glm::ivec3 dims() const { return d_; }
   glm::vec3 spacing() const { return s_; }
-  // Central differences, one-sided at borders, in value per mm (as the Sampler).
-  glm::vec3 gradient(int i, int j, int k) const {
-    glm::vec3 g;
-    const int p[3] = {i, j, k};
-    for (int a = 0; a < 3; ++a) {
-      const int n = d_[a];
-      if (n == 1) { g[a] = 0.0f; continue; }
-      int lo[3] = {i, j, k}, hi[3] = {i, j, k};
-      lo[a] = std::max(0, p[a] - 1);
-      hi[a] = std::min(n - 1, p[a] + 1);
-      g[a] = (at(hi[0], hi[1], hi[2]) - at(lo[0], lo[1], lo[2])) / (float(hi[a] - lo[a]) * s_[a]);
-    }
-    return g;
+  // Central differences, one-sided at borders, zero across a single voxel; value per mm.
+  glm::vec3 gradient(int i, int j, int k, int64_t idx) const {
+    if (i > 0 && j > 0 && k > 0 && i < d_.x - 1 && j < d_.y - 1 && k < d_.z - 1)
+      return {(v_[idx + 1] - v_[idx - 1]) * invTwo_.x,
+              (v_[idx + stride_[1]] - v_[idx - stride_[1]]) * invTwo_.y,
+              (v_[idx + stride_[2]] - v_[idx - stride_[2]]) * invTwo_.z};
+    return {diff(idx, i, 0), diff(idx, j, 1), diff(idx, k, 2)};
   }
 
  private:
+  float diff(int64_t idx, int at, int a) const {
+    const int64_t s = stride_[a];
+    if (at > 0 && at < d_[a] - 1) return (v_[idx + s] - v_[idx - s]) * invTwo_[a];
+    if (d_[a] == 1) return 0.0f;
+    return at == 0 ? (v_[idx + s] - v_[idx]) * inv_[a] : (v_[idx] - v_[idx - s]) * inv_[a];
+  }
   const float* v_;
   glm::ivec3 d_;
-  glm::vec3 s_;
+  glm::vec3 s_, inv_, invTwo_;
+  std::array<int64_t, 3> stride_;
 };
 
-class SlabMesher {
+struct Slab {
+  int z0 = 0, z1 = 0;   // cell layers [z0, z1)
+  bool ownsTop = false;  // only the last slab owns its top plane
+};
+
+int64_t planeCrossings(const uint8_t* below, int nx, int ny) {
+  int64_t n = 0;
+  for (int j = 0; j < ny; ++j) {
+    const uint8_t* row = below + int64_t(j) * nx;
+    for (int i = 0; i + 1 < nx; ++i) n += row[i] != row[i + 1];
+    if (j + 1 < ny)
+      for (int i = 0; i < nx; ++i) n += row[i] != row[i + nx];
+  }
+  return n;
+}
+
+// Pass 1: own vertex and triangle counts; stores every cell's case.
+void countSlab(const uint8_t* below, glm::ivec3 d, const Slab& slab, const CaseTable& table,
+               uint8_t* cases, int64_t& vertices, int64_t& triangles) {
+  const int nx = d.x, ny = d.y;
+  const int64_t plane = int64_t(nx) * ny, cellPlane = int64_t(nx - 1) * (ny - 1);
+  vertices = 0;
+  triangles = 0;
+  for (int z = slab.z0; z < slab.z1; ++z) {
+    const uint8_t* a = below + z * plane;
+    const uint8_t* b = a + plane;
+    vertices += planeCrossings(a, nx, ny);
+    for (int64_t p = 0; p < plane; ++p) vertices += a[p] != b[p];
+    uint8_t* out = cases + z * cellPlane;
+    for (int j = 0; j + 1 < ny; ++j) {
+      const uint8_t *a0 = a + int64_t(j) * nx, *a1 = a0 + nx, *b0 = b + int64_t(j) * nx,
+                    *b1 = b0 + nx;
+      int lo = a0[0] | a1[0] << 2 | b0[0] << 4 | b1[0] << 6;
+      for (int i = 0; i + 1 < nx; ++i) {
+        const int hi = a0[i + 1] << 1 | a1[i + 1] << 3 | b0[i + 1] << 5 | b1[i + 1] << 7;
+        const int cs = lo | hi;
+        *out++ = uint8_t(cs);
+        triangles += table.triangles[cs];
+        lo = hi >> 1;
+      }
+    }
+  }
+  if (slab.ownsTop) vertices += planeCrossings(below + slab.z1 * plane, nx, ny);
+}
+
+// Pass 2: writes the slab's vertices from id `firstId` and its triangles at `indices`.
+class SlabWriter {
  public:
-  SlabMesher(const Grid& grid, float iso, SlabMesh& out) : g_(grid), iso_(iso), out_(out) {
+  SlabWriter(const Grid& grid, float iso, const uint8_t* below, const uint8_t* cases, Mesh& mesh)
+      : g_(grid), iso_(iso), below_(below), cases_(cases), mesh_(mesh) {
     const glm::ivec3 d = grid.dims();
     nx_ = d.x;
     ny_ = d.y;
+    plane_ = int64_t(nx_) * ny_;
     for (int b = 0; b < 2; ++b) {
-      below_[b].resize(size_t(nx_) * ny_);
       xIds_[b].resize(size_t(nx_ - 1) * ny_);
       yIds_[b].resize(size_t(nx_) * (ny_ - 1));
     }
-    zIds_.resize(size_t(nx_) * ny_);
+    zIds_.resize(size_t(plane_));
   }
 
-  // Cell layers [z0, z1); the top plane z1 is owned here only when ownTop.
-  void run(int z0, int z1, bool ownTop) {
-    classify(z0, below_[0]);
-    assignPlane(z0, below_[0], xIds_[0], yIds_[0], true);
-    for (int z = z0; z < z1; ++z) {
-      classify(z + 1, below_[1]);
+  void run(const Slab& slab, uint32_t firstId, uint32_t nextSlabId, uint32_t* indices) {
+    nextId_ = firstId;
+    out_ = indices;
+    assignPlane(slab.z0, xIds_[0], yIds_[0], nullptr);
+    for (int z = slab.z0; z < slab.z1; ++z) {
       assignZEdges(z);
-      assignPlane(z + 1, below_[1], xIds_[1], yIds_[1], z + 1 < z1 || ownTop);
-      emitCells();
-      std::swap(below_[0], below_[1]);
+      uint32_t foreign = nextSlabId;
+      assignPlane(z + 1, xIds_[1], yIds_[1], z + 1 < slab.z1 || slab.ownsTop ? nullptr : &foreign);
+      emitCells(z);
       std::swap(xIds_[0], xIds_[1]);
       std::swap(yIds_[0], yIds_[1]);
     }
   }
+  uint32_t endId() const { return nextId_; }
+  const uint32_t* endIndex() const { return out_; }
 
  private:
-  void classify(int z, std::vector<uint8_t>& below) const {
-    const float* v = g_.plane(z);
-    const size_t n = below.size();
-    for (size_t i = 0; i < n; ++i) below[i] = v[i] < iso_ ? 1 : 0;
-  }
-
   uint32_t addVertex(int axis, int i, int j, int k) {
-    glm::ivec3 p0(i, j, k), p1 = p0;
-    p1[axis] += 1;
-    const float v0 = g_.at(p0.x, p0.y, p0.z), v1 = g_.at(p1.x, p1.y, p1.z);
+    const int64_t i0 = (int64_t(k) * ny_ + j) * nx_ + i;
+    const int64_t i1 = i0 + (axis == 0 ? 1 : axis == 1 ? nx_ : plane_);
+    const float v0 = g_[i0], v1 = g_[i1];
     const float t = (iso_ - v0) / (v1 - v0);  // classes differ, so v1 != v0
-    glm::vec3 pos(p0);
+    glm::vec3 pos{float(i), float(j), float(k)};
     pos[axis] += t;
-    const glm::vec3 g0 = g_.gradient(p0.x, p0.y, p0.z), g1 = g_.gradient(p1.x, p1.y, p1.z);
+    glm::ivec3 p1(i, j, k);
+    p1[axis] += 1;
+    const glm::vec3 g0 = g_.gradient(i, j, k, i0), g1 = g_.gradient(p1.x, p1.y, p1.z, i1);
     const glm::vec3 grad = g0 + t * (g1 - g0);
-    const float len = std::sqrt(glm::dot(grad, grad));
+    const float len2 = glm::dot(grad, grad);
     glm::vec3 n(0.0f);
-    if (len > 1e-30f && std::isfinite(len)) {
-      n = -grad / len;
+    if (len2 > 1e-30f && len2 < 1e30f) {
+      n = grad * (-1.0f / std::sqrt(len2));
     } else {
       n[axis] = v0 < v1 ? -1.0f : 1.0f;  // toward the lower corner
     }
-    out_.positions.push_back(pos * g_.spacing());
-    out_.normals.push_back(n);
-    return ownCount_++;
+    const uint32_t id = nextId_++;
+    mesh_.positionsMm[id] = pos * g_.spacing();
+    mesh_.normals[id] = n;
+    return id;
   }
 
   // x-edges then y-edges, row by row: the order the next slab numbers its bottom plane in.
-  void assignPlane(int z, const std::vector<uint8_t>& below, std::vector<uint32_t>& xIds,
-                   std::vector<uint32_t>& yIds, bool own) {
-    uint32_t rank = 0;
-    auto id = [&](int axis, int i, int j) { return own ? addVertex(axis, i, j, z) : (kForeign | rank++); };
+  // foreign == nullptr: create the vertices; else name them foreign, foreign + 1, ...
+  void assignPlane(int z, std::vector<uint32_t>& xIds, std::vector<uint32_t>& yIds,
+                   uint32_t* foreign) {
+    const uint8_t* below = below_ + z * plane_;
+    auto id = [&](int axis, int i, int j) { return foreign ? (*foreign)++ : addVertex(axis, i, j, z); };
     for (int j = 0; j < ny_; ++j) {
-      const uint8_t* row = below.data() + size_t(j) * nx_;
+      const uint8_t* row = below + int64_t(j) * nx_;
       for (int i = 0; i + 1 < nx_; ++i)
         if (row[i] != row[i + 1]) xIds[size_t(j) * (nx_ - 1) + i] = id(0, i, j);
-    }
-    for (int j = 0; j + 1 < ny_; ++j) {
-      const uint8_t* row = below.data() + size_t(j) * nx_;
+      if (j + 1 == ny_) break;
       for (int i = 0; i < nx_; ++i)
         if (row[i] != row[i + nx_]) yIds[size_t(j) * nx_ + i] = id(1, i, j);
     }
   }
 
   void assignZEdges(int z) {
-    const uint8_t* a = below_[0].data();
-    const uint8_t* b = below_[1].data();
+    const uint8_t* a = below_ + z * plane_;
+    const uint8_t* b = a + plane_;
     for (int j = 0; j < ny_; ++j)
       for (int i = 0; i < nx_; ++i) {
-        const size_t idx = size_t(j) * nx_ + i;
-        if (a[idx] != b[idx]) zIds_[idx] = addVertex(2, i, j, z);
+        const int64_t p = int64_t(j) * nx_ + i;
+        if (a[p] != b[p]) zIds_[p] = addVertex(2, i, j, z);
       }
   }
 
-  void emitCells() {
+  void emitCells(int z) {
     const CaseTable& table = caseTable();
-    const uint8_t* a = below_[0].data();
-    const uint8_t* b = below_[1].data();
-    const uint32_t* xa = xIds_[0].data();
-    const uint32_t* xb = xIds_[1].data();
-    const uint32_t* ya = yIds_[0].data();
-    const uint32_t* yb = yIds_[1].data();
-    const size_t nx = size_t(nx_), xr = nx - 1;
+    const int64_t xr = nx_ - 1;
+    const uint8_t* cs = cases_ + int64_t(z) * (nx_ - 1) * (ny_ - 1);
     for (int j = 0; j + 1 < ny_; ++j) {
+      // Cube edge e of cell i is row[e][i] (see the edge numbering at the top).
+      const uint32_t* xa = xIds_[0].data() + j * xr;
+      const uint32_t* xb = xIds_[1].data() + j * xr;
+      const uint32_t* ya = yIds_[0].data() + int64_t(j) * nx_;
+      const uint32_t* yb = yIds_[1].data() + int64_t(j) * nx_;
+      const uint32_t* zs = zIds_.data() + int64_t(j) * nx_;
+      const uint32_t* row[12] = {xa, xa + xr, xb,     xb + xr, ya, ya + 1,
+                                 yb, yb + 1,  zs,     zs + 1,  zs + nx_, zs + nx_ + 1};
       for (int i = 0; i + 1 < nx_; ++i) {
-        const size_t idx = size_t(j) * nx + i;
-        const int cs = a[idx] | a[idx + 1] << 1 | a[idx + nx] << 2 | a[idx + nx + 1] << 3 |
-                       b[idx] << 4 | b[idx + 1] << 5 | b[idx + nx] << 6 | b[idx + nx + 1] << 7;
-        if (cs == 0 || cs == 255) continue;
-        const size_t xj = size_t(j) * xr + i;
-        const uint32_t ids[12] = {xa[xj],          xa[xj + xr],    xb[xj],      xb[xj + xr],
-                                  ya[idx],         ya[idx + 1],    yb[idx],     yb[idx + 1],
-                                  zIds_[idx],      zIds_[idx + 1], zIds_[idx + nx],
-                                  zIds_[idx + nx + 1]};
-        for (int e = table.start[cs]; e < table.start[cs + 1]; ++e)
-          out_.indices.push_back(ids[table.edges[e]]);
+        const int c = *cs++;
+        if (c == 0 || c == 255) continue;
+        for (int e = table.start[c]; e < table.start[c + 1]; ++e) *out_++ = row[table.edges[e]][i];
       }
     }
   }
 
   const Grid& g_;
   float iso_;
-  SlabMesh& out_;
+  const uint8_t* below_;
+  const uint8_t* cases_;
+  Mesh& mesh_;
   int nx_ = 0, ny_ = 0;
-  uint32_t ownCount_ = 0;
-  std::vector<uint8_t> below_[2];
+  int64_t plane_ = 0;
+  uint32_t nextId_ = 0;
+  uint32_t* out_ = nullptr;
   std::vector<uint32_t> xIds_[2], yIds_[2], zIds_;
 };
 
@@ -284,56 +331,66 @@ void reportMonotonic(Progress* progress, double f) {
   }
 }
 
-Mesh marchingCubesImpl(const Volume& grid, float iso, int threads, Progress* progress,
+Mesh marchingCubesImpl(const Volume& volume, float iso, int threads, Progress* progress,
                        double progressFrom, double progressTo) {
   Mesh mesh;
-  const glm::ivec3 d = grid.dims();
+  const glm::ivec3 d = volume.dims();
   if (d.x < 2 || d.y < 2 || d.z < 2 || !std::isfinite(iso)) return mesh;
   std::vector<float> converted;
   const float* values;
-  if (grid.type() == ScalarType::F32 && grid.nonFiniteCount() == 0) {
-    values = reinterpret_cast<const float*>(grid.bytes().data());
+  if (volume.type() == ScalarType::F32 && volume.nonFiniteCount() == 0) {
+    values = reinterpret_cast<const float*>(volume.bytes().data());
   } else {
-    converted = grid.toFloats();
+    converted = volume.toFloats();
     values = converted.data();
   }
-  const Grid g(values, d, glm::vec3(grid.spacingMm()));
-  caseTable();  // built once, before the threads need it
+  const Grid grid(values, d, glm::vec3(volume.spacingMm()));
+  const CaseTable& table = caseTable();  // built once, before the threads need it
 
+  const int64_t plane = int64_t(d.x) * d.y;
+  // Every byte is written before it is read: skip the zero fill.
+  const std::unique_ptr<uint8_t[]> below(new uint8_t[size_t(plane) * d.z]);
+  const std::unique_ptr<uint8_t[]> cases(new uint8_t[size_t(d.x - 1) * (d.y - 1) * (d.z - 1)]);
   const int layers = d.z - 1;
-  const int slabs = (layers + kSlabLayers - 1) / kSlabLayers;
-  std::vector<SlabMesh> parts(slabs);
+  const int slabCount = (layers + kSlabLayers - 1) / kSlabLayers;
+  std::vector<Slab> slabs(slabCount);
+  for (int s = 0; s < slabCount; ++s)
+    slabs[s] = {s * kSlabLayers, std::min(layers, (s + 1) * kSlabLayers), s + 1 == slabCount};
+
+  parallelFor(d.z, threads, kSlabLayers, [&](int64_t k0, int64_t k1) {
+    for (int64_t p = k0 * plane; p < k1 * plane; ++p) below[p] = values[p] < iso ? 1 : 0;
+  });
+  std::vector<int64_t> vertexCount(slabCount), triangleCount(slabCount);
+  parallelFor(slabCount, threads, 1, [&](int64_t s0, int64_t s1) {
+    for (int64_t s = s0; s < s1; ++s)
+      countSlab(below.get(), d, slabs[s], table, cases.get(), vertexCount[s], triangleCount[s]);
+  });
+  std::vector<int64_t> vertexStart(slabCount + 1, 0), triangleStart(slabCount + 1, 0);
+  for (int s = 0; s < slabCount; ++s) {
+    vertexStart[s + 1] = vertexStart[s] + vertexCount[s];
+    triangleStart[s + 1] = triangleStart[s] + triangleCount[s];
+  }
+  SEED_CHECK_LT(vertexStart[slabCount], int64_t(UINT32_MAX));
+  if (cancelled(progress)) return mesh;
+  reportMonotonic(progress, progressFrom + 0.2 * (progressTo - progressFrom));
+  mesh.positionsMm.resize(size_t(vertexStart[slabCount]));
+  mesh.normals.resize(size_t(vertexStart[slabCount]));
+  mesh.indices.resize(size_t(3 * triangleStart[slabCount]));
+
   std::atomic<int> done{0};
-  parallelFor(slabs, threads, 1, [&](int64_t s0, int64_t s1) {
+  parallelFor(slabCount, threads, 1, [&](int64_t s0, int64_t s1) {
     for (int64_t s = s0; s < s1; ++s) {
       if (cancelled(progress)) return;
-      const int z0 = int(s) * kSlabLayers, z1 = std::min(layers, z0 + kSlabLayers);
-      SlabMesher(g, iso, parts[s]).run(z0, z1, s + 1 == slabs);
+      SlabWriter writer(grid, iso, below.get(), cases.get(), mesh);
+      uint32_t* first = mesh.indices.data() + 3 * triangleStart[s];
+      writer.run(slabs[s], uint32_t(vertexStart[s]), uint32_t(vertexStart[s + 1]), first);
+      SEED_CHECK_EQ(writer.endId(), uint32_t(vertexStart[s + 1]));
+      SEED_CHECK_EQ(writer.endIndex() - first, 3 * (triangleStart[s + 1] - triangleStart[s]));
       const int n = done.fetch_add(1) + 1;
-      reportMonotonic(progress, progressFrom + (progressTo - progressFrom) * n / slabs);
+      reportMonotonic(progress, progressFrom + (progressTo - progressFrom) * (0.2 + 0.8 * n / slabCount));
     }
   });
-  if (cancelled(progress)) return mesh;
-
-  std::vector<size_t> vertexStart(slabs + 1, 0), indexStart(slabs + 1, 0);
-  for (int s = 0; s < slabs; ++s) {
-    vertexStart[s + 1] = vertexStart[s] + parts[s].positions.size();
-    indexStart[s + 1] = indexStart[s] + parts[s].indices.size();
-  }
-  SEED_CHECK_LT(vertexStart[slabs], size_t(kForeign));
-  mesh.positionsMm.resize(vertexStart[slabs]);
-  mesh.normals.resize(vertexStart[slabs]);
-  mesh.indices.resize(indexStart[slabs]);
-  parallelFor(slabs, threads, 1, [&](int64_t s0, int64_t s1) {
-    for (int64_t s = s0; s < s1; ++s) {
-      const SlabMesh& p = parts[s];
-      std::copy(p.positions.begin(), p.positions.end(), mesh.positionsMm.begin() + vertexStart[s]);
-      std::copy(p.normals.begin(), p.normals.end(), mesh.normals.begin() + vertexStart[s]);
-      const uint32_t own = uint32_t(vertexStart[s]), foreign = uint32_t(vertexStart[s + 1]);
-      uint32_t* out = mesh.indices.data() + indexStart[s];
-      for (uint32_t id : p.indices) *out++ = (id & kForeign) ? foreign + (id & ~kForeign) : own + id;
-    }
-  });
+  if (cancelled(progress)) return {};
   return mesh;
 }
 

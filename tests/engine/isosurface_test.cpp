@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -16,6 +17,7 @@
 
 #include <gtest/gtest.h>
 
+#include "engine/parallel.h"
 #include "engine/phantom.h"
 #include "engine/sampler.h"
 #include "engine/volume_io.h"
@@ -27,7 +29,9 @@ constexpr double kPi = 3.14159265358979323846;
 
 // Every directed edge once and its reverse once: closed, every edge on exactly two triangles,
 // consistently oriented. Returns the number of offending directed edges (0 when fine).
-int64_t openOrMisorientedEdges(const Mesh& m) {
+// With `gridMaxMm`, edges with both ends on one face of [0, gridMaxMm] may be open (the surface
+// leaves the grid there).
+int64_t openOrMisorientedEdges(const Mesh& m, glm::vec3 gridMaxMm = glm::vec3(-1.0f)) {
   std::unordered_map<uint64_t, int> directed;
   directed.reserve(m.indices.size());
   auto key = [](uint32_t a, uint32_t b) { return (uint64_t(a) << 32) | b; };
@@ -36,6 +40,13 @@ int64_t openOrMisorientedEdges(const Mesh& m) {
   int64_t bad = 0;
   for (const auto& [k, count] : directed) {
     const auto rev = directed.find(key(uint32_t(k & 0xffffffffu), uint32_t(k >> 32)));
+    if (count == 1 && rev == directed.end() && gridMaxMm.x >= 0) {
+      const glm::vec3 a = m.positionsMm[k >> 32], b = m.positionsMm[k & 0xffffffffu];
+      bool onFace = false;
+      for (int ax = 0; ax < 3; ++ax)
+        onFace = onFace || (a[ax] == 0 && b[ax] == 0) || (a[ax] == gridMaxMm[ax] && b[ax] == gridMaxMm[ax]);
+      if (onFace) continue;
+    }
     if (count != 1 || rev == directed.end() || rev->second != 1) ++bad;
   }
   return bad;
@@ -360,6 +371,92 @@ TEST(Isosurface, ProgressAndCancel) {
   EXPECT_EQ(none.triangleCount(), 0u);
   EXPECT_TRUE(none.positionsMm.empty());
   EXPECT_EQ(marchingCubes(sphere, 0.0f, 1, &stop).triangleCount(), 0u);
+}
+
+
+// ---- ch2: a report, not a timing assert ---------------------------------------------------
+
+// Median wall and process-CPU milliseconds. The machine is shared, so for 1 thread the CPU time
+// is the better estimate of the unloaded wall time.
+struct Timing {
+  double wallMs = 0, cpuMs = 0;
+};
+double cpuNowMs() {
+  timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}
+template <typename F>
+Timing median(int runs, F&& f) {
+  std::vector<double> wall, cpu;
+  for (int r = 0; r < runs; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const double c0 = cpuNowMs();
+    f();
+    cpu.push_back(cpuNowMs() - c0);
+    wall.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::sort(wall.begin(), wall.end());
+  std::sort(cpu.begin(), cpu.end());
+  return {wall[runs / 2], cpu[runs / 2]};
+}
+
+// An n^3 trilinear resample spanning the outer voxel centres, like the VTK comparison
+// (the picker itself uses downsample's integer box filter).
+Volume resampleCube(const Sampler& s, int n) {
+  const glm::vec3 d(s.volume().dims());
+  VolumeGeometry g;
+  g.dims = glm::ivec3(n);
+  g.spacingMm = glm::dvec3(glm::vec3(s.spacingMm()) * (d - 1.0f) / float(n - 1));
+  std::vector<float> v;
+  v.reserve(size_t(n) * n * n);
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) v.push_back(s.value(glm::vec3(i, j, k) * (d - 1.0f) / float(n - 1)));
+  return Volume::fromFloats(g, v, "resampled");
+}
+
+// Prints medians; asserts only behaviour (closed away from the grid border, identical for 1
+// and N threads).
+TEST(Isosurface, Ch2TimingReport) {
+  const std::filesystem::path file = resolveAlias("ch2");
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << file << " missing (Debian package mricron-data)";
+  auto loaded = readVolume(file);
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message();
+  const auto ch2 = std::make_shared<const Volume>(std::move(*loaded));
+  const int n = defaultThreadCount();
+  // Grey matter peaks near 88 and white matter near 114 in ch2's histogram: 100 is the boundary.
+  const float wmGm = 100.0f;
+  for (int resolution : {64, 128}) {
+    const Volume grid = downsample(*ch2, resolution, 0);
+    const Timing ds1 = median(7, [&] { downsample(*ch2, resolution, 1); });
+    const Timing ds = median(7, [&] { downsample(*ch2, resolution, 0); });
+    Mesh m1, m;
+    const Timing mc1 = median(15, [&] { m1 = marchingCubes(grid, wmGm, 1); });
+    const Timing mc = median(15, [&] { m = marchingCubes(grid, wmGm, 0); });
+    EXPECT_TRUE(identical(m1, m));
+    EXPECT_EQ(openOrMisorientedEdges(m, glm::vec3(grid.dims() - 1) * glm::vec3(grid.spacingMm())), 0);
+    std::printf("ch2 picker path: resolution %d -> %dx%dx%d box grid, iso %.0f: %zu triangles, "
+                "%zu vertices\n  downsample     1 thread %6.2f ms wall %6.2f ms cpu | %d threads "
+                "%6.2f ms wall %6.2f ms cpu\n  marching cubes 1 thread %6.2f ms wall %6.2f ms cpu | "
+                "%d threads %6.2f ms wall %6.2f ms cpu\n",
+                resolution, grid.dims().x, grid.dims().y, grid.dims().z, wmGm, m.triangleCount(),
+                m.positionsMm.size(), ds1.wallMs, ds1.cpuMs, n, ds.wallMs, ds.cpuMs, mc1.wallMs,
+                mc1.cpuMs, n, mc.wallMs, mc.cpuMs);
+  }
+  const Sampler sampler(ch2, 0);
+  for (int size : {64, 128}) {
+    const Volume cube = resampleCube(sampler, size);
+    for (float iso : {wmGm, 60.0f}) {
+      Mesh m1, m;
+      const Timing mc1 = median(15, [&] { m1 = marchingCubes(cube, iso, 1); });
+      const Timing mc = median(15, [&] { m = marchingCubes(cube, iso, 0); });
+      EXPECT_TRUE(identical(m1, m));
+      std::printf("ch2 trilinear %d^3, iso %.0f: %zu triangles\n  marching cubes 1 thread %6.2f ms "
+                  "wall %6.2f ms cpu | %d threads %6.2f ms wall %6.2f ms cpu\n",
+                  size, iso, m.triangleCount(), mc1.wallMs, mc1.cpuMs, n, mc.wallMs, mc.cpuMs);
+    }
+  }
 }
 
 }  // namespace
