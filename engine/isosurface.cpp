@@ -30,9 +30,12 @@ glm::ivec3 cornerCoord(int c) { return {c & 1, (c >> 1) & 1, (c >> 2) & 1}; }
 int edgeBetween(int a, int b) {
   const glm::ivec3 p = cornerCoord(a & b);  // the lower corner
   switch (a ^ b) {
-    case 1: return p.y + 2 * p.z;
-    case 2: return 4 + p.x + 2 * p.z;
-    default: return 8 + p.x + 2 * p.y;
+    case 1:
+      return p.y + 2 * p.z;
+    case 2:
+      return 4 + p.x + 2 * p.z;
+    default:
+      return 8 + p.x + 2 * p.y;
   }
 }
 
@@ -44,7 +47,7 @@ struct CaseTable {
 
 CaseTable buildCaseTable() {
   int faces[6][4];
-  int edgeFaces[12] = {};  // bit f set: the edge lies on face f
+  int edgeFaces[12] = {};                                     // bit f set: the edge lies on face f
   const int square[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};  // CCW seen from +a
   for (int a = 0; a < 3; ++a)
     for (int s = 0; s < 2; ++s) {
@@ -57,7 +60,8 @@ CaseTable buildCaseTable() {
         p[c] = square[q][1];
         faces[f][k] = p.x + 2 * p.y + 4 * p.z;
       }
-      for (int k = 0; k < 4; ++k) edgeFaces[edgeBetween(faces[f][k], faces[f][(k + 1) & 3])] |= 1 << f;
+      for (int k = 0; k < 4; ++k)
+        edgeFaces[edgeBetween(faces[f][k], faces[f][(k + 1) & 3])] |= 1 << f;
     }
 
   CaseTable table;
@@ -111,7 +115,8 @@ CaseTable buildCaseTable() {
     }
   }
   table.start[256] = uint16_t(table.edges.size());
-  for (int cs = 0; cs < 256; ++cs) table.triangles[cs] = uint8_t((table.start[cs + 1] - table.start[cs]) / 3);
+  for (int cs = 0; cs < 256; ++cs)
+    table.triangles[cs] = uint8_t((table.start[cs + 1] - table.start[cs]) / 3);
   return table;
 }
 
@@ -164,7 +169,7 @@ class Grid {
 };
 
 struct Slab {
-  int z0 = 0, z1 = 0;   // cell layers [z0, z1)
+  int z0 = 0, z1 = 0;    // cell layers [z0, z1)
   bool ownsTop = false;  // only the last slab owns its top plane
 };
 
@@ -270,7 +275,9 @@ class SlabWriter {
   void assignPlane(int z, std::vector<uint32_t>& xIds, std::vector<uint32_t>& yIds,
                    uint32_t* foreign) {
     const uint8_t* below = below_ + z * plane_;
-    auto id = [&](int axis, int i, int j) { return foreign ? (*foreign)++ : addVertex(axis, i, j, z); };
+    auto id = [&](int axis, int i, int j) {
+      return foreign ? (*foreign)++ : addVertex(axis, i, j, z);
+    };
     for (int j = 0; j < ny_; ++j) {
       const uint8_t* row = below + int64_t(j) * nx_;
       for (int i = 0; i + 1 < nx_; ++i)
@@ -302,8 +309,8 @@ class SlabWriter {
       const uint32_t* ya = yIds_[0].data() + int64_t(j) * nx_;
       const uint32_t* yb = yIds_[1].data() + int64_t(j) * nx_;
       const uint32_t* zs = zIds_.data() + int64_t(j) * nx_;
-      const uint32_t* row[12] = {xa, xa + xr, xb,     xb + xr, ya, ya + 1,
-                                 yb, yb + 1,  zs,     zs + 1,  zs + nx_, zs + nx_ + 1};
+      const uint32_t* row[12] = {xa, xa + xr, xb, xb + xr, ya,       ya + 1,
+                                 yb, yb + 1,  zs, zs + 1,  zs + nx_, zs + nx_ + 1};
       for (int i = 0; i + 1 < nx_; ++i) {
         const int c = *cs++;
         if (c == 0 || c == 255) continue;
@@ -387,7 +394,8 @@ Mesh marchingCubesImpl(const Volume& volume, float iso, int threads, Progress* p
       SEED_CHECK_EQ(writer.endId(), uint32_t(vertexStart[s + 1]));
       SEED_CHECK_EQ(writer.endIndex() - first, 3 * (triangleStart[s + 1] - triangleStart[s]));
       const int n = done.fetch_add(1) + 1;
-      reportMonotonic(progress, progressFrom + (progressTo - progressFrom) * (0.2 + 0.8 * n / slabCount));
+      reportMonotonic(progress,
+                      progressFrom + (progressTo - progressFrom) * (0.2 + 0.8 * n / slabCount));
     }
   });
   if (cancelled(progress)) return {};
@@ -458,10 +466,18 @@ Volume downsample(const Volume& volume, int resolution, int threads) {
   }
   std::vector<float> values(size_t(g.voxelCount()));
   switch (volume.type()) {
-    case ScalarType::U8: boxFilterSlices<uint8_t>(volume, f, g.dims, values, threads); break;
-    case ScalarType::I16: boxFilterSlices<int16_t>(volume, f, g.dims, values, threads); break;
-    case ScalarType::U16: boxFilterSlices<uint16_t>(volume, f, g.dims, values, threads); break;
-    case ScalarType::F32: boxFilterSlices<float>(volume, f, g.dims, values, threads); break;
+    case ScalarType::U8:
+      boxFilterSlices<uint8_t>(volume, f, g.dims, values, threads);
+      break;
+    case ScalarType::I16:
+      boxFilterSlices<int16_t>(volume, f, g.dims, values, threads);
+      break;
+    case ScalarType::U16:
+      boxFilterSlices<uint16_t>(volume, f, g.dims, values, threads);
+      break;
+    case ScalarType::F32:
+      boxFilterSlices<float>(volume, f, g.dims, values, threads);
+      break;
   }
   return Volume::fromFloats(g, values, volume.name());
 }

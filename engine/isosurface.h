@@ -3,9 +3,8 @@
 // Low-resolution isosurface for the seed picker (paper section 3): marching cubes over a
 // downsampled copy of the volume. Pure geometry in the volume frame (mm); the UI uploads it.
 #include <cstdint>
-#include <vector>
-
 #include <glm/glm.hpp>
+#include <vector>
 
 #include "engine/progress.h"
 #include "engine/volume.h"
@@ -13,8 +12,8 @@
 namespace seed {
 
 struct IsosurfaceSettings {
-  float isoValue = 0;      // in data units
-  int resolution = 64;     // voxels along the longest axis of the downsampled grid, >= 4
+  float isoValue = 0;   // in data units
+  int resolution = 64;  // voxels along the longest axis of the downsampled grid, >= 4
   bool operator==(const IsosurfaceSettings&) const = default;
 };
 

@@ -3,9 +3,8 @@
 // The picker's slice plane: orthogonal to the rendering's view direction at a chosen depth
 // through the volume. Sampling it gives the data image drawn on the plane; a point on it gives a
 // seed position. All positions in the volume frame (mm) unless named otherwise.
-#include <vector>
-
 #include <glm/glm.hpp>
+#include <vector>
 
 #include "engine/camera.h"
 #include "engine/sampler.h"
@@ -18,10 +17,10 @@ struct SlicePlane {
 };
 
 struct SliceGeometry {
-  glm::vec3 centerMm{0.0f};  // the plane's point on the view axis
-  glm::vec3 normalMm{0.0f};  // toward the eye
+  glm::vec3 centerMm{0.0f};        // the plane's point on the view axis
+  glm::vec3 normalMm{0.0f};        // toward the eye
   glm::vec3 uMm{0.0f}, vMm{0.0f};  // in-plane unit axes (the view's right and up)
-  float halfExtentMm = 1;    // half side of the square that covers the box's projection
+  float halfExtentMm = 1;          // half side of the square that covers the box's projection
 };
 // depth is clamped to [0, 1] and runs linearly along -towardEye between the box corners nearest
 // to and farthest from the eye; the square is centred on the view axis (the box centre's line).
@@ -45,7 +44,8 @@ SlicePick pickOnSlice(const SliceGeometry& slice, const VolumeGeometry& volume, 
 // plane; pixel in ViewGeometry::project's units (y down, pixel (x, y)'s centre at x+0.5, y+0.5).
 // May fall outside [0,1]^2. Exact for both projections because the plane is orthogonal to the
 // view axis. A perspective plane behind the eye still gives the line's intersection.
-glm::vec2 sliceTexCoordAtPixel(const ViewGeometry& view, const SliceGeometry& slice, glm::vec2 pixel);
+glm::vec2 sliceTexCoordAtPixel(const ViewGeometry& view, const SliceGeometry& slice,
+                               glm::vec2 pixel);
 
 // Signed distance of a point from the plane (positive toward the eye): colours the isosurface
 // white away from the slice and red where the slice cuts it.

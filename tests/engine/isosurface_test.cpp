@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "engine/isosurface.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -14,8 +16,6 @@
 #include <tuple>
 #include <unordered_map>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 #include "engine/parallel.h"
 #include "engine/phantom.h"
@@ -44,7 +44,8 @@ int64_t openOrMisorientedEdges(const Mesh& m, glm::vec3 gridMaxMm = glm::vec3(-1
       const glm::vec3 a = m.positionsMm[k >> 32], b = m.positionsMm[k & 0xffffffffu];
       bool onFace = false;
       for (int ax = 0; ax < 3; ++ax)
-        onFace = onFace || (a[ax] == 0 && b[ax] == 0) || (a[ax] == gridMaxMm[ax] && b[ax] == gridMaxMm[ax]);
+        onFace = onFace || (a[ax] == 0 && b[ax] == 0) ||
+                 (a[ax] == gridMaxMm[ax] && b[ax] == gridMaxMm[ax]);
       if (onFace) continue;
     }
     if (count != 1 || rev == directed.end() || rev->second != 1) ++bad;
@@ -79,7 +80,8 @@ double windingAgreesWithNormals(const Mesh& m) {
   int64_t agree = 0, counted = 0;
   for (size_t t = 0; t + 2 < m.indices.size(); t += 3) {
     const uint32_t a = m.indices[t], b = m.indices[t + 1], c = m.indices[t + 2];
-    const glm::vec3 f = glm::cross(m.positionsMm[b] - m.positionsMm[a], m.positionsMm[c] - m.positionsMm[a]);
+    const glm::vec3 f =
+        glm::cross(m.positionsMm[b] - m.positionsMm[a], m.positionsMm[c] - m.positionsMm[a]);
     if (glm::length(f) < 1e-6f) continue;
     ++counted;
     agree += glm::dot(f, m.normals[a] + m.normals[b] + m.normals[c]) > 0;
@@ -96,8 +98,7 @@ bool allFinite(const Mesh& m) {
 
 bool identical(const Mesh& a, const Mesh& b) {
   auto same = [](const auto& x, const auto& y) {
-    return x.size() == y.size() &&
-           std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0;
+    return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0;
   };
   return same(a.positionsMm, b.positionsMm) && same(a.normals, b.normals) &&
          same(a.indices, b.indices);
@@ -189,7 +190,8 @@ TEST(Isosurface, RandomFieldsGiveClosedOrientedMeshes) {
       const glm::ivec3 d(23, 19, 37);
       const Volume noise = floatVolume(d, {1, 1, 1}, [&](int i, int j, int k) {
         const float x = u(rng);
-        const bool edge = i == 0 || j == 0 || k == 0 || i == d.x - 1 || j == d.y - 1 || k == d.z - 1;
+        const bool edge =
+            i == 0 || j == 0 || k == 0 || i == d.x - 1 || j == d.y - 1 || k == d.z - 1;
         return edge ? border : x;
       });
       const Mesh m = marchingCubes(noise, 0.5f, 2);
@@ -240,12 +242,14 @@ TEST(Isosurface, EmptyForIsoOutsideTheRangeAndDegenerateGrids) {
   }
   // Lines and planes of voxels have no cells.
   for (glm::ivec3 d : {glm::ivec3(1, 1, 40), glm::ivec3(1, 7, 9), glm::ivec3(12, 11, 1)}) {
-    const Volume thin = floatVolume(d, {1, 1, 1}, [](int i, int j, int k) { return float(i + j + k); });
+    const Volume thin =
+        floatVolume(d, {1, 1, 1}, [](int i, int j, int k) { return float(i + j + k); });
     EXPECT_EQ(extractIsosurface(thin, {3.5f, 4}, 2).triangleCount(), 0u) << d.x << d.y << d.z;
     EXPECT_EQ(marchingCubes(thin, 3.5f, 2).triangleCount(), 0u);
   }
   // Two voxels thick: one layer of cells, a plane across it.
-  const Volume twoThick = floatVolume({2, 2, 9}, {1, 1, 1}, [](int, int, int k) { return float(k); });
+  const Volume twoThick =
+      floatVolume({2, 2, 9}, {1, 1, 1}, [](int, int, int k) { return float(k); });
   const Mesh plane = marchingCubes(twoThick, 4.25f, 2);
   EXPECT_EQ(plane.triangleCount(), 2u);
   for (const glm::vec3& p : plane.positionsMm) EXPECT_NEAR(p.z, 4.25f, 1e-6f);
@@ -321,8 +325,8 @@ TEST(Isosurface, DownsampleIntegerTypesAndNonFinite) {
 
   // Factor 2 on 8^3 (resolution 4): NaN voxels are left out of their block's average.
   std::vector<float> f(512, 1.0f);
-  f[0] = NAN;            // block (0,0,0): 7 ones
-  f[1] = 9.0f;           // -> (7 - 1 + 9) / 7
+  f[0] = NAN;                  // block (0,0,0): 7 ones
+  f[1] = 9.0f;                 // -> (7 - 1 + 9) / 7
   for (int z = 6; z < 8; ++z)  // block (3,3,3) entirely NaN -> the finite minimum
     for (int y = 6; y < 8; ++y)
       for (int x = 6; x < 8; ++x) f[(z * 8 + y) * 8 + x] = NAN;
@@ -373,7 +377,6 @@ TEST(Isosurface, ProgressAndCancel) {
   EXPECT_EQ(marchingCubes(sphere, 0.0f, 1, &stop).triangleCount(), 0u);
 }
 
-
 // ---- ch2: a report, not a timing assert ---------------------------------------------------
 
 // Median wall and process-CPU milliseconds. The machine is shared, so for 1 thread the CPU time
@@ -394,7 +397,8 @@ Timing median(int runs, F&& f) {
     const double c0 = cpuNowMs();
     f();
     cpu.push_back(cpuNowMs() - c0);
-    wall.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    wall.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   }
   std::sort(wall.begin(), wall.end());
   std::sort(cpu.begin(), cpu.end());
@@ -412,7 +416,8 @@ Volume resampleCube(const Sampler& s, int n) {
   v.reserve(size_t(n) * n * n);
   for (int k = 0; k < n; ++k)
     for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i) v.push_back(s.value(glm::vec3(i, j, k) * (d - 1.0f) / float(n - 1)));
+      for (int i = 0; i < n; ++i)
+        v.push_back(s.value(glm::vec3(i, j, k) * (d - 1.0f) / float(n - 1)));
   return Volume::fromFloats(g, v, "resampled");
 }
 
@@ -420,7 +425,8 @@ Volume resampleCube(const Sampler& s, int n) {
 // and N threads).
 TEST(Isosurface, Ch2TimingReport) {
   const std::filesystem::path file = resolveAlias("ch2");
-  if (!std::filesystem::exists(file)) GTEST_SKIP() << file << " missing (Debian package mricron-data)";
+  if (!std::filesystem::exists(file))
+    GTEST_SKIP() << file << " missing (Debian package mricron-data)";
   auto loaded = readVolume(file);
   ASSERT_TRUE(loaded.ok()) << loaded.error().message();
   const auto ch2 = std::make_shared<const Volume>(std::move(*loaded));
@@ -435,14 +441,16 @@ TEST(Isosurface, Ch2TimingReport) {
     const Timing mc1 = median(15, [&] { m1 = marchingCubes(grid, wmGm, 1); });
     const Timing mc = median(15, [&] { m = marchingCubes(grid, wmGm, 0); });
     EXPECT_TRUE(identical(m1, m));
-    EXPECT_EQ(openOrMisorientedEdges(m, glm::vec3(grid.dims() - 1) * glm::vec3(grid.spacingMm())), 0);
-    std::printf("ch2 picker path: resolution %d -> %dx%dx%d box grid, iso %.0f: %zu triangles, "
-                "%zu vertices\n  downsample     1 thread %6.2f ms wall %6.2f ms cpu | %d threads "
-                "%6.2f ms wall %6.2f ms cpu\n  marching cubes 1 thread %6.2f ms wall %6.2f ms cpu | "
-                "%d threads %6.2f ms wall %6.2f ms cpu\n",
-                resolution, grid.dims().x, grid.dims().y, grid.dims().z, wmGm, m.triangleCount(),
-                m.positionsMm.size(), ds1.wallMs, ds1.cpuMs, n, ds.wallMs, ds.cpuMs, mc1.wallMs,
-                mc1.cpuMs, n, mc.wallMs, mc.cpuMs);
+    EXPECT_EQ(openOrMisorientedEdges(m, glm::vec3(grid.dims() - 1) * glm::vec3(grid.spacingMm())),
+              0);
+    std::printf(
+        "ch2 picker path: resolution %d -> %dx%dx%d box grid, iso %.0f: %zu triangles, "
+        "%zu vertices\n  downsample     1 thread %6.2f ms wall %6.2f ms cpu | %d threads "
+        "%6.2f ms wall %6.2f ms cpu\n  marching cubes 1 thread %6.2f ms wall %6.2f ms cpu | "
+        "%d threads %6.2f ms wall %6.2f ms cpu\n",
+        resolution, grid.dims().x, grid.dims().y, grid.dims().z, wmGm, m.triangleCount(),
+        m.positionsMm.size(), ds1.wallMs, ds1.cpuMs, n, ds.wallMs, ds.cpuMs, mc1.wallMs, mc1.cpuMs,
+        n, mc.wallMs, mc.cpuMs);
   }
   const Sampler sampler(ch2, 0);
   for (int size : {64, 128}) {
@@ -452,9 +460,10 @@ TEST(Isosurface, Ch2TimingReport) {
       const Timing mc1 = median(15, [&] { m1 = marchingCubes(cube, iso, 1); });
       const Timing mc = median(15, [&] { m = marchingCubes(cube, iso, 0); });
       EXPECT_TRUE(identical(m1, m));
-      std::printf("ch2 trilinear %d^3, iso %.0f: %zu triangles\n  marching cubes 1 thread %6.2f ms "
-                  "wall %6.2f ms cpu | %d threads %6.2f ms wall %6.2f ms cpu\n",
-                  size, iso, m.triangleCount(), mc1.wallMs, mc1.cpuMs, n, mc.wallMs, mc.cpuMs);
+      std::printf(
+          "ch2 trilinear %d^3, iso %.0f: %zu triangles\n  marching cubes 1 thread %6.2f ms "
+          "wall %6.2f ms cpu | %d threads %6.2f ms wall %6.2f ms cpu\n",
+          size, iso, m.triangleCount(), mc1.wallMs, mc1.cpuMs, n, mc.wallMs, mc.cpuMs);
     }
   }
 }

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
 #include "engine/slice.h"
 
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
 #include <memory>
 #include <vector>
-
-#include <gtest/gtest.h>
 
 namespace seed {
 namespace {
@@ -21,7 +21,8 @@ VolumeGeometry box(glm::ivec3 dims, glm::dvec3 spacing) {
 std::vector<glm::vec3> boxCorners(const ViewGeometry& v) {
   std::vector<glm::vec3> c;
   for (int n = 0; n < 8; ++n)
-    c.emplace_back((n & 1) ? v.boxMaxMm().x : v.boxMinMm().x, (n & 2) ? v.boxMaxMm().y : v.boxMinMm().y,
+    c.emplace_back((n & 1) ? v.boxMaxMm().x : v.boxMinMm().x,
+                   (n & 2) ? v.boxMaxMm().y : v.boxMinMm().y,
                    (n & 4) ? v.boxMaxMm().z : v.boxMinMm().z);
   return c;
 }
