@@ -27,7 +27,8 @@ struct SliceGeometry {
 SliceGeometry sliceGeometry(const ViewGeometry& view, const SlicePlane& plane);
 
 // A width x height grey image of the data on the plane (values over the volume's range, 0..1),
-// NaN-free; texels outside the volume box are 0 with alpha 0 (vec2: value, inside).
+// NaN-free; texels outside the volume box are 0 with alpha 0 (vec2: value, inside). Row 0 is
+// the top (t = 0); texel (x, y) is sampled at st = ((x + 0.5) / width, (y + 0.5) / height).
 std::vector<glm::vec2> sampleSlice(const Sampler& sampler, const SliceGeometry& slice, int width,
                                    int height);
 
