@@ -281,7 +281,12 @@ void Workbench::run() {
     }
     if (recomposite) compositeAll(good);
 
+    // Only the last of consecutive scrubs matters (each may re-apply many voxels).
+    for (size_t i = 0; i + 1 < commands.size(); ++i)
+      if (commands[i].command == GrowCommand::Scrub && commands[i + 1].command == GrowCommand::Scrub)
+        commands[i].command = GrowCommand::None;
     for (const GrowRequest& g : commands) {
+      if (g.command == GrowCommand::None) continue;
       if (g.command == GrowCommand::Reset) {
         growing_ = false;
         growth_.reset();
