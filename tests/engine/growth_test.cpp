@@ -164,16 +164,22 @@ TEST(Growth, PositionOnlyGrowsByNondecreasingDistanceInMm) {
 
 // Each popped voxel is the best (priority, then smaller index) of the brute-force frontier:
 // eligible voxels adjacent to the grown set and not grown yet.
-TEST(Growth, EachStepPopsTheBestFrontierVoxel) {
+// Quantized values make many equal priorities: the tie-break (smaller index first) is exercised.
+void checkPopsBestFrontierVoxel(bool quantized) {
   const glm::ivec3 d{11, 10, 9};
   auto vol = randomVolume(d, 7);
+  if (quantized) {
+    std::vector<float> q(size_t(vol->geometry().voxelCount()));
+    for (size_t i = 0; i < q.size(); ++i) q[i] = std::round(float(vol->at(int64_t(i))) * 2) / 2;
+    vol = floatVolume(d, q);
+  }
   Sampler s(vol, 1);
   GrowthSettings gs;
   gs.seedVoxel = {5, 5, 4};
-  gs.weights = {2, 1, 1, 0};
+  gs.weights = quantized ? PriorityWeights{1, 0, 0, 0} : PriorityWeights{2, 1, 1, 0};
   gs.material = {MaterialSource::ValueRange, 0.4f, 0.8f, 0.2f, {}};
   gs.positionFalloffMm = 8;
-  gs.eligibility = 0.3f;
+  gs.eligibility = quantized ? 0.0f : 0.3f;
   Growth g = mustCreate(s, nullptr, gs);
   PriorityFunction f(s, nullptr, gs.weights, gs.material, gs.seedVoxel, gs.positionFalloffMm);
   const int64_t n = vol->geometry().voxelCount();
@@ -210,6 +216,9 @@ TEST(Growth, EachStepPopsTheBestFrontierVoxel) {
   EXPECT_GT(steps, 50);
   EXPECT_EQ(g.stop(), GrowthStop::Exhausted);
 }
+
+TEST(Growth, EachStepPopsTheBestFrontierVoxel) { checkPopsBestFrontierVoxel(false); }
+TEST(Growth, EqualPrioritiesPopSmallerIndexFirst) { checkPopsBestFrontierVoxel(true); }
 
 GrowthSettings mixedSettings(glm::ivec3 seedVoxel) {
   GrowthSettings gs;
@@ -328,6 +337,23 @@ TEST(Growth, SeedsOnCornersAndBordersGrowEverything) {
   Sampler sp(plane, 1);
   Growth gp = mustCreate(sp, nullptr, rangeSettings({8, 0, 5}, 0, 10));
   EXPECT_EQ(gp.advance(100).size(), 54u);
+}
+
+// A star: one-voxel-wide rays from the centre along all 26 directions, reaching the border.
+// Each ray is connected only through its own offset, so a missing offset loses a ray.
+TEST(Growth, FollowsAllTwentySixNeighbourDirections) {
+  const glm::ivec3 d{9, 9, 9};
+  std::vector<float> v(729, 0.0f);
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int r = 0; r <= 4; ++r)
+          v[size_t((4 + r * dz) * 81 + (4 + r * dy) * 9 + 4 + r * dx)] = 1.0f;
+  auto vol = floatVolume(d, v);
+  Sampler s(vol, 1);
+  Growth g = mustCreate(s, nullptr, rangeSettings({4, 4, 4}, 0.5f, 1.5f));
+  g.advance(10000);
+  EXPECT_EQ(g.size(), 1 + 26 * 4);
 }
 
 TEST(Growth, SeedOutsideVolumeOrBadSettingsIsAnError) {
