@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: MIT
-add_executable(seedlings-cli cli_main.cpp cli_commands.cpp)
+file(GLOB seedlings_cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli_*.cpp)
+add_executable(seedlings-cli ${seedlings_cli_sources})
 target_link_libraries(seedlings-cli PRIVATE seedlings_engine CLI11::CLI11)
 
 # The seedlings workbench (GLFW + OpenGL 3.3 core + Dear ImGui).

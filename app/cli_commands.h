@@ -36,4 +36,29 @@ int runSession(const CommonOptions& options, const std::string& output);
 // Median timings over `repeats` runs (>= 1) of each measured step.
 int runBench(const CommonOptions& options, int repeats);
 
+// `grow`: the flags override the session's first seedling (strings as typed; parsed and
+// checked by runGrow, errors name the flag). Empty string = keep the session's value.
+struct GrowOptions {
+  std::string seed, weights, material, eligibility, range, maxVoxels;
+  int64_t steps = 0;   // voxels per seedling to grow; 0 = until every seedling stops
+  int64_t every = 0;   // voxels between recorded steps; 0 = about 100 records
+  std::string mask, video, frames, csv, truth;
+  bool mip = false;
+};
+int runGrow(const CommonOptions& options, const GrowOptions& grow);
+
+// `bench-grow`: growth with the image kept current at 30 frames/s, dirty vs full re-composite,
+// timeline jumps on a 20,000-voxel seedling. Medians over frames/jumps.
+int runBenchGrow(const CommonOptions& options, int frames, int jumps);
+
+// `tune`: a sweep of seedling settings over datasets with ground truth (engine/tuning.h).
+struct TuneOptions {
+  std::string spec;          // SPEC.json
+  std::string shard;         // "i/N", empty = all configurations
+  int jobs = 0;              // 0 = all cores
+  std::string output;        // DIR
+  std::vector<std::string> merge;  // shard result folders to merge instead of running
+};
+int runTune(const TuneOptions& options);
+
 }  // namespace seed::cli

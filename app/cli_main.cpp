@@ -64,6 +64,44 @@ int main(int argc, char** argv) {
   bench->add_option("--repeats", repeats, "timed re-composites per transfer function")
       ->check(CLI::Range(1, 1000));
 
+  CommonOptions growOpts, benchGrowOpts;
+  GrowOptions grow;
+  CLI::App* growCmd = app.add_subcommand(
+      "grow", "grow the session's seedlings with live incremental rendering; mask, video, frames, CSV");
+  addCommon(growCmd, growOpts, "SESSION", false);
+  growCmd->add_option("--seed", grow.seed, "first seedling's seed voxel")->type_name("I,J,K");
+  growCmd->add_option("--weights", grow.weights, "priority weights: classification, gradient, position[, vesselness]")
+      ->type_name("C,G,P[,V]");
+  growCmd->add_option("--material", grow.material, "material value range (classification term)")->type_name("LO,HI");
+  growCmd->add_option("--eligibility", grow.eligibility, "priority threshold for queueing, [0, 1]")->type_name("T");
+  growCmd->add_option("--range", grow.range, "hard value range a voxel must lie in")->type_name("LO,HI");
+  growCmd->add_option("--max-voxels", grow.maxVoxels, "voxel budget (0 = none)")->type_name("N");
+  growCmd->add_option("--steps", grow.steps, "voxels to grow per seedling (0 = until it stops)")->type_name("N");
+  growCmd->add_option("--every", grow.every, "voxels between recorded steps (0 = ~100 records)")->type_name("K");
+  growCmd->add_option("--mask", grow.mask, "write the grown set as a uint8 volume (.nii.gz, ...)");
+  growCmd->add_option("--video", grow.video, "write an MP4 (H.264) of the recorded steps");
+  growCmd->add_option("--frames", grow.frames, "write each recorded step as DIR/frame_NNNNNN.png");
+  growCmd->add_option("--csv", grow.csv, "a row per recorded step: timings, rays touched, Dice/precision/recall");
+  growCmd->add_option("--truth", grow.truth, "ground-truth mask (default: the phantom's own mask)");
+  growCmd->add_flag("--mip", grow.mip, "frames side by side with a MIP of the same view");
+
+  int benchFrames = 90, benchJumps = 50;
+  CLI::App* benchGrow = app.add_subcommand(
+      "bench-grow", "voxels/s with the image current at 30 frames/s, dirty vs full re-composite, jump times");
+  addCommon(benchGrow, benchGrowOpts, "SESSION", true);
+  benchGrow->add_option("--frames", benchFrames, "timed frames")->check(CLI::Range(1, 100000));
+  benchGrow->add_option("--jumps", benchJumps, "timed random jumps")->check(CLI::Range(1, 100000));
+
+  TuneOptions tune;
+  CLI::App* tuneCmd = app.add_subcommand(
+      "tune", "sweep seedling settings over datasets with ground truth; results.csv, best_session.json, plot");
+  tuneCmd->add_option("SPEC", tune.spec, "sweep specification .json")->required();
+  tuneCmd->add_option("--shard", tune.shard, "run every N-th configuration, starting at i")->type_name("i/N");
+  tuneCmd->add_option("--jobs", tune.jobs, "parallel configurations (0 = all cores)")->check(CLI::Range(0, 4096));
+  tuneCmd->add_option("-o,--output", tune.output, "output folder")->required();
+  tuneCmd->add_option("--merge", tune.merge, "merge these shard output folders instead of running")
+      ->expected(1, -1);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -77,6 +115,9 @@ int main(int argc, char** argv) {
     if (stats->parsed()) return runCacheStats(statsOpts);
     if (bench->parsed()) return runBench(benchOpts, repeats);
     if (sessionCmd->parsed()) return runSession(sessionOpts, sessionOut);
+    if (growCmd->parsed()) return runGrow(growOpts, grow);
+    if (benchGrow->parsed()) return runBenchGrow(benchGrowOpts, benchFrames, benchJumps);
+    if (tuneCmd->parsed()) return runTune(tune);
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "seedlings-cli: internal error: out of memory\n");
     return kExitInternal;

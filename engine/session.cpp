@@ -392,6 +392,91 @@ void readSeeds(Reader& r, const json& j, const std::string& p, std::vector<Seed>
   }
 }
 
+const char* materialSourceName(MaterialSource m) {
+  switch (m) {
+    case MaterialSource::ValueRange: return "valueRange";
+    case MaterialSource::OpacityMap: return "opacityMap";
+  }
+  return "?";
+}
+
+void readSeedling(Reader& r, const json& sj, const std::string& pi, Seedling& s) {
+  if (!r.object(sj, pi, {"growth", "matte"})) return;
+  if (const json* gj = Reader::find(sj, "growth")) {
+    const std::string pg = pi + "/growth";
+    GrowthSettings& g = s.growth;
+    if (!r.object(*gj, pg, {"seedVoxel", "weights", "material", "positionFalloffMm", "eligibility",
+                            "valueRange", "maxVoxels", "priorityFloor"}))
+      return;
+    r.numbers(*gj, pg, "seedVoxel", g.seedVoxel, atLeast(0));
+    if (const json* wj = Reader::find(*gj, "weights")) {
+      const std::string pw = pg + "/weights";
+      if (!r.object(*wj, pw, {"classification", "gradient", "position", "vesselness"})) return;
+      r.number(*wj, pw, "classification", g.weights.classification, atLeast(0));
+      r.number(*wj, pw, "gradient", g.weights.gradient, atLeast(0));
+      r.number(*wj, pw, "position", g.weights.position, atLeast(0));
+      r.number(*wj, pw, "vesselness", g.weights.vesselness, atLeast(0));
+      if (r.ok() && !(g.weights.sum() > 0)) r.fail(pw, "at least one weight must be > 0");
+    }
+    if (const json* mj = Reader::find(*gj, "material")) {
+      const std::string pm = pg + "/material";
+      TargetMaterial& m = g.material;
+      if (!r.object(*mj, pm, {"source", "lo", "hi", "softness", "opacityMap"})) return;
+      std::string source = materialSourceName(m.source);
+      r.string(*mj, pm, "source", source);
+      if (source == "valueRange") m.source = MaterialSource::ValueRange;
+      else if (source == "opacityMap") m.source = MaterialSource::OpacityMap;
+      else r.fail(pm + "/source", "must be \"valueRange\" or \"opacityMap\", got \"" + source + "\"");
+      r.number(*mj, pm, "lo", m.lo);
+      r.number(*mj, pm, "hi", m.hi);
+      if (r.ok() && m.hi < m.lo)
+        r.fail(pm + "/hi", "must be >= lo (" + fmtNumber(m.lo) + "), got " + fmtNumber(m.hi));
+      r.number(*mj, pm, "softness", m.softness, atLeast(0));
+      if (const json* oj = Reader::find(*mj, "opacityMap"))
+        readTransferFunction(r, *oj, pm + "/opacityMap", m.opacityMap);
+      if (r.ok() && m.source == MaterialSource::OpacityMap && m.opacityMap.opacity.empty())
+        r.fail(pm + "/opacityMap", "an opacityMap material needs opacity points");
+    }
+    r.number(*gj, pg, "positionFalloffMm", g.positionFalloffMm, greaterThan(0));
+    r.number(*gj, pg, "eligibility", g.eligibility, closed(0, 1));
+    if (const json* vj = Reader::find(*gj, "valueRange")) {
+      const std::string pv = pg + "/valueRange";
+      if (!r.object(*vj, pv, {"enabled", "lo", "hi"})) return;
+      r.boolean(*vj, pv, "enabled", g.useValueRange);
+      r.number(*vj, pv, "lo", g.rangeLo);
+      r.number(*vj, pv, "hi", g.rangeHi);
+      if (r.ok() && g.rangeHi < g.rangeLo)
+        r.fail(pv + "/hi", "must be >= lo (" + fmtNumber(g.rangeLo) + "), got " + fmtNumber(g.rangeHi));
+    }
+    uint64_t maxVoxels = uint64_t(g.maxVoxels);
+    r.unsignedInt(*gj, pg, "maxVoxels", maxVoxels);
+    if (r.ok() && maxVoxels > (uint64_t(1) << 32))
+      r.fail(pg + "/maxVoxels", "must be <= 4294967296, got " + std::to_string(maxVoxels));
+    g.maxVoxels = int64_t(maxVoxels);
+    r.number(*gj, pg, "priorityFloor", g.priorityFloor, closed(0, 1));
+  }
+  if (const json* mj = Reader::find(sj, "matte")) {
+    const std::string pm = pi + "/matte";
+    SeedlingMatte& m = s.matte;
+    if (!r.object(*mj, pm, {"mn", "mx", "radiusMm", "tint", "tintStrength", "enabled"})) return;
+    r.number(*mj, pm, "mn", m.mn, closed(0, 1));
+    r.number(*mj, pm, "mx", m.mx, closed(0, 1));
+    r.number(*mj, pm, "radiusMm", m.radiusMm, atLeast(0));
+    r.numbers(*mj, pm, "tint", m.tint, closed(0, 1));
+    r.number(*mj, pm, "tintStrength", m.tintStrength, closed(0, 1));
+    r.boolean(*mj, pm, "enabled", m.enabled);
+  }
+}
+
+void readSeedlings(Reader& r, const json& j, const std::string& p, std::vector<Seedling>& out) {
+  if (!r.array(j, p)) return;
+  for (size_t i = 0; i < j.size() && r.ok(); ++i) {
+    Seedling s;
+    readSeedling(r, j[i], p + "/" + std::to_string(i), s);
+    out.push_back(s);
+  }
+}
+
 void readDataset(Reader& r, const json& j, const std::string& p, DatasetSpec& d) {
   if (!r.object(j, p, {"source", "phantom", "raw"})) return;
   r.string(j, p, "source", d.source);
@@ -437,7 +522,8 @@ Result<Session> parseSession(const json& j, const std::string& file, bool requir
   Reader r(file);
   Session s;
   if (!r.object(j, "", {"dataset", "camera", "sampling", "shading", "transferFunctions",
-                        "activeTransferFunction", "seeds", "memoryBudgetBytes", "threads"}))
+                        "activeTransferFunction", "seeds", "seedlings", "seedlingCache",
+                        "memoryBudgetBytes", "threads"}))
     return r.error();
   if (const json* d = Reader::find(j, "dataset")) readDataset(r, *d, "/dataset", s.dataset);
   if (const json* c = Reader::find(j, "camera")) readCamera(r, *c, "/camera", s.camera);
@@ -455,6 +541,11 @@ Result<Session> parseSession(const json& j, const std::string& file, bool requir
   }
   r.string(j, "", "activeTransferFunction", s.activeTransferFunction);
   if (const json* seeds = Reader::find(j, "seeds")) readSeeds(r, *seeds, "/seeds", s.seeds);
+  if (const json* sl = Reader::find(j, "seedlings")) readSeedlings(r, *sl, "/seedlings", s.seedlings);
+  if (const json* sc = Reader::find(j, "seedlingCache")) {
+    if (r.object(*sc, "/seedlingCache", {"maxDistanceMm"}))
+      r.number(*sc, "/seedlingCache", "maxDistanceMm", s.seedlingMaxDistanceMm, Limits{0, 1e6, true, false});
+  }
   r.unsignedInt(j, "", "memoryBudgetBytes", s.memoryBudgetBytes, 1);
   r.integer(j, "", "threads", s.threads, closed(0, 4096));
   if (!r.ok()) return r.error();
@@ -573,6 +664,40 @@ void writePretty(const json& j, int indent, std::string& out) {
 
 // ---------------------------------------------------------------------------------------------
 
+nlohmann::json toJson(const Seedling& sl) {
+  const GrowthSettings& g = sl.growth;
+  const TargetMaterial& m = g.material;
+  json material = {{"source", materialSourceName(m.source)}, {"lo", num(m.lo)}, {"hi", num(m.hi)},
+                   {"softness", num(m.softness)}};
+  if (!(m.opacityMap == TransferFunction{})) material["opacityMap"] = tfJson(m.opacityMap);
+  const SeedlingMatte& mt = sl.matte;
+  return json(
+      {{"growth",
+        {{"seedVoxel", {g.seedVoxel.x, g.seedVoxel.y, g.seedVoxel.z}},
+         {"weights",
+          {{"classification", num(g.weights.classification)},
+           {"gradient", num(g.weights.gradient)},
+           {"position", num(g.weights.position)},
+           {"vesselness", num(g.weights.vesselness)}}},
+         {"material", material},
+         {"positionFalloffMm", num(g.positionFalloffMm)},
+         {"eligibility", num(g.eligibility)},
+         {"valueRange", {{"enabled", g.useValueRange}, {"lo", num(g.rangeLo)}, {"hi", num(g.rangeHi)}}},
+         {"maxVoxels", uint64_t(std::max<int64_t>(0, g.maxVoxels))},
+         {"priorityFloor", num(g.priorityFloor)}}},
+       {"matte",
+        {{"mn", num(mt.mn)}, {"mx", num(mt.mx)}, {"radiusMm", num(mt.radiusMm)}, {"tint", vec(mt.tint)},
+         {"tintStrength", num(mt.tintStrength)}, {"enabled", mt.enabled}}}});
+}
+
+Result<Seedling> seedlingFromJson(const nlohmann::json& j, const std::string& file, const std::string& pointer) {
+  Reader r(file);
+  Seedling s;
+  readSeedling(r, j, pointer, s);
+  if (!r.ok()) return r.error();
+  return s;
+}
+
 nlohmann::json toJson(const Session& s) {
   json j;
   j["dataset"] = datasetJson(s.dataset);
@@ -609,6 +734,12 @@ nlohmann::json toJson(const Session& s) {
     seeds.push_back({{"positionVoxel", vec(sd.positionVoxel)}, {"mn", num(sd.mn)}, {"mx", num(sd.mx)},
                      {"radiusMm", num(sd.radiusMm)}, {"enabled", sd.enabled}, {"cut", cutName(sd.cut)}});
   j["seeds"] = seeds;
+  json seedlings = json::array();
+  for (const Seedling& sl : s.seedlings) seedlings.push_back(toJson(sl));
+  // Absent means none / the default, which keeps files of sessions without seedlings unchanged.
+  if (!seedlings.empty()) j["seedlings"] = seedlings;
+  if (!seedlings.empty() || s.seedlingMaxDistanceMm != Session{}.seedlingMaxDistanceMm)
+    j["seedlingCache"] = {{"maxDistanceMm", num(s.seedlingMaxDistanceMm)}};
   j["memoryBudgetBytes"] = s.memoryBudgetBytes;
   j["threads"] = s.threads;
   return j;

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/camera.h"
+#include "engine/growth.h"
 #include "engine/matte.h"
 #include "engine/phantom.h"
 #include "engine/render_settings.h"
@@ -40,6 +41,11 @@ struct Session {
   std::map<std::string, TransferFunction> transferFunctions;  // by name; at least one
   std::string activeTransferFunction = "opaque";              // a key of transferFunctions
   std::vector<Seed> seeds;
+  // Grown seedlings, each with its own distance channel in the cache. JSON "seedlingCache":
+  // {"maxDistanceMm"} is that channel's quantization range (CacheChannels::maxDistanceMm): matte
+  // radii up to it need no cache rebuild.
+  std::vector<Seedling> seedlings;
+  float seedlingMaxDistanceMm = 12.0f;  // > 0
   uint64_t memoryBudgetBytes = 4ull << 30;  // volume and cache budgets
   int threads = 0;                          // 0 = all cores
   bool operator==(const Session&) const = default;
@@ -48,6 +54,10 @@ struct Session {
 };
 
 nlohmann::json toJson(const Session& session);
+// One seedling as in a session's "seedlings" array; `pointer` prefixes error fields.
+nlohmann::json toJson(const Seedling& seedling);
+Result<Seedling> seedlingFromJson(const nlohmann::json& j, const std::string& file = "",
+                                  const std::string& pointer = "");
 // `file` only labels errors. Missing fields take defaults; unknown fields are errors (typos).
 Result<Session> sessionFromJson(const nlohmann::json& j, const std::string& file = "");
 Result<Session> loadSession(const std::filesystem::path& file);

@@ -326,5 +326,118 @@ TEST(Session, OpenJsonFillsMissingTransferFunctionsFromPresets) {
   EXPECT_EQ(missing.error().file, (dir / "nope.json").string());
 }
 
+// Every seedling field away from its default, as a session file would hold it.
+Seedling everyFieldSeedling() {
+  Seedling sl;
+  GrowthSettings& g = sl.growth;
+  g.seedVoxel = {3, 4, 5};
+  g.weights = PriorityWeights{0.25f, 0.5f, 0.125f, 0.7f};
+  g.material.source = MaterialSource::OpacityMap;
+  g.material.lo = 100.5f;
+  g.material.hi = 900.25f;
+  g.material.softness = 0.1f;
+  g.material.opacityMap.opacity = {{0, 0}, {500, 0.3f}};
+  g.positionFalloffMm = 33.3f;
+  g.eligibility = 0.17f;
+  g.useValueRange = true;
+  g.rangeLo = 10;
+  g.rangeHi = 2000.5f;
+  g.maxVoxels = 123456;
+  g.priorityFloor = 0.05f;
+  sl.matte = SeedlingMatte{0.2f, 0.9f, 6.5f, glm::vec3(0.1f, 0.2f, 0.3f), 0.4f, false};
+  return sl;
+}
+
+TEST(Session, SeedlingsRoundTripExactly) {
+  Session s;
+  s.transferFunctions["opaque"].opacity = {{0, 0}, {1, 1}};
+  s.seedlings = {everyFieldSeedling(), Seedling{}};
+  s.seedlingMaxDistanceMm = 7.5f;
+  const json j = toJson(s);
+  Result<Session> back = sessionFromJson(json::parse(j.dump(2)), "s.json");
+  ASSERT_TRUE(back.ok()) << back.error().message();
+  EXPECT_TRUE(*back == s);
+  EXPECT_EQ(back->seedlings[0], s.seedlings[0]);
+  EXPECT_EQ(back->seedlingMaxDistanceMm, 7.5f);
+  EXPECT_EQ(toJson(*back), j);
+  // The fixture differs from the defaults in every section.
+  const Seedling d;
+  const Seedling& e = s.seedlings[0];
+  EXPECT_NE(e.growth.seedVoxel, d.growth.seedVoxel);
+  EXPECT_NE(e.growth.weights, d.growth.weights);
+  EXPECT_NE(e.growth.material, d.growth.material);
+  EXPECT_NE(e.matte, d.matte);
+  EXPECT_EQ(j["seedlings"][0]["growth"]["material"]["source"], "opacityMap");
+  EXPECT_EQ(j["seedlings"][0]["growth"]["eligibility"].dump(), "0.17");
+  EXPECT_EQ(j["seedlingCache"]["maxDistanceMm"], 7.5);
+  // One seedling alone round-trips too.
+  Result<Seedling> one = seedlingFromJson(toJson(e));
+  ASSERT_TRUE(one.ok()) << one.error().message();
+  EXPECT_EQ(*one, e);
+}
+
+TEST(Session, SessionsWithoutSeedlingsOmitThem) {
+  Session s;
+  s.transferFunctions["opaque"].opacity = {{0, 0}, {1, 1}};
+  const json j = toJson(s);
+  EXPECT_FALSE(j.contains("seedlings"));
+  EXPECT_FALSE(j.contains("seedlingCache"));
+  Result<Session> back = sessionFromJson(j);
+  ASSERT_TRUE(back.ok());
+  EXPECT_TRUE(back->seedlings.empty());
+  EXPECT_EQ(back->seedlingMaxDistanceMm, Session{}.seedlingMaxDistanceMm);
+}
+
+TEST(Session, BadSeedlingFieldsNameTheirJsonPointer) {
+  Session s;
+  s.transferFunctions["opaque"].opacity = {{0, 0}, {1, 1}};
+  s.seedlings = {Seedling{}, Seedling{}};
+  const json good = toJson(s);
+  struct Case {
+    const char* pointer;
+    json value;
+    const char* field;
+  };
+  const std::vector<Case> cases = {
+      {"/seedlings/1/growth/eligibility", 1.5, "/seedlings/1/growth/eligibility"},
+      {"/seedlings/0/growth/weights/gradient", -1, "/seedlings/0/growth/weights/gradient"},
+      {"/seedlings/0/growth/weights", json{{"classification", 0}}, "/seedlings/0/growth/weights"},
+      {"/seedlings/0/growth/seedVoxel", json::array({1, 2}), "/seedlings/0/growth/seedVoxel"},
+      {"/seedlings/0/growth/seedVoxel/1", -3, "/seedlings/0/growth/seedVoxel/1"},
+      {"/seedlings/0/growth/material/source", "blob", "/seedlings/0/growth/material/source"},
+      {"/seedlings/0/growth/material/hi", -5, "/seedlings/0/growth/material/hi"},
+      {"/seedlings/0/growth/material/source", "opacityMap", "/seedlings/0/growth/material/opacityMap"},
+      {"/seedlings/0/growth/valueRange/hi", -1, "/seedlings/0/growth/valueRange/hi"},
+      {"/seedlings/0/growth/maxVoxels", -1, "/seedlings/0/growth/maxVoxels"},
+      {"/seedlings/0/growth/positionFalloffMm", 0, "/seedlings/0/growth/positionFalloffMm"},
+      {"/seedlings/0/growth/colour", 1, "/seedlings/0/growth/colour"},
+      {"/seedlings/1/matte/tint/2", 2, "/seedlings/1/matte/tint/2"},
+      {"/seedlings/1/matte/mn", "a", "/seedlings/1/matte/mn"},
+      {"/seedlings/1", 3, "/seedlings/1"},
+      {"/seedlings", json::object(), "/seedlings"},
+      {"/seedlingCache/maxDistanceMm", 0, "/seedlingCache/maxDistanceMm"},
+      {"/seedlingCache/radius", 1, "/seedlingCache/radius"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.pointer);
+    json j = good;
+    j[json::json_pointer(c.pointer)] = c.value;
+    Result<Session> r = sessionFromJson(j, "s.json");
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().file, "s.json");
+    EXPECT_EQ(r.error().field, c.field) << r.error().message();
+  }
+}
+
+TEST(Session, PhantomAssetHasARootSeedling) {
+  const fs::path file = fs::path(SEEDLINGS_SOURCE_DIR) / "assets" / "sessions" / "phantom.json";
+  Result<Session> s = loadSession(file);
+  ASSERT_TRUE(s.ok()) << s.error().message();
+  ASSERT_EQ(s->seedlings.size(), 1u);
+  const VesselPhantom p = makeVesselPhantom(s->dataset.phantom);
+  EXPECT_EQ(glm::vec3(s->seedlings[0].growth.seedVoxel), p.rootVoxel);
+  EXPECT_GT(s->seedlings[0].growth.weights.vesselness, 0.0f);
+}
+
 }  // namespace
 }  // namespace seed

@@ -1,0 +1,540 @@
+// SPDX-License-Identifier: MIT
+// seedlings-cli grow and bench-grow: seedlings grown with the image kept current through the
+// incremental path Growth::advance -> GrowthPlayer::seek -> DirtyRays -> Compositor::compositeRays.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <optional>
+#include <random>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "app/cli_commands.h"
+#include "engine/compositor.h"
+#include "engine/growth.h"
+#include "engine/growth_player.h"
+#include "engine/image.h"
+#include "engine/metrics.h"
+#include "engine/parallel.h"
+#include "engine/phantom.h"
+#include "engine/priority.h"
+#include "engine/progress_bar.h"
+#include "engine/sample_cache.h"
+#include "engine/sampler.h"
+#include "engine/session.h"
+#include "engine/video_writer.h"
+#include "engine/volume_io.h"
+
+namespace seed::cli {
+namespace {
+
+using json = nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+int fail(const Error& e) {
+  std::fprintf(stderr, "%s\n", e.message().c_str());
+  return kExitBadInput;
+}
+
+double msSince(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// "a,b,c" -> exactly `lo..hi` numbers.
+Result<std::vector<double>> parseList(const std::string& flag, const std::string& text, size_t lo, size_t hi) {
+  std::vector<double> out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    char* end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    if (item.empty() || end != item.c_str() + item.size() || !std::isfinite(v))
+      return Error{flag, text, "\"" + item + "\" is not a number"};
+    out.push_back(v);
+  }
+  if (out.size() < lo || out.size() > hi)
+    return Error{flag, text,
+                 lo == hi ? "expected " + std::to_string(lo) + " comma-separated numbers"
+                          : "expected " + std::to_string(lo) + " to " + std::to_string(hi) + " comma-separated numbers"};
+  return out;
+}
+
+// The seedling grown when a session has none: from the phantom's root vessel, or the volume's
+// centre with the active opacity map as the material.
+Seedling defaultSeedling(const Session& s, const Volume& v, const VesselPhantom* phantom) {
+  Seedling sl;
+  if (phantom) {
+    sl.growth.seedVoxel = glm::ivec3(glm::round(phantom->rootVoxel));
+    sl.growth.weights = PriorityWeights{0.5f, 0, 0, 0.5f};
+    sl.growth.material = TargetMaterial{MaterialSource::ValueRange, 600, 2000, 200, {}};
+    sl.growth.eligibility = 0.3f;
+  } else {
+    sl.growth.seedVoxel = v.dims() / 2;
+    sl.growth.material.source = MaterialSource::OpacityMap;
+    sl.growth.material.opacityMap = s.activeTf();
+    sl.growth.eligibility = 0.5f;
+  }
+  sl.matte.tintStrength = 0.6f;
+  return sl;
+}
+
+Status applyGrowFlags(const GrowOptions& g, GrowthSettings& s) {
+  if (!g.seed.empty()) {
+    auto v = parseList("--seed", g.seed, 3, 3);
+    if (!v) return v.error();
+    for (double x : *v)
+      if (x != std::floor(x) || x < 0) return Error{"--seed", g.seed, "voxel indices are integers >= 0"};
+    s.seedVoxel = glm::ivec3(int((*v)[0]), int((*v)[1]), int((*v)[2]));
+  }
+  if (!g.weights.empty()) {
+    auto v = parseList("--weights", g.weights, 3, 4);
+    if (!v) return v.error();
+    PriorityWeights w{float((*v)[0]), float((*v)[1]), float((*v)[2]), v->size() > 3 ? float((*v)[3]) : 0.0f};
+    if (w.classification < 0 || w.gradient < 0 || w.position < 0 || w.vesselness < 0 || !(w.sum() > 0))
+      return Error{"--weights", g.weights, "weights must be >= 0 with a positive sum"};
+    s.weights = w;
+  }
+  if (!g.material.empty()) {
+    auto v = parseList("--material", g.material, 2, 2);
+    if (!v) return v.error();
+    if ((*v)[1] < (*v)[0]) return Error{"--material", g.material, "needs LO <= HI"};
+    s.material.source = MaterialSource::ValueRange;
+    s.material.lo = float((*v)[0]);
+    s.material.hi = float((*v)[1]);
+  }
+  if (!g.eligibility.empty()) {
+    auto v = parseList("--eligibility", g.eligibility, 1, 1);
+    if (!v) return v.error();
+    if ((*v)[0] < 0 || (*v)[0] > 1) return Error{"--eligibility", g.eligibility, "must be in [0, 1]"};
+    s.eligibility = float((*v)[0]);
+  }
+  if (!g.range.empty()) {
+    auto v = parseList("--range", g.range, 2, 2);
+    if (!v) return v.error();
+    if ((*v)[1] < (*v)[0]) return Error{"--range", g.range, "needs LO <= HI"};
+    s.useValueRange = true;
+    s.rangeLo = float((*v)[0]);
+    s.rangeHi = float((*v)[1]);
+  }
+  if (!g.maxVoxels.empty()) {
+    auto v = parseList("--max-voxels", g.maxVoxels, 1, 1);
+    if (!v) return v.error();
+    if ((*v)[0] < 0 || (*v)[0] != std::floor((*v)[0])) return Error{"--max-voxels", g.maxVoxels, "must be an integer >= 0"};
+    s.maxVoxels = int64_t((*v)[0]);
+  }
+  return okStatus();
+}
+
+// Everything a growing, rendered seedling needs. Members borrowed by Growth stay at fixed
+// addresses (unique_ptr), so the rig itself may move.
+struct Rig {
+  std::shared_ptr<const Volume> volume;
+  std::unique_ptr<Sampler> sampler;
+  std::unique_ptr<PriorityField> vesselness;  // only if some seedling weights it
+  std::vector<Growth> growths;
+  std::vector<GrowthPlayer> players;
+  std::optional<SampleCache> cache;
+  MapSettings maps;
+  double vesselnessMs = 0, cacheMs = 0;
+};
+
+Result<Rig> makeRig(const LoadedSession& ls, const std::vector<Seedling>& seedlings) {
+  const Session& s = ls.session;
+  Rig rig;
+  rig.volume = ls.volume;
+  rig.sampler = std::make_unique<Sampler>(ls.volume, s.threads);
+  const bool needVesselness = std::any_of(seedlings.begin(), seedlings.end(),
+                                          [](const Seedling& x) { return x.growth.weights.vesselness > 0; });
+  if (needVesselness) {
+    const auto start = Clock::now();
+    runWithProgressBar("vesselness", [&](Progress* p) {
+      VesselnessParams params;
+      params.threads = s.threads;
+      rig.vesselness = std::make_unique<PriorityField>(computeVesselness(*rig.sampler, params, p));
+    });
+    rig.vesselnessMs = msSince(start);
+  }
+  for (size_t i = 0; i < seedlings.size(); ++i) {
+    Result<Growth> g = Growth::create(*rig.sampler, rig.vesselness.get(), seedlings[i].growth);
+    if (!g) {
+      Error e = g.error();
+      e.file = ls.sessionFile.empty() ? s.dataset.source : ls.sessionFile.string();
+      e.field = "/seedlings/" + std::to_string(i) + "/growth" + (e.field.empty() ? "" : "/" + e.field);
+      return e;
+    }
+    rig.growths.push_back(std::move(g).value());
+    rig.players.emplace_back(int(i));
+    rig.maps.seedlings.push_back(seedlings[i].matte);
+  }
+  rig.maps.transfer = s.activeTf();
+  rig.maps.seeds = s.seeds;
+  CacheChannels channels;
+  channels.gradientMagnitude = s.activeTf().usesGradient();
+  channels.seedlings = int(seedlings.size());
+  channels.maxDistanceMm = s.seedlingMaxDistanceMm;
+  const ViewGeometry view(s.camera, ls.volume->geometry());
+  CacheBuildOptions options;
+  options.memoryBudgetBytes = s.memoryBudgetBytes;
+  options.threads = s.threads;
+  const auto start = Clock::now();
+  std::optional<Result<SampleCache>> cache;
+  runWithProgressBar("cache", [&](Progress* p) {
+    options.progress = p;
+    cache.emplace(SampleCache::build(*rig.sampler, view, s.sampling, s.shading, channels, options));
+  });
+  if (!*cache) return cache->error();
+  rig.cache.emplace(std::move(*cache).value());
+  rig.cacheMs = msSince(start);
+  return rig;
+}
+
+// Sorted union of ray lists.
+void mergeRays(std::vector<uint32_t>& into, const std::vector<uint32_t>& more) {
+  if (more.empty()) return;
+  if (into.empty()) {
+    into = more;
+    return;
+  }
+  std::vector<uint32_t> out;
+  out.reserve(into.size() + more.size());
+  std::set_union(into.begin(), into.end(), more.begin(), more.end(), std::back_inserter(out));
+  into.swap(out);
+}
+
+Result<std::vector<uint8_t>> readTruth(const std::string& path, const Volume& volume) {
+  Result<Volume> t = readVolume(path);
+  if (!t) return t.error();
+  if (t->dims() != volume.dims())
+    return Error{path, "dims", "mask grid differs from the volume's (" + std::to_string(t->dims().x) + "x" +
+                                   std::to_string(t->dims().y) + "x" + std::to_string(t->dims().z) + ")"};
+  std::vector<uint8_t> mask(size_t(t->geometry().voxelCount()));
+  for (size_t i = 0; i < mask.size(); ++i) mask[i] = t->at(int64_t(i)) > 0.5 ? 1 : 0;
+  return mask;
+}
+
+std::string frameName(int64_t frame) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "frame_%06lld.png", static_cast<long long>(frame));
+  return buf;
+}
+
+}  // namespace
+
+int runGrow(const CommonOptions& o, const GrowOptions& g) {
+  Result<LoadedSession> ls = openSessionOrVolume(o.input, o.sets);
+  if (!ls) return fail(ls.error());
+  const Session& s = ls->session;
+  const bool isPhantom = s.dataset.source == "phantom";
+  std::optional<VesselPhantom> phantom;
+  if (isPhantom) phantom.emplace(makeVesselPhantom(s.dataset.phantom));
+
+  std::vector<Seedling> seedlings = s.seedlings;
+  if (seedlings.empty()) seedlings.push_back(defaultSeedling(s, *ls->volume, phantom ? &*phantom : nullptr));
+  if (Status st = applyGrowFlags(g, seedlings[0].growth); !st) return fail(st.error());
+  if (g.steps < 0 || g.every < 0) return fail(Error{"--steps/--every", "", "must be >= 0"});
+
+  std::optional<std::vector<uint8_t>> truth;
+  if (!g.truth.empty()) {
+    auto t = readTruth(g.truth, *ls->volume);
+    if (!t) return fail(t.error());
+    truth = std::move(t).value();
+  } else if (phantom) {
+    truth = phantom->mask;
+  }
+
+  Result<Rig> rigResult = makeRig(*ls, seedlings);
+  if (!rigResult) return fail(rigResult.error());
+  Rig& rig = *rigResult;
+  SampleCache& cache = *rig.cache;
+  const Compositor compositor(cache, s.shading, rig.maps);
+  Image image, mip;
+  compositor.compositeAll(image, s.threads);
+  if (g.mip) Compositor(cache, s.shading, rig.maps, RenderMode::Mip).compositeAll(mip, s.threads);
+  auto frameImage = [&]() { return g.mip ? hconcat(image, mip) : image; };
+
+  // Total voxels per seedling and the record interval.
+  int64_t total = g.steps;
+  const int64_t budget0 = total > 0 ? total : seedlings[0].growth.maxVoxels;
+  const int64_t every = g.every > 0 ? g.every : std::max<int64_t>(1, (budget0 > 0 ? budget0 : 20000) / 100);
+
+  std::optional<VideoWriter> video;
+  if (!g.video.empty()) {
+    const Image first = frameImage();
+    auto v = VideoWriter::open(g.video, first.width, first.height, 30.0);
+    if (!v) return fail(v.error());
+    video.emplace(std::move(v).value());
+    if (video->codec() != "h264")
+      std::fprintf(stderr, "grow: no H.264 encoder in OpenCV's FFmpeg backend; writing %s (mp4v)\n",
+                   video->codec().c_str());
+  }
+  if (!g.frames.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(g.frames, ec);
+    if (ec) return fail(Error{g.frames, "", "cannot create folder: " + ec.message()});
+  }
+  std::ofstream csv;
+  if (!g.csv.empty()) {
+    csv.open(g.csv, std::ios::trunc);
+    if (!csv) return fail(Error{g.csv, "", "cannot write"});
+    csv << "step,voxels,queue_size,priority,grow_ms,distance_ms,composite_ms,rays_touched,dice,precision,recall\n";
+  }
+
+  // The union of all seedlings (label = first seedling that grew the voxel, 1-based).
+  const int64_t voxelCount = ls->volume->geometry().voxelCount();
+  std::vector<uint8_t> labels(size_t(voxelCount), 0);
+  std::optional<IncrementalOverlap> overlap;
+  if (truth) overlap.emplace(*truth);
+  int64_t unionVoxels = 0;
+  std::vector<int64_t> seen(rig.growths.size(), 0);
+
+  int64_t step = 0, frames = 0;
+  Status status = okStatus();
+  auto record = [&](double growMs, double distMs, double compMs, int64_t rays) {
+    int64_t queue = 0;
+    for (const Growth& gr : rig.growths) queue += gr.queueSize();
+    const Growth& first = rig.growths[0];
+    const double priority = first.size() > 0 ? first.voxelAt(first.size() - 1).priority : 0.0;
+    if (csv.is_open()) {
+      char buf[256];
+      std::snprintf(buf, sizeof buf, "%lld,%lld,%lld,%.6g,%.4f,%.4f,%.4f,%lld,", static_cast<long long>(step),
+                    static_cast<long long>(unionVoxels), static_cast<long long>(queue), priority, growMs, distMs,
+                    compMs, static_cast<long long>(rays));
+      csv << buf;
+      if (overlap) {
+        const OverlapScores sc = overlap->scores();
+        std::snprintf(buf, sizeof buf, "%.6f,%.6f,%.6f", sc.dice, sc.precision, sc.recall);
+        csv << buf;
+      } else {
+        csv << ",,";
+      }
+      csv << "\n";
+    }
+    if (video || !g.frames.empty()) {
+      const Image frame = frameImage();
+      if (video && status) status = video->write(frame);
+      if (!g.frames.empty() && status) status = writePng(frame, std::filesystem::path(g.frames) / frameName(frames));
+    }
+    ++frames;
+  };
+
+  auto finished = [&] {
+    bool all = true;
+    for (const Growth& gr : rig.growths) all = all && gr.finished();
+    return all || (total > 0 && step >= total);
+  };
+  runWithProgressBar("grow", [&](Progress* progress) {
+    record(0, 0, 0, 0);
+    while (status && !finished() && !cancelled(progress)) {
+      const int64_t target = total > 0 ? std::min(total, step + every) : step + every;
+      auto t0 = Clock::now();
+      int64_t added = 0;
+      for (Growth& gr : rig.growths) added += int64_t(gr.advance(std::max<int64_t>(0, target - gr.size())).size());
+      const double growMs = msSince(t0);
+      if (added == 0) break;  // every seedling is behind its stop condition
+      t0 = Clock::now();
+      std::vector<uint32_t> rays;
+      for (size_t i = 0; i < rig.growths.size(); ++i) {
+        const Growth& gr = rig.growths[i];
+        DirtyRays d = rig.players[i].seek(cache, gr.timeline(), gr, gr.size(), s.threads);
+        mergeRays(rays, d.rays);
+      }
+      const double distMs = msSince(t0);
+      t0 = Clock::now();
+      compositor.compositeRays(rays, image, s.threads);
+      const double compMs = msSince(t0);
+      for (size_t i = 0; i < rig.growths.size(); ++i) {
+        const Growth& gr = rig.growths[i];
+        for (int64_t k = seen[i]; k < gr.size(); ++k) {
+          const uint32_t idx = gr.voxelAt(k).index;
+          if (labels[idx]) continue;
+          labels[idx] = uint8_t(std::min<size_t>(255, i + 1));
+          ++unionVoxels;
+          if (overlap) overlap->add(idx);
+        }
+        seen[i] = gr.size();
+      }
+      step = target;
+      record(growMs, distMs, compMs, int64_t(rays.size()));
+      const int64_t budget = total > 0 ? total : seedlings[0].growth.maxVoxels;
+      reportProgress(progress, budget > 0 ? double(rig.growths[0].size()) / double(budget) : 0.0);
+    }
+  });
+  if (!status) return fail(status.error());
+  if (video) {
+    if (Status st = video->finish(); !st) return fail(st.error());
+  }
+  if (csv.is_open()) {
+    csv.close();
+    if (!csv) return fail(Error{g.csv, "", "write failed"});
+  }
+  if (!g.mask.empty()) {
+    VolumeGeometry geom = ls->volume->geometry();
+    Volume maskVolume(geom, ScalarType::U8, labels, "seedling-mask");
+    if (Status st = writeVolume(maskVolume, g.mask); !st) return fail(st.error());
+  }
+  const Growth& first = rig.growths[0];
+  std::printf("grew %lld voxels (%zu seedling%s) in %lld recorded steps; first seedling stopped: %s\n",
+              static_cast<long long>(unionVoxels), rig.growths.size(), rig.growths.size() == 1 ? "" : "s",
+              static_cast<long long>(frames), growthStopName(first.stop()));
+  if (overlap) {
+    const OverlapScores sc = overlap->scores();
+    std::printf("vs truth: dice %.4f, precision %.4f, recall %.4f (%lld truth voxels)\n", sc.dice, sc.precision,
+                sc.recall, static_cast<long long>(sc.truth));
+  }
+  if (video) std::printf("video: %s, %lld frames, %s\n", g.video.c_str(), static_cast<long long>(video->frames()),
+                         video->codec().c_str());
+  return kExitOk;
+}
+
+int runBenchGrow(const CommonOptions& o, int frameCount, int jumpCount) {
+  Result<LoadedSession> ls = openSessionOrVolume(o.input, o.sets);
+  if (!ls) return fail(ls.error());
+  const Session& s = ls->session;
+  std::optional<VesselPhantom> phantom;
+  if (s.dataset.source == "phantom") phantom.emplace(makeVesselPhantom(s.dataset.phantom));
+  std::vector<Seedling> seedlings = s.seedlings;
+  if (seedlings.empty()) seedlings.push_back(defaultSeedling(s, *ls->volume, phantom ? &*phantom : nullptr));
+  seedlings.resize(1);
+  seedlings[0].growth.maxVoxels = 0;
+
+  Result<Rig> rigResult = makeRig(*ls, seedlings);
+  if (!rigResult) return fail(rigResult.error());
+  Rig& rig = *rigResult;
+  SampleCache& cache = *rig.cache;
+  const Compositor compositor(cache, s.shading, rig.maps);
+  Image image, full;
+  compositor.compositeAll(image, s.threads);
+  compositor.compositeAll(full, s.threads);
+
+  // Frames of a 1/30 s budget: the batch adapts so grow + distances + dirty composite fill it.
+  constexpr double kFrameMs = 1000.0 / 30.0;
+  Growth& growth = rig.growths[0];
+  GrowthPlayer& player = rig.players[0];
+  int64_t batch = 64;
+  (void)kFrameMs;
+  struct Frame {
+    double growMs, distMs, compMs, fullMs;
+    int64_t voxels;
+  };
+  std::vector<Frame> timed;
+  for (int f = 0; f < frameCount + 5 && !growth.finished(); ++f) {
+    auto t0 = Clock::now();
+    const int64_t before = growth.size();
+    growth.advance(batch);
+    const double gMs = msSince(t0);
+    t0 = Clock::now();
+    DirtyRays d = player.seek(cache, growth.timeline(), growth, growth.size(), s.threads);
+    const double dMs = msSince(t0);
+    t0 = Clock::now();
+    compositor.compositeRays(d.rays, image, s.threads);
+    const double cMs = msSince(t0);
+    t0 = Clock::now();
+    compositor.compositeAll(full, s.threads);  // the same frame without the dirty list, not in the budget
+    const double aMs = msSince(t0);
+    timed.push_back({gMs, dMs, cMs, aMs, growth.size() - before});
+    const double frame = gMs + dMs + cMs;
+    const double factor = std::clamp(kFrameMs / std::max(frame, 1e-3), 0.5, 2.0);
+    batch = std::max<int64_t>(1, int64_t(double(batch) * factor));
+  }
+  // The first frames, while the batch adapts to the budget, are left out when there are enough.
+  const size_t skip = timed.size() >= 10 ? 5 : 0;
+  std::vector<double> compMs, fullMs, frameVoxelsPerS;
+  double growSum = 0, distSum = 0, frameSum = 0;
+  int64_t voxelSum = 0, framesRun = 0;
+  for (size_t f = skip; f < timed.size(); ++f) {
+    const Frame& t = timed[f];
+    const double frame = t.growMs + t.distMs + t.compMs;
+    growSum += t.growMs;
+    distSum += t.distMs;
+    frameSum += frame;
+    voxelSum += t.voxels;
+    compMs.push_back(t.compMs);
+    fullMs.push_back(t.fullMs);
+    frameVoxelsPerS.push_back(frame > 0 ? 1000.0 * double(t.voxels) / frame : 0.0);
+    ++framesRun;
+  }
+  const bool imageMatches = compareImages(image, full).maxAbs == 0.0;
+  const int64_t sustainedVoxels = growth.size();
+  const char* sustainedStop = growthStopName(growth.stop());
+
+  // Jumps on a 20,000-voxel seedling: the same settings if they reach it, else a position-only
+  // ball (every voxel eligible), which always does.
+  constexpr int64_t kJumpVoxels = 20000;
+  GrowthSettings js = seedlings[0].growth;
+  js.maxVoxels = kJumpVoxels;
+  std::string jumpSettings = "session seedling";
+  Result<Growth> jg = Growth::create(*rig.sampler, rig.vesselness.get(), js);
+  if (!jg) return fail(jg.error());
+  jg->advance(kJumpVoxels);
+  if (jg->size() < kJumpVoxels) {
+    js.weights = PriorityWeights{0, 0, 1, 0};
+    js.positionFalloffMm = 1e4f;
+    js.eligibility = 0;
+    js.useValueRange = false;
+    jumpSettings = "position-only ball";
+    jg = Growth::create(*rig.sampler, rig.vesselness.get(), js);
+    if (!jg) return fail(jg.error());
+    jg->advance(kJumpVoxels);
+  }
+  cache.clearDistances(0);
+  GrowthPlayer jumper(0);
+  jumper.seek(cache, jg->timeline(), *jg, jg->size(), s.threads);  // plays forward, checkpoints
+  std::mt19937_64 rng(20000);
+  std::uniform_int_distribution<int64_t> pick(0, jg->size());
+  std::vector<double> jumpMs, jumpCompMs;
+  for (int i = 0; i < jumpCount; ++i) {
+    const int64_t to = pick(rng);
+    auto t0 = Clock::now();
+    DirtyRays d = jumper.seek(cache, jg->timeline(), *jg, to, s.threads);
+    jumpMs.push_back(msSince(t0));
+    t0 = Clock::now();
+    compositor.compositeRays(d.rays, image, s.threads);
+    jumpCompMs.push_back(msSince(t0));
+  }
+
+  const double rec = median(compMs), fullMed = median(fullMs);
+  json j = {{"source", s.dataset.source},
+            {"width", s.camera.width},
+            {"height", s.camera.height},
+            {"threads", s.threads > 0 ? s.threads : defaultThreadCount()},
+            {"frames", framesRun},
+            {"frame_budget_ms", kFrameMs},
+            {"voxels_grown", voxelSum},
+            {"voxels_per_s", frameSum > 0 ? 1000.0 * double(voxelSum) / frameSum : 0.0},
+            {"voxels_per_s_median_frame", median(frameVoxelsPerS)},
+            {"grow_ns_per_voxel", voxelSum > 0 ? 1e6 * growSum / double(voxelSum) : 0.0},
+            {"distance_ns_per_voxel", voxelSum > 0 ? 1e6 * distSum / double(voxelSum) : 0.0},
+            {"recomposite_ms_per_frame", rec},
+            {"full_recomposite_ms", fullMed},
+            {"speedup_vs_full", rec > 0 ? fullMed / rec : 0.0},
+            {"dirty_equals_full_image", imageMatches},
+            {"seedling_voxels", sustainedVoxels},
+            {"seedling_stop", sustainedStop},
+            {"jump_voxels", jg->size()},
+            {"jump_settings", jumpSettings},
+            {"jumps", jumpCount},
+            {"jump_ms", median(jumpMs)},
+            {"jump_ms_max", jumpMs.empty() ? 0.0 : *std::max_element(jumpMs.begin(), jumpMs.end())},
+            {"jump_composite_ms", median(jumpCompMs)},
+            {"vesselness_ms", rig.vesselnessMs},
+            {"cache_build_ms", rig.cacheMs}};
+  if (o.json) {
+    std::printf("%s\n", j.dump(2).c_str());
+    return kExitOk;
+  }
+  for (const auto& [key, value] : j.items()) std::printf("%-28s %s\n", key.c_str(), value.dump().c_str());
+  return kExitOk;
+}
+
+}  // namespace seed::cli

@@ -1,0 +1,179 @@
+// SPDX-License-Identifier: MIT
+// seedlings-cli tune: run (a shard of) a sweep, or merge shard folders; then pick the best
+// configuration on the train datasets and report it, with held-out test Dice.
+#include <algorithm>
+#include <cstdio>
+#include <map>
+#include <optional>
+
+#include <nlohmann/json.hpp>
+
+#include "app/cli_commands.h"
+#include "engine/plot.h"
+#include "engine/progress_bar.h"
+#include "engine/session.h"
+#include "engine/tuning.h"
+
+namespace seed::cli {
+namespace {
+
+using json = nlohmann::json;
+
+int fail(const Error& e) {
+  std::fprintf(stderr, "%s\n", e.message().c_str());
+  return kExitBadInput;
+}
+
+Status parseShard(const std::string& text, int& shard, int& count) {
+  shard = 0;
+  count = 1;
+  if (text.empty()) return okStatus();
+  const size_t slash = text.find('/');
+  char* end = nullptr;
+  if (slash != std::string::npos) {
+    shard = int(std::strtol(text.c_str(), &end, 10));
+    const bool firstOk = end == text.c_str() + slash;
+    count = int(std::strtol(text.c_str() + slash + 1, &end, 10));
+    if (firstOk && *end == '\0' && count >= 1 && shard >= 0 && shard < count) return okStatus();
+  }
+  return Error{"--shard", text, "expected i/N with 0 <= i < N"};
+}
+
+std::string describe(const Seedling& s) {
+  const GrowthSettings& g = s.growth;
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "w=(%g,%g,%g,%g) m=[%g,%g]~%g e=%g", g.weights.classification, g.weights.gradient,
+                g.weights.position, g.weights.vesselness, g.material.lo, g.material.hi, g.material.softness,
+                g.eligibility);
+  return buf;
+}
+
+const TuneRow* findRow(const std::vector<TuneRow>& rows, int config, const std::string& dataset) {
+  for (const TuneRow& r : rows)
+    if (r.config == config && r.dataset == dataset) return &r;
+  return nullptr;
+}
+
+}  // namespace
+
+int runTune(const TuneOptions& o) {
+  Result<TuneSpec> specResult = loadTuneSpec(o.spec);
+  if (!specResult) return fail(specResult.error());
+  const TuneSpec& spec = *specResult;
+  const std::vector<Seedling> configs = tuneConfigurations(spec);
+  int shard = 0, shardCount = 1;
+  if (Status st = parseShard(o.shard, shard, shardCount); !st) return fail(st.error());
+
+  std::vector<TuneRow> rows;
+  if (!o.merge.empty()) {
+    for (const std::string& dir : o.merge) {
+      auto part = readTuneResults(dir, configs);
+      if (!part) return fail(part.error());
+      rows.insert(rows.end(), part->begin(), part->end());
+    }
+    std::map<std::string, size_t> order;
+    for (size_t i = 0; i < spec.datasets.size(); ++i) order[spec.datasets[i].name] = i;
+    std::stable_sort(rows.begin(), rows.end(), [&](const TuneRow& a, const TuneRow& b) {
+      return a.config != b.config ? a.config < b.config : order[a.dataset] < order[b.dataset];
+    });
+  } else {
+    const bool needVesselness = std::any_of(spec.weights.begin(), spec.weights.end(),
+                                            [](const PriorityWeights& w) { return w.vesselness > 0; });
+    std::vector<TuneData> data;
+    for (size_t i = 0; i < spec.datasets.size(); ++i) {
+      std::optional<Result<TuneData>> d;
+      runWithProgressBar("load " + spec.datasets[i].name,
+                         [&](Progress*) { d.emplace(loadTuneData(spec, i, needVesselness, o.jobs)); });
+      if (!*d) return fail(d->error());
+      data.push_back(std::move(*d).value());
+    }
+    runWithProgressBar("tune", [&](Progress* p) { rows = runTuning(spec, data, shard, shardCount, o.jobs, p); });
+  }
+  if (Status st = writeTuneResults(rows, o.output); !st) return fail(st.error());
+  const std::filesystem::path dir = o.output;
+
+  const TuneChoice best = chooseBest(rows);
+  if (best.config < 0) return fail(Error{o.spec, "", "no results"});
+  const std::vector<int> ranked = rankConfigurations(rows);
+
+  // The report dataset: the first test dataset, else the first one.
+  size_t reportIndex = 0;
+  for (size_t i = 0; i < spec.datasets.size(); ++i)
+    if (spec.datasets[i].test) {
+      reportIndex = i;
+      break;
+    }
+  const TuneDataset& report = spec.datasets[reportIndex];
+
+  // best_session.json: the template session (or the dataset's defaults) growing the best seedling.
+  Result<TuneData> reportData = loadTuneData(spec, reportIndex, false, o.jobs);
+  if (!reportData) return fail(reportData.error());
+  Session session;
+  if (!spec.session.empty()) {
+    std::filesystem::path tpl = spec.session;
+    if (tpl.is_relative()) tpl = spec.baseDir / tpl;
+    auto s = loadSession(tpl);
+    if (!s) return fail(s.error());
+    session = *s;
+  } else {
+    session = defaultSessionFor(*reportData->volume, report.dataset.source);
+  }
+  session.dataset = report.dataset;
+  if (session.dataset.source != "phantom") {
+    std::filesystem::path p = session.dataset.source;
+    if (p.is_relative()) session.dataset.source = std::filesystem::absolute(spec.baseDir / p).lexically_normal().string();
+  }
+  Seedling chosen = configs[size_t(best.config)];
+  chosen.growth.seedVoxel = reportData->seedVoxel;
+  session.seedlings = {chosen};
+  if (Status st = saveSession(session, dir / "best_session.json"); !st) return fail(st.error());
+
+  // Dice against voxels grown on the report dataset for the best few.
+  LinePlot plot;
+  plot.title = "Dice vs voxels grown on " + report.name + " (best by mean train Dice)";
+  plot.xLabel = "voxels grown";
+  plot.yLabel = "Dice";
+  plot.yLo = 0;
+  plot.yHi = 1;
+  for (size_t k = 0; k < ranked.size() && k < 5; ++k)
+    if (const TuneRow* r = findRow(rows, ranked[k], report.name)) {
+      PlotSeries series{"#" + std::to_string(r->config) + " " + describe(configs[size_t(r->config)]), {{0, 0}}};
+      series.points.insert(series.points.end(), r->curve.begin(), r->curve.end());
+      plot.series.push_back(series);
+    }
+  if (Status st = writeLinePlot(plot, dir / "dice_vs_voxels.png"); !st) return fail(st.error());
+
+  // Summary: the best overall, and the best with and without the vesselness term.
+  auto summarize = [&](int config) {
+    json j = {{"config", config}, {"settings", describe(configs[size_t(config)])}};
+    double sum = 0;
+    int n = 0;
+    for (const TuneRow& r : rows)
+      if (r.config == config) {
+        j[r.test ? "test_dice" : "train_dice"][r.dataset] = r.scores.dice;
+        if (!r.test) sum += r.scores.dice, ++n;
+      }
+    j["mean_train_dice"] = n ? sum / n : 0.0;
+    return j;
+  };
+  json summary = {{"configurations", configs.size()}, {"rows", rows.size()}, {"best", summarize(best.config)}};
+  for (bool withVesselness : {false, true})
+    for (int c : ranked)
+      if ((configs[size_t(c)].growth.weights.vesselness > 0) == withVesselness) {
+        summary[withVesselness ? "best_with_vesselness" : "best_without_vesselness"] = summarize(c);
+        break;
+      }
+  {
+    std::FILE* f = std::fopen((dir / "summary.json").string().c_str(), "w");
+    if (f) {
+      std::fprintf(f, "%s\n", summary.dump(2).c_str());
+      std::fclose(f);
+    }
+  }
+  std::printf("%zu rows (%zu configurations x %zu datasets%s) -> %s\n", rows.size(), configs.size(),
+              spec.datasets.size(), o.shard.empty() ? "" : (", shard " + o.shard).c_str(), dir.string().c_str());
+  std::printf("%s\n", summary.dump(2).c_str());
+  return kExitOk;
+}
+
+}  // namespace seed::cli
