@@ -86,9 +86,11 @@ Status writeLinePlot(const LinePlot& plot, const std::filesystem::path& file) {
       if (std::isfinite(p.x) && std::isfinite(p.y)) pts.push_back(px(p));
     if (pts.size() >= 2) cv::polylines(img, pts, false, color, 2, cv::LINE_AA);
     else if (pts.size() == 1) cv::circle(img, pts[0], 3, color, -1, cv::LINE_AA);
-    const int ly = top + 18 + 18 * int(i);
-    cv::line(img, {w - right - 260, ly - 4}, {w - right - 235, ly - 4}, color, 2, cv::LINE_AA);
-    cv::putText(img, plot.series[i].label, {w - right - 228, ly}, font, 0.4, black, 1, cv::LINE_AA);
+    // Legend in the lower right, where rising curves leave room.
+    const int ly = h - bottom - 12 - 18 * int(plot.series.size() - 1 - i);
+    const int lx = w - right - 440;
+    cv::line(img, {lx, ly - 4}, {lx + 25, ly - 4}, color, 2, cv::LINE_AA);
+    cv::putText(img, plot.series[i].label, {lx + 32, ly}, font, 0.4, black, 1, cv::LINE_AA);
   }
 
   std::filesystem::path tmp = file;
