@@ -17,7 +17,7 @@ bool anySeedActive(const std::vector<Seed>& seeds) {
 }
 
 float evalMatte(const std::vector<Seed>& seeds, glm::vec3 spacingMm, glm::vec3 p,
-                glm::vec3 towardEye, float otherMatte) {
+                glm::vec3 towardEye, float otherMatte, float quantum) {
   float best = otherMatte;
   for (const Seed& s : seeds) {
     if (!s.enabled) continue;
@@ -28,7 +28,9 @@ float evalMatte(const std::vector<Seed>& seeds, glm::vec3 spacingMm, glm::vec3 p
           (s.cut == CutSide::KeepFront && side < 0.0f))
         return 0.0f;
     }
-    const float m = s.mn + (s.mx - s.mn) * matteBeta(glm::length(rel), s.radiusMm);
+    float d = glm::length(rel);
+    if (quantum > 0.0f) d = std::round(d / quantum) * quantum;
+    const float m = s.mn + (s.mx - s.mn) * matteBeta(d, s.radiusMm);
     best = std::max(best, m);
   }
   return best < 0.0f ? 1.0f : std::clamp(best, 0.0f, 1.0f);

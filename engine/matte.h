@@ -43,8 +43,10 @@ float matteBeta(float distanceMm, float radiusMm);
 // mn + (mx - mn) * beta (and over `otherMatte`, e.g. seedling mattes, when >= 0), 0 where any
 // enabled cut-away removes the point; 1 with no seeds and no other matte.
 // towardEyeMm is the unit view-frame z axis (for cut-aways).
+// distanceQuantumMm > 0 rounds each seed distance to that quantum first (accuracy studies of
+// the cache's quantized distance channel).
 float evalMatte(const std::vector<Seed>& seeds, glm::vec3 spacingMm, glm::vec3 pointMm,
-                glm::vec3 towardEyeMm, float otherMatte = -1.0f);
+                glm::vec3 towardEyeMm, float otherMatte = -1.0f, float distanceQuantumMm = 0.0f);
 bool anySeedActive(const std::vector<Seed>& seeds);
 
 }  // namespace seed

@@ -33,7 +33,7 @@ void phongTerms(glm::vec3 n, glm::vec3 toLight, glm::vec3 toEye, float shininess
 
 Image renderReference(const Sampler& sampler, const ViewGeometry& view, const Sampling& sampling,
                       const Shading& shading, const MapSettings& maps, RenderMode mode,
-                      int threads, Progress* progress) {
+                      int threads, Progress* progress, const Quantization& q) {
   Image image(view.width(), view.height());
   const glm::vec3 spacing = sampler.spacingMm();
   const glm::vec3 invSpacing = 1.0f / spacing;
@@ -47,6 +47,14 @@ Image renderReference(const Sampler& sampler, const ViewGeometry& view, const Sa
   for (const Light& l : shading.lights) toLight.push_back(glm::normalize(view.volumeFromView(l.directionView)));
   const Material& mat = shading.material;
   const float term = sampling.earlyTermination;
+  // Optional quantization (accuracy studies): rounding to `levels - 1` steps.
+  auto roundTo = [](float x, float lo, float scale, int bits) {
+    if (bits <= 0 || !(scale > 0.0f)) return x;
+    const float levels = float((1 << bits) - 1);
+    return lo + std::round(std::clamp((x - lo) / scale, 0.0f, 1.0f) * levels) / levels * scale;
+  };
+  const float distanceQuantum =
+      q.distanceBits > 0 ? q.maxDistanceMm / float((1 << q.distanceBits) - 2) : 0.0f;
   std::atomic<int64_t> rowsDone{0};
 
   parallelFor(view.height(), threads, 1, [&](int64_t y0, int64_t y1) {
@@ -64,19 +72,22 @@ Image renderReference(const Sampler& sampler, const ViewGeometry& view, const Sa
           glm::vec3 g;
           sampler.sample(p * invSpacing, v, g);
           if (sampling.transparent.contains(v)) continue;
+          v = roundTo(v, sampler.minValue(), range, q.valueBits);
           if (mode == RenderMode::Mip) {
             maxValue = std::max(maxValue, v);
             continue;
           }
           float alpha = correctOpacity(evalOpacity(maps.transfer, v), stepOverUnit);
           if (maps.transfer.usesGradient()) alpha *= evalGradientFactor(maps.transfer, glm::length(g));
-          if (matte) alpha *= evalMatte(maps.seeds, spacing, p, toEye);
+          if (matte) alpha *= evalMatte(maps.seeds, spacing, p, toEye, -1.0f, distanceQuantum);
           if (!(alpha > 0.0f)) continue;
           const glm::vec3 normal = shadingNormal(g, toEye, zeroGradient);
           glm::vec3 diffuse(0.0f), specular(0.0f);
           for (size_t l = 0; l < toLight.size(); ++l) {
             float d, s;
             phongTerms(normal, toLight[l], toEye, mat.shininess, d, s);
+            d = roundTo(d, 0.0f, 1.0f, q.illuminationBits);
+            s = roundTo(s, 0.0f, 1.0f, q.illuminationBits);
             const glm::vec3 lc = shading.lights[l].color * shading.lights[l].intensity;
             diffuse += lc * d;
             specular += lc * s;

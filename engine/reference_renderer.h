@@ -35,10 +35,21 @@ int sampleCount(const Ray& ray, float stepMm);
 void phongTerms(glm::vec3 normal, glm::vec3 toLight, glm::vec3 toEye, float shininess,
                 float& diffuse, float& specular) noexcept;
 
+// Quantization applied by the reference for accuracy studies (0 = float): value to 2^bits levels
+// over the volume's range, diffuse/specular to 2^bits levels over [0,1], seed distances to
+// maxDistanceMm / (2^bits - 2) steps. The cache uses 8 / 8 / 8.
+struct Quantization {
+  int valueBits = 0;
+  int illuminationBits = 0;
+  int distanceBits = 0;
+  float maxDistanceMm = 12.0f;
+  bool operator==(const Quantization&) const = default;
+};
+
 // Bit-identical for any thread count. Cancel via progress leaves a partial image.
 Image renderReference(const Sampler& sampler, const ViewGeometry& view, const Sampling& sampling,
                       const Shading& shading, const MapSettings& maps,
                       RenderMode mode = RenderMode::Composite, int threads = 0,
-                      Progress* progress = nullptr);
+                      Progress* progress = nullptr, const Quantization& quantization = {});
 
 }  // namespace seed

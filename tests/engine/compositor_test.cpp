@@ -56,6 +56,30 @@ TEST(Compositor, MatchesTheReferenceForSeveralTfsWithoutRebuilding) {
   }
 }
 
+// Oracle for the quantization itself: the reference with the cache's widths (8-bit value and
+// illumination codes) must reproduce the cache path to float rounding.
+TEST(Compositor, EqualsTheReferenceWithTheSameQuantization) {
+  Scene s = makeScene(blobVolume(), smallPose(64, 56));
+  auto cache = SampleCache::build(s.sampler, s.view, s.sampling, s.shading, {});
+  ASSERT_TRUE(cache.ok());
+  Seed seed;
+  seed.positionVoxel = {18, 18, 16};
+  seed.radiusMm = 10;
+  for (const MapSettings& maps : {MapSettings{blobTf(false), {}, {}}, MapSettings{blobTf(true), {seed}, {}}}) {
+    Image img;
+    Compositor(*cache, s.shading, maps).compositeAll(img);
+    Quantization q;
+    q.valueBits = 8;
+    q.illuminationBits = 8;
+    const Image ref = renderReference(s.sampler, s.view, s.sampling, s.shading, maps,
+                                      RenderMode::Composite, 2, nullptr, q);
+    EXPECT_LT(compareImages(img, ref).maxAbs, 2e-4);
+    // ... while the float reference differs by the quantization error.
+    const Image exact = renderReference(s.sampler, s.view, s.sampling, s.shading, maps);
+    EXPECT_GT(compareImages(img, exact).maxAbs, 2e-4);
+  }
+}
+
 TEST(Compositor, MattesAndCutAwaysMatchTheReference) {
   Scene s = makeScene(blobVolume(), smallPose(64, 56));
   auto cache = SampleCache::build(s.sampler, s.view, s.sampling, s.shading, {});
