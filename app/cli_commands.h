@@ -61,4 +61,14 @@ struct TuneOptions {
 };
 int runTune(const TuneOptions& options);
 
+// `accuracy`: error against run time for step, quantization widths, cache vs direct, RLE,
+// early termination and MIP (engine/accuracy.h), written into `output`.
+struct AccuracyCliOptions {
+  std::string output;
+  int size = 192;
+  int repeats = 3;
+  std::string name;
+};
+int runAccuracy(const CommonOptions& options, const AccuracyCliOptions& accuracy);
+
 }  // namespace seed::cli

@@ -102,6 +102,18 @@ int main(int argc, char** argv) {
   tuneCmd->add_option("--merge", tune.merge, "merge these shard output folders instead of running")
       ->expected(1, -1);
 
+  CommonOptions accuracyOpts;
+  AccuracyCliOptions accuracy;
+  CLI::App* accuracyCmd = app.add_subcommand(
+      "accuracy", "error against run time of every shortcut: table (md, csv) and plots into DIR");
+  addCommon(accuracyCmd, accuracyOpts, "SESSION", false);
+  accuracyCmd->add_option("-o,--output", accuracy.output, "output folder")->required();
+  accuracyCmd->add_option("--size", accuracy.size, "image width and height for the study")
+      ->check(CLI::Range(8, 2048));
+  accuracyCmd->add_option("--repeats", accuracy.repeats, "timed runs per setting (medians)")
+      ->check(CLI::Range(1, 100));
+  accuracyCmd->add_option("--name", accuracy.name, "scene name in the report (default: SESSION)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -118,6 +130,7 @@ int main(int argc, char** argv) {
     if (growCmd->parsed()) return runGrow(growOpts, grow);
     if (benchGrow->parsed()) return runBenchGrow(benchGrowOpts, benchFrames, benchJumps);
     if (tuneCmd->parsed()) return runTune(tune);
+    if (accuracyCmd->parsed()) return runAccuracy(accuracyOpts, accuracy);
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "seedlings-cli: internal error: out of memory\n");
     return kExitInternal;

@@ -84,8 +84,14 @@ Status writeLinePlot(const LinePlot& plot, const std::filesystem::path& file) {
     std::vector<cv::Point> pts;
     for (glm::dvec2 p : plot.series[i].points)
       if (std::isfinite(p.x) && std::isfinite(p.y)) pts.push_back(px(p));
-    if (pts.size() >= 2) cv::polylines(img, pts, false, color, 2, cv::LINE_AA);
-    else if (pts.size() == 1) cv::circle(img, pts[0], 3, color, -1, cv::LINE_AA);
+    if (plot.series[i].markersOnly) {
+      for (const cv::Point& q : pts) cv::circle(img, q, 7, color, 2, cv::LINE_AA);
+    } else if (pts.size() >= 2) {
+      cv::polylines(img, pts, false, color, 2, cv::LINE_AA);
+      for (const cv::Point& q : pts) cv::circle(img, q, 2, color, -1, cv::LINE_AA);
+    } else if (pts.size() == 1) {
+      cv::circle(img, pts[0], 3, color, -1, cv::LINE_AA);
+    }
     // Legend in the lower right, where rising curves leave room.
     const int ly = h - bottom - 12 - 18 * int(plot.series.size() - 1 - i);
     const int lx = w - right - 440;

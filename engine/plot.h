@@ -16,6 +16,7 @@ namespace seed {
 struct PlotSeries {
   std::string label;
   std::vector<glm::dvec2> points;  // (x, y), drawn in the given order; non-finite points skipped
+  bool markersOnly = false;        // draw a ring per point instead of a polyline
 };
 
 struct LinePlot {

@@ -1,0 +1,277 @@
+// SPDX-License-Identifier: MIT
+#include "engine/accuracy.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "engine/compositor.h"
+#include "engine/plot.h"
+#include "engine/reference_renderer.h"
+#include "engine/sample_cache.h"
+
+namespace seed {
+namespace {
+
+template <typename F>
+double medianMs(int repeats, F&& f) {
+  std::vector<double> t;
+  for (int i = 0; i < std::max(1, repeats); ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    f();
+    t.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+  }
+  std::sort(t.begin(), t.end());
+  return t[t.size() / 2];
+}
+
+std::string fmt(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+double fitOrder(const std::vector<double>& steps, const std::vector<double>& errors) {
+  // Least squares slope of log(error) against log(step), over points with error > 0.
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  int n = 0;
+  for (size_t i = 0; i < steps.size(); ++i) {
+    if (!(errors[i] > 0)) continue;
+    const double x = std::log(steps[i]), y = std::log(errors[i]);
+    sx += x; sy += y; sxx += x * x; sxy += x * y; ++n;
+  }
+  if (n < 2) return 0;
+  return (n * sxy - sx * sy) / (n * sxx - sx * sx);
+}
+
+}  // namespace
+
+Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::string& scene,
+                                       const AccuracyOptions& o) {
+  AccuracyReport report;
+  report.scene = scene;
+  Session s = loaded.session;
+  s.camera.width = o.width;
+  s.camera.height = o.height;
+  const Sampler sampler(loaded.volume, o.threads);
+  const ViewGeometry view(s.camera, loaded.volume->geometry());
+  const MapSettings maps{s.activeTf(), s.seeds, {}};
+  CacheChannels channels;
+  channels.gradientMagnitude = maps.transfer.usesGradient();
+  const float step0 = s.sampling.stepVoxels;
+
+  // Ground truth: float, no cache, 8x finer, no early termination.
+  Sampling truthSampling = s.sampling;
+  truthSampling.stepVoxels = step0 / 8;
+  truthSampling.earlyTermination = 1.0f;
+  const Image truth = renderReference(sampler, view, truthSampling, s.shading, maps, RenderMode::Composite, o.threads);
+  const Image truthMip = renderReference(sampler, view, truthSampling, s.shading, maps, RenderMode::Mip, o.threads);
+
+  auto add = [&](const std::string& knob, const std::string& setting, double x, double ms,
+                 const Image& img, const Image& ref, bool isDefault) {
+    const ImageDifference d = compareImages(img, ref);
+    report.points.push_back({knob, setting, x, ms, d.rmse, d.psnrDb, d.maxAbs, isDefault});
+  };
+  auto buildCache = [&](const Sampling& sampling) {
+    return SampleCache::build(sampler, view, sampling, s.shading, channels, {s.memoryBudgetBytes, o.threads, nullptr});
+  };
+
+  // Step size: reference (direct) and cache re-composite.
+  const std::vector<double> factors = {2, 1, 0.5, 0.25, 0.125};
+  std::vector<double> steps, refErr, cacheErr;
+  for (double f : factors) {
+    Sampling sampling = s.sampling;
+    sampling.stepVoxels = float(step0 * f);
+    Image ref;
+    const double refMs = medianMs(o.repeats, [&] {
+      ref = renderReference(sampler, view, sampling, s.shading, maps, RenderMode::Composite, o.threads);
+    });
+    add("step (reference)", fmt(sampling.stepVoxels), sampling.stepVoxels, refMs, ref, truth, f == 1);
+    auto cache = buildCache(sampling);
+    if (!cache.ok()) return cache.error();
+    Image img;
+    const double ms = medianMs(o.repeats, [&] { Compositor(*cache, s.shading, maps).compositeAll(img, o.threads); });
+    add("step (cache)", fmt(sampling.stepVoxels), sampling.stepVoxels, ms, img, truth, f == 1);
+    steps.push_back(sampling.stepVoxels);
+    refErr.push_back(report.points[report.points.size() - 2].rmse);
+    cacheErr.push_back(report.points.back().rmse);
+  }
+  report.stepOrderReference = fitOrder(steps, refErr);
+  report.stepOrderCache = fitOrder(steps, cacheErr);
+
+  // The default cache, reused by the knobs below.
+  auto cache = buildCache(s.sampling);
+  if (!cache.ok()) return cache.error();
+  Image cached;
+  const double cachedMs =
+      medianMs(o.repeats, [&] { Compositor(*cache, s.shading, maps).compositeAll(cached, o.threads); });
+
+  // Quantization widths, emulated in the reference (the cache stores 8 bits of each), against the
+  // float reference at the same step so that only the quantization differs.
+  Sampling sameStep = s.sampling;
+  sameStep.earlyTermination = 1.0f;
+  std::vector<Seed> distanceSeeds = s.seeds;
+  if (distanceSeeds.empty()) {  // a seed matte at the centre stands in for a seedling's distances
+    Seed seed;
+    seed.positionVoxel = glm::vec3(loaded.volume->dims() - 1) * 0.5f;
+    seed.radiusMm = s.seedlingMaxDistanceMm;
+    seed.mn = 0.1f;
+    distanceSeeds.push_back(seed);
+  }
+  const MapSettings distanceMaps{maps.transfer, distanceSeeds, {}};
+  const Image floatRef =
+      renderReference(sampler, view, sameStep, s.shading, maps, RenderMode::Composite, o.threads);
+  const Image floatRefSeeded =
+      renderReference(sampler, view, sameStep, s.shading, distanceMaps, RenderMode::Composite, o.threads);
+  for (int bits : {4, 6, 8, 10, 12}) {
+    for (const std::string which : {"value bits", "illumination bits", "distance bits"}) {
+      Quantization q;
+      q.maxDistanceMm = s.seedlingMaxDistanceMm;
+      if (which == "value bits") q.valueBits = bits;
+      if (which == "illumination bits") q.illuminationBits = bits;
+      if (which == "distance bits") q.distanceBits = bits;
+      const bool distance = which == "distance bits";
+      Image img;
+      const double ms = medianMs(1, [&] {
+        img = renderReference(sampler, view, sameStep, s.shading, distance ? distanceMaps : maps,
+                              RenderMode::Composite, o.threads, nullptr, q);
+      });
+      add(which, std::to_string(bits), bits, ms, img, distance ? floatRefSeeded : floatRef, bits == 8);
+    }
+  }
+
+  // Cached re-composite vs direct rendering at the session's settings.
+  Image direct;
+  const double directMs = medianMs(o.repeats, [&] {
+    direct = renderReference(sampler, view, s.sampling, s.shading, maps, RenderMode::Composite, o.threads);
+  });
+  add("cache vs direct", "direct", 0, directMs, direct, truth, false);
+  add("cache vs direct", "cache", 1, cachedMs, cached, truth, true);
+
+  // RLE (a-priori transparent range) on and off.
+  {
+    Sampling off = s.sampling;
+    off.transparent.enabled = false;
+    auto full = buildCache(off);
+    if (!full.ok()) return full.error();
+    Image img;
+    const double ms = medianMs(o.repeats, [&] { Compositor(*full, s.shading, maps).compositeAll(img, o.threads); });
+    add("RLE", "off", 0, ms, img, truth, !s.sampling.transparent.enabled);
+    add("RLE", "on", 1, cachedMs, cached, truth, s.sampling.transparent.enabled);
+  }
+
+  // Early termination thresholds (compositor only: same cache).
+  for (float term : {1.0f, 0.999f, 0.99f, 0.95f, 0.9f}) {
+    Sampling sampling = s.sampling;
+    sampling.earlyTermination = term;
+    auto c = buildCache(sampling);
+    if (!c.ok()) return c.error();
+    Image img;
+    const double ms = medianMs(o.repeats, [&] { Compositor(*c, s.shading, maps).compositeAll(img, o.threads); });
+    add("early termination", fmt(term), term, ms, img, truth, term == s.sampling.earlyTermination);
+  }
+
+  // MIP from the cache against the fine MIP.
+  {
+    Image mip;
+    const double ms = medianMs(o.repeats, [&] {
+      Compositor(*cache, s.shading, maps, RenderMode::Mip).compositeAll(mip, o.threads);
+    });
+    add("MIP", "cache", 1, ms, mip, truthMip, true);
+    Image refMip;
+    const double refMs = medianMs(o.repeats, [&] {
+      refMip = renderReference(sampler, view, s.sampling, s.shading, maps, RenderMode::Mip, o.threads);
+    });
+    add("MIP", "direct", 0, refMs, refMip, truthMip, false);
+  }
+
+  // Pareto front of the step knob for the cache: which settings no other beats on both axes.
+  std::vector<const AccuracyPoint*> cachePts;
+  for (const auto& p : report.points)
+    if (p.knob == "step (cache)") cachePts.push_back(&p);
+  std::string front;
+  bool defaultOnFront = false;
+  for (const AccuracyPoint* p : cachePts) {
+    bool dominated = false;
+    for (const AccuracyPoint* q : cachePts)
+      dominated |= q != p && q->timeMs <= p->timeMs && q->rmse <= p->rmse &&
+                   (q->timeMs < p->timeMs || q->rmse < p->rmse);
+    if (dominated) continue;
+    front += (front.empty() ? "" : ", ") + p->setting;
+    defaultOnFront |= p->isDefault;
+  }
+  report.notes.push_back("Pareto-optimal cache steps (voxels): " + front + "; the default " +
+                         fmt(step0) + (defaultOnFront ? " is on the front." : " is NOT on the front."));
+  report.notes.push_back("Convergence in the step: reference order " + fmt(report.stepOrderReference) +
+                         ", cache order " + fmt(report.stepOrderCache) +
+                         " (expected 1 for point sampling of sharp boundaries; smooth data converges faster "
+                         "until the 8-bit quantization floor).");
+  report.notes.push_back("Quantization widths are emulated in the reference renderer at the session's step with "
+                         "early termination off; the cache itself stores 8 bits of each.");
+  return report;
+}
+
+Status writeAccuracyReport(const AccuracyReport& r, const std::filesystem::path& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) return Error{dir.string(), "", "cannot create folder: " + ec.message()};
+  auto writeText = [&](const std::filesystem::path& file, const std::string& text) -> Status {
+    const std::filesystem::path tmp = file.string() + ".tmp";
+    {
+      std::ofstream out(tmp);
+      out << text;
+      out.close();
+      if (!out) return Error{file.string(), "", "cannot write"};
+    }
+    std::filesystem::rename(tmp, file, ec);
+    if (ec) return Error{file.string(), "", "cannot rename: " + ec.message()};
+    return okStatus();
+  };
+  std::ostringstream csv, md;
+  csv << "scene,knob,setting,time_ms,rmse,psnr_db,max_abs,default\n";
+  md << "| knob | setting | time (ms) | RMSE | PSNR (dB) | max error | default |\n|---|---|---|---|---|---|---|\n";
+  for (const auto& p : r.points) {
+    csv << r.scene << "," << p.knob << "," << p.setting << "," << p.timeMs << "," << p.rmse << ","
+        << p.psnrDb << "," << p.maxAbs << "," << (p.isDefault ? 1 : 0) << "\n";
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "| %s | %s | %.2f | %.2e | %.1f | %.2e | %s |\n", p.knob.c_str(),
+                  p.setting.c_str(), p.timeMs, p.rmse, p.psnrDb, p.maxAbs, p.isDefault ? "yes" : "");
+    md << buf;
+  }
+  md << "\n";
+  for (const auto& n : r.notes) md << "- " << n << "\n";
+  if (Status st = writeText(dir / "accuracy.csv", csv.str()); !st.ok()) return st;
+  if (Status st = writeText(dir / "accuracy.md", md.str()); !st.ok()) return st;
+
+  // Error (log10 RMSE) against time (log10 ms), one curve per timed knob, defaults marked.
+  LinePlot timePlot;
+  timePlot.title = r.scene + ": error against run time";
+  timePlot.xLabel = "log10 time (ms)";
+  timePlot.yLabel = "log10 RMSE vs fine reference";
+  LinePlot bitsPlot;
+  bitsPlot.title = r.scene + ": error against quantization width";
+  bitsPlot.xLabel = "bits";
+  bitsPlot.yLabel = "log10 RMSE vs float";
+  PlotSeries defaults{"defaults (ring)", {}, true};
+  std::vector<std::string> knobs;
+  for (const auto& p : r.points)
+    if (std::find(knobs.begin(), knobs.end(), p.knob) == knobs.end()) knobs.push_back(p.knob);
+  for (const std::string& k : knobs) {
+    PlotSeries series{k, {}};
+    const bool bits = k.find("bits") != std::string::npos;
+    for (const auto& p : r.points) {
+      if (p.knob != k) continue;
+      const double y = std::log10(std::max(p.rmse, 1e-7));
+      series.points.push_back(bits ? glm::dvec2(p.x, y) : glm::dvec2(std::log10(std::max(p.timeMs, 1e-3)), y));
+      if (p.isDefault && !bits) defaults.points.push_back(series.points.back());
+    }
+    (bits ? bitsPlot : timePlot).series.push_back(series);
+  }
+  timePlot.series.push_back(defaults);
+  if (Status st = writeLinePlot(timePlot, dir / "error_vs_time.png"); !st.ok()) return st;
+  return writeLinePlot(bitsPlot, dir / "error_vs_bits.png");
+}
+
+}  // namespace seed

@@ -1,0 +1,45 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Error against run time for every shortcut the renderer takes (issue: evidence behind every
+// figure). Ground truth: the reference caster in float, no cache, early termination off, at a
+// step 8x finer than the session's. Each knob is varied alone from the session's defaults.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "engine/result.h"
+#include "engine/session.h"
+
+namespace seed {
+
+struct AccuracyOptions {
+  int width = 192, height = 192;  // image size for every measurement (the session's is replaced)
+  int repeats = 3;                // timings are medians over this many runs
+  int threads = 0;
+};
+
+struct AccuracyPoint {
+  std::string knob;     // "step (reference)", "step (cache)", "value bits", ...
+  std::string setting;  // "0.5", "8", "on", ...
+  double x = 0;         // numeric setting (step in voxels, bits, 1/0 for on/off)
+  double timeMs = 0;    // median time of what this setting costs interactively
+  double rmse = 0, psnrDb = 0, maxAbs = 0;
+  bool isDefault = false;
+};
+
+struct AccuracyReport {
+  std::string scene;
+  std::vector<AccuracyPoint> points;
+  double stepOrderReference = 0;  // fitted convergence order of the reference in the step
+  double stepOrderCache = 0;
+  std::vector<std::string> notes;  // Pareto statements and caveats, one sentence each
+};
+
+Result<AccuracyReport> measureAccuracy(const LoadedSession& session, const std::string& scene,
+                                       const AccuracyOptions& options = {});
+
+// DIR/accuracy.md, DIR/accuracy.csv, DIR/error_vs_time.png (log-log, one curve per knob, the
+// default marked), DIR/error_vs_bits.png. Written to temporary names and renamed.
+Status writeAccuracyReport(const AccuracyReport& report, const std::filesystem::path& dir);
+
+}  // namespace seed
