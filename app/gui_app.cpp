@@ -89,10 +89,17 @@ Result<std::vector<ScriptLine>> readScript(const std::filesystem::path& file) {
   return out;
 }
 
-GuiApp::GuiApp(std::unique_ptr<Workbench> wb, Layout layout) : wb_(std::move(wb)), layout_(layout) {
+GuiApp::GuiApp(std::unique_ptr<Workbench> wb, Layout layout) : layout_(layout) { adopt(std::move(wb)); }
+
+void GuiApp::adopt(std::unique_ptr<Workbench> wb) {
+  isoWorker_.reset();  // its thread reads the old volume
+  wb_ = std::move(wb);
   edit_ = wb_->loaded().session;
-  growthEditor_ = std::make_unique<GrowthEditor>(wb_->sampler());
   isoWorker_ = std::make_unique<IsosurfaceWorker>(wb_->loaded().volume);
+  picker_.invalidate();
+  uploadedVersion_ = uploadedRequest_ = postedVersion_ = 0;
+  seedlingMarkers_.clear();
+  matteKind_ = ui::MatteKind::SeedSphere;
   const Volume& v = *wb_->loaded().volume;
   // Default iso value: the lowest value the active TF makes visible, else mid-range.
   float isoValue = float(0.5 * (v.minValue() + v.maxValue()));
@@ -105,7 +112,79 @@ GuiApp::GuiApp(std::unique_ptr<Workbench> wb, Layout layout) : wb_(std::move(wb)
   iso_.resolution = 64;
   isoWorker_->request(iso_);
   sessionPanel_.openPath = wb_->loaded().sessionFile.string();
-  if (!edit_.seeds.empty()) selectedSeed_ = 0;
+  selectedSeed_ = edit_.seeds.empty() ? -1 : 0;
+  selectedSeedling_ = edit_.seedlings.empty() ? -1 : 0;
+}
+
+void GuiApp::open(const std::string& path) {
+  if (opening_.valid()) {
+    status_ = "still opening " + openingPath_;
+    return;
+  }
+  openingPath_ = path;
+  status_ = "opening " + path + "...";
+  opening_ = std::async(std::launch::async, [path] { return Workbench::open(path); });
+}
+
+void GuiApp::pollOpen() {
+  if (!opening_.valid() || opening_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
+  Result<std::unique_ptr<Workbench>> r = opening_.get();
+  if (!r) {
+    const Error& e = r.error();
+    status_ = "open failed: " + e.file + (e.field.empty() ? "" : ": " + e.field) + ": " + e.reason;
+    return;
+  }
+  adopt(std::move(*r));
+  status_ = "opened " + openingPath_;
+}
+
+Seedling GuiApp::prototypeSeedling() const {
+  Seedling s;
+  const float lo = wb_->sampler().minValue(), hi = wb_->sampler().maxValue();
+  s.growth.material.lo = lo + 0.35f * (hi - lo);
+  s.growth.material.hi = hi;
+  s.growth.material.softness = 0.05f * (hi - lo);
+  s.growth.eligibility = 0.5f;
+  const glm::ivec3 dims = wb_->loaded().volume->dims();
+  s.growth.seedVoxel = dims / 2;
+  if (selectedSeed_ >= 0 && selectedSeed_ < int(edit_.seeds.size()))
+    s.growth.seedVoxel = glm::clamp(glm::ivec3(glm::round(edit_.seeds[selectedSeed_].positionVoxel)), glm::ivec3(0), dims - 1);
+  s.matte.tint = ui::seedlingTint(int(edit_.seedlings.size()));
+  s.matte.tintStrength = 0.6f;
+  return s;
+}
+
+Seedling* GuiApp::selectedSeedling() {
+  return selectedSeedling_ >= 0 && selectedSeedling_ < int(edit_.seedlings.size()) ? &edit_.seedlings[selectedSeedling_]
+                                                                                    : nullptr;
+}
+
+bool GuiApp::setPriority(const std::string& f, float v) {
+  Seedling* sl = selectedSeedling();
+  if (!sl) return false;
+  GrowthSettings& s = sl->growth;
+  if (f == "classification") s.weights.classification = v;
+  else if (f == "gradient") s.weights.gradient = v;
+  else if (f == "position") s.weights.position = v;
+  else if (f == "vesselness") s.weights.vesselness = v;
+  else if (f == "eligibility") s.eligibility = v;
+  else if (f == "lo") s.material.lo = v;
+  else if (f == "hi") s.material.hi = v;
+  else if (f == "softness") s.material.softness = v;
+  else if (f == "max-voxels") s.maxVoxels = int64_t(v);
+  else return false;
+  return true;
+}
+
+void GuiApp::seedlingAction(const ui::SeedlingListAction& a) {
+  GrowRequest g;
+  g.seedling = a.index;
+  if (a.kind == ui::SeedlingListAction::Add) g.command = GrowCommand::Add;
+  else if (a.kind == ui::SeedlingListAction::Remove) g.command = GrowCommand::Remove;
+  else return;
+  // The request first: it carries the new matte list the rebuilt cache is checked against.
+  postedVersion_ = wb_->post(request());
+  wb_->grow(g);
 }
 
 GuiApp::~GuiApp() = default;
@@ -113,7 +192,8 @@ GuiApp::~GuiApp() = default;
 RenderRequest GuiApp::request() const {
   RenderRequest r{edit_.camera, edit_.sampling, edit_.shading, MapSettings{edit_.activeTf(), {}, {}}};
   if (matteKind_ == ui::MatteKind::SeedSphere) r.maps.seeds = edit_.seeds;
-  else r.maps.seedlings = {seedlingMatte_};
+  else
+    for (const Seedling& s : edit_.seedlings) r.maps.seedlings.push_back(s.matte);
   return r;
 }
 
@@ -124,8 +204,7 @@ void GuiApp::plantSeed(glm::vec3 voxel) {
                                                                wb_->sampler().spacingMm())));
   edit_.seeds.push_back(s);
   selectedSeed_ = int(edit_.seeds.size()) - 1;
-  growthEditor_->setSeedVoxel(glm::ivec3(glm::round(voxel)));
-  status_ = "seed planted";
+  status_ = "seed planted (Seedling playback > add seedling grows from it)";
 }
 
 void GuiApp::fail(const std::string& message) {
@@ -144,7 +223,7 @@ void GuiApp::drawPanel(Panel p) {
       view.rebuildNeeded = wb_->needsRebuild(request());
       view.building = st.building;
       view.buildFraction = float(st.buildFraction);
-      view.status = !st.error.empty() ? st.error : status_;
+      view.status = st.building ? st.task : !st.error.empty() ? st.error : status_;
       bool cameraChanged = false;
       switch (ui::editSession("session", sessionPanel_, edit_.camera, cameraChanged, view)) {
         case ui::SessionAction::Save: {
@@ -152,7 +231,7 @@ void GuiApp::drawPanel(Panel p) {
           status_ = s ? "saved " + sessionPanel_.savePath : s.error().file + ": " + s.error().reason;
           break;
         }
-        case ui::SessionAction::Open: status_ = "open: restart with `seedlings " + sessionPanel_.openPath + "`"; break;
+        case ui::SessionAction::Open: open(sessionPanel_.openPath); break;
         case ui::SessionAction::Rebuild: wb_->rebuild(); break;
         case ui::SessionAction::CancelBuild: wb_->cancelBuild(); break;
         case ui::SessionAction::None: break;
@@ -172,21 +251,36 @@ void GuiApp::drawPanel(Panel p) {
         ImGui::TextColored(ImVec4(1, 0.7f, 0.2f, 1), "the cache will be rebuilt (Session > rebuild cache)");
       break;
     }
-    case kMattePanel:
+    case kMattePanel: {
+      SeedlingMatte none;
+      Seedling* sl = selectedSeedling();
       ui::editMattes(matteKind_, edit_.seeds, selectedSeed_, 0.5f * float(st.view ? st.view->boundingRadiusMm() * 2 : 100),
-                     seedlingMatte_, st.maxDistanceMm > 0 ? st.maxDistanceMm : 12.0f);
+                     sl ? sl->matte : none, st.maxDistanceMm > 0 ? st.maxDistanceMm : edit_.seedlingMaxDistanceMm);
+      if (matteKind_ == ui::MatteKind::Seedling) ImGui::TextDisabled(sl ? "(seedling %d)" : "(no seedling selected)", selectedSeedling_);
       break;
-    case kPriorityPanel: growthEditor_->draw(lo, hi); break;
+    }
+    case kPriorityPanel:
+      if (Seedling* sl = selectedSeedling()) {
+        ImGui::Text("seedling %d%s", selectedSeedling_, st.hasVesselness ? "" : "  (vesselness computed when weighted)");
+        ui::editGrowthSettings("priority", sl->growth, lo, hi, true);
+      } else {
+        ImGui::TextDisabled("no seedling selected (Seedling playback > add seedling)");
+      }
+      break;
     case kPlaybackPanel: {
       ui::PlaybackView v;
-      v.timelineSteps = st.timelineSteps;
-      v.shownStep = st.shownStep;
-      v.growing = st.growing;
-      v.canGrow = !edit_.seeds.empty();
+      const int sel = selectedSeedling_;
+      const bool known = sel >= 0 && sel < int(st.seedlings.size());
+      v.timelineSteps = known ? st.seedlings[sel].timelineSteps : 0;
+      v.shownStep = known ? st.seedlings[sel].shownStep : 0;
+      v.growing = st.growing && st.growingSeedling == sel;
+      v.canGrow = known;
+      v.recording = st.recording;
       v.status = st.growthStatus;
-      v.seedlings.push_back({"seedling 0", seedlingMatte_.tint, st.shownStep});
+      v.recordStatus = st.recordStatus;
       GrowRequest g;
-      g.settings = growthEditor_->snapshot();
+      g.seedling = sel;
+      if (Seedling* sl = selectedSeedling()) g.settings = sl->growth;
       g.voxelsPerStep = playback_.voxelsPerFrame;
       switch (ui::editPlayback("playback", playback_, v)) {
         case ui::PlaybackAction::Grow: g.command = GrowCommand::Grow; matteKind_ = ui::MatteKind::Seedling; break;
@@ -194,11 +288,15 @@ void GuiApp::drawPanel(Panel p) {
         case ui::PlaybackAction::Step: g.command = GrowCommand::Step; matteKind_ = ui::MatteKind::Seedling; break;
         case ui::PlaybackAction::Reset: g.command = GrowCommand::Reset; break;
         case ui::PlaybackAction::Scrub: g.command = GrowCommand::Scrub; g.scrubStep = playback_.scrubStep; break;
-        case ui::PlaybackAction::RecordStart:
-        case ui::PlaybackAction::RecordStop: status_ = "video recording is not implemented yet"; break;
+        case ui::PlaybackAction::RecordStart: g.command = GrowCommand::RecordStart; g.videoFile = playback_.videoFile; break;
+        case ui::PlaybackAction::RecordStop: g.command = GrowCommand::RecordStop; break;
         case ui::PlaybackAction::None: break;
       }
       if (g.command != GrowCommand::None) wb_->grow(g);
+      ImGui::Separator();
+      std::vector<int64_t> voxels;
+      for (const SeedlingStatus& s : st.seedlings) voxels.push_back(s.shownStep);
+      seedlingAction(ui::editSeedlingList("seedlings", edit_.seedlings, selectedSeedling_, voxels, prototypeSeedling()));
       break;
     }
     case kStatsPanel: {
@@ -259,8 +357,8 @@ void GuiApp::drawPicker(ImVec2 size) {
 void GuiApp::drawLive(ImVec2 size) {
   const WorkerStatus st = wb_->status();
   const ImVec2 avail = ImGui::GetContentRegionAvail();
-  if (!live_.id() || !st.view) {
-    ImGui::Text(st.building ? "building the sample cache... %.0f%%" : "no image yet", 100.0 * st.buildFraction);
+  if (!live_.id()) {
+    ImGui::Text(st.building ? "%s... %.0f%%" : "no image yet", st.task.c_str(), 100.0 * st.buildFraction);
     return;
   }
   const float aspect = float(live_.width()) / float(std::max(1, live_.height()));
@@ -271,7 +369,12 @@ void GuiApp::drawLive(ImVec2 size) {
   ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(live_.id())), s);
   ImDrawList* dl = ImGui::GetWindowDrawList();
   const glm::vec3 spacing = wb_->sampler().spacingMm();
-  const float scale = s.x / float(st.view->width());
+  const float scale = s.x / float(std::max(1, live_.width()));
+  const bool preview = wb_->latest().preview;
+  if (!st.view || preview) {
+    ImGui::Text("%dx%d  preview: %s... %.0f%%", live_.width(), live_.height(), st.task.c_str(), 100.0 * st.buildFraction);
+    return;
+  }
   auto screen = [&](glm::vec3 voxel) {
     const glm::vec3 q = st.view->project(voxel * spacing);
     return ImVec2(liveMin_.x + q.x * scale, liveMin_.y + q.y * scale);
@@ -297,6 +400,7 @@ void GuiApp::draw() {
     if (frameMs_.size() > 240) frameMs_.pop_front();
     if (!benchPhases_.empty() && benchPhases_.back().endS == 0) benchPhases_.back().frameMs.push_back(frameMs);
   }
+  pollOpen();
   runScript();
 
   postedVersion_ = wb_->post(request());
@@ -376,7 +480,9 @@ void GuiApp::setScript(std::vector<ScriptLine> script, bool bench) {
 
 bool GuiApp::scriptIdle() const {
   const WorkerStatus st = wb_->status();
-  return st.idle && !st.building && uploadedRequest_ >= postedVersion_ && uploadedVersion_ > 0 && !isoWorker_->busy() &&
+  // The worker publishes before it reports idle, so idle + the newest image uploaded = settled.
+  return st.idle && !st.building && uploadedRequest_ >= postedVersion_ && uploadedVersion_ > 0 &&
+         wb_->latest().version == uploadedVersion_ && !isoWorker_->busy() &&
          isoWorker_->mesh() != nullptr;
 }
 
@@ -411,7 +517,7 @@ void GuiApp::runScript() {
     return;
   }
   if (benchScrubFrames_ > 0) {
-    GrowRequest g{GrowCommand::Scrub};
+    GrowRequest g{GrowCommand::Scrub, selectedSeedling_};
     g.scrubStep = int64_t(benchScrubTotal_) * (benchScrubFrames_ % 30) / 30;
     wb_->grow(g);
     --benchScrubFrames_;
@@ -475,25 +581,64 @@ void GuiApp::runScript() {
       matteKind_ = arg(1) == "seedling" ? ui::MatteKind::Seedling : ui::MatteKind::SeedSphere;
     } else if (cmd == "seedling-matte") {
       const float v = float(num(2));
-      if (arg(1) == "mn") seedlingMatte_.mn = v;
-      else if (arg(1) == "mx") seedlingMatte_.mx = v;
-      else if (arg(1) == "r") seedlingMatte_.radiusMm = v;
-      else if (arg(1) == "tint-strength") seedlingMatte_.tintStrength = v;
+      Seedling* sl = selectedSeedling();
+      if (!sl) return fail(where + ": no seedling selected");
+      if (arg(1) == "mn") sl->matte.mn = v;
+      else if (arg(1) == "mx") sl->matte.mx = v;
+      else if (arg(1) == "r") sl->matte.radiusMm = v;
+      else if (arg(1) == "tint-strength") sl->matte.tintStrength = v;
       else return fail(where + ": unknown field " + arg(1));
     } else if (cmd == "priority") {
-      if (!growthEditor_->set(arg(1), float(num(2)))) return fail(where + ": unknown field " + arg(1));
+      if (!setPriority(arg(1), float(num(2)))) return fail(where + ": no seedling selected or unknown field " + arg(1));
+    } else if (cmd == "seedling-add") {
+      Seedling proto = prototypeSeedling();
+      edit_.seedlings.push_back(proto);
+      selectedSeedling_ = int(edit_.seedlings.size()) - 1;
+      seedlingAction({ui::SeedlingListAction::Add, selectedSeedling_});
+    } else if (cmd == "seedling-remove") {
+      const int i = int(num(1));
+      if (i < 0 || i >= int(edit_.seedlings.size())) return fail(where + ": no seedling " + arg(1));
+      edit_.seedlings.erase(edit_.seedlings.begin() + i);
+      selectedSeedling_ = edit_.seedlings.empty() ? -1 : std::min(selectedSeedling_, int(edit_.seedlings.size()) - 1);
+      seedlingAction({ui::SeedlingListAction::Remove, i});
+    } else if (cmd == "seedling-select") {
+      const int i = int(num(1));
+      if (i < 0 || i >= int(edit_.seedlings.size())) return fail(where + ": no seedling " + arg(1));
+      selectedSeedling_ = i;
+    } else if (cmd == "record-start") {
+      GrowRequest g{GrowCommand::RecordStart};
+      g.videoFile = arg(1);
+      wb_->grow(g);
+      waitFrames_ = 1;
+      return;
+    } else if (cmd == "record-stop") {
+      wb_->grow(GrowRequest{GrowCommand::RecordStop});
+      waitFrames_ = 1;
+      return;
+    } else if (cmd == "open") {
+      open(arg(1));
+    } else if (cmd == "wait-open") {
+      if (opening_.valid()) {
+        --pc_;  // poll again next frame
+        return;
+      }
     } else if (cmd == "grow") {  // grow to N voxels in total (one step), then wait-idle
-      GrowRequest g{GrowCommand::Step, growthEditor_->snapshot(), playback_.voxelsPerFrame, int64_t(num(1))};
+      Seedling* sl = selectedSeedling();
+      if (!sl) return fail(where + ": no seedling selected");
+      matteKind_ = ui::MatteKind::Seedling;
+      GrowRequest g{GrowCommand::Step, selectedSeedling_, sl->growth, playback_.voxelsPerFrame, int64_t(num(1))};
       wb_->grow(g);
       waitFrames_ = 1;
       return;
     } else if (cmd == "grow-start") {
       matteKind_ = ui::MatteKind::Seedling;
-      wb_->grow(GrowRequest{GrowCommand::Grow, growthEditor_->snapshot(), w.size() > 1 ? int(num(1)) : playback_.voxelsPerFrame});
+      Seedling* sl = selectedSeedling();
+      if (!sl) return fail(where + ": no seedling selected");
+      wb_->grow(GrowRequest{GrowCommand::Grow, selectedSeedling_, sl->growth, w.size() > 1 ? int(num(1)) : playback_.voxelsPerFrame});
     } else if (cmd == "grow-pause") {
       wb_->grow(GrowRequest{GrowCommand::Pause});
     } else if (cmd == "scrub") {
-      GrowRequest g{GrowCommand::Scrub};
+      GrowRequest g{GrowCommand::Scrub, selectedSeedling_};
       g.scrubStep = int64_t(num(1));
       wb_->grow(g);
       waitFrames_ = 1;
@@ -509,9 +654,19 @@ void GuiApp::runScript() {
       if (!s) return fail(where + ": " + s.error().reason);
     } else if (cmd == "print-status") {
       const WorkerStatus st = wb_->status();
-      std::printf("{\"timeline\": %lld, \"shown\": %lld, \"seeds\": %zu, \"error\": \"%s\"}\n",
-                  static_cast<long long>(st.timelineSteps), static_cast<long long>(st.shownStep), edit_.seeds.size(),
-                  st.error.c_str());
+      const int sel = selectedSeedling_;
+      const bool known = sel >= 0 && sel < int(st.seedlings.size());
+      nlohmann::json j = {{"timeline", known ? st.seedlings[sel].timelineSteps : 0},
+                          {"shown", known ? st.seedlings[sel].shownStep : 0},
+                          {"seeds", edit_.seeds.size()},
+                          {"seedlings", edit_.seedlings.size()},
+                          {"selectedSeedling", sel},
+                          {"framesRecorded", st.framesRecorded},
+                          {"recordStatus", st.recordStatus},
+                          {"volume", wb_->loaded().volume->name()},
+                          {"status", status_},
+                          {"error", st.error}};
+      std::printf("%s\n", j.dump().c_str());
       std::fflush(stdout);
     } else if (cmd == "bench-phase") {
       if (!benchPhases_.empty() && benchPhases_.back().endS == 0) benchPhases_.back().endS = secondsNow();
@@ -523,12 +678,16 @@ void GuiApp::runScript() {
       return;
     } else if (cmd == "bench-grow") {
       matteKind_ = ui::MatteKind::Seedling;
-      wb_->grow(GrowRequest{GrowCommand::Grow, growthEditor_->snapshot(), int(num(2))});
+      Seedling* sl = selectedSeedling();
+      if (!sl) return fail(where + ": no seedling selected");
+      wb_->grow(GrowRequest{GrowCommand::Grow, selectedSeedling_, sl->growth, int(num(2))});
       benchGrowFrames_ = int(num(1));
       return;
     } else if (cmd == "bench-scrub") {
       benchScrubFrames_ = int(num(1));
-      benchScrubTotal_ = int(wb_->status().timelineSteps);
+      const WorkerStatus st = wb_->status();
+      benchScrubTotal_ = selectedSeedling_ >= 0 && selectedSeedling_ < int(st.seedlings.size())
+                             ? int(st.seedlings[selectedSeedling_].timelineSteps) : 0;
       return;
     } else if (cmd == "bench-print") {
       nlohmann::json j;
@@ -545,7 +704,8 @@ void GuiApp::runScript() {
                      {"seconds", p.endS - p.startS}};
       }
       const WorkerStatus st = wb_->status();
-      j["grown_voxels"] = st.timelineSteps;
+      j["grown_voxels"] = selectedSeedling_ >= 0 && selectedSeedling_ < int(st.seedlings.size())
+                              ? st.seedlings[selectedSeedling_].timelineSteps : 0;
       std::printf("%s\n", j.dump(2).c_str());
       std::fflush(stdout);
     } else if (cmd == "quit") {

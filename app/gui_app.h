@@ -7,6 +7,7 @@
 #include <chrono>
 #include <deque>
 #include <filesystem>
+#include <future>
 #include <map>
 #include <memory>
 #include <string>
@@ -17,9 +18,10 @@
 #include "app/gui_gl.h"
 #include "app/gui_picker.h"
 #include "app/workbench.h"
-#include "app/workbench_growth.h"
 #include "ui/matte_panel.h"
 #include "ui/playback_panel.h"
+#include "ui/priority_panel.h"
+#include "ui/seedling_list_panel.h"
 #include "ui/session_panel.h"
 #include "ui/stats_panel.h"
 #include "ui/transfer_function_panel.h"
@@ -46,6 +48,9 @@ Result<std::vector<ScriptLine>> readScript(const std::filesystem::path& file);
 class GuiApp {
  public:
   GuiApp(std::unique_ptr<Workbench> workbench, Layout layout);
+  // Opens a session or volume on a loader thread; on success the workbench is replaced, on
+  // error the status line says why and the current session stays.
+  void open(const std::string& path);
   ~GuiApp();
   void setScript(std::vector<ScriptLine> script, bool bench);
   // Per frame, in this order: injectInput (after the backend's NewFrame, before ImGui's),
@@ -58,7 +63,13 @@ class GuiApp {
   const Layout& layout() const { return layout_; }
 
  private:
+  void adopt(std::unique_ptr<Workbench> workbench);
+  void pollOpen();
   RenderRequest request() const;
+  Seedling prototypeSeedling() const;
+  Seedling* selectedSeedling();
+  bool setPriority(const std::string& field, float value);
+  void seedlingAction(const ui::SeedlingListAction& action);
   void drawPanels(Panel first, Panel last);
   void drawPanel(Panel p);
   void drawPicker(ImVec2 size);
@@ -74,8 +85,9 @@ class GuiApp {
   ui::TfEditorState tfState_;
   ui::MatteKind matteKind_ = ui::MatteKind::SeedSphere;
   int selectedSeed_ = -1;
-  SeedlingMatte seedlingMatte_;
-  std::unique_ptr<GrowthEditor> growthEditor_;
+  int selectedSeedling_ = -1;
+  std::future<Result<std::unique_ptr<Workbench>>> opening_;
+  std::string openingPath_;
   ui::PlaybackControls playback_;
   ui::SessionPanelState sessionPanel_;
   std::string status_;

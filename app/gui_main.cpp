@@ -18,7 +18,7 @@ namespace {
 std::vector<seed::gui::ScriptLine> benchScript() {
   const char* lines[] = {
       "wait-idle 120", "bench-phase drag", "bench-drag 90", "wait-idle", "bench-end",
-      "click-slice 0.5 0.5", "wait-frames 2", "matte seedling", "priority eligibility 0", "wait-idle",
+      "click-slice 0.5 0.5", "wait-frames 2", "seedling-add", "wait-frames 2", "matte seedling", "priority eligibility 0", "wait-idle",
       "bench-phase grow", "bench-grow 60 100", "wait-idle", "bench-end",
       "bench-phase scrub", "bench-scrub 90", "wait-idle", "bench-end", "bench-print", "quit"};
   std::vector<seed::gui::ScriptLine> out;

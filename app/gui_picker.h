@@ -66,6 +66,11 @@ class PickerView {
                                 uint64_t meshVersion);
   // The slice point under view-relative fractions (fx, fy) of the last drawn view, if on it.
   std::optional<SlicePick> pickAt(ImVec2 fractions, const PickerInput& in) const;
+  // After the volume changed: re-upload the mesh and re-sample the slice on the next draw.
+  void invalidate() {
+    uploadedMesh_ = 0;
+    sampledSlice_ = SlicePlane{-1.0f};
+  }
   ImVec2 lastMin() const { return lastMin_; }
   ImVec2 lastSize() const { return lastSize_; }
 

@@ -13,6 +13,32 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
+std::string describe(const Error& e) {
+  std::string s = e.file;
+  if (!e.field.empty()) s += (s.empty() ? "" : ": ") + e.field;
+  return s + (s.empty() ? "" : ": ") + e.reason;
+}
+
+// Bilinear upscale of a small preview to the view's size (the texture keeps one size).
+Image upscale(const Image& small, int width, int height) {
+  Image out(width, height);
+  const float sx = float(small.width) / float(width), sy = float(small.height) / float(height);
+  for (int y = 0; y < height; ++y) {
+    const float fy = std::clamp((float(y) + 0.5f) * sy - 0.5f, 0.0f, float(small.height - 1));
+    const int y0 = int(fy), y1 = std::min(y0 + 1, small.height - 1);
+    const float ty = fy - float(y0);
+    for (int x = 0; x < width; ++x) {
+      const float fx = std::clamp((float(x) + 0.5f) * sx - 0.5f, 0.0f, float(small.width - 1));
+      const int x0 = int(fx), x1 = std::min(x0 + 1, small.width - 1);
+      const float tx = fx - float(x0);
+      const glm::vec4 top = glm::mix(small.at(x0, y0), small.at(x1, y0), tx);
+      const glm::vec4 bottom = glm::mix(small.at(x0, y1), small.at(x1, y1), tx);
+      out.at(x, y) = glm::mix(top, bottom, ty);
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 Result<std::unique_ptr<Workbench>> Workbench::open(const std::string& arg, const std::vector<std::string>& overrides) {
@@ -24,6 +50,8 @@ Result<std::unique_ptr<Workbench>> Workbench::open(const std::string& arg, const
   const Session& s = wb->loaded_.session;
   wb->request_ = RenderRequest{s.camera, s.sampling, s.shading, MapSettings{s.activeTf(), s.seeds, {}}};
   wb->requestVersion_ = 1;
+  wb->tracks_.resize(s.seedlings.size());
+  wb->status_.seedlings.resize(s.seedlings.size());
   wb->worker_ = std::thread([w = wb.get()] { w->run(); });
   return wb;
 }
@@ -36,6 +64,7 @@ Workbench::~Workbench() {
   }
   cv_.notify_all();
   if (worker_.joinable()) worker_.join();
+  // An unfinished recording is dropped (VideoWriter removes its temporary file).
 }
 
 uint64_t Workbench::post(const RenderRequest& r) {
@@ -77,17 +106,24 @@ PublishedImage Workbench::latest() const {
 WorkerStatus Workbench::status() const {
   std::lock_guard lk(m_);
   WorkerStatus s = status_;
-  s.building = status_.building;
   s.buildFraction = progress_.fraction.load();
   return s;
 }
 
 std::vector<glm::ivec3> Workbench::seedlingVoxels(int64_t maxCount) const {
   std::lock_guard lk(m_);
-  if (int64_t(grownVoxels_.size()) <= maxCount) return grownVoxels_;
+  int64_t total = 0;
+  for (const Track& t : tracks_) total += int64_t(t.shown.size());
   std::vector<glm::ivec3> out;
-  const double stride = double(grownVoxels_.size()) / double(maxCount);
-  for (int64_t i = 0; i < maxCount; ++i) out.push_back(grownVoxels_[size_t(double(i) * stride)]);
+  const double stride = std::max(1.0, double(total) / double(std::max<int64_t>(1, maxCount)));
+  double next = 0;
+  int64_t k = 0;
+  for (const Track& t : tracks_)
+    for (const glm::ivec3& v : t.shown)
+      if (double(k++) >= next) {
+        out.push_back(v);
+        next += stride;
+      }
   return out;
 }
 
@@ -120,16 +156,49 @@ Workbench::Probe Workbench::probe(const ViewGeometry& view, const Sampling& samp
   return p;
 }
 
+void Workbench::setError(const std::string& e) {
+  std::lock_guard lk(m_);
+  status_.error = e;
+}
+
+int64_t Workbench::checkpointEvery() const {
+  // Each checkpoint costs one byte per kept sample: keep ~100 of them for a 200k-voxel timeline
+  // within ~256 MiB, and no closer than 1000 steps (a back-scrub replays < checkpointEvery voxels).
+  const int64_t kept = cache_ ? cache_->stats().samplesKept : 0;
+  const int64_t byBudget = kept > 0 ? int64_t(200000.0 * double(kept) / double(256 << 20)) : 0;
+  return std::clamp<int64_t>(byBudget, 1000, 20000);
+}
+
+void Workbench::preview(const RenderRequest& r) {
+  // A quarter-size reference render, upscaled: the live view is never blank while the cache builds.
+  const auto start = Clock::now();
+  CameraPose small = r.camera;
+  small.width = std::max(1, r.camera.width / 4);
+  small.height = std::max(1, r.camera.height / 4);
+  const ViewGeometry view(small, loaded_.volume->geometry());
+  const MapSettings maps{r.maps.transfer, r.maps.seeds, {}};
+  const Image img = renderReference(*sampler_, view, r.sampling, r.shading, maps, r.mode, loaded_.session.threads);
+  work_ = upscale(img, r.camera.width, r.camera.height);
+  {
+    std::lock_guard lk(m_);
+    status_.castMs = msSince(start);
+  }
+  publish(0, true);
+}
+
 bool Workbench::buildCache(const RenderRequest& r) {
+  if (!cache_ || !(cache_->view().pose() == r.camera)) preview(r);
   {
     std::lock_guard lk(m_);
     status_.building = true;
+    status_.task = "building the sample cache";
     progress_.fraction = 0;
   }
   const Session& s = loaded_.session;
   CacheChannels channels;
   channels.gradientMagnitude = r.maps.transfer.usesGradient();
-  channels.seedlings = 1;
+  channels.seedlings = int(tracks_.size());
+  channels.maxDistanceMm = s.seedlingMaxDistanceMm;
   CacheBuildOptions options;
   options.memoryBudgetBytes = s.memoryBudgetBytes;
   options.threads = s.threads;
@@ -138,26 +207,31 @@ bool Workbench::buildCache(const RenderRequest& r) {
   const ViewGeometry view(r.camera, loaded_.volume->geometry());
   Result<SampleCache> built = SampleCache::build(*sampler_, view, r.sampling, r.shading, channels, options);
   const double ms = msSince(start);
-  std::lock_guard lk(m_);
-  status_.building = false;
-  if (!built) {
-    status_.error = progress_.cancel ? "cache build cancelled" : built.error().file + ": " + built.error().field + ": " + built.error().reason;
-    progress_.cancel = false;
-    return false;
+  {
+    std::lock_guard lk(m_);
+    status_.building = false;
+    status_.task.clear();
+    if (!built) {
+      status_.error = progress_.cancel ? "cache build cancelled" : describe(built.error());
+      progress_.cancel = false;
+      return false;
+    }
+    status_.error.clear();
+    status_.castMs = ms;
   }
   cache_ = std::make_unique<SampleCache>(std::move(*built));
-  status_.error.clear();
-  status_.castMs = ms;
+  // A new cache has empty distance channels: replay every seedling's shown steps into its own.
+  const int64_t every = checkpointEvery();
+  for (int i = 0; i < int(tracks_.size()); ++i) {
+    Track& t = tracks_[i];
+    const int64_t shown = t.player.step();
+    t.player = GrowthPlayer(i, every);
+    if (t.growth) t.player.seek(*cache_, t.growth->timeline(), *t.growth, shown, s.threads);
+  }
+  std::lock_guard lk(m_);
   status_.stats = cache_->stats();
   status_.view = cache_->view();
   status_.maxDistanceMm = cache_->channels().maxDistanceMm;
-  // A new cache has empty distances: re-apply the shown part of the timeline.
-  if (growth_ && applied_ > 0) {
-    DistanceUpdates u;
-    u.voxels.reserve(size_t(applied_));
-    for (int64_t i = 0; i < applied_; ++i) u.voxels.push_back(growth_->voxel(i));
-    cache_->applyDistances(u, s.threads);
-  }
   return true;
 }
 
@@ -169,66 +243,139 @@ void Workbench::compositeAll(const RenderRequest& r) {
   status_.raysTouched = cache_->view().rayCount();
 }
 
-void Workbench::publish(uint64_t requestVersion) {
+void Workbench::compositeDirty(const RenderRequest& r, const DirtyRays& dirty, double distanceMs) {
+  const auto start = Clock::now();
+  Compositor(*cache_, r.shading, r.maps, r.mode).compositeRays(dirty.rays, work_, loaded_.session.threads);
+  std::lock_guard lk(m_);
+  status_.distanceMs = distanceMs;
+  status_.compositeMs = msSince(start);
+  status_.raysTouched = int64_t(dirty.rays.size());
+}
+
+void Workbench::publish(uint64_t requestVersion, bool preview) {
   auto image = std::make_shared<const Image>(work_);
   std::lock_guard lk(m_);
   published_.image = std::move(image);
   ++published_.version;
   published_.requestVersion = requestVersion;
+  published_.preview = preview;
 }
 
-void Workbench::stepGrowth(const RenderRequest& r, const GrowRequest& g, int64_t target) {
-  // Grows to `target` timeline voxels (beyond the shown ones) and applies them.
-  if (applied_ < growth_->size()) growth_->truncate(applied_);
-  std::string error;
-  if (g.settings && !growth_->sameSettings(*g.settings) && !growth_->setSettings(*g.settings, error)) {
+bool Workbench::ensureVesselness() {
+  if (vesselness_) return true;
+  {
     std::lock_guard lk(m_);
-    status_.error = "growth: " + error;
+    status_.building = true;
+    status_.task = "computing vesselness";
+    progress_.fraction = 0;
+    progress_.cancel = false;
+  }
+  VesselnessParams params;
+  params.threads = loaded_.session.threads;
+  auto field = std::make_unique<PriorityField>(computeVesselness(*sampler_, params, &progress_));
+  std::lock_guard lk(m_);
+  status_.building = false;
+  status_.task.clear();
+  if (progress_.cancel) {
+    progress_.cancel = false;
+    status_.error = "vesselness cancelled";
+    return false;
+  }
+  vesselness_ = std::move(field);
+  status_.hasVesselness = true;
+  return true;
+}
+
+bool Workbench::ensureGrowth(int i, const GrowthSettings& settings) {
+  Track& t = tracks_[i];
+  const bool needVessel = settings.weights.vesselness > 0;
+  if (needVessel && !ensureVesselness()) return false;
+  if (t.growth && needVessel && !t.withVesselness) {
+    // The growth borrows its vesselness field at creation: re-create it with the field and
+    // replay the shown steps (priorities are pure, so the same voxels come out in the same order).
+    const int64_t shown = t.player.step();
+    Result<Growth> g = Growth::create(*sampler_, vesselness_.get(), t.growth->settings());
+    if (!g) return setError("growth: " + describe(g.error())), false;
+    g->advance(shown);
+    t.growth.emplace(std::move(*g));
+    t.withVesselness = true;
+  }
+  if (!t.growth) {
+    Result<Growth> g = Growth::create(*sampler_, vesselness_.get(), settings);
+    if (!g) return setError("growth: " + describe(g.error())), false;
+    t.growth.emplace(std::move(*g));
+    t.withVesselness = vesselness_ != nullptr;
+    t.player = GrowthPlayer(i, checkpointEvery());
+  }
+  // Growing on after a back-scrub continues from the shown step.
+  if (t.player.step() < t.growth->size()) {
+    t.growth->truncate(t.player.step());
+    t.player.invalidateAfter(t.player.step());
+  }
+  if (!(t.growth->settings() == settings)) {
+    const Status st = t.growth->setSettings(settings);
+    if (!st) return setError("growth: " + describe(st.error())), false;
+  }
+  return true;
+}
+
+void Workbench::growTo(const RenderRequest& r, int i, const GrowthSettings& settings, int64_t target) {
+  if (!ensureGrowth(i, settings)) {
     growing_ = false;
     return;
   }
+  Track& t = tracks_[i];
   const auto start = Clock::now();
-  DistanceUpdates u;
-  u.voxels = growth_->advance(std::max<int64_t>(0, target - growth_->size()));
-  const DirtyRays dirty = cache_->applyDistances(u, loaded_.session.threads);
-  const double distMs = msSince(start);
-  const auto c0 = Clock::now();
-  Compositor(*cache_, r.shading, r.maps, r.mode).compositeRays(dirty.rays, work_, loaded_.session.threads);
-  applied_ = growth_->size();
-  std::lock_guard lk(m_);
-  status_.distanceMs = distMs;
-  status_.compositeMs = msSince(c0);
-  status_.raysTouched = int64_t(dirty.rays.size());
-  grownVoxels_.insert(grownVoxels_.end(), u.voxels.begin(), u.voxels.end());
-  if (growth_->finished()) {
+  t.growth->advance(std::max<int64_t>(0, target - t.growth->size()));
+  const DirtyRays dirty = t.player.seek(*cache_, t.growth->timeline(), *t.growth, t.growth->size(), loaded_.session.threads);
+  compositeDirty(r, dirty, msSince(start));
+  seek(r, i, t.growth->size());  // markers and status (no cache work: already there)
+  if (t.growth->finished()) {
     growing_ = false;
-    status_.growthStatus = growth_->stopName();
+    std::lock_guard lk(m_);
+    status_.growthStatus = growthStopName(t.growth->stop());
   }
 }
 
-void Workbench::scrubTo(const RenderRequest& r, int64_t step) {
-  step = std::clamp<int64_t>(step, 0, growth_ ? growth_->size() : 0);
-  const auto start = Clock::now();
-  DirtyRays dirty;
-  if (step < applied_) {
-    dirty = cache_->clearDistances(0);
-    applied_ = 0;
+void Workbench::seek(const RenderRequest& r, int i, int64_t step) {
+  Track& t = tracks_[i];
+  if (!t.growth) return;
+  if (step != t.player.step()) {
+    const auto start = Clock::now();
+    const DirtyRays dirty = t.player.seek(*cache_, t.growth->timeline(), *t.growth, step, loaded_.session.threads);
+    compositeDirty(r, dirty, msSince(start));
   }
-  DistanceUpdates u;
-  for (int64_t i = applied_; i < step; ++i) u.voxels.push_back(growth_->voxel(i));
-  const DirtyRays more = cache_->applyDistances(u, loaded_.session.threads);
-  std::vector<uint32_t> rays;
-  std::set_union(dirty.rays.begin(), dirty.rays.end(), more.rays.begin(), more.rays.end(), std::back_inserter(rays));
-  const double distMs = msSince(start);
-  const auto c0 = Clock::now();
-  Compositor(*cache_, r.shading, r.maps, r.mode).compositeRays(rays, work_, loaded_.session.threads);
-  applied_ = step;
+  const int64_t shown = t.player.step();
   std::lock_guard lk(m_);
-  status_.distanceMs = distMs;
-  status_.compositeMs = msSince(c0);
-  status_.raysTouched = int64_t(rays.size());
-  grownVoxels_.resize(size_t(step));
-  for (int64_t i = 0; i < step; ++i) grownVoxels_[size_t(i)] = growth_->voxel(i);
+  const int64_t had = std::min<int64_t>(int64_t(t.shown.size()), shown);
+  t.shown.resize(size_t(shown));
+  for (int64_t k = had; k < shown; ++k) t.shown[size_t(k)] = t.growth->voxelOf(t.growth->voxelAt(k).index);
+}
+
+void Workbench::record(bool start, const std::string& file) {
+  if (start) {
+    video_.reset();
+    Result<VideoWriter> v = VideoWriter::open(file, work_.width, work_.height, 30.0);
+    std::lock_guard lk(m_);
+    if (!v) {
+      status_.recording = false;
+      status_.recordStatus = "record: " + describe(v.error());
+      return;
+    }
+    video_.emplace(std::move(*v));
+    videoFile_ = file;
+    status_.recording = true;
+    status_.framesRecorded = 0;
+    status_.recordStatus = "recording " + file + " (" + video_->codec() + ")";
+    return;
+  }
+  if (!video_) return;
+  const Status st = video_->finish();
+  const int64_t frames = video_->frames();
+  video_.reset();
+  std::lock_guard lk(m_);
+  status_.recording = false;
+  status_.recordStatus = st ? "wrote " + std::to_string(frames) + " frames to " + videoFile_ : "record: " + describe(st.error());
 }
 
 void Workbench::run() {
@@ -253,6 +400,29 @@ void Workbench::run() {
       rebuildRequested_ = false;
       commands.swap(growQueue_);
     }
+    // Seedlings added or removed: one distance channel each, so the cache is rebuilt.
+    for (GrowRequest& g : commands) {
+      if (g.command == GrowCommand::Add) {
+        std::lock_guard lk(m_);
+        tracks_.emplace_back();
+        rebuild = true;
+      } else if (g.command == GrowCommand::Remove) {
+        if (g.seedling >= 0 && g.seedling < int(tracks_.size())) {
+          std::lock_guard lk(m_);
+          tracks_.erase(tracks_.begin() + g.seedling);
+          if (growSettings_.seedling == g.seedling) growing_ = false;
+          else if (growSettings_.seedling > g.seedling) --growSettings_.seedling;
+          rebuild = true;
+        }
+      } else {
+        continue;
+      }
+      g.command = GrowCommand::None;
+    }
+    if (rebuild) {
+      std::lock_guard lk(m_);
+      status_.seedlings.resize(tracks_.size());
+    }
     bool recomposite = false;
     if (rebuild || !cache_) {
       if (buildCache(r)) recomposite = true;
@@ -273,6 +443,9 @@ void Workbench::run() {
       if (!haveGood || !(good == r) || recomposite) recomposite = true;
       good = r;
       haveGood = true;
+    } else if (haveGood && !(good.maps.seedlings.size() <= size_t(cache_->channels().seedlings))) {
+      good.maps.seedlings.resize(size_t(cache_->channels().seedlings));  // after a removal
+      recomposite = true;
     }
     if (!haveGood) {
       std::lock_guard lk(m_);
@@ -281,58 +454,77 @@ void Workbench::run() {
     }
     if (recomposite) compositeAll(good);
 
-    // Only the last of consecutive scrubs matters (each may re-apply many voxels).
+    // Only the last of consecutive scrubs of a seedling matters.
     for (size_t i = 0; i + 1 < commands.size(); ++i)
-      if (commands[i].command == GrowCommand::Scrub && commands[i + 1].command == GrowCommand::Scrub)
+      if (commands[i].command == GrowCommand::Scrub && commands[i + 1].command == GrowCommand::Scrub &&
+          commands[i].seedling == commands[i + 1].seedling)
         commands[i].command = GrowCommand::None;
+    bool growthImage = false;
     for (const GrowRequest& g : commands) {
       if (g.command == GrowCommand::None) continue;
-      if (g.command == GrowCommand::Reset) {
-        growing_ = false;
-        growth_.reset();
-        applied_ = 0;
-        const DirtyRays dirty = cache_->clearDistances(0);
-        Compositor(*cache_, good.shading, good.maps, good.mode).compositeRays(dirty.rays, work_, loaded_.session.threads);
-        std::lock_guard lk(m_);
-        grownVoxels_.clear();
-        status_.growthStatus = "reset";
+      if (g.command == GrowCommand::RecordStart || g.command == GrowCommand::RecordStop) {
+        record(g.command == GrowCommand::RecordStart, g.videoFile);
         continue;
       }
       if (g.command == GrowCommand::Pause) {
         growing_ = false;
         continue;
       }
-      if (!growth_) {
-        std::string error;
-        if (g.settings) growth_ = GrowthRunner::create(*sampler_, *g.settings, error);
+      if (g.seedling < 0 || g.seedling >= int(tracks_.size())) {
+        setError("growth: no seedling " + std::to_string(g.seedling));
+        continue;
+      }
+      Track& t = tracks_[g.seedling];
+      if (g.command == GrowCommand::Reset) {
+        if (growing_ && growSettings_.seedling == g.seedling) growing_ = false;
+        const DirtyRays dirty = cache_->clearDistances(g.seedling);
+        t.growth.reset();
+        t.player = GrowthPlayer(g.seedling, checkpointEvery());
+        compositeDirty(good, dirty, 0);
         std::lock_guard lk(m_);
-        if (!growth_) {
-          status_.error = "growth: " + (g.settings ? error : std::string("no settings"));
-          continue;
-        }
+        t.shown.clear();
+        status_.growthStatus = "reset";
+        growthImage = true;
+        continue;
+      }
+      {
+        std::lock_guard lk(m_);
         status_.error.clear();
         status_.growthStatus.clear();
       }
-      growSettings_ = g;
-      if (g.command == GrowCommand::Grow) growing_ = true;
-      if (g.command == GrowCommand::Step)
-        stepGrowth(good, g, g.scrubStep > 0 ? g.scrubStep : applied_ + g.voxelsPerStep);
-      if (g.command == GrowCommand::Scrub) {
-        growing_ = false;
-        scrubTo(good, g.scrubStep);
+      if (g.command == GrowCommand::Grow) {
+        growSettings_ = g;
+        growing_ = true;
+      } else if (g.command == GrowCommand::Step) {
+        growTo(good, g.seedling, g.settings, g.scrubStep > 0 ? g.scrubStep : t.player.step() + g.voxelsPerStep);
+        growthImage = true;
+      } else if (g.command == GrowCommand::Scrub) {
+        if (growSettings_.seedling == g.seedling) growing_ = false;
+        seek(good, g.seedling, g.scrubStep);
+        growthImage = true;
       }
     }
-    if (growing_ && growth_) {
-      stepGrowth(good, growSettings_, applied_ + growSettings_.voxelsPerStep);
+    if (growing_) {
+      const int i = growSettings_.seedling;
+      growTo(good, i, growSettings_.settings, tracks_[i].player.step() + growSettings_.voxelsPerStep);
+      growthImage = true;
     }
     {
       std::lock_guard lk(m_);
       doneVersion_ = version;
       status_.growing = growing_;
-      status_.timelineSteps = growth_ ? growth_->size() : 0;
-      status_.shownStep = applied_;
+      status_.growingSeedling = growing_ ? growSettings_.seedling : -1;
+      for (size_t i = 0; i < tracks_.size(); ++i)
+        status_.seedlings[i] = {tracks_[i].growth ? tracks_[i].growth->size() : 0, tracks_[i].player.step()};
     }
     publish(version);
+    if (video_ && growthImage) {
+      const Status st = video_->write(work_);
+      std::lock_guard lk(m_);
+      status_.framesRecorded = video_->frames();
+      if (!st) status_.recordStatus = "record: " + describe(st.error());
+      else status_.recordStatus = "recording " + videoFile_ + ": " + std::to_string(video_->frames()) + " frames";
+    }
   }
 }
 

@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 // The workbench's model and its worker: the loaded session, the sampler, the current sample
-// cache, and one worker thread that builds caches, composites and grows seedlings. The GUI thread
-// posts value snapshots (versioned requests) and polls results; it never waits for the worker.
-// Images are published by swapping a shared_ptr<const Image>.
+// cache, the seedlings' growth timelines, and one worker thread that builds caches, composites,
+// grows and records. The GUI thread posts value snapshots (versioned requests) and commands and
+// polls results; it never waits for the worker. Images are published by swapping a
+// shared_ptr<const Image>. The worker is the one owner of growth: Growth timelines played into
+// the cache's distance channels by GrowthPlayer (exact for any step, checkpointed).
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
@@ -15,12 +17,15 @@
 #include <vector>
 
 #include "engine/compositor.h"
+#include "engine/growth.h"
+#include "engine/growth_player.h"
 #include "engine/image.h"
+#include "engine/priority.h"
 #include "engine/progress.h"
 #include "engine/sample_cache.h"
 #include "engine/sampler.h"
 #include "engine/session.h"
-#include "app/workbench_growth.h"
+#include "engine/video_writer.h"
 
 namespace seed::gui {
 
@@ -34,17 +39,27 @@ struct RenderRequest {
   bool operator==(const RenderRequest&) const = default;
 };
 
-enum class GrowCommand { None, Grow, Pause, Step, Reset, Scrub };
+// Add/Remove change the number of distance channels: the cache is rebuilt with one channel per
+// seedling and every timeline is replayed into it.
+enum class GrowCommand { None, Grow, Pause, Step, Reset, Scrub, Add, Remove, RecordStart, RecordStop };
 
 struct GrowRequest {
   GrowCommand command = GrowCommand::None;
-  GrowthSettingsPtr settings;   // required for Grow and Step
-  int voxelsPerStep = 200;
-  int64_t scrubStep = 0;   // Scrub: voxels to show; Step: grow until this many (0: one batch)
+  int seedling = 0;           // index into the session's seedlings (not for Add / Record*)
+  GrowthSettings settings;    // Grow, Step: the seedling's current settings
+  int voxelsPerStep = 200;    // Grow: voxels per image; Step: one batch of this many
+  int64_t scrubStep = 0;      // Scrub: voxels to show; Step: grow until this many (0: one batch)
+  std::string videoFile;      // RecordStart
+};
+
+struct SeedlingStatus {
+  int64_t timelineSteps = 0;  // recorded voxels
+  int64_t shownStep = 0;      // voxels applied to the cache's channel
 };
 
 struct WorkerStatus {
-  bool building = false;
+  bool building = false;             // a long task with a progress fraction runs
+  std::string task;                  // what it is ("building the sample cache", ...)
   double buildFraction = 0;
   bool idle = true;                  // nothing pending, not growing
   bool cacheMatchesRequest = false;  // the last request needs no rebuild
@@ -52,32 +67,39 @@ struct WorkerStatus {
   std::optional<CacheStats> stats;
   double castMs = 0, distanceMs = 0, compositeMs = 0;
   int64_t raysTouched = 0;
-  int64_t timelineSteps = 0, shownStep = 0;
+  std::vector<SeedlingStatus> seedlings;
+  int growingSeedling = -1;
   bool growing = false;
   std::string growthStatus;
+  bool recording = false;
+  int64_t framesRecorded = 0;
+  std::string recordStatus;
   std::optional<ViewGeometry> view;  // of the current cache
   float maxDistanceMm = 0;
+  bool hasVesselness = false;
 };
 
 struct PublishedImage {
   std::shared_ptr<const Image> image;
-  uint64_t version = 0;       // increases with every publish
+  uint64_t version = 0;         // increases with every publish
   uint64_t requestVersion = 0;  // the request version this image reflects
+  bool preview = false;         // a low-resolution stand-in while the cache builds
 };
 
 class Workbench {
  public:
-  // Opens SESSION.json, a volume or an alias ("phantom") and starts the worker (which builds the
-  // first cache). Blocks while the volume loads and the sampler is prepared.
-  static Result<std::unique_ptr<Workbench>> open(const std::string& arg, const std::vector<std::string>& overrides = {});
+  // Opens SESSION.json, a volume or an alias ("phantom") and starts the worker (which shows a
+  // preview, then builds the first cache). Blocks while the volume loads: call it off the GUI thread.
+  static Result<std::unique_ptr<Workbench>> open(const std::string& arg,
+                                                 const std::vector<std::string>& overrides = {});
   ~Workbench();
   Workbench(const Workbench&) = delete;
 
-  LoadedSession& loaded() { return loaded_; }
+  const LoadedSession& loaded() const { return loaded_; }
   const Sampler& sampler() const { return *sampler_; }
 
   // GUI thread: post the current values. A request that needs a rebuild (camera, step,
-  // transparent range, lights, gradient channel) is held until rebuild() unless autoRebuild.
+  // transparent range, lights, gradient channel) is held until rebuild().
   uint64_t post(const RenderRequest& request);
   void rebuild();
   void cancelBuild();
@@ -86,11 +108,11 @@ class Workbench {
 
   PublishedImage latest() const;
   WorkerStatus status() const;
-  // Growth voxels recorded so far (GUI markers), sampled every `stride`.
+  // Shown growth voxels of all seedlings (GUI markers), at most maxCount, evenly sampled.
   std::vector<glm::ivec3> seedlingVoxels(int64_t maxCount) const;
 
   // Value and depth along the pixel's ray: the first sample where accumulated TF opacity exceeds
-  // 0.5 (the visible surface), or the maximum value when none does. Uses the GUI's view copy.
+  // 0.5 (the visible surface), or the maximum value when none does.
   struct Probe {
     bool hit = false;
     float value = 0, depthMm = 0;
@@ -100,12 +122,25 @@ class Workbench {
 
  private:
   Workbench() = default;
+  struct Track {
+    std::optional<Growth> growth;
+    GrowthPlayer player{0};
+    bool withVesselness = false;  // growth_ borrows vesselness_
+    std::vector<glm::ivec3> shown;  // voxels of the shown steps (markers), guarded by m_
+  };
   void run();
+  void preview(const RenderRequest& r);
   bool buildCache(const RenderRequest& r);
   void compositeAll(const RenderRequest& r);
-  void stepGrowth(const RenderRequest& r, const GrowRequest& g, int64_t target);
-  void scrubTo(const RenderRequest& r, int64_t step);
-  void publish(uint64_t requestVersion);
+  void compositeDirty(const RenderRequest& r, const DirtyRays& dirty, double distanceMs);
+  bool ensureGrowth(int i, const GrowthSettings& settings);
+  bool ensureVesselness();
+  void growTo(const RenderRequest& r, int i, const GrowthSettings& settings, int64_t target);
+  void seek(const RenderRequest& r, int i, int64_t step);
+  void record(bool start, const std::string& file);
+  void publish(uint64_t requestVersion, bool preview = false);
+  void setError(const std::string& e);
+  int64_t checkpointEvery() const;
 
   LoadedSession loaded_;
   std::unique_ptr<Sampler> sampler_;
@@ -121,14 +156,15 @@ class Workbench {
   WorkerStatus status_;
   Progress progress_;
 
-  // Worker-owned.
+  // Worker-owned (tracks_[i].shown also read by the GUI under m_).
   std::unique_ptr<SampleCache> cache_;
   Image work_;
-  std::unique_ptr<GrowthRunner> growth_;
-  int64_t applied_ = 0;   // timeline voxels applied to the cache's distance channel
+  std::vector<Track> tracks_;
+  std::unique_ptr<PriorityField> vesselness_;
   bool growing_ = false;
   GrowRequest growSettings_;
-  std::vector<glm::ivec3> grownVoxels_;  // guarded by m_ (GUI reads for markers)
+  std::optional<VideoWriter> video_;
+  std::string videoFile_;
   std::thread worker_;
 };
 

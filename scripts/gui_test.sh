@@ -3,7 +3,10 @@
 # The workbench under Xvfb (llvmpipe): drives `seedlings --script` on a 256x256 phantom session
 # and checks (1) the live view's texture matches `seedlings-cli render` of the same session,
 # (2) a click at the centre of the picker's slice plants a seed at the volume centre, (3) growing
-# a seedling changes the image. Exit 77 (skipped) without Xvfb. Env: SEEDLINGS, SEEDLINGS_CLI.
+# the session's own seedling (eligibility 0.2, in the vessel) changes the image, (4) scrubbing back to step k restores exactly the
+# image of step k, (5) recording writes an MP4 with one frame per growth image (ffprobe), (6) a
+# failed open keeps the session and a good one replaces it. Exit 77 (skipped) without Xvfb.
+# Env: SEEDLINGS, SEEDLINGS_CLI.
 set -euo pipefail
 command -v Xvfb >/dev/null || { echo "Xvfb missing: skipped"; exit 77; }
 command -v compare >/dev/null || { echo "ImageMagick compare missing: skipped"; exit 77; }
@@ -30,14 +33,41 @@ click-slice 0.5 0.5
 wait-frames 3
 save-session after.json
 matte seedling
-priority eligibility 0
 wait-idle 60
 save-live-image before_grow.png
-grow 4000
+grow 1500
 wait-idle 60
 save-live-image grown.png
+grow 4000
+wait-idle 60
+save-live-image grown_more.png
+scrub 1500
+wait-idle 60
+save-live-image scrubbed_back.png
+record-start rec.mp4
+wait-idle
+grow 4500
+wait-idle
+grow 5000
+wait-idle
+scrub 3000
+wait-idle
+scrub 1000
+wait-idle
+grow 2000
+wait-idle
+record-stop
+wait-idle
 screenshot screen.png
 wait-frames 1
+print-status
+open no-such-volume.nii.gz
+wait-open
+wait-frames 1
+print-status
+open brainsmall
+wait-open
+wait-idle 60
 print-status
 quit
 SCRIPT
@@ -71,7 +101,43 @@ PY
 changed=$(compare -metric AE -fuzz 2% "$tmp/before_grow.png" "$tmp/grown.png" null: 2>&1 | awk '{print $1}' || true)
 echo "pixels changed by growth: $changed"
 [ "${changed%.*}" -ge 200 ] || { echo "FAIL: growing did not change the image"; fail=1; }
-grep -q '"timeline": [1-9]' "$tmp/status.json" || { echo "FAIL: no voxels grown"; fail=1; }
+grep -q '"timeline":[1-9]' "$tmp/status.json" || { echo "FAIL: no voxels grown"; fail=1; }
 [ -s "$tmp/screen.png" ] || { echo "FAIL: no screenshot"; fail=1; }
+
+# (4) Scrub back to step 1500 after growing to 4000: bit-exact the image of step 1500 (the
+# distance channel is restored from a checkpoint and replayed, not approximated).
+more=$(compare -metric AE "$tmp/grown.png" "$tmp/grown_more.png" null: 2>&1 | awk '{print $1}' || true)
+back=$(compare -metric AE "$tmp/grown.png" "$tmp/scrubbed_back.png" null: 2>&1 | awk '{print $1}' || true)
+echo "pixels differing: step 1500 vs 4000: $more; step 1500 vs scrubbed back to 1500: $back"
+[ "${more%.*}" -ge 100 ] || { echo "FAIL: growing from 1500 to 4000 did not change the image"; fail=1; }
+[ "$back" = 0 ] || { echo "FAIL: scrubbing back to step 1500 did not restore its image exactly"; fail=1; }
+
+# (5) Recording: 5 growth images (2 grows, 2 scrubs, 1 grow after a back-scrub) -> 5 frames,
+# under the final name only (the temporary file was renamed).
+grep -q '"framesRecorded":5' "$tmp/status.json" || { echo "FAIL: status does not report 5 frames recorded"; fail=1; }
+ls "$tmp" | grep -v '^rec.mp4$' | grep -q 'rec' && { echo "FAIL: a temporary recording file was left"; fail=1; }
+if command -v ffprobe >/dev/null; then
+  frames=$(ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames \
+           -of default=nokey=1:noprint_wrappers=1 "$tmp/rec.mp4" || echo none)
+  echo "recorded frames (ffprobe): $frames"
+  [ "$frames" = 5 ] || { echo "FAIL: expected 5 frames in rec.mp4"; fail=1; }
+else
+  echo "ffprobe missing: MP4 frame count not checked"
+fi
+
+# (6) Open: the missing file leaves the phantom loaded with an error in the status line; then
+# brainsmall replaces it.
+python3 - "$tmp/status.json" <<'PY' || fail=1
+import json, sys
+lines = [json.loads(l) for l in open(sys.argv[1]) if l.startswith("{")]
+assert len(lines) == 3, lines
+failed, opened = lines[1], lines[2]
+ok = failed["volume"] == lines[0]["volume"] and failed["status"].startswith("open failed") \
+     and "no-such-volume" in failed["status"] and opened["volume"] != lines[0]["volume"] \
+     and opened["status"].startswith("opened")
+print(f"after a bad open: {failed['volume']!r} / {failed['status']!r}; after opening brainsmall: {opened['volume']!r}")
+if not ok:
+    print("FAIL: open did not keep the session on error or did not replace it on success"); sys.exit(1)
+PY
 [ "$fail" = 0 ] && echo "gui test passed"
 exit "$fail"

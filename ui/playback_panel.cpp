@@ -41,12 +41,7 @@ PlaybackAction editPlayback(const char* id, PlaybackControls& c, const PlaybackV
   } else if (ImGui::Button("record")) {
     action = PlaybackAction::RecordStart;
   }
-  for (const SeedlingRow& row : v.seedlings) {
-    ImGui::ColorButton(row.label.c_str(), ImVec4(row.tint.r, row.tint.g, row.tint.b, 1), ImGuiColorEditFlags_NoTooltip,
-                       ImVec2(12, 12));
-    ImGui::SameLine();
-    ImGui::Text("%s: %lld voxels", row.label.c_str(), static_cast<long long>(row.voxels));
-  }
+  if (!v.recordStatus.empty()) ImGui::TextWrapped("%s", v.recordStatus.c_str());
   ImGui::PopID();
   return action;
 }

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 // Seedling playback: grow, pause, step, scrub over recorded steps, speed, reset, record video,
-// per-seedling list. The panel edits controls and reports what was asked; the app acts on it.
+// (the per-seedling list is ui/seedling_list_panel.h). The panel edits controls and reports what was asked; the app acts on it.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -17,12 +17,6 @@ struct PlaybackControls {
   bool operator==(const PlaybackControls&) const = default;
 };
 
-struct SeedlingRow {
-  std::string label;
-  glm::vec3 tint{1.0f};
-  int64_t voxels = 0;
-};
-
 // What the app reports back to the panel.
 struct PlaybackView {
   int64_t timelineSteps = 0;      // recorded voxels
@@ -31,7 +25,7 @@ struct PlaybackView {
   bool recording = false;
   bool canGrow = false;           // a seed exists and the cache has a distance channel
   std::string status;             // e.g. "queue empty"
-  std::vector<SeedlingRow> seedlings;
+  std::string recordStatus;       // e.g. "recording growth.mp4: 40 frames"
 };
 
 enum class PlaybackAction { None, Grow, Pause, Step, Scrub, Reset, RecordStart, RecordStop };
