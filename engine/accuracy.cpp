@@ -17,6 +17,7 @@ namespace {
 
 template <typename F>
 double medianMs(int repeats, F&& f) {
+  f();  // warm-up: first touch of fresh buffers and caches is not what a user waits for
   std::vector<double> t;
   for (int i = 0; i < std::max(1, repeats); ++i) {
     const auto t0 = std::chrono::steady_clock::now();
