@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 # Headless panel tests (label unit) and the Xvfb workbench test (label gui).
-add_executable(ui_tests ui_panels_test.cpp priority_panel_test.cpp)
+add_executable(ui_tests ui_panels_test.cpp)
 target_link_libraries(ui_tests PRIVATE seedlings_ui GTest::gtest_main)
 gtest_discover_tests(ui_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
@@ -9,5 +9,5 @@ if(TARGET seedlings)
            COMMAND ${CMAKE_COMMAND} -E env SEEDLINGS=$<TARGET_FILE:seedlings>
                    SEEDLINGS_CLI=$<TARGET_FILE:seedlings-cli>
                    bash ${PROJECT_SOURCE_DIR}/scripts/gui_test.sh)
-  set_tests_properties(gui_workbench PROPERTIES LABELS gui TIMEOUT 120 SKIP_RETURN_CODE 77)
+  set_tests_properties(gui_workbench PROPERTIES LABELS gui TIMEOUT 90 SKIP_RETURN_CODE 77)
 endif()

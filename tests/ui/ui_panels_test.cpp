@@ -8,6 +8,8 @@
 
 #include "ui/matte_panel.h"
 #include "ui/playback_panel.h"
+#include "ui/priority_panel.h"
+#include "ui/seedling_list_panel.h"
 #include "ui/transfer_function_panel.h"
 
 namespace seed::ui {
@@ -242,6 +244,118 @@ TEST_F(Headless, PlaybackButtonsReportActions) {
   frame(draw);
   mouse(grow, false);
   EXPECT_FALSE(frame(draw));
+}
+
+// Clicks at `pos` over three frames (hover, press, release: ImGui buttons fire on release) and
+// returns the action reported by the release frame.
+template <typename Draw>
+auto clickAt(Draw draw, ImVec2 pos, const std::function<void(ImVec2, bool)>& mouse) {
+  mouse(pos, false);
+  draw();
+  mouse(pos, true);
+  draw();
+  mouse(pos, false);
+  return draw();
+}
+
+class SeedlingList : public Headless {
+ protected:
+  std::vector<Seedling> seedlings;
+  int selected = -1;
+  std::vector<int64_t> voxels;
+  Seedling proto;
+  ImVec2 start;
+  SeedlingListAction last;
+  SeedlingListAction draw() {
+    frame([&] {
+      start = ImGui::GetCursorScreenPos();
+      last = editSeedlingList("list", seedlings, selected, voxels, proto);
+      return last.kind != SeedlingListAction::None;
+    });
+    return last;
+  }
+  SeedlingListAction click(ImVec2 pos) {
+    return clickAt([&] { return draw(); }, pos, [&](ImVec2 p, bool l) { mouse(p, l); });
+  }
+  ImVec2 addButton() const { return ImVec2(start.x + 10, start.y + 8); }
+  ImVec2 removeButton() const {
+    const ImGuiStyle& st = ImGui::GetStyle();
+    return ImVec2(start.x + ImGui::CalcTextSize("add seedling").x + 2 * st.FramePadding.x + st.ItemSpacing.x + 10,
+                  start.y + 8);
+  }
+  ImVec2 row(int i) const {
+    return ImVec2(start.x + 120, start.y + ImGui::GetFrameHeightWithSpacing() +
+                                     (float(i) + 0.5f) * ImGui::GetTextLineHeightWithSpacing());
+  }
+};
+
+TEST_F(SeedlingList, AddAppendsThePrototypeAndSelectsIt) {
+  proto.growth.seedVoxel = glm::ivec3(3, 4, 5);
+  proto.matte.tint = seedlingTint(0);
+  mouse(ImVec2(-100, -100), false);
+  draw();
+  SeedlingListAction a = click(addButton());
+  ASSERT_EQ(a.kind, SeedlingListAction::Add);
+  EXPECT_EQ(a.index, 0);
+  ASSERT_EQ(seedlings.size(), 1u);
+  EXPECT_EQ(seedlings[0], proto);
+  EXPECT_EQ(selected, 0);
+  proto.growth.seedVoxel = glm::ivec3(7, 8, 9);
+  a = click(addButton());
+  EXPECT_EQ(a.kind, SeedlingListAction::Add);
+  EXPECT_EQ(a.index, 1);
+  ASSERT_EQ(seedlings.size(), 2u);
+  EXPECT_EQ(seedlings[1].growth.seedVoxel, glm::ivec3(7, 8, 9));
+  EXPECT_EQ(selected, 1);
+}
+
+TEST_F(SeedlingList, ClickingARowSelectsItAndRemoveErasesTheSelectedOne) {
+  for (int i = 0; i < 3; ++i) {
+    Seedling s;
+    s.growth.seedVoxel = glm::ivec3(i, 0, 0);
+    s.matte.tint = seedlingTint(i);
+    seedlings.push_back(s);
+  }
+  voxels = {10, 20, 30};
+  selected = 2;
+  mouse(ImVec2(-100, -100), false);
+  draw();
+  SeedlingListAction a = click(row(1));
+  EXPECT_EQ(a.kind, SeedlingListAction::Select);
+  EXPECT_EQ(a.index, 1);
+  EXPECT_EQ(selected, 1);
+  EXPECT_EQ(seedlings.size(), 3u);  // selecting changes nothing else
+  a = click(removeButton());
+  ASSERT_EQ(a.kind, SeedlingListAction::Remove);
+  EXPECT_EQ(a.index, 1);
+  ASSERT_EQ(seedlings.size(), 2u);
+  EXPECT_EQ(seedlings[0].growth.seedVoxel.x, 0);
+  EXPECT_EQ(seedlings[1].growth.seedVoxel.x, 2);  // the one after the removed one moved up
+  EXPECT_EQ(selected, 1);
+  // Removing the last one keeps the selection inside the list, then empty leaves -1.
+  a = click(removeButton());
+  EXPECT_EQ(a.kind, SeedlingListAction::Remove);
+  EXPECT_EQ(selected, 0);
+  a = click(removeButton());
+  EXPECT_EQ(a.kind, SeedlingListAction::Remove);
+  EXPECT_TRUE(seedlings.empty());
+  EXPECT_EQ(selected, -1);
+  a = click(removeButton());  // disabled with nothing selected
+  EXPECT_EQ(a.kind, SeedlingListAction::None);
+}
+
+TEST(SeedlingTint, NeighboursDiffer) {
+  for (int i = 0; i < 12; ++i) EXPECT_NE(seedlingTint(i), seedlingTint(i + 1)) << i;
+  EXPECT_EQ(seedlingTint(0), seedlingTint(6));  // a cycle of six
+}
+
+TEST_F(Headless, PriorityWeightsNeverAllZero) {
+  GrowthSettings g;
+  g.weights = PriorityWeights{0, 0, 0, 0};
+  mouse(ImVec2(-100, -100), false);
+  EXPECT_TRUE(frame([&] { return editGrowthSettings("p", g, 0, 100, true); }));
+  EXPECT_GT(g.weights.sum(), 0.0f);
+  EXPECT_EQ(g.weights.classification, 1.0f);
 }
 
 }  // namespace
