@@ -29,3 +29,9 @@ add_subdirectory(engine)
 add_subdirectory(ui)
 add_subdirectory(app)
 add_subdirectory(tests)
+
+# libFuzzer targets (clang only, a separate build tree): see tests/fuzz/CMakeLists.txt.
+option(SEEDLINGS_FUZZ "Build the libFuzzer targets under tests/fuzz (needs clang)" OFF)
+if(SEEDLINGS_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()

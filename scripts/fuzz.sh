@@ -1,0 +1,54 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# Builds the libFuzzer targets (clang, ${FUZZ_BUILD_DIR:-build-fuzz}) and runs each for SECONDS
+# (default 20) on its seed corpus (tests/fuzz/corpus/T) and past crashes (tests/fuzz/regressions/T).
+# New interesting inputs go to BUILD/work/T, crashes to BUILD/crashes/. Exits non-zero on a crash.
+#   scripts/fuzz.sh [SECONDS]    fuzz every target
+#   scripts/fuzz.sh --seeds      regenerate tests/fuzz/corpus with the engine's writers
+# FUZZ_TARGETS="volume raw" limits the targets; FUZZ_JOBS=N runs N processes per target.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$(pwd)
+build=${FUZZ_BUILD_DIR:-build-fuzz}
+targets=(${FUZZ_TARGETS:-volume raw session})
+if [ ! -f "$build/CMakeCache.txt" ]; then
+  CC=clang CXX=clang++ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DSEEDLINGS_FUZZ=ON >/dev/null
+fi
+cmake --build "$build" -j "$(nproc)" --target fuzz_make_seeds "${targets[@]/#/fuzz_}"
+bin=$build/tests/fuzz
+if [ "${1:-}" = "--seeds" ]; then
+  rm -rf tests/fuzz/corpus
+  exec "$bin/fuzz_make_seeds" tests/fuzz/corpus assets/sessions/*.json
+fi
+seconds=${1:-20}
+export ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1
+export LSAN_OPTIONS=suppressions=$root/tests/fuzz/lsan.supp:print_suppressions=0
+export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+mkdir -p "$build/crashes" "$build/logs"
+failed=()
+for t in "${targets[@]}"; do
+  mkdir -p "$build/work/$t"
+  log=$build/logs/$t.log
+  dirs=("$build/work/$t" "tests/fuzz/corpus/$t")
+  [ -d "tests/fuzz/regressions/$t" ] && dirs+=("tests/fuzz/regressions/$t")
+  before=$(ls "$build/crashes" | wc -l)
+  status=0
+  "$bin/fuzz_$t" -max_total_time="$seconds" -max_len=8192 -timeout=10 -rss_limit_mb=1536 \
+    -malloc_limit_mb=512 -jobs="${FUZZ_JOBS:-1}" -workers="${FUZZ_JOBS:-1}" \
+    -artifact_prefix="$build/crashes/$t-" -print_final_stats=1 "${dirs[@]}" >"$log" 2>&1 ||
+    status=$?
+  runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
+  cov=$(grep -o 'cov: [0-9]* ft: [0-9]*' "$log" | tail -1)
+  echo "fuzz $t: ${seconds} s, ${runs:-?} runs, ${cov:-no coverage line}, exit $status"
+  if [ "$status" -ne 0 ] || [ "$(ls "$build/crashes" | wc -l)" -ne "$before" ]; then
+    failed+=("$t")
+    grep -E -A12 'ERROR: |runtime error|SUMMARY|Test unit written' "$log" | head -60 || tail -40 "$log"
+  fi
+done
+if [ ${#failed[@]} -gt 0 ]; then
+  echo "fuzz: crashes in ${failed[*]}; inputs in $build/crashes/ (logs in $build/logs/)"
+  ls -l "$build/crashes"
+  exit 1
+fi
+echo "fuzz: no crashes"

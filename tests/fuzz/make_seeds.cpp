@@ -1,0 +1,158 @@
+// SPDX-License-Identifier: MIT
+// Writes the seed corpora under DIR/{volume,raw,session}: tiny valid files from the engine's own
+// writers plus hand-broken variants (truncated, header bytes flipped, absurd sizes). Each < 8 KiB.
+// Usage: fuzz_make_seeds DIR [SESSION.json ...]   (sessions are copied in as extra seeds)
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "engine/session.h"
+#include "engine/volume_io.h"
+
+namespace fs = std::filesystem;
+using namespace seed;
+
+namespace {
+
+std::string readAll(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+void writeAll(const fs::path& file, const std::string& bytes) {
+  if (bytes.size() >= 8192) {
+    std::fprintf(stderr, "seed %s is %zu bytes (limit 8 KiB)\n", file.c_str(), bytes.size());
+    std::exit(1);
+  }
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), std::streamsize(bytes.size()));
+}
+
+Volume tinyVolume(ScalarType type) {
+  VolumeGeometry g;
+  g.dims = {4, 3, 2};
+  g.spacingMm = {0.5, 1.0, 2.5};
+  g.originMm = {-1.0, 2.0, 3.0};
+  const size_t n = size_t(g.voxelCount());
+  std::vector<uint8_t> bytes(n * scalarTypeBytes(type));
+  for (size_t i = 0; i < n; ++i) {
+    switch (type) {
+      case ScalarType::U8: bytes[i] = uint8_t(i * 9); break;
+      case ScalarType::I16: { int16_t v = int16_t(i * 1000 - 9000); std::memcpy(&bytes[2 * i], &v, 2); break; }
+      case ScalarType::U16: { uint16_t v = uint16_t(i * 2700); std::memcpy(&bytes[2 * i], &v, 2); break; }
+      case ScalarType::F32: { float v = float(i) * 0.25f - 1.0f; std::memcpy(&bytes[4 * i], &v, 4); break; }
+    }
+  }
+  return Volume(g, type, std::move(bytes), "tiny");
+}
+
+template <typename T>
+std::string bytesOf(const T& v) {
+  return std::string(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "usage: %s DIR [SESSION.json ...]\n", argv[0]);
+    return 2;
+  }
+  const fs::path dir = argv[1];
+  for (const char* sub : {"volume", "raw", "session"}) fs::create_directories(dir / sub);
+  const fs::path scratch = fs::temp_directory_path() / "seedlings_make_seeds";
+  fs::create_directories(scratch);
+
+  // volume: byte 0 selects the extension in volume_fuzz.cpp's table.
+  const char* exts[] = {".nii", ".nii.gz", ".nrrd", ".mha", ".den"};
+  const ScalarType types[] = {ScalarType::U8, ScalarType::I16, ScalarType::U16, ScalarType::F32};
+  for (int e = 0; e < 5; ++e) {
+    for (ScalarType t : types) {
+      if (e == 4 && t != ScalarType::U8) continue;  // .den holds u8 only
+      const fs::path file = scratch / (std::string("tiny") + exts[e]);
+      if (Status s = writeVolume(tinyVolume(t), file); !s) {
+        std::fprintf(stderr, "%s\n", s.error().message().c_str());
+        return 1;
+      }
+      const std::string body = readAll(file);
+      const std::string tag = std::string(1, char(e));
+      const std::string stem = std::string(exts[e] + 1) + "_" + scalarTypeName(t);
+      for (char& c : const_cast<std::string&>(stem)) if (c == '.') c = '_';
+      writeAll(dir / "volume" / (stem + "_valid"), tag + body);
+      if (t != ScalarType::U8) continue;
+      writeAll(dir / "volume" / (stem + "_truncated"), tag + body.substr(0, body.size() / 2));
+      std::string flipped = body;
+      for (size_t i = 0; i < std::min<size_t>(flipped.size(), 64); i += 7) flipped[i] ^= 0x5a;
+      writeAll(dir / "volume" / (stem + "_flipped"), tag + flipped);
+    }
+  }
+  // Hand-made headers: a .den claiming 32767^3 voxels; a NIfTI-ish header with negative dims.
+  {
+    std::vector<int16_t> den(29, 0);
+    den[0] = 1;
+    den[25] = den[26] = den[27] = 32767;
+    std::string b(reinterpret_cast<const char*>(den.data()), den.size() * 2);
+    b += bytesOf(int32_t(-1));
+    writeAll(dir / "volume" / "den_huge", std::string(1, char(4)) + b);
+    std::string nii(352, '\0');
+    const int32_t sizeofHdr = 348;
+    std::memcpy(&nii[0], &sizeofHdr, 4);
+    const int16_t dim[8] = {3, -4, 30000, 30000, 1, 1, 1, 1};
+    std::memcpy(&nii[40], dim, 16);
+    const int16_t datatype = 16, bitpix = 32;
+    std::memcpy(&nii[70], &datatype, 2);
+    std::memcpy(&nii[72], &bitpix, 2);
+    const float pixdim[8] = {1, 1, 1, 1, 1, 1, 1, 1};
+    std::memcpy(&nii[76], pixdim, 32);
+    const float voxOffset = 352;
+    std::memcpy(&nii[108], &voxOffset, 4);
+    std::memcpy(&nii[344], "n+1\0", 4);
+    writeAll(dir / "volume" / "nii_negative_dim", std::string(1, char(0)) + nii);
+  }
+
+  // raw: spec (int32 dims x3, type, bigEndian, uint64 headerBytes, double spacing x3), then data.
+  auto rawSeed = [&](const std::string& name, glm::ivec3 dims, uint8_t type, bool big,
+                     uint64_t header, glm::dvec3 spacing, size_t dataBytes) {
+    std::string b;
+    for (int a = 0; a < 3; ++a) b += bytesOf(int32_t(dims[a]));
+    b += char(type);
+    b += char(big ? 1 : 0);
+    b += bytesOf(header);
+    for (int a = 0; a < 3; ++a) b += bytesOf(double(spacing[a]));
+    for (size_t i = 0; i < dataBytes; ++i) b += char(i * 37);
+    writeAll(dir / "raw" / name, b);
+  };
+  rawSeed("u8_exact", {4, 3, 2}, 0, false, 0, {1, 1, 1}, 24);
+  rawSeed("i16_big_header", {2, 2, 2}, 1, true, 16, {0.5, 0.5, 3}, 16 + 16);
+  rawSeed("u16_little", {3, 1, 1}, 2, false, 0, {1, 2, 3}, 6);
+  rawSeed("f32_exact", {2, 2, 1}, 3, false, 4, {1, 1, 1}, 4 + 16);
+  rawSeed("trailing", {2, 2, 2}, 0, false, 0, {1, 1, 1}, 9);
+  rawSeed("huge_dims", {1 << 30, 1 << 30, 1 << 30}, 3, false, 0, {1, 1, 1}, 8);
+  rawSeed("zero_spacing", {2, 1, 1}, 0, false, 0, {0, 1, 1}, 2);
+  rawSeed("header_wraps", {2, 1, 1}, 0, false, ~uint64_t(0), {1, 1, 1}, 1);
+
+  // session: the engine's own defaults, the shipped sessions, and broken variants.
+  const Volume tiny = tinyVolume(ScalarType::U8);
+  Session s = defaultSessionFor(tiny, "phantom");
+  Seed seedPoint;
+  seedPoint.positionVoxel = {1, 1, 0.5f};
+  s.seeds.push_back(seedPoint);
+  const std::string valid = toJson(s).dump(1);
+  writeAll(dir / "session" / "default_valid.json", valid);
+  writeAll(dir / "session" / "default_truncated.json", valid.substr(0, valid.size() / 2));
+  writeAll(dir / "session" / "wrong_types.json",
+           R"({"camera": {"width": "wide", "height": -1}, "threads": 1e300, "seeds": {}})");
+  writeAll(dir / "session" / "unknown_field.json", R"({"dataset": {"sauce": "phantom"}})");
+  writeAll(dir / "session" / "raw_dataset.json",
+           R"({"dataset": {"source": "x.raw", "raw": {"dims": [2, 2, 2], "type": "uint16",)"
+           R"( "spacing": [1, 1, 1], "bigEndian": true, "headerBytes": 0}}})");
+  for (int i = 2; i < argc; ++i)
+    writeAll(dir / "session" / fs::path(argv[i]).filename(), readAll(argv[i]));
+  fs::remove_all(scratch);
+  std::printf("seeds written to %s\n", dir.c_str());
+  return 0;
+}

@@ -1,0 +1,32 @@
+// SPDX-License-Identifier: MIT
+// readVolume on arbitrary bytes. Byte 0 picks the extension (so one corpus covers every reader);
+// the rest is the file. A read either fails with an Error or gives a volume within the budget.
+#include <cstdint>
+#include <cstdlib>
+
+#include "engine/volume_io.h"
+#include "tests/fuzz/fuzz_input.h"
+
+namespace {
+constexpr const char* kExtensions[] = {".nii", ".nii.gz", ".nrrd", ".mha", ".den"};
+}
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  if (size < 1) return 0;
+  const char* ext = kExtensions[data[0] % std::size(kExtensions)];
+  const auto file = seed::fuzz::writeInput(std::string("in") + ext, data + 1, size - 1);
+  seed::ReadOptions options;
+  options.memoryBudgetBytes = seed::fuzz::kFuzzBudgetBytes;
+  seed::Result<seed::Volume> v = seed::readVolume(file, options);
+  if (v) {
+    const glm::ivec3 d = v->dims();
+    if (d.x < 1 || d.y < 1 || d.z < 1) std::abort();
+    // Conversions may double the native bytes transiently; the kept volume is within budget.
+    if (v->bytes().size() > options.memoryBudgetBytes) std::abort();
+    for (int a = 0; a < 3; ++a)
+      if (!(v->spacingMm()[a] > 0.0)) std::abort();  // every reader promises spacing > 0
+  } else if (v.error().reason.empty()) {
+    std::abort();  // an Error must say why
+  }
+  return 0;
+}
