@@ -523,6 +523,14 @@ void GuiApp::runScript() {
     --benchScrubFrames_;
     return;
   }
+  if (benchSweepFrames_ > 0) {
+    GrowRequest g{GrowCommand::Scrub, selectedSeedling_};
+    const double f = double(benchSweepFrames_) / double(std::max(1, benchSweepLength_));  // 1 -> 0
+    g.scrubStep = int64_t(double(benchScrubTotal_) * std::abs(2.0 * f - 1.0));
+    wb_->grow(g);
+    --benchSweepFrames_;
+    return;
+  }
   if (clickPhase_ >= 0) return;
   if (waitFrames_ > 0) {
     --waitFrames_;
@@ -685,6 +693,12 @@ void GuiApp::runScript() {
       return;
     } else if (cmd == "bench-scrub") {
       benchScrubFrames_ = int(num(1));
+      const WorkerStatus st = wb_->status();
+      benchScrubTotal_ = selectedSeedling_ >= 0 && selectedSeedling_ < int(st.seedlings.size())
+                             ? int(st.seedlings[selectedSeedling_].timelineSteps) : 0;
+      return;
+    } else if (cmd == "bench-sweep") {
+      benchSweepFrames_ = benchSweepLength_ = int(num(1));
       const WorkerStatus st = wb_->status();
       benchScrubTotal_ = selectedSeedling_ >= 0 && selectedSeedling_ < int(st.seedlings.size())
                              ? int(st.seedlings[selectedSeedling_].timelineSteps) : 0;

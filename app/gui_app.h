@@ -124,6 +124,7 @@ class GuiApp {
   };
   std::vector<BenchPhase> benchPhases_;
   int benchDragFrames_ = 0, benchScrubFrames_ = 0, benchGrowFrames_ = 0, benchScrubTotal_ = 0;
+  int benchSweepFrames_ = 0, benchSweepLength_ = 0;  // slider drag: end -> 0 -> end
   bool quit_ = false;
   int exitCode_ = 0;
 };

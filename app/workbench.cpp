@@ -163,10 +163,10 @@ void Workbench::setError(const std::string& e) {
 
 int64_t Workbench::checkpointEvery() const {
   // Each checkpoint costs one byte per kept sample: keep ~100 of them for a 200k-voxel timeline
-  // within ~256 MiB, and no closer than 1000 steps (a back-scrub replays < checkpointEvery voxels).
+  // within ~256 MiB, and no closer than 256 steps (a back-scrub replays < checkpointEvery voxels).
   const int64_t kept = cache_ ? cache_->stats().samplesKept : 0;
   const int64_t byBudget = kept > 0 ? int64_t(200000.0 * double(kept) / double(256 << 20)) : 0;
-  return std::clamp<int64_t>(byBudget, 1000, 20000);
+  return std::clamp<int64_t>(byBudget, 256, 20000);
 }
 
 void Workbench::preview(const RenderRequest& r) {
