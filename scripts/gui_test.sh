@@ -5,7 +5,7 @@
 # (2) a click at the centre of the picker's slice plants a seed at the volume centre, (3) growing
 # the session's own seedling (eligibility 0.2, in the vessel) changes the image, (4) scrubbing back to step k restores exactly the
 # image of step k, (5) recording writes an MP4 with one frame per growth image (ffprobe), (6) a
-# failed open keeps the session and a good one replaces it. Exit 77 (skipped) without Xvfb.
+# failed open keeps the session and a good one replaces it, (7) an added seedling grows on its own. Exit 77 (skipped) without Xvfb.
 # Env: SEEDLINGS, SEEDLINGS_CLI.
 set -euo pipefail
 command -v Xvfb >/dev/null || { echo "Xvfb missing: skipped"; exit 77; }
@@ -58,6 +58,11 @@ grow 2000
 wait-idle
 record-stop
 wait-idle
+seedling-add
+wait-idle 60
+priority eligibility 0
+grow 300
+wait-idle 60
 screenshot screen.png
 wait-frames 1
 print-status
@@ -124,6 +129,16 @@ if command -v ffprobe >/dev/null; then
 else
   echo "ffprobe missing: MP4 frame count not checked"
 fi
+
+# (7) A second seedling (added at the planted seed: a cache rebuild with two distance channels)
+# grows on its own timeline.
+python3 - "$tmp/status.json" <<'PY' || fail=1
+import json, sys
+st = [json.loads(l) for l in open(sys.argv[1]) if l.startswith("{")][0]
+print(f"after adding a seedling: {st['seedlings']} seedlings, selected {st['selectedSeedling']}, {st['timeline']} voxels")
+if not (st["seedlings"] == 2 and st["selectedSeedling"] == 1 and st["timeline"] == 300 and st["error"] == ""):
+    print("FAIL: the added seedling did not grow on its own"); sys.exit(1)
+PY
 
 # (6) Open: the missing file leaves the phantom loaded with an error in the status line; then
 # brainsmall replaces it.
