@@ -130,11 +130,11 @@ Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometr
     if ((r & 63) == 0) cache.rayRank_[r >> 6] = uint32_t(cache.records_.size());
     if (keptPerRay[r] == 0) continue;
     cache.rayBits_[r >> 6] |= uint64_t(1) << (r & 63);
-    cache.records_.push_back({sampleOffset, uint32_t(runOffset)});
+    cache.records_.push_back({sampleOffset, uint32_t(runOffset), view.ray(int(r % width), int(r / width)).tNear});
     sampleOffset += keptPerRay[r];
     runOffset += runsPerRay[r];
   }
-  cache.records_.push_back({sampleOffset, uint32_t(runOffset)});
+  cache.records_.push_back({sampleOffset, uint32_t(runOffset), 0.0f});
   for (int64_t t : totalPerRow) cache.samplesTotal_ += t;
   if (runOffset > 0xffffffffull) return Error{"", "sampling.stepVoxels", "too many runs for one cache"};
 

@@ -10,6 +10,7 @@
 //   distance   u8  per seedling: distance to its nearest voxel over [0, maxDistanceMm];
 //                  255 = farther (or none yet). Updated incrementally by applyDistances.
 // The cache never stops at opacity 1 (maps change later); the compositor does.
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -108,6 +109,7 @@ class SampleCache {
   struct RaySpan {
     uint64_t firstSample = 0, endSample = 0;
     uint32_t firstRun = 0, runCount = 0;
+    float tNear = 0;  // the ray's entry into the box (ViewGeometry::ray(x, y).tNear)
   };
   RaySpan ray(int64_t r) const noexcept {
     const uint64_t word = rayBits_[size_t(r) >> 6];
@@ -116,7 +118,7 @@ class SampleCache {
     const uint32_t i = rayRank_[size_t(r) >> 6] + uint32_t(__builtin_popcountll(word & (bit - 1)));
     const RayRecord& a = records_[i];
     const RayRecord& b = records_[i + 1];
-    return RaySpan{a.firstSample, b.firstSample, a.firstRun, b.firstRun - a.firstRun};
+    return RaySpan{a.firstSample, b.firstSample, a.firstRun, b.firstRun - a.firstRun, a.tNear};
   }
   int64_t rayCount() const { return view_.rayCount(); }
   const std::vector<CacheRun>& runs() const { return runs_; }
@@ -143,7 +145,12 @@ class SampleCache {
   struct RayRecord {
     uint64_t firstSample = 0;
     uint32_t firstRun = 0;
+    float tNear = 0;  // fills what would be padding
   };
+  // Calls f(x, span) for the rays of row y with stored samples and x0 <= x <= x1, walking the
+  // bitmap word by word (empty rays cost nothing).
+  template <typename F>
+  void forEachStoredRay(int y, int x0, int x1, F&& f) const;
   std::vector<uint64_t> rayBits_;  // bit r: ray r has stored samples
   std::vector<uint32_t> rayRank_;  // records before word w
   std::vector<RayRecord> records_; // one per non-empty ray, plus a sentinel
@@ -152,5 +159,32 @@ class SampleCache {
   std::vector<std::vector<uint8_t>> dist_;
   std::vector<std::vector<uint8_t>> diffuse_, specular_;
 };
+
+template <typename F>
+void SampleCache::forEachStoredRay(int y, int x0, int x1, F&& f) const {
+  const int64_t base = int64_t(y) * view_.width();
+  int64_t r = base + x0;
+  const int64_t end = base + x1 + 1;
+  while (r < end) {
+    const size_t w = size_t(r) >> 6;
+    const int64_t wordEnd = std::min<int64_t>(end, int64_t(w + 1) << 6);
+    const int shift = int(r & 63);
+    // Rank once per word; then records are consecutive in bit order.
+    uint32_t i = rayRank_[w] +
+                 (shift ? uint32_t(__builtin_popcountll(rayBits_[w] & ((uint64_t(1) << shift) - 1))) : 0u);
+    uint64_t bits = rayBits_[w] >> shift;
+    const int64_t span = wordEnd - r;
+    if (span < 64) bits &= (uint64_t(1) << span) - 1;
+    while (bits) {
+      const int b = __builtin_ctzll(bits);
+      const RayRecord& a = records_[i];
+      const RayRecord& n = records_[i + 1];
+      f(int(r + b - base), RaySpan{a.firstSample, n.firstSample, a.firstRun, n.firstRun - a.firstRun, a.tNear});
+      ++i;
+      bits &= bits - 1;
+    }
+    r = wordEnd;
+  }
+}
 
 }  // namespace seed

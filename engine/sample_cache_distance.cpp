@@ -60,7 +60,13 @@ DirtyRays SampleCache::applyDistances(const DistanceUpdates& updates, int thread
   struct Item {
     glm::vec3 centerMm;
     Footprint fp;
+    glm::vec3 q;   // projected pixel position (x, y) and depth
+    float depth;   // orthographic: t of the closest approach along every ray
   };
+  const bool ortho = view_.pose().projection == Projection::Orthographic;
+  const float invStep = 1.0f / stepMm_;
+  // Orthographic pixel pitch in mm (equal in x and y by construction of ViewGeometry).
+  const float pixelMm = ortho ? glm::length(view_.ray(1, 0).originMm - view_.ray(0, 0).originMm) : 0.0f;
   std::vector<Item> items;
   items.reserve(updates.voxels.size());
   int minY = height, maxY = -1;
@@ -68,7 +74,8 @@ DirtyRays SampleCache::applyDistances(const DistanceUpdates& updates, int thread
     const glm::vec3 c = glm::vec3(v) * spacing_;
     const Footprint fp = footprint(view_, c, maxD);
     if (fp.x0 > fp.x1 || fp.y0 > fp.y1) continue;
-    items.push_back({c, fp});
+    const glm::vec3 q = view_.project(c);
+    items.push_back({c, fp, q, q.z});
     minY = std::min(minY, fp.y0);
     maxY = std::max(maxY, fp.y1);
   }
@@ -87,21 +94,41 @@ DirtyRays SampleCache::applyDistances(const DistanceUpdates& updates, int thread
       int64_t visited = 0, changed = 0;
       for (const Item& it : items) {
         if (y < it.fp.y0 || y > it.fp.y1) continue;
-        for (int x = it.fp.x0; x <= it.fp.x1; ++x) {
-          const int64_t r = int64_t(y) * width + x;
-          const RaySpan rec = ray(r);
-          if (rec.runCount == 0) continue;
-          const Ray line = view_.ray(x, y);
-          const glm::vec3 oc = it.centerMm - line.originMm;
-          const float t0 = glm::dot(oc, line.dirMm);
-          const float b2 = std::max(0.0f, glm::dot(oc, oc) - t0 * t0);
-          if (b2 >= maxD2) continue;
+        // Only pixels whose centre can lie within maxD of the voxel: a disc, row by row.
+        int x0 = it.fp.x0, x1 = it.fp.x1;
+        if (ortho) {
+          const float dy = (float(y) + 0.5f - it.q.y) * pixelMm;
+          const float rem = maxD2 - dy * dy;
+          if (rem < 0.0f) continue;
+          const float half = std::sqrt(rem) / pixelMm + 1.0f;
+          x0 = std::max(x0, int(std::floor(it.q.x - half)));
+          x1 = std::min(x1, int(std::ceil(it.q.x + half)));
+        }
+        forEachStoredRay(y, x0, x1, [&](int x, const RaySpan& rec) {
+          float t0, b2;
+          if (ortho) {
+            // Orthographic rays are parallel: closest approach from the image-plane offset,
+            // and t0 from the voxel's depth (exactly what ray(x, y) would give).
+            const float du = (float(x) + 0.5f - it.q.x) * pixelMm;
+            const float dv = (float(y) + 0.5f - it.q.y) * pixelMm;
+            b2 = du * du + dv * dv;
+            t0 = it.depth;
+          } else {
+            const Ray line = view_.ray(x, y);
+            const glm::vec3 oc = it.centerMm - line.originMm;
+            t0 = glm::dot(oc, line.dirMm);
+            b2 = std::max(0.0f, glm::dot(oc, oc) - t0 * t0);
+          }
+          if (b2 >= maxD2) return;
           const float h = std::sqrt(maxD2 - b2);
           // Samples k with t_k = tNear + (k + 0.5) step inside [t0 - h, t0 + h].
-          const float kLo = std::ceil((t0 - h - line.tNear) / stepMm_ - 0.5f);
-          const float kHi = std::floor((t0 + h - line.tNear) / stepMm_ - 0.5f);
-          if (kHi < 0.0f || kHi < kLo) continue;
-          const int64_t k0 = int64_t(std::max(0.0f, kLo)), k1 = int64_t(kHi);
+          const float lo = (t0 - h - rec.tNear) * invStep - 0.5f;
+          const float hi = (t0 + h - rec.tNear) * invStep - 0.5f;
+          if (hi < 0.0f) return;
+          // ceil(lo) clamped at 0 and floor(hi) for hi >= 0, without libm calls.
+          const int64_t k0 = lo <= 0.0f ? 0 : int64_t(lo) + (float(int64_t(lo)) < lo ? 1 : 0);
+          const int64_t k1 = int64_t(hi);
+          if (k1 < k0) return;
           // Walk the runs to the stored samples in [k0, k1].
           int64_t k = 0;
           uint64_t s = rec.firstSample;
@@ -114,10 +141,10 @@ DirtyRays SampleCache::applyDistances(const DistanceUpdates& updates, int thread
             if (runEnd > k0) {
               const int64_t a = std::max(k, k0), b = std::min(runEnd - 1, k1);
               uint64_t idx = s + uint64_t(a - k);
-              for (int64_t kk = a; kk <= b; ++kk, ++idx) {
-                const float dt = line.tNear + (float(kk) + 0.5f) * stepMm_ - t0;
+              float dt = rec.tNear + (float(a) + 0.5f) * stepMm_ - t0;
+              visited += b - a + 1;
+              for (int64_t kk = a; kk <= b; ++kk, ++idx, dt += stepMm_) {
                 const float d2 = b2 + dt * dt;
-                ++visited;
                 const uint8_t old = dist[idx];
                 if (d2 < improve2[old]) {
                   const float q = std::sqrt(d2) * invScale + 0.5f;
@@ -134,7 +161,7 @@ DirtyRays SampleCache::applyDistances(const DistanceUpdates& updates, int thread
             k = runEnd;
           }
           if (any) rowTouched[x] = 1;
-        }
+        });
       }
       for (int x = 0; x < width; ++x)
         if (rowTouched[x]) dirtyPerRow[row].push_back(uint32_t(int64_t(y) * width + x));
