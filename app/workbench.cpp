@@ -72,6 +72,7 @@ uint64_t Workbench::post(const RenderRequest& r) {
   if (!(r == request_)) {
     request_ = r;
     ++requestVersion_;
+    status_.idle = false;  // until the worker has served it (wait-idle must not see a stale idle)
     cv_.notify_all();
   }
   return requestVersion_;
@@ -81,6 +82,7 @@ void Workbench::rebuild() {
   std::lock_guard lk(m_);
   rebuildRequested_ = true;
   progress_.cancel = false;
+  status_.idle = false;
   cv_.notify_all();
 }
 
@@ -89,6 +91,7 @@ void Workbench::cancelBuild() { progress_.cancel = true; }
 void Workbench::grow(const GrowRequest& g) {
   std::lock_guard lk(m_);
   growQueue_.push_back(g);
+  status_.idle = false;
   cv_.notify_all();
 }
 
