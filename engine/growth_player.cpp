@@ -35,6 +35,16 @@ DirtyRays GrowthPlayer::seek(SampleCache& cache, const std::vector<GrownVoxel>& 
       step_ = it->step;
     }
   }
+  // Far forward over steps seen before: start from the latest checkpoint on the way.
+  if (step > step_ && !checkpoints_.empty()) {
+    auto it = std::upper_bound(checkpoints_.begin(), checkpoints_.end(), step,
+                               [](int64_t s, const Checkpoint& c) { return s < c.step; });
+    if (it != checkpoints_.begin() && (--it)->step > step_) {
+      DirtyRays restored = cache.restoreDistances(channel_, it->channel);
+      mergeDirty(dirty, restored);
+      step_ = it->step;
+    }
+  }
   // Forward in chunks that end on checkpoint boundaries, storing a checkpoint at each.
   while (step_ < step) {
     int64_t next = step;

@@ -19,8 +19,9 @@ class GrowthPlayer {
   GrowthPlayer(int channel, int64_t checkpointEvery = 2000) : channel_(channel), every_(checkpointEvery) {}
 
   // Brings the cache's channel to step `step` of `timeline` (clamped to [0, timeline.size()]).
-  // Returns the rays whose samples changed. Cost: forward O(samples near the new voxels);
-  // backward O(kept samples) for the restore + the replay of at most checkpointEvery voxels.
+  // Returns the rays whose samples changed. Cost: forward O(samples near the new voxels), or a
+  // restore when a checkpoint lies on the way; backward O(kept samples) for the restore + the
+  // replay of at most checkpointEvery voxels.
   DirtyRays seek(SampleCache& cache, const std::vector<GrownVoxel>& timeline, const Growth& growth,
                  int64_t step, int threads = 0);
   int64_t step() const { return step_; }
