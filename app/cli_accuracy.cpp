@@ -10,10 +10,7 @@ namespace seed::cli {
 
 int runAccuracy(const CommonOptions& o, const AccuracyCliOptions& a) {
   Result<LoadedSession> ls = openSessionOrVolume(o.input, o.sets);
-  if (!ls.ok()) {
-    std::fprintf(stderr, "%s\n", ls.error().message().c_str());
-    return kExitBadInput;
-  }
+  if (!ls.ok()) return failWith(ls.error());
   AccuracyOptions options;
   options.width = options.height = a.size;
   options.repeats = a.repeats;
@@ -21,14 +18,8 @@ int runAccuracy(const CommonOptions& o, const AccuracyCliOptions& a) {
   const std::string name = a.name.empty() ? std::filesystem::path(o.input).stem().string() : a.name;
   Result<AccuracyReport> report = Error{};
   runWithProgressBar("accuracy", [&](Progress*) { report = measureAccuracy(*ls, name, options); });
-  if (!report.ok()) {
-    std::fprintf(stderr, "%s\n", report.error().message().c_str());
-    return kExitBadInput;
-  }
-  if (Status st = writeAccuracyReport(*report, a.output); !st.ok()) {
-    std::fprintf(stderr, "%s\n", st.error().message().c_str());
-    return kExitBadInput;
-  }
+  if (!report.ok()) return failWith(report.error());
+  if (Status st = writeAccuracyReport(*report, a.output); !st.ok()) return failWith(st.error());
   for (const std::string& note : report->notes) std::printf("%s\n", note.c_str());
   std::printf("wrote %s/accuracy.md, accuracy.csv, error_vs_time.png, error_vs_bits.png\n", a.output.c_str());
   return kExitOk;

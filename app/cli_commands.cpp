@@ -19,39 +19,13 @@
 #include "engine/sample_cache.h"
 #include "engine/sampler.h"
 #include "engine/session.h"
+#include "engine/timing.h"
 
 namespace seed::cli {
 namespace {
 
 using json = nlohmann::json;
-using Clock = std::chrono::steady_clock;
-
-int fail(const Error& e) {
-  std::fprintf(stderr, "%s\n", e.message().c_str());
-  return kExitBadInput;
-}
-
-double msSince(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
-
-double median(std::vector<double> v) {
-  SEED_CHECK(!v.empty());
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-// Median wall time of `runs` calls of f, in ms.
-double medianMs(int runs, const std::function<void()>& f) {
-  std::vector<double> times;
-  for (int i = 0; i < runs; ++i) {
-    const auto start = Clock::now();
-    f();
-    times.push_back(msSince(start));
-  }
-  return median(times);
-}
+int fail(const Error& e) { return failWith(e); }
 
 int effectiveThreads(const Session& s) { return s.threads > 0 ? s.threads : defaultThreadCount(); }
 

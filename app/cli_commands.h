@@ -6,11 +6,16 @@
 #include <string>
 #include <vector>
 
+#include "engine/result.h"
+
 namespace seed::cli {
 
 constexpr int kExitOk = 0;
 constexpr int kExitInternal = 1;  // a bug or an exhausted machine (bad_alloc, ...)
 constexpr int kExitBadInput = 2;  // bad file, session field, --set value or flag
+
+// Prints "file: field: reason" to stderr; returns kExitBadInput.
+int failWith(const Error& error);
 
 struct CommonOptions {
   std::string input;              // SESSION.json, a volume path, an alias or "phantom"

@@ -27,29 +27,14 @@
 #include "engine/sampler.h"
 #include "engine/session.h"
 #include "engine/video_writer.h"
+#include "engine/timing.h"
 #include "engine/volume_io.h"
 
 namespace seed::cli {
 namespace {
 
 using json = nlohmann::json;
-using Clock = std::chrono::steady_clock;
-
-int fail(const Error& e) {
-  std::fprintf(stderr, "%s\n", e.message().c_str());
-  return kExitBadInput;
-}
-
-double msSince(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
-
-double median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
+int fail(const Error& e) { return failWith(e); }
 
 // "a,b,c" -> exactly `lo..hi` numbers.
 Result<std::vector<double>> parseList(const std::string& flag, const std::string& text, size_t lo, size_t hi) {

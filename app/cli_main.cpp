@@ -8,6 +8,13 @@
 
 #include "app/cli_commands.h"
 
+namespace seed::cli {
+int failWith(const Error& error) {
+  std::fprintf(stderr, "%s\n", error.message().c_str());
+  return kExitBadInput;
+}
+}  // namespace seed::cli
+
 namespace {
 
 constexpr const char* kFooter =

@@ -19,10 +19,7 @@ namespace {
 
 using json = nlohmann::json;
 
-int fail(const Error& e) {
-  std::fprintf(stderr, "%s\n", e.message().c_str());
-  return kExitBadInput;
-}
+int fail(const Error& e) { return failWith(e); }
 
 Status parseShard(const std::string& text, int& shard, int& count) {
   shard = 0;

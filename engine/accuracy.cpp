@@ -11,21 +11,16 @@
 #include "engine/plot.h"
 #include "engine/reference_renderer.h"
 #include "engine/sample_cache.h"
+#include "engine/timing.h"
 
 namespace seed {
 namespace {
 
+// An untimed warm-up first: first touch of fresh buffers is not what a user waits for.
 template <typename F>
-double medianMs(int repeats, F&& f) {
-  f();  // warm-up: first touch of fresh buffers and caches is not what a user waits for
-  std::vector<double> t;
-  for (int i = 0; i < std::max(1, repeats); ++i) {
-    const auto t0 = std::chrono::steady_clock::now();
-    f();
-    t.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-  }
-  std::sort(t.begin(), t.end());
-  return t[t.size() / 2];
+double warmMedianMs(int repeats, F&& f) {
+  f();
+  return medianMs(repeats, f);
 }
 
 std::string fmt(double v) {
@@ -86,14 +81,14 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
     Sampling sampling = s.sampling;
     sampling.stepVoxels = float(step0 * f);
     Image ref;
-    const double refMs = medianMs(o.repeats, [&] {
+    const double refMs = warmMedianMs(o.repeats, [&] {
       ref = renderReference(sampler, view, sampling, s.shading, maps, RenderMode::Composite, o.threads);
     });
     add("step (reference)", fmt(sampling.stepVoxels), sampling.stepVoxels, refMs, ref, truth, f == 1);
     auto cache = buildCache(sampling);
     if (!cache.ok()) return cache.error();
     Image img;
-    const double ms = medianMs(o.repeats, [&] { Compositor(*cache, s.shading, maps).compositeAll(img, o.threads); });
+    const double ms = warmMedianMs(o.repeats, [&] { Compositor(*cache, s.shading, maps).compositeAll(img, o.threads); });
     add("step (cache)", fmt(sampling.stepVoxels), sampling.stepVoxels, ms, img, truth, f == 1);
     steps.push_back(sampling.stepVoxels);
     refErr.push_back(report.points[report.points.size() - 2].rmse);
@@ -107,7 +102,7 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
   if (!cache.ok()) return cache.error();
   Image cached;
   const double cachedMs =
-      medianMs(o.repeats, [&] { Compositor(*cache, s.shading, maps).compositeAll(cached, o.threads); });
+      warmMedianMs(o.repeats, [&] { Compositor(*cache, s.shading, maps).compositeAll(cached, o.threads); });
 
   // Quantization widths, emulated in the reference (the cache stores 8 bits of each), against the
   // float reference at the same step so that only the quantization differs.
@@ -135,7 +130,7 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
       if (which == "distance bits") q.distanceBits = bits;
       const bool distance = which == "distance bits";
       Image img;
-      const double ms = medianMs(1, [&] {
+      const double ms = warmMedianMs(1, [&] {
         img = renderReference(sampler, view, sameStep, s.shading, distance ? distanceMaps : maps,
                               RenderMode::Composite, o.threads, nullptr, q);
       });
@@ -145,7 +140,7 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
 
   // Cached re-composite vs direct rendering at the session's settings.
   Image direct;
-  const double directMs = medianMs(o.repeats, [&] {
+  const double directMs = warmMedianMs(o.repeats, [&] {
     direct = renderReference(sampler, view, s.sampling, s.shading, maps, RenderMode::Composite, o.threads);
   });
   add("cache vs direct", "direct", 0, directMs, direct, truth, false);
@@ -158,7 +153,7 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
     auto full = buildCache(off);
     if (!full.ok()) return full.error();
     Image img;
-    const double ms = medianMs(o.repeats, [&] { Compositor(*full, s.shading, maps).compositeAll(img, o.threads); });
+    const double ms = warmMedianMs(o.repeats, [&] { Compositor(*full, s.shading, maps).compositeAll(img, o.threads); });
     add("RLE", "off", 0, ms, img, truth, !s.sampling.transparent.enabled);
     add("RLE", "on", 1, cachedMs, cached, truth, s.sampling.transparent.enabled);
   }
@@ -170,19 +165,19 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
     auto c = buildCache(sampling);
     if (!c.ok()) return c.error();
     Image img;
-    const double ms = medianMs(o.repeats, [&] { Compositor(*c, s.shading, maps).compositeAll(img, o.threads); });
+    const double ms = warmMedianMs(o.repeats, [&] { Compositor(*c, s.shading, maps).compositeAll(img, o.threads); });
     add("early termination", fmt(term), term, ms, img, truth, term == s.sampling.earlyTermination);
   }
 
   // MIP from the cache against the fine MIP.
   {
     Image mip;
-    const double ms = medianMs(o.repeats, [&] {
+    const double ms = warmMedianMs(o.repeats, [&] {
       Compositor(*cache, s.shading, maps, RenderMode::Mip).compositeAll(mip, o.threads);
     });
     add("MIP", "cache", 1, ms, mip, truthMip, true);
     Image refMip;
-    const double refMs = medianMs(o.repeats, [&] {
+    const double refMs = warmMedianMs(o.repeats, [&] {
       refMip = renderReference(sampler, view, s.sampling, s.shading, maps, RenderMode::Mip, o.threads);
     });
     add("MIP", "direct", 0, refMs, refMip, truthMip, false);

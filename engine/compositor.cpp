@@ -119,16 +119,7 @@ glm::vec4 Compositor::compositeRay(int64_t r, int64_t& visited) const noexcept {
         const Entry& e = entries_[code];
         c = e.ambient + e.diffuse * float(dif0[s]) + spec * float(spe0[s]);
       } else {
-        const Material& m = shading_.material;
-        V4 dsum = {0, 0, 0, 0}, ssum = {0, 0, 0, 0};
-        for (int l = 0; l < cache_.lightCount(); ++l) {
-          const V4 lc = {lightColor_[l].r, lightColor_[l].g, lightColor_[l].b, 0.0f};
-          dsum += lc * float(cache_.diffuse(l)[s]);
-          ssum += lc * float(cache_.specular(l)[s]);
-        }
-        const V4 rgb = {luts_.r[code], luts_.g[code], luts_.b[code], 0.0f};
-        c = rgb * (m.ambient + m.diffuse * dsum) + m.specular * ssum;
-        c[3] = 1.0f;
+        c = shadeAllLights(V4{luts_.r[code], luts_.g[code], luts_.b[code], 0.0f}, s);
       }
       if constexpr (kSeedling) {
         if (tintWeight > 0.0f) c = c + tintWeight * (tinted(*tintLut, s) - c);
@@ -180,6 +171,11 @@ float Compositor::seedlingMatte(uint64_t s, float& tintWeight, const SeedlingLut
 
 // The shaded colour of sample s had its transfer-function colour been the seedling's tint.
 Compositor::V4 Compositor::tinted(const SeedlingLut& lut, uint64_t s) const noexcept {
+  return shadeAllLights(lut.tintColor, s);
+}
+
+// Phong over every light for colour rgb at sample s; the fourth lane is 1 (opacity weight).
+Compositor::V4 Compositor::shadeAllLights(V4 rgb, uint64_t s) const noexcept {
   const Material& m = shading_.material;
   V4 dsum = {0, 0, 0, 0}, ssum = {0, 0, 0, 0};
   for (int l = 0; l < cache_.lightCount(); ++l) {
@@ -187,7 +183,7 @@ Compositor::V4 Compositor::tinted(const SeedlingLut& lut, uint64_t s) const noex
     dsum += lc * float(cache_.diffuse(l)[s]);
     ssum += lc * float(cache_.specular(l)[s]);
   }
-  V4 c = lut.tintColor * (m.ambient + m.diffuse * dsum) + m.specular * ssum;
+  V4 c = rgb * (m.ambient + m.diffuse * dsum) + m.specular * ssum;
   c[3] = 1.0f;
   return c;
 }

@@ -66,6 +66,7 @@ class Compositor {
   std::vector<SeedlingLut> seedlingLuts_;
   float seedlingMatte(uint64_t sample, float& tintWeight, const SeedlingLut*& tintLut) const noexcept;
   V4 tinted(const SeedlingLut& lut, uint64_t sample) const noexcept;
+  V4 shadeAllLights(V4 rgb, uint64_t sample) const noexcept;
   mutable int64_t lastVisited_ = 0;
 };
 
