@@ -15,19 +15,15 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/engine/test_scenes.h"
+
 #include "engine/phantom.h"
 #include "engine/volume_io.h"
 
 namespace seed {
 namespace {
 
-std::shared_ptr<const Volume> floatVolume(glm::ivec3 dims, const std::vector<float>& v,
-                                          glm::dvec3 spacing = glm::dvec3(1.0)) {
-  VolumeGeometry g;
-  g.dims = dims;
-  g.spacingMm = spacing;
-  return std::make_shared<const Volume>(Volume::fromFloats(g, v, "test"));
-}
+using testing::floatVolume;
 
 std::shared_ptr<const Volume> randomVolume(glm::ivec3 d, uint32_t seed) {
   std::mt19937 rng(seed);

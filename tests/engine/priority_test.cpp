@@ -11,19 +11,15 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/engine/test_scenes.h"
+
 #include "engine/parallel.h"
 #include "engine/phantom.h"
 
 namespace seed {
 namespace {
 
-std::shared_ptr<const Volume> floatVolume(glm::ivec3 dims, const std::vector<float>& v,
-                                          glm::dvec3 spacing = glm::dvec3(1.0)) {
-  VolumeGeometry g;
-  g.dims = dims;
-  g.spacingMm = spacing;
-  return std::make_shared<const Volume>(Volume::fromFloats(g, v, "test"));
-}
+using testing::floatVolume;
 
 TEST(Priority, MaterialMembershipHasSoftEdges) {
   TargetMaterial m;

@@ -12,6 +12,15 @@
 
 namespace seed::testing {
 
+// A float volume from values (x fastest).
+inline std::shared_ptr<const Volume> floatVolume(glm::ivec3 dims, const std::vector<float>& v,
+                                                 glm::dvec3 spacing = glm::dvec3(1.0)) {
+  VolumeGeometry g;
+  g.dims = dims;
+  g.spacingMm = spacing;
+  return std::make_shared<const Volume>(Volume::fromFloats(g, v, "test"));
+}
+
 // Smooth blobs (three Gaussians) plus a faint ripple: values in about [0, 1000].
 inline std::shared_ptr<const Volume> blobVolume(glm::ivec3 dims = {40, 36, 32},
                                                 glm::dvec3 spacing = {1, 1, 1}) {
