@@ -19,10 +19,15 @@ fi
 "$bin/seedlings-cli" render "$session" -o out/phantom.png
 "$bin/seedlings-cli" render "$session" --mip -o out/phantom_mip.png
 "$bin/seedlings-cli" render "$session" --set /activeTransferFunction='"translucent"' -o out/phantom_translucent.png
+# Grow the session's seedling with the image kept current: video, per-step CSV (with Dice
+# against the phantom's truth), the grown mask.
+"$bin/seedlings-cli" grow "$session" --every 100 --video out/growth.mp4 --csv out/growth.csv \
+  --mask out/seedling.nii.gz --frames out/frames > out/grow.txt
 {
   echo "# Seedlings default run ($(date -u +%F))"
   echo; echo "Session: $session"; echo
   echo '## Cache statistics'; echo '```'; "$bin/seedlings-cli" cache-stats "$session"; echo '```'
+  echo '## Growth'; echo '```'; cat out/grow.txt; echo; tail -n 3 out/growth.csv; echo '```'
   echo '## Benchmark'; echo '```'; "$bin/seedlings-cli" bench "$session" --json; echo '```'
 } > out/report.md
-echo "wrote out/phantom.png out/phantom_mip.png out/phantom_translucent.png out/report.md"
+echo "wrote out/phantom.png out/phantom_mip.png out/phantom_translucent.png out/growth.mp4 out/growth.csv out/seedling.nii.gz out/frames/ out/report.md"
