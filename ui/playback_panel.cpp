@@ -30,6 +30,27 @@ PlaybackAction editPlayback(const char* id, PlaybackControls& c, const PlaybackV
     c.scrubStep = std::clamp<int64_t>(step, 0, v.timelineSteps);
     action = PlaybackAction::Scrub;
   }
+  // Replay forward or backward through the recorded timeline at voxels/frame, paced by what is
+  // shown (scrubs coalesce in the app, so a slow frame does not queue up steps).
+  const bool canPlay = !v.growing && v.timelineSteps > 0;
+  if (!canPlay) ImGui::BeginDisabled();
+  if (ImGui::Button("<< back")) c.playDirection = -1;
+  ImGui::SameLine();
+  if (ImGui::Button("stop")) c.playDirection = 0;
+  ImGui::SameLine();
+  if (ImGui::Button("play >>")) c.playDirection = +1;
+  if (!canPlay) ImGui::EndDisabled();
+  if (!canPlay) c.playDirection = 0;
+  if (c.playDirection != 0 && action == PlaybackAction::None) {
+    const int64_t next =
+        std::clamp<int64_t>(v.shownStep + int64_t(c.playDirection) * c.voxelsPerFrame, 0, v.timelineSteps);
+    if (next == v.shownStep) {
+      c.playDirection = 0;  // reached an end
+    } else {
+      c.scrubStep = next;
+      action = PlaybackAction::Scrub;
+    }
+  }
   if (!v.growing && action != PlaybackAction::Scrub) c.scrubStep = v.shownStep;
   ImGui::Text("shown %lld / %lld voxels  %s", static_cast<long long>(v.shownStep),
               static_cast<long long>(v.timelineSteps), v.status.c_str());

@@ -13,6 +13,7 @@ namespace seed::ui {
 struct PlaybackControls {
   int voxelsPerFrame = 200;       // growth speed, >= 1
   int64_t scrubStep = 0;          // the step to show, [0, timeline steps]
+  int playDirection = 0;          // replaying the recorded timeline: +1 forward, -1 back, 0 stopped
   std::string videoFile = "growth.mp4";
   bool operator==(const PlaybackControls&) const = default;
 };

@@ -246,6 +246,36 @@ TEST_F(Headless, PlaybackButtonsReportActions) {
   EXPECT_FALSE(frame(draw));
 }
 
+TEST_F(Headless, PlaybackReplaysForwardAndBackwardAtTheChosenRate) {
+  PlaybackControls c;
+  c.voxelsPerFrame = 300;
+  PlaybackView v;
+  v.canGrow = true;
+  v.timelineSteps = 1000;
+  v.shownStep = 100;
+  PlaybackAction action = PlaybackAction::None;
+  auto draw = [&] { action = editPlayback("pb", c, v); return true; };
+  mouse(ImVec2(-100, -100), false);
+  frame(draw);
+  EXPECT_EQ(action, PlaybackAction::None);  // stopped: nothing happens by itself
+  c.playDirection = +1;                      // what "play >>" sets
+  std::vector<int64_t> shown;
+  for (int i = 0; i < 6; ++i) {
+    frame(draw);
+    if (action == PlaybackAction::Scrub) v.shownStep = c.scrubStep;  // the app shows it
+    shown.push_back(v.shownStep);
+  }
+  EXPECT_EQ(shown, (std::vector<int64_t>{400, 700, 1000, 1000, 1000, 1000}));
+  EXPECT_EQ(c.playDirection, 0);  // stopped at the end
+  c.playDirection = -1;
+  frame(draw);
+  EXPECT_EQ(action, PlaybackAction::Scrub);
+  EXPECT_EQ(c.scrubStep, 700);
+  v.growing = true;  // growing takes over: replay stops
+  frame(draw);
+  EXPECT_EQ(c.playDirection, 0);
+}
+
 // Clicks at `pos` over three frames (hover, press, release: ImGui buttons fire on release) and
 // returns the action reported by the release frame.
 template <typename Draw>
