@@ -5,7 +5,7 @@
 # New interesting inputs go to BUILD/work/T, crashes to BUILD/crashes/. Exits non-zero on a crash.
 #   scripts/fuzz.sh [SECONDS]    fuzz every target
 #   scripts/fuzz.sh --seeds      regenerate tests/fuzz/corpus with the engine's writers
-# FUZZ_TARGETS="volume raw" limits the targets; FUZZ_JOBS=N runs N processes per target.
+# FUZZ_TARGETS="volume raw" limits the targets; FUZZ_JOBS=N forks N processes per target.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
@@ -34,10 +34,11 @@ for t in "${targets[@]}"; do
   [ -d "tests/fuzz/regressions/$t" ] && dirs+=("tests/fuzz/regressions/$t")
   before=$(ls "$build/crashes" | wc -l)
   status=0
+  jobs=()
+  [ "${FUZZ_JOBS:-1}" -gt 1 ] && jobs=(-fork="$FUZZ_JOBS")
   "$bin/fuzz_$t" -max_total_time="$seconds" -max_len=8192 -timeout=10 -rss_limit_mb=1536 \
-    -malloc_limit_mb=512 -jobs="${FUZZ_JOBS:-1}" -workers="${FUZZ_JOBS:-1}" \
-    -artifact_prefix="$build/crashes/$t-" -print_final_stats=1 "${dirs[@]}" >"$log" 2>&1 ||
-    status=$?
+    -malloc_limit_mb=512 "${jobs[@]}" -artifact_prefix="$build/crashes/$t-" \
+    -print_final_stats=1 "${dirs[@]}" >"$log" 2>&1 || status=$?
   runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
   cov=$(grep -o 'cov: [0-9]* ft: [0-9]*' "$log" | tail -1)
   echo "fuzz $t: ${seconds} s, ${runs:-?} runs, ${cov:-no coverage line}, exit $status"

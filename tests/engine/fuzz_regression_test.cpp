@@ -1,0 +1,83 @@
+// SPDX-License-Identifier: MIT
+// Inputs found by the fuzzers (tests/fuzz), each with the Error it must give. The same inputs,
+// in the fuzzers' own format, are under tests/fuzz/regressions/.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "engine/volume_io.h"
+
+namespace seed {
+namespace {
+
+namespace fs = std::filesystem;
+
+class FuzzRegression : public testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("seed_fuzz_regression_" + std::to_string(::getpid()) + "_" + info->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+  fs::path write(const std::string& name, const std::string& bytes) const {
+    const fs::path file = dir_ / name;
+    std::ofstream out(file, std::ios::binary);
+    out.write(bytes.data(), std::streamsize(bytes.size()));
+    return file;
+  }
+  fs::path dir_;
+};
+
+bool contains(const std::string& s, const std::string& part) {
+  return s.find(part) != std::string::npos;
+}
+
+// fuzz_raw: dims 2^30 x 2^30 x 2^30 overflowed int64 in VolumeGeometry::voxelCount() (UBSan).
+// The byte count now saturates and the budget refuses it.
+TEST_F(FuzzRegression, RawDimsOverflowingInt64AreOverBudget) {
+  RawSpec spec;
+  spec.dims = {1 << 30, 1 << 30, 1 << 30};
+  spec.type = ScalarType::F32;
+  const fs::path file = write("huge.raw", std::string(8, '\0'));
+  ReadOptions options;
+  options.memoryBudgetBytes = 64ull << 20;
+  Result<Volume> v = readRawVolume(file, spec, options);
+  ASSERT_FALSE(v.ok());
+  EXPECT_EQ(v.error().field, "dims") << v.error().message();
+  EXPECT_TRUE(contains(v.error().reason, "over the memory budget")) << v.error().message();
+}
+
+// 2^21 x 2^21 x 2^22 voxels = 2^64: the unchecked product wrapped to 0, which passed the budget
+// and, with an empty file, matched the "expected" size of 0 bytes.
+TEST_F(FuzzRegression, RawDimsWrappingToZeroAreOverBudget) {
+  RawSpec spec;
+  spec.dims = {1 << 21, 1 << 21, 1 << 22};
+  const fs::path file = write("empty.raw", "");
+  Result<Volume> v = readRawVolume(file, spec);
+  ASSERT_FALSE(v.ok());
+  EXPECT_EQ(v.error().field, "dims") << v.error().message();
+  EXPECT_TRUE(contains(v.error().reason, "2097152x2097152x4194304")) << v.error().message();
+}
+
+// fuzz_volume (MetaImage): the same 2^64-voxel header; teem refuses it for NRRD, MetaIO does not,
+// so the check in the ITK reader's header validation is what stops it.
+TEST_F(FuzzRegression, MetaImageDimsWrappingToZeroAreOverBudget) {
+  const fs::path file = write("wrap.mha",
+                              "ObjectType = Image\nNDims = 3\nDimSize = 2097152 2097152 4194304\n"
+                              "ElementType = MET_UCHAR\nElementDataFile = LOCAL\nab");
+  Result<Volume> v = readVolume(file);
+  ASSERT_FALSE(v.ok());
+  EXPECT_EQ(v.error().field, "dims") << v.error().message();
+  EXPECT_TRUE(contains(v.error().reason, "over the memory budget")) << v.error().message();
+}
+
+}  // namespace
+}  // namespace seed
