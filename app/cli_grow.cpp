@@ -269,8 +269,9 @@ int runGrow(const CommonOptions& o, const GrowOptions& g) {
     if (ec) return fail(Error{g.frames, "", "cannot create folder: " + ec.message()});
   }
   std::ofstream csv;
+  const std::string csvTmp = g.csv + ".tmp";  // renamed over g.csv only when complete
   if (!g.csv.empty()) {
-    csv.open(g.csv, std::ios::trunc);
+    csv.open(csvTmp, std::ios::trunc);
     if (!csv) return fail(Error{g.csv, "", "cannot write"});
     csv << "step,voxels,queue_size,priority,grow_ms,distance_ms,composite_ms,rays_touched,dice,precision,recall\n";
   }
@@ -362,6 +363,9 @@ int runGrow(const CommonOptions& o, const GrowOptions& g) {
   if (csv.is_open()) {
     csv.close();
     if (!csv) return fail(Error{g.csv, "", "write failed"});
+    std::error_code ec;
+    std::filesystem::rename(csvTmp, g.csv, ec);
+    if (ec) return fail(Error{g.csv, "", "cannot rename: " + ec.message()});
   }
   if (!g.mask.empty()) {
     VolumeGeometry geom = ls->volume->geometry();
