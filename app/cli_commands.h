@@ -76,4 +76,8 @@ struct AccuracyCliOptions {
 };
 int runAccuracy(const CommonOptions& options, const AccuracyCliOptions& accuracy);
 
+// `scaling`: cost against image, volume and seedling size (engine/scaling.h) into `output`;
+// `quick` uses tiny sizes (a smoke run).
+int runScaling(const std::string& output, bool quick, int threads);
+
 }  // namespace seed::cli

@@ -121,6 +121,15 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 100));
   accuracyCmd->add_option("--name", accuracy.name, "scene name in the report (default: SESSION)");
 
+  std::string scalingOut;
+  bool scalingQuick = false;
+  int scalingThreads = 0;
+  CLI::App* scalingCmd = app.add_subcommand(
+      "scaling", "cost against image, volume and seedling size on the phantom: table, fits, plots into DIR");
+  scalingCmd->add_option("-o,--output", scalingOut, "output folder")->required();
+  scalingCmd->add_flag("--quick", scalingQuick, "tiny sizes: a smoke run in seconds");
+  scalingCmd->add_option("--threads", scalingThreads, "threads (0 = all cores)")->check(CLI::Range(0, 4096));
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -138,6 +147,7 @@ int main(int argc, char** argv) {
     if (benchGrow->parsed()) return runBenchGrow(benchGrowOpts, benchFrames, benchJumps);
     if (tuneCmd->parsed()) return runTune(tune);
     if (accuracyCmd->parsed()) return runAccuracy(accuracyOpts, accuracy);
+    if (scalingCmd->parsed()) return runScaling(scalingOut, scalingQuick, scalingThreads);
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "seedlings-cli: internal error: out of memory\n");
     return kExitInternal;

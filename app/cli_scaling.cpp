@@ -1,0 +1,30 @@
+// SPDX-License-Identifier: MIT
+#include <cstdio>
+
+#include "app/cli_commands.h"
+#include "engine/progress_bar.h"
+#include "engine/scaling.h"
+
+namespace seed::cli {
+
+int runScaling(const std::string& output, bool quick, int threads) {
+  ScalingOptions o;
+  o.threads = threads;
+  if (quick) {  // seconds, for tests and smoke runs
+    o.imageSizes = {32, 64, 128};
+    o.volumeSizes = {24, 32, 48};
+    o.seedlingSizes = {100, 200, 400};
+    o.imageSize = 64;
+    o.volumeSize = 32;
+    o.repeats = 1;
+  }
+  Result<ScalingReport> report = Error{};
+  runWithProgressBar("scaling", [&](Progress*) { report = measureScaling(o); });
+  if (!report.ok()) return failWith(report.error());
+  if (Status st = writeScalingReport(*report, output); !st.ok()) return failWith(st.error());
+  for (const std::string& f : report->fits) std::printf("%s\n", f.c_str());
+  std::printf("wrote %s/scaling.md, scaling.csv, scaling_{image,volume,seedling}.png\n", output.c_str());
+  return kExitOk;
+}
+
+}  // namespace seed::cli

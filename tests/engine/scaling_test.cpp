@@ -1,0 +1,43 @@
+// SPDX-License-Identifier: MIT
+#include "engine/scaling.h"
+
+#include <filesystem>
+#include <map>
+
+#include <gtest/gtest.h>
+
+namespace seed {
+namespace {
+
+TEST(Scaling, SweepsReportGrowingWorkAndWriteTheirFiles) {
+  ScalingOptions o;
+  o.imageSizes = {32, 64, 128};
+  o.volumeSizes = {24, 48};
+  o.seedlingSizes = {50, 200};
+  o.imageSize = 64;
+  o.volumeSize = 32;
+  o.repeats = 1;
+  auto r = measureScaling(o);
+  ASSERT_TRUE(r.ok()) << r.error().message();
+  std::map<std::string, std::vector<ScalingPoint>> by;
+  for (const auto& p : r->points) by[p.sweep].push_back(p);
+  ASSERT_EQ(by["image"].size(), 3u);
+  ASSERT_EQ(by["volume"].size(), 2u);
+  ASSERT_EQ(by["seedling"].size(), 2u);
+  // Kept samples grow with the image area (about 4x per doubling; at least 2x here).
+  EXPECT_GT(by["image"][1].samplesKept, 2 * by["image"][0].samplesKept);
+  EXPECT_GT(by["image"][2].samplesKept, 2 * by["image"][1].samplesKept);
+  EXPECT_GT(by["volume"][1].samplesKept, by["volume"][0].samplesKept);
+  EXPECT_GT(by["seedling"][1].distanceMs, 0.0);
+  for (const auto& p : r->points) EXPECT_TRUE(p.peakMiB == -1 || p.peakMiB > 1) << p.sweep;
+  EXPECT_EQ(r->fits.size(), 7u);
+  const auto dir = std::filesystem::temp_directory_path() / "seedlings_scaling_test";
+  std::filesystem::remove_all(dir);
+  ASSERT_TRUE(writeScalingReport(*r, dir).ok());
+  for (const char* f : {"scaling.md", "scaling.csv", "scaling_image.png", "scaling_volume.png", "scaling_seedling.png"})
+    EXPECT_GT(std::filesystem::file_size(dir / f), 100u) << f;
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace seed
