@@ -199,7 +199,20 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
     defaultOnFront |= p->isDefault;
   }
   report.notes.push_back("Pareto-optimal cache steps (voxels): " + front + "; the default " +
-                         fmt(step0) + (defaultOnFront ? " is on the front." : " is NOT on the front."));
+                         fmt(step0) + (defaultOnFront ? " is on the front." : " is NOT on the front") +
+                         " (times are medians on a shared 2-core machine; close times can swap).");
+  // The knee: the coarsest (fastest) step whose error is within 2x of the finest step's; finer
+  // steps than that buy little against the 8-bit quantization floor.
+  const AccuracyPoint* finest = nullptr;
+  for (const AccuracyPoint* p : cachePts)
+    if (!finest || p->x < finest->x) finest = p;
+  const AccuracyPoint* knee = nullptr;
+  for (const AccuracyPoint* p : cachePts)
+    if (finest && p->rmse <= 2 * finest->rmse && (!knee || p->x > knee->x)) knee = p;
+  if (knee)
+    report.notes.push_back("Knee (coarsest cache step within 2x of the finest step's RMSE): " + knee->setting +
+                           " voxels, RMSE " + fmt(knee->rmse) + " vs " + fmt(finest->rmse) + " at " +
+                           finest->setting + (knee->isDefault ? "; that is the default." : "; the default is " + fmt(step0) + "."));
   report.notes.push_back("Convergence in the step: reference order " + fmt(report.stepOrderReference) +
                          ", cache order " + fmt(report.stepOrderCache) +
                          " (expected 1 for point sampling of sharp boundaries; smooth data converges faster "
