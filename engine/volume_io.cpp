@@ -34,24 +34,6 @@ constexpr size_t kDenShorts = 29;
 constexpr size_t kDenHeaderBytes = kDenShorts * 2 + 4;
 constexpr size_t kDenMapLenIndex = 25;  // map_len[0..2] after version and 8 triples
 
-// ".nii.gz" counts as one extension; lower case.
-std::string lowerExtension(const fs::path& file) {
-  std::string name = file.filename().string();
-  for (char& c : name) c = char(std::tolower(static_cast<unsigned char>(c)));
-  if (name.size() > 7 && name.compare(name.size() - 7, 7, ".nii.gz") == 0) return ".nii.gz";
-  const size_t dot = name.find_last_of('.');
-  return dot == std::string::npos || dot == 0 ? std::string() : name.substr(dot);
-}
-
-std::optional<Error> checkBudget(const std::string& name, const glm::ivec3& dims, ScalarType type,
-                                 uint64_t bytes, const ReadOptions& options) {
-  if (bytes <= options.memoryBudgetBytes) return std::nullopt;
-  return Error{name, "dims",
-               std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" +
-                   std::to_string(dims.z) + " " + scalarTypeName(type) + " voxels need " +
-                   std::to_string(bytes) + " bytes, over the memory budget of " +
-                   std::to_string(options.memoryBudgetBytes) + " bytes"};
-}
 
 uint16_t swap16(uint16_t v) { return uint16_t((v >> 8) | (v << 8)); }
 uint32_t swap32(uint32_t v) {
@@ -94,7 +76,7 @@ Result<Volume> readVolume(const fs::path& file, const ReadOptions& options) {
                                  : "no such file (install the Debian package " + package + ")"};
   }
   if (fs::is_directory(status)) return detail::readWithItk(file, options);
-  const std::string ext = lowerExtension(file);
+  const std::string ext = detail::lowerExtension(file);
   if (ext == ".den") return readDenVolume(file, options);
   if (ext == ".nii" || ext == ".nii.gz" || ext == ".nrrd" || ext == ".nhdr" || ext == ".mha" ||
       ext == ".mhd")
@@ -127,7 +109,7 @@ Result<Volume> readRawVolume(const fs::path& file, const RawSpec& spec,
   for (int d = 0; d < 3; ++d)
     if (__builtin_mul_overflow(voxelBytes, uint64_t(spec.dims[d]), &voxelBytes))
       voxelBytes = std::numeric_limits<uint64_t>::max();
-  if (auto e = checkBudget(name, g.dims, spec.type, voxelBytes, options)) return *e;
+  if (auto e = detail::checkBudget(name, g.dims, spec.type, voxelBytes, options)) return *e;
   const uint64_t fileBytes = fs::file_size(file, ec);
   if (ec) return Error{name, "", "cannot get file size: " + ec.message()};
   const uint64_t expected = spec.headerBytes + voxelBytes;
@@ -212,7 +194,7 @@ Result<Volume> readDenVolume(const fs::path& file, const ReadOptions& options) {
     return Error{name, "map_length",
                  "inconsistent header: map_length " + std::to_string(int32_t(mapLength)) +
                      " != map_len product " + dimsText(dims) + " = " + std::to_string(voxels)};
-  if (auto e = checkBudget(name, dims, ScalarType::U8, voxels, options)) return *e;
+  if (auto e = detail::checkBudget(name, dims, ScalarType::U8, voxels, options)) return *e;
   const uint64_t available = fileBytes - kDenHeaderBytes;
   if (available < voxels)
     return Error{name, "voxels",
@@ -232,7 +214,7 @@ Result<Volume> readDenVolume(const fs::path& file, const ReadOptions& options) {
 }
 
 Status writeVolume(const Volume& volume, const fs::path& file) {
-  if (lowerExtension(file) == ".den") return writeDenVolume(volume, file);
+  if (detail::lowerExtension(file) == ".den") return writeDenVolume(volume, file);
   return detail::writeWithItk(volume, file);
 }
 
@@ -291,5 +273,28 @@ fs::path resolveAlias(const std::string& alias) {
   if (alias == "brainsmall") return kBrainsmallPath;
   return {};
 }
+
+namespace detail {
+
+// ".nii.gz" counts as one extension; lower case.
+std::string lowerExtension(const fs::path& file) {
+  std::string name = file.filename().string();
+  for (char& c : name) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (name.size() > 7 && name.compare(name.size() - 7, 7, ".nii.gz") == 0) return ".nii.gz";
+  const size_t dot = name.find_last_of('.');
+  return dot == std::string::npos || dot == 0 ? std::string() : name.substr(dot);
+}
+
+std::optional<Error> checkBudget(const std::string& name, const glm::ivec3& dims, ScalarType type,
+                                 uint64_t bytes, const ReadOptions& options) {
+  if (bytes <= options.memoryBudgetBytes) return std::nullopt;
+  return Error{name, "dims",
+               std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" +
+                   std::to_string(dims.z) + " " + scalarTypeName(type) + " voxels need " +
+                   std::to_string(bytes) + " bytes, over the memory budget of " +
+                   std::to_string(options.memoryBudgetBytes) + " bytes"};
+}
+
+}  // namespace detail
 
 }  // namespace seed

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <glm/glm.hpp>
@@ -46,6 +47,11 @@ Status writeDenVolume(const Volume& volume, const std::filesystem::path& file); 
 std::filesystem::path resolveAlias(const std::string& alias);
 
 namespace detail {
+// Shared by the readers: ".nii.gz" counts as one extension; lower case.
+std::string lowerExtension(const std::filesystem::path& file);
+// An Error on "dims" when `bytes` exceed the budget (one wording for every format).
+std::optional<Error> checkBudget(const std::string& name, const glm::ivec3& dims, ScalarType type,
+                                 uint64_t bytes, const ReadOptions& options);
 Result<Volume> readWithItk(const std::filesystem::path& file, const ReadOptions& options);
 Status writeWithItk(const Volume& volume, const std::filesystem::path& file);
 }  // namespace detail

@@ -131,28 +131,8 @@ std::vector<uint8_t> convertVoxels(std::vector<uint8_t> native, IOComponentEnum 
   return out;
 }
 
-// ".nii.gz" counts as one extension; lower case.
-std::string lowerExtension(const fs::path& file) {
-  std::string name = file.filename().string();
-  for (char& c : name) c = char(std::tolower(static_cast<unsigned char>(c)));
-  if (name.size() > 7 && name.compare(name.size() - 7, 7, ".nii.gz") == 0) return ".nii.gz";
-  const size_t dot = name.find_last_of('.');
-  return dot == std::string::npos || dot == 0 ? std::string() : name.substr(dot);
-}
-
-// Same wording as volume_io.cpp's budget check, so callers see one message for every format.
-std::optional<Error> checkBudget(const std::string& name, const glm::ivec3& dims, ScalarType type,
-                                 uint64_t bytes, const ReadOptions& options) {
-  if (bytes <= options.memoryBudgetBytes) return std::nullopt;
-  return Error{name, "dims",
-               std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" +
-                   std::to_string(dims.z) + " " + scalarTypeName(type) + " voxels need " +
-                   std::to_string(bytes) + " bytes, over the memory budget of " +
-                   std::to_string(options.memoryBudgetBytes) + " bytes"};
-}
-
 bool isNifti(const fs::path& file) {
-  const std::string ext = lowerExtension(file);
+  const std::string ext = detail::lowerExtension(file);
   return ext == ".nii" || ext == ".nii.gz" || ext == ".hdr" || ext == ".img";
 }
 
@@ -383,7 +363,7 @@ Result<Header> validateHeader(const fs::path& file, itk::ImageIOBase& io, size_t
       h.component != IOComponentEnum::USHORT && h.component != IOComponentEnum::FLOAT;
   const uint64_t peak =
       !converts ? outBytes : nativeBytes > kMax - outBytes ? kMax : nativeBytes + outBytes;
-  if (auto e = checkBudget(name, h.geometry.dims, h.type, peak, options)) return *e;
+  if (auto e = detail::checkBudget(name, h.geometry.dims, h.type, peak, options)) return *e;
   return h;
 }
 
@@ -444,7 +424,7 @@ Result<Volume> readSingleFile(const fs::path& file, const ReadOptions& options) 
       return Volume(h.geometry, h.type, std::move(native), file.filename().string());
     }
   }
-  const std::string ext = lowerExtension(file);
+  const std::string ext = detail::lowerExtension(file);
   if (ext == ".mha" || ext == ".mhd") {
     if (auto e = checkMetaImageData(file, native.size())) return *e;
   }
@@ -572,7 +552,7 @@ void writeFileAs(const Volume& v, const std::string& path) {
   auto writer = itk::ImageFileWriter<ImageT>::New();
   writer->SetFileName(path);
   writer->SetInput(toItkImage<T>(v));
-  writer->SetUseCompression(lowerExtension(path) == ".nii.gz");
+  writer->SetUseCompression(detail::lowerExtension(path) == ".nii.gz");
   writer->Update();
 }
 
@@ -687,8 +667,8 @@ Status writeWithItk(const Volume& volume, const fs::path& file) {
   const std::string name = file.string();
   try {
     registerFactories();
-    if (lowerExtension(file) == ".dcmdir") return writeDicomSeries(volume, file);
-    const std::string ext = lowerExtension(file);
+    if (detail::lowerExtension(file) == ".dcmdir") return writeDicomSeries(volume, file);
+    const std::string ext = detail::lowerExtension(file);
     if (ext != ".nii" && ext != ".nii.gz" && ext != ".nrrd" && ext != ".mha")
       return Error{
           name, "",
