@@ -199,7 +199,7 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
     defaultOnFront |= p->isDefault;
   }
   report.notes.push_back("Pareto-optimal cache steps (voxels): " + front + "; the default " +
-                         fmt(step0) + (defaultOnFront ? " is on the front." : " is NOT on the front") +
+                         fmt(step0) + (defaultOnFront ? " is on the front" : " is NOT on the front") +
                          " (times are medians on a shared 2-core machine; close times can swap).");
   // The knee: the coarsest (fastest) step whose error is within 2x of the finest step's; finer
   // steps than that buy little against the 8-bit quantization floor.
