@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "engine/compositor.h"
+#include "engine/growth.h"
 #include "engine/plot.h"
 #include "engine/reference_renderer.h"
 #include "engine/sample_cache.h"
@@ -181,6 +182,52 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
       refMip = renderReference(sampler, view, s.sampling, s.shading, maps, RenderMode::Mip, o.threads);
     });
     add("MIP", "direct", 0, refMs, refMip, truthMip, false);
+  }
+
+  // Seedling distances: incremental min updates per frame against clearing and re-applying every
+  // voxel so far. Both are meant to give the same bytes; the table shows that and what each costs.
+  if (!s.seedlings.empty()) {
+    const Seedling& sl = s.seedlings.front();
+    std::unique_ptr<PriorityField> vesselness;
+    if (sl.growth.weights.vesselness > 0)
+      vesselness = std::make_unique<PriorityField>(computeVesselness(sampler, VesselnessParams{}));
+    auto growth = Growth::create(sampler, vesselness.get(), sl.growth);
+    CacheChannels ch = channels;
+    ch.seedlings = 1;
+    ch.maxDistanceMm = s.seedlingMaxDistanceMm;
+    auto inc = SampleCache::build(sampler, view, s.sampling, s.shading, ch, {s.memoryBudgetBytes, o.threads, nullptr});
+    auto full = SampleCache::build(sampler, view, s.sampling, s.shading, ch, {s.memoryBudgetBytes, o.threads, nullptr});
+    if (growth.ok() && inc.ok() && full.ok()) {
+      const std::vector<GrownVoxel> grown = growth->advance(4000);
+      std::vector<glm::ivec3> voxels;
+      for (const GrownVoxel& g : grown) voxels.push_back(growth->voxelOf(g.index));
+      const size_t frame = 100;
+      std::vector<double> incMs, fullMs;
+      for (size_t b = 0; b < voxels.size(); b += frame) {
+        const size_t e = std::min(voxels.size(), b + frame);
+        DistanceUpdates up{0, std::vector<glm::ivec3>(voxels.begin() + b, voxels.begin() + e)};
+        auto t0 = Clock::now();
+        inc->applyDistances(up, o.threads);
+        incMs.push_back(msSince(t0));
+        if (b % (10 * frame) == 0 || e == voxels.size()) {  // from scratch every 10th frame (it is slow)
+          t0 = Clock::now();
+          full->clearDistances(0);
+          full->applyDistances(DistanceUpdates{0, std::vector<glm::ivec3>(voxels.begin(), voxels.begin() + e)}, o.threads);
+          fullMs.push_back(msSince(t0));
+        }
+      }
+      const MapSettings sm{maps.transfer, s.seeds, {sl.matte}};
+      Image a, b;
+      Compositor(*full, s.shading, sm).compositeAll(b, o.threads);
+      Compositor(*inc, s.shading, sm).compositeAll(a, o.threads);
+      add("seedling distance", "from scratch per frame", 0, median(fullMs), b, b, false);
+      add("seedling distance", "incremental per frame", 1, median(incMs), a, b, true);
+      report.notes.push_back("Seedling distances over " + std::to_string(voxels.size()) +
+                             " voxels in frames of 100: incremental " + fmt(median(incMs)) +
+                             " ms per frame, from scratch " + fmt(median(fullMs)) +
+                             " ms (median over the sampled frames); images differ by RMSE " +
+                             fmt(report.points.back().rmse) + ".");
+    }
   }
 
   // Pareto front of the step knob for the cache: which settings no other beats on both axes.

@@ -45,5 +45,25 @@ TEST(Accuracy, ReportsEveryKnobWithSaneErrors) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(Accuracy, IncrementalSeedlingDistancesMatchFromScratch) {
+  const auto session = std::filesystem::path(SEEDLINGS_SOURCE_DIR) / "assets/sessions/phantom.json";
+  auto loaded = openSessionOrVolume(session.string());
+  ASSERT_TRUE(loaded.ok()) << loaded.error().message();
+  ASSERT_FALSE(loaded->session.seedlings.empty());
+  AccuracyOptions o;
+  o.width = o.height = 48;
+  o.repeats = 1;
+  auto report = measureAccuracy(*loaded, "phantom", o);
+  ASSERT_TRUE(report.ok()) << report.error().message();
+  int found = 0;
+  for (const AccuracyPoint& p : report->points) {
+    if (p.knob != "seedling distance") continue;
+    ++found;
+    EXPECT_EQ(p.rmse, 0.0) << p.setting;  // the same bytes either way
+    EXPECT_GT(p.timeMs, 0.0);
+  }
+  EXPECT_EQ(found, 2);
+}
+
 }  // namespace
 }  // namespace seed
