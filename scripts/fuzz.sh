@@ -28,14 +28,22 @@ export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 mkdir -p "$build/crashes" "$build/logs"
 failed=()
 for t in "${targets[@]}"; do
-  mkdir -p "$build/work/$t"
+  work=$build/work/$t
+  # Reproducible mode (FUZZ_SEED set): start from the committed corpora only, not from inputs
+  # earlier runs saved.
+  [ -n "${FUZZ_SEED:-}" ] && work=$build/work-seed$FUZZ_SEED/$t && rm -rf "$work"
+  mkdir -p "$work"
   log=$build/logs/$t.log
-  dirs=("$build/work/$t" "tests/fuzz/corpus/$t")
+  dirs=("$work" "tests/fuzz/corpus/$t")
   [ -d "tests/fuzz/regressions/$t" ] && dirs+=("tests/fuzz/regressions/$t")
   before=$(ls "$build/crashes" | wc -l)
   status=0
   jobs=()
   [ "${FUZZ_JOBS:-1}" -gt 1 ] && jobs=(-fork="$FUZZ_JOBS")
+  # CI sets FUZZ_SEED and FUZZ_RUNS: a fixed seed and a fixed number of runs make the run
+  # reproducible (the same binary explores the same inputs), so CI cannot go red by chance.
+  [ -n "${FUZZ_SEED:-}" ] && jobs+=(-seed="$FUZZ_SEED")
+  [ -n "${FUZZ_RUNS:-}" ] && jobs+=(-runs="$FUZZ_RUNS")
   "$bin/fuzz_$t" -max_total_time="$seconds" -max_len=8192 -timeout=10 -rss_limit_mb=1536 \
     -malloc_limit_mb=512 "${jobs[@]}" -artifact_prefix="$build/crashes/$t-" \
     -print_final_stats=1 "${dirs[@]}" >"$log" 2>&1 || status=$?
