@@ -20,6 +20,7 @@
 #include "engine/phantom.h"
 #include "engine/session.h"
 #include "engine/volume_io.h"
+#include "tests/engine/cli_test_util.h"
 
 namespace seed {
 namespace {
@@ -27,36 +28,11 @@ namespace {
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
-fs::path testDir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  fs::path dir = fs::temp_directory_path() / ("seedlings_cli_grow_test_" + std::string(info->name()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+using testing::CliRun;
+using testing::slurp;
 
-std::string slurp(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
-
-CliRun run(const fs::path& dir, const std::string& args) {
-  const std::string cmd = std::string("\"") + SEEDLINGS_CLI + "\" " + args + " >\"" + (dir / "stdout").string() +
-                          "\" 2>\"" + (dir / "stderr").string() + "\"";
-  const int status = std::system(cmd.c_str());
-  CliRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(dir / "stdout");
-  r.err = slurp(dir / "stderr");
-  return r;
-}
+fs::path testDir() { return testing::cliTestDir("seedlings_cli_grow_test_", true); }
+CliRun run(const fs::path& dir, const std::string& args) { return testing::runCli(dir, args); }
 
 // A 48^3 phantom seen at 32x32: every run takes well under a second.
 constexpr const char* kSmall =

@@ -16,43 +16,19 @@
 #include "engine/volume.h"
 #include "engine/volume_io.h"
 
+#include "tests/engine/cli_test_util.h"
+
 namespace seed {
 namespace {
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
 
-struct CliRun {
-  int code = -1;
-  std::string out, err;
-};
+using testing::CliRun;
+using testing::slurp;
 
-// A fresh folder per test, so ctest may run tests in parallel.
-fs::path testDir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  fs::path dir = fs::temp_directory_path() / ("seedlings_cli_test_" + std::string(info->name()));
-  fs::create_directories(dir);
-  return dir;
-}
-
-std::string slurp(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-CliRun cli(const std::string& args) {
-  const fs::path dir = testDir();
-  const std::string cmd = std::string("\"") + SEEDLINGS_CLI + "\" " + args + " >\"" +
-                          (dir / "stdout").string() + "\" 2>\"" + (dir / "stderr").string() + "\"";
-  const int status = std::system(cmd.c_str());
-  CliRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(dir / "stdout");
-  r.err = slurp(dir / "stderr");
-  return r;
-}
+fs::path testDir() { return testing::cliTestDir("seedlings_cli_test_", false); }
+CliRun cli(const std::string& args) { return testing::runCli(testDir(), args); }
 
 constexpr const char* kSmall = " --set /camera/width=40 --set /camera/height=24";
 

@@ -1,0 +1,49 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Running seedlings-cli from tests: a folder per test and the captured exit code and output.
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+namespace seed::testing {
+
+// A folder for the current test (so ctest may run tests in parallel); `fresh` empties it first.
+inline std::filesystem::path cliTestDir(const std::string& prefix, bool fresh) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / (prefix + info->name());
+  if (fresh) std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+inline std::string slurp(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+struct CliRun {
+  int code = -1;
+  std::string out, err;
+};
+
+// Runs SEEDLINGS_CLI with `args`, stdout and stderr captured through files in `dir`.
+inline CliRun runCli(const std::filesystem::path& dir, const std::string& args) {
+  const std::string cmd = std::string("\"") + SEEDLINGS_CLI + "\" " + args + " >\"" +
+                          (dir / "stdout").string() + "\" 2>\"" + (dir / "stderr").string() + "\"";
+  const int status = std::system(cmd.c_str());
+  CliRun r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(dir / "stdout");
+  r.err = slurp(dir / "stderr");
+  return r;
+}
+
+}  // namespace seed::testing
