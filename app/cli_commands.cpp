@@ -165,7 +165,7 @@ int runRender(const CommonOptions& o, const RenderOptions& r) {
   const auto start = Clock::now();
   const Sampler sampler(ls->volume, s.threads);
   const ViewGeometry view(s.camera, ls->volume->geometry());
-  const MapSettings maps{s.activeTf(), s.seeds};
+  const MapSettings maps{s.activeTf(), s.seeds, {}};
   const RenderMode mode = r.mip ? RenderMode::Mip : RenderMode::Composite;
   Image image;
   if (r.reference) {
@@ -265,14 +265,14 @@ int runBench(const CommonOptions& o, int repeats) {
   std::map<std::string, double> recompositeMs;
   for (const std::string& name : measured) {
     const TransferFunction& tf = s.transferFunctions.at(name);
-    Compositor(c, s.shading, MapSettings{tf, s.seeds}).compositeAll(image, s.threads);  // warm-up
+    Compositor(c, s.shading, MapSettings{tf, s.seeds, {}}).compositeAll(image, s.threads);  // warm-up
     int repeat = 0;
     recompositeMs[name] = medianMs(repeats, [&] {
-      const Compositor compositor(c, s.shading, MapSettings{nudged(tf, repeat++), s.seeds});
+      const Compositor compositor(c, s.shading, MapSettings{nudged(tf, repeat++), s.seeds, {}});
       compositor.compositeAll(image, s.threads);
     });
   }
-  const MapSettings maps{s.activeTf(), s.seeds};
+  const MapSettings maps{s.activeTf(), s.seeds, {}};
   Compositor(c, s.shading, maps).compositeAll(image, s.threads);
   Image ref;
   const double referenceMs = medianMs(3, [&] {

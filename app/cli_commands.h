@@ -73,6 +73,7 @@ struct AccuracyCliOptions {
   int size = 192;
   int repeats = 3;
   std::string name;
+  bool apply = false;  // write the Pareto choices (step, early termination) into the session file
 };
 int runAccuracy(const CommonOptions& options, const AccuracyCliOptions& accuracy);
 

@@ -120,6 +120,9 @@ int main(int argc, char** argv) {
   accuracyCmd->add_option("--repeats", accuracy.repeats, "timed runs per setting (medians)")
       ->check(CLI::Range(1, 100));
   accuracyCmd->add_option("--name", accuracy.name, "scene name in the report (default: SESSION)");
+  accuracyCmd->add_flag("--apply", accuracy.apply,
+                        "write the Pareto choices of step and early termination into SESSION (a .json; "
+                        "nothing else in it changes)");
 
   std::string scalingOut;
   bool scalingQuick = false;

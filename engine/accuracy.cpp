@@ -5,6 +5,8 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <functional>
+#include <limits>
 #include <sstream>
 
 #include "engine/compositor.h"
@@ -43,7 +45,34 @@ double fitOrder(const std::vector<double>& steps, const std::vector<double>& err
   return (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
 
+// Indices of the points of `knob` that no other point of it beats on both time and RMSE.
+std::vector<size_t> paretoFront(const std::vector<AccuracyPoint>& points, const std::string& knob) {
+  std::vector<size_t> front;
+  for (size_t i = 0; i < points.size(); ++i) {
+    const AccuracyPoint& p = points[i];
+    if (p.knob != knob) continue;
+    bool dominated = false;
+    for (const AccuracyPoint& q : points)
+      dominated |= &q != &p && q.knob == knob && q.timeMs <= p.timeMs && q.rmse <= p.rmse &&
+                   (q.timeMs < p.timeMs || q.rmse < p.rmse);
+    if (!dominated) front.push_back(i);
+  }
+  return front;
+}
+
 }  // namespace
+
+int paretoChoice(const std::vector<AccuracyPoint>& points, const std::string& knob) {
+  const std::vector<size_t> front = paretoFront(points, knob);
+  if (front.empty()) return -1;
+  double best = std::numeric_limits<double>::infinity();
+  for (size_t i : front) best = std::min(best, points[i].rmse * points[i].timeMs);
+  int choice = -1;
+  for (size_t i : front)
+    if (points[i].rmse * points[i].timeMs <= 1.1 * best && (choice < 0 || points[i].timeMs < points[size_t(choice)].timeMs))
+      choice = int(i);
+  return choice;
+}
 
 Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::string& scene,
                                        const AccuracyOptions& o) {
@@ -59,12 +88,18 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
   channels.gradientMagnitude = maps.transfer.usesGradient();
   const float step0 = s.sampling.stepVoxels;
 
-  // Ground truth: float, no cache, 8x finer, no early termination.
+  // Steps 2 .. 1/8 voxel plus the session's own, coarsest first.
+  std::vector<float> sweep = {2.0f, 1.0f, 0.5f, 0.25f, 0.125f};
+  if (std::find(sweep.begin(), sweep.end(), step0) == sweep.end()) sweep.push_back(step0);
+  std::sort(sweep.begin(), sweep.end(), std::greater<>());
+  // Ground truth: float, no cache, no early termination, 8x finer than the finest step tried (so
+  // at least 8x finer than the default, and the same truth whatever the default is).
   Sampling truthSampling = s.sampling;
-  truthSampling.stepVoxels = step0 / 8;
+  truthSampling.stepVoxels = sweep.back() / 8;
   truthSampling.earlyTermination = 1.0f;
   const Image truth = renderReference(sampler, view, truthSampling, s.shading, maps, RenderMode::Composite, o.threads);
   const Image truthMip = renderReference(sampler, view, truthSampling, s.shading, maps, RenderMode::Mip, o.threads);
+  reportProgress(o.progress, 0.1);
 
   auto add = [&](const std::string& knob, const std::string& setting, double x, double ms,
                  const Image& img, const Image& ref, bool isDefault) {
@@ -76,21 +111,23 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
   };
 
   // Step size: reference (direct) and cache re-composite.
-  const std::vector<double> factors = {2, 1, 0.5, 0.25, 0.125};
   std::vector<double> steps, refErr, cacheErr;
-  for (double f : factors) {
+  for (size_t i = 0; i < sweep.size(); ++i) {
+    if (cancelled(o.progress)) return Error{"", "", "cancelled"};
+    reportProgress(o.progress, 0.1 + 0.4 * double(i) / double(sweep.size()));
+    const bool isDefault = sweep[i] == step0;
     Sampling sampling = s.sampling;
-    sampling.stepVoxels = float(step0 * f);
+    sampling.stepVoxels = sweep[i];
     Image ref;
     const double refMs = warmMedianMs(o.repeats, [&] {
       ref = renderReference(sampler, view, sampling, s.shading, maps, RenderMode::Composite, o.threads);
     });
-    add("step (reference)", fmt(sampling.stepVoxels), sampling.stepVoxels, refMs, ref, truth, f == 1);
+    add("step (reference)", fmt(sampling.stepVoxels), sampling.stepVoxels, refMs, ref, truth, isDefault);
     auto cache = buildCache(sampling);
     if (!cache.ok()) return cache.error();
     Image img;
     const double ms = warmMedianMs(o.repeats, [&] { Compositor(*cache, s.shading, maps).compositeAll(img, o.threads); });
-    add("step (cache)", fmt(sampling.stepVoxels), sampling.stepVoxels, ms, img, truth, f == 1);
+    add("step (cache)", fmt(sampling.stepVoxels), sampling.stepVoxels, ms, img, truth, isDefault);
     steps.push_back(sampling.stepVoxels);
     refErr.push_back(report.points[report.points.size() - 2].rmse);
     cacheErr.push_back(report.points.back().rmse);
@@ -123,6 +160,8 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
   const Image floatRefSeeded =
       renderReference(sampler, view, sameStep, s.shading, distanceMaps, RenderMode::Composite, o.threads);
   for (int bits : {4, 6, 8, 10, 12}) {
+    if (cancelled(o.progress)) return Error{"", "", "cancelled"};
+    reportProgress(o.progress, 0.5 + 0.2 * (bits - 4) / 8.0);
     for (const std::string which : {"value bits", "illumination bits", "distance bits"}) {
       Quantization q;
       q.maxDistanceMm = s.seedlingMaxDistanceMm;
@@ -140,6 +179,7 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
   }
 
   // Cached re-composite vs direct rendering at the session's settings.
+  reportProgress(o.progress, 0.7);
   Image direct;
   const double directMs = warmMedianMs(o.repeats, [&] {
     direct = renderReference(sampler, view, s.sampling, s.shading, maps, RenderMode::Composite, o.threads);
@@ -159,15 +199,35 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
     add("RLE", "on", 1, cachedMs, cached, truth, s.sampling.transparent.enabled);
   }
 
-  // Early termination thresholds (compositor only: same cache).
-  for (float term : {1.0f, 0.999f, 0.99f, 0.95f, 0.9f}) {
-    Sampling sampling = s.sampling;
-    sampling.earlyTermination = term;
-    auto c = buildCache(sampling);
-    if (!c.ok()) return c.error();
-    Image img;
-    const double ms = warmMedianMs(o.repeats, [&] { Compositor(*c, s.shading, maps).compositeAll(img, o.threads); });
-    add("early termination", fmt(term), term, ms, img, truth, term == s.sampling.earlyTermination);
+  // Early termination thresholds (compositor only: same cache). Against the fine truth the step's
+  // error hides the threshold's, so the choice uses the error against no termination at the same
+  // step: the fastest threshold whose own error stays under an 8-bit display's quantum.
+  const double displayQuantum = 1.0 / (255.0 * std::sqrt(12.0));
+  {
+    Image never;
+    std::string choice;
+    double choiceMs = 0, choiceRmse = 0;
+    for (float term : {1.0f, 0.999f, 0.99f, 0.95f, 0.9f}) {
+      Sampling sampling = s.sampling;
+      sampling.earlyTermination = term;
+      auto c = buildCache(sampling);
+      if (!c.ok()) return c.error();
+      Image img;
+      const double ms = warmMedianMs(o.repeats, [&] { Compositor(*c, s.shading, maps).compositeAll(img, o.threads); });
+      add("early termination", fmt(term), term, ms, img, truth, term == s.sampling.earlyTermination);
+      if (term == 1.0f) never = img;
+      const double own = compareImages(img, never).rmse;
+      if (own <= displayQuantum && (choice.empty() || ms < choiceMs)) {
+        choice = fmt(term);
+        choiceMs = ms;
+        choiceRmse = own;
+      }
+    }
+    report.paretoEarlyTermination = choice;
+    report.notes.push_back("Pareto choice for early termination (the fastest threshold whose own RMSE against no "
+                           "termination stays under the 8-bit display quantum " + fmt(displayQuantum) + "): " +
+                           choice + ", own RMSE " + fmt(choiceRmse) + " at " + fmt(choiceMs) + " ms; " +
+                           (choice == fmt(s.sampling.earlyTermination) ? "that is the default." : "the default differs."));
   }
 
   // MIP from the cache against the fine MIP.
@@ -186,6 +246,7 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
 
   // Seedling distances: incremental min updates per frame against clearing and re-applying every
   // voxel so far. Both are meant to give the same bytes; the table shows that and what each costs.
+  reportProgress(o.progress, 0.9);
   if (!s.seedlings.empty()) {
     const Seedling& sl = s.seedlings.front();
     std::unique_ptr<PriorityField> vesselness;
@@ -231,41 +292,44 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
   }
 
   // Pareto front of the step knob for the cache: which settings no other beats on both axes.
-  std::vector<const AccuracyPoint*> cachePts;
-  for (const auto& p : report.points)
-    if (p.knob == "step (cache)") cachePts.push_back(&p);
   std::string front;
   bool defaultOnFront = false;
-  for (const AccuracyPoint* p : cachePts) {
-    bool dominated = false;
-    for (const AccuracyPoint* q : cachePts)
-      dominated |= q != p && q->timeMs <= p->timeMs && q->rmse <= p->rmse &&
-                   (q->timeMs < p->timeMs || q->rmse < p->rmse);
-    if (dominated) continue;
-    front += (front.empty() ? "" : ", ") + p->setting;
-    defaultOnFront |= p->isDefault;
+  for (size_t i : paretoFront(report.points, "step (cache)")) {
+    front += (front.empty() ? "" : ", ") + report.points[i].setting;
+    defaultOnFront |= report.points[i].isDefault;
   }
   report.notes.push_back("Pareto-optimal cache steps (voxels): " + front + "; the default " +
                          fmt(step0) + (defaultOnFront ? " is on the front" : " is NOT on the front") +
                          " (times are medians on a shared 2-core machine; close times can swap).");
-  // The knee: the coarsest (fastest) step whose error is within 2x of the finest step's; finer
-  // steps than that buy little against the 8-bit quantization floor.
-  const AccuracyPoint* finest = nullptr;
-  for (const AccuracyPoint* p : cachePts)
-    if (!finest || p->x < finest->x) finest = p;
-  const AccuracyPoint* knee = nullptr;
-  for (const AccuracyPoint* p : cachePts)
-    if (finest && p->rmse <= 2 * finest->rmse && (!knee || p->x > knee->x)) knee = p;
-  if (knee)
-    report.notes.push_back("Knee (coarsest cache step within 2x of the finest step's RMSE): " + knee->setting +
-                           " voxels, RMSE " + fmt(knee->rmse) + " vs " + fmt(finest->rmse) + " at " +
-                           finest->setting + (knee->isDefault ? "; that is the default." : "; the default is " + fmt(step0) + "."));
+  auto choose = [&](const std::string& knob, const std::string& unit, std::string& out) {
+    const int c = paretoChoice(report.points, knob);
+    if (c < 0) return;
+    const AccuracyPoint& p = report.points[size_t(c)];
+    out = p.setting;
+    report.notes.push_back("Pareto choice for " + knob + " (smallest RMSE x time on the front, ties within 10% "
+                           "to the faster): " + p.setting + unit + ", RMSE " + fmt(p.rmse) + " at " +
+                           fmt(p.timeMs) + " ms; " + (p.isDefault ? "that is the default." : "the default differs."));
+  };
+  choose("step (cache)", " voxels", report.paretoStep);
+  // Widths cost memory, not time: the choice is the narrowest whole-byte width whose error stays
+  // below the quantum of an 8-bit display (RMSE of rounding to 1/255: 1/(255 sqrt 12)).
+  for (const std::string knob : {"value bits", "illumination bits", "distance bits"}) {
+    int enough = 0;
+    for (const AccuracyPoint& p : report.points)
+      if (p.knob == knob && p.rmse <= displayQuantum && (enough == 0 || p.x < enough)) enough = int(p.x);
+    const std::string bytes = enough == 0 ? "none of the widths tried" : enough <= 8 ? "8 (one byte)" : "16 (two bytes)";
+    report.notes.push_back("Pareto choice for " + knob + ": " + bytes + "; " +
+                           (enough ? std::to_string(enough) + " bits already keep RMSE under the 8-bit display quantum " +
+                                         fmt(displayQuantum) + "; the cache stores 8."
+                                   : "the cache stores 8."));
+  }
   report.notes.push_back("Convergence in the step: reference order " + fmt(report.stepOrderReference) +
                          ", cache order " + fmt(report.stepOrderCache) +
                          " (expected 1 for point sampling of sharp boundaries; smooth data converges faster "
                          "until the 8-bit quantization floor).");
   report.notes.push_back("Quantization widths are emulated in the reference renderer at the session's step with "
                          "early termination off; the cache itself stores 8 bits of each.");
+  reportProgress(o.progress, 1.0);
   return report;
 }
 

@@ -3,10 +3,18 @@
 // Error against run time for every shortcut the renderer takes (issue: evidence behind every
 // figure). Ground truth: the reference caster in float, no cache, early termination off, at a
 // step 8x finer than the session's. Each knob is varied alone from the session's defaults.
+//
+// The Pareto choice of the step is the setting on the error/time Pareto front with the smallest
+// RMSE x time: where the front's log-log slope passes -1, so that going finer costs a larger
+// factor in time than it gains in error. Settings within 10% of that product count as tied and
+// the fastest of them wins (less memory, faster cache builds). Shortcuts with a threshold
+// (early termination) or a width (quantization bits) are chosen as the cheapest whose own error
+// stays under the quantum of an 8-bit display, RMSE 1/(255 sqrt 12).
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "engine/progress.h"
 #include "engine/result.h"
 #include "engine/session.h"
 
@@ -16,6 +24,7 @@ struct AccuracyOptions {
   int width = 192, height = 192;  // image size for every measurement (the session's is replaced)
   int repeats = 3;                // timings are medians over this many runs
   int threads = 0;
+  Progress* progress = nullptr;   // fraction of the measurements done; cancel stops early
 };
 
 struct AccuracyPoint {
@@ -33,7 +42,13 @@ struct AccuracyReport {
   double stepOrderReference = 0;  // fitted convergence order of the reference in the step
   double stepOrderCache = 0;
   std::vector<std::string> notes;  // Pareto statements and caveats, one sentence each
+  std::string paretoStep;          // the Pareto choice of the cache step ("0.5"), see above
+  std::string paretoEarlyTermination;
 };
+
+// Index into `points` of the Pareto choice (rule above) among those with knob == `knob`, or -1
+// when there are none.
+int paretoChoice(const std::vector<AccuracyPoint>& points, const std::string& knob);
 
 Result<AccuracyReport> measureAccuracy(const LoadedSession& session, const std::string& scene,
                                        const AccuracyOptions& options = {});

@@ -186,5 +186,31 @@ TEST(Cli, SessionFileWithSet) {
       << bad.err;
 }
 
+
+TEST(Cli, AccuracyApplyWritesOnlyTheChosenSamplingFields) {
+  const fs::path dir = testDir();
+  const fs::path file = dir / "sphere.json";
+  json j = json::parse(cli("session sphere --set /sampling/stepVoxels=0.3 --set /sampling/earlyTermination=0.5").out);
+  j["camera"]["width"] = 77;  // the study's --size must not leak into the file
+  std::ofstream(file) << j.dump(2);
+  const CliRun r = cli("accuracy \"" + file.string() + "\" -o \"" + (dir / "acc").string() +
+                       "\" --size 24 --repeats 1 --apply --set /camera/height=5");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("step 0.3 -> "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(changed)"), std::string::npos) << r.out;
+  json after = json::parse(slurp(file));
+  const float step = after["sampling"]["stepVoxels"], term = after["sampling"]["earlyTermination"];
+  // The choice is one of the swept settings, and nothing but these two fields changed.
+  EXPECT_TRUE(step == 2 || step == 1 || step == 0.5f || step == 0.25f || step == 0.125f || step == 0.3f) << step;
+  EXPECT_TRUE(term == 1 || term == 0.999f || term == 0.99f || term == 0.95f || term == 0.9f) << term;
+  after["sampling"]["stepVoxels"] = j["sampling"]["stepVoxels"];
+  after["sampling"]["earlyTermination"] = j["sampling"]["earlyTermination"];
+  EXPECT_EQ(after, j);
+  // Applying needs a file to write into.
+  const CliRun alias = cli("accuracy sphere -o \"" + (dir / "acc").string() + "\" --size 8 --repeats 1 --apply");
+  EXPECT_EQ(alias.code, 2);
+  EXPECT_NE(alias.err.find("--apply: needs a session .json"), std::string::npos) << alias.err;
+}
+
 }  // namespace
 }  // namespace seed

@@ -250,7 +250,10 @@ TEST(Session, AssetSessionsParse) {
     EXPECT_EQ(toJson(*s), j) << "asset files spell out every field";
     EXPECT_EQ(s->camera.width, 512);
     EXPECT_EQ(s->camera.height, 512);
-    EXPECT_EQ(s->sampling.stepVoxels, 1.0f);
+    // Each asset's step is the accuracy study's Pareto choice for it (docs/accuracy.md): never
+    // coarser than a voxel on these scenes.
+    EXPECT_GT(s->sampling.stepVoxels, 0.0f);
+    EXPECT_LE(s->sampling.stepVoxels, 1.0f);
     EXPECT_TRUE(s->sampling.transparent.enabled);
     EXPECT_EQ(s->activeTransferFunction, "opaque");
     ASSERT_EQ(s->transferFunctions.count("opaque"), 1u);
@@ -273,7 +276,10 @@ TEST(Session, DefaultSessionForScalesToTheVolume) {
   EXPECT_EQ(s.camera.width, 512);
   EXPECT_EQ(s.camera.height, 512);
   EXPECT_EQ(s.camera.projection, Projection::Orthographic);
-  EXPECT_EQ(s.sampling.stepVoxels, 1.0f);
+  EXPECT_EQ(s.sampling.stepVoxels, 0.5f);  // the Pareto choice on ch2 (docs/accuracy.md)
+  EXPECT_EQ(s.sampling.earlyTermination, 0.999f);
+  EXPECT_EQ(defaultSessionFor(v, "slab").sampling.stepVoxels, 2.0f);
+  EXPECT_EQ(defaultSessionFor(v, "sphere").sampling.stepVoxels, 1.0f);
   EXPECT_TRUE(s.sampling.transparent.enabled);
   EXPECT_FLOAT_EQ(s.sampling.transparent.lo, 100.0f);
   EXPECT_FLOAT_EQ(s.sampling.transparent.hi, 145.0f);
