@@ -62,16 +62,20 @@ std::vector<size_t> paretoFront(const std::vector<AccuracyPoint>& points, const 
 
 }  // namespace
 
-int paretoChoice(const std::vector<AccuracyPoint>& points, const std::string& knob) {
+int paretoChoice(const std::vector<AccuracyPoint>& points, const std::string& knob, double frameBudgetMs,
+                 double invisibleRmse) {
   const std::vector<size_t> front = paretoFront(points, knob);
   if (front.empty()) return -1;
-  double best = std::numeric_limits<double>::infinity();
-  for (size_t i : front) best = std::min(best, points[i].rmse * points[i].timeMs);
-  int choice = -1;
-  for (size_t i : front)
-    if (points[i].rmse * points[i].timeMs <= 1.1 * best && (choice < 0 || points[i].timeMs < points[size_t(choice)].timeMs))
-      choice = int(i);
-  return choice;
+  auto cost = [&](size_t i) { return points[i].worstMs > 0 ? points[i].worstMs : points[i].timeMs; };
+  int fastest = -1, accurate = -1, invisible = -1;
+  for (size_t i : front) {
+    if (fastest < 0 || points[i].timeMs < points[size_t(fastest)].timeMs) fastest = int(i);
+    if (cost(i) > frameBudgetMs) continue;
+    if (accurate < 0 || points[i].rmse < points[size_t(accurate)].rmse) accurate = int(i);
+    if (points[i].rmse <= invisibleRmse && (invisible < 0 || points[i].timeMs < points[size_t(invisible)].timeMs))
+      invisible = int(i);
+  }
+  return invisible >= 0 ? invisible : accurate >= 0 ? accurate : fastest;
 }
 
 Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::string& scene,
@@ -128,6 +132,16 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
     Image img;
     const double ms = warmMedianMs(o.repeats, [&] { Compositor(*cache, s.shading, maps).compositeAll(img, o.threads); });
     add("step (cache)", fmt(sampling.stepVoxels), sampling.stepVoxels, ms, img, truth, isDefault);
+    // What the frame budget is checked against: the slowest of the session's transfer functions
+    // (a user toggles between them on the same cache).
+    double worst = ms;
+    for (const auto& [name, tf] : s.transferFunctions) {
+      if (name == s.activeTransferFunction || (tf.usesGradient() && !channels.gradientMagnitude)) continue;
+      Image other;
+      const MapSettings m{tf, s.seeds, {}};
+      worst = std::max(worst, warmMedianMs(o.repeats, [&] { Compositor(*cache, s.shading, m).compositeAll(other, o.threads); }));
+    }
+    report.points.back().worstMs = worst;
     steps.push_back(sampling.stepVoxels);
     refErr.push_back(report.points[report.points.size() - 2].rmse);
     cacheErr.push_back(report.points.back().rmse);
@@ -202,7 +216,7 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
   // Early termination thresholds (compositor only: same cache). Against the fine truth the step's
   // error hides the threshold's, so the choice uses the error against no termination at the same
   // step: the fastest threshold whose own error stays under an 8-bit display's quantum.
-  const double displayQuantum = 1.0 / (255.0 * std::sqrt(12.0));
+  const double displayQuantum = kDisplayQuantumRmse;
   {
     Image never;
     std::string choice;
@@ -301,16 +315,18 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
   report.notes.push_back("Pareto-optimal cache steps (voxels): " + front + "; the default " +
                          fmt(step0) + (defaultOnFront ? " is on the front" : " is NOT on the front") +
                          " (times are medians on a shared 2-core machine; close times can swap).");
-  auto choose = [&](const std::string& knob, const std::string& unit, std::string& out) {
-    const int c = paretoChoice(report.points, knob);
-    if (c < 0) return;
+  if (const int c = paretoChoice(report.points, "step (cache)", o.frameBudgetMs); c >= 0) {
     const AccuracyPoint& p = report.points[size_t(c)];
-    out = p.setting;
-    report.notes.push_back("Pareto choice for " + knob + " (smallest RMSE x time on the front, ties within 10% "
-                           "to the faster): " + p.setting + unit + ", RMSE " + fmt(p.rmse) + " at " +
-                           fmt(p.timeMs) + " ms; " + (p.isDefault ? "that is the default." : "the default differs."));
-  };
-  choose("step (cache)", " voxels", report.paretoStep);
+    report.paretoStep = p.setting;
+    std::string frames;
+    for (const AccuracyPoint& q : report.points)
+      if (q.knob == "step (cache)") frames += (frames.empty() ? "" : ", ") + q.setting + ": " + fmt(std::round(q.worstMs * 10) / 10);
+    report.notes.push_back("Slowest transfer function's re-composite per cache step (voxels: ms): " + frames + ".");
+    report.notes.push_back("Pareto choice for the step (the most accurate on the front within the " +
+                           fmt(std::round(o.frameBudgetMs * 10) / 10) + " ms frame budget, no finer than invisible): " +
+                           p.setting + " voxels, RMSE " + fmt(p.rmse) + ", slowest re-composite " + fmt(p.worstMs) + " ms; " +
+                           (p.isDefault ? "that is the default." : "the default differs."));
+  }
   // Widths cost memory, not time: the choice is the narrowest whole-byte width whose error stays
   // below the quantum of an 8-bit display (RMSE of rounding to 1/255: 1/(255 sqrt 12)).
   for (const std::string knob : {"value bits", "illumination bits", "distance bits"}) {

@@ -4,12 +4,12 @@
 // figure). Ground truth: the reference caster in float, no cache, early termination off, at a
 // step 8x finer than the session's. Each knob is varied alone from the session's defaults.
 //
-// The Pareto choice of the step is the setting on the error/time Pareto front with the smallest
-// RMSE x time: where the front's log-log slope passes -1, so that going finer costs a larger
-// factor in time than it gains in error. Settings within 10% of that product count as tied and
-// the fastest of them wins (less memory, faster cache builds). Shortcuts with a threshold
-// (early termination) or a width (quantization bits) are chosen as the cheapest whose own error
-// stays under the quantum of an 8-bit display, RMSE 1/(255 sqrt 12).
+// The Pareto choice of the step: errors here fall about as fast as time rises (first order), so
+// the front has no knee of its own and the choice needs a target. It is the most accurate step on
+// the error/time front whose re-composite with the session's slowest transfer function fits the
+// frame budget (30 frames/s), but no finer than the coarsest step whose error an 8-bit display
+// cannot show (RMSE 1/(255 sqrt 12)). Shortcuts with a threshold (early termination) or a width
+// (quantization bits) are chosen as the cheapest whose own error stays under that quantum.
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -24,8 +24,12 @@ struct AccuracyOptions {
   int width = 192, height = 192;  // image size for every measurement (the session's is replaced)
   int repeats = 3;                // timings are medians over this many runs
   int threads = 0;
+  double frameBudgetMs = 1000.0 / 30;  // the step's re-composite must fit this (see above)
   Progress* progress = nullptr;   // fraction of the measurements done; cancel stops early
 };
+
+// RMSE of rounding to an 8-bit display, 1/(255 sqrt 12): errors below it cannot be seen.
+inline constexpr double kDisplayQuantumRmse = 0.0011320593;
 
 struct AccuracyPoint {
   std::string knob;     // "step (reference)", "step (cache)", "value bits", ...
@@ -34,6 +38,7 @@ struct AccuracyPoint {
   double timeMs = 0;    // median time of what this setting costs interactively
   double rmse = 0, psnrDb = 0, maxAbs = 0;
   bool isDefault = false;
+  double worstMs = 0;   // the slowest of the session's transfer functions (0: as timeMs)
 };
 
 struct AccuracyReport {
@@ -47,8 +52,9 @@ struct AccuracyReport {
 };
 
 // Index into `points` of the Pareto choice (rule above) among those with knob == `knob`, or -1
-// when there are none.
-int paretoChoice(const std::vector<AccuracyPoint>& points, const std::string& knob);
+// when there are none. With nothing inside the budget, the fastest setting on the front.
+int paretoChoice(const std::vector<AccuracyPoint>& points, const std::string& knob, double frameBudgetMs,
+                 double invisibleRmse = kDisplayQuantumRmse);
 
 Result<AccuracyReport> measureAccuracy(const LoadedSession& session, const std::string& scene,
                                        const AccuracyOptions& options = {});

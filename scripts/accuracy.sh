@@ -24,29 +24,32 @@ doc=docs/accuracy.md.tmp
   echo "reference and compared with the float reference at the same step."
   echo
   echo "How the Pareto choice is made (and written into the sessions by \`accuracy --apply\`):"
-  echo "- step: on the error/time Pareto front, the smallest RMSE x time, i.e. where the front's"
-  echo "  log-log slope passes -1 (going finer costs more in time than it gains in error); settings"
-  echo "  within 10% of that product are ties and the fastest wins (half the memory, faster builds);"
-  echo "- early termination and quantization widths: the cheapest whose own error stays under the"
-  echo "  quantum of an 8-bit display, RMSE 1/(255 sqrt 12) = 0.00113."
+  echo "- step: the error falls about as fast as the time rises (first order), so the front has no"
+  echo "  knee of its own. The choice is the most accurate step on the front whose re-composite with"
+  echo "  the session's slowest transfer function fits a 33 ms frame (30 frames/s, ${size}x${size},"
+  echo "  $(nproc) cores), and no finer than the coarsest step whose error is invisible;"
+  echo "- early termination and quantization widths: the cheapest whose own error is invisible;"
+  echo "- invisible: RMSE under the quantum of an 8-bit display, 1/(255 sqrt 12) = 0.00113."
 } > "$doc"
 for scene in slab sphere phantom ch2 brainsmall; do
   input=$scene
   flags=()
   if [ -f "assets/sessions/$scene.json" ]; then
     input=assets/sessions/$scene.json
-    [ "$apply" = 1 ] && flags=(--apply)
+    if [ "$apply" = 1 ]; then flags=(--apply); fi
   fi
   run() {
     "$bin" accuracy "$input" --name "$scene" -o "out/accuracy/$scene" --size "$size" \
       --repeats "${REPEATS:-5}" "$@"
   }
-  log=$(run "${flags[@]}")
-  applied=$(grep '^applied to' <<< "$log" || true)
-  if [ -n "$applied" ]; then
-    echo "accuracy: $applied" >&2
-    if [[ "$applied" == *"(changed)" ]]; then run >/dev/null; fi  # again, with the new defaults
-  fi
+  # With --apply, measure again until the written defaults stop changing (the early termination
+  # chosen changes the step's errors and times): at most three runs.
+  for pass in 1 2 3; do
+    log=$(run "${flags[@]}")
+    applied=$(grep '^applied to' <<< "$log" || true)
+    if [ -n "$applied" ]; then echo "accuracy: $applied" >&2; fi
+    [[ "$applied" == *"(changed)" ]] || break
+  done
   cp "out/accuracy/$scene/error_vs_time.png" "$out/${scene}_error_vs_time.png"
   cp "out/accuracy/$scene/error_vs_bits.png" "$out/${scene}_error_vs_bits.png"
   {

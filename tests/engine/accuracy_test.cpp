@@ -58,24 +58,30 @@ AccuracyPoint point(const std::string& knob, const std::string& setting, double 
   return p;
 }
 
-TEST(Accuracy, ParetoChoiceMinimisesErrorTimesTimeOnTheFront) {
-  // Products 0.1, 0.045, 0.03, 0.048: halving 1 -> 0.5 doubles time but cuts error 3x; halving
-  // again doubles time for 1.25x. The other knob's points are ignored.
-  std::vector<AccuracyPoint> pts = {point("step", "2", 1, 0.1), point("step", "1", 1.5, 0.03),
-                                    point("step", "0.5", 3, 0.01), point("step", "0.25", 6, 0.008),
-                                    point("other", "x", 0.001, 1e-9)};
-  EXPECT_EQ(pts[size_t(paretoChoice(pts, "step"))].setting, "0.5");
-  EXPECT_EQ(paretoChoice(pts, "absent"), -1);
-  // Within 10% of the best product the faster setting wins.
-  pts[3].rmse = 0.0048;  // product 0.0288, 4% better than 0.5's
-  EXPECT_EQ(pts[size_t(paretoChoice(pts, "step"))].setting, "0.5");
-  pts[3].rmse = 0.004;  // 0.024: 20% better, chosen
-  EXPECT_EQ(pts[size_t(paretoChoice(pts, "step"))].setting, "0.25");
-  // A dominated point never wins, even with a small product from a zero time.
-  pts.push_back(point("step", "slow", 7, 0.01));
-  pts.push_back(point("step", "free", 0, 0.5));
-  const int c = paretoChoice(pts, "step");
-  EXPECT_NE(pts[size_t(c)].setting, "slow");
+TEST(Accuracy, ParetoChoiceIsTheMostAccurateStepInsideTheFrameBudget) {
+  std::vector<AccuracyPoint> pts = {point("step", "2", 4, 0.02), point("step", "1", 7, 0.01),
+                                    point("step", "0.5", 13, 0.004), point("step", "0.25", 20, 0.0017),
+                                    point("step", "0.125", 44, 0.0007), point("other", "x", 0.001, 1e-9)};
+  auto choice = [&](double budget) {
+    const int c = paretoChoice(pts, "step", budget);
+    return c < 0 ? std::string("none") : pts[size_t(c)].setting;
+  };
+  EXPECT_EQ(choice(33), "0.25");  // 0.125 is invisible but over budget
+  EXPECT_EQ(choice(50), "0.125");
+  EXPECT_EQ(choice(10), "1");
+  EXPECT_EQ(choice(1), "2");  // nothing fits: the fastest
+  EXPECT_EQ(paretoChoice(pts, "absent", 33), -1);
+  // Never finer than invisible: once 0.5 is under the display quantum, 0.25 buys nothing visible.
+  pts[2].rmse = 0.001;
+  EXPECT_EQ(choice(33), "0.5");
+  // The budget is checked against the slowest transfer function when it is known.
+  pts[2].rmse = 0.004;
+  pts[3].worstMs = 40;
+  EXPECT_EQ(choice(33), "0.5");
+  // A dominated point is never chosen, however cheap its worst case.
+  pts.push_back(point("step", "slow", 30, 0.005));
+  pts.back().worstMs = 1;
+  EXPECT_EQ(choice(33), "0.5");
 }
 
 TEST(Accuracy, IncrementalSeedlingDistancesMatchFromScratch) {
