@@ -64,18 +64,22 @@ std::vector<size_t> paretoFront(const std::vector<AccuracyPoint>& points, const 
 
 int paretoChoice(const std::vector<AccuracyPoint>& points, const std::string& knob, double frameBudgetMs,
                  double invisibleRmse) {
-  const std::vector<size_t> front = paretoFront(points, knob);
+  std::vector<size_t> front = paretoFront(points, knob);
   if (front.empty()) return -1;
-  auto cost = [&](size_t i) { return points[i].worstMs > 0 ? points[i].worstMs : points[i].timeMs; };
-  int fastest = -1, accurate = -1, invisible = -1;
-  for (size_t i : front) {
-    if (fastest < 0 || points[i].timeMs < points[size_t(fastest)].timeMs) fastest = int(i);
-    if (cost(i) > frameBudgetMs) continue;
-    if (accurate < 0 || points[i].rmse < points[size_t(accurate)].rmse) accurate = int(i);
-    if (points[i].rmse <= invisibleRmse && (invisible < 0 || points[i].timeMs < points[size_t(invisible)].timeMs))
-      invisible = int(i);
+  std::sort(front.begin(), front.end(), [&](size_t a, size_t b) { return points[a].timeMs < points[b].timeMs; });
+  auto fits = [&](const AccuracyPoint& p) {
+    const double cost = p.worstMs > 0 ? p.worstMs : p.timeMs;
+    return cost <= (p.isDefault ? kDefaultBudgetSlack : 1.0) * frameBudgetMs;
+  };
+  // From the fastest, refine while refining pays: the finer setting fits the frame budget, the
+  // current image is still visibly wrong, and the error falls by at least kMinGain.
+  size_t choice = front[0];
+  for (size_t k = 1; k < front.size(); ++k) {
+    const AccuracyPoint &cur = points[choice], &next = points[front[k]];
+    if (cur.rmse <= invisibleRmse || !fits(next) || next.rmse * kMinGain > cur.rmse) break;
+    choice = front[k];
   }
-  return invisible >= 0 ? invisible : accurate >= 0 ? accurate : fastest;
+  return int(choice);
 }
 
 Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::string& scene,
@@ -219,6 +223,11 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
   const double displayQuantum = kDisplayQuantumRmse;
   {
     Image never;
+    struct Candidate {
+      float term;
+      double ms, own;
+    };
+    std::vector<Candidate> invisible;
     std::string choice;
     double choiceMs = 0, choiceRmse = 0;
     for (float term : {1.0f, 0.999f, 0.99f, 0.95f, 0.9f}) {
@@ -231,15 +240,25 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
       add("early termination", fmt(term), term, ms, img, truth, term == s.sampling.earlyTermination);
       if (term == 1.0f) never = img;
       const double own = compareImages(img, never).rmse;
-      if (own <= displayQuantum && (choice.empty() || ms < choiceMs)) {
-        choice = fmt(term);
-        choiceMs = ms;
-        choiceRmse = own;
-      }
+      if (own <= displayQuantum) invisible.push_back({term, ms, own});
     }
+    // The fastest invisible threshold; the default keeps its place within 10% of that time (the
+    // times are close and noisy, so the choice would otherwise flip from run to run).
+    for (const auto& c : invisible)
+      if (choice.empty() || c.ms < choiceMs) {
+        choice = fmt(c.term);
+        choiceMs = c.ms;
+        choiceRmse = c.own;
+      }
+    for (const auto& c : invisible)
+      if (c.term == s.sampling.earlyTermination && c.ms <= kDefaultBudgetSlack * choiceMs) {
+        choice = fmt(c.term);
+        choiceMs = c.ms;
+        choiceRmse = c.own;
+      }
     report.paretoEarlyTermination = choice;
-    report.notes.push_back("Pareto choice for early termination (the fastest threshold whose own RMSE against no "
-                           "termination stays under the 8-bit display quantum " + fmt(displayQuantum) + "): " +
+    report.notes.push_back("Pareto choice for early termination (the fastest threshold, the default within 10%, whose "
+                           "own RMSE against no termination stays under the 8-bit display quantum " + fmt(displayQuantum) + "): " +
                            choice + ", own RMSE " + fmt(choiceRmse) + " at " + fmt(choiceMs) + " ms; " +
                            (choice == fmt(s.sampling.earlyTermination) ? "that is the default." : "the default differs."));
   }

@@ -5,11 +5,17 @@
 // step 8x finer than the session's. Each knob is varied alone from the session's defaults.
 //
 // The Pareto choice of the step: errors here fall about as fast as time rises (first order), so
-// the front has no knee of its own and the choice needs a target. It is the most accurate step on
-// the error/time front whose re-composite with the session's slowest transfer function fits the
-// frame budget (30 frames/s), but no finer than the coarsest step whose error an 8-bit display
-// cannot show (RMSE 1/(255 sqrt 12)). Shortcuts with a threshold (early termination) or a width
-// (quantization bits) are chosen as the cheapest whose own error stays under that quantum.
+// the front has no knee of its own and the choice needs targets. Walking the error/time front from
+// the fastest setting, the next finer one is taken while refining pays:
+// - its re-composite with the session's slowest transfer function fits the frame budget
+//   (30 frames/s; the current default gets 10% slack, so that timing noise at the budget does
+//   not flip the choice from run to run);
+// - the current image is still visibly wrong: RMSE above the quantum of an 8-bit display,
+//   1/(255 sqrt 12);
+// - the error falls by at least a third (first order halves it; less means a floor, e.g. the
+//   cache's 8-bit channels, has been reached).
+// Shortcuts with a threshold (early termination) or a width (quantization bits) are chosen as the
+// cheapest whose own error stays under that display quantum.
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -29,7 +35,9 @@ struct AccuracyOptions {
 };
 
 // RMSE of rounding to an 8-bit display, 1/(255 sqrt 12): errors below it cannot be seen.
-inline constexpr double kDisplayQuantumRmse = 0.0011320593;
+inline constexpr double kDisplayQuantumRmse = 0.0011320593513522075;
+inline constexpr double kMinGain = 1.5;             // error ratio a finer step must buy
+inline constexpr double kDefaultBudgetSlack = 1.1;  // the current default's frame budget factor
 
 struct AccuracyPoint {
   std::string knob;     // "step (reference)", "step (cache)", "value bits", ...

@@ -833,12 +833,13 @@ Session defaultSessionFor(const Volume& volume, const std::string& source) {
   s.camera = CameraPose{};
   s.camera.width = s.camera.height = 512;
   s.camera.projection = Projection::Orthographic;
-  // The Pareto choices of docs/accuracy.md (smallest RMSE x time for the step; the cheapest early
-  // termination whose own error an 8-bit display cannot show): the analytic scenes' own, and
-  // ch2's for every measured volume (the phantom, ch2 and brainsmall sessions carry their own).
-  const bool slab = source == "slab", sphere = source == "sphere";
-  s.sampling.stepVoxels = slab ? 2.0f : sphere ? 1.0f : 0.5f;
-  s.sampling.earlyTermination = slab ? 0.99f : 0.999f;
+  // The Pareto choices of docs/accuracy.md for the built-in scenes. A volume opened without a
+  // session gets ch2's (a whole-head 1 mm MRI): the 1-voxel step keeps its translucent
+  // re-composite within 30 frames/s, and early termination at 0.999 is invisible on every volume
+  // measured.
+  const bool slab = source == "slab", sphere = source == "sphere", phantom = source == "phantom";
+  s.sampling.stepVoxels = slab ? 2.0f : phantom ? 0.25f : 1.0f;
+  s.sampling.earlyTermination = slab || sphere || phantom ? 0.99f : 0.999f;
   s.shading = Shading{};  // one headlight
   return s;
 }

@@ -10,6 +10,20 @@
 
 namespace seed {
 
+int64_t VolumeGeometry::voxelCount() const {
+  if (dims.x < 1 || dims.y < 1 || dims.z < 1) return 0;
+  int64_t n = dims.x;
+  if (__builtin_mul_overflow(n, int64_t(dims.y), &n) || __builtin_mul_overflow(n, int64_t(dims.z), &n))
+    return std::numeric_limits<int64_t>::max();
+  return n;
+}
+
+uint64_t VolumeGeometry::byteCount(uint64_t bytesPerVoxel) const {
+  uint64_t bytes;
+  if (__builtin_mul_overflow(uint64_t(voxelCount()), bytesPerVoxel, &bytes)) return std::numeric_limits<uint64_t>::max();
+  return bytes;
+}
+
 const char* scalarTypeName(ScalarType t) {
   switch (t) {
     case ScalarType::U8: return "uint8";

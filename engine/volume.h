@@ -21,7 +21,11 @@ struct VolumeGeometry {
   glm::dvec3 originMm{0.0};           // world position of voxel (0,0,0)
   glm::dmat3 direction{1.0};          // columns: world directions of the i, j, k axes
   bool operator==(const VolumeGeometry&) const = default;
-  int64_t voxelCount() const { return int64_t(dims.x) * dims.y * dims.z; }
+  // Saturates at INT64_MAX (three dims near 2^21 and up overflow int64; found by fuzzing);
+  // 0 when a dim is < 1, as a reader may ask before it validated them.
+  int64_t voxelCount() const;
+  // voxelCount() * bytesPerVoxel, saturating at UINT64_MAX: what a reader checks against a budget.
+  uint64_t byteCount(uint64_t bytesPerVoxel) const;
 };
 
 struct Histogram {

@@ -104,11 +104,7 @@ Result<Volume> readRawVolume(const fs::path& file, const RawSpec& spec,
   VolumeGeometry g;
   g.dims = spec.dims;
   g.spacingMm = spec.spacingMm;
-  // Saturating product: voxelCount() would overflow int64 for dims near 2^31 (found by fuzzing).
-  uint64_t voxelBytes = scalarTypeBytes(spec.type);
-  for (int d = 0; d < 3; ++d)
-    if (__builtin_mul_overflow(voxelBytes, uint64_t(spec.dims[d]), &voxelBytes))
-      voxelBytes = std::numeric_limits<uint64_t>::max();
+  const uint64_t voxelBytes = g.byteCount(scalarTypeBytes(spec.type));  // saturating
   if (auto e = detail::checkBudget(name, g.dims, spec.type, voxelBytes, options)) return *e;
   const uint64_t fileBytes = fs::file_size(file, ec);
   if (ec) return Error{name, "", "cannot get file size: " + ec.message()};

@@ -347,17 +347,10 @@ Result<Header> validateHeader(const fs::path& file, itk::ImageIOBase& io, size_t
       h.geometry.direction[d] = column;
     }
   }
-  // Peak memory: native buffer plus the converted one when the type changes. Saturating, since
-  // three dims near 2^31 overflow voxelCount()'s int64 (found by fuzzing).
+  // Peak memory: native buffer plus the converted one when the type changes (saturating).
   constexpr uint64_t kMax = std::numeric_limits<uint64_t>::max();
-  auto mulSat = [](uint64_t a, uint64_t b) {
-    uint64_t r;
-    return __builtin_mul_overflow(a, b, &r) ? kMax : r;
-  };
-  const glm::ivec3& dims = h.geometry.dims;
-  const uint64_t voxels = mulSat(mulSat(uint64_t(dims.x), uint64_t(dims.y)), uint64_t(dims.z));
-  const uint64_t nativeBytes = mulSat(voxels, io.GetComponentSize());
-  const uint64_t outBytes = mulSat(voxels, scalarTypeBytes(h.type));
+  const uint64_t nativeBytes = h.geometry.byteCount(io.GetComponentSize());
+  const uint64_t outBytes = h.geometry.byteCount(scalarTypeBytes(h.type));
   const bool converts =
       h.component != IOComponentEnum::UCHAR && h.component != IOComponentEnum::SHORT &&
       h.component != IOComponentEnum::USHORT && h.component != IOComponentEnum::FLOAT;

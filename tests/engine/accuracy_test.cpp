@@ -58,25 +58,37 @@ AccuracyPoint point(const std::string& knob, const std::string& setting, double 
   return p;
 }
 
-TEST(Accuracy, ParetoChoiceIsTheMostAccurateStepInsideTheFrameBudget) {
-  std::vector<AccuracyPoint> pts = {point("step", "2", 4, 0.02), point("step", "1", 7, 0.01),
-                                    point("step", "0.5", 13, 0.004), point("step", "0.25", 20, 0.0017),
-                                    point("step", "0.125", 44, 0.0007), point("other", "x", 0.001, 1e-9)};
+TEST(Accuracy, ParetoChoiceRefinesWhileItPaysAndFits) {
+  std::vector<AccuracyPoint> pts = {point("step", "0.125", 44, 0.0007), point("step", "2", 4, 0.02),
+                                    point("step", "1", 7, 0.01), point("step", "0.5", 13, 0.004),
+                                    point("step", "0.25", 20, 0.0017), point("other", "x", 0.001, 1e-9)};
   auto choice = [&](double budget) {
     const int c = paretoChoice(pts, "step", budget);
     return c < 0 ? std::string("none") : pts[size_t(c)].setting;
   };
-  EXPECT_EQ(choice(33), "0.25");  // 0.125 is invisible but over budget
+  EXPECT_EQ(choice(33), "0.25");  // 0.125 would be invisible but is over budget
   EXPECT_EQ(choice(50), "0.125");
   EXPECT_EQ(choice(10), "1");
   EXPECT_EQ(choice(1), "2");  // nothing fits: the fastest
   EXPECT_EQ(paretoChoice(pts, "absent", 33), -1);
   // Never finer than invisible: once 0.5 is under the display quantum, 0.25 buys nothing visible.
-  pts[2].rmse = 0.001;
+  pts[3].rmse = 0.001;
+  pts[4].rmse = 0.0009;
+  pts[0].rmse = 0.0008;
+  EXPECT_EQ(choice(50), "0.5");
+  // A floor: halving 0.5 -> 0.25 cuts the error by less than a third, so 0.5 it is.
+  pts[3].rmse = 0.004;
+  pts[4].rmse = 0.003;
+  pts[0].rmse = 0.0005;
+  EXPECT_EQ(choice(50), "0.5");
+  pts[4].rmse = 0.0017;
+  // The budget is checked against the slowest transfer function when it is known...
+  pts[4].worstMs = 34;
   EXPECT_EQ(choice(33), "0.5");
-  // The budget is checked against the slowest transfer function when it is known.
-  pts[2].rmse = 0.004;
-  pts[3].worstMs = 40;
+  // ... with 10% slack for the current default, so that noise at the budget does not flip it.
+  pts[4].isDefault = true;
+  EXPECT_EQ(choice(33), "0.25");
+  pts[4].worstMs = 37;
   EXPECT_EQ(choice(33), "0.5");
   // A dominated point is never chosen, however cheap its worst case.
   pts.push_back(point("step", "slow", 30, 0.005));

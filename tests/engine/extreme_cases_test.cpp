@@ -212,5 +212,26 @@ TEST(ExtremeCases, StepTooSmallForTheBudgetIsAClearError) {
   EXPECT_NE(cache.error().reason.find("MiB"), std::string::npos) << cache.error().reason;
 }
 
+TEST(ExtremeCases, VoxelAndByteCountsSaturateInsteadOfWrapping) {
+  VolumeGeometry g;
+  g.dims = {2, 3, 4};
+  EXPECT_EQ(g.voxelCount(), 24);
+  EXPECT_EQ(g.byteCount(2), 48u);
+  g.dims = {1 << 30, 1 << 30, 1 << 30};  // 2^90 voxels
+  EXPECT_EQ(g.voxelCount(), std::numeric_limits<int64_t>::max());
+  EXPECT_EQ(g.byteCount(4), std::numeric_limits<uint64_t>::max());
+  g.dims = {1 << 21, 1 << 21, 1 << 21};  // 2^63: one past int64
+  EXPECT_EQ(g.voxelCount(), std::numeric_limits<int64_t>::max());
+  g.dims = {1 << 20, 1 << 20, 1 << 20};  // 2^60 fits, 2^62 bytes fit, 2^64 do not
+  EXPECT_EQ(g.voxelCount(), int64_t(1) << 60);
+  EXPECT_EQ(g.byteCount(4), uint64_t(1) << 62);
+  EXPECT_EQ(g.byteCount(16), std::numeric_limits<uint64_t>::max());
+  g.dims = {0, 5, 5};  // not validated yet: no voxels rather than a negative count
+  EXPECT_EQ(g.voxelCount(), 0);
+  g.dims = {-3, 5, 5};
+  EXPECT_EQ(g.voxelCount(), 0);
+  EXPECT_EQ(g.byteCount(8), 0u);
+}
+
 }  // namespace
 }  // namespace seed

@@ -276,10 +276,11 @@ TEST(Session, DefaultSessionForScalesToTheVolume) {
   EXPECT_EQ(s.camera.width, 512);
   EXPECT_EQ(s.camera.height, 512);
   EXPECT_EQ(s.camera.projection, Projection::Orthographic);
-  EXPECT_EQ(s.sampling.stepVoxels, 0.5f);  // the Pareto choice on ch2 (docs/accuracy.md)
+  EXPECT_EQ(s.sampling.stepVoxels, 1.0f);  // the Pareto choice on ch2 (docs/accuracy.md)
   EXPECT_EQ(s.sampling.earlyTermination, 0.999f);
   EXPECT_EQ(defaultSessionFor(v, "slab").sampling.stepVoxels, 2.0f);
   EXPECT_EQ(defaultSessionFor(v, "sphere").sampling.stepVoxels, 1.0f);
+  EXPECT_EQ(defaultSessionFor(v, "phantom").sampling.stepVoxels, 0.25f);
   EXPECT_TRUE(s.sampling.transparent.enabled);
   EXPECT_FLOAT_EQ(s.sampling.transparent.lo, 100.0f);
   EXPECT_FLOAT_EQ(s.sampling.transparent.hi, 145.0f);
