@@ -143,7 +143,7 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
       if (name == s.activeTransferFunction || (tf.usesGradient() && !channels.gradientMagnitude)) continue;
       Image other;
       const MapSettings m{tf, s.seeds, {}};
-      worst = std::max(worst, warmMedianMs(o.repeats, [&] { Compositor(*cache, s.shading, m).compositeAll(other, o.threads); }));
+      worst = std::max(worst, warmMedianMs(std::max(o.repeats, 9), [&] { Compositor(*cache, s.shading, m).compositeAll(other, o.threads); }));
     }
     report.points.back().worstMs = worst;
     steps.push_back(sampling.stepVoxels);
@@ -242,7 +242,7 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
       const double own = compareImages(img, never).rmse;
       if (own <= displayQuantum) invisible.push_back({term, ms, own});
     }
-    // The fastest invisible threshold; the default keeps its place within 10% of that time (the
+    // The fastest invisible threshold; the default keeps its place within 20% of that time (the
     // times are close and noisy, so the choice would otherwise flip from run to run).
     for (const auto& c : invisible)
       if (choice.empty() || c.ms < choiceMs) {
@@ -257,7 +257,7 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
         choiceRmse = c.own;
       }
     report.paretoEarlyTermination = choice;
-    report.notes.push_back("Pareto choice for early termination (the fastest threshold, the default within 10%, whose "
+    report.notes.push_back("Pareto choice for early termination (the fastest threshold, the default within 20%, whose "
                            "own RMSE against no termination stays under the 8-bit display quantum " + fmt(displayQuantum) + "): " +
                            choice + ", own RMSE " + fmt(choiceRmse) + " at " + fmt(choiceMs) + " ms; " +
                            (choice == fmt(s.sampling.earlyTermination) ? "that is the default." : "the default differs."));
@@ -341,8 +341,9 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
     for (const AccuracyPoint& q : report.points)
       if (q.knob == "step (cache)") frames += (frames.empty() ? "" : ", ") + q.setting + ": " + fmt(std::round(q.worstMs * 10) / 10);
     report.notes.push_back("Slowest transfer function's re-composite per cache step (voxels: ms): " + frames + ".");
-    report.notes.push_back("Pareto choice for the step (the most accurate on the front within the " +
-                           fmt(std::round(o.frameBudgetMs * 10) / 10) + " ms frame budget, no finer than invisible): " +
+    report.notes.push_back("Pareto choice for the step (from the fastest on the front, refined while the finer step "
+                           "fits the " + fmt(std::round(o.frameBudgetMs * 10) / 10) +
+                           " ms frame budget, the image is still visibly wrong and the error falls by a third): " +
                            p.setting + " voxels, RMSE " + fmt(p.rmse) + ", slowest re-composite " + fmt(p.worstMs) + " ms; " +
                            (p.isDefault ? "that is the default." : "the default differs."));
   }

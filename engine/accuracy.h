@@ -8,7 +8,7 @@
 // the front has no knee of its own and the choice needs targets. Walking the error/time front from
 // the fastest setting, the next finer one is taken while refining pays:
 // - its re-composite with the session's slowest transfer function fits the frame budget
-//   (30 frames/s; the current default gets 10% slack, so that timing noise at the budget does
+//   (30 frames/s; the current default gets 20% slack, so that timing noise at the budget does
 //   not flip the choice from run to run);
 // - the current image is still visibly wrong: RMSE above the quantum of an 8-bit display,
 //   1/(255 sqrt 12);
@@ -37,7 +37,7 @@ struct AccuracyOptions {
 // RMSE of rounding to an 8-bit display, 1/(255 sqrt 12): errors below it cannot be seen.
 inline constexpr double kDisplayQuantumRmse = 0.0011320593513522075;
 inline constexpr double kMinGain = 1.5;             // error ratio a finer step must buy
-inline constexpr double kDefaultBudgetSlack = 1.1;  // the current default's frame budget factor
+inline constexpr double kDefaultBudgetSlack = 1.2;  // the current default's frame budget factor
 
 struct AccuracyPoint {
   std::string knob;     // "step (reference)", "step (cache)", "value bits", ...

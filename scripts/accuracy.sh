@@ -25,10 +25,12 @@ doc=docs/accuracy.md.tmp
   echo
   echo "How the Pareto choice is made (and written into the sessions by \`accuracy --apply\`):"
   echo "- step: the error falls about as fast as the time rises (first order), so the front has no"
-  echo "  knee of its own. The choice is the most accurate step on the front whose re-composite with"
-  echo "  the session's slowest transfer function fits a 33 ms frame (30 frames/s, ${size}x${size},"
-  echo "  $(nproc) cores), and no finer than the coarsest step whose error is invisible;"
-  echo "- early termination and quantization widths: the cheapest whose own error is invisible;"
+  echo "  knee of its own. Walking the front from the fastest step, the next finer step is taken while"
+  echo "  refining pays: its re-composite with the session's slowest transfer function fits a 33 ms"
+  echo "  frame (30 frames/s at ${size}x${size} on $(nproc) cores; the current default gets 20% slack"
+  echo "  against timing noise), the image is still visibly wrong, and the error falls by a third;"
+  echo "- early termination and quantization widths: the cheapest whose own error is invisible (the"
+  echo "  default early termination keeps its place within 20% of the fastest such time);"
   echo "- invisible: RMSE under the quantum of an 8-bit display, 1/(255 sqrt 12) = 0.00113."
 } > "$doc"
 for scene in slab sphere phantom ch2 brainsmall; do

@@ -85,10 +85,10 @@ TEST(Accuracy, ParetoChoiceRefinesWhileItPaysAndFits) {
   // The budget is checked against the slowest transfer function when it is known...
   pts[4].worstMs = 34;
   EXPECT_EQ(choice(33), "0.5");
-  // ... with 10% slack for the current default, so that noise at the budget does not flip it.
+  // ... with 20% slack for the current default, so that noise at the budget does not flip it.
   pts[4].isDefault = true;
   EXPECT_EQ(choice(33), "0.25");
-  pts[4].worstMs = 37;
+  pts[4].worstMs = 40;
   EXPECT_EQ(choice(33), "0.5");
   // A dominated point is never chosen, however cheap its worst case.
   pts.push_back(point("step", "slow", 30, 0.005));
