@@ -79,6 +79,12 @@ int paretoChoice(const std::vector<AccuracyPoint>& points, const std::string& kn
     if (cur.rmse <= invisibleRmse || !fits(next) || next.rmse * kMinGain > cur.rmse) break;
     choice = front[k];
   }
+  // Timing noise: the current default keeps its place when it is as good to the eye (no visible
+  // error beyond the choice's) and within the slack of the choice's time.
+  for (size_t i : front)
+    if (points[i].isDefault && i != choice && points[i].timeMs <= kDefaultBudgetSlack * points[choice].timeMs &&
+        points[i].rmse <= std::max(points[choice].rmse, invisibleRmse))
+      choice = i;
   return int(choice);
 }
 

@@ -14,6 +14,8 @@
 //   1/(255 sqrt 12);
 // - the error falls by at least a third (first order halves it; less means a floor, e.g. the
 //   cache's 8-bit channels, has been reached).
+// Where the current default is as good to the eye (no visible error beyond the choice's) and
+// within 20% of the choice's time, it stays: near-equal times must not flip it run to run.
 // Shortcuts with a threshold (early termination) or a width (quantization bits) are chosen as the
 // cheapest whose own error stays under that display quantum.
 #include <filesystem>

@@ -33,7 +33,13 @@ doc=docs/accuracy.md.tmp
   echo "  default early termination keeps its place within 20% of the fastest such time);"
   echo "- invisible: RMSE under the quantum of an 8-bit display, 1/(255 sqrt 12) = 0.00113."
 } > "$doc"
+# SCENES="slab ch2" measures only those; the others keep their last results in out/accuracy/.
 for scene in slab sphere phantom ch2 brainsmall; do
+  if [ -n "${SCENES:-}" ] && [[ " $SCENES " != *" $scene "* ]] && [ -f "out/accuracy/$scene/accuracy.md" ]; then
+    skip=1
+  else
+    skip=0
+  fi
   input=$scene
   flags=()
   if [ -f "assets/sessions/$scene.json" ]; then
@@ -47,6 +53,7 @@ for scene in slab sphere phantom ch2 brainsmall; do
   # With --apply, measure again until the written defaults stop changing (the early termination
   # chosen changes the step's errors and times): at most three runs.
   for pass in 1 2 3; do
+    [ "$skip" = 1 ] && break
     log=$(run "${flags[@]}")
     applied=$(grep '^applied to' <<< "$log" || true)
     if [ -n "$applied" ]; then echo "accuracy: $applied" >&2; fi

@@ -90,6 +90,14 @@ TEST(Accuracy, ParetoChoiceRefinesWhileItPaysAndFits) {
   EXPECT_EQ(choice(33), "0.25");
   pts[4].worstMs = 40;
   EXPECT_EQ(choice(33), "0.5");
+  // Two invisible settings with times within the slack: the default stays.
+  {
+    std::vector<AccuracyPoint> flat = {point("step", "2", 0.84, 0.00039), point("step", "1", 0.80, 0.00040)};
+    flat[0].isDefault = true;
+    EXPECT_EQ(flat[size_t(paretoChoice(flat, "step", 33))].setting, "2");
+    flat[0].timeMs = 1.2;  // 50% slower: no longer a tie
+    EXPECT_EQ(flat[size_t(paretoChoice(flat, "step", 33))].setting, "1");
+  }
   // A dominated point is never chosen, however cheap its worst case.
   pts.push_back(point("step", "slow", 30, 0.005));
   pts.back().worstMs = 1;
