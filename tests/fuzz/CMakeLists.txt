@@ -2,37 +2,28 @@
 # libFuzzer targets. Configure a separate tree with clang:
 #   CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DSEEDLINGS_FUZZ=ON
 # and build only the fuzz_* targets (scripts/fuzz.sh does both).
-# Debian's ITK 5.2 headers refuse clang ("Unsupported compiler" in itk_compiler_detection.h), so
-# volume_io_itk.cpp is compiled here by g++ with ASan+UBSan but without coverage: the fuzzer
-# gets no feedback from inside the ITK boundary, only from our .den/raw/session code and the
-# rest of the engine. ITK's own libraries are Debian's, uninstrumented.
+# Debian's ITK 5.2 headers refuse clang: itk_compiler_detection.h knows only GNU ("Unsupported
+# compiler"). Clang is GNU-compatible, so engine/volume_io_itk.cpp is compiled here with
+# __clang__ undefined and a GNU version that ITK accepts (10.2: glibc 2.36 uses GCC 11's
+# malloc(deallocator) attribute, which clang lacks, from 11 on). That file then gets coverage
+# like the rest: the fuzzer sees which branches of our ITK glue an input reaches. ITK's own
+# libraries are Debian's, uninstrumented.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "SEEDLINGS_FUZZ needs clang: CC=clang CXX=clang++ cmake -DSEEDLINGS_FUZZ=ON")
 endif()
 find_package(ITK 5.2 REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIONIFTI ITKIONRRD ITKIOMeta
              ITKIOGDCM)
-find_program(SEEDLINGS_GXX NAMES g++-12 g++ REQUIRED)
 
 set(seed_san -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
-set(itk_obj ${CMAKE_CURRENT_BINARY_DIR}/volume_io_itk_gxx.o)
-set(itk_includes)
-foreach(dir ${ITK_INCLUDE_DIRS})
-  list(APPEND itk_includes -I${dir})
-endforeach()
-add_custom_command(
-  OUTPUT ${itk_obj}
-  COMMAND ${SEEDLINGS_GXX} -std=c++20 -O1 -g -fPIC ${seed_san} ${itk_includes}
-          -I${PROJECT_SOURCE_DIR} -MD -MF ${itk_obj}.d
-          -c ${PROJECT_SOURCE_DIR}/engine/volume_io_itk.cpp -o ${itk_obj}
-  DEPENDS ${PROJECT_SOURCE_DIR}/engine/volume_io_itk.cpp
-  DEPFILE ${itk_obj}.d
-  COMMENT "g++ (ASan+UBSan, no coverage): engine/volume_io_itk.cpp"
-  VERBATIM)
-
 # The engine again, with coverage for libFuzzer and ASan+UBSan.
 file(GLOB fuzz_engine_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/engine/*.cpp)
-list(REMOVE_ITEM fuzz_engine_sources ${PROJECT_SOURCE_DIR}/engine/volume_io_itk.cpp)
-add_library(seedlings_fuzz_engine STATIC ${fuzz_engine_sources} ${itk_obj})
+# ITK_INCLUDE_DIRS holds /usr/include too; as an -I it would break libstdc++'s #include_next.
+set(itk_includes ${ITK_INCLUDE_DIRS})
+list(REMOVE_ITEM itk_includes /usr/include)
+set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/volume_io_itk.cpp PROPERTIES
+  COMPILE_OPTIONS "-U__clang__;-fgnuc-version=10.2.0;-Wno-unknown-warning-option;-Wno-builtin-macro-redefined"
+  INCLUDE_DIRECTORIES "${itk_includes}")
+add_library(seedlings_fuzz_engine STATIC ${fuzz_engine_sources})
 target_include_directories(seedlings_fuzz_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(seedlings_fuzz_engine PRIVATE -fsanitize=fuzzer-no-link ${seed_san} -g -O1)
 target_link_options(seedlings_fuzz_engine INTERFACE ${seed_san})

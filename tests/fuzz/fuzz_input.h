@@ -36,4 +36,11 @@ inline std::filesystem::path writeInput(const std::string& name, const uint8_t* 
 
 constexpr uint64_t kFuzzBudgetBytes = 64ull << 20;  // huge headers are refused, not allocated
 
+// The volume target's extensions: byte 0 of an input picks one (modulo the count), so new ones
+// are only ever appended. .nhdr and .mhd are detached headers; their data file, kDetachedData,
+// is written next to the input once per process.
+inline constexpr const char* kVolumeExtensions[] = {".nii", ".nii.gz", ".nrrd", ".mha", ".den", ".nhdr", ".mhd"};
+inline constexpr const char* kDetachedData = "in.raw";
+inline constexpr size_t kDetachedDataBytes = 4096;
+
 }  // namespace seed::fuzz

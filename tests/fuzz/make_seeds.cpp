@@ -12,6 +12,7 @@
 
 #include "engine/session.h"
 #include "engine/volume_io.h"
+#include "tests/fuzz/fuzz_input.h"
 
 namespace fs = std::filesystem;
 using namespace seed;
@@ -67,8 +68,8 @@ int main(int argc, char** argv) {
   const fs::path scratch = fs::temp_directory_path() / "seedlings_make_seeds";
   fs::create_directories(scratch);
 
-  // volume: byte 0 selects the extension in volume_fuzz.cpp's table.
-  const char* exts[] = {".nii", ".nii.gz", ".nrrd", ".mha", ".den"};
+  // volume: byte 0 selects the extension in fuzz::kVolumeExtensions.
+  const char* const* exts = fuzz::kVolumeExtensions;
   const ScalarType types[] = {ScalarType::U8, ScalarType::I16, ScalarType::U16, ScalarType::F32};
   for (int e = 0; e < 5; ++e) {
     for (ScalarType t : types) {
@@ -98,6 +99,24 @@ int main(int argc, char** argv) {
     std::string b(reinterpret_cast<const char*>(den.data()), den.size() * 2);
     b += bytesOf(int32_t(-1));
     writeAll(dir / "volume" / "den_huge", std::string(1, char(4)) + b);
+  }
+  // Detached headers (.nhdr = 5, .mhd = 6) that point at the data file the fuzzer writes.
+  {
+    const std::string data = fuzz::kDetachedData;
+    writeAll(dir / "volume" / "nhdr_uint8_detached",
+             std::string(1, char(5)) + "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 8 8 8\nspacings: 1 1 2\n"
+                                       "encoding: raw\ndata file: " + data + "\n\n");
+    writeAll(dir / "volume" / "nhdr_int16_detached",
+             std::string(1, char(5)) + "NRRD0004\ntype: short\ndimension: 3\nsizes: 8 8 4\nendian: little\n"
+                                       "encoding: raw\ndata file: " + data + "\n\n");
+    writeAll(dir / "volume" / "mhd_uint8_detached",
+             std::string(1, char(6)) + "ObjectType = Image\nNDims = 3\nDimSize = 8 8 8\nElementSpacing = 1 1 2\n"
+                                       "ElementType = MET_UCHAR\nElementDataFile = " + data + "\n");
+    writeAll(dir / "volume" / "mhd_float_detached",
+             std::string(1, char(6)) + "ObjectType = Image\nNDims = 3\nDimSize = 8 8 4\n"
+                                       "ElementType = MET_FLOAT\nElementDataFile = " + data + "\n");
+  }
+  {
     std::string nii(352, '\0');
     const int32_t sizeofHdr = 348;
     std::memcpy(&nii[0], &sizeofHdr, 4);

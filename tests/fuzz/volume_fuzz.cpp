@@ -3,17 +3,21 @@
 // the rest is the file. A read either fails with an Error or gives a volume within the budget.
 #include <cstdint>
 #include <cstdlib>
+#include <vector>
 
 #include "engine/volume_io.h"
 #include "tests/fuzz/fuzz_input.h"
 
-namespace {
-constexpr const char* kExtensions[] = {".nii", ".nii.gz", ".nrrd", ".mha", ".den"};
-}
-
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size < 1) return 0;
-  const char* ext = kExtensions[data[0] % std::size(kExtensions)];
+  static const bool detached = [] {  // what .nhdr / .mhd headers may point at
+    std::vector<uint8_t> bytes(seed::fuzz::kDetachedDataBytes);
+    for (size_t i = 0; i < bytes.size(); ++i) bytes[i] = uint8_t(i * 37u);
+    seed::fuzz::writeInput(seed::fuzz::kDetachedData, bytes.data(), bytes.size());
+    return true;
+  }();
+  (void)detached;
+  const char* ext = seed::fuzz::kVolumeExtensions[data[0] % std::size(seed::fuzz::kVolumeExtensions)];
   const auto file = seed::fuzz::writeInput(std::string("in") + ext, data + 1, size - 1);
   seed::ReadOptions options;
   options.memoryBudgetBytes = seed::fuzz::kFuzzBudgetBytes;
