@@ -52,9 +52,12 @@ Status writeLinePlot(const LinePlot& plot, const std::filesystem::path& file) {
     }
   if (!(xHi > xLo)) xLo = std::isfinite(xLo) ? xLo - 1 : 0, xHi = xLo + 2;
   if (!(yHi > yLo)) yLo = std::isfinite(yLo) ? yLo - 1 : 0, yHi = yLo + 2;
+  // Fitted ranges get a 4% margin so that extreme points and rings are not cut by the frame.
+  if (fitX) { const double m = 0.04 * (xHi - xLo); xLo -= m, xHi += m; }
+  if (fitY) { const double m = 0.04 * (yHi - yLo); yLo -= m, yHi += m; }
 
   const int w = std::max(200, plot.widthPx), h = std::max(150, plot.heightPx);
-  const int left = 80, right = 20, top = 40, bottom = 60;
+  const int left = 80, right = 20, top = 58, bottom = 60;
   cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
   auto px = [&](glm::dvec2 p) {
     return cv::Point(int(std::lround(left + (p.x - xLo) / (xHi - xLo) * (w - left - right))),
@@ -75,7 +78,7 @@ Status writeLinePlot(const LinePlot& plot, const std::filesystem::path& file) {
     cv::putText(img, s, {a.x - 8 - 8 * int(s.size()), a.y + 4}, font, 0.4, black, 1, cv::LINE_AA);
   }
   cv::rectangle(img, px({xLo, yHi}), px({xHi, yLo}), black, 1);
-  cv::putText(img, plot.title, {left, 25}, font, 0.6, black, 1, cv::LINE_AA);
+  cv::putText(img, plot.title, {left, 22}, font, 0.6, black, 1, cv::LINE_AA);
   cv::putText(img, plot.xLabel, {w / 2 - 4 * int(plot.xLabel.size()), h - 15}, font, 0.5, black, 1, cv::LINE_AA);
   cv::putText(img, plot.yLabel, {5, top - 8}, font, 0.5, black, 1, cv::LINE_AA);
 

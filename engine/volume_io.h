@@ -53,6 +53,10 @@ std::string lowerExtension(const std::filesystem::path& file);
 std::optional<Error> checkBudget(const std::string& name, const glm::ivec3& dims, ScalarType type,
                                  uint64_t bytes, const ReadOptions& options);
 Result<Volume> readWithItk(const std::filesystem::path& file, const ReadOptions& options);
+// An Error naming the first DICOM element (or pixel fragment) of `file` that claims more bytes
+// than the file holds after it; nullopt when none does or the file does not look like DICOM.
+// Run before GDCM, which allocates a declared length before it reads (engine/dicom_lengths.cpp).
+std::optional<Error> checkDicomElementLengths(const std::filesystem::path& file);
 Status writeWithItk(const Volume& volume, const std::filesystem::path& file);
 }  // namespace detail
 

@@ -469,6 +469,11 @@ Result<Volume> readSeriesAs(const fs::path& dir, const std::vector<std::string>&
 
 Result<Volume> readDicomSeries(const fs::path& dir, const ReadOptions& options) {
   const std::string name = dir.string();
+  // GDCM reads every file of the folder and allocates what each element claims: check first.
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
+    if (it->is_regular_file(ec))
+      if (auto e = checkDicomElementLengths(it->path())) return *e;
   auto names = itk::GDCMSeriesFileNames::New();
   names->SetUseSeriesDetails(true);
   names->SetDirectory(name);

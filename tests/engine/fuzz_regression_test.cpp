@@ -79,5 +79,32 @@ TEST_F(FuzzRegression, MetaImageDimsWrappingToZeroAreOverBudget) {
   EXPECT_TRUE(contains(v.error().reason, "over the memory budget")) << v.error().message();
 }
 
+// fuzz_volume (DICOM folder, byte 0 = 7). GDCM allocates an element's declared length while it
+// scans a folder, before our code sees anything (libFuzzer's malloc limit caught both):
+// - a 705-byte slice whose element (5474,7079) claims 540,876,901 bytes;
+// - a slice whose meta group is not valid explicit VR, so GDCM re-reads it as implicit VR, where
+//   (0002,0100) claims 3,744,945,664 bytes.
+// The length walk now refuses the folder first. Inputs: tests/fuzz/regressions/volume/, byte 0
+// dropped.
+TEST_F(FuzzRegression, DicomElementsClaimingGigabytesAreRefusedBeforeGdcm) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"dicom_element_claims_540mb", "element (5474,7079) at byte 626 claims 540876901 bytes"},
+      {"dicom_meta_implicit_claims_3_7gb", "element (0002,0100) at byte 132 claims 3744945664 bytes"}};
+  for (const auto& [name, reason] : cases) {
+    SCOPED_TRACE(name);
+    std::ifstream in(fs::path(SEEDLINGS_SOURCE_DIR) / "tests/fuzz/regressions/volume" / name, std::ios::binary);
+    std::string bytes(std::istreambuf_iterator<char>(in), {});
+    ASSERT_GT(bytes.size(), 132u);
+    ASSERT_EQ(bytes[0], 7);
+    const fs::path series = dir_ / name;
+    fs::create_directories(series);
+    const fs::path slice = write(std::string(name) + "/in.dcm", bytes.substr(1));
+    Result<Volume> v = readVolume(series);
+    ASSERT_FALSE(v.ok());
+    EXPECT_EQ(v.error().file, slice.string());
+    EXPECT_TRUE(contains(v.error().reason, reason)) << v.error().message();
+  }
+}
+
 }  // namespace
 }  // namespace seed

@@ -429,6 +429,65 @@ TEST_F(VolumeIo, DicomSeriesWrittenThenRead) {
   EXPECT_TRUE(contains(empty.error().reason, "no DICOM series")) << empty.error().reason;
 }
 
+TEST_F(VolumeIo, DicomElementClaimingMoreThanTheFileIsRefusedBeforeGdcm) {
+  // Every file our writer makes passes the length walk (explicit VR, sequences, pixel data).
+  const Volume v = makeVolume(ScalarType::I16, {6, 5, 3});
+  const fs::path dir = path("good.dcmdir");
+  ASSERT_TRUE(writeVolume(v, dir).ok());
+  for (const auto& f : fs::directory_iterator(dir))
+    EXPECT_FALSE(detail::checkDicomElementLengths(f.path()).has_value()) << f.path();
+
+  // One slice gets an element claiming 512 MiB, as fuzzing found (GDCM allocated it).
+  const fs::path slice = dir / "slice_00001.dcm";
+  std::string bytes;
+  {
+    std::ifstream in(slice, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const std::string pixelTag("\xe0\x7f\x10\x00", 4);
+  const size_t at = bytes.rfind(pixelTag);
+  ASSERT_NE(at, std::string::npos);
+  // A private element (0019,1000) before the pixel data, length 0x20000000 (our writer's files
+  // are implicit VR little endian: tag, then a 4-byte length).
+  const std::string bad = std::string("\x19\x00\x00\x10", 4) + std::string("\x00\x00\x00\x20", 4);
+  bytes.insert(at, bad);
+  std::ofstream(slice, std::ios::binary | std::ios::trunc) << bytes;
+  const auto e = detail::checkDicomElementLengths(slice);
+  ASSERT_TRUE(e.has_value());
+  EXPECT_EQ(e->file, slice.string());
+  EXPECT_TRUE(contains(e->reason, "element (0019,1000)")) << e->reason;
+  EXPECT_TRUE(contains(e->reason, "claims 536870912 bytes")) << e->reason;
+  Result<Volume> r = readVolume(dir);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().file, slice.string());
+
+  // Implicit VR without a preamble: the same claim is found.
+  std::string implicit("\x08\x00\x16\x00", 4);
+  implicit += std::string("\x04\x00\x00\x00", 4) + std::string("1.2\0", 4);
+  implicit += std::string("\x10\x00\x10\x00", 4) + std::string("\xff\xff\xff\x0f", 4) + "DOE^J";
+  std::ofstream(path("implicit.dcm"), std::ios::binary) << implicit;
+  const auto ie = detail::checkDicomElementLengths(path("implicit.dcm"));
+  ASSERT_TRUE(ie.has_value());
+  EXPECT_TRUE(contains(ie->reason, "element (0010,0010)")) << ie->reason;
+
+  // Explicit VR little endian behind a preamble, the common encoding of scanners' files.
+  std::string expl(128, '\0');
+  expl += "DICM";
+  expl += std::string("\x02\x00\x10\x00UI\x14\x00", 8) + std::string("1.2.840.10008.1.2.1\0", 20);
+  expl += std::string("\x10\x00\x10\x00PN\x04\x00", 8) + "DOE^";
+  std::ofstream(path("explicit_ok.dcm"), std::ios::binary) << expl;
+  EXPECT_FALSE(detail::checkDicomElementLengths(path("explicit_ok.dcm")).has_value());
+  expl += std::string("\x19\x00\x00\x10OB\0\0", 8) + std::string("\x00\x00\x00\x20", 4) + "tiny";
+  std::ofstream(path("explicit_bad.dcm"), std::ios::binary) << expl;
+  const auto ee = detail::checkDicomElementLengths(path("explicit_bad.dcm"));
+  ASSERT_TRUE(ee.has_value());
+  EXPECT_TRUE(contains(ee->reason, "element (0019,1000) at byte 172 claims 536870912 bytes")) << ee->reason;
+
+  // Files that do not look like DICOM are left to GDCM.
+  std::ofstream(path("README.txt")) << "not a DICOM file, though its bytes would claim huge lengths";
+  EXPECT_FALSE(detail::checkDicomElementLengths(path("README.txt")).has_value());
+}
+
 TEST_F(VolumeIo, TruncatedNiftiIsAnErrorNotACrash) {
   const Volume v = makeVolume(ScalarType::F32, {40, 40, 40});
   for (const char* name : {"cut.nii.gz", "cut.nii"}) {

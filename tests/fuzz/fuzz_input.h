@@ -39,7 +39,10 @@ constexpr uint64_t kFuzzBudgetBytes = 64ull << 20;  // huge headers are refused,
 // The volume target's extensions: byte 0 of an input picks one (modulo the count), so new ones
 // are only ever appended. .nhdr and .mhd are detached headers; their data file, kDetachedData,
 // is written next to the input once per process.
-inline constexpr const char* kVolumeExtensions[] = {".nii", ".nii.gz", ".nrrd", ".mha", ".den", ".nhdr", ".mhd"};
+// ".dcm" (7) is special: the input becomes the only file of a DICOM series folder, and the
+// folder is read.
+inline constexpr const char* kVolumeExtensions[] = {".nii", ".nii.gz", ".nrrd", ".mha",
+                                                    ".den", ".nhdr",   ".mhd",  ".dcm"};
 inline constexpr const char* kDetachedData = "in.raw";
 inline constexpr size_t kDetachedDataBytes = 4096;
 

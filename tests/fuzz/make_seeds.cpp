@@ -100,6 +100,19 @@ int main(int argc, char** argv) {
     b += bytesOf(int32_t(-1));
     writeAll(dir / "volume" / "den_huge", std::string(1, char(4)) + b);
   }
+  // DICOM (7): single slices of a series our writer makes (one 4x3 slice per file), u8 and i16.
+  for (ScalarType t : {ScalarType::U8, ScalarType::I16}) {
+    const fs::path series = scratch / (std::string("series_") + scalarTypeName(t) + ".dcmdir");
+    fs::remove_all(series);
+    if (Status s = writeVolume(tinyVolume(t), series); !s) {
+      std::fprintf(stderr, "%s\n", s.error().message().c_str());
+      return 1;
+    }
+    const std::string slice = readAll(series / "slice_00000.dcm");
+    writeAll(dir / "volume" / (std::string("dcm_") + scalarTypeName(t) + "_slice"), std::string(1, char(7)) + slice);
+    if (t == ScalarType::U8)
+      writeAll(dir / "volume" / "dcm_uint8_truncated", std::string(1, char(7)) + slice.substr(0, slice.size() / 2));
+  }
   // Detached headers (.nhdr = 5, .mhd = 6) that point at the data file the fuzzer writes.
   {
     const std::string data = fuzz::kDetachedData;

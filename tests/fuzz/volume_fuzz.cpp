@@ -3,6 +3,8 @@
 // the rest is the file. A read either fails with an Error or gives a volume within the budget.
 #include <cstdint>
 #include <cstdlib>
+#include <filesystem>
+#include <string>
 #include <vector>
 
 #include "engine/volume_io.h"
@@ -18,7 +20,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }();
   (void)detached;
   const char* ext = seed::fuzz::kVolumeExtensions[data[0] % std::size(seed::fuzz::kVolumeExtensions)];
-  const auto file = seed::fuzz::writeInput(std::string("in") + ext, data + 1, size - 1);
+  std::filesystem::path file;
+  if (std::string(ext) == ".dcm") {  // a series folder holding this one slice
+    std::filesystem::create_directories(seed::fuzz::scratchDir() / "series");
+    seed::fuzz::writeInput("series/in.dcm", data + 1, size - 1);
+    file = seed::fuzz::scratchDir() / "series";
+  } else {
+    file = seed::fuzz::writeInput(std::string("in") + ext, data + 1, size - 1);
+  }
   seed::ReadOptions options;
   options.memoryBudgetBytes = seed::fuzz::kFuzzBudgetBytes;
   seed::Result<seed::Volume> v = seed::readVolume(file, options);
