@@ -4,6 +4,7 @@
 // 540 MB value costs 540 MB (found by fuzzing). This walk reads only element headers (tag, VR,
 // length), enters sequences and items, skips values by seeking, and reports the first element
 // that claims more bytes than the file holds after it.
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <cstdio>
@@ -44,6 +45,16 @@ bool longVr(char a, char b) {
   return false;
 }
 
+// The VRs of DICOM PS3.5 6.2; anything else in an explicit header means a different encoding.
+bool knownVr(char a, char b) {
+  static constexpr std::array<const char*, 34> kVrs = {
+      "AE", "AS", "AT", "CS", "DA", "DS", "DT", "FL", "FD", "IS", "LO", "LT", "OB", "OD", "OF", "OL", "OV",
+      "OW", "PN", "SH", "SL", "SQ", "SS", "ST", "SV", "TM", "UC", "UI", "UL", "UN", "UR", "US", "UT", "UV"};
+  for (const char* v : kVrs)
+    if (v[0] == a && v[1] == b) return true;
+  return false;
+}
+
 std::string tagText(uint16_t g, uint16_t e) {
   char buf[16];
   std::snprintf(buf, sizeof buf, "(%04x,%04x)", g, e);
@@ -57,6 +68,7 @@ Walk walk(Reader& r, uint64_t pos, bool explicitVr, bool bigEndian, std::string&
   constexpr uint32_t kUndefined = 0xffffffffu;
   bool encapsulated = false;  // inside undefined-length pixel data: items are fragments
   std::string syntax;
+  uint64_t metaEnd = 0;  // where (0002,0000), the meta group's length, says the group ends
   while (pos + 8 <= r.size) {
     uint8_t h[12];
     if (!r.read(pos, h, 8)) return Walk::Unparseable;
@@ -83,7 +95,7 @@ Walk walk(Reader& r, uint64_t pos, bool explicitVr, bool bigEndian, std::string&
     const bool explicitHere = (meta && !implicitMeta) || explicitVr;
     if (explicitHere) {
       const char a = char(h[4]), b = char(h[5]);
-      if (a < 'A' || a > 'Z' || b < 'A' || b > 'Z') return Walk::Unparseable;
+      if (!knownVr(a, b)) return Walk::Unparseable;
       if (longVr(a, b)) {
         if (!r.read(pos + 8, h + 8, 4)) return Walk::Unparseable;
         length = u32(h + 8, big);
@@ -105,6 +117,16 @@ Walk walk(Reader& r, uint64_t pos, bool explicitVr, bool bigEndian, std::string&
             " after it";
       return Walk::Bad;
     }
+    if (meta && element == 0x0000 && length == 4) {  // group length: GDCM reads that far
+      uint8_t v[4];
+      if (!r.read(pos + header, v, 4)) return Walk::Unparseable;
+      metaEnd = pos + header + 4 + u32(v, false);
+      if (metaEnd > r.size) {
+        why = "file meta group length " + std::to_string(u32(v, false)) + " at byte " + std::to_string(pos) +
+              " runs past the end of the file (" + std::to_string(r.size - pos - header - 4) + " bytes after it)";
+        return Walk::Bad;
+      }
+    }
     if (meta && element == 0x0010 && length <= 64) {  // transfer syntax UID
       syntax.resize(length);
       if (!r.read(pos + header, syntax.data(), length)) return Walk::Unparseable;
@@ -120,6 +142,15 @@ Walk walk(Reader& r, uint64_t pos, bool explicitVr, bool bigEndian, std::string&
       sequence = r.read(pos + header, next, 4) && u16(next, big) == 0xfffe && u16(next + 2, big) == 0xe000;
     }
     pos += header + (sequence ? 0 : length);
+  }
+  // GDCM asserts (aborting the process) when the file ends inside the meta group, in the middle
+  // of an element header (found by fuzzing).
+  if (pos < r.size && pos + 8 > r.size) {
+    uint8_t g[2];
+    if (r.read(pos, g, std::min<uint64_t>(2, r.size - pos)) && (r.size - pos < 2 || u16(g, false) == 0x0002)) {
+      why = "file ends inside the header of a file meta element at byte " + std::to_string(pos);
+      return Walk::Bad;
+    }
   }
   return Walk::Ok;
 }

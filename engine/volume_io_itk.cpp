@@ -10,8 +10,11 @@
 #include <itkImageRegionConstIterator.h>
 #include <itkImageSeriesReader.h>
 #include <itkMetaDataObject.h>
+#include <itkMetaImageIO.h>
 #include <itkMetaImageIOFactory.h>
+#include <itkNiftiImageIO.h>
 #include <itkNiftiImageIOFactory.h>
+#include <itkNrrdImageIO.h>
 #include <itkNrrdImageIOFactory.h>
 #include <itk_zlib.h>
 #include <unistd.h>
@@ -362,11 +365,18 @@ Result<Header> validateHeader(const fs::path& file, itk::ImageIOBase& io, size_t
 
 Result<Volume> readSingleFile(const fs::path& file, const ReadOptions& options) {
   const std::string name = file.string();
-  itk::ImageIOBase::Pointer io =
-      itk::ImageIOFactory::CreateImageIO(name.c_str(), itk::IOFileModeEnum::ReadMode);
-  if (!io)
-    return Error{name, "",
-                 "not a readable NIfTI, NRRD or MetaImage file (no ITK reader accepts it)"};
+  // The reader the extension names, never ITK's factory: the factory asks every registered IO
+  // whether it can read the file, GDCM's included, and GDCM parses any file as DICOM on the way
+  // (an assert abort and gigabyte allocations on a crafted .nii.gz, found by fuzzing).
+  const std::string ext = detail::lowerExtension(file);
+  itk::ImageIOBase::Pointer io;
+  std::string format;
+  if (ext == ".nii" || ext == ".nii.gz") io = itk::NiftiImageIO::New(), format = "NIfTI";
+  else if (ext == ".nrrd" || ext == ".nhdr") io = itk::NrrdImageIO::New(), format = "NRRD";
+  else if (ext == ".mha" || ext == ".mhd") io = itk::MetaImageIO::New(), format = "MetaImage";
+  if (!io || !io->CanReadFile(name.c_str()))
+    return Error{name, "", "not a readable " + (format.empty() ? std::string("NIfTI, NRRD or MetaImage") : format) +
+                               " file (ITK's reader refuses it)"};
   io->SetFileName(name);
   try {
     io->ReadImageInformation();
@@ -417,8 +427,7 @@ Result<Volume> readSingleFile(const fs::path& file, const ReadOptions& options) 
       return Volume(h.geometry, h.type, std::move(native), file.filename().string());
     }
   }
-  const std::string ext = detail::lowerExtension(file);
-  if (ext == ".mha" || ext == ".mhd") {
+  if (format == "MetaImage") {
     if (auto e = checkMetaImageData(file, native.size())) return *e;
   }
   itk::ImageIORegion region(io->GetNumberOfDimensions());

@@ -89,7 +89,11 @@ TEST_F(FuzzRegression, MetaImageDimsWrappingToZeroAreOverBudget) {
 TEST_F(FuzzRegression, DicomElementsClaimingGigabytesAreRefusedBeforeGdcm) {
   const std::pair<const char*, const char*> cases[] = {
       {"dicom_element_claims_540mb", "element (5474,7079) at byte 626 claims 540876901 bytes"},
-      {"dicom_meta_implicit_claims_3_7gb", "element (0002,0100) at byte 132 claims 3744945664 bytes"}};
+      {"dicom_meta_implicit_claims_3_7gb", "element (0002,0100) at byte 132 claims 3744945664 bytes"},
+      // GDCM asserted (the process aborted) on these two: a meta group length past the end of
+      // the file, and an unknown VR ("WI") in the meta group.
+      {"dicom_meta_length_past_eof_gdcm_assert", "file meta group length 238 at byte 132 runs past the end"},
+      {"dicom_meta_unknown_vr_gdcm_assert", "element (0002,0000) at byte 132 claims 281685 bytes"}};
   for (const auto& [name, reason] : cases) {
     SCOPED_TRACE(name);
     std::ifstream in(fs::path(SEEDLINGS_SOURCE_DIR) / "tests/fuzz/regressions/volume" / name, std::ios::binary);
@@ -104,6 +108,21 @@ TEST_F(FuzzRegression, DicomElementsClaimingGigabytesAreRefusedBeforeGdcm) {
     EXPECT_EQ(v.error().file, slice.string());
     EXPECT_TRUE(contains(v.error().reason, reason)) << v.error().message();
   }
+}
+
+// fuzz_volume (.nii.gz, byte 0 = 105): a gzip stream that is not NIfTI. ITK's reader factory asked
+// every registered IO whether it could read the file, GDCM's among them, and GDCM parsed it as
+// DICOM, allocating 1.6 GB on the way. Single files now go to the reader their extension names.
+TEST_F(FuzzRegression, NiftiIsNeverProbedByGdcm) {
+  std::ifstream in(fs::path(SEEDLINGS_SOURCE_DIR) / "tests/fuzz/regressions/volume/niigz_probed_by_gdcm_oom",
+                   std::ios::binary);
+  std::string bytes(std::istreambuf_iterator<char>(in), {});
+  ASSERT_GT(bytes.size(), 100u);
+  ASSERT_EQ(bytes[0] % 8, 1);  // ".nii.gz" in fuzz::kVolumeExtensions
+  const fs::path file = write("in.nii.gz", bytes.substr(1));
+  Result<Volume> v = readVolume(file);
+  ASSERT_FALSE(v.ok());
+  EXPECT_TRUE(contains(v.error().reason, "not a readable NIfTI file")) << v.error().message();
 }
 
 }  // namespace
