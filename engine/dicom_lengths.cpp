@@ -69,10 +69,12 @@ Walk walk(Reader& r, uint64_t pos, bool explicitVr, bool bigEndian, std::string&
   bool encapsulated = false;  // inside undefined-length pixel data: items are fragments
   std::string syntax;
   uint64_t metaEnd = 0;  // where (0002,0000), the meta group's length, says the group ends
+  bool inMeta = false;   // the last element read belongs to the meta group
   while (pos + 8 <= r.size) {
     uint8_t h[12];
     if (!r.read(pos, h, 8)) return Walk::Unparseable;
     const bool meta = u16(h, false) == 0x0002;
+    inMeta = meta;
     const bool big = !meta && bigEndian;
     const uint16_t group = u16(h, big), element = u16(h + 2, big);
     uint32_t length;
@@ -143,8 +145,12 @@ Walk walk(Reader& r, uint64_t pos, bool explicitVr, bool bigEndian, std::string&
     }
     pos += header + (sequence ? 0 : length);
   }
-  // GDCM asserts (aborting the process) when the file ends inside the meta group, in the middle
-  // of an element header (found by fuzzing).
+  // GDCM asserts (aborting the process) when the file ends with the meta group, or inside the
+  // header of a meta element (found by fuzzing): a DICOM file holds a data set after its meta.
+  if (inMeta && pos >= r.size) {
+    why = "file ends with its file meta group: no data set follows";
+    return Walk::Bad;
+  }
   if (pos < r.size && pos + 8 > r.size) {
     uint8_t g[2];
     if (r.read(pos, g, std::min<uint64_t>(2, r.size - pos)) && (r.size - pos < 2 || u16(g, false) == 0x0002)) {
