@@ -147,7 +147,7 @@ Walk walk(Reader& r, uint64_t pos, bool explicitVr, bool bigEndian, std::string&
   }
   // GDCM asserts (aborting the process) when the file ends with the meta group, or inside the
   // header of a meta element (found by fuzzing): a DICOM file holds a data set after its meta.
-  if (inMeta && pos >= r.size) {
+  if (inMeta && pos + 8 > r.size) {
     why = "file ends with its file meta group: no data set follows";
     return Walk::Bad;
   }

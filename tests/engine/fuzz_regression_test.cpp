@@ -90,11 +90,13 @@ TEST_F(FuzzRegression, DicomElementsClaimingGigabytesAreRefusedBeforeGdcm) {
   const std::pair<const char*, const char*> cases[] = {
       {"dicom_element_claims_540mb", "element (5474,7079) at byte 626 claims 540876901 bytes"},
       {"dicom_meta_implicit_claims_3_7gb", "element (0002,0100) at byte 132 claims 3744945664 bytes"},
-      // GDCM asserted (the process aborted) on these three: a meta group length past the end of
-      // the file, an unknown VR ("WI") in the meta group, and a file that ends with its meta.
+      // GDCM asserted (the process aborted) on these four: a meta group length past the end of
+      // the file, an unknown VR ("WI") in the meta group, and files that end with their meta
+      // (exactly, or two bytes later).
       {"dicom_meta_length_past_eof_gdcm_assert", "file meta group length 238 at byte 132 runs past the end"},
       {"dicom_meta_unknown_vr_gdcm_assert", "element (0002,0000) at byte 132 claims 281685 bytes"},
-      {"dicom_meta_only_gdcm_assert", "file ends with its file meta group: no data set follows"}};
+      {"dicom_meta_only_gdcm_assert", "file ends with its file meta group: no data set follows"},
+      {"dicom_meta_then_two_bytes_gdcm_assert", "file ends with its file meta group: no data set follows"}};
   for (const auto& [name, reason] : cases) {
     SCOPED_TRACE(name);
     std::ifstream in(fs::path(SEEDLINGS_SOURCE_DIR) / "tests/fuzz/regressions/volume" / name, std::ios::binary);
