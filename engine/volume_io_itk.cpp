@@ -10,6 +10,7 @@
 #include <itkImageRegionConstIterator.h>
 #include <itkImageSeriesReader.h>
 #include <itkMetaDataObject.h>
+#include <itkMultiThreaderBase.h>
 #include <itkMetaImageIO.h>
 #include <itkMetaImageIOFactory.h>
 #include <itkNiftiImageIO.h>
@@ -36,6 +37,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/isolated_read.h"
 #include "engine/volume_io.h"
 
 namespace seed::detail {
@@ -659,7 +661,19 @@ Result<Volume> readWithItk(const fs::path& file, const ReadOptions& options) {
   try {
     registerFactories();
     std::error_code ec;
-    if (fs::is_directory(file, ec)) return readDicomSeries(file, options);
+    if (fs::is_directory(file, ec)) {
+      // GDCM runs in a child process: Debian builds it with assert on, and fuzzing keeps finding
+      // inputs that abort it or make it allocate gigabytes. The child gets the budget twice over
+      // (native and converted buffers) plus 1 GiB of address space for GDCM itself.
+      const uint64_t budget = options.memoryBudgetBytes;
+      const uint64_t space = budget > (uint64_t(1) << 61) ? 0 : 2 * budget + (uint64_t(1) << 30);
+      return readInChildProcess(file.string(), [&] {
+        // One thread, no pool: the parent's pool threads do not exist in the child.
+        itk::MultiThreaderBase::SetGlobalDefaultThreader(itk::MultiThreaderBase::ThreaderEnum::Platform);
+        itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(1);
+        return readDicomSeries(file, options);
+      }, space);
+    }
     return readSingleFile(file, options);
   } catch (const itk::ExceptionObject& e) {
     return Error{file.string(), "", std::string("ITK: ") + e.GetDescription()};

@@ -1,0 +1,80 @@
+// SPDX-License-Identifier: MIT
+// readInChildProcess: what a reader returns crosses the process boundary unchanged, and a reader
+// that dies or over-allocates gives an Error instead of taking the caller down.
+#include "engine/isolated_read.h"
+
+#include <csignal>
+#include <cstdlib>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+namespace seed {
+namespace {
+
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+Volume smallVolume() {
+  VolumeGeometry g;
+  g.dims = {3, 4, 5};
+  g.spacingMm = {0.5, 0.75, 2.0};
+  g.originMm = {-1.0, 2.0, 30.0};
+  g.direction = glm::dmat3(0, 1, 0, -1, 0, 0, 0, 0, 1);
+  std::vector<uint8_t> bytes(size_t(g.voxelCount()) * 2);
+  for (size_t i = 0; i < bytes.size(); ++i) bytes[i] = uint8_t(i * 7 + 3);
+  return Volume(g, ScalarType::I16, std::move(bytes), "series");
+}
+
+TEST(IsolatedRead, VolumeAndErrorCrossTheProcessBoundaryUnchanged) {
+  Result<Volume> v = readInChildProcess("dir", [] { return Result<Volume>(smallVolume()); }, 1ull << 30);
+  ASSERT_TRUE(v.ok()) << v.error().message();
+  const Volume expected = smallVolume();
+  EXPECT_EQ(v->geometry(), expected.geometry());
+  EXPECT_EQ(v->type(), ScalarType::I16);
+  EXPECT_EQ(v->name(), "series");
+  EXPECT_TRUE(v->bytes() == expected.bytes());
+
+  Result<Volume> e = readInChildProcess(
+      "dir", [] { return Result<Volume>(Error{"dir/slice_3.dcm", "spacing", "slices are not evenly spaced"}); }, 1ull << 30);
+  ASSERT_FALSE(e.ok());
+  EXPECT_EQ(e.error(), (Error{"dir/slice_3.dcm", "spacing", "slices are not evenly spaced"}));
+}
+
+TEST(IsolatedRead, AReaderThatAbortsOrCrashesGivesAnError) {
+  Result<Volume> aborted = readInChildProcess("dir", []() -> Result<Volume> { std::abort(); }, 1ull << 30);
+  ASSERT_FALSE(aborted.ok());
+  EXPECT_EQ(aborted.error().file, "dir");
+  EXPECT_TRUE(contains(aborted.error().reason, "crashed on this input (signal 6")) << aborted.error().reason;
+
+  Result<Volume> segv = readInChildProcess("dir", []() -> Result<Volume> {
+    std::raise(SIGSEGV);
+    return Error{};
+  }, 1ull << 30);
+  ASSERT_FALSE(segv.ok());
+  EXPECT_TRUE(contains(segv.error().reason, "signal 11")) << segv.error().reason;
+
+  // The caller is unharmed and can read again.
+  EXPECT_TRUE(readInChildProcess("dir", [] { return Result<Volume>(smallVolume()); }, 1ull << 30).ok());
+}
+
+#if defined(__SANITIZE_ADDRESS__)
+#define SEEDLINGS_ASAN 1
+#endif
+
+TEST(IsolatedRead, AnAbsurdAllocationFailsInTheChild) {
+#ifdef SEEDLINGS_ASAN
+  GTEST_SKIP() << "RLIMIT_AS is not applied under AddressSanitizer";
+#else
+  Result<Volume> r = readInChildProcess("dir", []() -> Result<Volume> {
+    std::vector<uint8_t> huge(size_t(8) << 30);  // 8 GiB against a 256 MiB allowance
+    huge[12345] = 1;
+    return Error{"", "", "allocated " + std::to_string(huge[12345])};
+  }, 256ull << 20);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().file, "dir");
+  EXPECT_TRUE(contains(r.error().reason, "out of memory")) << r.error().reason;
+#endif
+}
+
+}  // namespace
+}  // namespace seed
