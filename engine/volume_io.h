@@ -17,6 +17,9 @@ namespace seed {
 
 struct ReadOptions {
   uint64_t memoryBudgetBytes = 4ull << 30;  // refuse volumes whose voxels need more than this
+  // DICOM folders are read by GDCM in a child process (engine/isolated_read.h). The fuzzer turns
+  // this off: coverage counters in a child never reach it.
+  bool isolateDicom = true;
 };
 
 // Headerless raw voxels.

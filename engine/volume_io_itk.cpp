@@ -150,6 +150,8 @@ struct NiftiHeader {
   int16_t datatype = 0, bitpix = 0;
   float pixdim[8] = {};
   float voxOffset = 0, sclSlope = 0, sclInter = 0;
+  int16_t qformCode = 0, sformCode = 0;
+  float orientation[18] = {};  // quatern_b/c/d, qoffset_x/y/z, srow_x/y/z (bytes 256..323)
 };
 
 class GzFile {
@@ -200,7 +202,8 @@ std::optional<NiftiHeader> readNiftiHeader(const std::string& name) {
   if (!f.ok()) return std::nullopt;
   uint8_t raw[348];
   if (f.readAt(0, raw, sizeof raw) != int64_t(sizeof raw)) return std::nullopt;
-  if (std::memcmp(raw + 344, "n+1", 4) != 0) return std::nullopt;
+  // Any 348-byte header: nifticlib also reads a wrong magic ("n+2" here, found by fuzzing) or
+  // none (ANALYZE 7.5) as NIfTI-1, so these checks must not depend on it.
   int32_t sizeofHdr;
   std::memcpy(&sizeofHdr, raw, 4);
   NiftiHeader h;
@@ -219,6 +222,9 @@ std::optional<NiftiHeader> readNiftiHeader(const std::string& name) {
   get(h.voxOffset, 108);
   get(h.sclSlope, 112);
   get(h.sclInter, 116);
+  get(h.qformCode, 252);
+  get(h.sformCode, 254);
+  for (int i = 0; i < 18; ++i) get(h.orientation[i], 256 + 4 * i);
   return h;
 }
 
@@ -226,24 +232,46 @@ constexpr int16_t kNiftiFloat32 = 16;
 
 // MetaIO reports a short data block on stderr and still succeeds, so an uncompressed
 // MetaImage's data size is checked here, from the text header, before reading.
+// "Key = Value" lines of a MetaImage header.
+std::string metaValue(const std::string& l) {
+  const size_t eq = l.find('=');
+  std::string v = eq == std::string::npos ? std::string() : l.substr(eq + 1);
+  v.erase(0, v.find_first_not_of(" \t"));
+  v.erase(v.find_last_not_of(" \t\r") + 1);
+  return v;
+}
+std::string metaKey(const std::string& l) {
+  std::string k = l.substr(0, l.find('='));
+  k.erase(k.find_last_not_of(" \t") + 1);
+  return k;
+}
+
+// MetaIO loops NDims times over every per-axis field, so "NDims = 3666...6" (it saturates to
+// 2^31 - 1) hangs it for minutes (found by fuzzing). NDims must be a small whole number.
+std::optional<Error> checkMetaImageHeader(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::string line;
+  for (int lines = 0; lines < 200 && std::getline(in, line); ++lines) {
+    const std::string key = metaKey(line);
+    if (key == "NDims") {
+      const std::string v = metaValue(line);
+      const bool digits = !v.empty() && v.size() <= 2 && v.find_first_not_of("0123456789") == std::string::npos;
+      if (!digits || std::atoi(v.c_str()) < 1 || std::atoi(v.c_str()) > 16)
+        return Error{file.string(), "NDims", "must be a whole number from 1 to 16, got '" + v.substr(0, 40) + "'"};
+    }
+    if (key == "ElementDataFile") break;
+  }
+  return std::nullopt;
+}
+
 std::optional<Error> checkMetaImageData(const fs::path& file, uint64_t needBytes) {
   std::ifstream in(file, std::ios::binary);
   if (!in) return std::nullopt;
   std::string line, dataFile;
   bool compressed = false;
   int64_t headerSize = 0;
-  auto valueOf = [](const std::string& l) {
-    const size_t eq = l.find('=');
-    std::string v = eq == std::string::npos ? std::string() : l.substr(eq + 1);
-    v.erase(0, v.find_first_not_of(" \t"));
-    v.erase(v.find_last_not_of(" \t\r") + 1);
-    return v;
-  };
-  auto keyOf = [](const std::string& l) {
-    std::string k = l.substr(0, l.find('='));
-    k.erase(k.find_last_not_of(" \t") + 1);
-    return k;
-  };
+  auto valueOf = metaValue;
+  auto keyOf = metaKey;
   for (int lines = 0; lines < 200 && std::getline(in, line); ++lines) {
     const std::string key = keyOf(line);
     if (key == "CompressedData") compressed = valueOf(line) == "True";
@@ -380,14 +408,23 @@ Result<Volume> readSingleFile(const fs::path& file, const ReadOptions& options) 
     return Error{name, "", "not a readable " + (format.empty() ? std::string("NIfTI, NRRD or MetaImage") : format) +
                                " file (ITK's reader refuses it)"};
   io->SetFileName(name);
-  try {
-    io->ReadImageInformation();
-  } catch (const itk::ExceptionObject& e) {
-    return Error{name, "header", std::string("cannot read header: ") + e.GetDescription()};
-  }
+  if (format == "MetaImage")
+    if (auto e = checkMetaImageHeader(file)) return *e;
+  // NIfTI fields ITK takes on trust: non-finite orientation values reach vnl's SVD, which aborts
+  // the process on them (found by fuzzing); pixdim <= 0 silently becomes 1.
   std::optional<NiftiHeader> nifti;
   if (isNifti(file)) nifti = readNiftiHeader(name);
   if (nifti) {
+    static const char* const kOrientation[18] = {
+        "quatern_b", "quatern_c", "quatern_d", "qoffset_x", "qoffset_y", "qoffset_z",
+        "srow_x[0]", "srow_x[1]", "srow_x[2]", "srow_x[3]", "srow_y[0]", "srow_y[1]",
+        "srow_y[2]", "srow_y[3]", "srow_z[0]", "srow_z[1]", "srow_z[2]", "srow_z[3]"};
+    for (int i = 0; i < 18; ++i)
+      if ((i < 6 ? nifti->qformCode : nifti->sformCode) > 0 && !std::isfinite(nifti->orientation[i])) {
+        std::ostringstream os;
+        os << "must be finite, got " << nifti->orientation[i];
+        return Error{name, kOrientation[i], os.str()};
+      }
     for (int d = 1; d <= std::min<int>(3, nifti->dim[0]); ++d) {
       const float p = nifti->pixdim[d];
       if (!(p > 0.0f) || !std::isfinite(p)) {
@@ -396,6 +433,11 @@ Result<Volume> readSingleFile(const fs::path& file, const ReadOptions& options) 
         return Error{name, "pixdim[" + std::to_string(d) + "]", os.str()};
       }
     }
+  }
+  try {
+    io->ReadImageInformation();
+  } catch (const itk::ExceptionObject& e) {
+    return Error{name, "header", std::string("cannot read header: ") + e.GetDescription()};
   }
   Result<Header> header = validateHeader(file, *io, 1, options);
   if (!header) return header.error();
@@ -661,6 +703,7 @@ Result<Volume> readWithItk(const fs::path& file, const ReadOptions& options) {
   try {
     registerFactories();
     std::error_code ec;
+    if (fs::is_directory(file, ec) && !options.isolateDicom) return readDicomSeries(file, options);
     if (fs::is_directory(file, ec)) {
       // GDCM runs in a child process: Debian builds it with assert on, and fuzzing keeps finding
       // inputs that abort it or make it allocate gigabytes. The child gets the budget twice over

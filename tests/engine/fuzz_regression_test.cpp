@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -126,6 +127,53 @@ TEST_F(FuzzRegression, NiftiIsNeverProbedByGdcm) {
   Result<Volume> v = readVolume(file);
   ASSERT_FALSE(v.ok());
   EXPECT_TRUE(contains(v.error().reason, "not a readable NIfTI file")) << v.error().message();
+}
+
+// fuzz_volume (MetaImage): "NDims = 3666...6". MetaIO saturates it to 2^31 - 1 and loops over
+// every axis: `seedlings-cli info` hung for minutes (libFuzzer's 10 s timeout). NDims is now
+// checked before MetaIO reads the header.
+TEST_F(FuzzRegression, MetaImageWithAHugeNDimsIsRefusedAtOnce) {
+  const fs::path file = write("ndims.mha",
+                              "ObjectType = Image\nNDims = 36666666666666666666666666\nDimSize = 2 2 2\n"
+                              "ElementType = MET_UCHAR\nElementDataFile = LOCAL\nabcdefgh");
+  const auto t0 = std::chrono::steady_clock::now();
+  Result<Volume> v = readVolume(file);
+  ASSERT_FALSE(v.ok());
+  EXPECT_EQ(v.error().field, "NDims") << v.error().message();
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(5));
+  for (const char* bad : {"0", "17", "-3", "3.5", "x"}) {
+    const fs::path f = write(std::string("ndims_") + bad + ".mha",
+                             std::string("ObjectType = Image\nNDims = ") + bad +
+                                 "\nDimSize = 2 2 2\nElementType = MET_UCHAR\nElementDataFile = LOCAL\nabcdefgh");
+    Result<Volume> r = readVolume(f);
+    ASSERT_FALSE(r.ok()) << bad;
+    EXPECT_EQ(r.error().field, "NDims") << bad << ": " << r.error().message();
+  }
+  // The shipped input, byte 0 dropped.
+  std::ifstream in(fs::path(SEEDLINGS_SOURCE_DIR) / "tests/fuzz/regressions/volume/mha_ndims_huge_hangs_metaio",
+                   std::ios::binary);
+  std::string bytes(std::istreambuf_iterator<char>(in), {});
+  ASSERT_GT(bytes.size(), 1u);
+  Result<Volume> shipped = readVolume(write("shipped.mha", bytes.substr(1)));
+  ASSERT_FALSE(shipped.ok());
+  EXPECT_EQ(shipped.error().field, "NDims");
+}
+
+// fuzz_volume (NIfTI): a NaN in srow_y. ITK's NIfTI reader hands the orientation to vnl's SVD,
+// which aborts the process on non-finite input. Orientation fields are now checked first.
+// The second input has the magic "n+2", which nifticlib reads as NIfTI-1 all the same.
+TEST_F(FuzzRegression, NiftiWithNonFiniteOrientationIsRefusedBeforeItk) {
+  for (const char* name : {"nii_nan_srow_aborts_vnl", "nii_wrong_magic_nan_srow_aborts_vnl"}) {
+    SCOPED_TRACE(name);
+    std::ifstream in(fs::path(SEEDLINGS_SOURCE_DIR) / "tests/fuzz/regressions/volume" / name, std::ios::binary);
+    std::string bytes(std::istreambuf_iterator<char>(in), {});
+    ASSERT_GT(bytes.size(), 348u);
+    ASSERT_EQ(bytes[0] % 8, 0);  // ".nii"
+    Result<Volume> v = readVolume(write(std::string(name) + ".nii", bytes.substr(1)));
+    ASSERT_FALSE(v.ok());
+    EXPECT_EQ(v.error().field, "srow_y[3]") << v.error().message();
+    EXPECT_TRUE(contains(v.error().reason, "must be finite")) << v.error().message();
+  }
 }
 
 }  // namespace
