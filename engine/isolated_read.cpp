@@ -10,6 +10,7 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <mutex>
 #include <new>
 #include <vector>
 
@@ -130,6 +131,10 @@ uint64_t currentAddressSpace() {
 
 Result<Volume> readInChildProcess(const std::string& name, const std::function<Result<Volume>()>& read,
                                   uint64_t addressSpaceBytes) {
+  // One child at a time: a child forked while another thread is inside this function would
+  // inherit that thread's pipe and half-done state (concurrent reads deadlocked and threw).
+  static std::mutex oneAtATime;
+  const std::lock_guard<std::mutex> lock(oneAtATime);
   int fds[2];
   if (::pipe(fds) != 0) return Error{name, "", std::string("cannot create a pipe for the reader: ") + std::strerror(errno)};
   std::fflush(nullptr);

@@ -17,9 +17,11 @@ namespace seed {
 
 struct ReadOptions {
   uint64_t memoryBudgetBytes = 4ull << 30;  // refuse volumes whose voxels need more than this
-  // DICOM folders are read by GDCM in a child process (engine/isolated_read.h). The fuzzer turns
-  // this off: coverage counters in a child never reach it.
-  bool isolateDicom = true;
+  // ITK's readers (NIfTI, NRRD, MetaImage, DICOM) run in a child process (engine/isolated_read.h),
+  // so that their aborts on crafted input give an Error. Off, they run in this process: for a
+  // coverage-guided fuzzing session of the ITK glue (a child's coverage never reaches the
+  // fuzzer), where ITK's own crashes then show up as crashes.
+  bool isolateItk = true;
 };
 
 // Headerless raw voxels.

@@ -425,6 +425,11 @@ Result<Volume> readSingleFile(const fs::path& file, const ReadOptions& options) 
         os << "must be finite, got " << nifti->orientation[i];
         return Error{name, kOrientation[i], os.str()};
       }
+    if (!(nifti->voxOffset >= 0.0f) || !(nifti->voxOffset < 1e15f)) {
+      std::ostringstream os;
+      os << "must be a byte offset >= 0, got " << nifti->voxOffset;
+      return Error{name, "vox_offset", os.str()};
+    }
     for (int d = 1; d <= std::min<int>(3, nifti->dim[0]); ++d) {
       const float p = nifti->pixdim[d];
       if (!(p > 0.0f) || !std::isfinite(p)) {
@@ -699,24 +704,13 @@ Status writeDicomSeries(const Volume& v, const fs::path& dir) {
 
 }  // namespace
 
-Result<Volume> readWithItk(const fs::path& file, const ReadOptions& options) {
+namespace {
+
+Result<Volume> readWithItkHere(const fs::path& file, const ReadOptions& options) {
   try {
     registerFactories();
     std::error_code ec;
-    if (fs::is_directory(file, ec) && !options.isolateDicom) return readDicomSeries(file, options);
-    if (fs::is_directory(file, ec)) {
-      // GDCM runs in a child process: Debian builds it with assert on, and fuzzing keeps finding
-      // inputs that abort it or make it allocate gigabytes. The child gets the budget twice over
-      // (native and converted buffers) plus 1 GiB of address space for GDCM itself.
-      const uint64_t budget = options.memoryBudgetBytes;
-      const uint64_t space = budget > (uint64_t(1) << 61) ? 0 : 2 * budget + (uint64_t(1) << 30);
-      return readInChildProcess(file.string(), [&] {
-        // One thread, no pool: the parent's pool threads do not exist in the child.
-        itk::MultiThreaderBase::SetGlobalDefaultThreader(itk::MultiThreaderBase::ThreaderEnum::Platform);
-        itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(1);
-        return readDicomSeries(file, options);
-      }, space);
-    }
+    if (fs::is_directory(file, ec)) return readDicomSeries(file, options);
     return readSingleFile(file, options);
   } catch (const itk::ExceptionObject& e) {
     return Error{file.string(), "", std::string("ITK: ") + e.GetDescription()};
@@ -725,6 +719,24 @@ Result<Volume> readWithItk(const fs::path& file, const ReadOptions& options) {
   } catch (const std::exception& e) {
     return Error{file.string(), "", e.what()};
   }
+}
+
+}  // namespace
+
+Result<Volume> readWithItk(const fs::path& file, const ReadOptions& options) {
+  if (!options.isolateItk) return readWithItkHere(file, options);
+  // ITK's readers run in a child process. Fuzzing found crafted inputs that abort GDCM (Debian
+  // builds it with assert on), make vnl abort on NaN, divide by zero in MetaIO, or allocate
+  // gigabytes; our own checks stop the ones found, the child contains the rest. It gets the
+  // budget twice over (native and converted buffers) plus 1 GiB of address space for ITK itself.
+  const uint64_t budget = options.memoryBudgetBytes;
+  const uint64_t space = budget > (uint64_t(1) << 61) ? 0 : 2 * budget + (uint64_t(1) << 30);
+  return readInChildProcess(file.string(), [&] {
+    // One thread, no pool: the parent's pool threads do not exist in the child.
+    itk::MultiThreaderBase::SetGlobalDefaultThreader(itk::MultiThreaderBase::ThreaderEnum::Platform);
+    itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(1);
+    return readWithItkHere(file, options);
+  }, space);
 }
 
 Status writeWithItk(const Volume& volume, const fs::path& file) {

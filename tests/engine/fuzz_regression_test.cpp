@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <tuple>
 
 #include "engine/volume_io.h"
 
@@ -173,6 +174,46 @@ TEST_F(FuzzRegression, NiftiWithNonFiniteOrientationIsRefusedBeforeItk) {
     ASSERT_FALSE(v.ok());
     EXPECT_EQ(v.error().field, "srow_y[3]") << v.error().message();
     EXPECT_TRUE(contains(v.error().reason, "must be finite")) << v.error().message();
+  }
+}
+
+// fuzz_volume (NIfTI): vox_offset -1.7e38 made the float-to-integer conversion of the data
+// offset undefined (UBSan).
+TEST_F(FuzzRegression, NiftiVoxOffsetOutOfRangeIsAnError) {
+  std::ifstream in(fs::path(SEEDLINGS_SOURCE_DIR) / "tests/fuzz/regressions/volume/nii_vox_offset_out_of_range_ubsan",
+                   std::ios::binary);
+  std::string bytes(std::istreambuf_iterator<char>(in), {});
+  ASSERT_GT(bytes.size(), 348u);
+  Result<Volume> v = readVolume(write("offset.nii", bytes.substr(1)));
+  ASSERT_FALSE(v.ok());
+  EXPECT_EQ(v.error().field, "vox_offset") << v.error().message();
+}
+
+// Crashes inside ITK that no check of ours stops yet: MetaIO divides by zero on one MetaImage
+// header, GDCM asserts while re-reading a meta group as implicit VR. ITK's readers run in a
+// child process, so each ends as an Error naming the signal and the caller carries on.
+TEST_F(FuzzRegression, CrashesInsideItkEndAsErrors) {
+  const std::tuple<const char*, const char*, const char*> cases[] = {
+      {"mha_metaio_divides_by_zero", ".mha", "signal 8"},
+      {"dicom_compat_meta_gdcm_assert", ".dcm", "signal 6"}};
+  for (const auto& [name, ext, signal] : cases) {
+    SCOPED_TRACE(name);
+    std::ifstream in(fs::path(SEEDLINGS_SOURCE_DIR) / "tests/fuzz/regressions/volume" / name, std::ios::binary);
+    std::string bytes(std::istreambuf_iterator<char>(in), {});
+    ASSERT_GT(bytes.size(), 1u);
+    fs::path input;
+    if (std::string(ext) == ".dcm") {
+      fs::create_directories(dir_ / name);
+      write(std::string(name) + "/in.dcm", bytes.substr(1));
+      input = dir_ / name;
+    } else {
+      input = write(std::string(name) + ext, bytes.substr(1));
+    }
+    Result<Volume> v = readVolume(input);
+    ASSERT_FALSE(v.ok());
+    EXPECT_EQ(v.error().file, input.string());
+    EXPECT_TRUE(contains(v.error().reason, std::string("the reader crashed on this input (") + signal))
+        << v.error().message();
   }
 }
 

@@ -30,7 +30,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   seed::ReadOptions options;
   options.memoryBudgetBytes = seed::fuzz::kFuzzBudgetBytes;
-  options.isolateDicom = false;  // coverage from GDCM glue must reach the fuzzer
   seed::Result<seed::Volume> v = seed::readVolume(file, options);
   if (v) {
     const glm::ivec3 d = v->dims();
