@@ -44,8 +44,14 @@ for t in "${targets[@]}"; do
   # reproducible (the same binary explores the same inputs), so CI cannot go red by chance.
   [ -n "${FUZZ_SEED:-}" ] && jobs+=(-seed="$FUZZ_SEED")
   [ -n "${FUZZ_RUNS:-}" ] && jobs+=(-runs="$FUZZ_RUNS")
+  # fuzz_volume reads through ITK in a child process; libFuzzer's malloc hook lives on in the
+  # child and would report GDCM's contained allocations (up to 4 GiB: 32-bit DICOM lengths) as
+  # crashes of ours. Our own code stays under the 64 MiB read budget; -rss_limit_mb still
+  # watches this process.
+  malloc_limit=512
+  [ "$t" = volume ] && malloc_limit=4200
   "$bin/fuzz_$t" -max_total_time="$seconds" -max_len=8192 -timeout=10 -rss_limit_mb=1536 \
-    -malloc_limit_mb=512 "${jobs[@]}" -artifact_prefix="$build/crashes/$t-" \
+    -malloc_limit_mb="$malloc_limit" "${jobs[@]}" -artifact_prefix="$build/crashes/$t-" \
     -print_final_stats=1 "${dirs[@]}" >"$log" 2>&1 || status=$?
   runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
   cov=$(grep -o 'cov: [0-9]* ft: [0-9]*' "$log" | tail -1)
