@@ -85,9 +85,11 @@ uint64_t currentAddressSpace() {
   return pages * uint64_t(::sysconf(_SC_PAGESIZE));
 }
 
-[[noreturn]] void runChild(int fd, const std::function<Result<Volume>()>& read, uint64_t addressSpaceBytes) {
+[[noreturn]] void runChild(int fd, const std::function<Result<Volume>()>& read, uint64_t addressSpaceBytes,
+                          unsigned timeoutSeconds) {
   // Die plainly: no inherited crash handlers (a fuzzer's, a GUI's) in the child.
-  for (int sig : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL}) std::signal(sig, SIG_DFL);
+  for (int sig : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGALRM}) std::signal(sig, SIG_DFL);
+  if (timeoutSeconds > 0) ::alarm(timeoutSeconds);
   if (!kAddressSanitizer && addressSpaceBytes > 0) {
     const uint64_t now = currentAddressSpace();
     rlimit limit{};
@@ -130,7 +132,7 @@ uint64_t currentAddressSpace() {
 }  // namespace
 
 Result<Volume> readInChildProcess(const std::string& name, const std::function<Result<Volume>()>& read,
-                                  uint64_t addressSpaceBytes) {
+                                  uint64_t addressSpaceBytes, unsigned timeoutSeconds) {
   // One child at a time: a child forked while another thread is inside this function would
   // inherit that thread's pipe and half-done state (concurrent reads deadlocked and threw).
   static std::mutex oneAtATime;
@@ -146,7 +148,7 @@ Result<Volume> readInChildProcess(const std::string& name, const std::function<R
   }
   if (pid == 0) {
     ::close(fds[0]);
-    runChild(fds[1], read, addressSpaceBytes);
+    runChild(fds[1], read, addressSpaceBytes, timeoutSeconds);
   }
   ::close(fds[1]);
   std::string message;

@@ -15,8 +15,9 @@ namespace seed {
 
 // `name` labels errors. `addressSpaceBytes` caps the child's extra address space (RLIMIT_AS on
 // top of what the process maps already), so an absurd allocation fails in the child; it is not
-// applied under AddressSanitizer, which maps terabytes of shadow memory.
+// applied under AddressSanitizer, which maps terabytes of shadow memory. `timeoutSeconds` > 0
+// kills a child that takes longer (SIGALRM), for fuzzing; 0 waits as long as the read takes.
 Result<Volume> readInChildProcess(const std::string& name, const std::function<Result<Volume>()>& read,
-                                  uint64_t addressSpaceBytes);
+                                  uint64_t addressSpaceBytes, unsigned timeoutSeconds = 0);
 
 }  // namespace seed

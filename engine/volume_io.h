@@ -22,6 +22,7 @@ struct ReadOptions {
   // coverage-guided fuzzing session of the ITK glue (a child's coverage never reaches the
   // fuzzer), where ITK's own crashes then show up as crashes.
   bool isolateItk = true;
+  unsigned itkTimeoutSeconds = 0;  // > 0: an isolated ITK read taking longer is an Error (fuzzing)
 };
 
 // Headerless raw voxels.

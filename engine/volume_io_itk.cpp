@@ -736,7 +736,7 @@ Result<Volume> readWithItk(const fs::path& file, const ReadOptions& options) {
     itk::MultiThreaderBase::SetGlobalDefaultThreader(itk::MultiThreaderBase::ThreaderEnum::Platform);
     itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(1);
     return readWithItkHere(file, options);
-  }, space);
+  }, space, options.itkTimeoutSeconds);
 }
 
 Status writeWithItk(const Volume& volume, const fs::path& file) {

@@ -30,6 +30,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   }
   seed::ReadOptions options;
   options.memoryBudgetBytes = seed::fuzz::kFuzzBudgetBytes;
+  options.itkTimeoutSeconds = 3;  // under libFuzzer's 10 s: a slow ITK child is contained, not a hang
   seed::Result<seed::Volume> v = seed::readVolume(file, options);
   if (v) {
     const glm::ivec3 d = v->dims();
