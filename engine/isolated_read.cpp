@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "engine/isolated_read.h"
 
+#include <pthread.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -89,7 +90,13 @@ uint64_t currentAddressSpace() {
                           unsigned timeoutSeconds) {
   // Die plainly: no inherited crash handlers (a fuzzer's, a GUI's) in the child.
   for (int sig : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGALRM}) std::signal(sig, SIG_DFL);
-  if (timeoutSeconds > 0) ::alarm(timeoutSeconds);
+  if (timeoutSeconds > 0) {
+    sigset_t alarmOnly;  // the forking thread may have SIGALRM blocked (seen under ASan)
+    sigemptyset(&alarmOnly);
+    sigaddset(&alarmOnly, SIGALRM);
+    ::pthread_sigmask(SIG_UNBLOCK, &alarmOnly, nullptr);
+    ::alarm(timeoutSeconds);
+  }
   if (!kAddressSanitizer && addressSpaceBytes > 0) {
     const uint64_t now = currentAddressSpace();
     rlimit limit{};

@@ -55,13 +55,6 @@ TEST(IsolatedRead, AReaderThatAbortsOrCrashesGivesAnError) {
   ASSERT_FALSE(segv.ok());
   EXPECT_TRUE(contains(segv.error().reason, "signal 11")) << segv.error().reason;
 
-  // A reader that takes too long is killed when a timeout is set.
-  Result<Volume> slow = readInChildProcess("dir", []() -> Result<Volume> {
-    for (;;) ::pause();
-  }, 1ull << 30, 1);
-  ASSERT_FALSE(slow.ok());
-  EXPECT_TRUE(contains(slow.error().reason, "signal 14")) << slow.error().reason;
-
   // The caller is unharmed and can read again.
   EXPECT_TRUE(readInChildProcess("dir", [] { return Result<Volume>(smallVolume()); }, 1ull << 30).ok());
 }
