@@ -42,6 +42,13 @@ bool contains(const std::string& s, const std::string& part) {
   return s.find(part) != std::string::npos;
 }
 
+// The bytes of tests/fuzz/regressions/volume/NAME, in the fuzzer's format (byte 0 picks the
+// extension in fuzz::kVolumeExtensions; the file follows).
+std::string volumeRegression(const std::string& name) {
+  std::ifstream in(fs::path(SEEDLINGS_SOURCE_DIR) / "tests/fuzz/regressions/volume" / name, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
 // fuzz_raw: dims 2^30 x 2^30 x 2^30 overflowed int64 in VolumeGeometry::voxelCount() (UBSan).
 // The byte count now saturates and the budget refuses it.
 TEST_F(FuzzRegression, RawDimsOverflowingInt64AreOverBudget) {
@@ -101,8 +108,7 @@ TEST_F(FuzzRegression, DicomElementsClaimingGigabytesAreRefusedBeforeGdcm) {
       {"dicom_meta_then_two_bytes_gdcm_assert", "file ends with its file meta group: no data set follows"}};
   for (const auto& [name, reason] : cases) {
     SCOPED_TRACE(name);
-    std::ifstream in(fs::path(SEEDLINGS_SOURCE_DIR) / "tests/fuzz/regressions/volume" / name, std::ios::binary);
-    std::string bytes(std::istreambuf_iterator<char>(in), {});
+    const std::string bytes = volumeRegression(name);
     ASSERT_GT(bytes.size(), 132u);
     ASSERT_EQ(bytes[0], 7);
     const fs::path series = dir_ / name;
@@ -119,9 +125,7 @@ TEST_F(FuzzRegression, DicomElementsClaimingGigabytesAreRefusedBeforeGdcm) {
 // every registered IO whether it could read the file, GDCM's among them, and GDCM parsed it as
 // DICOM, allocating 1.6 GB on the way. Single files now go to the reader their extension names.
 TEST_F(FuzzRegression, NiftiIsNeverProbedByGdcm) {
-  std::ifstream in(fs::path(SEEDLINGS_SOURCE_DIR) / "tests/fuzz/regressions/volume/niigz_probed_by_gdcm_oom",
-                   std::ios::binary);
-  std::string bytes(std::istreambuf_iterator<char>(in), {});
+  const std::string bytes = volumeRegression("niigz_probed_by_gdcm_oom");
   ASSERT_GT(bytes.size(), 100u);
   ASSERT_EQ(bytes[0] % 8, 1);  // ".nii.gz" in fuzz::kVolumeExtensions
   const fs::path file = write("in.nii.gz", bytes.substr(1));
@@ -151,9 +155,7 @@ TEST_F(FuzzRegression, MetaImageWithAHugeNDimsIsRefusedAtOnce) {
     EXPECT_EQ(r.error().field, "NDims") << bad << ": " << r.error().message();
   }
   // The shipped input, byte 0 dropped.
-  std::ifstream in(fs::path(SEEDLINGS_SOURCE_DIR) / "tests/fuzz/regressions/volume/mha_ndims_huge_hangs_metaio",
-                   std::ios::binary);
-  std::string bytes(std::istreambuf_iterator<char>(in), {});
+  const std::string bytes = volumeRegression("mha_ndims_huge_hangs_metaio");
   ASSERT_GT(bytes.size(), 1u);
   Result<Volume> shipped = readVolume(write("shipped.mha", bytes.substr(1)));
   ASSERT_FALSE(shipped.ok());
@@ -166,8 +168,7 @@ TEST_F(FuzzRegression, MetaImageWithAHugeNDimsIsRefusedAtOnce) {
 TEST_F(FuzzRegression, NiftiWithNonFiniteOrientationIsRefusedBeforeItk) {
   for (const char* name : {"nii_nan_srow_aborts_vnl", "nii_wrong_magic_nan_srow_aborts_vnl"}) {
     SCOPED_TRACE(name);
-    std::ifstream in(fs::path(SEEDLINGS_SOURCE_DIR) / "tests/fuzz/regressions/volume" / name, std::ios::binary);
-    std::string bytes(std::istreambuf_iterator<char>(in), {});
+    const std::string bytes = volumeRegression(name);
     ASSERT_GT(bytes.size(), 348u);
     ASSERT_EQ(bytes[0] % 8, 0);  // ".nii"
     Result<Volume> v = readVolume(write(std::string(name) + ".nii", bytes.substr(1)));
@@ -180,9 +181,7 @@ TEST_F(FuzzRegression, NiftiWithNonFiniteOrientationIsRefusedBeforeItk) {
 // fuzz_volume (NIfTI): vox_offset -1.7e38 made the float-to-integer conversion of the data
 // offset undefined (UBSan).
 TEST_F(FuzzRegression, NiftiVoxOffsetOutOfRangeIsAnError) {
-  std::ifstream in(fs::path(SEEDLINGS_SOURCE_DIR) / "tests/fuzz/regressions/volume/nii_vox_offset_out_of_range_ubsan",
-                   std::ios::binary);
-  std::string bytes(std::istreambuf_iterator<char>(in), {});
+  const std::string bytes = volumeRegression("nii_vox_offset_out_of_range_ubsan");
   ASSERT_GT(bytes.size(), 348u);
   Result<Volume> v = readVolume(write("offset.nii", bytes.substr(1)));
   ASSERT_FALSE(v.ok());
@@ -198,8 +197,7 @@ TEST_F(FuzzRegression, CrashesInsideItkEndAsErrors) {
       {"dicom_compat_meta_gdcm_assert", ".dcm", "signal 6"}};
   for (const auto& [name, ext, signal] : cases) {
     SCOPED_TRACE(name);
-    std::ifstream in(fs::path(SEEDLINGS_SOURCE_DIR) / "tests/fuzz/regressions/volume" / name, std::ios::binary);
-    std::string bytes(std::istreambuf_iterator<char>(in), {});
+    const std::string bytes = volumeRegression(name);
     ASSERT_GT(bytes.size(), 1u);
     fs::path input;
     if (std::string(ext) == ".dcm") {
