@@ -26,7 +26,7 @@ PlaybackAction editPlayback(const char* id, PlaybackControls& c, const PlaybackV
   c.voxelsPerFrame = std::max(1, c.voxelsPerFrame);
   int step = int(std::min<int64_t>(v.growing ? v.shownStep : c.scrubStep, 1 << 30));
   const int steps = int(std::min<int64_t>(v.timelineSteps, 1 << 30));
-  if (ImGui::SliderInt("step", &step, 0, std::max(1, steps))) {
+  if (ImGui::SliderInt("timeline##scrub", &step, 0, std::max(1, steps))) {
     c.scrubStep = std::clamp<int64_t>(step, 0, v.timelineSteps);
     action = PlaybackAction::Scrub;
   }
