@@ -11,15 +11,15 @@
 
 #include <nlohmann/json.hpp>
 
-#include "engine/compositor.h"
-#include "engine/image.h"
-#include "engine/parallel.h"
-#include "engine/progress_bar.h"
-#include "engine/reference_renderer.h"
-#include "engine/sample_cache.h"
-#include "engine/sampler.h"
-#include "engine/session.h"
-#include "engine/timing.h"
+#include "engine/render/compositor.h"
+#include "engine/io/image.h"
+#include "engine/base/parallel.h"
+#include "engine/base/progress_bar.h"
+#include "engine/render/reference_renderer.h"
+#include "engine/render/sample_cache.h"
+#include "engine/render/sampler.h"
+#include "engine/scene/session.h"
+#include "engine/base/timing.h"
 
 namespace seed::cli {
 namespace {

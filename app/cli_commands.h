@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/result.h"
+#include "engine/base/result.h"
 
 namespace seed::cli {
 
@@ -56,7 +56,7 @@ int runGrow(const CommonOptions& options, const GrowOptions& grow);
 // timeline jumps on a 20,000-voxel seedling. Medians over frames/jumps.
 int runBenchGrow(const CommonOptions& options, int frames, int jumps);
 
-// `tune`: a sweep of seedling settings over datasets with ground truth (engine/tuning.h).
+// `tune`: a sweep of seedling settings over datasets with ground truth (engine/studies/tuning.h).
 struct TuneOptions {
   std::string spec;          // SPEC.json
   std::string shard;         // "i/N", empty = all configurations
@@ -67,7 +67,7 @@ struct TuneOptions {
 int runTune(const TuneOptions& options);
 
 // `accuracy`: error against run time for step, quantization widths, cache vs direct, RLE,
-// early termination and MIP (engine/accuracy.h), written into `output`.
+// early termination and MIP (engine/studies/accuracy.h), written into `output`.
 struct AccuracyCliOptions {
   std::string output;
   int size = 192;
@@ -77,7 +77,7 @@ struct AccuracyCliOptions {
 };
 int runAccuracy(const CommonOptions& options, const AccuracyCliOptions& accuracy);
 
-// `scaling`: cost against image, volume and seedling size (engine/scaling.h) into `output`;
+// `scaling`: cost against image, volume and seedling size (engine/studies/scaling.h) into `output`;
 // `quick` uses tiny sizes (a smoke run).
 int runScaling(const std::string& output, bool quick, int threads);
 

@@ -2,8 +2,8 @@
 #include <cstdio>
 
 #include "app/cli_commands.h"
-#include "engine/progress_bar.h"
-#include "engine/scaling.h"
+#include "engine/base/progress_bar.h"
+#include "engine/studies/scaling.h"
 
 namespace seed::cli {
 

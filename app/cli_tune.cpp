@@ -9,10 +9,10 @@
 #include <nlohmann/json.hpp>
 
 #include "app/cli_commands.h"
-#include "engine/plot.h"
-#include "engine/progress_bar.h"
-#include "engine/session.h"
-#include "engine/tuning.h"
+#include "engine/studies/plot.h"
+#include "engine/base/progress_bar.h"
+#include "engine/scene/session.h"
+#include "engine/studies/tuning.h"
 
 namespace seed::cli {
 namespace {

@@ -10,8 +10,8 @@
 #include <filesystem>
 #include <vector>
 
-#include "engine/image.h"
-#include "engine/result.h"
+#include "engine/io/image.h"
+#include "engine/base/result.h"
 
 namespace seed::gui {
 

@@ -15,10 +15,10 @@
 #include <imgui.h>
 
 #include "app/gui_gl.h"
-#include "engine/isosurface.h"
-#include "engine/matte.h"
-#include "engine/sampler.h"
-#include "engine/slice.h"
+#include "engine/render/isosurface.h"
+#include "engine/render/matte.h"
+#include "engine/render/sampler.h"
+#include "engine/render/slice.h"
 
 namespace seed::gui {
 

@@ -5,7 +5,7 @@
 #include <chrono>
 #include <cmath>
 
-#include "engine/reference_renderer.h"
+#include "engine/render/reference_renderer.h"
 
 namespace seed::gui {
 namespace {

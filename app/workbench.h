@@ -16,16 +16,16 @@
 #include <thread>
 #include <vector>
 
-#include "engine/compositor.h"
-#include "engine/growth.h"
-#include "engine/growth_player.h"
-#include "engine/image.h"
-#include "engine/priority.h"
-#include "engine/progress.h"
-#include "engine/sample_cache.h"
-#include "engine/sampler.h"
-#include "engine/session.h"
-#include "engine/video_writer.h"
+#include "engine/render/compositor.h"
+#include "engine/grow/growth.h"
+#include "engine/grow/growth_player.h"
+#include "engine/io/image.h"
+#include "engine/grow/priority.h"
+#include "engine/base/progress.h"
+#include "engine/render/sample_cache.h"
+#include "engine/render/sampler.h"
+#include "engine/scene/session.h"
+#include "engine/io/video_writer.h"
 
 namespace seed::gui {
 

@@ -4,9 +4,16 @@ include(GoogleTest)
 file(GLOB engine_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/engine/*_test.cpp)
 add_executable(engine_tests ${engine_tests})
 target_link_libraries(engine_tests PRIVATE seedlings_engine GTest::gtest_main)
-target_compile_definitions(engine_tests PRIVATE
+target_compile_definitions(engine_tests PRIVATE SEEDLINGS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(engine_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+
+# The command line, run as a user runs it (the seedlings-cli binary in a folder per test).
+file(GLOB app_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*_test.cpp)
+add_executable(app_tests ${app_tests})
+target_link_libraries(app_tests PRIVATE seedlings_engine GTest::gtest_main)
+target_compile_definitions(app_tests PRIVATE
   SEEDLINGS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SEEDLINGS_CLI="$<TARGET_FILE:seedlings-cli>")
-add_dependencies(engine_tests seedlings-cli)
-gtest_discover_tests(engine_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+add_dependencies(app_tests seedlings-cli)
+gtest_discover_tests(app_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 add_subdirectory(ui)

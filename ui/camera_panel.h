@@ -2,7 +2,7 @@
 #pragma once
 // Camera pose editor: azimuth, elevation, zoom, image size, projection. Any change needs a cache
 // rebuild (the rays move); the caller decides when to rebuild.
-#include "engine/camera.h"
+#include "engine/render/camera.h"
 
 namespace seed::ui {
 

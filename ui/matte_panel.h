@@ -4,7 +4,7 @@
 // seed-sphere vs seedling choice, cut-away. r is limited to what the cache holds without rebuild.
 #include <vector>
 
-#include "engine/matte.h"
+#include "engine/render/matte.h"
 
 namespace seed::ui {
 

@@ -2,7 +2,7 @@
 #pragma once
 // Seedling priority editor (paper section 4): classification / gradient / position (/ vesselness)
 // weights, the target material range, the eligibility threshold and growth limits.
-#include "engine/growth.h"
+#include "engine/grow/growth.h"
 
 namespace seed::ui {
 

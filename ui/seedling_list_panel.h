@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "engine/growth.h"
+#include "engine/grow/growth.h"
 
 namespace seed::ui {
 

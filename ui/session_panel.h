@@ -3,7 +3,7 @@
 // Session panel: open volume/session, save session, camera, rebuild-cache button with progress.
 #include <string>
 
-#include "engine/camera.h"
+#include "engine/render/camera.h"
 
 namespace seed::ui {
 

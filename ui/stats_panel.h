@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 // Cache statistics and per-stage timings, display only.
-#include "engine/sample_cache.h"
+#include "engine/render/sample_cache.h"
 
 namespace seed::ui {
 

@@ -5,9 +5,9 @@
 // the a-priori transparent range. Edits the engine's TransferFunction in place.
 #include <imgui.h>
 
-#include "engine/render_settings.h"
-#include "engine/transfer_function.h"
-#include "engine/volume.h"
+#include "engine/render/render_settings.h"
+#include "engine/render/transfer_function.h"
+#include "engine/io/volume.h"
 
 namespace seed::ui {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "engine/accuracy.h"
+#include "engine/studies/accuracy.h"
 
 #include <filesystem>
 #include <map>

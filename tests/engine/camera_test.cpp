@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "engine/camera.h"
+#include "engine/render/camera.h"
 
 #include <cmath>
 

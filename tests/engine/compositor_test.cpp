@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "engine/compositor.h"
+#include "engine/render/compositor.h"
 
 #include <cmath>
 #include <cstring>

@@ -7,8 +7,8 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/compositor.h"
-#include "engine/session.h"
+#include "engine/render/compositor.h"
+#include "engine/scene/session.h"
 
 namespace seed {
 namespace {

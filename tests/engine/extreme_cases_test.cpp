@@ -7,8 +7,8 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/compositor.h"
-#include "engine/phantom.h"
+#include "engine/render/compositor.h"
+#include "engine/io/phantom.h"
 #include "tests/engine/test_scenes.h"
 
 namespace seed {

@@ -10,7 +10,7 @@
 #include <string>
 #include <tuple>
 
-#include "engine/volume_io.h"
+#include "engine/io/volume_io.h"
 
 namespace seed {
 namespace {

@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
-#include "engine/growth_player.h"
+#include "engine/grow/growth_player.h"
 
 #include <cstring>
 #include <random>
 
 #include <gtest/gtest.h>
 
-#include "engine/compositor.h"
+#include "engine/render/compositor.h"
 #include "tests/engine/test_scenes.h"
 
 namespace seed {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "engine/growth.h"
+#include "engine/grow/growth.h"
 
 #include <algorithm>
 #include <chrono>
@@ -17,8 +17,8 @@
 
 #include "tests/engine/test_scenes.h"
 
-#include "engine/phantom.h"
-#include "engine/volume_io.h"
+#include "engine/io/phantom.h"
+#include "engine/io/volume_io.h"
 
 namespace seed {
 namespace {

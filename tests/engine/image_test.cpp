@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "engine/image.h"
+#include "engine/io/image.h"
 
 #include <signal.h>
 #include <sys/resource.h>

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // readInChildProcess: what a reader returns crosses the process boundary unchanged, and a reader
 // that dies or over-allocates gives an Error instead of taking the caller down.
-#include "engine/isolated_read.h"
+#include "engine/io/isolated_read.h"
 
 #include <unistd.h>
 

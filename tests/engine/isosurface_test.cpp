@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "engine/isosurface.h"
+#include "engine/render/isosurface.h"
 
 #include <gtest/gtest.h>
 
@@ -17,10 +17,10 @@
 #include <unordered_map>
 #include <vector>
 
-#include "engine/parallel.h"
-#include "engine/phantom.h"
-#include "engine/sampler.h"
-#include "engine/volume_io.h"
+#include "engine/base/parallel.h"
+#include "engine/io/phantom.h"
+#include "engine/render/sampler.h"
+#include "engine/io/volume_io.h"
 
 namespace seed {
 namespace {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "engine/matte.h"
+#include "engine/render/matte.h"
 
 #include <cmath>
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "engine/metrics.h"
+#include "engine/grow/metrics.h"
 
 #include <gtest/gtest.h>
 

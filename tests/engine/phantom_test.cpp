@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "engine/phantom.h"
+#include "engine/io/phantom.h"
 
 #include <algorithm>
 #include <cmath>

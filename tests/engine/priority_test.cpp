@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "engine/priority.h"
+#include "engine/grow/priority.h"
 
 #include <algorithm>
 #include <chrono>
@@ -13,8 +13,8 @@
 
 #include "tests/engine/test_scenes.h"
 
-#include "engine/parallel.h"
-#include "engine/phantom.h"
+#include "engine/base/parallel.h"
+#include "engine/io/phantom.h"
 
 namespace seed {
 namespace {

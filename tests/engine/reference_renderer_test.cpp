@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: MIT
-#include "engine/reference_renderer.h"
+#include "engine/render/reference_renderer.h"
 
 #include <cmath>
 #include <cstdio>
 
 #include <gtest/gtest.h>
 
-#include "engine/phantom.h"
+#include "engine/io/phantom.h"
 
 namespace seed {
 namespace {

@@ -5,8 +5,8 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/compositor.h"
-#include "engine/sample_cache.h"
+#include "engine/render/compositor.h"
+#include "engine/render/sample_cache.h"
 #include "tests/engine/test_scenes.h"
 
 namespace seed {

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
-#include "engine/sample_cache.h"
+#include "engine/render/sample_cache.h"
 
 #include <gtest/gtest.h>
 
-#include "engine/compositor.h"
+#include "engine/render/compositor.h"
 #include "tests/engine/test_scenes.h"
 
 namespace seed {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "engine/sampler.h"
+#include "engine/render/sampler.h"
 
 #include <cmath>
 #include <limits>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "engine/scaling.h"
+#include "engine/studies/scaling.h"
 
 #include <filesystem>
 #include <map>

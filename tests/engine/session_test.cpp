@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "engine/session.h"
+#include "engine/scene/session.h"
 
 #include <filesystem>
 #include <fstream>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "engine/slice.h"
+#include "engine/render/slice.h"
 
 #include <gtest/gtest.h>
 

@@ -5,10 +5,10 @@
 #include <memory>
 #include <vector>
 
-#include "engine/camera.h"
-#include "engine/render_settings.h"
-#include "engine/transfer_function.h"
-#include "engine/volume.h"
+#include "engine/render/camera.h"
+#include "engine/render/render_settings.h"
+#include "engine/render/transfer_function.h"
+#include "engine/io/volume.h"
 
 namespace seed::testing {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "engine/transfer_function.h"
+#include "engine/render/transfer_function.h"
 
 #include <cmath>
 

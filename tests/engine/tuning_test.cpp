@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "engine/tuning.h"
+#include "engine/studies/tuning.h"
 
 #include <filesystem>
 #include <fstream>

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-#include "engine/volume_io.h"
+#include "engine/io/volume_io.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>

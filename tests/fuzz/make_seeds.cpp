@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/session.h"
-#include "engine/volume_io.h"
+#include "engine/scene/session.h"
+#include "engine/io/volume_io.h"
 #include "tests/fuzz/fuzz_input.h"
 
 namespace fs = std::filesystem;

@@ -5,7 +5,7 @@
 #include <cstdlib>
 #include <cstring>
 
-#include "engine/volume_io.h"
+#include "engine/io/volume_io.h"
 #include "tests/fuzz/fuzz_input.h"
 
 namespace {

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "engine/volume_io.h"
+#include "engine/io/volume_io.h"
 #include "tests/fuzz/fuzz_input.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

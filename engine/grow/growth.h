@@ -1,0 +1,116 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Seedling growth (paper section 4) as a reversible timeline: a priority queue over the 26
+// neighbours grows a voxel set from a seed, highest priority first; the order is recorded so the
+// caller can scrub back to any step and continue from there with other settings.
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "engine/render/matte.h"
+#include "engine/grow/priority.h"
+#include "engine/base/result.h"
+#include "engine/render/sampler.h"
+
+namespace seed {
+
+struct GrowthSettings {
+  glm::ivec3 seedVoxel{0};         // inside the volume, else Growth::create returns an Error
+  PriorityWeights weights;         // >= 0, finite, sum > 0
+  TargetMaterial material;               // for the classification term
+  float positionFalloffMm = 50.0f; // position term max(0, 1 - d / falloff); > 0 if weighted
+  float eligibility = 0.5f;        // a voxel is queued only if its priority >= this (paper)
+  bool useValueRange = false;      // ... and, if set, its value lies in [rangeLo, rangeHi]
+  float rangeLo = 0, rangeHi = 0;
+  int64_t maxVoxels = 0;           // timeline length budget; 0 = no limit
+  float priorityFloor = 0.0f;      // stop when the best queued priority is below this
+  bool operator==(const GrowthSettings&) const = default;
+};
+
+// One seedling of a session: how it grows and how its matte shows it (engine/render/matte.h).
+struct Seedling {
+  GrowthSettings growth;
+  SeedlingMatte matte;
+  bool operator==(const Seedling&) const = default;
+};
+
+struct GrownVoxel {
+  uint32_t index = 0;  // linear voxel index (x fastest)
+  float priority = 0;  // in [0, 1]
+  bool operator==(const GrownVoxel&) const = default;
+};
+
+enum class GrowthStop : uint8_t {
+  None,        // can still grow
+  Exhausted,   // the queue is empty
+  Budget,      // size() == maxVoxels
+  BelowFloor,  // the best queued voxel is below priorityFloor
+};
+const char* growthStopName(GrowthStop s);
+
+// Move-only owner of the visited flags (1 byte per voxel of the grid padded by one voxel, so the
+// 26-neighbour loop has no bounds checks), the heap (8 bytes per queued voxel; each voxel is
+// queued at most once, so <= 8 bytes * voxels) and the timeline (8 bytes per grown voxel).
+// Order: highest priority first; equal priorities -> smaller linear index first. Priorities are
+// a pure function of the voxel, so the order is fully deterministic. Borrows the sampler and
+// vesselness field, which must outlive it. Not thread-safe: one thread drives it.
+class Growth {
+ public:
+  // Errors: seed outside the volume, bad weights/falloff, volume over 2^32 voxels, vesselness
+  // weighted but missing or on another grid.
+  static Result<Growth> create(const Sampler& sampler, const PriorityField* vesselness,
+                               const GrowthSettings& settings);
+  Growth(Growth&&) = default;
+  Growth& operator=(Growth&&) = default;
+  Growth(const Growth&) = delete;
+
+  // Grows up to n more voxels (n >= 0) and returns them in order. Stops early at a stop
+  // condition (see stop()). Cost ~O(26 log Q) per voxel; no per-voxel allocation.
+  std::vector<GrownVoxel> advance(int64_t n);
+  GrowthStop stop() const { return stop_; }
+  bool finished() const { return stop_ != GrowthStop::None; }
+
+  int64_t size() const { return int64_t(timeline_.size()); }
+  GrownVoxel voxelAt(int64_t step) const;  // 0 <= step < size()
+  glm::ivec3 voxelOf(uint32_t index) const;
+  const std::vector<GrownVoxel>& timeline() const { return timeline_; }
+  int64_t queueSize() const { return int64_t(heap_.size()); }
+  const GrowthSettings& settings() const { return settings_; }
+
+  // Rewind: keeps the first `step` voxels (0 <= step <= size()) and rebuilds the queue from them.
+  void truncate(int64_t step);
+  // New settings from the current timeline on (same validation as create; on Error nothing
+  // changes). A different seed adds it to the queue if it is eligible and not grown.
+  Status setSettings(const GrowthSettings& settings);
+  // Rebuilding the queue costs O(voxels) to clear the flags (a memset) + O(26 size()) evaluations.
+
+  size_t bytes() const;  // current heap memory of flags, heap and timeline
+
+ private:
+  Growth(const Sampler& sampler, const PriorityField* vesselness, const GrowthSettings& settings);
+  void rebuildQueue();
+  void visitNeighbours(uint32_t index);
+  void consider(int64_t padded, int64_t index, glm::ivec3 voxel);
+
+  const Sampler* sampler_;
+  const PriorityField* vesselness_;
+  GrowthSettings settings_;
+  PriorityFunction priority_;
+  glm::ivec3 dims_;
+  glm::ivec3 paddedDims_;
+  bool checkFinite_ = false;  // the volume has NaN/Inf voxels: they are never eligible
+  int64_t paddedOffsets_[26];
+  int64_t offsets_[26];
+  glm::ivec3 steps_[26];
+  std::vector<uint8_t> state_;  // padded grid: kUnseen, kQueued, kGrown, kRejected
+  struct Entry {
+    float priority;
+    uint32_t index;
+  };
+  std::vector<Entry> heap_;
+  std::vector<GrownVoxel> timeline_;
+  GrowthStop stop_ = GrowthStop::None;
+};
+
+}  // namespace seed

@@ -1,0 +1,204 @@
+// SPDX-License-Identifier: MIT
+#include "engine/io/isolated_read.h"
+
+#include <pthread.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <csignal>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <mutex>
+#include <new>
+#include <vector>
+
+namespace seed {
+namespace {
+
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAddressSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kAddressSanitizer = true;
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+
+// The message: one byte (1 volume, 0 error), then length-prefixed fields.
+struct Writer {
+  std::string out;
+  template <typename T>
+  void pod(const T& v) { out.append(reinterpret_cast<const char*>(&v), sizeof v); }
+  void text(const std::string& s) {
+    pod(uint64_t(s.size()));
+    out += s;
+  }
+};
+
+struct Reader {
+  const std::string& in;
+  size_t at = 0;
+  bool ok = true;
+  template <typename T>
+  T pod() {
+    T v{};
+    if (at + sizeof v > in.size()) {
+      ok = false;
+      return v;
+    }
+    std::memcpy(&v, in.data() + at, sizeof v);
+    at += sizeof v;
+    return v;
+  }
+  std::string text() {
+    const uint64_t n = pod<uint64_t>();
+    if (!ok || n > in.size() - at) {
+      ok = false;
+      return {};
+    }
+    std::string s = in.substr(at, n);
+    at += n;
+    return s;
+  }
+};
+
+bool writeAll(int fd, const char* p, size_t n) {
+  while (n > 0) {
+    const ssize_t w = ::write(fd, p, n);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) return false;
+    p += w;
+    n -= size_t(w);
+  }
+  return true;
+}
+
+uint64_t currentAddressSpace() {
+  std::ifstream statm("/proc/self/statm");
+  uint64_t pages = 0;
+  statm >> pages;
+  return pages * uint64_t(::sysconf(_SC_PAGESIZE));
+}
+
+[[noreturn]] void runChild(int fd, const std::function<Result<Volume>()>& read, uint64_t addressSpaceBytes,
+                          unsigned timeoutSeconds) {
+  // Die plainly: no inherited crash handlers (a fuzzer's, a GUI's) in the child.
+  for (int sig : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGALRM}) std::signal(sig, SIG_DFL);
+  if (timeoutSeconds > 0) {
+    sigset_t alarmOnly;  // the forking thread may have SIGALRM blocked (seen under ASan)
+    sigemptyset(&alarmOnly);
+    sigaddset(&alarmOnly, SIGALRM);
+    ::pthread_sigmask(SIG_UNBLOCK, &alarmOnly, nullptr);
+    ::alarm(timeoutSeconds);
+  }
+  if (!kAddressSanitizer && addressSpaceBytes > 0) {
+    const uint64_t now = currentAddressSpace();
+    rlimit limit{};
+    limit.rlim_cur = limit.rlim_max =
+        addressSpaceBytes > std::numeric_limits<uint64_t>::max() - now ? RLIM_INFINITY : rlim_t(now + addressSpaceBytes);
+    ::setrlimit(RLIMIT_AS, &limit);
+  }
+  Writer w;
+  try {
+    Result<Volume> r = read();
+    if (r.ok()) {
+      const VolumeGeometry& g = r->geometry();
+      w.pod(uint8_t(1));
+      w.pod(g.dims);
+      w.pod(g.spacingMm);
+      w.pod(g.originMm);
+      w.pod(g.direction);
+      w.pod(int32_t(r->type()));
+      w.text(r->name());
+      w.pod(uint64_t(r->bytes().size()));
+      w.out.append(reinterpret_cast<const char*>(r->bytes().data()), r->bytes().size());
+    } else {
+      w.pod(uint8_t(0));
+      w.text(r.error().file);
+      w.text(r.error().field);
+      w.text(r.error().reason);
+    }
+  } catch (const std::bad_alloc&) {
+    w = Writer{};
+    w.pod(uint8_t(0));
+    w.text("");
+    w.text("");
+    w.text("out of memory while reading (the reader asked for more than the file can hold)");
+  }
+  const bool sent = writeAll(fd, w.out.data(), w.out.size());
+  ::close(fd);
+  ::_exit(sent ? 0 : 3);  // no atexit handlers or static destructors of the parent's state
+}
+
+}  // namespace
+
+Result<Volume> readInChildProcess(const std::string& name, const std::function<Result<Volume>()>& read,
+                                  uint64_t addressSpaceBytes, unsigned timeoutSeconds) {
+  // One child at a time: a child forked while another thread is inside this function would
+  // inherit that thread's pipe and half-done state (concurrent reads deadlocked and threw).
+  static std::mutex oneAtATime;
+  const std::lock_guard<std::mutex> lock(oneAtATime);
+  int fds[2];
+  if (::pipe(fds) != 0) return Error{name, "", std::string("cannot create a pipe for the reader: ") + std::strerror(errno)};
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    return Error{name, "", std::string("cannot start the reader process: ") + std::strerror(errno)};
+  }
+  if (pid == 0) {
+    ::close(fds[0]);
+    runChild(fds[1], read, addressSpaceBytes, timeoutSeconds);
+  }
+  ::close(fds[1]);
+  std::string message;
+  std::vector<char> buf(1 << 20);
+  for (;;) {
+    const ssize_t n = ::read(fds[0], buf.data(), buf.size());
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    message.append(buf.data(), size_t(n));
+  }
+  ::close(fds[0]);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFSIGNALED(status))
+    return Error{name, "", std::string("the reader crashed on this input (signal ") + std::to_string(WTERMSIG(status)) +
+                               ", " + ::strsignal(WTERMSIG(status)) + "); nothing was loaded"};
+  Reader r{message};
+  const uint8_t kind = r.pod<uint8_t>();
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || !r.ok)
+    return Error{name, "", "the reader process failed (exit " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
+                               "); nothing was loaded"};
+  if (kind == 0) {
+    Error e;
+    e.file = r.text();
+    e.field = r.text();
+    e.reason = r.text();
+    if (e.file.empty()) e.file = name;
+    if (!r.ok) return Error{name, "", "the reader process sent a broken reply"};
+    return e;
+  }
+  VolumeGeometry g;
+  g.dims = r.pod<glm::ivec3>();
+  g.spacingMm = r.pod<glm::dvec3>();
+  g.originMm = r.pod<glm::dvec3>();
+  g.direction = r.pod<glm::dmat3>();
+  const auto type = ScalarType(r.pod<int32_t>());
+  std::string volumeName = r.text();
+  const uint64_t n = r.pod<uint64_t>();
+  if (!r.ok || n != message.size() - r.at || n != g.byteCount(scalarTypeBytes(type)))
+    return Error{name, "", "the reader process sent a broken reply"};
+  std::vector<uint8_t> bytes(message.begin() + std::ptrdiff_t(r.at), message.end());
+  return Volume(g, type, std::move(bytes), std::move(volumeName));
+}
+
+}  // namespace seed

@@ -1,0 +1,111 @@
+// SPDX-License-Identifier: MIT
+#include "engine/io/video_writer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+
+#include <opencv2/core.hpp>
+#include <opencv2/core/utils/logger.hpp>
+#include <opencv2/videoio.hpp>
+
+#include <unistd.h>
+
+namespace seed {
+
+struct VideoWriter::Impl {
+  cv::VideoWriter writer;
+  std::filesystem::path file, tmp;
+  int width = 0, height = 0;
+  cv::Mat bgr;
+  bool finished = false;
+};
+
+VideoWriter::VideoWriter(VideoWriter&&) noexcept = default;
+VideoWriter& VideoWriter::operator=(VideoWriter&&) noexcept = default;
+
+VideoWriter::~VideoWriter() {
+  if (impl_ && !impl_->finished) {
+    impl_->writer.release();
+    std::error_code ignored;
+    std::filesystem::remove(impl_->tmp, ignored);
+  }
+}
+
+Result<VideoWriter> VideoWriter::open(const std::filesystem::path& file, int width, int height,
+                                      double framesPerSecond) {
+  if (width < 1 || height < 1) return Error{file.string(), "size", "frames must be at least 1x1"};
+  VideoWriter v;
+  v.impl_ = std::make_unique<Impl>();
+  Impl& m = *v.impl_;
+  m.file = file;
+  // Same folder (rename stays atomic) and still ".mp4" (the backend picks the container by it).
+  m.tmp = file.parent_path() / ("." + file.stem().string() + ".tmp" + std::to_string(::getpid()) + ".mp4");
+  m.width = width;
+  m.height = height;
+  const cv::Size size(width + (width & 1), height + (height & 1));
+  try {
+    // The FFmpeg backend logs each fourcc it rejects; the fallback is reported through codec().
+    const auto level = cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
+    struct Candidate { const char* fourcc; const char* codec; };
+    for (Candidate c : {Candidate{"avc1", "h264"}, Candidate{"mp4v", "mpeg4"}}) {
+      m.writer.open(m.tmp.string(), cv::CAP_FFMPEG,
+                    cv::VideoWriter::fourcc(c.fourcc[0], c.fourcc[1], c.fourcc[2], c.fourcc[3]),
+                    framesPerSecond, size, true);
+      if (m.writer.isOpened()) {
+        v.codec_ = c.codec;
+        break;
+      }
+    }
+    cv::utils::logging::setLogLevel(level);
+  } catch (const std::exception& e) {
+    return Error{file.string(), "", std::string("cannot open video writer: ") + e.what()};
+  }
+  if (!m.writer.isOpened()) {
+    std::error_code ignored;
+    std::filesystem::remove(m.tmp, ignored);
+    return Error{file.string(), "", "no MP4 encoder (avc1 or mp4v) available in OpenCV's FFmpeg backend"};
+  }
+  m.bgr = cv::Mat(size, CV_8UC3, cv::Scalar(0, 0, 0));
+  return v;
+}
+
+Status VideoWriter::write(const Image& frame) {
+  Impl& m = *impl_;
+  if (frame.width != m.width || frame.height != m.height)
+    return Error{m.file.string(), "frame", "size " + std::to_string(frame.width) + "x" +
+                                               std::to_string(frame.height) + " differs from " +
+                                               std::to_string(m.width) + "x" + std::to_string(m.height)};
+  auto byte = [](float x) { return uint8_t(std::lround(std::clamp(x, 0.0f, 1.0f) * 255.0f)); };
+  for (int y = 0; y < m.height; ++y) {
+    uint8_t* row = m.bgr.ptr<uint8_t>(y);
+    for (int x = 0; x < m.width; ++x) {
+      const glm::vec4& p = frame.at(x, y);
+      row[3 * x + 0] = byte(p.b);
+      row[3 * x + 1] = byte(p.g);
+      row[3 * x + 2] = byte(p.r);
+    }
+  }
+  try {
+    m.writer.write(m.bgr);
+  } catch (const std::exception& e) {
+    return Error{m.file.string(), "frame", e.what()};
+  }
+  ++frames_;
+  return okStatus();
+}
+
+Status VideoWriter::finish() {
+  Impl& m = *impl_;
+  m.writer.release();
+  std::error_code ec;
+  std::filesystem::rename(m.tmp, m.file, ec);
+  if (ec) {
+    std::filesystem::remove(m.tmp, ec);
+    return Error{m.file.string(), "", "cannot rename temporary video: " + ec.message()};
+  }
+  m.finished = true;
+  return okStatus();
+}
+
+}  // namespace seed

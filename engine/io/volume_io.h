@@ -1,0 +1,69 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// Reading and writing volumes. Every failure is an Error{file, field, reason}; no reader throws,
+// crashes or returns a silently wrong volume. ITK is used only inside volume_io_itk.cpp.
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <glm/glm.hpp>
+
+#include "engine/base/result.h"
+#include "engine/io/volume.h"
+
+namespace seed {
+
+struct ReadOptions {
+  uint64_t memoryBudgetBytes = 4ull << 30;  // refuse volumes whose voxels need more than this
+  // ITK's readers (NIfTI, NRRD, MetaImage, DICOM) run in a child process (engine/io/isolated_read.h),
+  // so that their aborts on crafted input give an Error. Off, they run in this process: for a
+  // coverage-guided fuzzing session of the ITK glue (a child's coverage never reaches the
+  // fuzzer), where ITK's own crashes then show up as crashes.
+  bool isolateItk = true;
+  unsigned itkTimeoutSeconds = 0;  // > 0: an isolated ITK read taking longer is an Error (fuzzing)
+};
+
+// Headerless raw voxels.
+struct RawSpec {
+  glm::ivec3 dims{0};
+  ScalarType type = ScalarType::U8;
+  glm::dvec3 spacingMm{1.0};
+  bool bigEndian = false;
+  uint64_t headerBytes = 0;  // bytes to skip before the voxels
+  bool operator==(const RawSpec&) const = default;
+};
+
+// By extension: .nii .nii.gz .nrrd .nhdr .mha .mhd (ITK), .den (VolPack), or a directory of a
+// DICOM series (ITK/GDCM). Other scalar types are converted: i8 -> i16, u32/i32/f64 -> f32.
+// Multi-component pixels are refused.
+Result<Volume> readVolume(const std::filesystem::path& file, const ReadOptions& options = {});
+Result<Volume> readRawVolume(const std::filesystem::path& file, const RawSpec& spec,
+                             const ReadOptions& options = {});
+Result<Volume> readDenVolume(const std::filesystem::path& file, const ReadOptions& options = {});
+
+// Writes by extension (.nii, .nii.gz, .nrrd, .mha) through ITK; to a temporary name, then renamed.
+// "x.dcmdir" makes a new directory with one MR DICOM file per k slice (u8/i16/u16 only).
+Status writeVolume(const Volume& volume, const std::filesystem::path& file);
+Status writeDenVolume(const Volume& volume, const std::filesystem::path& file);  // u8 only
+
+// Known data set aliases: "ch2" (mricron-data's templates/ch2.nii.gz) and "brainsmall"
+// (libvolpack1-dev's examples/brainsmall.den). Empty path if `alias` is not one of them.
+std::filesystem::path resolveAlias(const std::string& alias);
+
+namespace detail {
+// Shared by the readers: ".nii.gz" counts as one extension; lower case.
+std::string lowerExtension(const std::filesystem::path& file);
+// An Error on "dims" when `bytes` exceed the budget (one wording for every format).
+std::optional<Error> checkBudget(const std::string& name, const glm::ivec3& dims, ScalarType type,
+                                 uint64_t bytes, const ReadOptions& options);
+Result<Volume> readWithItk(const std::filesystem::path& file, const ReadOptions& options);
+// An Error naming the first DICOM element (or pixel fragment) of `file` that claims more bytes
+// than the file holds after it; nullopt when none does or the file does not look like DICOM.
+// Run before GDCM, which allocates a declared length before it reads (engine/io/dicom_lengths.cpp).
+std::optional<Error> checkDicomElementLengths(const std::filesystem::path& file);
+Status writeWithItk(const Volume& volume, const std::filesystem::path& file);
+}  // namespace detail
+
+}  // namespace seed

@@ -1,0 +1,791 @@
+// SPDX-License-Identifier: MIT
+// The only file that sees ITK headers. Every ITK exception and bad_alloc stops here.
+#include <itkGDCMImageIO.h>
+#include <itkGDCMImageIOFactory.h>
+#include <itkGDCMSeriesFileNames.h>
+#include <itkImage.h>
+#include <itkImageFileWriter.h>
+#include <itkImageIOBase.h>
+#include <itkImageIOFactory.h>
+#include <itkImageRegionConstIterator.h>
+#include <itkImageSeriesReader.h>
+#include <itkMetaDataObject.h>
+#include <itkMultiThreaderBase.h>
+#include <itkMetaImageIO.h>
+#include <itkMetaImageIOFactory.h>
+#include <itkNiftiImageIO.h>
+#include <itkNiftiImageIOFactory.h>
+#include <itkNrrdImageIO.h>
+#include <itkNrrdImageIOFactory.h>
+#include <itk_zlib.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <mutex>
+#include <new>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "engine/io/isolated_read.h"
+#include "engine/io/volume_io.h"
+
+namespace seed::detail {
+namespace {
+
+namespace fs = std::filesystem;
+using itk::IOComponentEnum;
+
+// ITK's automatic factory registration needs its CMake use-file; we register by hand, once.
+void registerFactories() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    itk::NiftiImageIOFactory::RegisterOneFactory();
+    itk::NrrdImageIOFactory::RegisterOneFactory();
+    itk::MetaImageIOFactory::RegisterOneFactory();
+    itk::GDCMImageIOFactory::RegisterOneFactory();
+  });
+}
+
+// The type a file's component type is stored as in a Volume, or false if it is not a real scalar.
+bool targetType(IOComponentEnum c, ScalarType& out) {
+  switch (c) {
+    case IOComponentEnum::UCHAR:
+      out = ScalarType::U8;
+      return true;
+    case IOComponentEnum::CHAR:
+    case IOComponentEnum::SHORT:
+      out = ScalarType::I16;
+      return true;
+    case IOComponentEnum::USHORT:
+      out = ScalarType::U16;
+      return true;
+    case IOComponentEnum::UINT:
+    case IOComponentEnum::INT:
+    case IOComponentEnum::ULONG:
+    case IOComponentEnum::LONG:
+    case IOComponentEnum::LONGLONG:
+    case IOComponentEnum::ULONGLONG:
+    case IOComponentEnum::FLOAT:
+    case IOComponentEnum::DOUBLE:
+      out = ScalarType::F32;
+      return true;
+    default:
+      return false;
+  }
+}
+
+template <typename Src, typename Dst>
+void convertInto(const uint8_t* src, uint8_t* dst, size_t n) {
+  for (size_t i = 0; i < n; ++i) {
+    Src s;
+    std::memcpy(&s, src + i * sizeof(Src), sizeof(Src));
+    const Dst d = static_cast<Dst>(s);
+    std::memcpy(dst + i * sizeof(Dst), &d, sizeof(Dst));
+  }
+}
+
+// Converts native voxels of component type `c` to `target` (same bytes when no change is needed).
+std::vector<uint8_t> convertVoxels(std::vector<uint8_t> native, IOComponentEnum c,
+                                   ScalarType target, size_t n) {
+  std::vector<uint8_t> out;
+  switch (c) {
+    case IOComponentEnum::UCHAR:
+    case IOComponentEnum::SHORT:
+    case IOComponentEnum::USHORT:
+    case IOComponentEnum::FLOAT:
+      return native;
+    default:
+      break;
+  }
+  out.resize(n * scalarTypeBytes(target));
+  switch (c) {
+    case IOComponentEnum::CHAR:
+      convertInto<int8_t, int16_t>(native.data(), out.data(), n);
+      break;
+    case IOComponentEnum::UINT:
+      convertInto<uint32_t, float>(native.data(), out.data(), n);
+      break;
+    case IOComponentEnum::INT:
+      convertInto<int32_t, float>(native.data(), out.data(), n);
+      break;
+    case IOComponentEnum::ULONG:
+    case IOComponentEnum::ULONGLONG:
+      convertInto<uint64_t, float>(native.data(), out.data(), n);
+      break;
+    case IOComponentEnum::LONG:
+    case IOComponentEnum::LONGLONG:
+      convertInto<int64_t, float>(native.data(), out.data(), n);
+      break;
+    case IOComponentEnum::DOUBLE:
+      convertInto<double, float>(native.data(), out.data(), n);
+      break;
+    default:
+      SEED_CHECK(false);
+  }
+  return out;
+}
+
+bool isNifti(const fs::path& file) {
+  const std::string ext = detail::lowerExtension(file);
+  return ext == ".nii" || ext == ".nii.gz" || ext == ".hdr" || ext == ".img";
+}
+
+// nifti1_io, under ITK, silently turns pixdim <= 0 into 1, NaN/Inf float voxels into 0, and a
+// short .nii.gz into a zero-padded volume. So for single-file NIfTI-1 we read the header
+// ourselves, check pixdim, read float32 voxels ourselves and check that the data is all there.
+struct NiftiHeader {
+  bool swapped = false;
+  int16_t dim[8] = {};
+  int16_t datatype = 0, bitpix = 0;
+  float pixdim[8] = {};
+  float voxOffset = 0, sclSlope = 0, sclInter = 0;
+  int16_t qformCode = 0, sformCode = 0;
+  float orientation[18] = {};  // quatern_b/c/d, qoffset_x/y/z, srow_x/y/z (bytes 256..323)
+};
+
+class GzFile {
+ public:
+  explicit GzFile(const std::string& name) : f_(gzopen(name.c_str(), "rb")) {}
+  ~GzFile() {
+    if (f_) gzclose(f_);
+  }
+  GzFile(const GzFile&) = delete;
+  GzFile& operator=(const GzFile&) = delete;
+  bool ok() const { return f_ != nullptr; }
+  // Bytes actually read from decompressed `offset`; -1 on a corrupt stream. `dst` may be null.
+  int64_t readAt(uint64_t offset, uint8_t* dst, uint64_t size) {
+    if (gzseek(f_, z_off_t(offset), SEEK_SET) < 0) return 0;
+    std::vector<uint8_t> scratch(dst ? 0 : (1u << 20));
+    uint64_t done = 0;
+    while (done < size) {
+      const unsigned chunk =
+          unsigned(std::min<uint64_t>(size - done, dst ? (1u << 30) : scratch.size()));
+      const int got = gzread(f_, dst ? dst + done : scratch.data(), chunk);
+      if (got < 0) {
+        int code = 0;
+        gzerror(f_, &code);
+        return code == Z_BUF_ERROR ? int64_t(done) : -1;  // Z_BUF_ERROR: the stream just ends
+      }
+      if (got == 0) break;
+      done += unsigned(got);
+    }
+    return int64_t(done);
+  }
+
+ private:
+  gzFile f_;
+};
+
+template <typename T>
+T swapped(T v) {
+  uint8_t b[sizeof(T)];
+  std::memcpy(b, &v, sizeof(T));
+  std::reverse(b, b + sizeof(T));
+  std::memcpy(&v, b, sizeof(T));
+  return v;
+}
+
+// Empty optional when the file is not a single-file NIfTI-1 (left entirely to ITK).
+std::optional<NiftiHeader> readNiftiHeader(const std::string& name) {
+  GzFile f(name);
+  if (!f.ok()) return std::nullopt;
+  uint8_t raw[348];
+  if (f.readAt(0, raw, sizeof raw) != int64_t(sizeof raw)) return std::nullopt;
+  // Any 348-byte header: nifticlib also reads a wrong magic ("n+2" here, found by fuzzing) or
+  // none (ANALYZE 7.5) as NIfTI-1, so these checks must not depend on it.
+  int32_t sizeofHdr;
+  std::memcpy(&sizeofHdr, raw, 4);
+  NiftiHeader h;
+  if (sizeofHdr != 348) {
+    if (swapped(sizeofHdr) != 348) return std::nullopt;
+    h.swapped = true;
+  }
+  auto get = [&](auto& out, size_t offset) {
+    std::memcpy(&out, raw + offset, sizeof out);
+    if (h.swapped) out = swapped(out);
+  };
+  for (int i = 0; i < 8; ++i) get(h.dim[i], 40 + 2 * i);
+  get(h.datatype, 70);
+  get(h.bitpix, 72);
+  for (int i = 0; i < 8; ++i) get(h.pixdim[i], 76 + 4 * i);
+  get(h.voxOffset, 108);
+  get(h.sclSlope, 112);
+  get(h.sclInter, 116);
+  get(h.qformCode, 252);
+  get(h.sformCode, 254);
+  for (int i = 0; i < 18; ++i) get(h.orientation[i], 256 + 4 * i);
+  return h;
+}
+
+constexpr int16_t kNiftiFloat32 = 16;
+
+// MetaIO reports a short data block on stderr and still succeeds, so an uncompressed
+// MetaImage's data size is checked here, from the text header, before reading.
+// "Key = Value" lines of a MetaImage header.
+std::string metaValue(const std::string& l) {
+  const size_t eq = l.find('=');
+  std::string v = eq == std::string::npos ? std::string() : l.substr(eq + 1);
+  v.erase(0, v.find_first_not_of(" \t"));
+  v.erase(v.find_last_not_of(" \t\r") + 1);
+  return v;
+}
+std::string metaKey(const std::string& l) {
+  std::string k = l.substr(0, l.find('='));
+  k.erase(k.find_last_not_of(" \t") + 1);
+  return k;
+}
+
+// MetaIO loops NDims times over every per-axis field, so "NDims = 3666...6" (it saturates to
+// 2^31 - 1) hangs it for minutes (found by fuzzing). NDims must be a small whole number.
+std::optional<Error> checkMetaImageHeader(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::string line;
+  for (int lines = 0; lines < 200 && std::getline(in, line); ++lines) {
+    const std::string key = metaKey(line);
+    if (key == "NDims") {
+      const std::string v = metaValue(line);
+      const bool digits = !v.empty() && v.size() <= 2 && v.find_first_not_of("0123456789") == std::string::npos;
+      if (!digits || std::atoi(v.c_str()) < 1 || std::atoi(v.c_str()) > 16)
+        return Error{file.string(), "NDims", "must be a whole number from 1 to 16, got '" + v.substr(0, 40) + "'"};
+    }
+    if (key == "ElementDataFile") break;
+  }
+  return std::nullopt;
+}
+
+std::optional<Error> checkMetaImageData(const fs::path& file, uint64_t needBytes) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::string line, dataFile;
+  bool compressed = false;
+  int64_t headerSize = 0;
+  auto valueOf = metaValue;
+  auto keyOf = metaKey;
+  for (int lines = 0; lines < 200 && std::getline(in, line); ++lines) {
+    const std::string key = keyOf(line);
+    if (key == "CompressedData") compressed = valueOf(line) == "True";
+    if (key == "HeaderSize") headerSize = std::atoll(valueOf(line).c_str());
+    if (key == "ElementDataFile") {
+      dataFile = valueOf(line);
+      break;
+    }
+  }
+  if (dataFile.empty() || compressed || headerSize < 0) return std::nullopt;
+  std::error_code ec;
+  uint64_t available = 0;
+  std::string where;
+  if (dataFile == "LOCAL") {
+    const std::streamoff start = in.tellg();
+    if (start < 0) return std::nullopt;
+    const uint64_t size = fs::file_size(file, ec);
+    if (ec) return std::nullopt;
+    available = size > uint64_t(start) ? size - uint64_t(start) : 0;
+    where = "after the header";
+  } else {
+    if (dataFile.find(' ') != std::string::npos || dataFile.find('%') != std::string::npos ||
+        dataFile == "LIST")
+      return std::nullopt;  // slice lists and patterns: left to MetaIO
+    const fs::path data =
+        fs::path(dataFile).is_absolute() ? fs::path(dataFile) : file.parent_path() / dataFile;
+    const uint64_t size = fs::file_size(data, ec);
+    if (ec)
+      return Error{file.string(), "ElementDataFile", "cannot open data file " + data.string()};
+    available = size;
+    where = "in " + data.string();
+  }
+  if (headerSize > 0)
+    available = available > uint64_t(headerSize) ? available - uint64_t(headerSize) : 0;
+  if (available >= needBytes) return std::nullopt;
+  return Error{file.string(), "voxels",
+               "file truncated: " + std::to_string(needBytes) + " voxel bytes expected " + where +
+                   ", file holds " + std::to_string(available)};
+}
+
+// Geometry and type of an opened ImageIO, validated; `voxelFiles` > 1 stacks 2-D slices (DICOM).
+struct Header {
+  VolumeGeometry geometry;
+  IOComponentEnum component = IOComponentEnum::UNKNOWNCOMPONENTTYPE;
+  ScalarType type = ScalarType::U8;
+};
+
+Result<Header> validateHeader(const fs::path& file, itk::ImageIOBase& io, size_t sliceFiles,
+                              const ReadOptions& options) {
+  const std::string name = file.string();
+  Header h;
+  const unsigned nd = io.GetNumberOfDimensions();
+  if (nd < 2)
+    return Error{name, "dimensions", "need a 2-D or 3-D image, got " + std::to_string(nd) + "-D"};
+  for (unsigned d = 3; d < nd; ++d) {
+    if (io.GetDimensions(d) != 1)
+      return Error{name, "dim[" + std::to_string(d + 1) + "]",
+                   "only 3-D scalar volumes are supported, but axis " + std::to_string(d) +
+                       " has " + std::to_string(io.GetDimensions(d)) + " samples"};
+  }
+  if (io.GetPixelType() != itk::IOPixelEnum::SCALAR || io.GetNumberOfComponents() != 1) {
+    return Error{name, "pixel type",
+                 "only single-component scalar voxels are supported, got " +
+                     itk::ImageIOBase::GetPixelTypeAsString(io.GetPixelType()) + " with " +
+                     std::to_string(io.GetNumberOfComponents()) + " components of " +
+                     itk::ImageIOBase::GetComponentTypeAsString(io.GetComponentType())};
+  }
+  h.component = io.GetComponentType();
+  if (!targetType(h.component, h.type))
+    return Error{
+        name, "component type",
+        "unsupported voxel type " + itk::ImageIOBase::GetComponentTypeAsString(h.component)};
+  const bool nifti = isNifti(file);
+  const unsigned nSpatial = std::min(nd, 3u);
+  for (unsigned d = 0; d < 3; ++d) {
+    uint64_t size = 1;
+    double spacing = 1.0, origin = 0.0;
+    if (d < nSpatial) {
+      size = io.GetDimensions(d);
+      spacing = io.GetSpacing(d);
+      origin = io.GetOrigin(d);
+    } else if (sliceFiles > 1) {
+      size = sliceFiles;  // the series reader computes the real slice spacing; this is provisional
+    }
+    const std::string dimField =
+        nifti ? "dim[" + std::to_string(d + 1) + "]" : "size[" + std::to_string(d) + "]";
+    const std::string spacingField =
+        nifti ? "pixdim[" + std::to_string(d + 1) + "]" : "spacing[" + std::to_string(d) + "]";
+    if (size < 1) return Error{name, dimField, "each dimension must be >= 1, got 0"};
+    if (size > uint64_t(std::numeric_limits<int>::max()))
+      return Error{name, dimField, "dimension too large: " + std::to_string(size)};
+    if (!(spacing > 0.0) || !std::isfinite(spacing)) {
+      std::ostringstream os;
+      os << "voxel spacing must be > 0 and finite, got " << spacing;
+      return Error{name, spacingField, os.str()};
+    }
+    if (!std::isfinite(origin))
+      return Error{name, "origin[" + std::to_string(d) + "]", "origin must be finite"};
+    h.geometry.dims[d] = int(size);
+    h.geometry.spacingMm[d] = spacing;
+    h.geometry.originMm[d] = origin;
+    if (d < nSpatial) {
+      const std::vector<double> axis = io.GetDirection(d);
+      glm::dvec3 column(0.0);
+      for (unsigned r = 0; r < std::min<size_t>(3, axis.size()); ++r) column[r] = axis[r];
+      h.geometry.direction[d] = column;
+    }
+  }
+  // Peak memory: native buffer plus the converted one when the type changes (saturating).
+  constexpr uint64_t kMax = std::numeric_limits<uint64_t>::max();
+  const uint64_t nativeBytes = h.geometry.byteCount(io.GetComponentSize());
+  const uint64_t outBytes = h.geometry.byteCount(scalarTypeBytes(h.type));
+  const bool converts =
+      h.component != IOComponentEnum::UCHAR && h.component != IOComponentEnum::SHORT &&
+      h.component != IOComponentEnum::USHORT && h.component != IOComponentEnum::FLOAT;
+  const uint64_t peak =
+      !converts ? outBytes : nativeBytes > kMax - outBytes ? kMax : nativeBytes + outBytes;
+  if (auto e = detail::checkBudget(name, h.geometry.dims, h.type, peak, options)) return *e;
+  return h;
+}
+
+Result<Volume> readSingleFile(const fs::path& file, const ReadOptions& options) {
+  const std::string name = file.string();
+  // The reader the extension names, never ITK's factory: the factory asks every registered IO
+  // whether it can read the file, GDCM's included, and GDCM parses any file as DICOM on the way
+  // (an assert abort and gigabyte allocations on a crafted .nii.gz, found by fuzzing).
+  const std::string ext = detail::lowerExtension(file);
+  itk::ImageIOBase::Pointer io;
+  std::string format;
+  if (ext == ".nii" || ext == ".nii.gz") io = itk::NiftiImageIO::New(), format = "NIfTI";
+  else if (ext == ".nrrd" || ext == ".nhdr") io = itk::NrrdImageIO::New(), format = "NRRD";
+  else if (ext == ".mha" || ext == ".mhd") io = itk::MetaImageIO::New(), format = "MetaImage";
+  if (!io || !io->CanReadFile(name.c_str()))
+    return Error{name, "", "not a readable " + (format.empty() ? std::string("NIfTI, NRRD or MetaImage") : format) +
+                               " file (ITK's reader refuses it)"};
+  io->SetFileName(name);
+  if (format == "MetaImage")
+    if (auto e = checkMetaImageHeader(file)) return *e;
+  // NIfTI fields ITK takes on trust: non-finite orientation values reach vnl's SVD, which aborts
+  // the process on them (found by fuzzing); pixdim <= 0 silently becomes 1.
+  std::optional<NiftiHeader> nifti;
+  if (isNifti(file)) nifti = readNiftiHeader(name);
+  if (nifti) {
+    static const char* const kOrientation[18] = {
+        "quatern_b", "quatern_c", "quatern_d", "qoffset_x", "qoffset_y", "qoffset_z",
+        "srow_x[0]", "srow_x[1]", "srow_x[2]", "srow_x[3]", "srow_y[0]", "srow_y[1]",
+        "srow_y[2]", "srow_y[3]", "srow_z[0]", "srow_z[1]", "srow_z[2]", "srow_z[3]"};
+    for (int i = 0; i < 18; ++i)
+      if ((i < 6 ? nifti->qformCode : nifti->sformCode) > 0 && !std::isfinite(nifti->orientation[i])) {
+        std::ostringstream os;
+        os << "must be finite, got " << nifti->orientation[i];
+        return Error{name, kOrientation[i], os.str()};
+      }
+    if (!(nifti->voxOffset >= 0.0f) || !(nifti->voxOffset < 1e15f)) {
+      std::ostringstream os;
+      os << "must be a byte offset >= 0, got " << nifti->voxOffset;
+      return Error{name, "vox_offset", os.str()};
+    }
+    for (int d = 1; d <= std::min<int>(3, nifti->dim[0]); ++d) {
+      const float p = nifti->pixdim[d];
+      if (!(p > 0.0f) || !std::isfinite(p)) {
+        std::ostringstream os;
+        os << "voxel spacing must be > 0 and finite, got " << p;
+        return Error{name, "pixdim[" + std::to_string(d) + "]", os.str()};
+      }
+    }
+  }
+  try {
+    io->ReadImageInformation();
+  } catch (const itk::ExceptionObject& e) {
+    return Error{name, "header", std::string("cannot read header: ") + e.GetDescription()};
+  }
+  Result<Header> header = validateHeader(file, *io, 1, options);
+  if (!header) return header.error();
+  const Header& h = header.value();
+  const size_t n = size_t(h.geometry.voxelCount());
+  std::vector<uint8_t> native(n * io->GetComponentSize());
+  if (nifti) {
+    // All of the voxel block must be present, whatever the type.
+    const uint64_t offset = uint64_t(nifti->voxOffset);
+    const uint64_t need = uint64_t(n) * uint64_t(std::max<int16_t>(nifti->bitpix, 8) / 8);
+    GzFile f(name);
+    const bool ownFloatRead =
+        nifti->datatype == kNiftiFloat32 && h.component == IOComponentEnum::FLOAT &&
+        (nifti->sclSlope == 0.0f || (nifti->sclSlope == 1.0f && nifti->sclInter == 0.0f));
+    const int64_t got =
+        f.ok() ? f.readAt(offset, ownFloatRead ? native.data() : nullptr, need) : -1;
+    if (got < 0) return Error{name, "voxels", "corrupt compressed data"};
+    if (uint64_t(got) < need)
+      return Error{name, "voxels",
+                   "file truncated: " + std::to_string(need) + " voxel bytes expected after byte " +
+                       std::to_string(offset) + ", file holds " + std::to_string(got)};
+    if (ownFloatRead) {
+      if (nifti->swapped) {
+        for (size_t i = 0; i < n; ++i) {
+          uint32_t v;
+          std::memcpy(&v, &native[4 * i], 4);
+          v = swapped(v);
+          std::memcpy(&native[4 * i], &v, 4);
+        }
+      }
+      return Volume(h.geometry, h.type, std::move(native), file.filename().string());
+    }
+  }
+  if (format == "MetaImage") {
+    if (auto e = checkMetaImageData(file, native.size())) return *e;
+  }
+  itk::ImageIORegion region(io->GetNumberOfDimensions());
+  for (unsigned d = 0; d < io->GetNumberOfDimensions(); ++d) {
+    region.SetIndex(d, 0);
+    region.SetSize(d, io->GetDimensions(d));
+  }
+  io->SetIORegion(region);
+  try {
+    io->Read(native.data());
+  } catch (const itk::ExceptionObject& e) {
+    return Error{
+        name, "voxels",
+        std::string("cannot read voxel data (truncated or corrupt file?): ") + e.GetDescription()};
+  }
+  std::vector<uint8_t> bytes = convertVoxels(std::move(native), h.component, h.type, n);
+  return Volume(h.geometry, h.type, std::move(bytes), file.filename().string());
+}
+
+template <typename T>
+Result<Volume> readSeriesAs(const fs::path& dir, const std::vector<std::string>& files,
+                            ScalarType type, itk::GDCMImageIO* io) {
+  using ImageT = itk::Image<T, 3>;
+  auto reader = itk::ImageSeriesReader<ImageT>::New();
+  reader->SetImageIO(io);
+  reader->SetFileNames(files);
+  reader->Update();
+  typename ImageT::Pointer image = reader->GetOutput();
+  const auto size = image->GetLargestPossibleRegion().GetSize();
+  VolumeGeometry g;
+  for (unsigned d = 0; d < 3; ++d) {
+    g.dims[d] = int(size[d]);
+    g.spacingMm[d] = image->GetSpacing()[d];
+    g.originMm[d] = image->GetOrigin()[d];
+    for (unsigned r = 0; r < 3; ++r) g.direction[d][r] = image->GetDirection()[r][d];
+    if (!(g.spacingMm[d] > 0.0) || !std::isfinite(g.spacingMm[d])) {
+      std::ostringstream os;
+      os << "voxel spacing must be > 0 and finite, got " << g.spacingMm[d];
+      return Error{dir.string(), "spacing[" + std::to_string(d) + "]", os.str()};
+    }
+  }
+  std::vector<uint8_t> bytes(size_t(g.voxelCount()) * sizeof(T));
+  std::memcpy(bytes.data(), image->GetBufferPointer(), bytes.size());
+  return Volume(
+      g, type, std::move(bytes),
+      dir.filename().empty() ? dir.parent_path().filename().string() : dir.filename().string());
+}
+
+Result<Volume> readDicomSeries(const fs::path& dir, const ReadOptions& options) {
+  const std::string name = dir.string();
+  // GDCM reads every file of the folder and allocates what each element claims: check first.
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
+    if (it->is_regular_file(ec))
+      if (auto e = checkDicomElementLengths(it->path())) return *e;
+  auto names = itk::GDCMSeriesFileNames::New();
+  names->SetUseSeriesDetails(true);
+  names->SetDirectory(name);
+  const std::vector<std::string> uids = names->GetSeriesUIDs();
+  if (uids.empty()) return Error{name, "", "directory holds no DICOM series"};
+  // Several series: take the one with the most slices (deterministic: first on ties).
+  std::vector<std::string> files;
+  for (const std::string& uid : uids) {
+    std::vector<std::string> f = names->GetFileNames(uid);
+    if (f.size() > files.size()) files = std::move(f);
+  }
+  if (files.empty()) return Error{name, "", "DICOM series has no readable slices"};
+  auto io = itk::GDCMImageIO::New();
+  io->SetFileName(files.front());
+  try {
+    io->ReadImageInformation();
+  } catch (const itk::ExceptionObject& e) {
+    return Error{files.front(), "header",
+                 std::string("cannot read DICOM header: ") + e.GetDescription()};
+  }
+  if (io->GetNumberOfDimensions() >= 3 && io->GetDimensions(2) > 1 && files.size() > 1)
+    return Error{name, "", "series of multi-frame DICOM files is not supported"};
+  Result<Header> header = validateHeader(dir, *io, files.size(), options);
+  if (!header) return header.error();
+  try {
+    switch (header->type) {
+      case ScalarType::U8:
+        return readSeriesAs<uint8_t>(dir, files, ScalarType::U8, io);
+      case ScalarType::I16:
+        return readSeriesAs<int16_t>(dir, files, ScalarType::I16, io);
+      case ScalarType::U16:
+        return readSeriesAs<uint16_t>(dir, files, ScalarType::U16, io);
+      case ScalarType::F32:
+        return readSeriesAs<float>(dir, files, ScalarType::F32, io);
+    }
+  } catch (const itk::ExceptionObject& e) {
+    return Error{name, "voxels", std::string("cannot read DICOM series: ") + e.GetDescription()};
+  }
+  return Error{name, "", "unreachable"};
+}
+
+template <typename T>
+typename itk::Image<T, 3>::Pointer toItkImage(const Volume& v) {
+  using ImageT = itk::Image<T, 3>;
+  auto image = ImageT::New();
+  typename ImageT::SizeType size;
+  typename ImageT::SpacingType spacing;
+  typename ImageT::PointType origin;
+  typename ImageT::DirectionType direction;
+  const VolumeGeometry& g = v.geometry();
+  for (unsigned d = 0; d < 3; ++d) {
+    size[d] = g.dims[d];
+    spacing[d] = g.spacingMm[d];
+    origin[d] = g.originMm[d];
+    for (unsigned r = 0; r < 3; ++r) direction[r][d] = g.direction[d][r];
+  }
+  image->SetRegions(typename ImageT::RegionType(size));
+  image->SetSpacing(spacing);
+  image->SetOrigin(origin);
+  image->SetDirection(direction);
+  image->Allocate();
+  std::memcpy(image->GetBufferPointer(), v.bytes().data(), v.bytes().size());
+  return image;
+}
+
+std::string tempSuffix() {
+  static std::atomic<int> counter{0};
+  return ".tmp" + std::to_string(::getpid()) + "_" + std::to_string(counter.fetch_add(1));
+}
+
+template <typename T>
+void writeFileAs(const Volume& v, const std::string& path) {
+  using ImageT = itk::Image<T, 3>;
+  auto writer = itk::ImageFileWriter<ImageT>::New();
+  writer->SetFileName(path);
+  writer->SetInput(toItkImage<T>(v));
+  writer->SetUseCompression(detail::lowerExtension(path) == ".nii.gz");
+  writer->Update();
+}
+
+// One DICOM file per k slice, sharing study and series UIDs. Each slice is written as a 3-D
+// image one voxel thick, so GDCM takes position, orientation and spacing from its geometry.
+template <typename T>
+void writeDicomAs(const Volume& v, const fs::path& dir) {
+  using SliceT = itk::Image<T, 3>;
+  const VolumeGeometry& g = v.geometry();
+  const std::string uidRoot =
+      "1.2.826.0.1.3680043.10.1." + std::to_string(::getpid()) + "." +
+      std::to_string(std::chrono::system_clock::now().time_since_epoch().count() % 1000000000);
+  const std::string studyUid = uidRoot + ".1", seriesUid = uidRoot + ".2";
+  const size_t sliceVoxels = size_t(g.dims.x) * g.dims.y;
+  for (int k = 0; k < g.dims.z; ++k) {
+    auto slice = SliceT::New();
+    typename SliceT::SizeType size;
+    size[0] = g.dims.x;
+    size[1] = g.dims.y;
+    size[2] = 1;
+    slice->SetRegions(typename SliceT::RegionType(size));
+    typename SliceT::SpacingType spacing;
+    typename SliceT::PointType origin;
+    typename SliceT::DirectionType direction;
+    const glm::dvec3 position = g.originMm + g.direction[2] * (double(k) * g.spacingMm.z);
+    for (unsigned d = 0; d < 3; ++d) {
+      spacing[d] = g.spacingMm[d];
+      origin[d] = position[d];
+      for (unsigned r = 0; r < 3; ++r) direction[r][d] = g.direction[d][r];
+    }
+    slice->SetSpacing(spacing);
+    slice->SetOrigin(origin);
+    slice->SetDirection(direction);
+    slice->Allocate();
+    std::memcpy(slice->GetBufferPointer(), v.bytes().data() + k * sliceVoxels * sizeof(T),
+                sliceVoxels * sizeof(T));
+    itk::MetaDataDictionary& dict = slice->GetMetaDataDictionary();
+    // MR Image Storage: unlike Secondary Capture it carries position, orientation and spacing.
+    itk::EncapsulateMetaData<std::string>(dict, "0008|0060", "MR");
+    itk::EncapsulateMetaData<std::string>(dict, "0008|0016", "1.2.840.10008.5.1.4.1.1.4");
+    itk::EncapsulateMetaData<std::string>(dict, "0020|000d", studyUid);
+    itk::EncapsulateMetaData<std::string>(dict, "0020|000e", seriesUid);
+    itk::EncapsulateMetaData<std::string>(dict, "0008|0018",
+                                          seriesUid + "." + std::to_string(k + 1));
+    itk::EncapsulateMetaData<std::string>(dict, "0020|0013", std::to_string(k + 1));
+    auto io = itk::GDCMImageIO::New();
+    io->KeepOriginalUIDOn();
+    auto writer = itk::ImageFileWriter<SliceT>::New();
+    writer->SetImageIO(io);
+    char fileName[32];
+    std::snprintf(fileName, sizeof fileName, "slice_%05d.dcm", k);
+    writer->SetFileName((dir / fileName).string());
+    writer->SetInput(slice);
+    writer->Update();
+  }
+}
+
+Status writeDicomSeries(const Volume& v, const fs::path& dir) {
+  const std::string name = dir.string();
+  if (v.type() == ScalarType::F32)
+    return Error{name, "type", "DICOM output supports uint8, int16 and uint16 voxels, not float32"};
+  std::error_code ec;
+  if (fs::exists(dir, ec)) return Error{name, "", "DICOM output directory already exists"};
+  const fs::path parent = dir.parent_path().empty() ? fs::path(".") : dir.parent_path();
+  const fs::path temp = parent / (dir.filename().string() + tempSuffix());
+  if (!fs::create_directory(temp, ec))
+    return Error{name, "", "cannot create directory " + temp.string()};
+  try {
+    switch (v.type()) {
+      case ScalarType::U8:
+        writeDicomAs<uint8_t>(v, temp);
+        break;
+      case ScalarType::I16:
+        writeDicomAs<int16_t>(v, temp);
+        break;
+      case ScalarType::U16:
+        writeDicomAs<uint16_t>(v, temp);
+        break;
+      case ScalarType::F32:
+        break;
+    }
+  } catch (const itk::ExceptionObject& e) {
+    fs::remove_all(temp, ec);
+    return Error{name, "", std::string("cannot write DICOM series: ") + e.GetDescription()};
+  }
+  fs::rename(temp, dir, ec);
+  if (ec) {
+    fs::remove_all(temp, ec);
+    return Error{name, "", "cannot rename the temporary directory into place"};
+  }
+  return okStatus();
+}
+
+}  // namespace
+
+namespace {
+
+Result<Volume> readWithItkHere(const fs::path& file, const ReadOptions& options) {
+  try {
+    registerFactories();
+    std::error_code ec;
+    if (fs::is_directory(file, ec)) return readDicomSeries(file, options);
+    return readSingleFile(file, options);
+  } catch (const itk::ExceptionObject& e) {
+    return Error{file.string(), "", std::string("ITK: ") + e.GetDescription()};
+  } catch (const std::bad_alloc&) {
+    return Error{file.string(), "", "out of memory while reading"};
+  } catch (const std::exception& e) {
+    return Error{file.string(), "", e.what()};
+  }
+}
+
+}  // namespace
+
+Result<Volume> readWithItk(const fs::path& file, const ReadOptions& options) {
+  if (!options.isolateItk) return readWithItkHere(file, options);
+  // ITK's readers run in a child process. Fuzzing found crafted inputs that abort GDCM (Debian
+  // builds it with assert on), make vnl abort on NaN, divide by zero in MetaIO, or allocate
+  // gigabytes; our own checks stop the ones found, the child contains the rest. It gets the
+  // budget twice over (native and converted buffers) plus 1 GiB of address space for ITK itself.
+  const uint64_t budget = options.memoryBudgetBytes;
+  const uint64_t space = budget > (uint64_t(1) << 61) ? 0 : 2 * budget + (uint64_t(1) << 30);
+  return readInChildProcess(file.string(), [&] {
+    // One thread, no pool: the parent's pool threads do not exist in the child.
+    itk::MultiThreaderBase::SetGlobalDefaultThreader(itk::MultiThreaderBase::ThreaderEnum::Platform);
+    itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(1);
+    return readWithItkHere(file, options);
+  }, space, options.itkTimeoutSeconds);
+}
+
+Status writeWithItk(const Volume& volume, const fs::path& file) {
+  const std::string name = file.string();
+  try {
+    registerFactories();
+    if (detail::lowerExtension(file) == ".dcmdir") return writeDicomSeries(volume, file);
+    const std::string ext = detail::lowerExtension(file);
+    if (ext != ".nii" && ext != ".nii.gz" && ext != ".nrrd" && ext != ".mha")
+      return Error{
+          name, "",
+          "cannot write '" + ext + "' files; use .nii, .nii.gz, .nrrd, .mha, .den or .dcmdir"};
+    std::string stem = file.filename().string();
+    stem.resize(stem.size() - ext.size());
+    const fs::path temp = file.parent_path() / (stem + tempSuffix() + ext);
+    try {
+      switch (volume.type()) {
+        case ScalarType::U8:
+          writeFileAs<uint8_t>(volume, temp.string());
+          break;
+        case ScalarType::I16:
+          writeFileAs<int16_t>(volume, temp.string());
+          break;
+        case ScalarType::U16:
+          writeFileAs<uint16_t>(volume, temp.string());
+          break;
+        case ScalarType::F32:
+          writeFileAs<float>(volume, temp.string());
+          break;
+      }
+    } catch (...) {
+      std::error_code ec;
+      fs::remove(temp, ec);
+      throw;
+    }
+    std::error_code ec;
+    fs::rename(temp, file, ec);
+    if (ec) {
+      fs::remove(temp, ec);
+      return Error{name, "", "cannot rename the temporary file into place: " + ec.message()};
+    }
+    return okStatus();
+  } catch (const itk::ExceptionObject& e) {
+    return Error{name, "", std::string("cannot write: ") + e.GetDescription()};
+  } catch (const std::bad_alloc&) {
+    return Error{name, "", "out of memory while writing"};
+  } catch (const std::exception& e) {
+    return Error{name, "", e.what()};
+  }
+}
+
+}  // namespace seed::detail

@@ -1,0 +1,119 @@
+// SPDX-License-Identifier: MIT
+#include "engine/render/reference_renderer.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/base/parallel.h"
+
+namespace seed {
+
+float stepMm(const Sampling& sampling, glm::vec3 spacingMm) {
+  const float unit = std::min({spacingMm.x, spacingMm.y, spacingMm.z});
+  return sampling.stepVoxels * unit;
+}
+
+int sampleCount(const Ray& ray, float step) {
+  if (!ray.hits() || !(step > 0.0f)) return 0;
+  const double n = std::ceil(double(ray.tFar - ray.tNear) / step - 1e-6);
+  return int(std::clamp(n, 0.0, 2.0e9));
+}
+
+void phongTerms(glm::vec3 n, glm::vec3 toLight, glm::vec3 toEye, float shininess, float& diffuse,
+                float& specular) noexcept {
+  if (glm::dot(n, toEye) < 0.0f) n = -n;  // two-sided: the normal faces the viewer
+  const float nl = glm::dot(n, toLight);
+  diffuse = std::max(0.0f, nl);
+  specular = 0.0f;
+  if (nl > 0.0f) {
+    const glm::vec3 h = glm::normalize(toLight + toEye);
+    specular = std::pow(std::max(0.0f, glm::dot(n, h)), shininess);
+  }
+}
+
+Image renderReference(const Sampler& sampler, const ViewGeometry& view, const Sampling& sampling,
+                      const Shading& shading, const MapSettings& maps, RenderMode mode,
+                      int threads, Progress* progress, const Quantization& q) {
+  Image image(view.width(), view.height());
+  const glm::vec3 spacing = sampler.spacingMm();
+  const glm::vec3 invSpacing = 1.0f / spacing;
+  const float step = stepMm(sampling, spacing);
+  const float stepOverUnit = sampling.stepVoxels;
+  const glm::vec3 toEye = view.towardEyeMm();
+  const bool matte = anySeedActive(maps.seeds);
+  const float range = sampler.maxValue() - sampler.minValue();
+  const float zeroGradient = 1e-6f * std::max(range, 1e-30f) / std::min({spacing.x, spacing.y, spacing.z});
+  std::vector<glm::vec3> toLight;
+  for (const Light& l : shading.lights) toLight.push_back(glm::normalize(view.volumeFromView(l.directionView)));
+  const Material& mat = shading.material;
+  const float term = sampling.earlyTermination;
+  // Optional quantization (accuracy studies): rounding to `levels - 1` steps.
+  auto roundTo = [](float x, float lo, float scale, int bits) {
+    if (bits <= 0 || !(scale > 0.0f)) return x;
+    const float levels = float((1 << bits) - 1);
+    return lo + std::round(std::clamp((x - lo) / scale, 0.0f, 1.0f) * levels) / levels * scale;
+  };
+  const float distanceQuantum =
+      q.distanceBits > 0 ? q.maxDistanceMm / float((1 << q.distanceBits) - 2) : 0.0f;
+  std::atomic<int64_t> rowsDone{0};
+
+  parallelFor(view.height(), threads, 1, [&](int64_t y0, int64_t y1) {
+    for (int y = int(y0); y < y1; ++y) {
+      if (cancelled(progress)) return;
+      for (int x = 0; x < view.width(); ++x) {
+        const Ray ray = view.ray(x, y);
+        const int n = sampleCount(ray, step);
+        glm::vec3 c(0.0f);
+        float a = 0.0f;
+        float maxValue = -INFINITY;
+        for (int k = 0; k < n; ++k) {
+          const glm::vec3 p = ray.originMm + ray.dirMm * (ray.tNear + (k + 0.5f) * step);
+          float v;
+          glm::vec3 g;
+          sampler.sample(p * invSpacing, v, g);
+          if (sampling.transparent.contains(v)) continue;
+          v = roundTo(v, sampler.minValue(), range, q.valueBits);
+          if (mode == RenderMode::Mip) {
+            maxValue = std::max(maxValue, v);
+            continue;
+          }
+          float alpha = correctOpacity(evalOpacity(maps.transfer, v), stepOverUnit);
+          if (maps.transfer.usesGradient()) alpha *= evalGradientFactor(maps.transfer, glm::length(g));
+          if (matte) alpha *= evalMatte(maps.seeds, spacing, p, toEye, -1.0f, distanceQuantum);
+          if (!(alpha > 0.0f)) continue;
+          const glm::vec3 normal = shadingNormal(g, toEye, zeroGradient);
+          glm::vec3 diffuse(0.0f), specular(0.0f);
+          for (size_t l = 0; l < toLight.size(); ++l) {
+            float d, s;
+            phongTerms(normal, toLight[l], toEye, mat.shininess, d, s);
+            d = roundTo(d, 0.0f, 1.0f, q.illuminationBits);
+            s = roundTo(s, 0.0f, 1.0f, q.illuminationBits);
+            const glm::vec3 lc = shading.lights[l].color * shading.lights[l].intensity;
+            diffuse += lc * d;
+            specular += lc * s;
+          }
+          const glm::vec3 rgb = evalColor(maps.transfer, v);
+          const glm::vec3 shaded = rgb * (mat.ambient + mat.diffuse * diffuse) + mat.specular * specular;
+          c += (1.0f - a) * alpha * shaded;
+          a += (1.0f - a) * alpha;
+          if (a >= term) break;
+        }
+        glm::vec4& out = image.at(x, y);
+        if (mode == RenderMode::Mip) {
+          if (maxValue == -INFINITY) {
+            out = glm::vec4(shading.background, 0.0f);
+          } else {
+            const float gray = range > 0 ? (maxValue - sampler.minValue()) / range : 1.0f;
+            out = glm::vec4(glm::vec3(std::clamp(gray, 0.0f, 1.0f)), 1.0f);
+          }
+        } else {
+          out = glm::vec4(c + (1.0f - a) * shading.background, a);
+        }
+      }
+      reportProgress(progress, double(rowsDone.fetch_add(1) + 1) / view.height());
+    }
+  });
+  return image;
+}
+
+}  // namespace seed

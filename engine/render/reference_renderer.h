@@ -1,0 +1,55 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// The oracle: a plain front-to-back ray caster with no cache and no quantization. Float
+// everywhere, continuous transfer functions, Phong per sample, opacity corrected for the step,
+// early termination at Sampling::earlyTermination. Same rays and sample positions as the cache.
+#include <vector>
+
+#include "engine/render/camera.h"
+#include "engine/io/image.h"
+#include "engine/render/matte.h"
+#include "engine/base/progress.h"
+#include "engine/render/render_settings.h"
+#include "engine/render/sampler.h"
+#include "engine/render/transfer_function.h"
+
+namespace seed {
+
+// Mip: the maximum value along the ray, shown as grey over the volume's value range.
+enum class RenderMode { Composite, Mip };
+
+// Everything a re-composite may change without rebuilding a cache.
+struct MapSettings {
+  TransferFunction transfer;
+  std::vector<Seed> seeds;
+  std::vector<SeedlingMatte> seedlings;  // one per distance channel of the cache
+  bool operator==(const MapSettings&) const = default;
+};
+
+// Sample k of a ray lies at t = ray.tNear + (k + 0.5) * stepMm, k < sampleCount(ray, stepMm).
+float stepMm(const Sampling& sampling, glm::vec3 spacingMm);
+int sampleCount(const Ray& ray, float stepMm);
+
+// Phong terms of one light, map-independent: diffuse |n.l| and specular |n.h|^shininess
+// (two-sided, so thin structures seen from behind are lit).
+void phongTerms(glm::vec3 normal, glm::vec3 toLight, glm::vec3 toEye, float shininess,
+                float& diffuse, float& specular) noexcept;
+
+// Quantization applied by the reference for accuracy studies (0 = float): value to 2^bits levels
+// over the volume's range, diffuse/specular to 2^bits levels over [0,1], seed distances to
+// maxDistanceMm / (2^bits - 2) steps. The cache uses 8 / 8 / 8.
+struct Quantization {
+  int valueBits = 0;
+  int illuminationBits = 0;
+  int distanceBits = 0;
+  float maxDistanceMm = 12.0f;
+  bool operator==(const Quantization&) const = default;
+};
+
+// Bit-identical for any thread count. Cancel via progress leaves a partial image.
+Image renderReference(const Sampler& sampler, const ViewGeometry& view, const Sampling& sampling,
+                      const Shading& shading, const MapSettings& maps,
+                      RenderMode mode = RenderMode::Composite, int threads = 0,
+                      Progress* progress = nullptr, const Quantization& quantization = {});
+
+}  // namespace seed

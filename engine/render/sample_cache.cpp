@@ -1,0 +1,266 @@
+// SPDX-License-Identifier: MIT
+#include "engine/render/sample_cache.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <sstream>
+
+#include "engine/base/parallel.h"
+
+namespace seed {
+namespace {
+
+constexpr int kRunMax = 65535;
+
+inline uint8_t quantize(float x) noexcept {  // [0,1] -> 0..255, rounding, clamped
+  const float q = x * 255.0f + 0.5f;
+  return q >= 255.0f ? 255 : (q > 0.0f ? uint8_t(q) : 0);
+}
+
+// Walks the stored/skipped pattern of one ray and emits runs, splitting long ones.
+class RunWriter {
+ public:
+  template <typename Emit>
+  void stored(Emit&& emit) {
+    if (count_ == 0 || skip_ > 0 || count_ == kRunMax) {
+      if (count_ > 0) emit(CacheRun{uint16_t(pendingSkip_), uint16_t(count_)});
+      while (skip_ > kRunMax) {
+        emit(CacheRun{uint16_t(kRunMax), 0});
+        skip_ -= kRunMax;
+      }
+      pendingSkip_ = skip_;
+      skip_ = 0;
+      count_ = 0;
+    }
+    ++count_;
+  }
+  void skipped() { ++skip_; }
+  template <typename Emit>
+  void finish(Emit&& emit) {
+    if (count_ > 0) emit(CacheRun{uint16_t(pendingSkip_), uint16_t(count_)});
+  }
+
+ private:
+  int64_t skip_ = 0, pendingSkip_ = 0;
+  int count_ = 0;
+};
+
+std::string mib(uint64_t bytes) {
+  std::ostringstream os;
+  os.precision(1);
+  os << std::fixed << bytes / (1024.0 * 1024.0) << " MiB";
+  return os.str();
+}
+
+}  // namespace
+
+Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometry& view,
+                                       const Sampling& sampling, const Shading& shading,
+                                       CacheChannels channels, const CacheBuildOptions& options) {
+  if (!(sampling.stepVoxels > 0.0f) || !std::isfinite(sampling.stepVoxels))
+    return Error{"", "sampling.stepVoxels", "must be a finite number > 0"};
+  SampleCache cache(view);
+  cache.sampling_ = sampling;
+  cache.channels_ = channels;
+  cache.lightCount_ = int(shading.lights.size());
+  cache.shininess_ = shading.material.shininess;
+  cache.spacing_ = sampler.spacingMm();
+  cache.stepMm_ = seed::stepMm(sampling, cache.spacing_);
+  cache.valueMin_ = sampler.minValue();
+  const float range = sampler.maxValue() - sampler.minValue();
+  cache.valueScale_ = range > 0 ? range / 255.0f : 1.0f;
+  const float maxG = sampler.maxGradientMagnitude();
+  cache.gradScale_ = maxG > 0 ? maxG / 255.0f : 1.0f;
+  for (const Light& l : shading.lights) cache.lightDirs_.push_back(l.directionView);
+
+  const int64_t rayCount = view.rayCount();
+  const int width = view.width();
+  const glm::vec3 invSpacing = 1.0f / cache.spacing_;
+  const float step = cache.stepMm_;
+  const TransparentRange transparent = sampling.transparent;
+  auto samplePoint = [&](const Ray& r, int k) {
+    return (r.originMm + r.dirMm * (r.tNear + (k + 0.5f) * step)) * invSpacing;
+  };
+
+  // Pass 1: count stored samples and runs per ray (values only), so pass 2 writes in place.
+  std::vector<uint64_t> keptPerRay(rayCount + 1, 0);
+  std::vector<uint32_t> runsPerRay(rayCount + 1, 0);
+  std::vector<int64_t> totalPerRow(view.height(), 0);
+  std::atomic<int64_t> rowsDone{0};
+  const double rows2 = 2.0 * view.height();
+  parallelFor(view.height(), options.threads, 1, [&](int64_t y0, int64_t y1) {
+    for (int y = int(y0); y < y1; ++y) {
+      if (cancelled(options.progress)) return;
+      for (int x = 0; x < width; ++x) {
+        const int64_t r = int64_t(y) * width + x;
+        const Ray ray = view.ray(x, y);
+        const int n = sampleCount(ray, step);
+        RunWriter runs;
+        uint32_t runCount = 0;
+        uint64_t kept = 0;
+        auto count = [&](CacheRun) { ++runCount; };
+        for (int k = 0; k < n; ++k) {
+          if (transparent.contains(sampler.value(samplePoint(ray, k)))) {
+            runs.skipped();
+          } else {
+            runs.stored(count);
+            ++kept;
+          }
+        }
+        runs.finish(count);
+        keptPerRay[r] = kept;
+        runsPerRay[r] = runCount;
+        totalPerRow[y] += n;
+      }
+      reportProgress(options.progress, (rowsDone.fetch_add(1) + 1) / rows2);
+    }
+  });
+  if (cancelled(options.progress)) return Error{"", "", "cancelled"};
+
+  // Bitmap of non-empty rays, rank counts and dense records (with a sentinel at the end).
+  const size_t words = size_t((rayCount + 63) / 64);
+  cache.rayBits_.assign(words, 0);
+  cache.rayRank_.assign(words, 0);
+  int64_t nonEmpty = 0;
+  for (int64_t r = 0; r < rayCount; ++r) nonEmpty += keptPerRay[r] > 0;
+  cache.records_.reserve(nonEmpty + 1);
+  uint64_t sampleOffset = 0, runOffset = 0;
+  for (int64_t r = 0; r < rayCount; ++r) {
+    if ((r & 63) == 0) cache.rayRank_[r >> 6] = uint32_t(cache.records_.size());
+    if (keptPerRay[r] == 0) continue;
+    cache.rayBits_[r >> 6] |= uint64_t(1) << (r & 63);
+    cache.records_.push_back({sampleOffset, uint32_t(runOffset), view.ray(int(r % width), int(r / width)).tNear});
+    sampleOffset += keptPerRay[r];
+    runOffset += runsPerRay[r];
+  }
+  cache.records_.push_back({sampleOffset, uint32_t(runOffset), 0.0f});
+  for (int64_t t : totalPerRow) cache.samplesTotal_ += t;
+  if (runOffset > 0xffffffffull) return Error{"", "sampling.stepVoxels", "too many runs for one cache"};
+
+  const uint64_t kept = sampleOffset;
+  if (channels.seedlings < 0 || channels.seedlings > 64)
+    return Error{"", "seedlings", "between 0 and 64 seedlings per cache"};
+  if (channels.seedlings > 0 && !(channels.maxDistanceMm > 0.0f && std::isfinite(channels.maxDistanceMm)))
+    return Error{"", "maxDistanceMm", "must be a finite number > 0"};
+  cache.distScale_ = channels.maxDistanceMm / 254.0f;
+  const int bytesPerSample = 1 + 2 * cache.lightCount_ + (channels.gradientMagnitude ? 1 : 0) +
+                             channels.seedlings;
+  const uint64_t need = kept * bytesPerSample + runOffset * sizeof(CacheRun) +
+                        cache.records_.size() * sizeof(RayRecord) + words * 12;
+  if (need > options.memoryBudgetBytes) {
+    std::ostringstream os;
+    os << "the cache needs " << mib(need) << " (" << kept << " samples kept at a step of "
+       << sampling.stepVoxels << " voxels), more than the budget of "
+       << mib(options.memoryBudgetBytes) << "; use a larger step or a smaller image";
+    return Error{"", "memoryBudgetBytes", os.str()};
+  }
+  try {
+    cache.runs_.resize(runOffset);
+    cache.value_.resize(kept);
+    cache.diffuse_.assign(cache.lightCount_, std::vector<uint8_t>(kept));
+    cache.specular_.assign(cache.lightCount_, std::vector<uint8_t>(kept));
+    if (channels.gradientMagnitude) cache.grad_.resize(kept);
+    cache.dist_.assign(channels.seedlings, std::vector<uint8_t>(kept, 255));
+  } catch (const std::bad_alloc&) {
+    return Error{"", "memoryBudgetBytes", "out of memory allocating " + mib(need) + " of cache"};
+  }
+
+  // Pass 2: fill channels.
+  std::vector<glm::vec3> toLight;
+  for (const Light& l : shading.lights) toLight.push_back(glm::normalize(view.volumeFromView(l.directionView)));
+  const glm::vec3 toEye = view.towardEyeMm();
+  const float zeroGradient =
+      1e-6f * std::max(range, 1e-30f) / std::min({cache.spacing_.x, cache.spacing_.y, cache.spacing_.z});
+  const float invValue = 1.0f / cache.valueScale_, invGrad = 1.0f / cache.gradScale_;
+  const float shininess = shading.material.shininess;
+  parallelFor(view.height(), options.threads, 1, [&](int64_t y0, int64_t y1) {
+    for (int y = int(y0); y < y1; ++y) {
+      if (cancelled(options.progress)) return;
+      for (int x = 0; x < width; ++x) {
+        const int64_t r = int64_t(y) * width + x;
+        const RaySpan rec = cache.ray(r);
+        if (rec.runCount == 0) continue;
+        const Ray ray = view.ray(x, y);
+        const int n = sampleCount(ray, step);
+        RunWriter runs;
+        CacheRun* runOut = cache.runs_.data() + rec.firstRun;
+        auto emit = [&](CacheRun run) { *runOut++ = run; };
+        uint64_t s = rec.firstSample;
+        for (int k = 0; k < n; ++k) {
+          const glm::vec3 p = samplePoint(ray, k);
+          if (transparent.contains(sampler.value(p))) {
+            runs.skipped();
+            continue;
+          }
+          runs.stored(emit);
+          float v;
+          glm::vec3 g;
+          sampler.sample(p, v, g);
+          cache.value_[s] = quantize((v - cache.valueMin_) * invValue / 255.0f);
+          const glm::vec3 normal = shadingNormal(g, toEye, zeroGradient);
+          for (int l = 0; l < cache.lightCount_; ++l) {
+            float d, sp;
+            phongTerms(normal, toLight[l], toEye, shininess, d, sp);
+            cache.diffuse_[l][s] = quantize(d);
+            cache.specular_[l][s] = quantize(sp);
+          }
+          if (channels.gradientMagnitude) cache.grad_[s] = quantize(glm::length(g) * invGrad / 255.0f);
+          ++s;
+        }
+        runs.finish(emit);
+        SEED_CHECK_EQ(s, rec.endSample);
+        SEED_CHECK_EQ(runOut - cache.runs_.data(), int64_t(rec.firstRun) + rec.runCount);
+      }
+      reportProgress(options.progress, (rowsDone.fetch_add(1) + 1) / rows2);
+    }
+  });
+  if (cancelled(options.progress)) return Error{"", "", "cancelled"};
+  return cache;
+}
+
+bool SampleCache::compatibleWith(const Sampling& sampling, const Shading& shading,
+                                 const TransferFunction& tf) const {
+  if (sampling.stepVoxels != sampling_.stepVoxels || !(sampling.transparent == sampling_.transparent))
+    return false;
+  if (int(shading.lights.size()) != lightCount_ || shading.material.shininess != shininess_) return false;
+  for (int l = 0; l < lightCount_; ++l)
+    if (shading.lights[l].directionView != lightDirs_[l]) return false;
+  return !tf.usesGradient() || channels_.gradientMagnitude;
+}
+
+CacheStats SampleCache::stats() const {
+  CacheStats st;
+  st.rays = view_.rayCount();
+  st.samplesTotal = samplesTotal_;
+  st.samplesKept = int64_t(value_.size());
+  st.runs = int64_t(runs_.size());
+  const int bytesPerSample = 1 + 2 * lightCount_ + (channels_.gradientMagnitude ? 1 : 0) +
+                             channels_.seedlings;
+  st.encodedBytes = uint64_t(st.samplesKept) * bytesPerSample + runs_.size() * sizeof(CacheRun) +
+                    records_.size() * sizeof(RayRecord) + rayBits_.size() * sizeof(uint64_t) +
+                    rayRank_.size() * sizeof(uint32_t);
+  st.raw3Bytes = uint64_t(samplesTotal_) * 3;
+  st.ratio = st.encodedBytes ? double(st.raw3Bytes) / st.encodedBytes : 0;
+  int64_t lo = INT64_MAX, hi = 0, hitKept = 0;
+  for (size_t i = 0; i + 1 < records_.size(); ++i) {  // rays with stored samples
+    const int64_t k = int64_t(records_[i + 1].firstSample - records_[i].firstSample);
+    ++st.raysHit;
+    lo = std::min(lo, k);
+    hi = std::max(hi, k);
+    hitKept += k;
+  }
+  st.minKeptPerRay = st.raysHit ? int(lo) : 0;
+  st.maxKeptPerRay = int(hi);
+  st.meanKeptPerRay = st.raysHit ? double(hitKept) / st.raysHit : 0;
+  st.channels = {"value:u8"};
+  for (int l = 0; l < lightCount_; ++l) {
+    st.channels.push_back("diffuse" + std::to_string(l) + ":u8");
+    st.channels.push_back("specular" + std::to_string(l) + ":u8");
+  }
+  if (channels_.gradientMagnitude) st.channels.push_back("gradient:u8");
+  for (int i = 0; i < channels_.seedlings; ++i) st.channels.push_back("distance" + std::to_string(i) + ":u8");
+  return st;
+}
+
+}  // namespace seed

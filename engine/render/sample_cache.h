@@ -1,0 +1,190 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// The run-length-encoded per-sample cache of map-independent data (paper section 2.2).
+// Per ray: runs of stored samples separated by skipped runs of a-priori transparent samples.
+// Per stored sample, structure of arrays, only the channels the session needs:
+//   value      u8  quantized over the volume's value range (always)
+//   diffuse    u8  per light, |n.l|                         (always, one per light)
+//   specular   u8  per light, |n.h|^shininess               (always, one per light)
+//   gradient   u8  |grad| over [0, max |grad|]              (only if the TF uses it)
+//   distance   u8  per seedling: distance to its nearest voxel over [0, maxDistanceMm];
+//                  255 = farther (or none yet). Updated incrementally by applyDistances.
+// The cache never stops at opacity 1 (maps change later); the compositor does.
+#include <algorithm>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/render/camera.h"
+#include "engine/base/progress.h"
+#include "engine/render/reference_renderer.h"
+#include "engine/render/render_settings.h"
+#include "engine/base/result.h"
+#include "engine/render/sampler.h"
+
+namespace seed {
+
+struct CacheChannels {
+  bool gradientMagnitude = false;
+  int seedlings = 0;             // distance channels, one per seedling
+  float maxDistanceMm = 12.0f;   // distance quantization range: the largest matte radius
+  bool operator==(const CacheChannels&) const = default;
+};
+
+// New voxels of one seedling, in growth order (continuous voxel indices of voxel centres).
+struct DistanceUpdates {
+  int seedling = 0;
+  std::vector<glm::ivec3> voxels;
+};
+
+// Rays whose stored samples changed (ray index y * width + x, ascending, no repeats).
+struct DirtyRays {
+  std::vector<uint32_t> rays;
+  int64_t samplesVisited = 0;  // candidate samples tested
+  int64_t samplesChanged = 0;
+};
+
+struct CacheBuildOptions {
+  uint64_t memoryBudgetBytes = 4ull << 30;  // refuse (Error) a cache that would need more
+  int threads = 0;
+  Progress* progress = nullptr;
+};
+
+// One encoded run: `skip` transparent samples, then `count` stored ones. Runs longer than 65535
+// are split (a run may have count 0).
+struct CacheRun {
+  uint16_t skip = 0;
+  uint16_t count = 0;
+};
+
+struct CacheStats {
+  int64_t rays = 0, raysHit = 0;
+  int64_t samplesTotal = 0;   // samples inside the box along all rays
+  int64_t samplesKept = 0;    // stored
+  int64_t runs = 0;
+  uint64_t encodedBytes = 0;  // channels + runs + per-ray records
+  uint64_t raw3Bytes = 0;     // the paper's layout: 3 bytes per sample, no encoding
+  double ratio = 0;           // raw3Bytes / encodedBytes
+  int minKeptPerRay = 0, maxKeptPerRay = 0;  // over rays that hit the box
+  double meanKeptPerRay = 0;
+  std::vector<std::string> channels;
+};
+
+class SampleCache {
+ public:
+  static Result<SampleCache> build(const Sampler& sampler, const ViewGeometry& view,
+                                   const Sampling& sampling, const Shading& shading,
+                                   CacheChannels channels, const CacheBuildOptions& options = {});
+  SampleCache(SampleCache&&) = default;
+  SampleCache& operator=(SampleCache&&) = default;
+  SampleCache(const SampleCache&) = delete;
+
+  // False if these settings change map-independent data (step, transparent range, light
+  // directions, shininess, a gradient channel the TF now needs): the cache must be rebuilt.
+  bool compatibleWith(const Sampling& sampling, const Shading& shading,
+                      const TransferFunction& tf) const;
+
+  const ViewGeometry& view() const { return view_; }
+  const Sampling& sampling() const { return sampling_; }
+  const CacheChannels& channels() const { return channels_; }
+  int lightCount() const { return lightCount_; }
+  float stepMm() const { return stepMm_; }
+  float valueMin() const { return valueMin_; }      // value code 0
+  float valueScale() const { return valueScale_; }  // value = valueMin + code * valueScale
+  float gradientScale() const { return gradScale_; }  // |grad| = code * gradientScale
+  glm::vec3 spacingMm() const { return spacing_; }
+  CacheStats stats() const;
+
+  // Z-buffer-like min update of a seedling's distance channel for new voxels: touches only rays
+  // passing within maxDistanceMm of a voxel and only those rays' samples in that range.
+  // Deterministic for any thread count (min is order-free; threads own disjoint image rows).
+  DirtyRays applyDistances(const DistanceUpdates& updates, int threads = 0);
+  // Sets a seedling's distances to "none" (255); returns the rays that had any.
+  DirtyRays clearDistances(int seedling);
+  float distanceScale() const { return distScale_; }  // code = round(d / distanceScale)
+
+  // Per-ray access. Only rays with stored samples have a record (a bitmap with rank counts
+  // finds it), so empty space costs 1 bit per ray. Samples of a ray are [firstSample, endSample),
+  // its runs [firstRun, firstRun + runCount); an empty span for rays with nothing stored.
+  struct RaySpan {
+    uint64_t firstSample = 0, endSample = 0;
+    uint32_t firstRun = 0, runCount = 0;
+    float tNear = 0;  // the ray's entry into the box (ViewGeometry::ray(x, y).tNear)
+  };
+  RaySpan ray(int64_t r) const noexcept {
+    const uint64_t word = rayBits_[size_t(r) >> 6];
+    const uint64_t bit = uint64_t(1) << (r & 63);
+    if (!(word & bit)) return RaySpan{};
+    const uint32_t i = rayRank_[size_t(r) >> 6] + uint32_t(__builtin_popcountll(word & (bit - 1)));
+    const RayRecord& a = records_[i];
+    const RayRecord& b = records_[i + 1];
+    return RaySpan{a.firstSample, b.firstSample, a.firstRun, b.firstRun - a.firstRun, a.tNear};
+  }
+  int64_t rayCount() const { return view_.rayCount(); }
+  const std::vector<CacheRun>& runs() const { return runs_; }
+  const uint8_t* values() const { return value_.data(); }
+  const uint8_t* diffuse(int light) const { return diffuse_[light].data(); }
+  const uint8_t* specular(int light) const { return specular_[light].data(); }
+  const uint8_t* gradients() const { return grad_.data(); }
+  const uint8_t* distances(int seedling) const { return dist_[seedling].data(); }
+  // Snapshot and restore of one distance channel (timeline checkpoints).
+  const std::vector<uint8_t>& distanceChannel(int seedling) const { return dist_[seedling]; }
+  DirtyRays restoreDistances(int seedling, const std::vector<uint8_t>& channel);
+
+ private:
+  SampleCache(const ViewGeometry& view) : view_(view) {}
+  ViewGeometry view_;
+  Sampling sampling_;
+  std::vector<glm::vec3> lightDirs_;
+  float shininess_ = 0;
+  CacheChannels channels_;
+  int lightCount_ = 0;
+  float stepMm_ = 0, valueMin_ = 0, valueScale_ = 1, gradScale_ = 1, distScale_ = 1;
+  glm::vec3 spacing_{1.0f};
+  int64_t samplesTotal_ = 0;
+  struct RayRecord {
+    uint64_t firstSample = 0;
+    uint32_t firstRun = 0;
+    float tNear = 0;  // fills what would be padding
+  };
+  // Calls f(x, span) for the rays of row y with stored samples and x0 <= x <= x1, walking the
+  // bitmap word by word (empty rays cost nothing).
+  template <typename F>
+  void forEachStoredRay(int y, int x0, int x1, F&& f) const;
+  std::vector<uint64_t> rayBits_;  // bit r: ray r has stored samples
+  std::vector<uint32_t> rayRank_;  // records before word w
+  std::vector<RayRecord> records_; // one per non-empty ray, plus a sentinel
+  std::vector<CacheRun> runs_;
+  std::vector<uint8_t> value_, grad_;
+  std::vector<std::vector<uint8_t>> dist_;
+  std::vector<std::vector<uint8_t>> diffuse_, specular_;
+};
+
+template <typename F>
+void SampleCache::forEachStoredRay(int y, int x0, int x1, F&& f) const {
+  const int64_t base = int64_t(y) * view_.width();
+  int64_t r = base + x0;
+  const int64_t end = base + x1 + 1;
+  while (r < end) {
+    const size_t w = size_t(r) >> 6;
+    const int64_t wordEnd = std::min<int64_t>(end, int64_t(w + 1) << 6);
+    const int shift = int(r & 63);
+    // Rank once per word; then records are consecutive in bit order.
+    uint32_t i = rayRank_[w] +
+                 (shift ? uint32_t(__builtin_popcountll(rayBits_[w] & ((uint64_t(1) << shift) - 1))) : 0u);
+    uint64_t bits = rayBits_[w] >> shift;
+    const int64_t span = wordEnd - r;
+    if (span < 64) bits &= (uint64_t(1) << span) - 1;
+    while (bits) {
+      const int b = __builtin_ctzll(bits);
+      const RayRecord& a = records_[i];
+      const RayRecord& n = records_[i + 1];
+      f(int(r + b - base), RaySpan{a.firstSample, n.firstSample, a.firstRun, n.firstRun - a.firstRun, a.tNear});
+      ++i;
+      bits &= bits - 1;
+    }
+    r = wordEnd;
+  }
+}
+
+}  // namespace seed
