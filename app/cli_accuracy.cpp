@@ -4,8 +4,8 @@
 #include <string>
 
 #include "app/cli_commands.h"
-#include "engine/studies/accuracy.h"
 #include "engine/base/progress_bar.h"
+#include "engine/studies/accuracy.h"
 
 namespace seed::cli {
 

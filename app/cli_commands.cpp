@@ -11,15 +11,15 @@
 
 #include <nlohmann/json.hpp>
 
-#include "engine/render/compositor.h"
-#include "engine/io/image.h"
 #include "engine/base/parallel.h"
 #include "engine/base/progress_bar.h"
+#include "engine/base/timing.h"
+#include "engine/io/image.h"
+#include "engine/render/compositor.h"
 #include "engine/render/reference_renderer.h"
 #include "engine/render/sample_cache.h"
 #include "engine/render/sampler.h"
 #include "engine/scene/session.h"
-#include "engine/base/timing.h"
 
 namespace seed::cli {
 namespace {
@@ -53,8 +53,8 @@ Result<SampleCache> buildCache(const Sampler& sampler, const ViewGeometry& view,
   return std::move(*cache);
 }
 
-Image reference(const Sampler& sampler, const ViewGeometry& view, const Session& s,
-                const MapSettings& maps, RenderMode mode) {
+Image reference(const Sampler& sampler, const ViewGeometry& view, const Session& s, const MapSettings& maps,
+                RenderMode mode) {
   Image image;
   runWithProgressBar("reference", [&](Progress* p) {
     image = renderReference(sampler, view, s.sampling, s.shading, maps, mode, s.threads, p);
@@ -206,9 +206,9 @@ int runCacheStats(const CommonOptions& o) {
   const double total = std::max<double>(1, double(st.samplesTotal));
   std::printf("image      %dx%d, step %g voxels, %lld rays hit the box\n", s.camera.width, s.camera.height,
               s.sampling.stepVoxels, static_cast<long long>(st.raysHit));
-  std::printf("samples    %lld total, %lld kept (%.1f%%), %lld skipped\n",
-              static_cast<long long>(st.samplesTotal), static_cast<long long>(st.samplesKept),
-              100.0 * double(st.samplesKept) / total, static_cast<long long>(st.samplesTotal - st.samplesKept));
+  std::printf("samples    %lld total, %lld kept (%.1f%%), %lld skipped\n", static_cast<long long>(st.samplesTotal),
+              static_cast<long long>(st.samplesKept), 100.0 * double(st.samplesKept) / total,
+              static_cast<long long>(st.samplesTotal - st.samplesKept));
   std::printf("runs       %lld\n", static_cast<long long>(st.runs));
   std::printf("kept/ray   min %d, mean %.1f, max %d\n", st.minKeptPerRay, st.meanKeptPerRay, st.maxKeptPerRay);
   std::printf("bytes      %llu encoded vs %llu raw (3 B/sample): ratio %.2f\n",
@@ -275,9 +275,8 @@ int runBench(const CommonOptions& o, int repeats) {
   const MapSettings maps{s.activeTf(), s.seeds, {}};
   Compositor(c, s.shading, maps).compositeAll(image, s.threads);
   Image ref;
-  const double referenceMs = medianMs(3, [&] {
-    ref = renderReference(sampler, view, s.sampling, s.shading, maps, RenderMode::Composite, s.threads);
-  });
+  const double referenceMs = medianMs(
+      3, [&] { ref = renderReference(sampler, view, s.sampling, s.shading, maps, RenderMode::Composite, s.threads); });
   const ImageDifference diff = compareImages(ref, image);
 
   const CacheStats st = c.stats();
@@ -306,8 +305,10 @@ int runBench(const CommonOptions& o, int repeats) {
             {"samples_total", st.samplesTotal},
             {"samples_kept", st.samplesKept},
             {"channels", st.channels},
-            {"cache_vs_reference", {{"rmse", diff.rmse}, {"max_abs", diff.maxAbs},
-                                    {"psnr_db", std::isfinite(diff.psnrDb) ? json(diff.psnrDb) : json("inf")}}}};
+            {"cache_vs_reference",
+             {{"rmse", diff.rmse},
+              {"max_abs", diff.maxAbs},
+              {"psnr_db", std::isfinite(diff.psnrDb) ? json(diff.psnrDb) : json("inf")}}}};
   if (o.json) {
     std::printf("%s\n", j.dump(2).c_str());
     return kExitOk;
@@ -316,13 +317,12 @@ int runBench(const CommonOptions& o, int repeats) {
               s.camera.height, s.sampling.stepVoxels, effectiveThreads(s), repeats);
   std::printf("sampler                 %9.2f ms\n", samplerMs);
   std::printf("cache build             %9.2f ms\n", buildMs);
-  for (const auto& [name, ms] : recompositeMs)
-    std::printf("%-24s%9.2f ms\n", ("recomposite " + name).c_str(), ms);
+  for (const auto& [name, ms] : recompositeMs) std::printf("%-24s%9.2f ms\n", ("recomposite " + name).c_str(), ms);
   std::printf("reference               %9.2f ms (speedup %.1fx for \"%s\")\n", referenceMs,
               activeMs > 0 ? referenceMs / activeMs : 0.0, s.activeTransferFunction.c_str());
   std::printf("cache            %llu B (raw3 %llu B, ratio %.2f), %lld of %lld samples kept\n",
-              static_cast<unsigned long long>(st.encodedBytes), static_cast<unsigned long long>(st.raw3Bytes),
-              st.ratio, static_cast<long long>(st.samplesKept), static_cast<long long>(st.samplesTotal));
+              static_cast<unsigned long long>(st.encodedBytes), static_cast<unsigned long long>(st.raw3Bytes), st.ratio,
+              static_cast<long long>(st.samplesKept), static_cast<long long>(st.samplesTotal));
   std::printf("cache vs ref     rmse %.4f, max |d| %.4f, psnr %.1f dB\n", diff.rmse, diff.maxAbs, diff.psnrDb);
   return kExitOk;
 }

@@ -45,8 +45,8 @@ int runBench(const CommonOptions& options, int repeats);
 // checked by runGrow, errors name the flag). Empty string = keep the session's value.
 struct GrowOptions {
   std::string seed, weights, material, eligibility, range, maxVoxels;
-  int64_t steps = 0;   // voxels per seedling to grow; 0 = until every seedling stops
-  int64_t every = 0;   // voxels between recorded steps; 0 = about 100 records
+  int64_t steps = 0;  // voxels per seedling to grow; 0 = until every seedling stops
+  int64_t every = 0;  // voxels between recorded steps; 0 = about 100 records
   std::string mask, video, frames, csv, truth;
   bool mip = false;
 };
@@ -58,10 +58,10 @@ int runBenchGrow(const CommonOptions& options, int frames, int jumps);
 
 // `tune`: a sweep of seedling settings over datasets with ground truth (engine/studies/tuning.h).
 struct TuneOptions {
-  std::string spec;          // SPEC.json
-  std::string shard;         // "i/N", empty = all configurations
-  int jobs = 0;              // 0 = all cores
-  std::string output;        // DIR
+  std::string spec;                // SPEC.json
+  std::string shard;               // "i/N", empty = all configurations
+  int jobs = 0;                    // 0 = all cores
+  std::string output;              // DIR
   std::vector<std::string> merge;  // shard result folders to merge instead of running
 };
 int runTune(const TuneOptions& options);

@@ -14,21 +14,21 @@
 #include <nlohmann/json.hpp>
 
 #include "app/cli_commands.h"
-#include "engine/render/compositor.h"
+#include "engine/base/parallel.h"
+#include "engine/base/progress_bar.h"
+#include "engine/base/timing.h"
 #include "engine/grow/growth.h"
 #include "engine/grow/growth_player.h"
-#include "engine/io/image.h"
 #include "engine/grow/metrics.h"
-#include "engine/base/parallel.h"
-#include "engine/io/phantom.h"
 #include "engine/grow/priority.h"
-#include "engine/base/progress_bar.h"
+#include "engine/io/image.h"
+#include "engine/io/phantom.h"
+#include "engine/io/video_writer.h"
+#include "engine/io/volume_io.h"
+#include "engine/render/compositor.h"
 #include "engine/render/sample_cache.h"
 #include "engine/render/sampler.h"
 #include "engine/scene/session.h"
-#include "engine/io/video_writer.h"
-#include "engine/base/timing.h"
-#include "engine/io/volume_io.h"
 
 namespace seed::cli {
 namespace {
@@ -50,8 +50,9 @@ Result<std::vector<double>> parseList(const std::string& flag, const std::string
   }
   if (out.size() < lo || out.size() > hi)
     return Error{flag, text,
-                 lo == hi ? "expected " + std::to_string(lo) + " comma-separated numbers"
-                          : "expected " + std::to_string(lo) + " to " + std::to_string(hi) + " comma-separated numbers"};
+                 lo == hi
+                     ? "expected " + std::to_string(lo) + " comma-separated numbers"
+                     : "expected " + std::to_string(lo) + " to " + std::to_string(hi) + " comma-separated numbers"};
   return out;
 }
 
@@ -115,7 +116,8 @@ Status applyGrowFlags(const GrowOptions& g, GrowthSettings& s) {
   if (!g.maxVoxels.empty()) {
     auto v = parseList("--max-voxels", g.maxVoxels, 1, 1);
     if (!v) return v.error();
-    if ((*v)[0] < 0 || (*v)[0] != std::floor((*v)[0])) return Error{"--max-voxels", g.maxVoxels, "must be an integer >= 0"};
+    if ((*v)[0] < 0 || (*v)[0] != std::floor((*v)[0]))
+      return Error{"--max-voxels", g.maxVoxels, "must be an integer >= 0"};
     s.maxVoxels = int64_t((*v)[0]);
   }
   return okStatus();
@@ -201,8 +203,9 @@ Result<std::vector<uint8_t>> readTruth(const std::string& path, const Volume& vo
   Result<Volume> t = readVolume(path);
   if (!t) return t.error();
   if (t->dims() != volume.dims())
-    return Error{path, "dims", "mask grid differs from the volume's (" + std::to_string(t->dims().x) + "x" +
-                                   std::to_string(t->dims().y) + "x" + std::to_string(t->dims().z) + ")"};
+    return Error{path, "dims",
+                 "mask grid differs from the volume's (" + std::to_string(t->dims().x) + "x" +
+                     std::to_string(t->dims().y) + "x" + std::to_string(t->dims().z) + ")"};
   std::vector<uint8_t> mask(size_t(t->geometry().voxelCount()));
   for (size_t i = 0; i < mask.size(); ++i) mask[i] = t->at(int64_t(i)) > 0.5 ? 1 : 0;
   return mask;
@@ -381,8 +384,9 @@ int runGrow(const CommonOptions& o, const GrowOptions& g) {
     std::printf("vs truth: dice %.4f, precision %.4f, recall %.4f (%lld truth voxels)\n", sc.dice, sc.precision,
                 sc.recall, static_cast<long long>(sc.truth));
   }
-  if (video) std::printf("video: %s, %lld frames, %s\n", g.video.c_str(), static_cast<long long>(video->frames()),
-                         video->codec().c_str());
+  if (video)
+    std::printf("video: %s, %lld frames, %s\n", g.video.c_str(), static_cast<long long>(video->frames()),
+                video->codec().c_str());
   return kExitOk;
 }
 

@@ -38,8 +38,7 @@ void addCommon(CLI::App* cmd, seed::cli::CommonOptions& o, const char* inputName
 
 int main(int argc, char** argv) {
   using namespace seed::cli;
-  CLI::App app{"Seedlings: ray-cast volume rendering with a run-length encoded sample cache.",
-               "seedlings-cli"};
+  CLI::App app{"Seedlings: ray-cast volume rendering with a run-length encoded sample cache.", "seedlings-cli"};
   app.footer(kFooter);
   app.require_subcommand(1);
 
@@ -59,17 +58,16 @@ int main(int argc, char** argv) {
 
   CommonOptions sessionOpts;
   std::string sessionOut;
-  CLI::App* sessionCmd = app.add_subcommand(
-      "session", "print the resolved session JSON (defaults filled in, --set applied)");
+  CLI::App* sessionCmd =
+      app.add_subcommand("session", "print the resolved session JSON (defaults filled in, --set applied)");
   addCommon(sessionCmd, sessionOpts, "SESSION", false);
   sessionCmd->add_option("-o,--output", sessionOut, "save to this .json instead of printing");
 
   int repeats = 5;
-  CLI::App* bench = app.add_subcommand(
-      "bench", "median times: cache build, re-composite after a TF change, reference render");
+  CLI::App* bench =
+      app.add_subcommand("bench", "median times: cache build, re-composite after a TF change, reference render");
   addCommon(bench, benchOpts, "SESSION", true);
-  bench->add_option("--repeats", repeats, "timed re-composites per transfer function")
-      ->check(CLI::Range(1, 1000));
+  bench->add_option("--repeats", repeats, "timed re-composites per transfer function")->check(CLI::Range(1, 1000));
 
   CommonOptions growOpts, benchGrowOpts;
   GrowOptions grow;
@@ -106,19 +104,16 @@ int main(int argc, char** argv) {
   tuneCmd->add_option("--shard", tune.shard, "run every N-th configuration, starting at i")->type_name("i/N");
   tuneCmd->add_option("--jobs", tune.jobs, "parallel configurations (0 = all cores)")->check(CLI::Range(0, 4096));
   tuneCmd->add_option("-o,--output", tune.output, "output folder")->required();
-  tuneCmd->add_option("--merge", tune.merge, "merge these shard output folders instead of running")
-      ->expected(1, -1);
+  tuneCmd->add_option("--merge", tune.merge, "merge these shard output folders instead of running")->expected(1, -1);
 
   CommonOptions accuracyOpts;
   AccuracyCliOptions accuracy;
-  CLI::App* accuracyCmd = app.add_subcommand(
-      "accuracy", "error against run time of every shortcut: table (md, csv) and plots into DIR");
+  CLI::App* accuracyCmd =
+      app.add_subcommand("accuracy", "error against run time of every shortcut: table (md, csv) and plots into DIR");
   addCommon(accuracyCmd, accuracyOpts, "SESSION", false);
   accuracyCmd->add_option("-o,--output", accuracy.output, "output folder")->required();
-  accuracyCmd->add_option("--size", accuracy.size, "image width and height for the study")
-      ->check(CLI::Range(8, 2048));
-  accuracyCmd->add_option("--repeats", accuracy.repeats, "timed runs per setting (medians)")
-      ->check(CLI::Range(1, 100));
+  accuracyCmd->add_option("--size", accuracy.size, "image width and height for the study")->check(CLI::Range(8, 2048));
+  accuracyCmd->add_option("--repeats", accuracy.repeats, "timed runs per setting (medians)")->check(CLI::Range(1, 100));
   accuracyCmd->add_option("--name", accuracy.name, "scene name in the report (default: SESSION)");
   accuracyCmd->add_flag("--apply", accuracy.apply,
                         "write the Pareto choices of step and early termination into SESSION (a .json; "

@@ -9,9 +9,9 @@
 #include <nlohmann/json.hpp>
 
 #include "app/cli_commands.h"
-#include "engine/studies/plot.h"
 #include "engine/base/progress_bar.h"
 #include "engine/scene/session.h"
+#include "engine/studies/plot.h"
 #include "engine/studies/tuning.h"
 
 namespace seed::cli {
@@ -118,7 +118,8 @@ int runTune(const TuneOptions& o) {
   session.dataset = report.dataset;
   if (session.dataset.source != "phantom") {
     std::filesystem::path p = session.dataset.source;
-    if (p.is_relative()) session.dataset.source = std::filesystem::absolute(spec.baseDir / p).lexically_normal().string();
+    if (p.is_relative())
+      session.dataset.source = std::filesystem::absolute(spec.baseDir / p).lexically_normal().string();
   }
   Seedling chosen = configs[size_t(best.config)];
   chosen.growth.seedVoxel = reportData->seedVoxel;

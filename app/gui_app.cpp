@@ -13,8 +13,8 @@
 namespace seed::gui {
 namespace {
 
-const char* kPanelNames[kPanelCount] = {"Session", "Transfer function", "Matte", "Priority", "Seedling playback",
-                                        "Cache statistics"};
+const char* kPanelNames[kPanelCount] = {"Session",  "Transfer function", "Matte",
+                                        "Priority", "Seedling playback", "Cache statistics"};
 
 double secondsNow() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
@@ -32,7 +32,8 @@ void splitter(const char* id, float height, float& width, float sign, float lo, 
   ImGui::SameLine(0, 0);
   ImGui::InvisibleButton(id, ImVec2(6, height));
   if (ImGui::IsItemActive()) width = std::clamp(width + sign * ImGui::GetIO().MouseDelta.x, lo, hi);
-  const ImU32 col = ImGui::IsItemHovered() || ImGui::IsItemActive() ? IM_COL32(120, 120, 160, 255) : IM_COL32(50, 50, 60, 255);
+  const ImU32 col =
+      ImGui::IsItemHovered() || ImGui::IsItemActive() ? IM_COL32(120, 120, 160, 255) : IM_COL32(50, 50, 60, 255);
   ImGui::GetWindowDrawList()->AddRectFilled(ImGui::GetItemRectMin(), ImGui::GetItemRectMax(), col);
   if (ImGui::IsItemHovered()) ImGui::SetMouseCursor(ImGuiMouseCursor_ResizeEW);
   ImGui::SameLine(0, 0);
@@ -148,7 +149,8 @@ Seedling GuiApp::prototypeSeedling() const {
   const glm::ivec3 dims = wb_->loaded().volume->dims();
   s.growth.seedVoxel = dims / 2;
   if (selectedSeed_ >= 0 && selectedSeed_ < int(edit_.seeds.size()))
-    s.growth.seedVoxel = glm::clamp(glm::ivec3(glm::round(edit_.seeds[selectedSeed_].positionVoxel)), glm::ivec3(0), dims - 1);
+    s.growth.seedVoxel =
+        glm::clamp(glm::ivec3(glm::round(edit_.seeds[selectedSeed_].positionVoxel)), glm::ivec3(0), dims - 1);
   s.matte.tint = ui::seedlingTint(int(edit_.seedlings.size()));
   s.matte.tintStrength = 0.6f;
   return s;
@@ -156,32 +158,45 @@ Seedling GuiApp::prototypeSeedling() const {
 
 Seedling* GuiApp::selectedSeedling() {
   return selectedSeedling_ >= 0 && selectedSeedling_ < int(edit_.seedlings.size()) ? &edit_.seedlings[selectedSeedling_]
-                                                                                    : nullptr;
+                                                                                   : nullptr;
 }
 
 bool GuiApp::setPriority(const std::string& f, float v) {
   Seedling* sl = selectedSeedling();
   if (!sl) return false;
   GrowthSettings& s = sl->growth;
-  if (f == "classification") s.weights.classification = v;
-  else if (f == "gradient") s.weights.gradient = v;
-  else if (f == "position") s.weights.position = v;
-  else if (f == "vesselness") s.weights.vesselness = v;
-  else if (f == "eligibility") s.eligibility = v;
-  else if (f == "lo") s.material.lo = v;
-  else if (f == "hi") s.material.hi = v;
-  else if (f == "softness") s.material.softness = v;
-  else if (f == "max-voxels") s.maxVoxels = int64_t(v);
-  else return false;
+  if (f == "classification")
+    s.weights.classification = v;
+  else if (f == "gradient")
+    s.weights.gradient = v;
+  else if (f == "position")
+    s.weights.position = v;
+  else if (f == "vesselness")
+    s.weights.vesselness = v;
+  else if (f == "eligibility")
+    s.eligibility = v;
+  else if (f == "lo")
+    s.material.lo = v;
+  else if (f == "hi")
+    s.material.hi = v;
+  else if (f == "softness")
+    s.material.softness = v;
+  else if (f == "max-voxels")
+    s.maxVoxels = int64_t(v);
+  else
+    return false;
   return true;
 }
 
 void GuiApp::seedlingAction(const ui::SeedlingListAction& a) {
   GrowRequest g;
   g.seedling = a.index;
-  if (a.kind == ui::SeedlingListAction::Add) g.command = GrowCommand::Add;
-  else if (a.kind == ui::SeedlingListAction::Remove) g.command = GrowCommand::Remove;
-  else return;
+  if (a.kind == ui::SeedlingListAction::Add)
+    g.command = GrowCommand::Add;
+  else if (a.kind == ui::SeedlingListAction::Remove)
+    g.command = GrowCommand::Remove;
+  else
+    return;
   // The request first: it carries the new matte list the rebuilt cache is checked against.
   postedVersion_ = wb_->post(request());
   wb_->grow(g);
@@ -191,7 +206,8 @@ GuiApp::~GuiApp() = default;
 
 RenderRequest GuiApp::request() const {
   RenderRequest r{edit_.camera, edit_.sampling, edit_.shading, MapSettings{edit_.activeTf(), {}, {}}};
-  if (matteKind_ == ui::MatteKind::SeedSphere) r.maps.seeds = edit_.seeds;
+  if (matteKind_ == ui::MatteKind::SeedSphere)
+    r.maps.seeds = edit_.seeds;
   else
     for (const Seedling& s : edit_.seedlings) r.maps.seedlings.push_back(s.matte);
   return r;
@@ -201,7 +217,7 @@ void GuiApp::plantSeed(glm::vec3 voxel) {
   Seed s;
   s.positionVoxel = voxel;
   s.radiusMm = std::min(s.radiusMm, 0.25f * float(glm::length(glm::vec3(wb_->loaded().volume->geometry().dims) *
-                                                               wb_->sampler().spacingMm())));
+                                                              wb_->sampler().spacingMm())));
   edit_.seeds.push_back(s);
   selectedSeed_ = int(edit_.seeds.size()) - 1;
   status_ = "seed planted (Seedling playback > add seedling grows from it)";
@@ -231,17 +247,25 @@ void GuiApp::drawPanel(Panel p) {
           status_ = s ? "saved " + sessionPanel_.savePath : s.error().file + ": " + s.error().reason;
           break;
         }
-        case ui::SessionAction::Open: open(sessionPanel_.openPath); break;
-        case ui::SessionAction::Rebuild: wb_->rebuild(); break;
-        case ui::SessionAction::CancelBuild: wb_->cancelBuild(); break;
-        case ui::SessionAction::None: break;
+        case ui::SessionAction::Open:
+          open(sessionPanel_.openPath);
+          break;
+        case ui::SessionAction::Rebuild:
+          wb_->rebuild();
+          break;
+        case ui::SessionAction::CancelBuild:
+          wb_->cancelBuild();
+          break;
+        case ui::SessionAction::None:
+          break;
       }
       break;
     }
     case kTfPanel: {
       if (ImGui::BeginCombo("active", edit_.activeTransferFunction.c_str())) {
         for (const auto& [name, tf] : edit_.transferFunctions)
-          if (ImGui::Selectable(name.c_str(), name == edit_.activeTransferFunction)) edit_.activeTransferFunction = name;
+          if (ImGui::Selectable(name.c_str(), name == edit_.activeTransferFunction))
+            edit_.activeTransferFunction = name;
         ImGui::EndCombo();
       }
       TransferFunction& tf = edit_.transferFunctions[edit_.activeTransferFunction];
@@ -254,14 +278,17 @@ void GuiApp::drawPanel(Panel p) {
     case kMattePanel: {
       SeedlingMatte none;
       Seedling* sl = selectedSeedling();
-      ui::editMattes(matteKind_, edit_.seeds, selectedSeed_, 0.5f * float(st.view ? st.view->boundingRadiusMm() * 2 : 100),
-                     sl ? sl->matte : none, st.maxDistanceMm > 0 ? st.maxDistanceMm : edit_.seedlingMaxDistanceMm);
-      if (matteKind_ == ui::MatteKind::Seedling) ImGui::TextDisabled(sl ? "(seedling %d)" : "(no seedling selected)", selectedSeedling_);
+      ui::editMattes(matteKind_, edit_.seeds, selectedSeed_,
+                     0.5f * float(st.view ? st.view->boundingRadiusMm() * 2 : 100), sl ? sl->matte : none,
+                     st.maxDistanceMm > 0 ? st.maxDistanceMm : edit_.seedlingMaxDistanceMm);
+      if (matteKind_ == ui::MatteKind::Seedling)
+        ImGui::TextDisabled(sl ? "(seedling %d)" : "(no seedling selected)", selectedSeedling_);
       break;
     }
     case kPriorityPanel:
       if (Seedling* sl = selectedSeedling()) {
-        ImGui::Text("seedling %d%s", selectedSeedling_, st.hasVesselness ? "" : "  (vesselness computed when weighted)");
+        ImGui::Text("seedling %d%s", selectedSeedling_,
+                    st.hasVesselness ? "" : "  (vesselness computed when weighted)");
         ui::editGrowthSettings("priority", sl->growth, lo, hi, true);
       } else {
         ImGui::TextDisabled("no seedling selected (Seedling playback > add seedling)");
@@ -283,20 +310,40 @@ void GuiApp::drawPanel(Panel p) {
       if (Seedling* sl = selectedSeedling()) g.settings = sl->growth;
       g.voxelsPerStep = playback_.voxelsPerFrame;
       switch (ui::editPlayback("playback", playback_, v)) {
-        case ui::PlaybackAction::Grow: g.command = GrowCommand::Grow; matteKind_ = ui::MatteKind::Seedling; break;
-        case ui::PlaybackAction::Pause: g.command = GrowCommand::Pause; break;
-        case ui::PlaybackAction::Step: g.command = GrowCommand::Step; matteKind_ = ui::MatteKind::Seedling; break;
-        case ui::PlaybackAction::Reset: g.command = GrowCommand::Reset; break;
-        case ui::PlaybackAction::Scrub: g.command = GrowCommand::Scrub; g.scrubStep = playback_.scrubStep; break;
-        case ui::PlaybackAction::RecordStart: g.command = GrowCommand::RecordStart; g.videoFile = playback_.videoFile; break;
-        case ui::PlaybackAction::RecordStop: g.command = GrowCommand::RecordStop; break;
-        case ui::PlaybackAction::None: break;
+        case ui::PlaybackAction::Grow:
+          g.command = GrowCommand::Grow;
+          matteKind_ = ui::MatteKind::Seedling;
+          break;
+        case ui::PlaybackAction::Pause:
+          g.command = GrowCommand::Pause;
+          break;
+        case ui::PlaybackAction::Step:
+          g.command = GrowCommand::Step;
+          matteKind_ = ui::MatteKind::Seedling;
+          break;
+        case ui::PlaybackAction::Reset:
+          g.command = GrowCommand::Reset;
+          break;
+        case ui::PlaybackAction::Scrub:
+          g.command = GrowCommand::Scrub;
+          g.scrubStep = playback_.scrubStep;
+          break;
+        case ui::PlaybackAction::RecordStart:
+          g.command = GrowCommand::RecordStart;
+          g.videoFile = playback_.videoFile;
+          break;
+        case ui::PlaybackAction::RecordStop:
+          g.command = GrowCommand::RecordStop;
+          break;
+        case ui::PlaybackAction::None:
+          break;
       }
       if (g.command != GrowCommand::None) wb_->grow(g);
       ImGui::Separator();
       std::vector<int64_t> voxels;
       for (const SeedlingStatus& s : st.seedlings) voxels.push_back(s.shownStep);
-      seedlingAction(ui::editSeedlingList("seedlings", edit_.seedlings, selectedSeedling_, voxels, prototypeSeedling()));
+      seedlingAction(
+          ui::editSeedlingList("seedlings", edit_.seedlings, selectedSeedling_, voxels, prototypeSeedling()));
       break;
     }
     case kStatsPanel: {
@@ -317,7 +364,8 @@ void GuiApp::drawPanel(Panel p) {
                   isoWorker_->busy() ? " (extracting)" : "");
       break;
     }
-    case kPanelCount: break;
+    case kPanelCount:
+      break;
   }
 }
 
@@ -350,7 +398,8 @@ void GuiApp::drawPicker(ImVec2 size) {
   in.seeds = &edit_.seeds;
   in.seedlingVoxels = &seedlingMarkers_;
   const ImVec2 avail = ImGui::GetContentRegionAvail();
-  const std::optional<SlicePick> pick = picker_.draw("picker", ImVec2(avail.x, avail.y - 4), in, mesh.get(), meshVersion);
+  const std::optional<SlicePick> pick =
+      picker_.draw("picker", ImVec2(avail.x, avail.y - 4), in, mesh.get(), meshVersion);
   if (pick) plantSeed(pick->voxel);
 }
 
@@ -372,14 +421,16 @@ void GuiApp::drawLive(ImVec2 size) {
   const float scale = s.x / float(std::max(1, live_.width()));
   const bool preview = wb_->latest().preview;
   if (!st.view || preview) {
-    ImGui::Text("%dx%d  preview: %s... %.0f%%", live_.width(), live_.height(), st.task.c_str(), 100.0 * st.buildFraction);
+    ImGui::Text("%dx%d  preview: %s... %.0f%%", live_.width(), live_.height(), st.task.c_str(),
+                100.0 * st.buildFraction);
     return;
   }
   auto screen = [&](glm::vec3 voxel) {
     const glm::vec3 q = st.view->project(voxel * spacing);
     return ImVec2(liveMin_.x + q.x * scale, liveMin_.y + q.y * scale);
   };
-  for (const Seed& seed : edit_.seeds) dl->AddCircle(screen(seed.positionVoxel), 7.0f, IM_COL32(60, 255, 120, 255), 16, 2.0f);
+  for (const Seed& seed : edit_.seeds)
+    dl->AddCircle(screen(seed.positionVoxel), 7.0f, IM_COL32(60, 255, 120, 255), 16, 2.0f);
   if (ImGui::IsItemHovered()) {
     const ImVec2 m = ImGui::GetIO().MousePos;
     const int x = int((m.x - liveMin_.x) / scale), y = int((m.y - liveMin_.y) / scale);
@@ -452,7 +503,8 @@ void GuiApp::draw() {
   const float rightW = anyRight ? layout_.rightWidth + 6 : 0;
   const float centerW = std::max(100.0f, ImGui::GetContentRegionAvail().x - rightW);
   const float pickerW = std::max(50.0f, (centerW - 6) * layout_.pickerFraction);
-  ImGui::BeginChild("picker", ImVec2(pickerW, h), true, ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse);
+  ImGui::BeginChild("picker", ImVec2(pickerW, h), true,
+                    ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse);
   drawPicker(ImVec2(pickerW, h));
   ImGui::EndChild();
   float pw = pickerW;
@@ -482,8 +534,7 @@ bool GuiApp::scriptIdle() const {
   const WorkerStatus st = wb_->status();
   // The worker publishes before it reports idle, so idle + the newest image uploaded = settled.
   return st.idle && !st.building && uploadedRequest_ >= postedVersion_ && uploadedVersion_ > 0 &&
-         wb_->latest().version == uploadedVersion_ && !isoWorker_->busy() &&
-         isoWorker_->mesh() != nullptr;
+         wb_->latest().version == uploadedVersion_ && !isoWorker_->busy() && isoWorker_->mesh() != nullptr;
 }
 
 void GuiApp::injectInput() {
@@ -591,11 +642,16 @@ void GuiApp::runScript() {
       const float v = float(num(2));
       Seedling* sl = selectedSeedling();
       if (!sl) return fail(where + ": no seedling selected");
-      if (arg(1) == "mn") sl->matte.mn = v;
-      else if (arg(1) == "mx") sl->matte.mx = v;
-      else if (arg(1) == "r") sl->matte.radiusMm = v;
-      else if (arg(1) == "tint-strength") sl->matte.tintStrength = v;
-      else return fail(where + ": unknown field " + arg(1));
+      if (arg(1) == "mn")
+        sl->matte.mn = v;
+      else if (arg(1) == "mx")
+        sl->matte.mx = v;
+      else if (arg(1) == "r")
+        sl->matte.radiusMm = v;
+      else if (arg(1) == "tint-strength")
+        sl->matte.tintStrength = v;
+      else
+        return fail(where + ": unknown field " + arg(1));
     } else if (cmd == "priority") {
       if (!setPriority(arg(1), float(num(2)))) return fail(where + ": no seedling selected or unknown field " + arg(1));
     } else if (cmd == "seedling-add") {
@@ -642,7 +698,8 @@ void GuiApp::runScript() {
       matteKind_ = ui::MatteKind::Seedling;
       Seedling* sl = selectedSeedling();
       if (!sl) return fail(where + ": no seedling selected");
-      wb_->grow(GrowRequest{GrowCommand::Grow, selectedSeedling_, sl->growth, w.size() > 1 ? int(num(1)) : playback_.voxelsPerFrame});
+      wb_->grow(GrowRequest{GrowCommand::Grow, selectedSeedling_, sl->growth,
+                            w.size() > 1 ? int(num(1)) : playback_.voxelsPerFrame});
     } else if (cmd == "grow-pause") {
       wb_->grow(GrowRequest{GrowCommand::Pause});
     } else if (cmd == "scrub") {
@@ -695,20 +752,23 @@ void GuiApp::runScript() {
       benchScrubFrames_ = int(num(1));
       const WorkerStatus st = wb_->status();
       benchScrubTotal_ = selectedSeedling_ >= 0 && selectedSeedling_ < int(st.seedlings.size())
-                             ? int(st.seedlings[selectedSeedling_].timelineSteps) : 0;
+                             ? int(st.seedlings[selectedSeedling_].timelineSteps)
+                             : 0;
       return;
     } else if (cmd == "bench-sweep") {
       benchSweepFrames_ = benchSweepLength_ = int(num(1));
       const WorkerStatus st = wb_->status();
       benchScrubTotal_ = selectedSeedling_ >= 0 && selectedSeedling_ < int(st.seedlings.size())
-                             ? int(st.seedlings[selectedSeedling_].timelineSteps) : 0;
+                             ? int(st.seedlings[selectedSeedling_].timelineSteps)
+                             : 0;
       return;
     } else if (cmd == "bench-print") {
       nlohmann::json j;
       j["image"] = {edit_.camera.width, edit_.camera.height};
       for (const BenchPhase& p : benchPhases_) {
         std::vector<double> intervals;
-        for (size_t i = 1; i < p.imageTimes.size(); ++i) intervals.push_back(1000.0 * (p.imageTimes[i] - p.imageTimes[i - 1]));
+        for (size_t i = 1; i < p.imageTimes.size(); ++i)
+          intervals.push_back(1000.0 * (p.imageTimes[i] - p.imageTimes[i - 1]));
         j[p.name] = {{"frames", p.frameMs.size()},
                      {"frame_ms_median", percentile(p.frameMs, 0.5)},
                      {"frame_ms_p95", percentile(p.frameMs, 0.95)},
@@ -719,7 +779,8 @@ void GuiApp::runScript() {
       }
       const WorkerStatus st = wb_->status();
       j["grown_voxels"] = selectedSeedling_ >= 0 && selectedSeedling_ < int(st.seedlings.size())
-                              ? st.seedlings[selectedSeedling_].timelineSteps : 0;
+                              ? st.seedlings[selectedSeedling_].timelineSteps
+                              : 0;
       std::printf("%s\n", j.dump(2).c_str());
       std::fflush(stdout);
     } else if (cmd == "quit") {

@@ -37,8 +37,7 @@ void Texture::upload(const Image& image) {
   // Same quantization as writePng: round(clamp(v) * 255).
   for (size_t i = 0; i < image.pixels.size(); ++i) {
     const glm::vec4& p = image.pixels[i];
-    for (int c = 0; c < 3; ++c)
-      staging_[4 * i + c] = uint8_t(std::lround(std::clamp(p[c], 0.0f, 1.0f) * 255.0f));
+    for (int c = 0; c < 3; ++c) staging_[4 * i + c] = uint8_t(std::lround(std::clamp(p[c], 0.0f, 1.0f) * 255.0f));
     staging_[4 * i + 3] = 255;
   }
   uploadRgba8(image.width, image.height, staging_.data());

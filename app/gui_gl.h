@@ -10,8 +10,8 @@
 #include <filesystem>
 #include <vector>
 
-#include "engine/io/image.h"
 #include "engine/base/result.h"
+#include "engine/io/image.h"
 
 namespace seed::gui {
 
@@ -21,7 +21,7 @@ class Texture {
   Texture() = default;
   ~Texture();
   Texture(const Texture&) = delete;
-  void upload(const Image& image);                 // linear rgb clamped to [0,1], alpha 1
+  void upload(const Image& image);  // linear rgb clamped to [0,1], alpha 1
   void uploadRgba8(int width, int height, const uint8_t* rgba);
   GLuint id() const { return id_; }
   int width() const { return width_; }

@@ -5,23 +5,44 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
 #include <GLFW/glfw3.h>
-#include <imgui.h>
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl3.h>
+#include <imgui.h>
+#include <CLI/CLI.hpp>
 
 #include "app/gui_app.h"
 
 namespace {
 
 std::vector<seed::gui::ScriptLine> benchScript() {
-  const char* lines[] = {
-      "wait-idle 120", "bench-phase drag", "bench-drag 90", "wait-idle", "bench-end",
-      "click-slice 0.5 0.5", "wait-frames 2", "seedling-add", "wait-frames 2", "matte seedling", "priority eligibility 0", "priority max-voxels 40000", "wait-idle",
-      "bench-phase grow", "bench-grow 60 100", "wait-idle", "bench-end",
-      "bench-phase scrub", "bench-scrub 90", "wait-idle", "bench-end",
-      "bench-phase scrub_sweep", "bench-sweep 90", "wait-idle", "bench-end", "bench-print", "quit"};
+  const char* lines[] = {"wait-idle 120",
+                         "bench-phase drag",
+                         "bench-drag 90",
+                         "wait-idle",
+                         "bench-end",
+                         "click-slice 0.5 0.5",
+                         "wait-frames 2",
+                         "seedling-add",
+                         "wait-frames 2",
+                         "matte seedling",
+                         "priority eligibility 0",
+                         "priority max-voxels 40000",
+                         "wait-idle",
+                         "bench-phase grow",
+                         "bench-grow 60 100",
+                         "wait-idle",
+                         "bench-end",
+                         "bench-phase scrub",
+                         "bench-scrub 90",
+                         "wait-idle",
+                         "bench-end",
+                         "bench-phase scrub_sweep",
+                         "bench-sweep 90",
+                         "wait-idle",
+                         "bench-end",
+                         "bench-print",
+                         "quit"};
   std::vector<seed::gui::ScriptLine> out;
   int n = 0;
   for (const char* l : lines) {
@@ -50,7 +71,9 @@ int main(int argc, char** argv) {
   int width = 1600, height = 1000;
   cli.add_option("input", input, "SESSION.json, a volume file, an alias or \"phantom\" (default)");
   cli.add_option("--script", script, "run scripted actions from FILE (tests)");
-  cli.add_option("--bench-ui", bench, "run a fixed TF drag, grow, scrub (jumps over the timeline) and scrub_sweep (a slider drag end -> 0 -> end) on SESSION, print frame and image-update times as JSON, exit");
+  cli.add_option("--bench-ui", bench,
+                 "run a fixed TF drag, grow, scrub (jumps over the timeline) and scrub_sweep (a slider drag end -> 0 "
+                 "-> end) on SESSION, print frame and image-update times as JSON, exit");
   cli.add_option("--set", sets, "session override /json/pointer=VALUE");
   cli.add_option("--window-width", width, "window width in pixels");
   cli.add_option("--window-height", height, "window height in pixels");

@@ -294,7 +294,8 @@ std::optional<SlicePick> PickerView::draw(const char* id, ImVec2 size, const Pic
   }
   if (pressed_ && ImGui::IsMouseReleased(ImGuiMouseButton_Left)) {
     pressed_ = false;
-    if (!dragged_) result = pickAt(ImVec2((io.MousePos.x - lastMin_.x) / size.x, (io.MousePos.y - lastMin_.y) / size.y), in);
+    if (!dragged_)
+      result = pickAt(ImVec2((io.MousePos.x - lastMin_.x) / size.x, (io.MousePos.y - lastMin_.y) / size.y), in);
   }
   // Markers: seeds (rings), seedling voxels (dots), the volume box.
   ImDrawList* dl = ImGui::GetWindowDrawList();
@@ -316,7 +317,8 @@ std::optional<SlicePick> PickerView::draw(const char* id, ImVec2 size, const Pic
   }
   const glm::vec3 spacing = in.sampler->spacingMm();
   if (in.seedlingVoxels)
-    for (const glm::ivec3& v : *in.seedlingVoxels) dl->AddCircleFilled(screen(glm::vec3(v) * spacing), 1.5f, IM_COL32(255, 170, 40, 200));
+    for (const glm::ivec3& v : *in.seedlingVoxels)
+      dl->AddCircleFilled(screen(glm::vec3(v) * spacing), 1.5f, IM_COL32(255, 170, 40, 200));
   if (in.seeds)
     for (const Seed& s : *in.seeds) {
       const ImVec2 c = screen(s.positionVoxel * spacing);

@@ -130,8 +130,8 @@ std::vector<glm::ivec3> Workbench::seedlingVoxels(int64_t maxCount) const {
   return out;
 }
 
-Workbench::Probe Workbench::probe(const ViewGeometry& view, const Sampling& sampling, const TransferFunction& tf,
-                                  int x, int y) const {
+Workbench::Probe Workbench::probe(const ViewGeometry& view, const Sampling& sampling, const TransferFunction& tf, int x,
+                                  int y) const {
   Probe p;
   if (x < 0 || y < 0 || x >= view.width() || y >= view.height()) return p;
   const Ray ray = view.ray(x, y);
@@ -330,7 +330,8 @@ void Workbench::growTo(const RenderRequest& r, int i, const GrowthSettings& sett
   Track& t = tracks_[i];
   const auto start = Clock::now();
   t.growth->advance(std::max<int64_t>(0, target - t.growth->size()));
-  const DirtyRays dirty = t.player.seek(*cache_, t.growth->timeline(), *t.growth, t.growth->size(), loaded_.session.threads);
+  const DirtyRays dirty =
+      t.player.seek(*cache_, t.growth->timeline(), *t.growth, t.growth->size(), loaded_.session.threads);
   compositeDirty(r, dirty, msSince(start));
   seek(r, i, t.growth->size());  // markers and status (no cache work: already there)
   if (t.growth->finished()) {
@@ -378,7 +379,8 @@ void Workbench::record(bool start, const std::string& file) {
   video_.reset();
   std::lock_guard lk(m_);
   status_.recording = false;
-  status_.recordStatus = st ? "wrote " + std::to_string(frames) + " frames to " + videoFile_ : "record: " + describe(st.error());
+  status_.recordStatus =
+      st ? "wrote " + std::to_string(frames) + " frames to " + videoFile_ : "record: " + describe(st.error());
 }
 
 void Workbench::run() {
@@ -413,8 +415,10 @@ void Workbench::run() {
         if (g.seedling >= 0 && g.seedling < int(tracks_.size())) {
           std::lock_guard lk(m_);
           tracks_.erase(tracks_.begin() + g.seedling);
-          if (growSettings_.seedling == g.seedling) growing_ = false;
-          else if (growSettings_.seedling > g.seedling) --growSettings_.seedling;
+          if (growSettings_.seedling == g.seedling)
+            growing_ = false;
+          else if (growSettings_.seedling > g.seedling)
+            --growSettings_.seedling;
           rebuild = true;
         }
       } else {
@@ -435,9 +439,9 @@ void Workbench::run() {
       doneVersion_ = version;
       continue;
     }
-    const bool compatible =
-        cache_->view().pose() == r.camera && cache_->compatibleWith(r.sampling, r.shading, r.maps.transfer) &&
-        int(r.maps.seedlings.size()) <= cache_->channels().seedlings;
+    const bool compatible = cache_->view().pose() == r.camera &&
+                            cache_->compatibleWith(r.sampling, r.shading, r.maps.transfer) &&
+                            int(r.maps.seedlings.size()) <= cache_->channels().seedlings;
     {
       std::lock_guard lk(m_);
       status_.cacheMatchesRequest = compatible;
@@ -525,8 +529,10 @@ void Workbench::run() {
       const Status st = video_->write(work_);
       std::lock_guard lk(m_);
       status_.framesRecorded = video_->frames();
-      if (!st) status_.recordStatus = "record: " + describe(st.error());
-      else status_.recordStatus = "recording " + videoFile_ + ": " + std::to_string(video_->frames()) + " frames";
+      if (!st)
+        status_.recordStatus = "record: " + describe(st.error());
+      else
+        status_.recordStatus = "recording " + videoFile_ + ": " + std::to_string(video_->frames()) + " frames";
     }
   }
 }

@@ -16,16 +16,16 @@
 #include <thread>
 #include <vector>
 
-#include "engine/render/compositor.h"
+#include "engine/base/progress.h"
 #include "engine/grow/growth.h"
 #include "engine/grow/growth_player.h"
-#include "engine/io/image.h"
 #include "engine/grow/priority.h"
-#include "engine/base/progress.h"
+#include "engine/io/image.h"
+#include "engine/io/video_writer.h"
+#include "engine/render/compositor.h"
 #include "engine/render/sample_cache.h"
 #include "engine/render/sampler.h"
 #include "engine/scene/session.h"
-#include "engine/io/video_writer.h"
 
 namespace seed::gui {
 
@@ -45,11 +45,11 @@ enum class GrowCommand { None, Grow, Pause, Step, Reset, Scrub, Add, Remove, Rec
 
 struct GrowRequest {
   GrowCommand command = GrowCommand::None;
-  int seedling = 0;           // index into the session's seedlings (not for Add / Record*)
-  GrowthSettings settings;    // Grow, Step: the seedling's current settings
-  int voxelsPerStep = 200;    // Grow: voxels per image; Step: one batch of this many
-  int64_t scrubStep = 0;      // Scrub: voxels to show; Step: grow until this many (0: one batch)
-  std::string videoFile;      // RecordStart
+  int seedling = 0;         // index into the session's seedlings (not for Add / Record*)
+  GrowthSettings settings;  // Grow, Step: the seedling's current settings
+  int voxelsPerStep = 200;  // Grow: voxels per image; Step: one batch of this many
+  int64_t scrubStep = 0;    // Scrub: voxels to show; Step: grow until this many (0: one batch)
+  std::string videoFile;    // RecordStart
 };
 
 struct SeedlingStatus {
@@ -58,8 +58,8 @@ struct SeedlingStatus {
 };
 
 struct WorkerStatus {
-  bool building = false;             // a long task with a progress fraction runs
-  std::string task;                  // what it is ("building the sample cache", ...)
+  bool building = false;  // a long task with a progress fraction runs
+  std::string task;       // what it is ("building the sample cache", ...)
   double buildFraction = 0;
   bool idle = true;                  // nothing pending, not growing
   bool cacheMatchesRequest = false;  // the last request needs no rebuild
@@ -125,7 +125,7 @@ class Workbench {
   struct Track {
     std::optional<Growth> growth;
     GrowthPlayer player{0};
-    bool withVesselness = false;  // growth_ borrows vesselness_
+    bool withVesselness = false;    // growth_ borrows vesselness_
     std::vector<glm::ivec3> shown;  // voxels of the shown steps (markers), guarded by m_
   };
   void run();

@@ -8,7 +8,7 @@ pkgs=(cmake ninja-build g++ pkg-config
       libgtest-dev libgmock-dev libbenchmark-dev
       libglfw3-dev libimgui-dev libgl-dev xvfb xauth xdotool ffmpeg
       mricron-data libvolpack1-dev libgdcm-tools
-      clang clang-14 libclang-rt-14-dev)  # fuzzing (scripts/fuzz.sh)
+      clang clang-14 libclang-rt-14-dev clang-format)  # fuzzing (scripts/fuzz.sh), format check
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -17,3 +17,7 @@ target_compile_definitions(app_tests PRIVATE
 add_dependencies(app_tests seedlings-cli)
 gtest_discover_tests(app_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 add_subdirectory(ui)
+
+# House style: every C++ file is as .clang-format writes it (scripts/format.sh applies it).
+add_test(NAME format_check COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/format.sh --check)
+set_tests_properties(format_check PROPERTIES LABELS unit SKIP_RETURN_CODE 77)

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 // Seedling playback: grow, pause, step, scrub over recorded steps, speed, reset, record video,
-// (the per-seedling list is ui/seedling_list_panel.h). The panel edits controls and reports what was asked; the app acts on it.
+// (the per-seedling list is ui/seedling_list_panel.h). The panel edits controls and reports what was asked; the app
+// acts on it.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -11,22 +12,22 @@
 namespace seed::ui {
 
 struct PlaybackControls {
-  int voxelsPerFrame = 200;       // growth speed, >= 1
-  int64_t scrubStep = 0;          // the step to show, [0, timeline steps]
-  int playDirection = 0;          // replaying the recorded timeline: +1 forward, -1 back, 0 stopped
+  int voxelsPerFrame = 200;  // growth speed, >= 1
+  int64_t scrubStep = 0;     // the step to show, [0, timeline steps]
+  int playDirection = 0;     // replaying the recorded timeline: +1 forward, -1 back, 0 stopped
   std::string videoFile = "growth.mp4";
   bool operator==(const PlaybackControls&) const = default;
 };
 
 // What the app reports back to the panel.
 struct PlaybackView {
-  int64_t timelineSteps = 0;      // recorded voxels
-  int64_t shownStep = 0;          // voxels applied to the image
+  int64_t timelineSteps = 0;  // recorded voxels
+  int64_t shownStep = 0;      // voxels applied to the image
   bool growing = false;
   bool recording = false;
-  bool canGrow = false;           // a seed exists and the cache has a distance channel
-  std::string status;             // e.g. "queue empty"
-  std::string recordStatus;       // e.g. "recording growth.mp4: 40 frames"
+  bool canGrow = false;      // a seed exists and the cache has a distance channel
+  std::string status;        // e.g. "queue empty"
+  std::string recordStatus;  // e.g. "recording growth.mp4: 40 frames"
 };
 
 enum class PlaybackAction { None, Grow, Pause, Step, Scrub, Reset, RecordStart, RecordStop };

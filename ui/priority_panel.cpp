@@ -19,7 +19,8 @@ bool editGrowthSettings(const char* id, GrowthSettings& g, float lo, float hi, b
     w.classification = 1;  // the engine needs a positive sum
     changed = true;
   }
-  if (w.position > 0) changed |= ImGui::SliderFloat("position falloff (mm)", &g.positionFalloffMm, 1.0f, 200.0f, "%.0f");
+  if (w.position > 0)
+    changed |= ImGui::SliderFloat("position falloff (mm)", &g.positionFalloffMm, 1.0f, 200.0f, "%.0f");
   ImGui::Separator();
   ImGui::Text("target material");
   float range[2] = {g.material.lo, g.material.hi};

@@ -8,7 +8,6 @@ namespace seed::ui {
 
 // Values of the material range are in [valueLo, valueHi]. The vesselness weight is shown only
 // if `hasVesselness`. True if `settings` changed.
-bool editGrowthSettings(const char* id, GrowthSettings& settings, float valueLo, float valueHi,
-                        bool hasVesselness);
+bool editGrowthSettings(const char* id, GrowthSettings& settings, float valueLo, float valueHi, bool hasVesselness);
 
 }  // namespace seed::ui

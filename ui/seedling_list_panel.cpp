@@ -9,7 +9,7 @@
 namespace seed::ui {
 
 glm::vec3 seedlingTint(int index) {
-  static const glm::vec3 kPalette[] = {{1.0f, 0.85f, 0.3f}, {0.3f, 0.8f, 1.0f}, {0.5f, 1.0f, 0.4f},
+  static const glm::vec3 kPalette[] = {{1.0f, 0.85f, 0.3f}, {0.3f, 0.8f, 1.0f},  {0.5f, 1.0f, 0.4f},
                                        {1.0f, 0.45f, 0.9f}, {1.0f, 0.55f, 0.2f}, {0.7f, 0.6f, 1.0f}};
   const int n = int(sizeof kPalette / sizeof kPalette[0]);
   return kPalette[((index % n) + n) % n];

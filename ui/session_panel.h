@@ -13,16 +13,16 @@ struct SessionPanelState {
 };
 
 struct SessionPanelView {
-  bool rebuildNeeded = false;   // settings changed map-independent data
+  bool rebuildNeeded = false;  // settings changed map-independent data
   bool building = false;
-  float buildFraction = 0;      // 0..1 while building
-  std::string status;           // last error or message
+  float buildFraction = 0;  // 0..1 while building
+  std::string status;       // last error or message
 };
 
 enum class SessionAction { None, Open, Save, Rebuild, CancelBuild };
 
 // Edits paths and the camera in place (cameraChanged set when it changed).
-SessionAction editSession(const char* id, SessionPanelState& state, CameraPose& camera,
-                          bool& cameraChanged, const SessionPanelView& view);
+SessionAction editSession(const char* id, SessionPanelState& state, CameraPose& camera, bool& cameraChanged,
+                          const SessionPanelView& view);
 
 }  // namespace seed::ui

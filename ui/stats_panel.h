@@ -6,11 +6,11 @@
 namespace seed::ui {
 
 struct StageTimings {
-  double castMs = 0;            // last cache build
-  double distanceMs = 0;        // last applyDistances
-  double compositeMs = 0;       // last composite (all rays or dirty rays)
-  int64_t raysTouched = 0;      // rays re-composited by the last change
-  double frameMs = 0;           // GUI frame time
+  double castMs = 0;                         // last cache build
+  double distanceMs = 0;                     // last applyDistances
+  double compositeMs = 0;                    // last composite (all rays or dirty rays)
+  int64_t raysTouched = 0;                   // rays re-composited by the last change
+  double frameMs = 0;                        // GUI frame time
   double frameMedianMs = 0, frameP95Ms = 0;  // over the recent frames
 };
 

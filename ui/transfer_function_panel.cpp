@@ -21,9 +21,7 @@ float unitToOpacity(const TfEditorState& s, float u) {
   if (u <= 0.0f) return 0.0f;
   return std::pow(10.0f, std::log10(kMinLogOpacity) * (1.0f - u));
 }
-ImU32 colorU32(glm::vec3 c, float alpha = 1.0f) {
-  return ImGui::ColorConvertFloat4ToU32(ImVec4(c.r, c.g, c.b, alpha));
-}
+ImU32 colorU32(glm::vec3 c, float alpha = 1.0f) { return ImGui::ColorConvertFloat4ToU32(ImVec4(c.r, c.g, c.b, alpha)); }
 int nearestPoint(const TransferFunction& tf, const TfEditorState& s, ImVec2 mouse) {
   int best = -1;
   float bestD = kPickRadiusPx * kPickRadiusPx;
@@ -47,8 +45,7 @@ void clampBetweenNeighbours(TransferFunction& tf, int i, float lo, float hi) {
 ImVec2 tfCanvasPos(const TfEditorState& s, float value, float opacity) {
   const float w = s.canvasMax.x - s.canvasMin.x, h = s.canvasMax.y - s.canvasMin.y;
   const float range = s.valueHi > s.valueLo ? s.valueHi - s.valueLo : 1.0f;
-  return ImVec2(s.canvasMin.x + (value - s.valueLo) / range * w,
-                s.canvasMax.y - opacityToUnit(s, opacity) * h);
+  return ImVec2(s.canvasMin.x + (value - s.valueLo) / range * w, s.canvasMax.y - opacityToUnit(s, opacity) * h);
 }
 
 void tfCanvasValue(const TfEditorState& s, ImVec2 pos, float& value, float& opacity) {
@@ -59,8 +56,8 @@ void tfCanvasValue(const TfEditorState& s, ImVec2 pos, float& value, float& opac
   opacity = unitToOpacity(s, (s.canvasMax.y - pos.y) / h);
 }
 
-bool editTransferFunction(const char* id, TransferFunction& tf, const Histogram& hist,
-                          TfEditorState& s, float canvasHeight) {
+bool editTransferFunction(const char* id, TransferFunction& tf, const Histogram& hist, TfEditorState& s,
+                          float canvasHeight) {
   bool changed = false;
   ImGui::PushID(id);
   s.valueLo = float(hist.minValue);
@@ -186,7 +183,8 @@ bool editTransferFunction(const char* id, TransferFunction& tf, const Histogram&
       ImGui::PushID(i);
       ImGui::SetNextItemWidth(80);
       if (ImGui::DragFloat("##v", &tf.color[i].value, (s.valueHi - s.valueLo) / 500.0f, s.valueLo, s.valueHi, "%.4g")) {
-        std::stable_sort(tf.color.begin(), tf.color.end(), [](const ColorPoint& a, const ColorPoint& b) { return a.value < b.value; });
+        std::stable_sort(tf.color.begin(), tf.color.end(),
+                         [](const ColorPoint& a, const ColorPoint& b) { return a.value < b.value; });
         changed = true;
       }
       ImGui::SameLine();
@@ -204,7 +202,8 @@ bool editTransferFunction(const char* id, TransferFunction& tf, const Histogram&
       const float v = 0.5f * (s.valueLo + s.valueHi);
       ColorPoint c{v, evalColor(tf, v)};
       tf.color.insert(std::upper_bound(tf.color.begin(), tf.color.end(), v,
-                                       [](float x, const ColorPoint& q) { return x < q.value; }), c);
+                                       [](float x, const ColorPoint& q) { return x < q.value; }),
+                      c);
       changed = true;
     }
     ImGui::TreePop();

@@ -5,18 +5,18 @@
 // the a-priori transparent range. Edits the engine's TransferFunction in place.
 #include <imgui.h>
 
+#include "engine/io/volume.h"
 #include "engine/render/render_settings.h"
 #include "engine/render/transfer_function.h"
-#include "engine/io/volume.h"
 
 namespace seed::ui {
 
 // Editor state that is not part of the TF. The canvas rectangle and value range are written by
 // each draw so hit tests (and tests) can map values to pixels.
 struct TfEditorState {
-  bool logOpacity = false;    // opacity axis log10 over [kMinLogOpacity, 1]: fine control near 0
+  bool logOpacity = false;  // opacity axis log10 over [kMinLogOpacity, 1]: fine control near 0
   bool logHistogram = true;
-  int selected = -1;          // index into tf.opacity
+  int selected = -1;  // index into tf.opacity
   int dragging = -1;
   ImVec2 canvasMin{0, 0}, canvasMax{0, 0};
   float valueLo = 0, valueHi = 1;
@@ -29,8 +29,8 @@ void tfCanvasValue(const TfEditorState& state, ImVec2 pos, float& value, float& 
 
 // Draws the editor (canvas height `canvasHeight` px) for values in the histogram's range.
 // Returns true if `tf` changed this frame.
-bool editTransferFunction(const char* id, TransferFunction& tf, const Histogram& hist,
-                          TfEditorState& state, float canvasHeight = 150.0f);
+bool editTransferFunction(const char* id, TransferFunction& tf, const Histogram& hist, TfEditorState& state,
+                          float canvasHeight = 150.0f);
 
 // Preset combo; on choice replaces `tf` by the preset spanning [lo, hi]. True if replaced.
 bool chooseTfPreset(const char* id, TransferFunction& tf, float lo, float hi);

@@ -20,14 +20,15 @@ template <typename A, typename B>
 }
 }  // namespace seed::detail
 
-#define SEED_CHECK(cond) \
-  do { if (!(cond)) ::seed::detail::checkFailed(__FILE__, __LINE__, #cond); } while (0)
-#define SEED_CHECK_OP(a, op, b)                                                          \
-  do {                                                                                   \
-    const auto& seedA_ = (a);                                                            \
-    const auto& seedB_ = (b);                                                            \
-    if (!(seedA_ op seedB_))                                                             \
-      ::seed::detail::checkFailed(__FILE__, __LINE__, #a " " #op " " #b, seedA_, seedB_); \
+#define SEED_CHECK(cond)                                                 \
+  do {                                                                   \
+    if (!(cond)) ::seed::detail::checkFailed(__FILE__, __LINE__, #cond); \
+  } while (0)
+#define SEED_CHECK_OP(a, op, b)                                                                                  \
+  do {                                                                                                           \
+    const auto& seedA_ = (a);                                                                                    \
+    const auto& seedB_ = (b);                                                                                    \
+    if (!(seedA_ op seedB_)) ::seed::detail::checkFailed(__FILE__, __LINE__, #a " " #op " " #b, seedA_, seedB_); \
   } while (0)
 #define SEED_CHECK_EQ(a, b) SEED_CHECK_OP(a, ==, b)
 #define SEED_CHECK_LT(a, b) SEED_CHECK_OP(a, <, b)

@@ -10,8 +10,7 @@ namespace seed {
 
 int defaultThreadCount() { return std::max(1u, std::thread::hardware_concurrency()); }
 
-void parallelFor(int64_t count, int threads, int64_t grain,
-                 const std::function<void(int64_t, int64_t)>& body) {
+void parallelFor(int64_t count, int threads, int64_t grain, const std::function<void(int64_t, int64_t)>& body) {
   if (count <= 0) return;
   grain = std::max<int64_t>(1, grain);
   if (threads <= 0) threads = defaultThreadCount();

@@ -12,7 +12,9 @@ struct Progress {
 };
 
 // Null-safe helpers for engine code.
-inline void reportProgress(Progress* p, double f) { if (p) p->fraction.store(f, std::memory_order_relaxed); }
+inline void reportProgress(Progress* p, double f) {
+  if (p) p->fraction.store(f, std::memory_order_relaxed);
+}
 inline bool cancelled(const Progress* p) { return p && p->cancel.load(std::memory_order_relaxed); }
 
 }  // namespace seed

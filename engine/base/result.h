@@ -27,14 +27,26 @@ class [[nodiscard]] Result {
   Result(Error error) : v_(std::move(error)) {}
   bool ok() const { return v_.index() == 0; }
   explicit operator bool() const { return ok(); }
-  T& value() & { SEED_CHECK(ok()); return std::get<0>(v_); }
-  const T& value() const& { SEED_CHECK(ok()); return std::get<0>(v_); }
-  T&& value() && { SEED_CHECK(ok()); return std::get<0>(std::move(v_)); }
+  T& value() & {
+    SEED_CHECK(ok());
+    return std::get<0>(v_);
+  }
+  const T& value() const& {
+    SEED_CHECK(ok());
+    return std::get<0>(v_);
+  }
+  T&& value() && {
+    SEED_CHECK(ok());
+    return std::get<0>(std::move(v_));
+  }
   T* operator->() { return &value(); }
   const T* operator->() const { return &value(); }
   T& operator*() & { return value(); }
   const T& operator*() const& { return value(); }
-  const Error& error() const { SEED_CHECK(!ok()); return std::get<1>(v_); }
+  const Error& error() const {
+    SEED_CHECK(!ok());
+    return std::get<1>(v_);
+  }
 
  private:
   std::variant<T, Error> v_;

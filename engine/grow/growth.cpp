@@ -18,9 +18,9 @@ Status validate(const Sampler& sampler, const PriorityField* vesselness, const G
   const glm::ivec3 p = s.seedVoxel;
   if (p.x < 0 || p.y < 0 || p.z < 0 || p.x >= d.x || p.y >= d.y || p.z >= d.z)
     return Error{file, "seedVoxel",
-                 "seed (" + std::to_string(p.x) + ", " + std::to_string(p.y) + ", " +
-                     std::to_string(p.z) + ") is outside the volume " + std::to_string(d.x) +
-                     "x" + std::to_string(d.y) + "x" + std::to_string(d.z)};
+                 "seed (" + std::to_string(p.x) + ", " + std::to_string(p.y) + ", " + std::to_string(p.z) +
+                     ") is outside the volume " + std::to_string(d.x) + "x" + std::to_string(d.y) + "x" +
+                     std::to_string(d.z)};
   const PriorityWeights& w = s.weights;
   for (float x : {w.classification, w.gradient, w.position, w.vesselness})
     if (!std::isfinite(x) || x < 0) return Error{file, "weights", "weights must be finite and >= 0"};
@@ -47,23 +47,25 @@ struct Lower {
 
 const char* growthStopName(GrowthStop s) {
   switch (s) {
-    case GrowthStop::None: return "growing";
-    case GrowthStop::Exhausted: return "exhausted";
-    case GrowthStop::Budget: return "budget";
-    case GrowthStop::BelowFloor: return "below-floor";
+    case GrowthStop::None:
+      return "growing";
+    case GrowthStop::Exhausted:
+      return "exhausted";
+    case GrowthStop::Budget:
+      return "budget";
+    case GrowthStop::BelowFloor:
+      return "below-floor";
   }
   return "?";
 }
 
-Result<Growth> Growth::create(const Sampler& sampler, const PriorityField* vesselness,
-                              const GrowthSettings& settings) {
+Result<Growth> Growth::create(const Sampler& sampler, const PriorityField* vesselness, const GrowthSettings& settings) {
   Status ok = validate(sampler, vesselness, settings);
   if (!ok) return ok.error();
   return Growth(sampler, vesselness, settings);
 }
 
-Growth::Growth(const Sampler& sampler, const PriorityField* vesselness,
-               const GrowthSettings& settings)
+Growth::Growth(const Sampler& sampler, const PriorityField* vesselness, const GrowthSettings& settings)
     : sampler_(&sampler),
       vesselness_(vesselness),
       settings_(settings),
@@ -176,15 +178,14 @@ Status Growth::setSettings(const GrowthSettings& settings) {
   Status ok = validate(*sampler_, vesselness_, settings);
   if (!ok) return ok;
   settings_ = settings;
-  priority_ = PriorityFunction(*sampler_, vesselness_, settings.weights, settings.material,
-                               settings.seedVoxel, settings.positionFalloffMm);
+  priority_ = PriorityFunction(*sampler_, vesselness_, settings.weights, settings.material, settings.seedVoxel,
+                               settings.positionFalloffMm);
   rebuildQueue();
   return okStatus();
 }
 
 size_t Growth::bytes() const {
-  return state_.capacity() + heap_.capacity() * sizeof(Entry) +
-         timeline_.capacity() * sizeof(GrownVoxel);
+  return state_.capacity() + heap_.capacity() * sizeof(Entry) + timeline_.capacity() * sizeof(GrownVoxel);
 }
 
 }  // namespace seed

@@ -8,23 +8,23 @@
 
 #include <glm/glm.hpp>
 
-#include "engine/render/matte.h"
-#include "engine/grow/priority.h"
 #include "engine/base/result.h"
+#include "engine/grow/priority.h"
+#include "engine/render/matte.h"
 #include "engine/render/sampler.h"
 
 namespace seed {
 
 struct GrowthSettings {
-  glm::ivec3 seedVoxel{0};         // inside the volume, else Growth::create returns an Error
-  PriorityWeights weights;         // >= 0, finite, sum > 0
-  TargetMaterial material;               // for the classification term
-  float positionFalloffMm = 50.0f; // position term max(0, 1 - d / falloff); > 0 if weighted
-  float eligibility = 0.5f;        // a voxel is queued only if its priority >= this (paper)
-  bool useValueRange = false;      // ... and, if set, its value lies in [rangeLo, rangeHi]
+  glm::ivec3 seedVoxel{0};          // inside the volume, else Growth::create returns an Error
+  PriorityWeights weights;          // >= 0, finite, sum > 0
+  TargetMaterial material;          // for the classification term
+  float positionFalloffMm = 50.0f;  // position term max(0, 1 - d / falloff); > 0 if weighted
+  float eligibility = 0.5f;         // a voxel is queued only if its priority >= this (paper)
+  bool useValueRange = false;       // ... and, if set, its value lies in [rangeLo, rangeHi]
   float rangeLo = 0, rangeHi = 0;
-  int64_t maxVoxels = 0;           // timeline length budget; 0 = no limit
-  float priorityFloor = 0.0f;      // stop when the best queued priority is below this
+  int64_t maxVoxels = 0;       // timeline length budget; 0 = no limit
+  float priorityFloor = 0.0f;  // stop when the best queued priority is below this
   bool operator==(const GrowthSettings&) const = default;
 };
 
@@ -59,8 +59,7 @@ class Growth {
  public:
   // Errors: seed outside the volume, bad weights/falloff, volume over 2^32 voxels, vesselness
   // weighted but missing or on another grid.
-  static Result<Growth> create(const Sampler& sampler, const PriorityField* vesselness,
-                               const GrowthSettings& settings);
+  static Result<Growth> create(const Sampler& sampler, const PriorityField* vesselness, const GrowthSettings& settings);
   Growth(Growth&&) = default;
   Growth& operator=(Growth&&) = default;
   Growth(const Growth&) = delete;

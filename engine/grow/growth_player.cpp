@@ -9,8 +9,7 @@ namespace {
 void mergeDirty(DirtyRays& into, const DirtyRays& more) {
   std::vector<uint32_t> merged;
   merged.reserve(into.rays.size() + more.rays.size());
-  std::set_union(into.rays.begin(), into.rays.end(), more.rays.begin(), more.rays.end(),
-                 std::back_inserter(merged));
+  std::set_union(into.rays.begin(), into.rays.end(), more.rays.begin(), more.rays.end(), std::back_inserter(merged));
   into.rays.swap(merged);
   into.samplesVisited += more.samplesVisited;
   into.samplesChanged += more.samplesChanged;
@@ -18,8 +17,8 @@ void mergeDirty(DirtyRays& into, const DirtyRays& more) {
 
 }  // namespace
 
-DirtyRays GrowthPlayer::seek(SampleCache& cache, const std::vector<GrownVoxel>& timeline,
-                             const Growth& growth, int64_t step, int threads) {
+DirtyRays GrowthPlayer::seek(SampleCache& cache, const std::vector<GrownVoxel>& timeline, const Growth& growth,
+                             int64_t step, int threads) {
   step = std::clamp<int64_t>(step, 0, int64_t(timeline.size()));
   DirtyRays dirty;
   if (step < step_) {
@@ -55,8 +54,7 @@ DirtyRays GrowthPlayer::seek(SampleCache& cache, const std::vector<GrownVoxel>& 
     for (int64_t s = step_; s < next; ++s) up.voxels.push_back(growth.voxelOf(timeline[s].index));
     mergeDirty(dirty, cache.applyDistances(up, threads));
     step_ = next;
-    if (every_ > 0 && step_ % every_ == 0 &&
-        (checkpoints_.empty() || checkpoints_.back().step < step_))
+    if (every_ > 0 && step_ % every_ == 0 && (checkpoints_.empty() || checkpoints_.back().step < step_))
       checkpoints_.push_back({step_, cache.distanceChannel(channel_)});
   }
   return dirty;

@@ -22,8 +22,8 @@ class GrowthPlayer {
   // Returns the rays whose samples changed. Cost: forward O(samples near the new voxels), or a
   // restore when a checkpoint lies on the way; backward O(kept samples) for the restore + the
   // replay of at most checkpointEvery voxels.
-  DirtyRays seek(SampleCache& cache, const std::vector<GrownVoxel>& timeline, const Growth& growth,
-                 int64_t step, int threads = 0);
+  DirtyRays seek(SampleCache& cache, const std::vector<GrownVoxel>& timeline, const Growth& growth, int64_t step,
+                 int threads = 0);
   int64_t step() const { return step_; }
   // Forgets checkpoints past `step` (after Growth::truncate); the channel is left as it is.
   void invalidateAfter(int64_t step);

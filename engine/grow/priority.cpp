@@ -11,10 +11,9 @@
 namespace seed {
 
 PriorityFunction::PriorityFunction(const Sampler& sampler, const PriorityField* vesselness,
-                                   const PriorityWeights& weights, const TargetMaterial& material,
-                                   glm::ivec3 seedVoxel, float positionFalloffMm)
-    : sampler_(&sampler), vessel_(vesselness), material_(material), seed_(seedVoxel),
-      spacing_(sampler.spacingMm()) {
+                                   const PriorityWeights& weights, const TargetMaterial& material, glm::ivec3 seedVoxel,
+                                   float positionFalloffMm)
+    : sampler_(&sampler), vessel_(vesselness), material_(material), seed_(seedVoxel), spacing_(sampler.spacingMm()) {
   const float sum = weights.sum();
   SEED_CHECK(sum > 0);
   wClass_ = weights.classification / sum;
@@ -68,8 +67,7 @@ Kernels makeKernels(double sigma) {
 }
 
 // Eigenvalues of a symmetric 3x3 matrix (trigonometric method), sorted by |lambda| ascending.
-void sortedEigen(double a11, double a22, double a33, double a12, double a13, double a23,
-                 double out[3]) {
+void sortedEigen(double a11, double a22, double a33, double a12, double a13, double a23, double out[3]) {
   const double p1 = a12 * a12 + a13 * a13 + a23 * a23;
   const double q = (a11 + a22 + a33) / 3.0;
   const double b11 = a11 - q, b22 = a22 - q, b33 = a33 - q;
@@ -81,8 +79,7 @@ void sortedEigen(double a11, double a22, double a33, double a12, double a13, dou
     const double p = std::sqrt(p2 / 6.0), ip = 1.0 / p;
     const double c11 = b11 * ip, c22 = b22 * ip, c33 = b33 * ip;
     const double c12 = a12 * ip, c13 = a13 * ip, c23 = a23 * ip;
-    const double det = c11 * (c22 * c33 - c23 * c23) - c12 * (c12 * c33 - c23 * c13) +
-                       c13 * (c12 * c23 - c22 * c13);
+    const double det = c11 * (c22 * c33 - c23 * c23) - c12 * (c12 * c33 - c23 * c13) + c13 * (c12 * c23 - c22 * c13);
     const double r = std::clamp(det * 0.5, -1.0, 1.0);
     const double phi = std::acos(r) / 3.0;
     e[0] = q + 2.0 * p * std::cos(phi);
@@ -98,15 +95,14 @@ void sortedEigen(double a11, double a22, double a33, double a12, double a13, dou
 }
 
 struct Scale {
-  Kernels k[3];     // per axis (sigma in voxels along that axis)
+  Kernels k[3];  // per axis (sigma in voxels along that axis)
   glm::dvec3 invSpacing;
   double normalization;  // sigmaMm^2
 };
 
 }  // namespace
 
-PriorityField computeVesselness(const Sampler& sampler, const VesselnessParams& params,
-                                Progress* progress) {
+PriorityField computeVesselness(const Sampler& sampler, const VesselnessParams& params, Progress* progress) {
   const glm::ivec3 d = sampler.volume().dims();
   const int nx = d.x, ny = d.y, nz = d.z;
   const int64_t slice = int64_t(nx) * ny;
@@ -130,8 +126,8 @@ PriorityField computeVesselness(const Sampler& sampler, const VesselnessParams& 
     sc.normalization = sigmaMm * sigmaMm;
     scales.push_back(std::move(sc));
   }
-  const double c = std::max(1e-20, double(params.cFraction) *
-                                       (double(sampler.maxValue()) - double(sampler.minValue())));
+  const double c =
+      std::max(1e-20, double(params.cFraction) * (double(sampler.maxValue()) - double(sampler.minValue())));
   const double inv2a2 = 1.0 / (2.0 * params.alpha * params.alpha);
   const double inv2b2 = 1.0 / (2.0 * params.beta * params.beta);
   const double inv2c2 = 1.0 / (2.0 * c * c);
@@ -226,8 +222,7 @@ PriorityField computeVesselness(const Sampler& sampler, const VesselnessParams& 
             const double ra2 = (l[1] * l[1]) / (l[2] * l[2]);
             const double rb2 = (l[0] * l[0]) / std::abs(l[1] * l[2]);
             const double s2 = l[0] * l[0] + l[1] * l[1] + l[2] * l[2];
-            const double v = (1.0 - std::exp(-ra2 * inv2a2)) * std::exp(-rb2 * inv2b2) *
-                             (1.0 - std::exp(-s2 * inv2c2));
+            const double v = (1.0 - std::exp(-ra2 * inv2a2)) * std::exp(-rb2 * inv2b2) * (1.0 - std::exp(-s2 * inv2c2));
             best[row + i] = std::max(best[row + i], float(v));
           }
         }

@@ -58,9 +58,9 @@ struct PriorityField {
 // plus a float copy of the volume plus 9 slices per thread.
 struct VesselnessParams {
   std::vector<float> sigmasVoxels{1.0f, 2.0f, 3.0f};
-  float alpha = 0.5f;       // plate vs line (Ra)
-  float beta = 0.5f;        // blob vs line (Rb)
-  float cFraction = 0.1f;   // structureness scale
+  float alpha = 0.5f;      // plate vs line (Ra)
+  float beta = 0.5f;       // blob vs line (Rb)
+  float cFraction = 0.1f;  // structureness scale
   int threads = 0;
   bool operator==(const VesselnessParams&) const = default;
 };
@@ -72,9 +72,8 @@ PriorityField computeVesselness(const Sampler& sampler, const VesselnessParams& 
 class PriorityFunction {
  public:
   // vesselness may be null only if weights.vesselness == 0 (SEED_CHECKed); weights sum > 0.
-  PriorityFunction(const Sampler& sampler, const PriorityField* vesselness,
-                   const PriorityWeights& weights, const TargetMaterial& material, glm::ivec3 seedVoxel,
-                   float positionFalloffMm);
+  PriorityFunction(const Sampler& sampler, const PriorityField* vesselness, const PriorityWeights& weights,
+                   const TargetMaterial& material, glm::ivec3 seedVoxel, float positionFalloffMm);
   // value is sampler.voxelValue(voxel); index the voxel's linear index.
   float operator()(int64_t index, glm::ivec3 voxel, float value) const noexcept {
     float p = 0;

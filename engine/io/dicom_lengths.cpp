@@ -39,7 +39,7 @@ uint32_t u32(const uint8_t* p, bool big) {
 // VRs with a 2-byte reserved field and a 4-byte length in explicit encodings.
 bool longVr(char a, char b) {
   static constexpr std::array<const char*, 13> kLong = {"OB", "OD", "OF", "OL", "OV", "OW", "SQ",
-                                                         "SV", "UC", "UN", "UR", "UT", "UV"};
+                                                        "SV", "UC", "UN", "UR", "UT", "UV"};
   for (const char* v : kLong)
     if (v[0] == a && v[1] == b) return true;
   return false;
@@ -115,8 +115,7 @@ Walk walk(Reader& r, uint64_t pos, bool explicitVr, bool bigEndian, std::string&
     }
     if (length > r.size - pos - header) {
       why = "element " + tagText(group, element) + " at byte " + std::to_string(pos) + " claims " +
-            std::to_string(length) + " bytes, the file holds " + std::to_string(r.size - pos - header) +
-            " after it";
+            std::to_string(length) + " bytes, the file holds " + std::to_string(r.size - pos - header) + " after it";
       return Walk::Bad;
     }
     if (meta && element == 0x0000 && length == 4) {  // group length: GDCM reads that far

@@ -35,24 +35,23 @@ std::string fileName(const std::filesystem::path& file) { return file.string(); 
 
 // Writes all of `bytes` to `file`, reporting short writes and failed flushes (a full disk or a
 // file size limit shows up only there).
-Status writeAll(const std::vector<uchar>& bytes, const std::filesystem::path& file,
-                const std::string& shownName) {
+Status writeAll(const std::vector<uchar>& bytes, const std::filesystem::path& file, const std::string& shownName) {
   std::FILE* f = std::fopen(file.c_str(), "wb");
   if (!f) return Error{shownName, "", "cannot create " + file.filename().string()};
   const size_t written = bytes.empty() ? 0 : std::fwrite(bytes.data(), 1, bytes.size(), f);
   const bool flushed = std::fflush(f) == 0;
   const bool closed = std::fclose(f) == 0;
   if (written != bytes.size() || !flushed || !closed)
-    return Error{shownName, "", "short write (" + std::to_string(written) + " of " +
-                                    std::to_string(bytes.size()) + " bytes)"};
+    return Error{shownName, "",
+                 "short write (" + std::to_string(written) + " of " + std::to_string(bytes.size()) + " bytes)"};
   return okStatus();
 }
 
 std::filesystem::path temporaryNameFor(const std::filesystem::path& file) {
   static std::atomic<uint64_t> counter{0};
   // Same folder (rename stays atomic) and a .png extension (keeps the encoder choice obvious).
-  std::string stem = "." + file.stem().string() + ".tmp" + std::to_string(::getpid()) + "-" +
-                     std::to_string(counter.fetch_add(1));
+  std::string stem =
+      "." + file.stem().string() + ".tmp" + std::to_string(::getpid()) + "-" + std::to_string(counter.fetch_add(1));
   return file.parent_path() / (stem + ".png");
 }
 
@@ -100,10 +99,8 @@ Status writePng(const Image& image, const std::filesystem::path& file, bool with
   SEED_CHECK_EQ(image.pixels.size(), size_t(image.width) * size_t(image.height));
   if (image.width <= 0 || image.height <= 0) return Error{shown, "", "image is empty"};
   std::error_code ec;
-  const std::filesystem::path folder =
-      file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path();
-  if (!std::filesystem::is_directory(folder, ec))
-    return Error{shown, "", "folder does not exist: " + folder.string()};
+  const std::filesystem::path folder = file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path();
+  if (!std::filesystem::is_directory(folder, ec)) return Error{shown, "", "folder does not exist: " + folder.string()};
 
   std::vector<uchar> encoded;
   try {
@@ -168,8 +165,7 @@ Result<Image> readPng(const std::filesystem::path& file) {
       float c[4] = {0, 0, 0, 1};
       for (int ch = 0; ch < channels; ++ch) {
         const size_t at = size_t(x) * channels + ch;
-        c[ch] = scale * (depth == CV_8U ? float(mat.ptr<uchar>(y)[at])
-                                        : float(mat.ptr<uint16_t>(y)[at]));
+        c[ch] = scale * (depth == CV_8U ? float(mat.ptr<uchar>(y)[at]) : float(mat.ptr<uint16_t>(y)[at]));
       }
       glm::vec4& p = image.at(x, y);
       if (channels == 1) {

@@ -20,11 +20,11 @@ struct Image {
 };
 
 struct ImageDifference {
-  double rmse = 0;       // over rgb channels, in [0,1] units
-  double maxAbs = 0;     // largest |delta| over rgb
-  double psnrDb = 0;     // 20 log10(1 / rmse); +inf when identical
+  double rmse = 0;          // over rgb channels, in [0,1] units
+  double maxAbs = 0;        // largest |delta| over rgb
+  double psnrDb = 0;        // 20 log10(1 / rmse); +inf when identical
   double fractionOver = 0;  // fraction of pixels whose max rgb |delta| exceeds `threshold`
-  bool finite = true;    // false if either image holds NaN/Inf
+  bool finite = true;       // false if either image holds NaN/Inf
 };
 // SEED_CHECKs equal sizes.
 ImageDifference compareImages(const Image& a, const Image& b, double threshold = 2.0 / 255.0);

@@ -34,7 +34,9 @@ constexpr bool kAddressSanitizer = false;
 struct Writer {
   std::string out;
   template <typename T>
-  void pod(const T& v) { out.append(reinterpret_cast<const char*>(&v), sizeof v); }
+  void pod(const T& v) {
+    out.append(reinterpret_cast<const char*>(&v), sizeof v);
+  }
   void text(const std::string& s) {
     pod(uint64_t(s.size()));
     out += s;
@@ -87,7 +89,7 @@ uint64_t currentAddressSpace() {
 }
 
 [[noreturn]] void runChild(int fd, const std::function<Result<Volume>()>& read, uint64_t addressSpaceBytes,
-                          unsigned timeoutSeconds) {
+                           unsigned timeoutSeconds) {
   // Die plainly: no inherited crash handlers (a fuzzer's, a GUI's) in the child.
   for (int sig : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGALRM}) std::signal(sig, SIG_DFL);
   if (timeoutSeconds > 0) {
@@ -100,8 +102,9 @@ uint64_t currentAddressSpace() {
   if (!kAddressSanitizer && addressSpaceBytes > 0) {
     const uint64_t now = currentAddressSpace();
     rlimit limit{};
-    limit.rlim_cur = limit.rlim_max =
-        addressSpaceBytes > std::numeric_limits<uint64_t>::max() - now ? RLIM_INFINITY : rlim_t(now + addressSpaceBytes);
+    limit.rlim_cur = limit.rlim_max = addressSpaceBytes > std::numeric_limits<uint64_t>::max() - now
+                                          ? RLIM_INFINITY
+                                          : rlim_t(now + addressSpaceBytes);
     ::setrlimit(RLIMIT_AS, &limit);
   }
   Writer w;
@@ -145,7 +148,8 @@ Result<Volume> readInChildProcess(const std::string& name, const std::function<R
   static std::mutex oneAtATime;
   const std::lock_guard<std::mutex> lock(oneAtATime);
   int fds[2];
-  if (::pipe(fds) != 0) return Error{name, "", std::string("cannot create a pipe for the reader: ") + std::strerror(errno)};
+  if (::pipe(fds) != 0)
+    return Error{name, "", std::string("cannot create a pipe for the reader: ") + std::strerror(errno)};
   std::fflush(nullptr);
   const pid_t pid = ::fork();
   if (pid < 0) {
@@ -171,13 +175,15 @@ Result<Volume> readInChildProcess(const std::string& name, const std::function<R
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
   if (WIFSIGNALED(status))
-    return Error{name, "", std::string("the reader crashed on this input (signal ") + std::to_string(WTERMSIG(status)) +
-                               ", " + ::strsignal(WTERMSIG(status)) + "); nothing was loaded"};
+    return Error{name, "",
+                 std::string("the reader crashed on this input (signal ") + std::to_string(WTERMSIG(status)) + ", " +
+                     ::strsignal(WTERMSIG(status)) + "); nothing was loaded"};
   Reader r{message};
   const uint8_t kind = r.pod<uint8_t>();
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || !r.ok)
-    return Error{name, "", "the reader process failed (exit " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
-                               "); nothing was loaded"};
+    return Error{name, "",
+                 "the reader process failed (exit " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
+                     "); nothing was loaded"};
   if (kind == 0) {
     Error e;
     e.file = r.text();

@@ -49,9 +49,7 @@ class Rng {
   explicit Rng(uint64_t seed) : engine_(seed) {}
   double uniform() { return double(engine_() >> 11) * 0x1.0p-53; }  // [0, 1), 53 bits
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
-  int uniformInt(int lo, int hiInclusive) {
-    return lo + int(uniform() * double(hiInclusive - lo + 1));
-  }
+  int uniformInt(int lo, int hiInclusive) { return lo + int(uniform() * double(hiInclusive - lo + 1)); }
   // Marsaglia's polar method: two independent standard normals.
   void normalPair(double& a, double& b) {
     double u, v, s;
@@ -87,7 +85,7 @@ class Rng {
 glm::dvec3 normalized(const glm::dvec3& v) { return v / std::sqrt(glm::dot(v, v)); }
 
 struct Segment {
-  glm::dvec3 a, b;      // centreline end points, voxel coordinates
+  glm::dvec3 a, b;          // centreline end points, voxel coordinates
   double radiusA, radiusB;  // tube radius at a and b, voxels (linear in between)
 };
 
@@ -115,14 +113,12 @@ class TreeGrower {
     // The root trunk enters through the k = 0 face near the middle and heads up along +k.
     const glm::dvec3 start(0.5 * (n_ - 1) + rng_.uniform(-0.08, 0.08) * n_,
                            0.5 * (n_ - 1) + rng_.uniform(-0.08, 0.08) * n_, 0.0);
-    const glm::dvec3 dir = normalized(glm::dvec3(rng_.uniform(-0.15, 0.15),
-                                                 rng_.uniform(-0.15, 0.15), 1.0));
+    const glm::dvec3 dir = normalized(glm::dvec3(rng_.uniform(-0.15, 0.15), rng_.uniform(-0.15, 0.15), 1.0));
     const double rootRadius = std::clamp(n_ / 32.0, 2.0, 4.0);
     growBranch(start, dir, 0, rootRadius);
     // A voxel on the (straight, see growBranch) start of the trunk, a few radii in.
     const glm::dvec3 root = start + dir * std::max(rootRadius + 3.0, 0.1 * n_);
-    tree_.rootVoxel = glm::ivec3(std::floor(root.x + 0.5), std::floor(root.y + 0.5),
-                                 std::floor(root.z + 0.5));
+    tree_.rootVoxel = glm::ivec3(std::floor(root.x + 0.5), std::floor(root.y + 0.5), std::floor(root.z + 0.5));
     return std::move(tree_);
   }
 
@@ -162,8 +158,7 @@ class TreeGrower {
         break;
       }
       const double t0 = double(s) / steps, t1 = double(s + 1) / steps;
-      tree_.segments.push_back(
-          {p, next, radius + (endRadius - radius) * t0, radius + (endRadius - radius) * t1});
+      tree_.segments.push_back({p, next, radius + (endRadius - radius) * t0, radius + (endRadius - radius) * t1});
       p = next;
     }
     branch.segmentCount = int(tree_.segments.size()) - branch.firstSegment;
@@ -191,8 +186,7 @@ Aneurysm placeAneurysm(const VesselTree& tree, int n, int levels, Rng& rng) {
   const int wantLevel = levels / 2;
   std::vector<int> candidates;
   for (int b = 0; b < int(tree.branches.size()); ++b)
-    if (tree.branches[b].level == wantLevel && tree.branches[b].segmentCount >= 3)
-      candidates.push_back(b);
+    if (tree.branches[b].level == wantLevel && tree.branches[b].segmentCount >= 3) candidates.push_back(b);
   if (candidates.empty())
     for (int b = 0; b < int(tree.branches.size()); ++b) candidates.push_back(b);
   const double lo = a.radius + 1.0, hi = n - 2.0 - a.radius;
@@ -203,8 +197,8 @@ Aneurysm placeAneurysm(const VesselTree& tree, int n, int levels, Rng& rng) {
     const glm::dvec3 axis = normalized(s.b - s.a);
     const glm::dvec3 side = rng.perpendicular(axis);
     a.center = s.a + side * (s.radiusA + 0.6 * a.radius);
-    if (a.center.x >= lo && a.center.y >= lo && a.center.z >= lo && a.center.x <= hi &&
-        a.center.y <= hi && a.center.z <= hi)
+    if (a.center.x >= lo && a.center.y >= lo && a.center.z >= lo && a.center.x <= hi && a.center.y <= hi &&
+        a.center.z <= hi)
       return a;
   }
   a.center = glm::clamp(a.center, glm::dvec3(lo), glm::dvec3(std::max(lo, hi)));  // tiny grids
@@ -216,8 +210,7 @@ Aneurysm placeAneurysm(const VesselTree& tree, int n, int levels, Rng& rng) {
 void rasterizeSegment(const Segment& s, int n, std::vector<float>& depth) {
   const double reach = std::max(s.radiusA, s.radiusB) + 1.0;
   const glm::ivec3 lo = glm::max(glm::ivec3(glm::floor(glm::min(s.a, s.b) - reach)), glm::ivec3(0));
-  const glm::ivec3 hi =
-      glm::min(glm::ivec3(glm::ceil(glm::max(s.a, s.b) + reach)), glm::ivec3(n - 1));
+  const glm::ivec3 hi = glm::min(glm::ivec3(glm::ceil(glm::max(s.a, s.b) + reach)), glm::ivec3(n - 1));
   const glm::dvec3 ab = s.b - s.a;
   const double abLen2 = glm::dot(ab, ab);
   for (int k = lo.z; k <= hi.z; ++k)
@@ -239,8 +232,8 @@ void rasterizeSphere(const Aneurysm& a, int n, std::vector<float>& depth) {
 
 // Per k slice: 1 if the slice lies in a dropout slab. Slabs are 2 slices thick, cross at least
 // one vessel, and keep clear of the root voxel, the aneurysm and each other.
-std::vector<uint8_t> chooseDropouts(int n, int count, const std::vector<int64_t>& maskPerSlice,
-                                    int rootK, const Aneurysm& a, Rng& rng) {
+std::vector<uint8_t> chooseDropouts(int n, int count, const std::vector<int64_t>& maskPerSlice, int rootK,
+                                    const Aneurysm& a, Rng& rng) {
   std::vector<uint8_t> dropped(n, 0);
   const int lo = std::max(rootK + 3, n / 5), hi = n - 3;
   int placed = 0;
@@ -299,9 +292,7 @@ VolumeGeometry analyticGeometry(glm::ivec3 dims, glm::dvec3 spacingMm) {
 }
 
 // Box centre in mm, the box spanning voxel centres [0, (dims-1) * spacing].
-glm::dvec3 boxCenterMm(glm::ivec3 dims, glm::dvec3 spacingMm) {
-  return glm::dvec3(dims - 1) * spacingMm * 0.5;
-}
+glm::dvec3 boxCenterMm(glm::ivec3 dims, glm::dvec3 spacingMm) { return glm::dvec3(dims - 1) * spacingMm * 0.5; }
 
 }  // namespace
 
@@ -358,10 +349,9 @@ VesselPhantom makeVesselPhantom(const VesselPhantomParams& params) {
   }
   VolumeGeometry g;
   g.dims = glm::ivec3(n);
-  return VesselPhantom{Volume(g, ScalarType::U16, std::move(bytes),
-                              "vessel-phantom-seed" + std::to_string(params.seed)),
-                       std::move(mask), glm::vec3(aneurysm.center), float(aneurysm.radius),
-                       glm::vec3(tree.rootVoxel)};
+  return VesselPhantom{
+      Volume(g, ScalarType::U16, std::move(bytes), "vessel-phantom-seed" + std::to_string(params.seed)),
+      std::move(mask), glm::vec3(aneurysm.center), float(aneurysm.radius), glm::vec3(tree.rootVoxel)};
 }
 
 Volume makeSlabVolume(glm::ivec3 dims, glm::dvec3 spacingMm, float halfThicknessMm) {

@@ -12,20 +12,20 @@
 namespace seed {
 
 struct VesselPhantomParams {
-  int size = 128;             // cubic grid edge, voxels (>= 16)
-  uint64_t seed = 1;          // RNG seed; same seed -> same bytes on every platform
-  float noiseSigma = 0.04f;   // Rician noise sigma as a fraction of vessel signal
-  int dropouts = 2;           // in-plane signal dropouts (each 2 slices thick)
-  int branchLevels = 4;       // depth of the branching tree
+  int size = 128;            // cubic grid edge, voxels (>= 16)
+  uint64_t seed = 1;         // RNG seed; same seed -> same bytes on every platform
+  float noiseSigma = 0.04f;  // Rician noise sigma as a fraction of vessel signal
+  int dropouts = 2;          // in-plane signal dropouts (each 2 slices thick)
+  int branchLevels = 4;      // depth of the branching tree
   bool operator==(const VesselPhantomParams&) const = default;
 };
 
 struct VesselPhantom {
-  Volume volume;               // uint16, vessel signal ~1000, background ~ noise floor
-  std::vector<uint8_t> mask;   // 1 inside a vessel or the aneurysm, same grid as volume
+  Volume volume;              // uint16, vessel signal ~1000, background ~ noise floor
+  std::vector<uint8_t> mask;  // 1 inside a vessel or the aneurysm, same grid as volume
   glm::vec3 aneurysmCenterVoxel{0.0f};
   float aneurysmRadiusVoxels = 0;
-  glm::vec3 rootVoxel{0.0f};   // a voxel well inside the root vessel: a good default seed
+  glm::vec3 rootVoxel{0.0f};  // a voxel well inside the root vessel: a good default seed
 };
 VesselPhantom makeVesselPhantom(const VesselPhantomParams& params = {});
 

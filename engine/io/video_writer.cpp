@@ -47,11 +47,14 @@ Result<VideoWriter> VideoWriter::open(const std::filesystem::path& file, int wid
   try {
     // The FFmpeg backend logs each fourcc it rejects; the fallback is reported through codec().
     const auto level = cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
-    struct Candidate { const char* fourcc; const char* codec; };
+    struct Candidate {
+      const char* fourcc;
+      const char* codec;
+    };
     for (Candidate c : {Candidate{"avc1", "h264"}, Candidate{"mp4v", "mpeg4"}}) {
       m.writer.open(m.tmp.string(), cv::CAP_FFMPEG,
-                    cv::VideoWriter::fourcc(c.fourcc[0], c.fourcc[1], c.fourcc[2], c.fourcc[3]),
-                    framesPerSecond, size, true);
+                    cv::VideoWriter::fourcc(c.fourcc[0], c.fourcc[1], c.fourcc[2], c.fourcc[3]), framesPerSecond, size,
+                    true);
       if (m.writer.isOpened()) {
         v.codec_ = c.codec;
         break;
@@ -73,9 +76,9 @@ Result<VideoWriter> VideoWriter::open(const std::filesystem::path& file, int wid
 Status VideoWriter::write(const Image& frame) {
   Impl& m = *impl_;
   if (frame.width != m.width || frame.height != m.height)
-    return Error{m.file.string(), "frame", "size " + std::to_string(frame.width) + "x" +
-                                               std::to_string(frame.height) + " differs from " +
-                                               std::to_string(m.width) + "x" + std::to_string(m.height)};
+    return Error{m.file.string(), "frame",
+                 "size " + std::to_string(frame.width) + "x" + std::to_string(frame.height) + " differs from " +
+                     std::to_string(m.width) + "x" + std::to_string(m.height)};
   auto byte = [](float x) { return uint8_t(std::lround(std::clamp(x, 0.0f, 1.0f) * 255.0f)); };
   for (int y = 0; y < m.height; ++y) {
     uint8_t* row = m.bgr.ptr<uint8_t>(y);

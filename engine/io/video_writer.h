@@ -9,8 +9,8 @@
 #include <memory>
 #include <string>
 
-#include "engine/io/image.h"
 #include "engine/base/result.h"
+#include "engine/io/image.h"
 
 namespace seed {
 
@@ -24,8 +24,8 @@ class VideoWriter {
   VideoWriter& operator=(VideoWriter&&) noexcept;
   ~VideoWriter();  // without finish(): the temporary file is removed
 
-  Status write(const Image& frame);  // Error on a size mismatch
-  Status finish();                   // closes the stream and renames it to the target
+  Status write(const Image& frame);                    // Error on a size mismatch
+  Status finish();                                     // closes the stream and renames it to the target
   const std::string& codec() const { return codec_; }  // "h264" or "mpeg4"
   int64_t frames() const { return frames_; }
 

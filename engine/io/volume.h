@@ -12,14 +12,14 @@
 namespace seed {
 
 enum class ScalarType : uint8_t { U8, I16, U16, F32 };
-const char* scalarTypeName(ScalarType t);   // "uint8", "int16", "uint16", "float32"
+const char* scalarTypeName(ScalarType t);  // "uint8", "int16", "uint16", "float32"
 size_t scalarTypeBytes(ScalarType t);
 
 struct VolumeGeometry {
-  glm::ivec3 dims{0};                 // voxels along i, j, k; each >= 1
-  glm::dvec3 spacingMm{1.0};          // each > 0
-  glm::dvec3 originMm{0.0};           // world position of voxel (0,0,0)
-  glm::dmat3 direction{1.0};          // columns: world directions of the i, j, k axes
+  glm::ivec3 dims{0};         // voxels along i, j, k; each >= 1
+  glm::dvec3 spacingMm{1.0};  // each > 0
+  glm::dvec3 originMm{0.0};   // world position of voxel (0,0,0)
+  glm::dmat3 direction{1.0};  // columns: world directions of the i, j, k axes
   bool operator==(const VolumeGeometry&) const = default;
   // Saturates at INT64_MAX (three dims near 2^21 and up overflow int64; found by fuzzing);
   // 0 when a dim is < 1, as a reader may ask before it validated them.
@@ -52,9 +52,7 @@ class Volume {
   const std::string& name() const { return name_; }
   const std::vector<uint8_t>& bytes() const { return bytes_; }
 
-  int64_t index(int i, int j, int k) const {
-    return (int64_t(k) * geometry_.dims.y + j) * geometry_.dims.x + i;
-  }
+  int64_t index(int i, int j, int k) const { return (int64_t(k) * geometry_.dims.y + j) * geometry_.dims.x + i; }
   // Native value converted to double; NaN/Inf float voxels come back as they are.
   double at(int64_t index) const;
   double at(int i, int j, int k) const { return at(index(i, j, k)); }

@@ -34,11 +34,8 @@ constexpr size_t kDenShorts = 29;
 constexpr size_t kDenHeaderBytes = kDenShorts * 2 + 4;
 constexpr size_t kDenMapLenIndex = 25;  // map_len[0..2] after version and 8 triples
 
-
 uint16_t swap16(uint16_t v) { return uint16_t((v >> 8) | (v << 8)); }
-uint32_t swap32(uint32_t v) {
-  return (v >> 24) | ((v >> 8) & 0xff00u) | ((v << 8) & 0xff0000u) | (v << 24);
-}
+uint32_t swap32(uint32_t v) { return (v >> 24) | ((v >> 8) & 0xff00u) | ((v << 8) & 0xff0000u) | (v << 24); }
 
 // Reads exactly `size` bytes at `offset`; the caller has checked the file size.
 bool readBytes(const fs::path& file, uint64_t offset, uint8_t* dst, uint64_t size) {
@@ -72,14 +69,12 @@ Result<Volume> readVolume(const fs::path& file, const ReadOptions& options) {
   if (!fs::exists(status)) {
     const std::string package = packageFor(file);
     return Error{file.string(), "",
-                 package.empty() ? "no such file"
-                                 : "no such file (install the Debian package " + package + ")"};
+                 package.empty() ? "no such file" : "no such file (install the Debian package " + package + ")"};
   }
   if (fs::is_directory(status)) return detail::readWithItk(file, options);
   const std::string ext = detail::lowerExtension(file);
   if (ext == ".den") return readDenVolume(file, options);
-  if (ext == ".nii" || ext == ".nii.gz" || ext == ".nrrd" || ext == ".nhdr" || ext == ".mha" ||
-      ext == ".mhd")
+  if (ext == ".nii" || ext == ".nii.gz" || ext == ".nrrd" || ext == ".nhdr" || ext == ".mha" || ext == ".mhd")
     return detail::readWithItk(file, options);
   return Error{file.string(), "",
                "unknown volume format '" + ext +
@@ -87,8 +82,7 @@ Result<Volume> readVolume(const fs::path& file, const ReadOptions& options) {
                    "(headerless data: use a raw spec)"};
 }
 
-Result<Volume> readRawVolume(const fs::path& file, const RawSpec& spec,
-                             const ReadOptions& options) {
+Result<Volume> readRawVolume(const fs::path& file, const RawSpec& spec, const ReadOptions& options) {
   const std::string name = file.string();
   std::error_code ec;
   if (!fs::exists(file, ec)) return Error{name, "", "no such file"};
@@ -97,9 +91,8 @@ Result<Volume> readRawVolume(const fs::path& file, const RawSpec& spec,
       return Error{name, "dims[" + std::to_string(d) + "]",
                    "each dimension must be >= 1, got " + std::to_string(spec.dims[d])};
     if (!(spec.spacingMm[d] > 0.0) || !std::isfinite(spec.spacingMm[d]))
-      return Error{
-          name, "spacing[" + std::to_string(d) + "]",
-          "voxel spacing must be > 0 and finite, got " + std::to_string(spec.spacingMm[d])};
+      return Error{name, "spacing[" + std::to_string(d) + "]",
+                   "voxel spacing must be > 0 and finite, got " + std::to_string(spec.spacingMm[d])};
   }
   VolumeGeometry g;
   g.dims = spec.dims;
@@ -111,20 +104,17 @@ Result<Volume> readRawVolume(const fs::path& file, const RawSpec& spec,
   const uint64_t expected = spec.headerBytes + voxelBytes;
   if (fileBytes < expected)
     return Error{name, "voxels",
-                 "file truncated: " + std::to_string(spec.headerBytes) + " header + " +
-                     std::to_string(voxelBytes) + " voxel bytes (" + dimsText(g.dims) + " " +
-                     scalarTypeName(spec.type) + ") expected, file has " +
+                 "file truncated: " + std::to_string(spec.headerBytes) + " header + " + std::to_string(voxelBytes) +
+                     " voxel bytes (" + dimsText(g.dims) + " " + scalarTypeName(spec.type) + ") expected, file has " +
                      std::to_string(fileBytes) + " bytes"};
   if (fileBytes > expected)
     return Error{name, "voxels",
-                 "file has " + std::to_string(fileBytes - expected) +
-                     " trailing bytes: " + std::to_string(expected) + " bytes expected (" +
-                     dimsText(g.dims) + " " + scalarTypeName(spec.type) + "), file has " +
+                 "file has " + std::to_string(fileBytes - expected) + " trailing bytes: " + std::to_string(expected) +
+                     " bytes expected (" + dimsText(g.dims) + " " + scalarTypeName(spec.type) + "), file has " +
                      std::to_string(fileBytes) + "; check dims, type and header bytes"};
   try {
     std::vector<uint8_t> bytes(voxelBytes);
-    if (!readBytes(file, spec.headerBytes, bytes.data(), voxelBytes))
-      return Error{name, "voxels", "read failed"};
+    if (!readBytes(file, spec.headerBytes, bytes.data(), voxelBytes)) return Error{name, "voxels", "read failed"};
     const bool swap = spec.bigEndian != (std::endian::native == std::endian::big);
     const size_t width = scalarTypeBytes(spec.type);
     if (swap && width == 2) {
@@ -149,15 +139,14 @@ Result<Volume> readDenVolume(const fs::path& file, const ReadOptions& options) {
   if (!fs::exists(file, ec)) {
     const std::string package = packageFor(file);
     return Error{name, "",
-                 package.empty() ? "no such file"
-                                 : "no such file (install the Debian package " + package + ")"};
+                 package.empty() ? "no such file" : "no such file (install the Debian package " + package + ")"};
   }
   const uint64_t fileBytes = fs::file_size(file, ec);
   if (ec) return Error{name, "", "cannot get file size: " + ec.message()};
   if (fileBytes < kDenHeaderBytes)
     return Error{name, "header",
-                 "file truncated: a .den header needs " + std::to_string(kDenHeaderBytes) +
-                     " bytes, file has " + std::to_string(fileBytes)};
+                 "file truncated: a .den header needs " + std::to_string(kDenHeaderBytes) + " bytes, file has " +
+                     std::to_string(fileBytes)};
   std::array<uint8_t, kDenHeaderBytes> raw{};
   if (!readBytes(file, 0, raw.data(), raw.size())) return Error{name, "header", "read failed"};
   std::array<int16_t, kDenShorts> fields{};
@@ -170,9 +159,8 @@ Result<Volume> readDenVolume(const fs::path& file, const ReadOptions& options) {
   } else if (fields[0] == kDenVersionSwapped) {
     swap = true;
   } else {
-    return Error{
-        name, "map_version",
-        "not a VolPack .den file: map_version must be 1, got " + std::to_string(fields[0])};
+    return Error{name, "map_version",
+                 "not a VolPack .den file: map_version must be 1, got " + std::to_string(fields[0])};
   }
   if (swap) {
     for (int16_t& f : fields) f = int16_t(swap16(uint16_t(f)));
@@ -188,19 +176,17 @@ Result<Volume> readDenVolume(const fs::path& file, const ReadOptions& options) {
   const uint64_t voxels = uint64_t(dims.x) * uint64_t(dims.y) * uint64_t(dims.z);
   if (uint64_t(int32_t(mapLength)) != voxels || int32_t(mapLength) < 0)
     return Error{name, "map_length",
-                 "inconsistent header: map_length " + std::to_string(int32_t(mapLength)) +
-                     " != map_len product " + dimsText(dims) + " = " + std::to_string(voxels)};
+                 "inconsistent header: map_length " + std::to_string(int32_t(mapLength)) + " != map_len product " +
+                     dimsText(dims) + " = " + std::to_string(voxels)};
   if (auto e = detail::checkBudget(name, dims, ScalarType::U8, voxels, options)) return *e;
   const uint64_t available = fileBytes - kDenHeaderBytes;
   if (available < voxels)
     return Error{name, "voxels",
                  "file truncated: " + std::to_string(voxels) + " voxel bytes expected after the " +
-                     std::to_string(kDenHeaderBytes) + "-byte header, file has " +
-                     std::to_string(available)};
+                     std::to_string(kDenHeaderBytes) + "-byte header, file has " + std::to_string(available)};
   try {
     std::vector<uint8_t> bytes(voxels);
-    if (!readBytes(file, kDenHeaderBytes, bytes.data(), voxels))
-      return Error{name, "voxels", "read failed"};
+    if (!readBytes(file, kDenHeaderBytes, bytes.data(), voxels)) return Error{name, "voxels", "read failed"};
     VolumeGeometry g;
     g.dims = dims;
     return Volume(g, ScalarType::U8, std::move(bytes), file.filename().string());
@@ -217,9 +203,7 @@ Status writeVolume(const Volume& volume, const fs::path& file) {
 Status writeDenVolume(const Volume& volume, const fs::path& file) {
   const std::string name = file.string();
   if (volume.type() != ScalarType::U8)
-    return Error{
-        name, "type",
-        std::string(".den holds uint8 voxels only, volume is ") + scalarTypeName(volume.type())};
+    return Error{name, "type", std::string(".den holds uint8 voxels only, volume is ") + scalarTypeName(volume.type())};
   const glm::ivec3 d = volume.dims();
   if (d.x > std::numeric_limits<int16_t>::max() || d.y > std::numeric_limits<int16_t>::max() ||
       d.z > std::numeric_limits<int16_t>::max())
@@ -245,8 +229,7 @@ Status writeDenVolume(const Volume& volume, const fs::path& file) {
     if (!out) return Error{name, "", "cannot create " + temp.string()};
     out.write(reinterpret_cast<const char*>(fields.data()), kDenShorts * 2);
     out.write(reinterpret_cast<const char*>(&mapLength), 4);
-    out.write(reinterpret_cast<const char*>(volume.bytes().data()),
-              std::streamsize(volume.bytes().size()));
+    out.write(reinterpret_cast<const char*>(volume.bytes().data()), std::streamsize(volume.bytes().size()));
     out.close();
     if (!out) {
       std::error_code ec;
@@ -281,14 +264,13 @@ std::string lowerExtension(const fs::path& file) {
   return dot == std::string::npos || dot == 0 ? std::string() : name.substr(dot);
 }
 
-std::optional<Error> checkBudget(const std::string& name, const glm::ivec3& dims, ScalarType type,
-                                 uint64_t bytes, const ReadOptions& options) {
+std::optional<Error> checkBudget(const std::string& name, const glm::ivec3& dims, ScalarType type, uint64_t bytes,
+                                 const ReadOptions& options) {
   if (bytes <= options.memoryBudgetBytes) return std::nullopt;
   return Error{name, "dims",
-               std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" +
-                   std::to_string(dims.z) + " " + scalarTypeName(type) + " voxels need " +
-                   std::to_string(bytes) + " bytes, over the memory budget of " +
-                   std::to_string(options.memoryBudgetBytes) + " bytes"};
+               std::to_string(dims.x) + "x" + std::to_string(dims.y) + "x" + std::to_string(dims.z) + " " +
+                   scalarTypeName(type) + " voxels need " + std::to_string(bytes) +
+                   " bytes, over the memory budget of " + std::to_string(options.memoryBudgetBytes) + " bytes"};
 }
 
 }  // namespace detail

@@ -39,8 +39,7 @@ struct RawSpec {
 // DICOM series (ITK/GDCM). Other scalar types are converted: i8 -> i16, u32/i32/f64 -> f32.
 // Multi-component pixels are refused.
 Result<Volume> readVolume(const std::filesystem::path& file, const ReadOptions& options = {});
-Result<Volume> readRawVolume(const std::filesystem::path& file, const RawSpec& spec,
-                             const ReadOptions& options = {});
+Result<Volume> readRawVolume(const std::filesystem::path& file, const RawSpec& spec, const ReadOptions& options = {});
 Result<Volume> readDenVolume(const std::filesystem::path& file, const ReadOptions& options = {});
 
 // Writes by extension (.nii, .nii.gz, .nrrd, .mha) through ITK; to a temporary name, then renamed.
@@ -56,8 +55,8 @@ namespace detail {
 // Shared by the readers: ".nii.gz" counts as one extension; lower case.
 std::string lowerExtension(const std::filesystem::path& file);
 // An Error on "dims" when `bytes` exceed the budget (one wording for every format).
-std::optional<Error> checkBudget(const std::string& name, const glm::ivec3& dims, ScalarType type,
-                                 uint64_t bytes, const ReadOptions& options);
+std::optional<Error> checkBudget(const std::string& name, const glm::ivec3& dims, ScalarType type, uint64_t bytes,
+                                 const ReadOptions& options);
 Result<Volume> readWithItk(const std::filesystem::path& file, const ReadOptions& options);
 // An Error naming the first DICOM element (or pixel fragment) of `file` that claims more bytes
 // than the file holds after it; nullopt when none does or the file does not look like DICOM.

@@ -10,9 +10,9 @@
 #include <itkImageRegionConstIterator.h>
 #include <itkImageSeriesReader.h>
 #include <itkMetaDataObject.h>
-#include <itkMultiThreaderBase.h>
 #include <itkMetaImageIO.h>
 #include <itkMetaImageIOFactory.h>
+#include <itkMultiThreaderBase.h>
 #include <itkNiftiImageIO.h>
 #include <itkNiftiImageIOFactory.h>
 #include <itkNrrdImageIO.h>
@@ -96,8 +96,7 @@ void convertInto(const uint8_t* src, uint8_t* dst, size_t n) {
 }
 
 // Converts native voxels of component type `c` to `target` (same bytes when no change is needed).
-std::vector<uint8_t> convertVoxels(std::vector<uint8_t> native, IOComponentEnum c,
-                                   ScalarType target, size_t n) {
+std::vector<uint8_t> convertVoxels(std::vector<uint8_t> native, IOComponentEnum c, ScalarType target, size_t n) {
   std::vector<uint8_t> out;
   switch (c) {
     case IOComponentEnum::UCHAR:
@@ -169,8 +168,7 @@ class GzFile {
     std::vector<uint8_t> scratch(dst ? 0 : (1u << 20));
     uint64_t done = 0;
     while (done < size) {
-      const unsigned chunk =
-          unsigned(std::min<uint64_t>(size - done, dst ? (1u << 30) : scratch.size()));
+      const unsigned chunk = unsigned(std::min<uint64_t>(size - done, dst ? (1u << 30) : scratch.size()));
       const int got = gzread(f_, dst ? dst + done : scratch.data(), chunk);
       if (got < 0) {
         int code = 0;
@@ -293,23 +291,19 @@ std::optional<Error> checkMetaImageData(const fs::path& file, uint64_t needBytes
     available = size > uint64_t(start) ? size - uint64_t(start) : 0;
     where = "after the header";
   } else {
-    if (dataFile.find(' ') != std::string::npos || dataFile.find('%') != std::string::npos ||
-        dataFile == "LIST")
+    if (dataFile.find(' ') != std::string::npos || dataFile.find('%') != std::string::npos || dataFile == "LIST")
       return std::nullopt;  // slice lists and patterns: left to MetaIO
-    const fs::path data =
-        fs::path(dataFile).is_absolute() ? fs::path(dataFile) : file.parent_path() / dataFile;
+    const fs::path data = fs::path(dataFile).is_absolute() ? fs::path(dataFile) : file.parent_path() / dataFile;
     const uint64_t size = fs::file_size(data, ec);
-    if (ec)
-      return Error{file.string(), "ElementDataFile", "cannot open data file " + data.string()};
+    if (ec) return Error{file.string(), "ElementDataFile", "cannot open data file " + data.string()};
     available = size;
     where = "in " + data.string();
   }
-  if (headerSize > 0)
-    available = available > uint64_t(headerSize) ? available - uint64_t(headerSize) : 0;
+  if (headerSize > 0) available = available > uint64_t(headerSize) ? available - uint64_t(headerSize) : 0;
   if (available >= needBytes) return std::nullopt;
   return Error{file.string(), "voxels",
-               "file truncated: " + std::to_string(needBytes) + " voxel bytes expected " + where +
-                   ", file holds " + std::to_string(available)};
+               "file truncated: " + std::to_string(needBytes) + " voxel bytes expected " + where + ", file holds " +
+                   std::to_string(available)};
 }
 
 // Geometry and type of an opened ImageIO, validated; `voxelFiles` > 1 stacks 2-D slices (DICOM).
@@ -324,13 +318,12 @@ Result<Header> validateHeader(const fs::path& file, itk::ImageIOBase& io, size_t
   const std::string name = file.string();
   Header h;
   const unsigned nd = io.GetNumberOfDimensions();
-  if (nd < 2)
-    return Error{name, "dimensions", "need a 2-D or 3-D image, got " + std::to_string(nd) + "-D"};
+  if (nd < 2) return Error{name, "dimensions", "need a 2-D or 3-D image, got " + std::to_string(nd) + "-D"};
   for (unsigned d = 3; d < nd; ++d) {
     if (io.GetDimensions(d) != 1)
       return Error{name, "dim[" + std::to_string(d + 1) + "]",
-                   "only 3-D scalar volumes are supported, but axis " + std::to_string(d) +
-                       " has " + std::to_string(io.GetDimensions(d)) + " samples"};
+                   "only 3-D scalar volumes are supported, but axis " + std::to_string(d) + " has " +
+                       std::to_string(io.GetDimensions(d)) + " samples"};
   }
   if (io.GetPixelType() != itk::IOPixelEnum::SCALAR || io.GetNumberOfComponents() != 1) {
     return Error{name, "pixel type",
@@ -341,9 +334,8 @@ Result<Header> validateHeader(const fs::path& file, itk::ImageIOBase& io, size_t
   }
   h.component = io.GetComponentType();
   if (!targetType(h.component, h.type))
-    return Error{
-        name, "component type",
-        "unsupported voxel type " + itk::ImageIOBase::GetComponentTypeAsString(h.component)};
+    return Error{name, "component type",
+                 "unsupported voxel type " + itk::ImageIOBase::GetComponentTypeAsString(h.component)};
   const bool nifti = isNifti(file);
   const unsigned nSpatial = std::min(nd, 3u);
   for (unsigned d = 0; d < 3; ++d) {
@@ -356,8 +348,7 @@ Result<Header> validateHeader(const fs::path& file, itk::ImageIOBase& io, size_t
     } else if (sliceFiles > 1) {
       size = sliceFiles;  // the series reader computes the real slice spacing; this is provisional
     }
-    const std::string dimField =
-        nifti ? "dim[" + std::to_string(d + 1) + "]" : "size[" + std::to_string(d) + "]";
+    const std::string dimField = nifti ? "dim[" + std::to_string(d + 1) + "]" : "size[" + std::to_string(d) + "]";
     const std::string spacingField =
         nifti ? "pixdim[" + std::to_string(d + 1) + "]" : "spacing[" + std::to_string(d) + "]";
     if (size < 1) return Error{name, dimField, "each dimension must be >= 1, got 0"};
@@ -368,8 +359,7 @@ Result<Header> validateHeader(const fs::path& file, itk::ImageIOBase& io, size_t
       os << "voxel spacing must be > 0 and finite, got " << spacing;
       return Error{name, spacingField, os.str()};
     }
-    if (!std::isfinite(origin))
-      return Error{name, "origin[" + std::to_string(d) + "]", "origin must be finite"};
+    if (!std::isfinite(origin)) return Error{name, "origin[" + std::to_string(d) + "]", "origin must be finite"};
     h.geometry.dims[d] = int(size);
     h.geometry.spacingMm[d] = spacing;
     h.geometry.originMm[d] = origin;
@@ -384,11 +374,9 @@ Result<Header> validateHeader(const fs::path& file, itk::ImageIOBase& io, size_t
   constexpr uint64_t kMax = std::numeric_limits<uint64_t>::max();
   const uint64_t nativeBytes = h.geometry.byteCount(io.GetComponentSize());
   const uint64_t outBytes = h.geometry.byteCount(scalarTypeBytes(h.type));
-  const bool converts =
-      h.component != IOComponentEnum::UCHAR && h.component != IOComponentEnum::SHORT &&
-      h.component != IOComponentEnum::USHORT && h.component != IOComponentEnum::FLOAT;
-  const uint64_t peak =
-      !converts ? outBytes : nativeBytes > kMax - outBytes ? kMax : nativeBytes + outBytes;
+  const bool converts = h.component != IOComponentEnum::UCHAR && h.component != IOComponentEnum::SHORT &&
+                        h.component != IOComponentEnum::USHORT && h.component != IOComponentEnum::FLOAT;
+  const uint64_t peak = !converts ? outBytes : nativeBytes > kMax - outBytes ? kMax : nativeBytes + outBytes;
   if (auto e = detail::checkBudget(name, h.geometry.dims, h.type, peak, options)) return *e;
   return h;
 }
@@ -401,12 +389,16 @@ Result<Volume> readSingleFile(const fs::path& file, const ReadOptions& options) 
   const std::string ext = detail::lowerExtension(file);
   itk::ImageIOBase::Pointer io;
   std::string format;
-  if (ext == ".nii" || ext == ".nii.gz") io = itk::NiftiImageIO::New(), format = "NIfTI";
-  else if (ext == ".nrrd" || ext == ".nhdr") io = itk::NrrdImageIO::New(), format = "NRRD";
-  else if (ext == ".mha" || ext == ".mhd") io = itk::MetaImageIO::New(), format = "MetaImage";
+  if (ext == ".nii" || ext == ".nii.gz")
+    io = itk::NiftiImageIO::New(), format = "NIfTI";
+  else if (ext == ".nrrd" || ext == ".nhdr")
+    io = itk::NrrdImageIO::New(), format = "NRRD";
+  else if (ext == ".mha" || ext == ".mhd")
+    io = itk::MetaImageIO::New(), format = "MetaImage";
   if (!io || !io->CanReadFile(name.c_str()))
-    return Error{name, "", "not a readable " + (format.empty() ? std::string("NIfTI, NRRD or MetaImage") : format) +
-                               " file (ITK's reader refuses it)"};
+    return Error{name, "",
+                 "not a readable " + (format.empty() ? std::string("NIfTI, NRRD or MetaImage") : format) +
+                     " file (ITK's reader refuses it)"};
   io->SetFileName(name);
   if (format == "MetaImage")
     if (auto e = checkMetaImageHeader(file)) return *e;
@@ -415,10 +407,10 @@ Result<Volume> readSingleFile(const fs::path& file, const ReadOptions& options) 
   std::optional<NiftiHeader> nifti;
   if (isNifti(file)) nifti = readNiftiHeader(name);
   if (nifti) {
-    static const char* const kOrientation[18] = {
-        "quatern_b", "quatern_c", "quatern_d", "qoffset_x", "qoffset_y", "qoffset_z",
-        "srow_x[0]", "srow_x[1]", "srow_x[2]", "srow_x[3]", "srow_y[0]", "srow_y[1]",
-        "srow_y[2]", "srow_y[3]", "srow_z[0]", "srow_z[1]", "srow_z[2]", "srow_z[3]"};
+    static const char* const kOrientation[18] = {"quatern_b", "quatern_c", "quatern_d", "qoffset_x", "qoffset_y",
+                                                 "qoffset_z", "srow_x[0]", "srow_x[1]", "srow_x[2]", "srow_x[3]",
+                                                 "srow_y[0]", "srow_y[1]", "srow_y[2]", "srow_y[3]", "srow_z[0]",
+                                                 "srow_z[1]", "srow_z[2]", "srow_z[3]"};
     for (int i = 0; i < 18; ++i)
       if ((i < 6 ? nifti->qformCode : nifti->sformCode) > 0 && !std::isfinite(nifti->orientation[i])) {
         std::ostringstream os;
@@ -454,11 +446,9 @@ Result<Volume> readSingleFile(const fs::path& file, const ReadOptions& options) 
     const uint64_t offset = uint64_t(nifti->voxOffset);
     const uint64_t need = uint64_t(n) * uint64_t(std::max<int16_t>(nifti->bitpix, 8) / 8);
     GzFile f(name);
-    const bool ownFloatRead =
-        nifti->datatype == kNiftiFloat32 && h.component == IOComponentEnum::FLOAT &&
-        (nifti->sclSlope == 0.0f || (nifti->sclSlope == 1.0f && nifti->sclInter == 0.0f));
-    const int64_t got =
-        f.ok() ? f.readAt(offset, ownFloatRead ? native.data() : nullptr, need) : -1;
+    const bool ownFloatRead = nifti->datatype == kNiftiFloat32 && h.component == IOComponentEnum::FLOAT &&
+                              (nifti->sclSlope == 0.0f || (nifti->sclSlope == 1.0f && nifti->sclInter == 0.0f));
+    const int64_t got = f.ok() ? f.readAt(offset, ownFloatRead ? native.data() : nullptr, need) : -1;
     if (got < 0) return Error{name, "voxels", "corrupt compressed data"};
     if (uint64_t(got) < need)
       return Error{name, "voxels",
@@ -488,17 +478,16 @@ Result<Volume> readSingleFile(const fs::path& file, const ReadOptions& options) 
   try {
     io->Read(native.data());
   } catch (const itk::ExceptionObject& e) {
-    return Error{
-        name, "voxels",
-        std::string("cannot read voxel data (truncated or corrupt file?): ") + e.GetDescription()};
+    return Error{name, "voxels",
+                 std::string("cannot read voxel data (truncated or corrupt file?): ") + e.GetDescription()};
   }
   std::vector<uint8_t> bytes = convertVoxels(std::move(native), h.component, h.type, n);
   return Volume(h.geometry, h.type, std::move(bytes), file.filename().string());
 }
 
 template <typename T>
-Result<Volume> readSeriesAs(const fs::path& dir, const std::vector<std::string>& files,
-                            ScalarType type, itk::GDCMImageIO* io) {
+Result<Volume> readSeriesAs(const fs::path& dir, const std::vector<std::string>& files, ScalarType type,
+                            itk::GDCMImageIO* io) {
   using ImageT = itk::Image<T, 3>;
   auto reader = itk::ImageSeriesReader<ImageT>::New();
   reader->SetImageIO(io);
@@ -520,9 +509,8 @@ Result<Volume> readSeriesAs(const fs::path& dir, const std::vector<std::string>&
   }
   std::vector<uint8_t> bytes(size_t(g.voxelCount()) * sizeof(T));
   std::memcpy(bytes.data(), image->GetBufferPointer(), bytes.size());
-  return Volume(
-      g, type, std::move(bytes),
-      dir.filename().empty() ? dir.parent_path().filename().string() : dir.filename().string());
+  return Volume(g, type, std::move(bytes),
+                dir.filename().empty() ? dir.parent_path().filename().string() : dir.filename().string());
 }
 
 Result<Volume> readDicomSeries(const fs::path& dir, const ReadOptions& options) {
@@ -549,8 +537,7 @@ Result<Volume> readDicomSeries(const fs::path& dir, const ReadOptions& options) 
   try {
     io->ReadImageInformation();
   } catch (const itk::ExceptionObject& e) {
-    return Error{files.front(), "header",
-                 std::string("cannot read DICOM header: ") + e.GetDescription()};
+    return Error{files.front(), "header", std::string("cannot read DICOM header: ") + e.GetDescription()};
   }
   if (io->GetNumberOfDimensions() >= 3 && io->GetDimensions(2) > 1 && files.size() > 1)
     return Error{name, "", "series of multi-frame DICOM files is not supported"};
@@ -618,9 +605,8 @@ template <typename T>
 void writeDicomAs(const Volume& v, const fs::path& dir) {
   using SliceT = itk::Image<T, 3>;
   const VolumeGeometry& g = v.geometry();
-  const std::string uidRoot =
-      "1.2.826.0.1.3680043.10.1." + std::to_string(::getpid()) + "." +
-      std::to_string(std::chrono::system_clock::now().time_since_epoch().count() % 1000000000);
+  const std::string uidRoot = "1.2.826.0.1.3680043.10.1." + std::to_string(::getpid()) + "." +
+                              std::to_string(std::chrono::system_clock::now().time_since_epoch().count() % 1000000000);
   const std::string studyUid = uidRoot + ".1", seriesUid = uidRoot + ".2";
   const size_t sliceVoxels = size_t(g.dims.x) * g.dims.y;
   for (int k = 0; k < g.dims.z; ++k) {
@@ -643,16 +629,14 @@ void writeDicomAs(const Volume& v, const fs::path& dir) {
     slice->SetOrigin(origin);
     slice->SetDirection(direction);
     slice->Allocate();
-    std::memcpy(slice->GetBufferPointer(), v.bytes().data() + k * sliceVoxels * sizeof(T),
-                sliceVoxels * sizeof(T));
+    std::memcpy(slice->GetBufferPointer(), v.bytes().data() + k * sliceVoxels * sizeof(T), sliceVoxels * sizeof(T));
     itk::MetaDataDictionary& dict = slice->GetMetaDataDictionary();
     // MR Image Storage: unlike Secondary Capture it carries position, orientation and spacing.
     itk::EncapsulateMetaData<std::string>(dict, "0008|0060", "MR");
     itk::EncapsulateMetaData<std::string>(dict, "0008|0016", "1.2.840.10008.5.1.4.1.1.4");
     itk::EncapsulateMetaData<std::string>(dict, "0020|000d", studyUid);
     itk::EncapsulateMetaData<std::string>(dict, "0020|000e", seriesUid);
-    itk::EncapsulateMetaData<std::string>(dict, "0008|0018",
-                                          seriesUid + "." + std::to_string(k + 1));
+    itk::EncapsulateMetaData<std::string>(dict, "0008|0018", seriesUid + "." + std::to_string(k + 1));
     itk::EncapsulateMetaData<std::string>(dict, "0020|0013", std::to_string(k + 1));
     auto io = itk::GDCMImageIO::New();
     io->KeepOriginalUIDOn();
@@ -674,8 +658,7 @@ Status writeDicomSeries(const Volume& v, const fs::path& dir) {
   if (fs::exists(dir, ec)) return Error{name, "", "DICOM output directory already exists"};
   const fs::path parent = dir.parent_path().empty() ? fs::path(".") : dir.parent_path();
   const fs::path temp = parent / (dir.filename().string() + tempSuffix());
-  if (!fs::create_directory(temp, ec))
-    return Error{name, "", "cannot create directory " + temp.string()};
+  if (!fs::create_directory(temp, ec)) return Error{name, "", "cannot create directory " + temp.string()};
   try {
     switch (v.type()) {
       case ScalarType::U8:
@@ -731,12 +714,15 @@ Result<Volume> readWithItk(const fs::path& file, const ReadOptions& options) {
   // budget twice over (native and converted buffers) plus 1 GiB of address space for ITK itself.
   const uint64_t budget = options.memoryBudgetBytes;
   const uint64_t space = budget > (uint64_t(1) << 61) ? 0 : 2 * budget + (uint64_t(1) << 30);
-  return readInChildProcess(file.string(), [&] {
-    // One thread, no pool: the parent's pool threads do not exist in the child.
-    itk::MultiThreaderBase::SetGlobalDefaultThreader(itk::MultiThreaderBase::ThreaderEnum::Platform);
-    itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(1);
-    return readWithItkHere(file, options);
-  }, space, options.itkTimeoutSeconds);
+  return readInChildProcess(
+      file.string(),
+      [&] {
+        // One thread, no pool: the parent's pool threads do not exist in the child.
+        itk::MultiThreaderBase::SetGlobalDefaultThreader(itk::MultiThreaderBase::ThreaderEnum::Platform);
+        itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(1);
+        return readWithItkHere(file, options);
+      },
+      space, options.itkTimeoutSeconds);
 }
 
 Status writeWithItk(const Volume& volume, const fs::path& file) {
@@ -746,9 +732,7 @@ Status writeWithItk(const Volume& volume, const fs::path& file) {
     if (detail::lowerExtension(file) == ".dcmdir") return writeDicomSeries(volume, file);
     const std::string ext = detail::lowerExtension(file);
     if (ext != ".nii" && ext != ".nii.gz" && ext != ".nrrd" && ext != ".mha")
-      return Error{
-          name, "",
-          "cannot write '" + ext + "' files; use .nii, .nii.gz, .nrrd, .mha, .den or .dcmdir"};
+      return Error{name, "", "cannot write '" + ext + "' files; use .nii, .nii.gz, .nrrd, .mha, .den or .dcmdir"};
     std::string stem = file.filename().string();
     stem.resize(stem.size() - ext.size());
     const fs::path temp = file.parent_path() / (stem + tempSuffix() + ext);

@@ -13,8 +13,7 @@ namespace {
 constexpr float kPi = 3.14159265358979323846f;
 
 // Slab-method clip of origin + t*dir against [lo, hi]; false if the ray misses.
-bool clipToBox(glm::vec3 origin, glm::vec3 dir, glm::vec3 lo, glm::vec3 hi, float& tNear,
-               float& tFar) {
+bool clipToBox(glm::vec3 origin, glm::vec3 dir, glm::vec3 lo, glm::vec3 hi, float& tNear, float& tFar) {
   tNear = -std::numeric_limits<float>::infinity();
   tFar = std::numeric_limits<float>::infinity();
   for (int a = 0; a < 3; ++a) {
@@ -50,7 +49,10 @@ ViewGeometry::ViewGeometry(const CameraPose& pose, const VolumeGeometry& volume)
   const float aspect = float(pose.width) / float(pose.height);
   // The bounding sphere fits the smaller image dimension at zoom 1.
   float halfH = radius_ / pose.zoom, halfW = halfH * aspect;
-  if (aspect < 1.0f) { halfW = radius_ / pose.zoom; halfH = halfW / aspect; }
+  if (aspect < 1.0f) {
+    halfW = radius_ / pose.zoom;
+    halfH = halfW / aspect;
+  }
   halfWidthMm_ = halfW;
   halfHeightMm_ = halfH;
   eye_ = center_ + back_ * (pose.distanceScale * radius_);
@@ -62,8 +64,7 @@ Ray ViewGeometry::ray(int x, int y) const {
   const float ndcY = 1.0f - 2.0f * (y + 0.5f) / pose_.height;
   Ray r;
   if (pose_.projection == Projection::Orthographic) {
-    r.originMm = center_ + ndcX * halfWidthMm_ * right_ + ndcY * halfHeightMm_ * up_ +
-                 back_ * (2.0f * radius_);
+    r.originMm = center_ + ndcX * halfWidthMm_ * right_ + ndcY * halfHeightMm_ * up_ + back_ * (2.0f * radius_);
     r.dirMm = -back_;
   } else {
     const float sx = halfWidthMm_ / std::max(halfWidthMm_, halfHeightMm_);

@@ -12,12 +12,12 @@ namespace seed {
 enum class Projection { Orthographic, Perspective };
 
 struct CameraPose {
-  float azimuthDeg = 0;     // about the volume's k axis; 0 puts the eye on the +j side
-  float elevationDeg = 0;   // above the i-j plane, [-89, 89]
-  float zoom = 1;           // > 0; 1 frames the bounding sphere
+  float azimuthDeg = 0;           // about the volume's k axis; 0 puts the eye on the +j side
+  float elevationDeg = 0;         // above the i-j plane, [-89, 89]
+  float zoom = 1;                 // > 0; 1 frames the bounding sphere
   int width = 512, height = 512;  // pixels, >= 1
   Projection projection = Projection::Orthographic;
-  float fovDeg = 30;        // perspective only, (0, 170)
+  float fovDeg = 30;           // perspective only, (0, 170)
   float distanceScale = 2.5f;  // perspective eye distance in bounding-sphere radii; < 1 is inside
   bool operator==(const CameraPose&) const = default;
 };
@@ -25,7 +25,7 @@ struct CameraPose {
 struct Ray {
   glm::vec3 originMm{0.0f};
   glm::vec3 dirMm{0.0f, 0.0f, -1.0f};  // unit length
-  float tNear = 0, tFar = -1;           // parametric interval inside the volume box
+  float tNear = 0, tFar = -1;          // parametric interval inside the volume box
   bool hits() const { return tFar > tNear; }
 };
 
@@ -43,9 +43,9 @@ class ViewGeometry {
   // Unit vectors of the view frame in the volume frame.
   glm::vec3 rightMm() const { return right_; }
   glm::vec3 upMm() const { return up_; }
-  glm::vec3 towardEyeMm() const { return back_; }   // view direction is -towardEye
+  glm::vec3 towardEyeMm() const { return back_; }  // view direction is -towardEye
   glm::vec3 centerMm() const { return center_; }
-  glm::vec3 eyeMm() const { return eye_; }           // perspective only
+  glm::vec3 eyeMm() const { return eye_; }  // perspective only
   glm::vec3 boxMinMm() const { return boxMin_; }
   glm::vec3 boxMaxMm() const { return boxMax_; }
   float boundingRadiusMm() const { return radius_; }

@@ -25,8 +25,7 @@ CompositeLuts bakeLuts(const SampleCache& cache, const TransferFunction& tf) {
   return l;
 }
 
-Compositor::Compositor(const SampleCache& cache, const Shading& shading, const MapSettings& maps,
-                       RenderMode mode)
+Compositor::Compositor(const SampleCache& cache, const Shading& shading, const MapSettings& maps, RenderMode mode)
     : cache_(cache), shading_(shading), maps_(maps), mode_(mode), luts_(bakeLuts(cache, maps.transfer)) {
   SEED_CHECK_EQ(int(shading.lights.size()), cache.lightCount());
   SEED_CHECK_GE(cache.lightCount(), 1);
@@ -141,16 +140,18 @@ glm::vec4 Compositor::shadeRay(int64_t r, int64_t& visited) const noexcept {
   const bool grad = luts_.useGradient;
   const bool sl = !seedlingLuts_.empty();
   // Dispatch to the 16 specialisations of compositeRay.
-#define SEED_DISPATCH(M, S)                                                      \
-  if (grad) return one ? compositeRay<M, S, true, true>(r, visited)              \
-                       : compositeRay<M, S, true, false>(r, visited);            \
-  return one ? compositeRay<M, S, false, true>(r, visited)                       \
-             : compositeRay<M, S, false, false>(r, visited);
+#define SEED_DISPATCH(M, S)                                                                                        \
+  if (grad) return one ? compositeRay<M, S, true, true>(r, visited) : compositeRay<M, S, true, false>(r, visited); \
+  return one ? compositeRay<M, S, false, true>(r, visited) : compositeRay<M, S, false, false>(r, visited);
   if (matte_) {
-    if (sl) { SEED_DISPATCH(true, true) }
+    if (sl) {
+      SEED_DISPATCH(true, true)
+    }
     SEED_DISPATCH(true, false)
   }
-  if (sl) { SEED_DISPATCH(false, true) }
+  if (sl) {
+    SEED_DISPATCH(false, true)
+  }
   SEED_DISPATCH(false, false)
 #undef SEED_DISPATCH
 }
@@ -205,8 +206,7 @@ void Compositor::compositeAll(Image& image, int threads) const {
   std::atomic<int64_t> visited{0};
   parallelFor(view.rayCount(), threads, 2048, [&](int64_t b, int64_t e) {
     int64_t v = 0;
-    for (int64_t r = b; r < e; ++r)
-      image.pixels[r] = mode_ == RenderMode::Mip ? mipRay(r) : shadeRay(r, v);
+    for (int64_t r = b; r < e; ++r) image.pixels[r] = mode_ == RenderMode::Mip ? mipRay(r) : shadeRay(r, v);
     visited += v;
   });
   lastVisited_ = visited;

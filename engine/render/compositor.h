@@ -37,8 +37,8 @@ class Compositor {
   // lanes (r, g, b, 1) so the fourth lane of the accumulated colour is the opacity.
   typedef float V4 __attribute__((vector_size(16)));
   struct alignas(32) Entry {
-    V4 ambient;   // rgb * ka, and 1 in the fourth lane
-    V4 diffuse;   // rgb * kd * light colour / 255 (first light), 0 in the fourth lane
+    V4 ambient;  // rgb * ka, and 1 in the fourth lane
+    V4 diffuse;  // rgb * kd * light colour / 255 (first light), 0 in the fourth lane
   };
 
  private:
@@ -53,8 +53,8 @@ class Compositor {
   CompositeLuts luts_;
   std::vector<glm::vec3> lightColor_;  // color * intensity / 255 per light
   Entry entries_[256];
-  float alpha_[256];                   // step-corrected opacity per value code
-  V4 specular0_{0, 0, 0, 0};           // ks * first light colour / 255
+  float alpha_[256];          // step-corrected opacity per value code
+  V4 specular0_{0, 0, 0, 0};  // ks * first light colour / 255
   bool matte_ = false;
   // Seedling mattes: per enabled seedling, distance code -> matte and tint weight.
   struct SeedlingLut {

@@ -60,8 +60,7 @@ CaseTable buildCaseTable() {
         p[c] = square[q][1];
         faces[f][k] = p.x + 2 * p.y + 4 * p.z;
       }
-      for (int k = 0; k < 4; ++k)
-        edgeFaces[edgeBetween(faces[f][k], faces[f][(k + 1) & 3])] |= 1 << f;
+      for (int k = 0; k < 4; ++k) edgeFaces[edgeBetween(faces[f][k], faces[f][(k + 1) & 3])] |= 1 << f;
     }
 
   CaseTable table;
@@ -104,8 +103,7 @@ CaseTable buildCaseTable() {
       int bestApex = 0, bestBad = INT_MAX;
       for (int apex = 0; apex < n; ++apex) {
         int bad = 0;
-        for (int j = 2; j <= n - 2; ++j)
-          bad += (edgeFaces[loop[apex]] & edgeFaces[loop[(apex + j) % n]]) != 0;
+        for (int j = 2; j <= n - 2; ++j) bad += (edgeFaces[loop[apex]] & edgeFaces[loop[(apex + j) % n]]) != 0;
         if (bad < bestBad) bestBad = bad, bestApex = apex;
       }
       SEED_CHECK_EQ(bestBad, 0);
@@ -115,8 +113,7 @@ CaseTable buildCaseTable() {
     }
   }
   table.start[256] = uint16_t(table.edges.size());
-  for (int cs = 0; cs < 256; ++cs)
-    table.triangles[cs] = uint8_t((table.start[cs + 1] - table.start[cs]) / 3);
+  for (int cs = 0; cs < 256; ++cs) table.triangles[cs] = uint8_t((table.start[cs + 1] - table.start[cs]) / 3);
   return table;
 }
 
@@ -149,8 +146,7 @@ class Grid {
   // Central differences, one-sided at borders, zero across a single voxel; value per mm.
   glm::vec3 gradient(int i, int j, int k, int64_t idx) const {
     if (i > 0 && j > 0 && k > 0 && i < d_.x - 1 && j < d_.y - 1 && k < d_.z - 1)
-      return {(v_[idx + 1] - v_[idx - 1]) * invTwo_.x,
-              (v_[idx + stride_[1]] - v_[idx - stride_[1]]) * invTwo_.y,
+      return {(v_[idx + 1] - v_[idx - 1]) * invTwo_.x, (v_[idx + stride_[1]] - v_[idx - stride_[1]]) * invTwo_.y,
               (v_[idx + stride_[2]] - v_[idx - stride_[2]]) * invTwo_.z};
     return {diff(idx, i, 0), diff(idx, j, 1), diff(idx, k, 2)};
   }
@@ -185,8 +181,8 @@ int64_t planeCrossings(const uint8_t* below, int nx, int ny) {
 }
 
 // Pass 1: own vertex and triangle counts; stores every cell's case.
-void countSlab(const uint8_t* below, glm::ivec3 d, const Slab& slab, const CaseTable& table,
-               uint8_t* cases, int64_t& vertices, int64_t& triangles) {
+void countSlab(const uint8_t* below, glm::ivec3 d, const Slab& slab, const CaseTable& table, uint8_t* cases,
+               int64_t& vertices, int64_t& triangles) {
   const int nx = d.x, ny = d.y;
   const int64_t plane = int64_t(nx) * ny, cellPlane = int64_t(nx - 1) * (ny - 1);
   vertices = 0;
@@ -198,8 +194,7 @@ void countSlab(const uint8_t* below, glm::ivec3 d, const Slab& slab, const CaseT
     for (int64_t p = 0; p < plane; ++p) vertices += a[p] != b[p];
     uint8_t* out = cases + z * cellPlane;
     for (int j = 0; j + 1 < ny; ++j) {
-      const uint8_t *a0 = a + int64_t(j) * nx, *a1 = a0 + nx, *b0 = b + int64_t(j) * nx,
-                    *b1 = b0 + nx;
+      const uint8_t *a0 = a + int64_t(j) * nx, *a1 = a0 + nx, *b0 = b + int64_t(j) * nx, *b1 = b0 + nx;
       int lo = a0[0] | a1[0] << 2 | b0[0] << 4 | b1[0] << 6;
       for (int i = 0; i + 1 < nx; ++i) {
         const int hi = a0[i + 1] << 1 | a1[i + 1] << 3 | b0[i + 1] << 5 | b1[i + 1] << 7;
@@ -272,12 +267,9 @@ class SlabWriter {
 
   // x-edges then y-edges, row by row: the order the next slab numbers its bottom plane in.
   // foreign == nullptr: create the vertices; else name them foreign, foreign + 1, ...
-  void assignPlane(int z, std::vector<uint32_t>& xIds, std::vector<uint32_t>& yIds,
-                   uint32_t* foreign) {
+  void assignPlane(int z, std::vector<uint32_t>& xIds, std::vector<uint32_t>& yIds, uint32_t* foreign) {
     const uint8_t* below = below_ + z * plane_;
-    auto id = [&](int axis, int i, int j) {
-      return foreign ? (*foreign)++ : addVertex(axis, i, j, z);
-    };
+    auto id = [&](int axis, int i, int j) { return foreign ? (*foreign)++ : addVertex(axis, i, j, z); };
     for (int j = 0; j < ny_; ++j) {
       const uint8_t* row = below + int64_t(j) * nx_;
       for (int i = 0; i + 1 < nx_; ++i)
@@ -309,8 +301,7 @@ class SlabWriter {
       const uint32_t* ya = yIds_[0].data() + int64_t(j) * nx_;
       const uint32_t* yb = yIds_[1].data() + int64_t(j) * nx_;
       const uint32_t* zs = zIds_.data() + int64_t(j) * nx_;
-      const uint32_t* row[12] = {xa, xa + xr, xb, xb + xr, ya,       ya + 1,
-                                 yb, yb + 1,  zs, zs + 1,  zs + nx_, zs + nx_ + 1};
+      const uint32_t* row[12] = {xa, xa + xr, xb, xb + xr, ya, ya + 1, yb, yb + 1, zs, zs + 1, zs + nx_, zs + nx_ + 1};
       for (int i = 0; i + 1 < nx_; ++i) {
         const int c = *cs++;
         if (c == 0 || c == 255) continue;
@@ -338,8 +329,8 @@ void reportMonotonic(Progress* progress, double f) {
   }
 }
 
-Mesh marchingCubesImpl(const Volume& volume, float iso, int threads, Progress* progress,
-                       double progressFrom, double progressTo) {
+Mesh marchingCubesImpl(const Volume& volume, float iso, int threads, Progress* progress, double progressFrom,
+                       double progressTo) {
   Mesh mesh;
   const glm::ivec3 d = volume.dims();
   if (d.x < 2 || d.y < 2 || d.z < 2 || !std::isfinite(iso)) return mesh;
@@ -394,8 +385,7 @@ Mesh marchingCubesImpl(const Volume& volume, float iso, int threads, Progress* p
       SEED_CHECK_EQ(writer.endId(), uint32_t(vertexStart[s + 1]));
       SEED_CHECK_EQ(writer.endIndex() - first, 3 * (triangleStart[s + 1] - triangleStart[s]));
       const int n = done.fetch_add(1) + 1;
-      reportMonotonic(progress,
-                      progressFrom + (progressTo - progressFrom) * (0.2 + 0.8 * n / slabCount));
+      reportMonotonic(progress, progressFrom + (progressTo - progressFrom) * (0.2 + 0.8 * n / slabCount));
     }
   });
   if (cancelled(progress)) return {};
@@ -405,8 +395,7 @@ Mesh marchingCubesImpl(const Volume& volume, float iso, int threads, Progress* p
 // ---- Downsampling -------------------------------------------------------------------------
 
 template <typename T>
-void boxFilterSlices(const Volume& in, glm::ivec3 f, glm::ivec3 outDims, std::vector<float>& out,
-                     int threads) {
+void boxFilterSlices(const Volume& in, glm::ivec3 f, glm::ivec3 outDims, std::vector<float>& out, int threads) {
   const glm::ivec3 d = in.dims();
   const T* src = reinterpret_cast<const T*>(in.bytes().data());
   const float fallback = float(in.minValue());
@@ -439,8 +428,7 @@ void boxFilterSlices(const Volume& in, glm::ivec3 f, glm::ivec3 outDims, std::ve
           }
         }
       float* dst = out.data() + K * outPlane;
-      for (size_t p = 0; p < outPlane; ++p)
-        dst[p] = count[p] > 0 ? float(sum[p] / count[p]) : fallback;
+      for (size_t p = 0; p < outPlane; ++p) dst[p] = count[p] > 0 ? float(sum[p] / count[p]) : fallback;
     }
   });
 }
@@ -486,8 +474,7 @@ Mesh marchingCubes(const Volume& grid, float isoValue, int threads, Progress* pr
   return marchingCubesImpl(grid, isoValue, threads, progress, 0.0, 1.0);
 }
 
-Mesh extractIsosurface(const Volume& volume, const IsosurfaceSettings& settings, int threads,
-                       Progress* progress) {
+Mesh extractIsosurface(const Volume& volume, const IsosurfaceSettings& settings, int threads, Progress* progress) {
   if (cancelled(progress)) return {};
   const glm::ivec3 f = downsampleFactors(volume.geometry(), settings.resolution);
   const Volume grid = downsample(volume, settings.resolution, threads);

@@ -47,7 +47,6 @@ Mesh extractIsosurface(const Volume& volume, const IsosurfaceSettings& settings,
 
 // Marching cubes on `grid` as it is (no downsampling), positions in grid's own volume frame
 // (voxel * spacing). Non-finite voxels count as the finite minimum. Same guarantees as above.
-Mesh marchingCubes(const Volume& grid, float isoValue, int threads = 0,
-                   Progress* progress = nullptr);
+Mesh marchingCubes(const Volume& grid, float isoValue, int threads = 0, Progress* progress = nullptr);
 
 }  // namespace seed

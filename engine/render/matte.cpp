@@ -16,17 +16,15 @@ bool anySeedActive(const std::vector<Seed>& seeds) {
   return std::any_of(seeds.begin(), seeds.end(), [](const Seed& s) { return s.enabled; });
 }
 
-float evalMatte(const std::vector<Seed>& seeds, glm::vec3 spacingMm, glm::vec3 p,
-                glm::vec3 towardEye, float otherMatte, float quantum) {
+float evalMatte(const std::vector<Seed>& seeds, glm::vec3 spacingMm, glm::vec3 p, glm::vec3 towardEye, float otherMatte,
+                float quantum) {
   float best = otherMatte;
   for (const Seed& s : seeds) {
     if (!s.enabled) continue;
     const glm::vec3 rel = p - s.positionVoxel * spacingMm;
     if (s.cut != CutSide::None) {
       const float side = glm::dot(rel, towardEye);  // > 0: between the plane and the eye
-      if ((s.cut == CutSide::KeepBehind && side > 0.0f) ||
-          (s.cut == CutSide::KeepFront && side < 0.0f))
-        return 0.0f;
+      if ((s.cut == CutSide::KeepBehind && side > 0.0f) || (s.cut == CutSide::KeepFront && side < 0.0f)) return 0.0f;
     }
     float d = glm::length(rel);
     if (quantum > 0.0f) d = std::round(d / quantum) * quantum;

@@ -29,7 +29,7 @@ struct Seed {
 struct SeedlingMatte {
   float mn = 0.05f;
   float mx = 1.0f;
-  float radiusMm = 4.0f;   // clamped to the cache's maximum distance (no rebuild up to it)
+  float radiusMm = 4.0f;  // clamped to the cache's maximum distance (no rebuild up to it)
   glm::vec3 tint{1.0f, 0.85f, 0.3f};
   float tintStrength = 0.0f;  // [0, 1]
   bool enabled = true;
@@ -45,8 +45,8 @@ float matteBeta(float distanceMm, float radiusMm);
 // towardEyeMm is the unit view-frame z axis (for cut-aways).
 // distanceQuantumMm > 0 rounds each seed distance to that quantum first (accuracy studies of
 // the cache's quantized distance channel).
-float evalMatte(const std::vector<Seed>& seeds, glm::vec3 spacingMm, glm::vec3 pointMm,
-                glm::vec3 towardEyeMm, float otherMatte = -1.0f, float distanceQuantumMm = 0.0f);
+float evalMatte(const std::vector<Seed>& seeds, glm::vec3 spacingMm, glm::vec3 pointMm, glm::vec3 towardEyeMm,
+                float otherMatte = -1.0f, float distanceQuantumMm = 0.0f);
 bool anySeedActive(const std::vector<Seed>& seeds);
 
 }  // namespace seed

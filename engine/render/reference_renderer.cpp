@@ -32,8 +32,8 @@ void phongTerms(glm::vec3 n, glm::vec3 toLight, glm::vec3 toEye, float shininess
 }
 
 Image renderReference(const Sampler& sampler, const ViewGeometry& view, const Sampling& sampling,
-                      const Shading& shading, const MapSettings& maps, RenderMode mode,
-                      int threads, Progress* progress, const Quantization& q) {
+                      const Shading& shading, const MapSettings& maps, RenderMode mode, int threads, Progress* progress,
+                      const Quantization& q) {
   Image image(view.width(), view.height());
   const glm::vec3 spacing = sampler.spacingMm();
   const glm::vec3 invSpacing = 1.0f / spacing;
@@ -53,8 +53,7 @@ Image renderReference(const Sampler& sampler, const ViewGeometry& view, const Sa
     const float levels = float((1 << bits) - 1);
     return lo + std::round(std::clamp((x - lo) / scale, 0.0f, 1.0f) * levels) / levels * scale;
   };
-  const float distanceQuantum =
-      q.distanceBits > 0 ? q.maxDistanceMm / float((1 << q.distanceBits) - 2) : 0.0f;
+  const float distanceQuantum = q.distanceBits > 0 ? q.maxDistanceMm / float((1 << q.distanceBits) - 2) : 0.0f;
   std::atomic<int64_t> rowsDone{0};
 
   parallelFor(view.height(), threads, 1, [&](int64_t y0, int64_t y1) {

@@ -5,10 +5,10 @@
 // early termination at Sampling::earlyTermination. Same rays and sample positions as the cache.
 #include <vector>
 
-#include "engine/render/camera.h"
-#include "engine/io/image.h"
-#include "engine/render/matte.h"
 #include "engine/base/progress.h"
+#include "engine/io/image.h"
+#include "engine/render/camera.h"
+#include "engine/render/matte.h"
 #include "engine/render/render_settings.h"
 #include "engine/render/sampler.h"
 #include "engine/render/transfer_function.h"
@@ -32,8 +32,8 @@ int sampleCount(const Ray& ray, float stepMm);
 
 // Phong terms of one light, map-independent: diffuse |n.l| and specular |n.h|^shininess
 // (two-sided, so thin structures seen from behind are lit).
-void phongTerms(glm::vec3 normal, glm::vec3 toLight, glm::vec3 toEye, float shininess,
-                float& diffuse, float& specular) noexcept;
+void phongTerms(glm::vec3 normal, glm::vec3 toLight, glm::vec3 toEye, float shininess, float& diffuse,
+                float& specular) noexcept;
 
 // Quantization applied by the reference for accuracy studies (0 = float): value to 2^bits levels
 // over the volume's range, diffuse/specular to 2^bits levels over [0,1], seed distances to
@@ -48,8 +48,7 @@ struct Quantization {
 
 // Bit-identical for any thread count. Cancel via progress leaves a partial image.
 Image renderReference(const Sampler& sampler, const ViewGeometry& view, const Sampling& sampling,
-                      const Shading& shading, const MapSettings& maps,
-                      RenderMode mode = RenderMode::Composite, int threads = 0,
-                      Progress* progress = nullptr, const Quantization& quantization = {});
+                      const Shading& shading, const MapSettings& maps, RenderMode mode = RenderMode::Composite,
+                      int threads = 0, Progress* progress = nullptr, const Quantization& quantization = {});
 
 }  // namespace seed

@@ -11,8 +11,8 @@ namespace seed {
 // in the view frame (x right, y up, z toward the viewer); (0,0,1) is a headlight.
 struct Light {
   glm::vec3 directionView{0.0f, 0.0f, 1.0f};
-  glm::vec3 color{1.0f};      // map-dependent: changing it needs no cache rebuild
-  float intensity = 1.0f;     // map-dependent
+  glm::vec3 color{1.0f};   // map-dependent: changing it needs no cache rebuild
+  float intensity = 1.0f;  // map-dependent
   bool operator==(const Light&) const = default;
 };
 
@@ -36,8 +36,8 @@ struct TransparentRange {
 };
 
 struct Sampling {
-  float stepVoxels = 1.0f;          // step along each ray, in units of the smallest spacing; > 0
-  float earlyTermination = 0.99f;   // stop compositing at this accumulated opacity; 1 = never
+  float stepVoxels = 1.0f;         // step along each ray, in units of the smallest spacing; > 0
+  float earlyTermination = 0.99f;  // stop compositing at this accumulated opacity; 1 = never
   TransparentRange transparent;
   bool operator==(const Sampling&) const = default;
 };

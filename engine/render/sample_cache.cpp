@@ -55,9 +55,9 @@ std::string mib(uint64_t bytes) {
 
 }  // namespace
 
-Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometry& view,
-                                       const Sampling& sampling, const Shading& shading,
-                                       CacheChannels channels, const CacheBuildOptions& options) {
+Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometry& view, const Sampling& sampling,
+                                       const Shading& shading, CacheChannels channels,
+                                       const CacheBuildOptions& options) {
   if (!(sampling.stepVoxels > 0.0f) || !std::isfinite(sampling.stepVoxels))
     return Error{"", "sampling.stepVoxels", "must be a finite number > 0"};
   SampleCache cache(view);
@@ -144,15 +144,14 @@ Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometr
   if (channels.seedlings > 0 && !(channels.maxDistanceMm > 0.0f && std::isfinite(channels.maxDistanceMm)))
     return Error{"", "maxDistanceMm", "must be a finite number > 0"};
   cache.distScale_ = channels.maxDistanceMm / 254.0f;
-  const int bytesPerSample = 1 + 2 * cache.lightCount_ + (channels.gradientMagnitude ? 1 : 0) +
-                             channels.seedlings;
-  const uint64_t need = kept * bytesPerSample + runOffset * sizeof(CacheRun) +
-                        cache.records_.size() * sizeof(RayRecord) + words * 12;
+  const int bytesPerSample = 1 + 2 * cache.lightCount_ + (channels.gradientMagnitude ? 1 : 0) + channels.seedlings;
+  const uint64_t need =
+      kept * bytesPerSample + runOffset * sizeof(CacheRun) + cache.records_.size() * sizeof(RayRecord) + words * 12;
   if (need > options.memoryBudgetBytes) {
     std::ostringstream os;
-    os << "the cache needs " << mib(need) << " (" << kept << " samples kept at a step of "
-       << sampling.stepVoxels << " voxels), more than the budget of "
-       << mib(options.memoryBudgetBytes) << "; use a larger step or a smaller image";
+    os << "the cache needs " << mib(need) << " (" << kept << " samples kept at a step of " << sampling.stepVoxels
+       << " voxels), more than the budget of " << mib(options.memoryBudgetBytes)
+       << "; use a larger step or a smaller image";
     return Error{"", "memoryBudgetBytes", os.str()};
   }
   try {
@@ -219,10 +218,8 @@ Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometr
   return cache;
 }
 
-bool SampleCache::compatibleWith(const Sampling& sampling, const Shading& shading,
-                                 const TransferFunction& tf) const {
-  if (sampling.stepVoxels != sampling_.stepVoxels || !(sampling.transparent == sampling_.transparent))
-    return false;
+bool SampleCache::compatibleWith(const Sampling& sampling, const Shading& shading, const TransferFunction& tf) const {
+  if (sampling.stepVoxels != sampling_.stepVoxels || !(sampling.transparent == sampling_.transparent)) return false;
   if (int(shading.lights.size()) != lightCount_ || shading.material.shininess != shininess_) return false;
   for (int l = 0; l < lightCount_; ++l)
     if (shading.lights[l].directionView != lightDirs_[l]) return false;
@@ -235,8 +232,7 @@ CacheStats SampleCache::stats() const {
   st.samplesTotal = samplesTotal_;
   st.samplesKept = int64_t(value_.size());
   st.runs = int64_t(runs_.size());
-  const int bytesPerSample = 1 + 2 * lightCount_ + (channels_.gradientMagnitude ? 1 : 0) +
-                             channels_.seedlings;
+  const int bytesPerSample = 1 + 2 * lightCount_ + (channels_.gradientMagnitude ? 1 : 0) + channels_.seedlings;
   st.encodedBytes = uint64_t(st.samplesKept) * bytesPerSample + runs_.size() * sizeof(CacheRun) +
                     records_.size() * sizeof(RayRecord) + rayBits_.size() * sizeof(uint64_t) +
                     rayRank_.size() * sizeof(uint32_t);

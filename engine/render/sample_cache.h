@@ -15,19 +15,19 @@
 #include <string>
 #include <vector>
 
-#include "engine/render/camera.h"
 #include "engine/base/progress.h"
+#include "engine/base/result.h"
+#include "engine/render/camera.h"
 #include "engine/render/reference_renderer.h"
 #include "engine/render/render_settings.h"
-#include "engine/base/result.h"
 #include "engine/render/sampler.h"
 
 namespace seed {
 
 struct CacheChannels {
   bool gradientMagnitude = false;
-  int seedlings = 0;             // distance channels, one per seedling
-  float maxDistanceMm = 12.0f;   // distance quantization range: the largest matte radius
+  int seedlings = 0;            // distance channels, one per seedling
+  float maxDistanceMm = 12.0f;  // distance quantization range: the largest matte radius
   bool operator==(const CacheChannels&) const = default;
 };
 
@@ -59,12 +59,12 @@ struct CacheRun {
 
 struct CacheStats {
   int64_t rays = 0, raysHit = 0;
-  int64_t samplesTotal = 0;   // samples inside the box along all rays
-  int64_t samplesKept = 0;    // stored
+  int64_t samplesTotal = 0;  // samples inside the box along all rays
+  int64_t samplesKept = 0;   // stored
   int64_t runs = 0;
-  uint64_t encodedBytes = 0;  // channels + runs + per-ray records
-  uint64_t raw3Bytes = 0;     // the paper's layout: 3 bytes per sample, no encoding
-  double ratio = 0;           // raw3Bytes / encodedBytes
+  uint64_t encodedBytes = 0;                 // channels + runs + per-ray records
+  uint64_t raw3Bytes = 0;                    // the paper's layout: 3 bytes per sample, no encoding
+  double ratio = 0;                          // raw3Bytes / encodedBytes
   int minKeptPerRay = 0, maxKeptPerRay = 0;  // over rays that hit the box
   double meanKeptPerRay = 0;
   std::vector<std::string> channels;
@@ -72,25 +72,24 @@ struct CacheStats {
 
 class SampleCache {
  public:
-  static Result<SampleCache> build(const Sampler& sampler, const ViewGeometry& view,
-                                   const Sampling& sampling, const Shading& shading,
-                                   CacheChannels channels, const CacheBuildOptions& options = {});
+  static Result<SampleCache> build(const Sampler& sampler, const ViewGeometry& view, const Sampling& sampling,
+                                   const Shading& shading, CacheChannels channels,
+                                   const CacheBuildOptions& options = {});
   SampleCache(SampleCache&&) = default;
   SampleCache& operator=(SampleCache&&) = default;
   SampleCache(const SampleCache&) = delete;
 
   // False if these settings change map-independent data (step, transparent range, light
   // directions, shininess, a gradient channel the TF now needs): the cache must be rebuilt.
-  bool compatibleWith(const Sampling& sampling, const Shading& shading,
-                      const TransferFunction& tf) const;
+  bool compatibleWith(const Sampling& sampling, const Shading& shading, const TransferFunction& tf) const;
 
   const ViewGeometry& view() const { return view_; }
   const Sampling& sampling() const { return sampling_; }
   const CacheChannels& channels() const { return channels_; }
   int lightCount() const { return lightCount_; }
   float stepMm() const { return stepMm_; }
-  float valueMin() const { return valueMin_; }      // value code 0
-  float valueScale() const { return valueScale_; }  // value = valueMin + code * valueScale
+  float valueMin() const { return valueMin_; }        // value code 0
+  float valueScale() const { return valueScale_; }    // value = valueMin + code * valueScale
   float gradientScale() const { return gradScale_; }  // |grad| = code * gradientScale
   glm::vec3 spacingMm() const { return spacing_; }
   CacheStats stats() const;
@@ -151,9 +150,9 @@ class SampleCache {
   // bitmap word by word (empty rays cost nothing).
   template <typename F>
   void forEachStoredRay(int y, int x0, int x1, F&& f) const;
-  std::vector<uint64_t> rayBits_;  // bit r: ray r has stored samples
-  std::vector<uint32_t> rayRank_;  // records before word w
-  std::vector<RayRecord> records_; // one per non-empty ray, plus a sentinel
+  std::vector<uint64_t> rayBits_;   // bit r: ray r has stored samples
+  std::vector<uint32_t> rayRank_;   // records before word w
+  std::vector<RayRecord> records_;  // one per non-empty ray, plus a sentinel
   std::vector<CacheRun> runs_;
   std::vector<uint8_t> value_, grad_;
   std::vector<std::vector<uint8_t>> dist_;
@@ -170,8 +169,8 @@ void SampleCache::forEachStoredRay(int y, int x0, int x1, F&& f) const {
     const int64_t wordEnd = std::min<int64_t>(end, int64_t(w + 1) << 6);
     const int shift = int(r & 63);
     // Rank once per word; then records are consecutive in bit order.
-    uint32_t i = rayRank_[w] +
-                 (shift ? uint32_t(__builtin_popcountll(rayBits_[w] & ((uint64_t(1) << shift) - 1))) : 0u);
+    uint32_t i =
+        rayRank_[w] + (shift ? uint32_t(__builtin_popcountll(rayBits_[w] & ((uint64_t(1) << shift) - 1))) : 0u);
     uint64_t bits = rayBits_[w] >> shift;
     const int64_t span = wordEnd - r;
     if (span < 64) bits &= (uint64_t(1) << span) - 1;

@@ -60,8 +60,8 @@ DirtyRays SampleCache::applyDistances(const DistanceUpdates& updates, int thread
   struct Item {
     glm::vec3 centerMm;
     Footprint fp;
-    glm::vec3 q;   // projected pixel position (x, y) and depth
-    float depth;   // orthographic: t of the closest approach along every ray
+    glm::vec3 q;  // projected pixel position (x, y) and depth
+    float depth;  // orthographic: t of the closest approach along every ray
   };
   const bool ortho = view_.pose().projection == Projection::Orthographic;
   const float invStep = 1.0f / stepMm_;
@@ -178,8 +178,7 @@ DirtyRays SampleCache::applyDistances(const DistanceUpdates& updates, int thread
 }
 
 namespace {
-DirtyRays raysWhere(const SampleCache& cache, const std::vector<uint8_t>& before,
-                    const std::vector<uint8_t>& after) {
+DirtyRays raysWhere(const SampleCache& cache, const std::vector<uint8_t>& before, const std::vector<uint8_t>& after) {
   DirtyRays dirty;
   for (int64_t r = 0; r < cache.rayCount(); ++r) {
     const SampleCache::RaySpan span = cache.ray(r);

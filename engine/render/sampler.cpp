@@ -10,9 +10,9 @@ namespace seed {
 namespace {
 
 struct Corner {
-  int64_t base;          // index of the lower corner
-  int64_t dx, dy, dz;    // index offsets to the upper neighbours (0 at a clamped border)
-  float fx, fy, fz;      // fractions
+  int64_t base;        // index of the lower corner
+  int64_t dx, dy, dz;  // index offsets to the upper neighbours (0 at a clamped border)
+  float fx, fy, fz;    // fractions
 };
 
 inline Corner corner(glm::vec3 p, glm::ivec3 dims) noexcept {
@@ -43,8 +43,7 @@ inline T trilinear(const T* v, const Corner& c) noexcept {
   const T c00 = v[c.base] + (v[c.base + c.dx] - v[c.base]) * c.fx;
   const T c10 = v[c.base + c.dy] + (v[c.base + c.dy + c.dx] - v[c.base + c.dy]) * c.fx;
   const T c01 = v[c.base + c.dz] + (v[c.base + c.dz + c.dx] - v[c.base + c.dz]) * c.fx;
-  const T c11 = v[c.base + c.dz + c.dy] +
-                (v[c.base + c.dz + c.dy + c.dx] - v[c.base + c.dz + c.dy]) * c.fx;
+  const T c11 = v[c.base + c.dz + c.dy] + (v[c.base + c.dz + c.dy + c.dx] - v[c.base + c.dz + c.dy]) * c.fx;
   const T c0 = c00 + (c10 - c00) * c.fy;
   const T c1 = c01 + (c11 - c01) * c.fy;
   return c0 + (c1 - c0) * c.fz;
@@ -66,8 +65,7 @@ Sampler::Sampler(std::shared_ptr<const Volume> volume, int threads)
   auto diff = [&](int64_t i, int at, int n, int64_t stride, float sp) {
     if (n == 1) return 0.0f;
     const int lo = at > 0 ? at - 1 : at, hi = at < n - 1 ? at + 1 : at;
-    return (values_[i + (hi - at) * stride] - values_[i - (at - lo) * stride]) /
-           (float(hi - lo) * sp);
+    return (values_[i + (hi - at) * stride] - values_[i - (at - lo) * stride]) / (float(hi - lo) * sp);
   };
   parallelFor(nz, threads, 1, [&](int64_t k0, int64_t k1) {
     for (int k = int(k0); k < k1; ++k) {
@@ -86,9 +84,7 @@ Sampler::Sampler(std::shared_ptr<const Volume> volume, int threads)
   maxGradient_ = *std::max_element(sliceMax.begin(), sliceMax.end());
 }
 
-float Sampler::value(glm::vec3 voxel) const noexcept {
-  return trilinear(values_.data(), corner(voxel, dims_));
-}
+float Sampler::value(glm::vec3 voxel) const noexcept { return trilinear(values_.data(), corner(voxel, dims_)); }
 
 void Sampler::sample(glm::vec3 voxel, float& value, glm::vec3& gradientMm) const noexcept {
   const Corner c = corner(voxel, dims_);

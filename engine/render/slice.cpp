@@ -11,13 +11,10 @@ namespace seed {
 namespace {
 
 glm::vec3 boxMinMm(const VolumeGeometry& g) { return -0.5f * glm::vec3(g.spacingMm); }
-glm::vec3 boxMaxMm(const VolumeGeometry& g) {
-  return (glm::vec3(g.dims) - 0.5f) * glm::vec3(g.spacingMm);
-}
+glm::vec3 boxMaxMm(const VolumeGeometry& g) { return (glm::vec3(g.dims) - 0.5f) * glm::vec3(g.spacingMm); }
 
 glm::vec3 pointAt(const SliceGeometry& s, glm::vec2 st) {
-  return s.centerMm + ((2.0f * st.x - 1.0f) * s.halfExtentMm) * s.uMm +
-         ((1.0f - 2.0f * st.y) * s.halfExtentMm) * s.vMm;
+  return s.centerMm + ((2.0f * st.x - 1.0f) * s.halfExtentMm) * s.uMm + ((1.0f - 2.0f * st.y) * s.halfExtentMm) * s.vMm;
 }
 
 // Where the line of `ray` meets the plane (the plane is never parallel to a view ray).
@@ -39,8 +36,7 @@ SliceGeometry sliceGeometry(const ViewGeometry& view, const SlicePlane& plane) {
   float farthest = std::numeric_limits<float>::infinity();
   float extent = 0.0f;
   for (int corner = 0; corner < 8; ++corner) {
-    const glm::vec3 p((corner & 1) ? hi.x : lo.x, (corner & 2) ? hi.y : lo.y,
-                      (corner & 4) ? hi.z : lo.z);
+    const glm::vec3 p((corner & 1) ? hi.x : lo.x, (corner & 2) ? hi.y : lo.y, (corner & 4) ? hi.z : lo.z);
     const glm::vec3 r = p - c;
     const float d = glm::dot(r, s.normalMm);
     nearest = std::max(nearest, d);
@@ -53,8 +49,7 @@ SliceGeometry sliceGeometry(const ViewGeometry& view, const SlicePlane& plane) {
   return s;
 }
 
-std::vector<glm::vec2> sampleSlice(const Sampler& sampler, const SliceGeometry& slice, int width,
-                                   int height) {
+std::vector<glm::vec2> sampleSlice(const Sampler& sampler, const SliceGeometry& slice, int width, int height) {
   SEED_CHECK(width >= 1 && height >= 1);
   const VolumeGeometry& g = sampler.volume().geometry();
   const glm::vec3 spacing(g.spacingMm), lo = boxMinMm(g), hi = boxMaxMm(g);
@@ -82,8 +77,7 @@ SlicePick pickOnSlice(const SliceGeometry& slice, const VolumeGeometry& volume, 
   return pick;
 }
 
-glm::vec2 sliceTexCoordAtPixel(const ViewGeometry& view, const SliceGeometry& slice,
-                               glm::vec2 pixel) {
+glm::vec2 sliceTexCoordAtPixel(const ViewGeometry& view, const SliceGeometry& slice, glm::vec2 pixel) {
   // The plane is orthogonal to the view axis, so the point hit is affine in the pixel position
   // for both projections: three rays fix it (ray(x, y) is defined for any x, y).
   // pixel-centre rays: far apart, so rounding is not amplified across the image.

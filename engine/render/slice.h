@@ -29,8 +29,7 @@ SliceGeometry sliceGeometry(const ViewGeometry& view, const SlicePlane& plane);
 // A width x height grey image of the data on the plane (values over the volume's range, 0..1),
 // NaN-free; texels outside the volume box are 0 with alpha 0 (vec2: value, inside). Row 0 is
 // the top (t = 0); texel (x, y) is sampled at st = ((x + 0.5) / width, (y + 0.5) / height).
-std::vector<glm::vec2> sampleSlice(const Sampler& sampler, const SliceGeometry& slice, int width,
-                                   int height);
+std::vector<glm::vec2> sampleSlice(const Sampler& sampler, const SliceGeometry& slice, int width, int height);
 
 // Point on the plane at texture coordinates (s, t) in [0,1]^2 (t = 0 at the top), and its
 // continuous voxel index. `inside` false when that point lies outside the volume box.
@@ -45,13 +44,10 @@ SlicePick pickOnSlice(const SliceGeometry& slice, const VolumeGeometry& volume, 
 // plane; pixel in ViewGeometry::project's units (y down, pixel (x, y)'s centre at x+0.5, y+0.5).
 // May fall outside [0,1]^2. Exact for both projections because the plane is orthogonal to the
 // view axis. A perspective plane behind the eye still gives the line's intersection.
-glm::vec2 sliceTexCoordAtPixel(const ViewGeometry& view, const SliceGeometry& slice,
-                               glm::vec2 pixel);
+glm::vec2 sliceTexCoordAtPixel(const ViewGeometry& view, const SliceGeometry& slice, glm::vec2 pixel);
 
 // Signed distance of a point from the plane (positive toward the eye): colours the isosurface
 // white away from the slice and red where the slice cuts it.
-inline float distanceFromSlice(const SliceGeometry& s, glm::vec3 pMm) {
-  return glm::dot(pMm - s.centerMm, s.normalMm);
-}
+inline float distanceFromSlice(const SliceGeometry& s, glm::vec3 pMm) { return glm::dot(pMm - s.centerMm, s.normalMm); }
 
 }  // namespace seed

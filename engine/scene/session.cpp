@@ -43,17 +43,22 @@ json vec(glm::vec3 v) { return json::array({num(v.x), num(v.y), num(v.z)}); }
 
 const char* projectionName(Projection p) {
   switch (p) {
-    case Projection::Orthographic: return "orthographic";
-    case Projection::Perspective: return "perspective";
+    case Projection::Orthographic:
+      return "orthographic";
+    case Projection::Perspective:
+      return "perspective";
   }
   return "?";
 }
 
 const char* cutName(CutSide c) {
   switch (c) {
-    case CutSide::None: return "none";
-    case CutSide::KeepBehind: return "keepBehind";
-    case CutSide::KeepFront: return "keepFront";
+    case CutSide::None:
+      return "none";
+    case CutSide::KeepBehind:
+      return "keepBehind";
+    case CutSide::KeepFront:
+      return "keepFront";
   }
   return "?";
 }
@@ -67,9 +72,7 @@ json pointsJson(const std::vector<OpacityPoint>& points) {
 json tfJson(const TransferFunction& tf) {
   json colors = json::array();
   for (const ColorPoint& c : tf.color) colors.push_back({{"value", num(c.value)}, {"rgb", vec(c.rgb)}});
-  return {{"opacity", pointsJson(tf.opacity)},
-          {"color", colors},
-          {"gradientOpacity", pointsJson(tf.gradientOpacity)}};
+  return {{"opacity", pointsJson(tf.opacity)}, {"color", colors}, {"gradientOpacity", pointsJson(tf.gradientOpacity)}};
 }
 
 json datasetJson(const DatasetSpec& d) {
@@ -109,9 +112,12 @@ std::string shortDump(const json& j) {
 std::string escapeToken(const std::string& key) {
   std::string out;
   for (char c : key) {
-    if (c == '~') out += "~0";
-    else if (c == '/') out += "~1";
-    else out += c;
+    if (c == '~')
+      out += "~0";
+    else if (c == '/')
+      out += "~1";
+    else
+      out += c;
   }
   return out;
 }
@@ -120,14 +126,11 @@ std::string escapeToken(const std::string& key) {
 struct Limits {
   double lo = -kInf, hi = kInf;
   bool loOpen = false, hiOpen = false;
-  bool contains(double v) const {
-    return (loOpen ? v > lo : v >= lo) && (hiOpen ? v < hi : v <= hi);
-  }
+  bool contains(double v) const { return (loOpen ? v > lo : v >= lo) && (hiOpen ? v < hi : v <= hi); }
   std::string describe() const {
     if (hi == kInf) return std::string(loOpen ? "> " : ">= ") + fmtNumber(lo);
     if (lo == -kInf) return std::string(hiOpen ? "< " : "<= ") + fmtNumber(hi);
-    return std::string("in ") + (loOpen ? "(" : "[") + fmtNumber(lo) + ", " + fmtNumber(hi) +
-           (hiOpen ? ")" : "]");
+    return std::string("in ") + (loOpen ? "(" : "[") + fmtNumber(lo) + ", " + fmtNumber(hi) + (hiOpen ? ")" : "]");
   }
 };
 const Limits kAny{};
@@ -168,19 +171,16 @@ class Reader {
 
   // Field readers: an absent key keeps `out` (the default). Values are checked as read (as
   // doubles), so messages show what the file says.
-  void number(const json& obj, const std::string& ptr, const char* key, double& out,
-              Limits lim = kAny) {
+  void number(const json& obj, const std::string& ptr, const char* key, double& out, Limits lim = kAny) {
     const json* v = find(obj, key);
     if (v) numberValue(*v, ptr + "/" + key, out, lim);
   }
-  void number(const json& obj, const std::string& ptr, const char* key, float& out,
-              Limits lim = kAny) {
+  void number(const json& obj, const std::string& ptr, const char* key, float& out, Limits lim = kAny) {
     double d = out;
     number(obj, ptr, key, d, lim);
     if (ok()) out = float(d);
   }
-  void integer(const json& obj, const std::string& ptr, const char* key, int& out,
-               Limits lim = kAny) {
+  void integer(const json& obj, const std::string& ptr, const char* key, int& out, Limits lim = kAny) {
     const json* v = find(obj, key);
     if (!v) return;
     const std::string p = ptr + "/" + key;
@@ -193,14 +193,12 @@ class Reader {
     if (!lim.contains(i)) return fail(p, "must be " + lim.describe() + ", got " + shortDump(*v));
     out = i;
   }
-  void unsignedInt(const json& obj, const std::string& ptr, const char* key, uint64_t& out,
-                   uint64_t min = 0) {
+  void unsignedInt(const json& obj, const std::string& ptr, const char* key, uint64_t& out, uint64_t min = 0) {
     const json* v = find(obj, key);
     if (!v) return;
     const std::string p = ptr + "/" + key;
     if (!v->is_number_unsigned()) {
-      if (v->is_number_integer())
-        return fail(p, "must be >= " + std::to_string(min) + ", got " + shortDump(*v));
+      if (v->is_number_integer()) return fail(p, "must be >= " + std::to_string(min) + ", got " + shortDump(*v));
       return fail(p, "must be a non-negative integer, got " + shortDump(*v));
     }
     const uint64_t u = v->get<uint64_t>();
@@ -221,8 +219,7 @@ class Reader {
   }
   // A fixed-size array of numbers, each within `lim`.
   template <int N, typename T>
-  void numbers(const json& obj, const std::string& ptr, const char* key, glm::vec<N, T>& out,
-               Limits lim = kAny) {
+  void numbers(const json& obj, const std::string& ptr, const char* key, glm::vec<N, T>& out, Limits lim = kAny) {
     const json* v = find(obj, key);
     if (!v) return;
     const std::string p = ptr + "/" + key;
@@ -268,8 +265,8 @@ class Reader {
 };
 
 void readCamera(Reader& r, const json& j, const std::string& p, CameraPose& c) {
-  if (!r.object(j, p, {"azimuthDeg", "elevationDeg", "zoom", "width", "height", "projection",
-                       "fovDeg", "distanceScale"}))
+  if (!r.object(j, p,
+                {"azimuthDeg", "elevationDeg", "zoom", "width", "height", "projection", "fovDeg", "distanceScale"}))
     return;
   r.number(j, p, "azimuthDeg", c.azimuthDeg);
   r.number(j, p, "elevationDeg", c.elevationDeg, closed(-89, 89));
@@ -278,9 +275,12 @@ void readCamera(Reader& r, const json& j, const std::string& p, CameraPose& c) {
   r.integer(j, p, "height", c.height, closed(1, kMaxImageSide));
   std::string projection = projectionName(c.projection);
   r.string(j, p, "projection", projection);
-  if (projection == "orthographic") c.projection = Projection::Orthographic;
-  else if (projection == "perspective") c.projection = Projection::Perspective;
-  else r.fail(p + "/projection", "must be \"orthographic\" or \"perspective\", got \"" + projection + "\"");
+  if (projection == "orthographic")
+    c.projection = Projection::Orthographic;
+  else if (projection == "perspective")
+    c.projection = Projection::Perspective;
+  else
+    r.fail(p + "/projection", "must be \"orthographic\" or \"perspective\", got \"" + projection + "\"");
   r.number(j, p, "fovDeg", c.fovDeg, Limits{0, 170, true, true});
   r.number(j, p, "distanceScale", c.distanceScale, greaterThan(0));
 }
@@ -296,8 +296,7 @@ void readSampling(Reader& r, const json& j, const std::string& p, Sampling& s) {
     r.number(*t, pt, "lo", s.transparent.lo);
     r.number(*t, pt, "hi", s.transparent.hi);
     if (r.ok() && s.transparent.hi < s.transparent.lo)
-      r.fail(pt + "/hi", "must be >= lo (" + fmtNumber(s.transparent.lo) + "), got " +
-                             fmtNumber(s.transparent.hi));
+      r.fail(pt + "/hi", "must be >= lo (" + fmtNumber(s.transparent.lo) + "), got " + fmtNumber(s.transparent.hi));
   }
 }
 
@@ -331,8 +330,8 @@ void readShading(Reader& r, const json& j, const std::string& p, Shading& s) {
   r.numbers(j, p, "background", s.background, closed(0, 1));
 }
 
-void readOpacityPoints(Reader& r, const json& j, const std::string& p,
-                       std::vector<OpacityPoint>& out, Limits valueLimits) {
+void readOpacityPoints(Reader& r, const json& j, const std::string& p, std::vector<OpacityPoint>& out,
+                       Limits valueLimits) {
   if (!r.array(j, p)) return;
   out.clear();
   for (size_t i = 0; i < j.size() && r.ok(); ++i) {
@@ -342,8 +341,8 @@ void readOpacityPoints(Reader& r, const json& j, const std::string& p,
     r.number(j[i], pi, "value", pt.value, valueLimits);
     r.number(j[i], pi, "opacity", pt.opacity, closed(0, 1));
     if (r.ok() && !out.empty() && pt.value < out.back().value)
-      r.fail(pi + "/value", "points must be sorted by value: " + fmtNumber(pt.value) +
-                                " after " + fmtNumber(out.back().value));
+      r.fail(pi + "/value",
+             "points must be sorted by value: " + fmtNumber(pt.value) + " after " + fmtNumber(out.back().value));
     out.push_back(pt);
   }
 }
@@ -361,8 +360,8 @@ void readTransferFunction(Reader& r, const json& j, const std::string& p, Transf
       r.number((*c)[i], pi, "value", pt.value);
       r.numbers((*c)[i], pi, "rgb", pt.rgb, closed(0, 1));
       if (r.ok() && !tf.color.empty() && pt.value < tf.color.back().value)
-        r.fail(pi + "/value", "points must be sorted by value: " + fmtNumber(pt.value) +
-                                  " after " + fmtNumber(tf.color.back().value));
+        r.fail(pi + "/value",
+               "points must be sorted by value: " + fmtNumber(pt.value) + " after " + fmtNumber(tf.color.back().value));
       tf.color.push_back(pt);
     }
   }
@@ -384,18 +383,24 @@ void readSeeds(Reader& r, const json& j, const std::string& p, std::vector<Seed>
     r.boolean(sj, pi, "enabled", s.enabled);
     std::string cut = cutName(s.cut);
     r.string(sj, pi, "cut", cut);
-    if (cut == "none") s.cut = CutSide::None;
-    else if (cut == "keepBehind") s.cut = CutSide::KeepBehind;
-    else if (cut == "keepFront") s.cut = CutSide::KeepFront;
-    else r.fail(pi + "/cut", "must be \"none\", \"keepBehind\" or \"keepFront\", got \"" + cut + "\"");
+    if (cut == "none")
+      s.cut = CutSide::None;
+    else if (cut == "keepBehind")
+      s.cut = CutSide::KeepBehind;
+    else if (cut == "keepFront")
+      s.cut = CutSide::KeepFront;
+    else
+      r.fail(pi + "/cut", "must be \"none\", \"keepBehind\" or \"keepFront\", got \"" + cut + "\"");
     seeds.push_back(s);
   }
 }
 
 const char* materialSourceName(MaterialSource m) {
   switch (m) {
-    case MaterialSource::ValueRange: return "valueRange";
-    case MaterialSource::OpacityMap: return "opacityMap";
+    case MaterialSource::ValueRange:
+      return "valueRange";
+    case MaterialSource::OpacityMap:
+      return "opacityMap";
   }
   return "?";
 }
@@ -405,8 +410,9 @@ void readSeedling(Reader& r, const json& sj, const std::string& pi, Seedling& s)
   if (const json* gj = Reader::find(sj, "growth")) {
     const std::string pg = pi + "/growth";
     GrowthSettings& g = s.growth;
-    if (!r.object(*gj, pg, {"seedVoxel", "weights", "material", "positionFalloffMm", "eligibility",
-                            "valueRange", "maxVoxels", "priorityFloor"}))
+    if (!r.object(*gj, pg,
+                  {"seedVoxel", "weights", "material", "positionFalloffMm", "eligibility", "valueRange", "maxVoxels",
+                   "priorityFloor"}))
       return;
     r.numbers(*gj, pg, "seedVoxel", g.seedVoxel, atLeast(0));
     if (const json* wj = Reader::find(*gj, "weights")) {
@@ -424,13 +430,15 @@ void readSeedling(Reader& r, const json& sj, const std::string& pi, Seedling& s)
       if (!r.object(*mj, pm, {"source", "lo", "hi", "softness", "opacityMap"})) return;
       std::string source = materialSourceName(m.source);
       r.string(*mj, pm, "source", source);
-      if (source == "valueRange") m.source = MaterialSource::ValueRange;
-      else if (source == "opacityMap") m.source = MaterialSource::OpacityMap;
-      else r.fail(pm + "/source", "must be \"valueRange\" or \"opacityMap\", got \"" + source + "\"");
+      if (source == "valueRange")
+        m.source = MaterialSource::ValueRange;
+      else if (source == "opacityMap")
+        m.source = MaterialSource::OpacityMap;
+      else
+        r.fail(pm + "/source", "must be \"valueRange\" or \"opacityMap\", got \"" + source + "\"");
       r.number(*mj, pm, "lo", m.lo);
       r.number(*mj, pm, "hi", m.hi);
-      if (r.ok() && m.hi < m.lo)
-        r.fail(pm + "/hi", "must be >= lo (" + fmtNumber(m.lo) + "), got " + fmtNumber(m.hi));
+      if (r.ok() && m.hi < m.lo) r.fail(pm + "/hi", "must be >= lo (" + fmtNumber(m.lo) + "), got " + fmtNumber(m.hi));
       r.number(*mj, pm, "softness", m.softness, atLeast(0));
       if (const json* oj = Reader::find(*mj, "opacityMap"))
         readTransferFunction(r, *oj, pm + "/opacityMap", m.opacityMap);
@@ -521,9 +529,9 @@ void readDataset(Reader& r, const json& j, const std::string& p, DatasetSpec& d)
 Result<Session> parseSession(const json& j, const std::string& file, bool requireTf) {
   Reader r(file);
   Session s;
-  if (!r.object(j, "", {"dataset", "camera", "sampling", "shading", "transferFunctions",
-                        "activeTransferFunction", "seeds", "seedlings", "seedlingCache",
-                        "memoryBudgetBytes", "threads"}))
+  if (!r.object(j, "",
+                {"dataset", "camera", "sampling", "shading", "transferFunctions", "activeTransferFunction", "seeds",
+                 "seedlings", "seedlingCache", "memoryBudgetBytes", "threads"}))
     return r.error();
   if (const json* d = Reader::find(j, "dataset")) readDataset(r, *d, "/dataset", s.dataset);
   if (const json* c = Reader::find(j, "camera")) readCamera(r, *c, "/camera", s.camera);
@@ -587,7 +595,12 @@ Result<json> readJsonFile(const std::filesystem::path& file) {
     // No location in the message: derive it from the byte offset.
     size_t line = 1, column = 1;
     for (size_t i = 0; i + 1 < e.byte && i < text.size(); ++i) {
-      if (text[i] == '\n') { ++line; column = 1; } else { ++column; }
+      if (text[i] == '\n') {
+        ++line;
+        column = 1;
+      } else {
+        ++column;
+      }
     }
     return Error{file.string(), "", "line " + std::to_string(line) + ", column " + std::to_string(column) + ": " + w};
   } catch (const std::exception& e) {
@@ -667,27 +680,30 @@ void writePretty(const json& j, int indent, std::string& out) {
 nlohmann::json toJson(const Seedling& sl) {
   const GrowthSettings& g = sl.growth;
   const TargetMaterial& m = g.material;
-  json material = {{"source", materialSourceName(m.source)}, {"lo", num(m.lo)}, {"hi", num(m.hi)},
-                   {"softness", num(m.softness)}};
+  json material = {
+      {"source", materialSourceName(m.source)}, {"lo", num(m.lo)}, {"hi", num(m.hi)}, {"softness", num(m.softness)}};
   if (!(m.opacityMap == TransferFunction{})) material["opacityMap"] = tfJson(m.opacityMap);
   const SeedlingMatte& mt = sl.matte;
-  return json(
-      {{"growth",
-        {{"seedVoxel", {g.seedVoxel.x, g.seedVoxel.y, g.seedVoxel.z}},
-         {"weights",
-          {{"classification", num(g.weights.classification)},
-           {"gradient", num(g.weights.gradient)},
-           {"position", num(g.weights.position)},
-           {"vesselness", num(g.weights.vesselness)}}},
-         {"material", material},
-         {"positionFalloffMm", num(g.positionFalloffMm)},
-         {"eligibility", num(g.eligibility)},
-         {"valueRange", {{"enabled", g.useValueRange}, {"lo", num(g.rangeLo)}, {"hi", num(g.rangeHi)}}},
-         {"maxVoxels", uint64_t(std::max<int64_t>(0, g.maxVoxels))},
-         {"priorityFloor", num(g.priorityFloor)}}},
-       {"matte",
-        {{"mn", num(mt.mn)}, {"mx", num(mt.mx)}, {"radiusMm", num(mt.radiusMm)}, {"tint", vec(mt.tint)},
-         {"tintStrength", num(mt.tintStrength)}, {"enabled", mt.enabled}}}});
+  return json({{"growth",
+                {{"seedVoxel", {g.seedVoxel.x, g.seedVoxel.y, g.seedVoxel.z}},
+                 {"weights",
+                  {{"classification", num(g.weights.classification)},
+                   {"gradient", num(g.weights.gradient)},
+                   {"position", num(g.weights.position)},
+                   {"vesselness", num(g.weights.vesselness)}}},
+                 {"material", material},
+                 {"positionFalloffMm", num(g.positionFalloffMm)},
+                 {"eligibility", num(g.eligibility)},
+                 {"valueRange", {{"enabled", g.useValueRange}, {"lo", num(g.rangeLo)}, {"hi", num(g.rangeHi)}}},
+                 {"maxVoxels", uint64_t(std::max<int64_t>(0, g.maxVoxels))},
+                 {"priorityFloor", num(g.priorityFloor)}}},
+               {"matte",
+                {{"mn", num(mt.mn)},
+                 {"mx", num(mt.mx)},
+                 {"radiusMm", num(mt.radiusMm)},
+                 {"tint", vec(mt.tint)},
+                 {"tintStrength", num(mt.tintStrength)},
+                 {"enabled", mt.enabled}}}});
 }
 
 Result<Seedling> seedlingFromJson(const nlohmann::json& j, const std::string& file, const std::string& pointer) {
@@ -702,21 +718,24 @@ nlohmann::json toJson(const Session& s) {
   json j;
   j["dataset"] = datasetJson(s.dataset);
   const CameraPose& c = s.camera;
-  j["camera"] = {{"azimuthDeg", num(c.azimuthDeg)},   {"elevationDeg", num(c.elevationDeg)},
-                 {"zoom", num(c.zoom)},               {"width", c.width},
-                 {"height", c.height},                {"projection", projectionName(c.projection)},
-                 {"fovDeg", num(c.fovDeg)},           {"distanceScale", num(c.distanceScale)}};
+  j["camera"] = {{"azimuthDeg", num(c.azimuthDeg)},
+                 {"elevationDeg", num(c.elevationDeg)},
+                 {"zoom", num(c.zoom)},
+                 {"width", c.width},
+                 {"height", c.height},
+                 {"projection", projectionName(c.projection)},
+                 {"fovDeg", num(c.fovDeg)},
+                 {"distanceScale", num(c.distanceScale)}};
   const Sampling& sa = s.sampling;
-  j["sampling"] = {{"stepVoxels", num(sa.stepVoxels)},
-                   {"earlyTermination", num(sa.earlyTermination)},
-                   {"transparent",
-                    {{"enabled", sa.transparent.enabled},
-                     {"lo", num(sa.transparent.lo)},
-                     {"hi", num(sa.transparent.hi)}}}};
+  j["sampling"] = {
+      {"stepVoxels", num(sa.stepVoxels)},
+      {"earlyTermination", num(sa.earlyTermination)},
+      {"transparent",
+       {{"enabled", sa.transparent.enabled}, {"lo", num(sa.transparent.lo)}, {"hi", num(sa.transparent.hi)}}}};
   json lights = json::array();
   for (const Light& l : s.shading.lights)
-    lights.push_back({{"directionView", vec(l.directionView)}, {"color", vec(l.color)},
-                      {"intensity", num(l.intensity)}});
+    lights.push_back(
+        {{"directionView", vec(l.directionView)}, {"color", vec(l.color)}, {"intensity", num(l.intensity)}});
   const Material& m = s.shading.material;
   j["shading"] = {{"lights", lights},
                   {"material",
@@ -731,8 +750,12 @@ nlohmann::json toJson(const Session& s) {
   j["activeTransferFunction"] = s.activeTransferFunction;
   json seeds = json::array();
   for (const Seed& sd : s.seeds)
-    seeds.push_back({{"positionVoxel", vec(sd.positionVoxel)}, {"mn", num(sd.mn)}, {"mx", num(sd.mx)},
-                     {"radiusMm", num(sd.radiusMm)}, {"enabled", sd.enabled}, {"cut", cutName(sd.cut)}});
+    seeds.push_back({{"positionVoxel", vec(sd.positionVoxel)},
+                     {"mn", num(sd.mn)},
+                     {"mx", num(sd.mx)},
+                     {"radiusMm", num(sd.radiusMm)},
+                     {"enabled", sd.enabled},
+                     {"cut", cutName(sd.cut)}});
   j["seeds"] = seeds;
   json seedlings = json::array();
   for (const Seedling& sl : s.seedlings) seedlings.push_back(toJson(sl));
@@ -785,8 +808,7 @@ Status saveSession(const Session& session, const std::filesystem::path& file) {
 
 Status applyOverride(nlohmann::json& sessionJson, const std::string& assignment) {
   const size_t eq = assignment.find('=');
-  if (eq == std::string::npos)
-    return Error{"--set", assignment, "expected /json/pointer=VALUE"};
+  if (eq == std::string::npos) return Error{"--set", assignment, "expected /json/pointer=VALUE"};
   const std::string pointer = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
   if (pointer.empty() || pointer[0] != '/')
@@ -844,18 +866,17 @@ Session defaultSessionFor(const Volume& volume, const std::string& source) {
   return s;
 }
 
-Result<std::shared_ptr<const Volume>> loadDataset(const DatasetSpec& spec,
-                                                  const std::filesystem::path& baseDir,
+Result<std::shared_ptr<const Volume>> loadDataset(const DatasetSpec& spec, const std::filesystem::path& baseDir,
                                                   const ReadOptions& options) {
   try {
     if (spec.source == "phantom")
       return std::shared_ptr<const Volume>(std::make_shared<Volume>(makeVesselPhantom(spec.phantom).volume));
     if (spec.source == "slab")
-      return std::shared_ptr<const Volume>(std::make_shared<Volume>(
-          makeSlabVolume(glm::ivec3(kAnalyticSize), glm::dvec3(1.0), 10.0f)));
+      return std::shared_ptr<const Volume>(
+          std::make_shared<Volume>(makeSlabVolume(glm::ivec3(kAnalyticSize), glm::dvec3(1.0), 10.0f)));
     if (spec.source == "sphere")
-      return std::shared_ptr<const Volume>(std::make_shared<Volume>(
-          makeSphereVolume(glm::ivec3(kAnalyticSize), glm::dvec3(1.0), 20.0f)));
+      return std::shared_ptr<const Volume>(
+          std::make_shared<Volume>(makeSphereVolume(glm::ivec3(kAnalyticSize), glm::dvec3(1.0), 20.0f)));
     std::filesystem::path file = resolveAlias(spec.source);
     if (file.empty()) {
       file = spec.source;
@@ -869,8 +890,7 @@ Result<std::shared_ptr<const Volume>> loadDataset(const DatasetSpec& spec,
   }
 }
 
-Result<LoadedSession> openSessionOrVolume(const std::string& arg,
-                                          const std::vector<std::string>& overrides) {
+Result<LoadedSession> openSessionOrVolume(const std::string& arg, const std::vector<std::string>& overrides) {
   namespace fs = std::filesystem;
   LoadedSession out;
   if (isJsonPath(arg)) {
@@ -884,16 +904,16 @@ Result<LoadedSession> openSessionOrVolume(const std::string& arg,
     if (!s) return s.error();
     out.session = std::move(s).value();
     out.sessionFile = arg;
-    auto volume = loadDataset(out.session.dataset, fs::path(arg).parent_path(),
-                              ReadOptions{out.session.memoryBudgetBytes});
+    auto volume =
+        loadDataset(out.session.dataset, fs::path(arg).parent_path(), ReadOptions{out.session.memoryBudgetBytes});
     if (!volume) return volume.error();
     out.volume = std::move(volume).value();
     if (out.session.transferFunctions.empty()) {
       out.session.transferFunctions = defaultSessionFor(*out.volume, out.session.dataset.source).transferFunctions;
       if (!out.session.transferFunctions.count(out.session.activeTransferFunction))
-        return Error{arg, "/activeTransferFunction",
-                     "no transfer function named \"" + out.session.activeTransferFunction +
-                         "\" (have: opaque, translucent)"};
+        return Error{
+            arg, "/activeTransferFunction",
+            "no transfer function named \"" + out.session.activeTransferFunction + "\" (have: opaque, translucent)"};
     }
     return out;
   }
@@ -919,10 +939,8 @@ Result<LoadedSession> openSessionOrVolume(const std::string& arg,
     Result<Session> s = sessionFromJson(j, arg);
     if (!s) return s.error();
     out.session = std::move(s).value();
-    if (!(out.session.dataset == spec) ||
-        out.session.memoryBudgetBytes != Session{}.memoryBudgetBytes) {
-      auto again = loadDataset(out.session.dataset, fs::current_path(),
-                               ReadOptions{out.session.memoryBudgetBytes});
+    if (!(out.session.dataset == spec) || out.session.memoryBudgetBytes != Session{}.memoryBudgetBytes) {
+      auto again = loadDataset(out.session.dataset, fs::current_path(), ReadOptions{out.session.memoryBudgetBytes});
       if (!again) return again.error();
       out.volume = std::move(again).value();
     }

@@ -13,14 +13,14 @@
 
 #include <nlohmann/json.hpp>
 
-#include "engine/render/camera.h"
-#include "engine/grow/growth.h"
-#include "engine/render/matte.h"
-#include "engine/io/phantom.h"
-#include "engine/render/render_settings.h"
 #include "engine/base/result.h"
-#include "engine/render/transfer_function.h"
+#include "engine/grow/growth.h"
+#include "engine/io/phantom.h"
 #include "engine/io/volume_io.h"
+#include "engine/render/camera.h"
+#include "engine/render/matte.h"
+#include "engine/render/render_settings.h"
+#include "engine/render/transfer_function.h"
 
 namespace seed {
 
@@ -28,8 +28,8 @@ struct DatasetSpec {
   // "phantom" (the vessel phantom), "slab", "sphere", an alias ("ch2", "brainsmall") or a path
   // (relative paths resolve against the session file's folder).
   std::string source = "phantom";
-  VesselPhantomParams phantom;   // for "phantom"
-  std::optional<RawSpec> raw;    // for headerless raw files
+  VesselPhantomParams phantom;  // for "phantom"
+  std::optional<RawSpec> raw;   // for headerless raw files
   bool operator==(const DatasetSpec&) const = default;
 };
 
@@ -45,7 +45,7 @@ struct Session {
   // {"maxDistanceMm"} is that channel's quantization range (CacheChannels::maxDistanceMm): matte
   // radii up to it need no cache rebuild.
   std::vector<Seedling> seedlings;
-  float seedlingMaxDistanceMm = 12.0f;  // > 0
+  float seedlingMaxDistanceMm = 12.0f;      // > 0
   uint64_t memoryBudgetBytes = 4ull << 30;  // volume and cache budgets
   int threads = 0;                          // 0 = all cores
   bool operator==(const Session&) const = default;
@@ -77,12 +77,10 @@ struct LoadedSession {
   std::shared_ptr<const Volume> volume;
   std::filesystem::path sessionFile;  // empty when opened from a volume path or alias
 };
-Result<std::shared_ptr<const Volume>> loadDataset(const DatasetSpec& spec,
-                                                  const std::filesystem::path& baseDir,
+Result<std::shared_ptr<const Volume>> loadDataset(const DatasetSpec& spec, const std::filesystem::path& baseDir,
                                                   const ReadOptions& options = {});
 // SESSION.json, a volume path, or an alias/phantom name: what every CLI command and the GUI
 // accept. `overrides` are applied to the session JSON first.
-Result<LoadedSession> openSessionOrVolume(const std::string& arg,
-                                          const std::vector<std::string>& overrides = {});
+Result<LoadedSession> openSessionOrVolume(const std::string& arg, const std::vector<std::string>& overrides = {});
 
 }  // namespace seed

@@ -9,12 +9,12 @@
 #include <limits>
 #include <sstream>
 
-#include "engine/render/compositor.h"
+#include "engine/base/timing.h"
 #include "engine/grow/growth.h"
-#include "engine/studies/plot.h"
+#include "engine/render/compositor.h"
 #include "engine/render/reference_renderer.h"
 #include "engine/render/sample_cache.h"
-#include "engine/base/timing.h"
+#include "engine/studies/plot.h"
 
 namespace seed {
 namespace {
@@ -39,7 +39,11 @@ double fitOrder(const std::vector<double>& steps, const std::vector<double>& err
   for (size_t i = 0; i < steps.size(); ++i) {
     if (!(errors[i] > 0)) continue;
     const double x = std::log(steps[i]), y = std::log(errors[i]);
-    sx += x; sy += y; sxx += x * x; sxy += x * y; ++n;
+    sx += x;
+    sy += y;
+    sxx += x * x;
+    sxy += x * y;
+    ++n;
   }
   if (n < 2) return 0;
   return (n * sxy - sx * sy) / (n * sxx - sx * sx);
@@ -115,8 +119,8 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
   const Image truthMip = renderReference(sampler, view, truthSampling, s.shading, maps, RenderMode::Mip, o.threads);
   reportProgress(o.progress, 0.1);
 
-  auto add = [&](const std::string& knob, const std::string& setting, double x, double ms,
-                 const Image& img, const Image& ref, bool isDefault) {
+  auto add = [&](const std::string& knob, const std::string& setting, double x, double ms, const Image& img,
+                 const Image& ref, bool isDefault) {
     const ImageDifference d = compareImages(img, ref);
     report.points.push_back({knob, setting, x, ms, d.rmse, d.psnrDb, d.maxAbs, isDefault});
   };
@@ -140,7 +144,8 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
     auto cache = buildCache(sampling);
     if (!cache.ok()) return cache.error();
     Image img;
-    const double ms = warmMedianMs(o.repeats, [&] { Compositor(*cache, s.shading, maps).compositeAll(img, o.threads); });
+    const double ms =
+        warmMedianMs(o.repeats, [&] { Compositor(*cache, s.shading, maps).compositeAll(img, o.threads); });
     add("step (cache)", fmt(sampling.stepVoxels), sampling.stepVoxels, ms, img, truth, isDefault);
     // What the frame budget is checked against: the slowest of the session's transfer functions
     // (a user toggles between them on the same cache).
@@ -149,7 +154,8 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
       if (name == s.activeTransferFunction || (tf.usesGradient() && !channels.gradientMagnitude)) continue;
       Image other;
       const MapSettings m{tf, s.seeds, {}};
-      worst = std::max(worst, warmMedianMs(std::max(o.repeats, 9), [&] { Compositor(*cache, s.shading, m).compositeAll(other, o.threads); }));
+      worst = std::max(worst, warmMedianMs(std::max(o.repeats, 9),
+                                           [&] { Compositor(*cache, s.shading, m).compositeAll(other, o.threads); }));
     }
     report.points.back().worstMs = worst;
     steps.push_back(sampling.stepVoxels);
@@ -179,8 +185,7 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
     distanceSeeds.push_back(seed);
   }
   const MapSettings distanceMaps{maps.transfer, distanceSeeds, {}};
-  const Image floatRef =
-      renderReference(sampler, view, sameStep, s.shading, maps, RenderMode::Composite, o.threads);
+  const Image floatRef = renderReference(sampler, view, sameStep, s.shading, maps, RenderMode::Composite, o.threads);
   const Image floatRefSeeded =
       renderReference(sampler, view, sameStep, s.shading, distanceMaps, RenderMode::Composite, o.threads);
   for (int bits : {4, 6, 8, 10, 12}) {
@@ -195,8 +200,8 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
       const bool distance = which == "distance bits";
       Image img;
       const double ms = warmMedianMs(1, [&] {
-        img = renderReference(sampler, view, sameStep, s.shading, distance ? distanceMaps : maps,
-                              RenderMode::Composite, o.threads, nullptr, q);
+        img = renderReference(sampler, view, sameStep, s.shading, distance ? distanceMaps : maps, RenderMode::Composite,
+                              o.threads, nullptr, q);
       });
       add(which, std::to_string(bits), bits, ms, img, distance ? floatRefSeeded : floatRef, bits == 8);
     }
@@ -263,18 +268,18 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
         choiceRmse = c.own;
       }
     report.paretoEarlyTermination = choice;
-    report.notes.push_back("Pareto choice for early termination (the fastest threshold, the default within 20%, whose "
-                           "own RMSE against no termination stays under the 8-bit display quantum " + fmt(displayQuantum) + "): " +
-                           choice + ", own RMSE " + fmt(choiceRmse) + " at " + fmt(choiceMs) + " ms; " +
-                           (choice == fmt(s.sampling.earlyTermination) ? "that is the default." : "the default differs."));
+    report.notes.push_back(
+        "Pareto choice for early termination (the fastest threshold, the default within 20%, whose "
+        "own RMSE against no termination stays under the 8-bit display quantum " +
+        fmt(displayQuantum) + "): " + choice + ", own RMSE " + fmt(choiceRmse) + " at " + fmt(choiceMs) + " ms; " +
+        (choice == fmt(s.sampling.earlyTermination) ? "that is the default." : "the default differs."));
   }
 
   // MIP from the cache against the fine MIP.
   {
     Image mip;
-    const double ms = warmMedianMs(o.repeats, [&] {
-      Compositor(*cache, s.shading, maps, RenderMode::Mip).compositeAll(mip, o.threads);
-    });
+    const double ms = warmMedianMs(
+        o.repeats, [&] { Compositor(*cache, s.shading, maps, RenderMode::Mip).compositeAll(mip, o.threads); });
     add("MIP", "cache", 1, ms, mip, truthMip, true);
     Image refMip;
     const double refMs = warmMedianMs(o.repeats, [&] {
@@ -312,7 +317,8 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
         if (b % (10 * frame) == 0 || e == voxels.size()) {  // from scratch every 10th frame (it is slow)
           t0 = Clock::now();
           full->clearDistances(0);
-          full->applyDistances(DistanceUpdates{0, std::vector<glm::ivec3>(voxels.begin(), voxels.begin() + e)}, o.threads);
+          full->applyDistances(DistanceUpdates{0, std::vector<glm::ivec3>(voxels.begin(), voxels.begin() + e)},
+                               o.threads);
           fullMs.push_back(msSince(t0));
         }
       }
@@ -322,11 +328,10 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
       Compositor(*inc, s.shading, sm).compositeAll(a, o.threads);
       add("seedling distance", "from scratch per frame", 0, median(fullMs), b, b, false);
       add("seedling distance", "incremental per frame", 1, median(incMs), a, b, true);
-      report.notes.push_back("Seedling distances over " + std::to_string(voxels.size()) +
-                             " voxels in frames of 100: incremental " + fmt(median(incMs)) +
-                             " ms per frame, from scratch " + fmt(median(fullMs)) +
-                             " ms (median over the sampled frames); images differ by RMSE " +
-                             fmt(report.points.back().rmse) + ".");
+      report.notes.push_back(
+          "Seedling distances over " + std::to_string(voxels.size()) + " voxels in frames of 100: incremental " +
+          fmt(median(incMs)) + " ms per frame, from scratch " + fmt(median(fullMs)) +
+          " ms (median over the sampled frames); images differ by RMSE " + fmt(report.points.back().rmse) + ".");
     }
   }
 
@@ -337,21 +342,24 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
     front += (front.empty() ? "" : ", ") + report.points[i].setting;
     defaultOnFront |= report.points[i].isDefault;
   }
-  report.notes.push_back("Pareto-optimal cache steps (voxels): " + front + "; the default " +
-                         fmt(step0) + (defaultOnFront ? " is on the front" : " is NOT on the front") +
+  report.notes.push_back("Pareto-optimal cache steps (voxels): " + front + "; the default " + fmt(step0) +
+                         (defaultOnFront ? " is on the front" : " is NOT on the front") +
                          " (times are medians on a shared 2-core machine; close times can swap).");
   if (const int c = paretoChoice(report.points, "step (cache)", o.frameBudgetMs); c >= 0) {
     const AccuracyPoint& p = report.points[size_t(c)];
     report.paretoStep = p.setting;
     std::string frames;
     for (const AccuracyPoint& q : report.points)
-      if (q.knob == "step (cache)") frames += (frames.empty() ? "" : ", ") + q.setting + ": " + fmt(std::round(q.worstMs * 10) / 10);
+      if (q.knob == "step (cache)")
+        frames += (frames.empty() ? "" : ", ") + q.setting + ": " + fmt(std::round(q.worstMs * 10) / 10);
     report.notes.push_back("Slowest transfer function's re-composite per cache step (voxels: ms): " + frames + ".");
-    report.notes.push_back("Pareto choice for the step (from the fastest on the front, refined while the finer step "
-                           "fits the " + fmt(std::round(o.frameBudgetMs * 10) / 10) +
-                           " ms frame budget, the image is still visibly wrong and the error falls by a third): " +
-                           p.setting + " voxels, RMSE " + fmt(p.rmse) + ", slowest re-composite " + fmt(p.worstMs) + " ms; " +
-                           (p.isDefault ? "that is the default." : "the default differs."));
+    report.notes.push_back(
+        "Pareto choice for the step (from the fastest on the front, refined while the finer step "
+        "fits the " +
+        fmt(std::round(o.frameBudgetMs * 10) / 10) +
+        " ms frame budget, the image is still visibly wrong and the error falls by a third): " + p.setting +
+        " voxels, RMSE " + fmt(p.rmse) + ", slowest re-composite " + fmt(p.worstMs) + " ms; " +
+        (p.isDefault ? "that is the default." : "the default differs."));
   }
   // Widths cost memory, not time: the choice is the narrowest whole-byte width whose error stays
   // below the quantum of an 8-bit display (RMSE of rounding to 1/255: 1/(255 sqrt 12)).
@@ -359,18 +367,22 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
     int enough = 0;
     for (const AccuracyPoint& p : report.points)
       if (p.knob == knob && p.rmse <= displayQuantum && (enough == 0 || p.x < enough)) enough = int(p.x);
-    const std::string bytes = enough == 0 ? "none of the widths tried" : enough <= 8 ? "8 (one byte)" : "16 (two bytes)";
+    const std::string bytes = enough == 0   ? "none of the widths tried"
+                              : enough <= 8 ? "8 (one byte)"
+                                            : "16 (two bytes)";
     report.notes.push_back("Pareto choice for " + knob + ": " + bytes + "; " +
-                           (enough ? std::to_string(enough) + " bits already keep RMSE under the 8-bit display quantum " +
-                                         fmt(displayQuantum) + "; the cache stores 8."
-                                   : "the cache stores 8."));
+                           (enough
+                                ? std::to_string(enough) + " bits already keep RMSE under the 8-bit display quantum " +
+                                      fmt(displayQuantum) + "; the cache stores 8."
+                                : "the cache stores 8."));
   }
   report.notes.push_back("Convergence in the step: reference order " + fmt(report.stepOrderReference) +
                          ", cache order " + fmt(report.stepOrderCache) +
                          " (expected 1 for point sampling of sharp boundaries; smooth data converges faster "
                          "until the 8-bit quantization floor).");
-  report.notes.push_back("Quantization widths are emulated in the reference renderer at the session's step with "
-                         "early termination off; the cache itself stores 8 bits of each.");
+  report.notes.push_back(
+      "Quantization widths are emulated in the reference renderer at the session's step with "
+      "early termination off; the cache itself stores 8 bits of each.");
   reportProgress(o.progress, 1.0);
   return report;
 }
@@ -395,11 +407,11 @@ Status writeAccuracyReport(const AccuracyReport& r, const std::filesystem::path&
   csv << "scene,knob,setting,time_ms,rmse,psnr_db,max_abs,default\n";
   md << "| knob | setting | time (ms) | RMSE | PSNR (dB) | max error | default |\n|---|---|---|---|---|---|---|\n";
   for (const auto& p : r.points) {
-    csv << r.scene << "," << p.knob << "," << p.setting << "," << p.timeMs << "," << p.rmse << ","
-        << p.psnrDb << "," << p.maxAbs << "," << (p.isDefault ? 1 : 0) << "\n";
+    csv << r.scene << "," << p.knob << "," << p.setting << "," << p.timeMs << "," << p.rmse << "," << p.psnrDb << ","
+        << p.maxAbs << "," << (p.isDefault ? 1 : 0) << "\n";
     char buf[256];
-    std::snprintf(buf, sizeof buf, "| %s | %s | %.2f | %.2e | %.1f | %.2e | %s |\n", p.knob.c_str(),
-                  p.setting.c_str(), p.timeMs, p.rmse, p.psnrDb, p.maxAbs, p.isDefault ? "yes" : "");
+    std::snprintf(buf, sizeof buf, "| %s | %s | %.2f | %.2e | %.1f | %.2e | %s |\n", p.knob.c_str(), p.setting.c_str(),
+                  p.timeMs, p.rmse, p.psnrDb, p.maxAbs, p.isDefault ? "yes" : "");
     md << buf;
   }
   md << "\n";

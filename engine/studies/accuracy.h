@@ -33,7 +33,7 @@ struct AccuracyOptions {
   int repeats = 3;                // timings are medians over this many runs
   int threads = 0;
   double frameBudgetMs = 1000.0 / 30;  // the step's re-composite must fit this (see above)
-  Progress* progress = nullptr;   // fraction of the measurements done; cancel stops early
+  Progress* progress = nullptr;        // fraction of the measurements done; cancel stops early
 };
 
 // RMSE of rounding to an 8-bit display, 1/(255 sqrt 12): errors below it cannot be seen.
@@ -48,7 +48,7 @@ struct AccuracyPoint {
   double timeMs = 0;    // median time of what this setting costs interactively
   double rmse = 0, psnrDb = 0, maxAbs = 0;
   bool isDefault = false;
-  double worstMs = 0;   // the slowest of the session's transfer functions (0: as timeMs)
+  double worstMs = 0;  // the slowest of the session's transfer functions (0: as timeMs)
 };
 
 struct AccuracyReport {

@@ -13,7 +13,7 @@ namespace seed {
 namespace {
 
 // A colour-blind-safe palette (Okabe-Ito), BGR.
-const cv::Scalar kPalette[] = {{178, 114, 0}, {0, 159, 230}, {115, 158, 0}, {0, 94, 213},
+const cv::Scalar kPalette[] = {{178, 114, 0},   {0, 159, 230},  {115, 158, 0},  {0, 94, 213},
                                {167, 121, 204}, {233, 180, 86}, {66, 228, 240}, {0, 0, 0}};
 
 std::string tickLabel(double v) {
@@ -53,8 +53,14 @@ Status writeLinePlot(const LinePlot& plot, const std::filesystem::path& file) {
   if (!(xHi > xLo)) xLo = std::isfinite(xLo) ? xLo - 1 : 0, xHi = xLo + 2;
   if (!(yHi > yLo)) yLo = std::isfinite(yLo) ? yLo - 1 : 0, yHi = yLo + 2;
   // Fitted ranges get a 4% margin so that extreme points and rings are not cut by the frame.
-  if (fitX) { const double m = 0.04 * (xHi - xLo); xLo -= m, xHi += m; }
-  if (fitY) { const double m = 0.04 * (yHi - yLo); yLo -= m, yHi += m; }
+  if (fitX) {
+    const double m = 0.04 * (xHi - xLo);
+    xLo -= m, xHi += m;
+  }
+  if (fitY) {
+    const double m = 0.04 * (yHi - yLo);
+    yLo -= m, yHi += m;
+  }
 
   const int w = std::max(200, plot.widthPx), h = std::max(150, plot.heightPx);
   const int left = 80, right = 20, top = 58, bottom = 60;

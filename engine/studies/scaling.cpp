@@ -7,13 +7,13 @@
 #include <memory>
 #include <sstream>
 
-#include "engine/render/compositor.h"
+#include "engine/base/timing.h"
 #include "engine/grow/growth.h"
 #include "engine/io/phantom.h"
-#include "engine/studies/plot.h"
+#include "engine/render/compositor.h"
 #include "engine/render/sample_cache.h"
 #include "engine/scene/session.h"
-#include "engine/base/timing.h"
+#include "engine/studies/plot.h"
 
 namespace seed {
 namespace {
@@ -33,14 +33,17 @@ double peakMiB() {
   return -1;
 }
 
-double fitExponent(const std::vector<ScalingPoint>& pts, const std::string& sweep,
-                   double ScalingPoint::*y) {
+double fitExponent(const std::vector<ScalingPoint>& pts, const std::string& sweep, double ScalingPoint::*y) {
   double sx = 0, sy = 0, sxx = 0, sxy = 0;
   int n = 0;
   for (const auto& p : pts) {
     if (p.sweep != sweep || !(p.*y > 0) || !(p.x > 0)) continue;
     const double a = std::log(p.x), b = std::log(p.*y);
-    sx += a; sy += b; sxx += a * a; sxy += a * b; ++n;
+    sx += a;
+    sy += b;
+    sxx += a * a;
+    sxy += a * b;
+    ++n;
   }
   return n < 2 ? NAN : (n * sxy - sx * sy) / (n * sxx - sx * sx);
 }
@@ -57,9 +60,9 @@ Result<ScalingReport> measureScaling(const ScalingOptions& o) {
   ScalingReport r;
   // Sessions come from the phantom defaults (opaque TF, transparent range) as the CLI makes them.
   auto sessionFor = [&](int volumeSize, int image) -> Result<LoadedSession> {
-    auto ls = openSessionOrVolume("phantom", {"/dataset/phantom/size=" + std::to_string(volumeSize),
-                                              "/camera/width=" + std::to_string(image),
-                                              "/camera/height=" + std::to_string(image)});
+    auto ls = openSessionOrVolume(
+        "phantom", {"/dataset/phantom/size=" + std::to_string(volumeSize), "/camera/width=" + std::to_string(image),
+                    "/camera/height=" + std::to_string(image)});
     return ls;
   };
   auto renderCosts = [&](const std::string& sweep, double x, int volumeSize, int image) -> Status {
@@ -74,8 +77,8 @@ Result<ScalingReport> measureScaling(const ScalingOptions& o) {
     std::unique_ptr<Sampler> sampler;
     p.buildMs = medianMs(1, [&] {
       sampler = std::make_unique<Sampler>(ls->volume, o.threads);
-      auto c = SampleCache::build(*sampler, ViewGeometry(s.camera, ls->volume->geometry()), s.sampling,
-                                  s.shading, {}, {s.memoryBudgetBytes, o.threads, nullptr});
+      auto c = SampleCache::build(*sampler, ViewGeometry(s.camera, ls->volume->geometry()), s.sampling, s.shading, {},
+                                  {s.memoryBudgetBytes, o.threads, nullptr});
       if (c.ok()) cache = std::make_unique<SampleCache>(std::move(c.value()));
     });
     if (!cache) return Error{"", "scaling", "cache build failed at " + sweep + " " + fmt(x, 0)};
@@ -104,8 +107,8 @@ Result<ScalingReport> measureScaling(const ScalingOptions& o) {
     CacheChannels ch;
     ch.seedlings = 1;
     ch.maxDistanceMm = s.seedlingMaxDistanceMm;
-    auto cache = SampleCache::build(sampler, ViewGeometry(s.camera, ls->volume->geometry()), s.sampling,
-                                    s.shading, ch, {s.memoryBudgetBytes, o.threads, nullptr});
+    auto cache = SampleCache::build(sampler, ViewGeometry(s.camera, ls->volume->geometry()), s.sampling, s.shading, ch,
+                                    {s.memoryBudgetBytes, o.threads, nullptr});
     if (!cache.ok()) return cache.error();
     GrowthSettings gs;
     gs.seedVoxel = ls->volume->dims() / 2;
@@ -122,7 +125,8 @@ Result<ScalingReport> measureScaling(const ScalingOptions& o) {
     p.distanceMs = medianMs(1, [&] {
       for (size_t b = 0; b < grown.size(); b += 100) {
         DistanceUpdates up;
-        for (size_t i = b; i < std::min(grown.size(), b + 100); ++i) up.voxels.push_back(growth->voxelOf(grown[i].index));
+        for (size_t i = b; i < std::min(grown.size(), b + 100); ++i)
+          up.voxels.push_back(growth->voxelOf(grown[i].index));
         cache->applyDistances(up, o.threads);
       }
     });
@@ -144,7 +148,10 @@ Result<ScalingReport> measureScaling(const ScalingOptions& o) {
   double sum = 0;
   int n = 0;
   for (const auto& p : r.points)
-    if (p.sweep != "seedling" && p.samplesKept > 0) { sum += p.recomposeMs * 1e6 / p.samplesKept; ++n; }
+    if (p.sweep != "seedling" && p.samplesKept > 0) {
+      sum += p.recomposeMs * 1e6 / p.samplesKept;
+      ++n;
+    }
   if (n) r.fits.push_back("re-composite per kept sample: " + fmt(sum / n, 1) + " ns on average over both sweeps");
   return r;
 }
@@ -155,19 +162,20 @@ Status writeScalingReport(const ScalingReport& r, const std::filesystem::path& d
   if (ec) return Error{dir.string(), "", "cannot create folder: " + ec.message()};
   std::ostringstream csv, md;
   csv << "sweep,x,samples_kept,build_ms,recompose_ms,grow_ms,distance_ms,peak_mib\n";
-  md << "| sweep | size | samples kept | build (ms) | re-composite (ms) | grow (ms) | distances (ms) | peak RSS (MiB) |\n"
+  md << "| sweep | size | samples kept | build (ms) | re-composite (ms) | grow (ms) | distances (ms) | peak RSS (MiB) "
+        "|\n"
         "|---|---|---|---|---|---|---|---|\n";
   for (const auto& p : r.points) {
-    csv << p.sweep << "," << p.x << "," << p.samplesKept << "," << p.buildMs << "," << p.recomposeMs << ","
-        << p.growMs << "," << p.distanceMs << "," << p.peakMiB << "\n";
+    csv << p.sweep << "," << p.x << "," << p.samplesKept << "," << p.buildMs << "," << p.recomposeMs << "," << p.growMs
+        << "," << p.distanceMs << "," << p.peakMiB << "\n";
     md << "| " << p.sweep << " | " << fmt(p.x, 0) << " | " << p.samplesKept << " | " << fmt(p.buildMs, 1) << " | "
        << fmt(p.recomposeMs, 2) << " | " << fmt(p.growMs, 1) << " | " << fmt(p.distanceMs, 1) << " | "
        << fmt(p.peakMiB, 0) << " |\n";
   }
   md << "\n";
   for (const auto& f : r.fits) md << "- " << f << "\n";
-  for (const auto& [name, text] : {std::pair<std::string, std::string>{"scaling.csv", csv.str()},
-                                   {"scaling.md", md.str()}}) {
+  for (const auto& [name, text] :
+       {std::pair<std::string, std::string>{"scaling.csv", csv.str()}, {"scaling.md", md.str()}}) {
     const auto tmp = dir / (name + ".tmp");
     {
       std::ofstream out(tmp);
@@ -177,7 +185,10 @@ Status writeScalingReport(const ScalingReport& r, const std::filesystem::path& d
     std::filesystem::rename(tmp, dir / name, ec);
     if (ec) return Error{(dir / name).string(), "", "cannot rename: " + ec.message()};
   }
-  struct Axis { const char* sweep; const char* label; };
+  struct Axis {
+    const char* sweep;
+    const char* label;
+  };
   for (const Axis& a : {Axis{"image", "log10 image edge (px)"}, Axis{"volume", "log10 volume edge (voxels)"},
                         Axis{"seedling", "log10 seedling voxels"}}) {
     LinePlot plot;
@@ -185,8 +196,8 @@ Status writeScalingReport(const ScalingReport& r, const std::filesystem::path& d
     plot.xLabel = a.label;
     plot.yLabel = "log10 ms";
     const bool seedling = std::string(a.sweep) == "seedling";
-    PlotSeries s1{seedling ? "growth" : "sampler + cache build", {}}, s2{seedling ? "distance updates" : "re-composite", {}},
-        s3{"peak RSS (log10 MiB)", {}};
+    PlotSeries s1{seedling ? "growth" : "sampler + cache build", {}},
+        s2{seedling ? "distance updates" : "re-composite", {}}, s3{"peak RSS (log10 MiB)", {}};
     for (const auto& p : r.points) {
       if (p.sweep != a.sweep) continue;
       const double x = std::log10(p.x);

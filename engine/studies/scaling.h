@@ -12,8 +12,8 @@
 namespace seed {
 
 struct ScalingOptions {
-  std::vector<int> imageSizes{128, 256, 512, 1024, 2048};  // at volumeSize
-  std::vector<int> volumeSizes{64, 128, 256, 512};         // phantom edge, at imageSize
+  std::vector<int> imageSizes{128, 256, 512, 1024, 2048};      // at volumeSize
+  std::vector<int> volumeSizes{64, 128, 256, 512};             // phantom edge, at imageSize
   std::vector<int64_t> seedlingSizes{1000, 2000, 4000, 8000};  // voxels, phantom 128, imageSize
   int imageSize = 512;
   int volumeSize = 128;
@@ -22,14 +22,14 @@ struct ScalingOptions {
 };
 
 struct ScalingPoint {
-  std::string sweep;        // "image", "volume", "seedling"
-  double x = 0;             // image edge (px), volume edge (voxels), seedling voxels
+  std::string sweep;  // "image", "volume", "seedling"
+  double x = 0;       // image edge (px), volume edge (voxels), seedling voxels
   int64_t samplesKept = 0;
-  double buildMs = 0;       // sampler + cache build (image, volume sweeps)
-  double recomposeMs = 0;   // full re-composite, median
-  double growMs = 0;        // seedling sweep: growth to x voxels
-  double distanceMs = 0;    // seedling sweep: distance updates for x voxels
-  double peakMiB = -1;      // peak resident memory during this configuration; -1 if unknown
+  double buildMs = 0;      // sampler + cache build (image, volume sweeps)
+  double recomposeMs = 0;  // full re-composite, median
+  double growMs = 0;       // seedling sweep: growth to x voxels
+  double distanceMs = 0;   // seedling sweep: distance updates for x voxels
+  double peakMiB = -1;     // peak resident memory during this configuration; -1 if unknown
 };
 
 struct ScalingReport {

@@ -50,8 +50,8 @@ struct SpecReader {
     std::vector<double> out;
     if (!ok()) return out;
     if (!j.is_array() || j.size() < lo || j.size() > hi) {
-      fail(ptr, "must be an array of " + std::to_string(lo) + (lo == hi ? "" : " to " + std::to_string(hi)) +
-                    " numbers");
+      fail(ptr,
+           "must be an array of " + std::to_string(lo) + (lo == hi ? "" : " to " + std::to_string(hi)) + " numbers");
       return out;
     }
     for (size_t i = 0; i < j.size(); ++i) {
@@ -117,7 +117,8 @@ Result<TuneSpec> loadTuneSpec(const std::filesystem::path& file) {
     const json& g = j["grid"];
     if (!r.keys(g, "/grid", {"weights", "material", "softness", "eligibility"})) return *r.error;
     if (g.contains("weights")) {
-      if (!g["weights"].is_array() || g["weights"].empty()) return Error{file.string(), "/grid/weights", "must be a non-empty array"};
+      if (!g["weights"].is_array() || g["weights"].empty())
+        return Error{file.string(), "/grid/weights", "must be a non-empty array"};
       spec.weights.clear();
       for (size_t i = 0; i < g["weights"].size(); ++i) {
         const std::string p = "/grid/weights/" + std::to_string(i);
@@ -130,7 +131,8 @@ Result<TuneSpec> loadTuneSpec(const std::filesystem::path& file) {
       }
     }
     if (g.contains("material")) {
-      if (!g["material"].is_array() || g["material"].empty()) return Error{file.string(), "/grid/material", "must be a non-empty array"};
+      if (!g["material"].is_array() || g["material"].empty())
+        return Error{file.string(), "/grid/material", "must be a non-empty array"};
       spec.materials.clear();
       for (size_t i = 0; i < g["material"].size(); ++i) {
         const std::string p = "/grid/material/" + std::to_string(i);
@@ -149,7 +151,9 @@ Result<TuneSpec> loadTuneSpec(const std::filesystem::path& file) {
       out.clear();
       for (size_t i = 0; i < v.size(); ++i) {
         const bool bad = std::string(key) == "softness" ? v[i] < 0 : (v[i] < 0 || v[i] > 1);
-        if (bad) return Error{file.string(), p + "/" + std::to_string(i), key == std::string("softness") ? "must be >= 0" : "must be in [0, 1]"};
+        if (bad)
+          return Error{file.string(), p + "/" + std::to_string(i),
+                       key == std::string("softness") ? "must be >= 0" : "must be in [0, 1]"};
         out.push_back(float(v[i]));
       }
     }
@@ -173,7 +177,7 @@ Result<TuneSpec> loadTuneSpec(const std::filesystem::path& file) {
       if (!v.contains(key)) continue;
       if (!v[key].is_number() || !(v[key].get<double>() > 0))
         return Error{file.string(), std::string("/vesselness/") + key, "must be a number > 0"};
-      float& out = std::string(key) == "alpha" ? spec.vesselness.alpha
+      float& out = std::string(key) == "alpha"  ? spec.vesselness.alpha
                    : std::string(key) == "beta" ? spec.vesselness.beta
                                                 : spec.vesselness.cFraction;
       out = v[key].get<float>();
@@ -283,8 +287,7 @@ Result<TuneData> loadTuneData(const TuneSpec& spec, size_t datasetIndex, bool ne
   return d;
 }
 
-TuneRow evaluateConfiguration(const TuneData& data, const Seedling& config, int configIndex,
-                              int64_t checkpointEvery) {
+TuneRow evaluateConfiguration(const TuneData& data, const Seedling& config, int configIndex, int64_t checkpointEvery) {
   TuneRow row;
   row.config = configIndex;
   row.dataset = data.spec.name;
@@ -309,8 +312,8 @@ TuneRow evaluateConfiguration(const TuneData& data, const Seedling& config, int 
   return row;
 }
 
-std::vector<TuneRow> runTuning(const TuneSpec& spec, const std::vector<TuneData>& data, int shard,
-                               int shardCount, int jobs, Progress* progress) {
+std::vector<TuneRow> runTuning(const TuneSpec& spec, const std::vector<TuneData>& data, int shard, int shardCount,
+                               int jobs, Progress* progress) {
   SEED_CHECK(shardCount >= 1 && shard >= 0 && shard < shardCount);
   const std::vector<Seedling> configs = tuneConfigurations(spec);
   std::vector<std::pair<int, size_t>> work;
@@ -345,9 +348,8 @@ std::vector<int> rankConfigurations(const std::vector<TuneRow>& rows) {
   }
   std::vector<std::pair<double, int>> order;
   for (const auto& [c, s] : sums) order.push_back({s.first / s.second, c});
-  std::sort(order.begin(), order.end(), [](const auto& a, const auto& b) {
-    return a.first != b.first ? a.first > b.first : a.second < b.second;
-  });
+  std::sort(order.begin(), order.end(),
+            [](const auto& a, const auto& b) { return a.first != b.first ? a.first > b.first : a.second < b.second; });
   std::vector<int> out;
   for (const auto& o : order) out.push_back(o.second);
   return out;

@@ -13,20 +13,20 @@
 
 #include <glm/glm.hpp>
 
+#include "engine/base/result.h"
 #include "engine/grow/growth.h"
 #include "engine/grow/metrics.h"
 #include "engine/grow/priority.h"
-#include "engine/base/result.h"
 #include "engine/scene/session.h"
 
 namespace seed {
 
 struct TuneDataset {
   std::string name;
-  bool test = false;           // "role": "train" (default) or "test"
-  DatasetSpec dataset;         // "phantom" (its truth is its mask) or a volume path
-  std::string maskPath;        // required unless phantom; voxels > 0.5 are inside
-  bool hasSeed = false;        // else: the phantom's root voxel (required for other volumes)
+  bool test = false;     // "role": "train" (default) or "test"
+  DatasetSpec dataset;   // "phantom" (its truth is its mask) or a volume path
+  std::string maskPath;  // required unless phantom; voxels > 0.5 are inside
+  bool hasSeed = false;  // else: the phantom's root voxel (required for other volumes)
   glm::ivec3 seedVoxel{0};
 };
 
@@ -39,8 +39,8 @@ struct TuneSpec {
   std::vector<TuneDataset> datasets;
   int64_t checkpointEvery = 1000;  // voxels between Dice checkpoints of the curves
   VesselnessParams vesselness;
-  std::string session;             // template for best_session.json (camera, maps); may be empty
-  std::filesystem::path baseDir;   // the spec's folder: relative paths resolve against it
+  std::string session;            // template for best_session.json (camera, maps); may be empty
+  std::filesystem::path baseDir;  // the spec's folder: relative paths resolve against it
 };
 // Errors carry the spec file and a JSON pointer.
 Result<TuneSpec> loadTuneSpec(const std::filesystem::path& file);
@@ -71,13 +71,12 @@ struct TuneRow {
 };
 
 // Grows one configuration to its stop on one dataset. Thread-safe for distinct calls.
-TuneRow evaluateConfiguration(const TuneData& data, const Seedling& config, int configIndex,
-                              int64_t checkpointEvery);
+TuneRow evaluateConfiguration(const TuneData& data, const Seedling& config, int configIndex, int64_t checkpointEvery);
 
 // Configurations c with c % shardCount == shard, on every dataset, `jobs` at a time (<= 0: all
 // cores). Rows ordered by (config, dataset).
-std::vector<TuneRow> runTuning(const TuneSpec& spec, const std::vector<TuneData>& data, int shard,
-                               int shardCount, int jobs, Progress* progress = nullptr);
+std::vector<TuneRow> runTuning(const TuneSpec& spec, const std::vector<TuneData>& data, int shard, int shardCount,
+                               int jobs, Progress* progress = nullptr);
 
 // The configuration with the best mean Dice over train rows (all rows if none are train); ties
 // go to the lower index. -1 for no rows.
@@ -92,7 +91,6 @@ std::vector<int> rankConfigurations(const std::vector<TuneRow>& rows);
 // results.csv (one row per configuration and dataset) and curves.csv (config, dataset, voxels,
 // dice); readTuneResults reads both back (seedlings rebuilt from `configs`).
 Status writeTuneResults(const std::vector<TuneRow>& rows, const std::filesystem::path& dir);
-Result<std::vector<TuneRow>> readTuneResults(const std::filesystem::path& dir,
-                                             const std::vector<Seedling>& configs);
+Result<std::vector<TuneRow>> readTuneResults(const std::filesystem::path& dir, const std::vector<Seedling>& configs);
 
 }  // namespace seed

@@ -15,11 +15,11 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "engine/io/image.h"
 #include "engine/grow/metrics.h"
+#include "engine/io/image.h"
 #include "engine/io/phantom.h"
-#include "engine/scene/session.h"
 #include "engine/io/volume_io.h"
+#include "engine/scene/session.h"
 #include "tests/app/cli_test_util.h"
 
 namespace seed {
@@ -35,8 +35,7 @@ fs::path testDir() { return testing::cliTestDir("seedlings_cli_grow_test_", true
 CliRun run(const fs::path& dir, const std::string& args) { return testing::runCli(dir, args); }
 
 // A 48^3 phantom seen at 32x32: every run takes well under a second.
-constexpr const char* kSmall =
-    " --set /camera/width=32 --set /camera/height=32 --set /dataset/phantom/size=48";
+constexpr const char* kSmall = " --set /camera/width=32 --set /camera/height=32 --set /dataset/phantom/size=48";
 
 using Table = std::vector<std::vector<std::string>>;
 Table readCsv(const fs::path& file, std::string* header = nullptr) {
@@ -119,9 +118,9 @@ TEST(CliGrow, CsvColumnsAndRecordedSteps) {
 
 TEST(CliGrow, VideoHasTheRecordedFrameCount) {
   const fs::path dir = testDir();
-  const CliRun r = run(dir, std::string("grow phantom") + kSmall + " --every 150 --mip --video \"" +
-                                (dir / "g.mp4").string() + "\" --csv \"" + (dir / "s.csv").string() +
-                                "\" --frames \"" + (dir / "frames").string() + "\"");
+  const CliRun r =
+      run(dir, std::string("grow phantom") + kSmall + " --every 150 --mip --video \"" + (dir / "g.mp4").string() +
+                   "\" --csv \"" + (dir / "s.csv").string() + "\" --frames \"" + (dir / "frames").string() + "\"");
   ASSERT_EQ(r.code, 0) << r.err;
   const size_t frames = readCsv(dir / "s.csv").size();
   ASSERT_GE(frames, 3u);
@@ -136,9 +135,10 @@ TEST(CliGrow, VideoHasTheRecordedFrameCount) {
   for (const auto& e : fs::directory_iterator(dir))
     EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
   if (std::system("ffprobe -version >/dev/null 2>&1") != 0) GTEST_SKIP() << "ffprobe not installed";
-  const std::string probe = "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
-                            "stream=codec_name,nb_read_frames,width,height -of json \"" +
-                            (dir / "g.mp4").string() + "\" > \"" + (dir / "probe.json").string() + "\"";
+  const std::string probe =
+      "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+      "stream=codec_name,nb_read_frames,width,height -of json \"" +
+      (dir / "g.mp4").string() + "\" > \"" + (dir / "probe.json").string() + "\"";
   ASSERT_EQ(std::system(probe.c_str()), 0);
   const json p = json::parse(slurp(dir / "probe.json"));
   ASSERT_EQ(p["streams"].size(), 1u);
@@ -188,16 +188,14 @@ std::map<std::pair<int, std::string>, std::vector<std::string>> resultRows(const
 
 TEST(CliGrow, TuneShardsCoverTheSameRowsAndBestSessionReproduces) {
   const fs::path dir = testDir();
-  json spec = {{"base", {{"growth", {{"maxVoxels", 6000}}}}},
-               {"grid",
-                {{"weights", {{1, 0, 0}, {0.5, 0, 0, 0.5}}},
-                 {"material", {{600, 2000}}},
-                 {"eligibility", {0.2, 0.5}}}},
-               {"checkpointEvery", 200},
-               {"datasets",
-                {{{"name", "train1"}, {"phantom", {{"size", 48}, {"seed", 1}}}},
-                 {{"name", "train2"}, {"phantom", {{"size", 48}, {"seed", 2}, {"noiseSigma", 0.08}}}},
-                 {{"name", "test"}, {"role", "test"}, {"phantom", {{"size", 48}, {"seed", 9}}}}}}};
+  json spec = {
+      {"base", {{"growth", {{"maxVoxels", 6000}}}}},
+      {"grid", {{"weights", {{1, 0, 0}, {0.5, 0, 0, 0.5}}}, {"material", {{600, 2000}}}, {"eligibility", {0.2, 0.5}}}},
+      {"checkpointEvery", 200},
+      {"datasets",
+       {{{"name", "train1"}, {"phantom", {{"size", 48}, {"seed", 1}}}},
+        {{"name", "train2"}, {"phantom", {{"size", 48}, {"seed", 2}, {"noiseSigma", 0.08}}}},
+        {{"name", "test"}, {"role", "test"}, {"phantom", {{"size", 48}, {"seed", 9}}}}}}};
   std::ofstream(dir / "spec.json") << spec.dump(2);
   const std::string specArg = "tune \"" + (dir / "spec.json").string() + "\"";
   CliRun r = run(dir, specArg + " --jobs 2 -o \"" + (dir / "all").string() + "\"");
@@ -233,9 +231,9 @@ TEST(CliGrow, TuneShardsCoverTheSameRowsAndBestSessionReproduces) {
   ASSERT_TRUE(session.ok()) << session.error().message();
   ASSERT_EQ(session->seedlings.size(), 1u);
   EXPECT_EQ(session->dataset.phantom.seed, 9u);
-  const CliRun g = run(dir, "grow \"" + (dir / "all" / "best_session.json").string() +
-                                "\" --set /camera/width=32 --set /camera/height=32 --csv \"" +
-                                (dir / "best.csv").string() + "\"");
+  const CliRun g =
+      run(dir, "grow \"" + (dir / "all" / "best_session.json").string() +
+                   "\" --set /camera/width=32 --set /camera/height=32 --csv \"" + (dir / "best.csv").string() + "\"");
   ASSERT_EQ(g.code, 0) << g.err;
   const std::vector<std::string>& bestTest = all.at({best, "test"});
   EXPECT_NEAR(std::stod(readCsv(dir / "best.csv").back()[8]), std::stod(bestTest[11]), 1e-6);
@@ -248,8 +246,8 @@ TEST(CliGrow, TuneSpecErrorsNameTheirPointer) {
   const CliRun r = run(dir, "tune \"" + (dir / "spec.json").string() + "\" -o \"" + (dir / "out").string() + "\"");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("/datasets/0/phantom/size"), std::string::npos) << r.err;
-  const CliRun s = run(dir, "tune \"" + (dir / "spec.json").string() + "\" --shard 2/2 -o \"" +
-                                (dir / "out").string() + "\"");
+  const CliRun s =
+      run(dir, "tune \"" + (dir / "spec.json").string() + "\" --shard 2/2 -o \"" + (dir / "out").string() + "\"");
   EXPECT_EQ(s.code, 2);
 }
 

@@ -54,7 +54,7 @@ TEST(Cli, InfoJsonOnASmallVolume) {
   EXPECT_EQ(j["nonfinite"], 0);
   // 60 sorted values; p50 is element round(0.5 * 59) = 30: the 11th of k = 1's block (100..134).
   EXPECT_EQ(j["percentiles"]["p50"], 120.0);
-  EXPECT_EQ(j["percentiles"]["p1"], 1.0);    // element round(0.01 * 59) = 1
+  EXPECT_EQ(j["percentiles"]["p1"], 1.0);     // element round(0.01 * 59) = 1
   EXPECT_EQ(j["percentiles"]["p99"], 233.0);  // element round(0.99 * 59) = 58
 
   const CliRun text = cli("info \"" + file.string() + "\"");
@@ -138,11 +138,10 @@ TEST(Cli, CacheStatsJson) {
   const CliRun r = cli(std::string("cache-stats sphere --json") + kSmall);
   ASSERT_EQ(r.code, 0) << r.err;
   const json j = json::parse(r.out);
-  for (const char* key : {"raw3_bytes", "encoded_bytes", "ratio", "samples_kept", "samples_skipped",
-                          "samples_total", "runs", "kept_per_ray", "channels"})
+  for (const char* key : {"raw3_bytes", "encoded_bytes", "ratio", "samples_kept", "samples_skipped", "samples_total",
+                          "runs", "kept_per_ray", "channels"})
     EXPECT_TRUE(j.contains(key)) << key;
-  EXPECT_EQ(j["samples_kept"].get<int64_t>() + j["samples_skipped"].get<int64_t>(),
-            j["samples_total"].get<int64_t>());
+  EXPECT_EQ(j["samples_kept"].get<int64_t>() + j["samples_skipped"].get<int64_t>(), j["samples_total"].get<int64_t>());
   EXPECT_EQ(j["raw3_bytes"].get<int64_t>(), 3 * j["samples_total"].get<int64_t>());
   EXPECT_LE(j["kept_per_ray"]["min"].get<double>(), j["kept_per_ray"]["mean"].get<double>());
   EXPECT_LE(j["kept_per_ray"]["mean"].get<double>(), j["kept_per_ray"]["max"].get<double>());
@@ -153,18 +152,16 @@ TEST(Cli, BenchJsonHasAllKeys) {
   const CliRun r = cli(std::string("bench sphere --json --repeats 2") + kSmall);
   ASSERT_EQ(r.code, 0) << r.err;
   const json j = json::parse(r.out);
-  for (const char* key : {"cache_build_ms", "recomposite_ms", "recomposite_opaque_ms",
-                          "recomposite_translucent_ms", "reference_ms", "speedup", "cache_bytes",
-                          "raw3_bytes", "samples_total", "samples_kept", "threads", "width", "height",
-                          "step_voxels"}) {
+  for (const char* key : {"cache_build_ms", "recomposite_ms", "recomposite_opaque_ms", "recomposite_translucent_ms",
+                          "reference_ms", "speedup", "cache_bytes", "raw3_bytes", "samples_total", "samples_kept",
+                          "threads", "width", "height", "step_voxels"}) {
     ASSERT_TRUE(j.contains(key)) << key;
     EXPECT_TRUE(j[key].is_number()) << key << " = " << j[key].dump();
   }
   EXPECT_EQ(j["width"], 40);
   EXPECT_EQ(j["height"], 24);
   EXPECT_EQ(j["recomposite_ms"], j["recomposite_opaque_ms"]);  // "opaque" is the active TF
-  EXPECT_NEAR(j["speedup"].get<double>(),
-              j["reference_ms"].get<double>() / j["recomposite_ms"].get<double>(), 1e-9);
+  EXPECT_NEAR(j["speedup"].get<double>(), j["reference_ms"].get<double>() / j["recomposite_ms"].get<double>(), 1e-9);
   EXPECT_LE(j["samples_kept"].get<int64_t>(), j["samples_total"].get<int64_t>());
   EXPECT_GE(j["threads"].get<int>(), 1);
 }
@@ -174,7 +171,7 @@ TEST(Cli, SessionFileWithSet) {
   const fs::path session = fs::path(SEEDLINGS_SOURCE_DIR) / "assets" / "sessions" / "phantom.json";
   const fs::path png = dir / "phantom.png";
   const CliRun r = cli("render \"" + session.string() + "\" -o \"" + png.string() + "\"" + kSmall +
-                    " --set /activeTransferFunction=translucent");
+                       " --set /activeTransferFunction=translucent");
   ASSERT_EQ(r.code, 0) << r.err;
   Result<Image> image = readPng(png);
   ASSERT_TRUE(image.ok());
@@ -185,7 +182,6 @@ TEST(Cli, SessionFileWithSet) {
             std::string::npos)
       << bad.err;
 }
-
 
 TEST(Cli, AccuracyApplyWritesOnlyTheChosenSamplingFields) {
   const fs::path dir = testDir();

@@ -36,8 +36,8 @@ struct CliRun {
 
 // Runs SEEDLINGS_CLI with `args`, stdout and stderr captured through files in `dir`.
 inline CliRun runCli(const std::filesystem::path& dir, const std::string& args) {
-  const std::string cmd = std::string("\"") + SEEDLINGS_CLI + "\" " + args + " >\"" +
-                          (dir / "stdout").string() + "\" 2>\"" + (dir / "stderr").string() + "\"";
+  const std::string cmd = std::string("\"") + SEEDLINGS_CLI + "\" " + args + " >\"" + (dir / "stdout").string() +
+                          "\" 2>\"" + (dir / "stderr").string() + "\"";
   const int status = std::system(cmd.c_str());
   CliRun r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

@@ -24,8 +24,8 @@ TEST(Accuracy, ReportsEveryKnobWithSaneErrors) {
     rmse[p.knob][p.setting] = p.rmse;
     defaults += p.isDefault;
   }
-  for (const char* knob : {"step (reference)", "step (cache)", "value bits", "illumination bits",
-                           "distance bits", "cache vs direct", "RLE", "early termination", "MIP"})
+  for (const char* knob : {"step (reference)", "step (cache)", "value bits", "illumination bits", "distance bits",
+                           "cache vs direct", "RLE", "early termination", "MIP"})
     EXPECT_TRUE(rmse.count(knob)) << knob;
   EXPECT_GE(defaults, 9);
   // Finer steps are closer to the fine reference; more bits are closer to float.
@@ -60,8 +60,8 @@ AccuracyPoint point(const std::string& knob, const std::string& setting, double 
 
 TEST(Accuracy, ParetoChoiceRefinesWhileItPaysAndFits) {
   std::vector<AccuracyPoint> pts = {point("step", "0.125", 44, 0.0007), point("step", "2", 4, 0.02),
-                                    point("step", "1", 7, 0.01), point("step", "0.5", 13, 0.004),
-                                    point("step", "0.25", 20, 0.0017), point("other", "x", 0.001, 1e-9)};
+                                    point("step", "1", 7, 0.01),        point("step", "0.5", 13, 0.004),
+                                    point("step", "0.25", 20, 0.0017),  point("other", "x", 0.001, 1e-9)};
   auto choice = [&](double budget) {
     const int c = paretoChoice(pts, "step", budget);
     return c < 0 ? std::string("none") : pts[size_t(c)].setting;

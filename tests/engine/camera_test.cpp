@@ -39,8 +39,8 @@ TEST(Camera, ViewFrameIsOrthonormalAndUpIsK) {
   ViewGeometry view(CameraPose{}, box({10, 10, 10}));
   EXPECT_NEAR(glm::dot(view.rightMm(), view.upMm()), 0, 1e-6);
   EXPECT_NEAR(glm::dot(view.rightMm(), view.towardEyeMm()), 0, 1e-6);
-  EXPECT_NEAR(view.upMm().z, 1.0f, 1e-6);            // elevation 0: image up is +k
-  EXPECT_NEAR(view.towardEyeMm().y, 1.0f, 1e-6);     // azimuth 0: eye on the +j side
+  EXPECT_NEAR(view.upMm().z, 1.0f, 1e-6);         // elevation 0: image up is +k
+  EXPECT_NEAR(view.towardEyeMm().y, 1.0f, 1e-6);  // azimuth 0: eye on the +j side
   // Top rows look at larger k.
   EXPECT_GT(view.ray(5, 0).originMm.z, view.ray(5, 511).originMm.z);
 }

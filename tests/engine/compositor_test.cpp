@@ -33,8 +33,8 @@ Scene makeScene(std::shared_ptr<const Volume> vol, CameraPose pose, float step =
 // The cache path differs from the oracle only by 8-bit quantization of value, diffuse and
 // specular. Over these scenes that stays below 1.5/255 RMSE and 12/255 at worst (steep opacity
 // ramps over one value code): tolerances from measured errors with about 2x margin.
-void expectMatchesReference(const Scene& s, const MapSettings& maps, const SampleCache& cache,
-                            double minPsnr = 45.0, double maxAbs = 0.05) {
+void expectMatchesReference(const Scene& s, const MapSettings& maps, const SampleCache& cache, double minPsnr = 45.0,
+                            double maxAbs = 0.05) {
   Image img;
   Compositor(cache, s.shading, maps).compositeAll(img, 2);
   const Image ref = renderReference(s.sampler, s.view, s.sampling, s.shading, maps, RenderMode::Composite, 2);
@@ -71,8 +71,8 @@ TEST(Compositor, EqualsTheReferenceWithTheSameQuantization) {
     Quantization q;
     q.valueBits = 8;
     q.illuminationBits = 8;
-    const Image ref = renderReference(s.sampler, s.view, s.sampling, s.shading, maps,
-                                      RenderMode::Composite, 2, nullptr, q);
+    const Image ref =
+        renderReference(s.sampler, s.view, s.sampling, s.shading, maps, RenderMode::Composite, 2, nullptr, q);
     EXPECT_LT(compareImages(img, ref).maxAbs, 2e-4);
     // ... while the float reference differs by the quantization error.
     const Image exact = renderReference(s.sampler, s.view, s.sampling, s.shading, maps);
@@ -96,8 +96,7 @@ TEST(Compositor, MattesAndCutAwaysMatchTheReference) {
   Seed hole = a;
   hole.mn = 1.0f;
   hole.mx = 0.0f;
-  for (const std::vector<Seed>& seeds : {std::vector<Seed>{a}, std::vector<Seed>{a, b},
-                                         std::vector<Seed>{hole}}) {
+  for (const std::vector<Seed>& seeds : {std::vector<Seed>{a}, std::vector<Seed>{a, b}, std::vector<Seed>{hole}}) {
     expectMatchesReference(s, MapSettings{blobTf(false), seeds}, *cache);
   }
 }
@@ -171,8 +170,7 @@ TEST(Compositor, OpacityZeroAndOne) {
   MapSettings one;
   one.transfer.opacity = {{0, 1}, {1000, 1}};
   Compositor(*cache, s.shading, one).compositeAll(img);
-  const ImageDifference d = compareImages(
-      img, renderReference(s.sampler, s.view, s.sampling, s.shading, one));
+  const ImageDifference d = compareImages(img, renderReference(s.sampler, s.view, s.sampling, s.shading, one));
   EXPECT_LT(d.maxAbs, 0.02);
   int opaque = 0;
   for (const auto& p : img.pixels) opaque += p.a == 1.0f;
@@ -183,8 +181,7 @@ TEST(Compositor, EmptyAndConstantVolumes) {
   VolumeGeometry g;
   g.dims = {8, 8, 8};
   for (float value : {0.0f, 500.0f}) {
-    auto vol = std::make_shared<const Volume>(
-        Volume::fromFloats(g, std::vector<float>(512, value), "const"));
+    auto vol = std::make_shared<const Volume>(Volume::fromFloats(g, std::vector<float>(512, value), "const"));
     Scene s = makeScene(vol, smallPose(16, 16));
     auto cache = SampleCache::build(s.sampler, s.view, s.sampling, s.shading, {});
     ASSERT_TRUE(cache.ok());

@@ -48,8 +48,8 @@ void checkScene(const Case& c) {
       Compositor(*cache, s.shading, maps).compositeAll(img);
       const Image ref = renderReference(sampler, view, s.sampling, s.shading, maps);
       const ImageDifference d = compareImages(img, ref);
-      std::printf("%s %-12s seeds %zu: psnr %.1f dB, max %.4f\n", c.session, name.c_str(),
-                  seeds.size(), d.psnrDb, d.maxAbs);
+      std::printf("%s %-12s seeds %zu: psnr %.1f dB, max %.4f\n", c.session, name.c_str(), seeds.size(), d.psnrDb,
+                  d.maxAbs);
       EXPECT_TRUE(d.finite);
       EXPECT_GT(d.psnrDb, c.minPsnr) << c.session << " " << name << " seeds " << seeds.size();
       EXPECT_LT(d.maxAbs, c.maxAbs) << c.session << " " << name << " seeds " << seeds.size();

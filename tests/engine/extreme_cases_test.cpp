@@ -7,8 +7,8 @@
 
 #include <gtest/gtest.h>
 
-#include "engine/render/compositor.h"
 #include "engine/io/phantom.h"
+#include "engine/render/compositor.h"
 #include "tests/engine/test_scenes.h"
 
 namespace seed {
@@ -24,8 +24,8 @@ struct Rendered {
   Image cached, reference;
 };
 
-Rendered renderBoth(std::shared_ptr<const Volume> vol, CameraPose pose, Sampling sampling,
-                    const MapSettings& maps, Shading shading = {}, CacheChannels ch = {}) {
+Rendered renderBoth(std::shared_ptr<const Volume> vol, CameraPose pose, Sampling sampling, const MapSettings& maps,
+                    Shading shading = {}, CacheChannels ch = {}) {
   Sampler sampler(vol);
   const ViewGeometry view(pose, vol->geometry());
   ch.gradientMagnitude |= maps.transfer.usesGradient();
@@ -128,8 +128,8 @@ TEST(ExtremeCases, HugeAndZeroGradients) {
 TEST(ExtremeCases, SingleVoxelAnd1x1xNVolumes) {
   for (glm::ivec3 dims : {glm::ivec3(1, 1, 1), glm::ivec3(1, 1, 40), glm::ivec3(40, 1, 1)}) {
     // 128 px: a 1 mm column must be wider than the pixel spacing to be hit at all.
-    const auto r = renderBoth(constant(dims, {1, 1, 1}, 7), testing::smallPose(128, 128), Sampling{}, flat(0.5f),
-                              ambientOnly());
+    const auto r =
+        renderBoth(constant(dims, {1, 1, 1}, 7), testing::smallPose(128, 128), Sampling{}, flat(0.5f), ambientOnly());
     ASSERT_TRUE(allFinite(r.cached)) << dims.x << "x" << dims.y << "x" << dims.z;
     EXPECT_LT(compareImages(r.cached, r.reference).maxAbs, 0.01);
     float maxA = 0;

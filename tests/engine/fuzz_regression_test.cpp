@@ -21,8 +21,7 @@ class FuzzRegression : public testing::Test {
  protected:
   void SetUp() override {
     const auto* info = testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("seed_fuzz_regression_" + std::to_string(::getpid()) + "_" + info->name());
+    dir_ = fs::temp_directory_path() / ("seed_fuzz_regression_" + std::to_string(::getpid()) + "_" + info->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -38,9 +37,7 @@ class FuzzRegression : public testing::Test {
   fs::path dir_;
 };
 
-bool contains(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
-}
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
 
 // The bytes of tests/fuzz/regressions/volume/NAME, in the fuzzer's format (byte 0 picks the
 // extension in fuzz::kVolumeExtensions; the file follows).
@@ -193,8 +190,7 @@ TEST_F(FuzzRegression, NiftiVoxOffsetOutOfRangeIsAnError) {
 // child process, so each ends as an Error naming the signal and the caller carries on.
 TEST_F(FuzzRegression, CrashesInsideItkEndAsErrors) {
   const std::tuple<const char*, const char*, const char*> cases[] = {
-      {"mha_metaio_divides_by_zero", ".mha", "signal 8"},
-      {"dicom_compat_meta_gdcm_assert", ".dcm", "signal 6"}};
+      {"mha_metaio_divides_by_zero", ".mha", "signal 8"}, {"dicom_compat_meta_gdcm_assert", ".dcm", "signal 6"}};
   for (const auto& [name, ext, signal] : cases) {
     SCOPED_TRACE(name);
     const std::string bytes = volumeRegression(name);

@@ -117,18 +117,15 @@ TEST(Growth, FlatPriorityEqualsBfsFloodFillOnRandomVolumes) {
   for (uint32_t rs : {1u, 2u, 3u}) {
     auto vol = randomVolume(d, rs);
     Sampler s(vol, 1);
-    for (glm::ivec3 seedVoxel : {glm::ivec3(0, 0, 0), glm::ivec3(22, 18, 16), glm::ivec3(11, 0, 8),
-                                 glm::ivec3(11, 9, 8)}) {
+    for (glm::ivec3 seedVoxel :
+         {glm::ivec3(0, 0, 0), glm::ivec3(22, 18, 16), glm::ivec3(11, 0, 8), glm::ivec3(11, 9, 8)}) {
       // 20% occupancy: above the 26-connected percolation threshold (~10%), with holes.
       const float lo = 0.8f, hi = 1.0f;
-      const auto expect = floodFill(d, seedVoxel, [&](int64_t i) {
-        return vol->at(i) >= lo && vol->at(i) <= hi;
-      });
+      const auto expect = floodFill(d, seedVoxel, [&](int64_t i) { return vol->at(i) >= lo && vol->at(i) <= hi; });
       Growth g = mustCreate(s, nullptr, rangeSettings(seedVoxel, lo, hi));
       g.advance(int64_t(1) << 40);
       EXPECT_EQ(grownMask(g, vol->geometry().voxelCount()), expect)
-          << "rng seed " << rs << " seed voxel " << seedVoxel.x << "," << seedVoxel.y << ","
-          << seedVoxel.z;
+          << "rng seed " << rs << " seed voxel " << seedVoxel.x << "," << seedVoxel.y << "," << seedVoxel.z;
     }
   }
 }
@@ -197,7 +194,10 @@ void checkPopsBestFrontierVoxel(bool quantized) {
           }
       if (!adjacent) continue;
       const float p = f(i, v, s.voxelValue(v.x, v.y, v.z));
-      if (p >= gs.eligibility && p > bestP) { bestP = p; best = i; }  // ties: first index wins
+      if (p >= gs.eligibility && p > bestP) {
+        bestP = p;
+        best = i;
+      }  // ties: first index wins
     }
     const std::vector<GrownVoxel> got = g.advance(1);
     if (best < 0) {
@@ -306,8 +306,7 @@ TEST(Growth, StopsAtBudgetAndAtFloor) {
   int64_t inBall = 0;
   for (int k = 0; k < 20; ++k)
     for (int j = 0; j < 20; ++j)
-      for (int i = 0; i < 20; ++i)
-        inBall += glm::length(glm::vec3(i - 10, j - 10, k - 10)) <= 5.0f;
+      for (int i = 0; i < 20; ++i) inBall += glm::length(glm::vec3(i - 10, j - 10, k - 10)) <= 5.0f;
   EXPECT_EQ(f.size(), inBall);
   for (const GrownVoxel& v : f.timeline()) ASSERT_GE(v.priority, 0.5f);
 }
@@ -343,8 +342,7 @@ TEST(Growth, FollowsAllTwentySixNeighbourDirections) {
   for (int dz = -1; dz <= 1; ++dz)
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx)
-        for (int r = 0; r <= 4; ++r)
-          v[size_t((4 + r * dz) * 81 + (4 + r * dy) * 9 + 4 + r * dx)] = 1.0f;
+        for (int r = 0; r <= 4; ++r) v[size_t((4 + r * dz) * 81 + (4 + r * dy) * 9 + 4 + r * dx)] = 1.0f;
   auto vol = floatVolume(d, v);
   Sampler s(vol, 1);
   Growth g = mustCreate(s, nullptr, rangeSettings({4, 4, 4}, 0.5f, 1.5f));
@@ -441,11 +439,10 @@ TEST(Growth, AllEligible256CubedStaysBoundedWithBudget) {
   const int64_t voxels = int64_t(n) * n * n;
   EXPECT_LE(g.queueSize(), voxels - g.size());
   // flags (padded grid) + heap + timeline, vectors at most doubling their capacity.
-  const size_t bound = size_t(n + 2) * (n + 2) * (n + 2) + 2 * 8 * size_t(g.queueSize()) +
-                       2 * 8 * size_t(g.size());
+  const size_t bound = size_t(n + 2) * (n + 2) * (n + 2) + 2 * 8 * size_t(g.queueSize()) + 2 * 8 * size_t(g.size());
   EXPECT_LE(g.bytes(), bound);
-  std::printf("256^3 all eligible, budget 3M: %.1f ns/voxel, queue %lld, %.1f MB\n",
-              ms * 1e6 / double(g.size()), (long long)g.queueSize(), g.bytes() / 1e6);
+  std::printf("256^3 all eligible, budget 3M: %.1f ns/voxel, queue %lld, %.1f MB\n", ms * 1e6 / double(g.size()),
+              (long long)g.queueSize(), g.bytes() / 1e6);
 }
 
 double dice(const std::vector<uint8_t>& a, const std::vector<uint8_t>& b) {
@@ -475,7 +472,10 @@ TEST(Growth, VesselnessWeightedGrowthBridgesADropout) {
     int64_t count = 0;
     for (int j = 0; j < d.y; ++j)
       for (int i = 0; i < d.x; ++i)
-        if (ph.mask[vol->index(i, j, k)]) { sum += vol->at(i, j, k); ++count; }
+        if (ph.mask[vol->index(i, j, k)]) {
+          sum += vol->at(i, j, k);
+          ++count;
+        }
     if (count > 0 && sum / double(count) < 400) dropped.push_back(k);
   }
   ASSERT_GE(dropped.size(), 2u);
@@ -497,7 +497,10 @@ TEST(Growth, VesselnessWeightedGrowthBridgesADropout) {
   for (int k = slab; k <= slab + 1; ++k)
     for (int j = 0; j < d.y; ++j)
       for (int i = 0; i < d.x; ++i)
-        if (ph.mask[vol->index(i, j, k)]) { gapVessel += vessel.values[vol->index(i, j, k)]; ++gapCount; }
+        if (ph.mask[vol->index(i, j, k)]) {
+          gapVessel += vessel.values[vol->index(i, j, k)];
+          ++gapCount;
+        }
 
   GrowthSettings flood = rangeSettings(seedVoxel, 500, 65535);
   Growth f = mustCreate(s, nullptr, flood);
@@ -514,12 +517,12 @@ TEST(Growth, VesselnessWeightedGrowthBridgesADropout) {
   sideCounts(g, gBelow, gAbove);
   const double fDice = dice(grownMask(f, vol->geometry().voxelCount()), ph.mask);
   const double gDice = dice(grownMask(g, vol->geometry().voxelCount()), ph.mask);
-  std::printf("phantom 96, dropout slab at k = %d (mean vesselness in the gap %.3f):\n"
-              "  threshold flood [500, max]: %lld voxels, Dice %.3f, mask voxels below/above %lld/%lld\n"
-              "  vesselness-weighted (c 1, v 1, eligibility 0.2): %lld voxels, Dice %.3f, below/above %lld/%lld\n",
-              slab, gapVessel / double(std::max<int64_t>(1, gapCount)), (long long)f.size(), fDice,
-              (long long)fBelow, (long long)fAbove, (long long)g.size(), gDice, (long long)gBelow,
-              (long long)gAbove);
+  std::printf(
+      "phantom 96, dropout slab at k = %d (mean vesselness in the gap %.3f):\n"
+      "  threshold flood [500, max]: %lld voxels, Dice %.3f, mask voxels below/above %lld/%lld\n"
+      "  vesselness-weighted (c 1, v 1, eligibility 0.2): %lld voxels, Dice %.3f, below/above %lld/%lld\n",
+      slab, gapVessel / double(std::max<int64_t>(1, gapCount)), (long long)f.size(), fDice, (long long)fBelow,
+      (long long)fAbove, (long long)g.size(), gDice, (long long)gBelow, (long long)gAbove);
   EXPECT_EQ(fAbove, 0);  // the dropout is real: a threshold flood cannot cross it
   EXPECT_GT(gBelow, 100);
   EXPECT_GT(gAbove, 100);  // the vesselness growth does
@@ -532,15 +535,18 @@ TEST(Growth, BenchCh2WhiteMatterFlood) {
   ASSERT_TRUE(r.ok()) << r.error().message();
   auto vol = std::make_shared<const Volume>(std::move(r).value());
   const Histogram& h = vol->histogram();
-  std::printf("ch2 %dx%dx%d, values [%.0f, %.0f]; histogram mode above 10%% of the range: ",
-              vol->dims().x, vol->dims().y, vol->dims().z, h.minValue, h.maxValue);
+  std::printf("ch2 %dx%dx%d, values [%.0f, %.0f]; histogram mode above 10%% of the range: ", vol->dims().x,
+              vol->dims().y, vol->dims().z, h.minValue, h.maxValue);
   size_t mode = 26;
-  for (size_t b = 26; b < h.counts.size(); ++b) if (h.counts[b] > h.counts[mode]) mode = b;
-  std::printf("bin %zu (value %.0f)\n", mode,
-              h.minValue + (mode + 0.5) * (h.maxValue - h.minValue) / h.counts.size());
+  for (size_t b = 26; b < h.counts.size(); ++b)
+    if (h.counts[b] > h.counts[mode]) mode = b;
+  std::printf("bin %zu (value %.0f)\n", mode, h.minValue + (mode + 0.5) * (h.maxValue - h.minValue) / h.counts.size());
   Sampler s(vol, 0);
   const float lo = 100, hi = 200;
-  auto in = [&](int i, int j, int k) { const double v = vol->at(i, j, k); return v >= lo && v <= hi; };
+  auto in = [&](int i, int j, int k) {
+    const double v = vol->at(i, j, k);
+    return v >= lo && v <= hi;
+  };
   // Seed: the voxel nearest the centre whose 3x3x3 neighbourhood is all white matter.
   const glm::ivec3 d = vol->dims(), c = d / 2;
   glm::ivec3 seedVoxel(-1);
@@ -562,16 +568,20 @@ TEST(Growth, BenchCh2WhiteMatterFlood) {
     growMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     grown = g.size();
     t0 = std::chrono::steady_clock::now();
-    const auto m = floodFill(d, seedVoxel, [&](int64_t i) { const double v = vol->at(i); return v >= lo && v <= hi; });
+    const auto m = floodFill(d, seedVoxel, [&](int64_t i) {
+      const double v = vol->at(i);
+      return v >= lo && v <= hi;
+    });
     bfsMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     ASSERT_EQ(std::count(m.begin(), m.end(), 1), grown);
   }
   std::sort(growMs.begin(), growMs.end());
   std::sort(bfsMs.begin(), bfsMs.end());
-  std::printf("ch2 white matter [100, 200] from (%d,%d,%d): %lld voxels; growth median %.1f ms "
-              "(%.1f ns/voxel, incl. setup), test BFS %.1f ms, ratio %.2f\n",
-              seedVoxel.x, seedVoxel.y, seedVoxel.z, (long long)grown, growMs[1],
-              growMs[1] * 1e6 / double(grown), bfsMs[1], growMs[1] / bfsMs[1]);
+  std::printf(
+      "ch2 white matter [100, 200] from (%d,%d,%d): %lld voxels; growth median %.1f ms "
+      "(%.1f ns/voxel, incl. setup), test BFS %.1f ms, ratio %.2f\n",
+      seedVoxel.x, seedVoxel.y, seedVoxel.z, (long long)grown, growMs[1], growMs[1] * 1e6 / double(grown), bfsMs[1],
+      growMs[1] / bfsMs[1]);
   const auto t0 = std::chrono::steady_clock::now();
   const std::clock_t c0 = std::clock();
   const PriorityField v = computeVesselness(s);

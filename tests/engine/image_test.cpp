@@ -26,8 +26,7 @@ namespace fs = std::filesystem;
 class TempFolder {
  public:
   explicit TempFolder(const std::string& tag) {
-    path_ = fs::temp_directory_path() /
-            ("seed_image_test_" + tag + "_" + std::to_string(::getpid()));
+    path_ = fs::temp_directory_path() / ("seed_image_test_" + tag + "_" + std::to_string(::getpid()));
     fs::remove_all(path_);
     fs::create_directories(path_);
   }
@@ -49,8 +48,7 @@ Image gradientImage(int w, int h) {
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x)
       im.at(x, y) = glm::vec4(float(x) / float(w - 1), float(y) / float(h - 1),
-                              0.25f + 0.5f * float((x * 7 + y * 3) % 11) / 10.0f,
-                              1.0f - float(x + y) / float(w + h));
+                              0.25f + 0.5f * float((x * 7 + y * 3) % 11) / 10.0f, 1.0f - float(x + y) / float(w + h));
   return im;
 }
 
@@ -58,8 +56,7 @@ Image noiseImage(int w, int h, uint32_t seed) {
   std::mt19937 rng(seed);
   Image im(w, h);
   for (glm::vec4& p : im.pixels)
-    p = glm::vec4(float(rng() % 256) / 255.0f, float(rng() % 256) / 255.0f,
-                  float(rng() % 256) / 255.0f, 1.0f);
+    p = glm::vec4(float(rng() % 256) / 255.0f, float(rng() % 256) / 255.0f, float(rng() % 256) / 255.0f, 1.0f);
   return im;
 }
 

@@ -28,7 +28,8 @@ Volume smallVolume() {
 }
 
 TEST(IsolatedRead, VolumeAndErrorCrossTheProcessBoundaryUnchanged) {
-  Result<Volume> v = readInChildProcess("dir", [] { return Result<Volume>(smallVolume()); }, 1ull << 30);
+  Result<Volume> v = readInChildProcess(
+      "dir", [] { return Result<Volume>(smallVolume()); }, 1ull << 30);
   ASSERT_TRUE(v.ok()) << v.error().message();
   const Volume expected = smallVolume();
   EXPECT_EQ(v->geometry(), expected.geometry());
@@ -37,26 +38,36 @@ TEST(IsolatedRead, VolumeAndErrorCrossTheProcessBoundaryUnchanged) {
   EXPECT_TRUE(v->bytes() == expected.bytes());
 
   Result<Volume> e = readInChildProcess(
-      "dir", [] { return Result<Volume>(Error{"dir/slice_3.dcm", "spacing", "slices are not evenly spaced"}); }, 1ull << 30);
+      "dir",
+      [] {
+        return Result<Volume>(Error{"dir/slice_3.dcm", "spacing", "slices are not evenly spaced"});
+      },
+      1ull << 30);
   ASSERT_FALSE(e.ok());
   EXPECT_EQ(e.error(), (Error{"dir/slice_3.dcm", "spacing", "slices are not evenly spaced"}));
 }
 
 TEST(IsolatedRead, AReaderThatAbortsOrCrashesGivesAnError) {
-  Result<Volume> aborted = readInChildProcess("dir", []() -> Result<Volume> { std::abort(); }, 1ull << 30);
+  Result<Volume> aborted = readInChildProcess(
+      "dir", []() -> Result<Volume> { std::abort(); }, 1ull << 30);
   ASSERT_FALSE(aborted.ok());
   EXPECT_EQ(aborted.error().file, "dir");
   EXPECT_TRUE(contains(aborted.error().reason, "crashed on this input (signal 6")) << aborted.error().reason;
 
-  Result<Volume> segv = readInChildProcess("dir", []() -> Result<Volume> {
-    std::raise(SIGSEGV);
-    return Error{};
-  }, 1ull << 30);
+  Result<Volume> segv = readInChildProcess(
+      "dir",
+      []() -> Result<Volume> {
+        std::raise(SIGSEGV);
+        return Error{};
+      },
+      1ull << 30);
   ASSERT_FALSE(segv.ok());
   EXPECT_TRUE(contains(segv.error().reason, "signal 11")) << segv.error().reason;
 
   // The caller is unharmed and can read again.
-  EXPECT_TRUE(readInChildProcess("dir", [] { return Result<Volume>(smallVolume()); }, 1ull << 30).ok());
+  EXPECT_TRUE(readInChildProcess(
+                  "dir", [] { return Result<Volume>(smallVolume()); }, 1ull << 30)
+                  .ok());
 }
 
 #if defined(__SANITIZE_ADDRESS__)
@@ -67,11 +78,14 @@ TEST(IsolatedRead, AnAbsurdAllocationFailsInTheChild) {
 #ifdef SEEDLINGS_ASAN
   GTEST_SKIP() << "RLIMIT_AS is not applied under AddressSanitizer";
 #else
-  Result<Volume> r = readInChildProcess("dir", []() -> Result<Volume> {
-    std::vector<uint8_t> huge(size_t(8) << 30);  // 8 GiB against a 256 MiB allowance
-    huge[12345] = 1;
-    return Error{"", "", "allocated " + std::to_string(huge[12345])};
-  }, 256ull << 20);
+  Result<Volume> r = readInChildProcess(
+      "dir",
+      []() -> Result<Volume> {
+        std::vector<uint8_t> huge(size_t(8) << 30);  // 8 GiB against a 256 MiB allowance
+        huge[12345] = 1;
+        return Error{"", "", "allocated " + std::to_string(huge[12345])};
+      },
+      256ull << 20);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().file, "dir");
   EXPECT_TRUE(contains(r.error().reason, "out of memory")) << r.error().reason;

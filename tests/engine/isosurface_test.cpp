@@ -19,8 +19,8 @@
 
 #include "engine/base/parallel.h"
 #include "engine/io/phantom.h"
-#include "engine/render/sampler.h"
 #include "engine/io/volume_io.h"
+#include "engine/render/sampler.h"
 
 namespace seed {
 namespace {
@@ -44,8 +44,7 @@ int64_t openOrMisorientedEdges(const Mesh& m, glm::vec3 gridMaxMm = glm::vec3(-1
       const glm::vec3 a = m.positionsMm[k >> 32], b = m.positionsMm[k & 0xffffffffu];
       bool onFace = false;
       for (int ax = 0; ax < 3; ++ax)
-        onFace = onFace || (a[ax] == 0 && b[ax] == 0) ||
-                 (a[ax] == gridMaxMm[ax] && b[ax] == gridMaxMm[ax]);
+        onFace = onFace || (a[ax] == 0 && b[ax] == 0) || (a[ax] == gridMaxMm[ax] && b[ax] == gridMaxMm[ax]);
       if (onFace) continue;
     }
     if (count != 1 || rev == directed.end() || rev->second != 1) ++bad;
@@ -80,8 +79,7 @@ double windingAgreesWithNormals(const Mesh& m) {
   int64_t agree = 0, counted = 0;
   for (size_t t = 0; t + 2 < m.indices.size(); t += 3) {
     const uint32_t a = m.indices[t], b = m.indices[t + 1], c = m.indices[t + 2];
-    const glm::vec3 f =
-        glm::cross(m.positionsMm[b] - m.positionsMm[a], m.positionsMm[c] - m.positionsMm[a]);
+    const glm::vec3 f = glm::cross(m.positionsMm[b] - m.positionsMm[a], m.positionsMm[c] - m.positionsMm[a]);
     if (glm::length(f) < 1e-6f) continue;
     ++counted;
     agree += glm::dot(f, m.normals[a] + m.normals[b] + m.normals[c]) > 0;
@@ -100,12 +98,10 @@ bool identical(const Mesh& a, const Mesh& b) {
   auto same = [](const auto& x, const auto& y) {
     return x.size() == y.size() && std::memcmp(x.data(), y.data(), x.size() * sizeof(x[0])) == 0;
   };
-  return same(a.positionsMm, b.positionsMm) && same(a.normals, b.normals) &&
-         same(a.indices, b.indices);
+  return same(a.positionsMm, b.positionsMm) && same(a.normals, b.normals) && same(a.indices, b.indices);
 }
 
-Volume floatVolume(glm::ivec3 dims, glm::dvec3 spacing,
-                   const std::function<float(int, int, int)>& f) {
+Volume floatVolume(glm::ivec3 dims, glm::dvec3 spacing, const std::function<float(int, int, int)>& f) {
   VolumeGeometry g;
   g.dims = dims;
   g.spacingMm = spacing;
@@ -117,9 +113,7 @@ Volume floatVolume(glm::ivec3 dims, glm::dvec3 spacing,
   return Volume::fromFloats(g, v, "test");
 }
 
-glm::vec3 boxCentreMm(const Volume& v) {
-  return 0.5f * (glm::vec3(v.dims()) - 1.0f) * glm::vec3(v.spacingMm());
-}
+glm::vec3 boxCentreMm(const Volume& v) { return 0.5f * (glm::vec3(v.dims()) - 1.0f) * glm::vec3(v.spacingMm()); }
 
 // Sphere SDF, 1 mm voxels, R = 12 mm. Vertex radius: the true distance at a vertex is the
 // linear-interpolation error of the SDF along a 1 mm edge, <= h^2/8 * max|f''| with
@@ -175,8 +169,7 @@ TEST(Isosurface, AnisotropicSpacingStaysInMillimetres) {
   const Mesh m = marchingCubes(sphere, 0.0f, 2);
   const glm::vec3 c = boxCentreMm(sphere);
   ASSERT_GT(m.triangleCount(), 500u);
-  for (const glm::vec3& p : m.positionsMm)
-    ASSERT_NEAR(glm::length(p - c), radius, 4.0 / (8 * (radius - 2)) + 1e-3);
+  for (const glm::vec3& p : m.positionsMm) ASSERT_NEAR(glm::length(p - c), radius, 4.0 / (8 * (radius - 2)) + 1e-3);
   EXPECT_EQ(openOrMisorientedEdges(m), 0);
 }
 
@@ -190,8 +183,7 @@ TEST(Isosurface, RandomFieldsGiveClosedOrientedMeshes) {
       const glm::ivec3 d(23, 19, 37);
       const Volume noise = floatVolume(d, {1, 1, 1}, [&](int i, int j, int k) {
         const float x = u(rng);
-        const bool edge =
-            i == 0 || j == 0 || k == 0 || i == d.x - 1 || j == d.y - 1 || k == d.z - 1;
+        const bool edge = i == 0 || j == 0 || k == 0 || i == d.x - 1 || j == d.y - 1 || k == d.z - 1;
         return edge ? border : x;
       });
       const Mesh m = marchingCubes(noise, 0.5f, 2);
@@ -201,9 +193,8 @@ TEST(Isosurface, RandomFieldsGiveClosedOrientedMeshes) {
       // Shared vertices: each vertex is one crossing edge; no two vertices coincide exactly
       // (noise values never equal the iso value).
       std::vector<glm::vec3> p = m.positionsMm;
-      std::sort(p.begin(), p.end(), [](glm::vec3 a, glm::vec3 b) {
-        return std::tie(a.x, a.y, a.z) < std::tie(b.x, b.y, b.z);
-      });
+      std::sort(p.begin(), p.end(),
+                [](glm::vec3 a, glm::vec3 b) { return std::tie(a.x, a.y, a.z) < std::tie(b.x, b.y, b.z); });
       EXPECT_EQ(std::adjacent_find(p.begin(), p.end()), p.end()) << "duplicated vertex";
     }
   }
@@ -242,14 +233,12 @@ TEST(Isosurface, EmptyForIsoOutsideTheRangeAndDegenerateGrids) {
   }
   // Lines and planes of voxels have no cells.
   for (glm::ivec3 d : {glm::ivec3(1, 1, 40), glm::ivec3(1, 7, 9), glm::ivec3(12, 11, 1)}) {
-    const Volume thin =
-        floatVolume(d, {1, 1, 1}, [](int i, int j, int k) { return float(i + j + k); });
+    const Volume thin = floatVolume(d, {1, 1, 1}, [](int i, int j, int k) { return float(i + j + k); });
     EXPECT_EQ(extractIsosurface(thin, {3.5f, 4}, 2).triangleCount(), 0u) << d.x << d.y << d.z;
     EXPECT_EQ(marchingCubes(thin, 3.5f, 2).triangleCount(), 0u);
   }
   // Two voxels thick: one layer of cells, a plane across it.
-  const Volume twoThick =
-      floatVolume({2, 2, 9}, {1, 1, 1}, [](int, int, int k) { return float(k); });
+  const Volume twoThick = floatVolume({2, 2, 9}, {1, 1, 1}, [](int, int, int k) { return float(k); });
   const Mesh plane = marchingCubes(twoThick, 4.25f, 2);
   EXPECT_EQ(plane.triangleCount(), 2u);
   for (const glm::vec3& p : plane.positionsMm) EXPECT_NEAR(p.z, 4.25f, 1e-6f);
@@ -397,8 +386,7 @@ Timing median(int runs, F&& f) {
     const double c0 = cpuNowMs();
     f();
     cpu.push_back(cpuNowMs() - c0);
-    wall.push_back(
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    wall.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
   }
   std::sort(wall.begin(), wall.end());
   std::sort(cpu.begin(), cpu.end());
@@ -416,8 +404,7 @@ Volume resampleCube(const Sampler& s, int n) {
   v.reserve(size_t(n) * n * n);
   for (int k = 0; k < n; ++k)
     for (int j = 0; j < n; ++j)
-      for (int i = 0; i < n; ++i)
-        v.push_back(s.value(glm::vec3(i, j, k) * (d - 1.0f) / float(n - 1)));
+      for (int i = 0; i < n; ++i) v.push_back(s.value(glm::vec3(i, j, k) * (d - 1.0f) / float(n - 1)));
   return Volume::fromFloats(g, v, "resampled");
 }
 
@@ -425,8 +412,7 @@ Volume resampleCube(const Sampler& s, int n) {
 // and N threads).
 TEST(Isosurface, Ch2TimingReport) {
   const std::filesystem::path file = resolveAlias("ch2");
-  if (!std::filesystem::exists(file))
-    GTEST_SKIP() << file << " missing (Debian package mricron-data)";
+  if (!std::filesystem::exists(file)) GTEST_SKIP() << file << " missing (Debian package mricron-data)";
   auto loaded = readVolume(file);
   ASSERT_TRUE(loaded.ok()) << loaded.error().message();
   const auto ch2 = std::make_shared<const Volume>(std::move(*loaded));
@@ -441,16 +427,14 @@ TEST(Isosurface, Ch2TimingReport) {
     const Timing mc1 = median(15, [&] { m1 = marchingCubes(grid, wmGm, 1); });
     const Timing mc = median(15, [&] { m = marchingCubes(grid, wmGm, 0); });
     EXPECT_TRUE(identical(m1, m));
-    EXPECT_EQ(openOrMisorientedEdges(m, glm::vec3(grid.dims() - 1) * glm::vec3(grid.spacingMm())),
-              0);
+    EXPECT_EQ(openOrMisorientedEdges(m, glm::vec3(grid.dims() - 1) * glm::vec3(grid.spacingMm())), 0);
     std::printf(
         "ch2 picker path: resolution %d -> %dx%dx%d box grid, iso %.0f: %zu triangles, "
         "%zu vertices\n  downsample     1 thread %6.2f ms wall %6.2f ms cpu | %d threads "
         "%6.2f ms wall %6.2f ms cpu\n  marching cubes 1 thread %6.2f ms wall %6.2f ms cpu | "
         "%d threads %6.2f ms wall %6.2f ms cpu\n",
-        resolution, grid.dims().x, grid.dims().y, grid.dims().z, wmGm, m.triangleCount(),
-        m.positionsMm.size(), ds1.wallMs, ds1.cpuMs, n, ds.wallMs, ds.cpuMs, mc1.wallMs, mc1.cpuMs,
-        n, mc.wallMs, mc.cpuMs);
+        resolution, grid.dims().x, grid.dims().y, grid.dims().z, wmGm, m.triangleCount(), m.positionsMm.size(),
+        ds1.wallMs, ds1.cpuMs, n, ds.wallMs, ds.cpuMs, mc1.wallMs, mc1.cpuMs, n, mc.wallMs, mc.cpuMs);
   }
   const Sampler sampler(ch2, 0);
   for (int size : {64, 128}) {

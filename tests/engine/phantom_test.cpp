@@ -58,8 +58,7 @@ std::vector<int> darkSlices(const std::vector<SliceStats>& s) {
 
 bool inMask(const VesselPhantom& p, glm::ivec3 v) {
   const glm::ivec3 d = p.volume.dims();
-  if (glm::any(glm::lessThan(v, glm::ivec3(0))) || glm::any(glm::greaterThanEqual(v, d)))
-    return false;
+  if (glm::any(glm::lessThan(v, glm::ivec3(0))) || glm::any(glm::greaterThanEqual(v, d))) return false;
   return p.mask[p.volume.index(v.x, v.y, v.z)] != 0;
 }
 
@@ -75,9 +74,7 @@ double inscribedRadius(const VesselPhantom& p, glm::ivec3 v, int reach = 8) {
   return std::sqrt(best2);
 }
 
-glm::ivec3 rounded(glm::vec3 v) {
-  return glm::ivec3(std::lround(v.x), std::lround(v.y), std::lround(v.z));
-}
+glm::ivec3 rounded(glm::vec3 v) { return glm::ivec3(std::lround(v.x), std::lround(v.y), std::lround(v.z)); }
 
 class VesselPhantomDefault : public ::testing::Test {
  protected:
@@ -272,8 +269,7 @@ std::vector<uint8_t> componentOf(const VesselPhantom& p, glm::ivec3 from) {
       for (int dj = -1; dj <= 1; ++dj)
         for (int di = -1; di <= 1; ++di) {
           const glm::ivec3 w = v + glm::ivec3(di, dj, dk);
-          if (glm::any(glm::lessThan(w, glm::ivec3(0))) || glm::any(glm::greaterThanEqual(w, d)))
-            continue;
+          if (glm::any(glm::lessThan(w, glm::ivec3(0))) || glm::any(glm::greaterThanEqual(w, d))) continue;
           const int64_t idx = p.volume.index(w.x, w.y, w.z);
           if (!p.mask[idx] || seen[idx]) continue;
           seen[idx] = 1;
@@ -308,8 +304,7 @@ double backgroundNoiseEstimate(const VesselPhantom& p) {
         bool nearVessel = false;
         for (int dk = -2; dk <= 2 && !nearVessel; ++dk)
           for (int dj = -2; dj <= 2 && !nearVessel; ++dj)
-            for (int di = -2; di <= 3 && !nearVessel; ++di)
-              nearVessel = inMask(p, {i + di, j + dj, k + dk});
+            for (int di = -2; di <= 3 && !nearVessel; ++di) nearVessel = inMask(p, {i + di, j + dj, k + dk});
         if (nearVessel) continue;
         const double diff = p.volume.at(i + 1, j, k) - p.volume.at(i, j, k);
         sum += diff;
@@ -354,8 +349,8 @@ TEST(AnalyticVolumes, SlabHoldsSignedDistanceAlongI) {
   EXPECT_EQ(slab.spacingMm(), spacing);
   // Box spans i * 0.5 mm for i in [0, 20]: centre at 5 mm (i = 10).
   EXPECT_FLOAT_EQ(float(slab.at(10, 2, 1)), -2.0f);
-  EXPECT_FLOAT_EQ(float(slab.at(14, 0, 0)), 0.0f);   // 7 mm: on the surface
-  EXPECT_FLOAT_EQ(float(slab.at(0, 4, 3)), 3.0f);    // 0 mm: 5 from centre, 3 outside
+  EXPECT_FLOAT_EQ(float(slab.at(14, 0, 0)), 0.0f);  // 7 mm: on the surface
+  EXPECT_FLOAT_EQ(float(slab.at(0, 4, 3)), 3.0f);   // 0 mm: 5 from centre, 3 outside
   EXPECT_FLOAT_EQ(float(slab.at(20, 1, 2)), 3.0f);
   EXPECT_FLOAT_EQ(float(slab.at(11, 3, 2)), -1.5f);
 }
@@ -368,14 +363,14 @@ TEST(AnalyticVolumes, SphereHoldsSignedDistanceWithAnisotropicSpacing) {
   EXPECT_EQ(sphere.spacingMm(), spacing);
   // Centre at (5, 5, 5) mm.
   const glm::dvec3 c(5.0, 5.0, 5.0);
-  for (glm::ivec3 v : {glm::ivec3(0, 0, 0), glm::ivec3(5, 10, 2), glm::ivec3(5, 10, 4),
-                       glm::ivec3(10, 3, 5), glm::ivec3(7, 12, 1)}) {
+  for (glm::ivec3 v :
+       {glm::ivec3(0, 0, 0), glm::ivec3(5, 10, 2), glm::ivec3(5, 10, 4), glm::ivec3(10, 3, 5), glm::ivec3(7, 12, 1)}) {
     const glm::dvec3 p = glm::dvec3(v) * spacing;
     const double expected = glm::length(p - c) - 3.0;
     EXPECT_NEAR(sphere.at(v.x, v.y, v.z), expected, 1e-5) << v.x << "," << v.y << "," << v.z;
   }
-  EXPECT_NEAR(sphere.at(5, 10, 2), -2.0, 1e-6);  // (5, 5, 4) mm: 1 mm from the centre
-  EXPECT_NEAR(sphere.at(5, 10, 1), 0.0, 1e-6);   // (5, 5, 2) mm: on the surface
+  EXPECT_NEAR(sphere.at(5, 10, 2), -2.0, 1e-6);                   // (5, 5, 4) mm: 1 mm from the centre
+  EXPECT_NEAR(sphere.at(5, 10, 1), 0.0, 1e-6);                    // (5, 5, 2) mm: on the surface
   EXPECT_NEAR(sphere.at(5, 16, 2), std::sqrt(10.0) - 3.0, 1e-6);  // (5, 8, 4) mm
 }
 

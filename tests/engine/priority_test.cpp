@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <ctime>
 #include <cstdio>
+#include <ctime>
 #include <memory>
 #include <vector>
 
@@ -119,11 +119,13 @@ TEST(Priority, VesselnessHighOnTubeLowOnPlateBlobAndBackground) {
   for (int k = 28; k <= 36; ++k)
     for (int j = 26; j <= 30; ++j)
       for (int i = 10; i <= 54; ++i) background = std::max<double>(background, at(i, j, k));
-  std::printf("vesselness: tube axis mean %.3f min %.3f, plate mean %.3f max %.3f, ball centre "
-              "%.3f, background max %.3f\n", axis, minAxis, plate, maxPlate, ball, background);
+  std::printf(
+      "vesselness: tube axis mean %.3f min %.3f, plate mean %.3f max %.3f, ball centre "
+      "%.3f, background max %.3f\n",
+      axis, minAxis, plate, maxPlate, ball, background);
   for (float x : f.values) ASSERT_TRUE(x >= 0.0f && x <= 1.0f);
-  EXPECT_GT(minAxis, 0.6);      // a tube is a tube all along its axis
-  EXPECT_LT(maxPlate, 0.1);     // Ra suppresses plates
+  EXPECT_GT(minAxis, 0.6);   // a tube is a tube all along its axis
+  EXPECT_LT(maxPlate, 0.1);  // Ra suppresses plates
   // Rb suppresses blobs: at a ball's centre Rb = 1, Ra = 1, so V <= exp(-1 / (2 beta^2)) =
   // exp(-2) = 0.135 of the tube (with beta 0.5), whatever the scale.
   EXPECT_LT(ball, 0.14);
@@ -139,12 +141,17 @@ TEST(Priority, VesselnessOnPhantomInsideMaskFarAboveOutside) {
   double in = 0, out = 0;
   int64_t nin = 0, nout = 0;
   for (size_t v = 0; v < f.values.size(); ++v) {
-    if (ph.mask[v]) { in += f.values[v]; ++nin; } else { out += f.values[v]; ++nout; }
+    if (ph.mask[v]) {
+      in += f.values[v];
+      ++nin;
+    } else {
+      out += f.values[v];
+      ++nout;
+    }
   }
   in /= double(nin);
   out /= double(nout);
-  std::printf("phantom 64: mean vesselness inside mask %.4f, outside %.4f (ratio %.1f)\n", in, out,
-              in / out);
+  std::printf("phantom 64: mean vesselness inside mask %.4f, outside %.4f (ratio %.1f)\n", in, out, in / out);
   EXPECT_GT(in, 10.0 * out);
   EXPECT_GT(in, 0.15);
 }
@@ -177,8 +184,10 @@ TEST(Priority, VesselnessTiming128) {
   }
   std::sort(ms.begin(), ms.end());
   std::sort(cpuMs.begin(), cpuMs.end());
-  std::printf("vesselness 128^3, sigmas {1,2,3}, %d threads: median wall %.0f ms, CPU %.0f ms "
-              "(all threads)\n", defaultThreadCount(), ms[1], cpuMs[1]);
+  std::printf(
+      "vesselness 128^3, sigmas {1,2,3}, %d threads: median wall %.0f ms, CPU %.0f ms "
+      "(all threads)\n",
+      defaultThreadCount(), ms[1], cpuMs[1]);
 }
 
 }  // namespace

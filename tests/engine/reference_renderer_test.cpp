@@ -37,8 +37,8 @@ TEST(ReferenceRenderer, SlabTransmitsExpOfMinusSigmaL) {
   Sampler sampler(vol);
   CameraPose pose;
   pose.width = pose.height = 5;
-  pose.zoom = 3;           // rays well inside the slab's face
-  pose.azimuthDeg = 90;    // looking along -i, across the slab
+  pose.zoom = 3;         // rays well inside the slab's face
+  pose.azimuthDeg = 90;  // looking along -i, across the slab
   const ViewGeometry view(pose, vol->geometry());
   const double sigma = -std::log1p(-double(a0));
   const double expected = -std::expm1(-sigma * 2 * half);

@@ -82,8 +82,8 @@ void checkIncrementalEqualsFromScratch(Projection projection, float distanceScal
     glm::ivec3 walk(ux(rng), uy(rng), uz(rng));
     for (int i = 0; i < n; ++i) {  // a random walk, like a growing front
       up.voxels.push_back(walk);
-      walk = glm::clamp(walk + glm::ivec3(int(rng() % 3) - 1, int(rng() % 3) - 1, int(rng() % 3) - 1),
-                        glm::ivec3(0), glm::ivec3(31, 29, 27));
+      walk = glm::clamp(walk + glm::ivec3(int(rng() % 3) - 1, int(rng() % 3) - 1, int(rng() % 3) - 1), glm::ivec3(0),
+                        glm::ivec3(31, 29, 27));
     }
     const std::vector<uint8_t> before = cache->distanceChannel(0);
     const DirtyRays dirty = cache->applyDistances(up, 2);
@@ -104,8 +104,7 @@ void checkIncrementalEqualsFromScratch(Projection projection, float distanceScal
     for (int64_t r = 0; r < cache->rayCount(); ++r) {
       bool diff = false;
       const auto span = cache->ray(r);
-      for (uint64_t s = span.firstSample; s < span.endSample; ++s)
-        diff |= before[s] != got[s];
+      for (uint64_t s = span.firstSample; s < span.endSample; ++s) diff |= before[s] != got[s];
       if (diff) changed.push_back(uint32_t(r));
     }
     EXPECT_EQ(dirty.rays, changed);
@@ -114,8 +113,7 @@ void checkIncrementalEqualsFromScratch(Projection projection, float distanceScal
     comp.compositeRays(dirty.rays, incremental);
     Image full;
     comp.compositeAll(full);
-    ASSERT_EQ(0, std::memcmp(full.pixels.data(), incremental.pixels.data(),
-                             full.pixels.size() * sizeof(glm::vec4)));
+    ASSERT_EQ(0, std::memcmp(full.pixels.data(), incremental.pixels.data(), full.pixels.size() * sizeof(glm::vec4)));
   }
   EXPECT_GT(all.size(), 10u);
 }

@@ -33,8 +33,7 @@ TEST(SampleCache, RunLengthEncodingRoundTrips) {
       std::vector<bool> expected(n), decoded(n, false);
       for (int k = 0; k < n; ++k)
         expected[k] = !sampling.transparent.contains(
-            sampler.value((ray.originMm + ray.dirMm * (ray.tNear + (k + 0.5f) * step)) /
-                          sampler.spacingMm()));
+            sampler.value((ray.originMm + ray.dirMm * (ray.tNear + (k + 0.5f) * step)) / sampler.spacingMm()));
       const auto rec = cache->ray(r);
       int64_t k = 0;
       uint64_t s = rec.firstSample;

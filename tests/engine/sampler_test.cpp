@@ -27,8 +27,8 @@ TEST(Sampler, TrilinearAndGradientAreExactForLinearFields) {
   const glm::vec3 coef(2.0f, -3.0f, 0.5f);
   const glm::dvec3 sp(0.1, 0.1, 5.0);
   Sampler s(linearVolume({7, 6, 5}, sp, coef), 2);
-  for (glm::vec3 p : {glm::vec3(0, 0, 0), glm::vec3(1.3f, 2.7f, 3.1f), glm::vec3(6, 5, 4),
-                      glm::vec3(5.99f, 0.01f, 2.5f)}) {
+  for (glm::vec3 p :
+       {glm::vec3(0, 0, 0), glm::vec3(1.3f, 2.7f, 3.1f), glm::vec3(6, 5, 4), glm::vec3(5.99f, 0.01f, 2.5f)}) {
     float v;
     glm::vec3 g;
     s.sample(p, v, g);

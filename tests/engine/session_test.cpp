@@ -111,9 +111,9 @@ TEST(Session, MissingFieldsTakeDefaults) {
 }
 
 struct BadCase {
-  std::string set;      // applied to validJson()
-  std::string field;    // expected JSON pointer
-  std::string reason;   // expected reason (substring)
+  std::string set;     // applied to validJson()
+  std::string field;   // expected JSON pointer
+  std::string reason;  // expected reason (substring)
 };
 
 TEST(Session, BadFieldsNameTheirJsonPointer) {
@@ -211,8 +211,8 @@ TEST(Session, OverrideCreatesMissingKeys) {
 TEST(Session, BadOverridePointerIsAnError) {
   json j = validJson();
   const json before = j;
-  for (const std::string& bad : {std::string("camera/width=3"), std::string("/camera/width/x=1"),
-                                 std::string("/camera/~2=1")}) {
+  for (const std::string& bad :
+       {std::string("camera/width=3"), std::string("/camera/width/x=1"), std::string("/camera/~2=1")}) {
     Status st = applyOverride(j, bad);
     ASSERT_FALSE(st.ok()) << bad;
     EXPECT_EQ(st.error().field, bad.substr(0, bad.find('='))) << st.error().message();

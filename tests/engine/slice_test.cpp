@@ -21,8 +21,7 @@ VolumeGeometry box(glm::ivec3 dims, glm::dvec3 spacing) {
 std::vector<glm::vec3> boxCorners(const ViewGeometry& v) {
   std::vector<glm::vec3> c;
   for (int n = 0; n < 8; ++n)
-    c.emplace_back((n & 1) ? v.boxMaxMm().x : v.boxMinMm().x,
-                   (n & 2) ? v.boxMaxMm().y : v.boxMinMm().y,
+    c.emplace_back((n & 1) ? v.boxMaxMm().x : v.boxMinMm().x, (n & 2) ? v.boxMaxMm().y : v.boxMinMm().y,
                    (n & 4) ? v.boxMaxMm().z : v.boxMinMm().z);
   return c;
 }
@@ -197,8 +196,8 @@ TEST(Slice, SampleOfALinearVolumeIsAnalytic) {
             EXPECT_EQ(texel.x, 0.0f);
             // Outside the box, give or take rounding on its faces.
             const glm::vec3 v = p.voxel;
-            const bool deep = glm::all(glm::greaterThan(v, glm::vec3(-0.49f))) &&
-                              glm::all(glm::lessThan(v, glm::vec3(d) - 0.51f));
+            const bool deep =
+                glm::all(glm::greaterThan(v, glm::vec3(-0.49f))) && glm::all(glm::lessThan(v, glm::vec3(d) - 0.51f));
             EXPECT_FALSE(deep) << x << "," << y;
             continue;
           }

@@ -5,10 +5,10 @@
 #include <memory>
 #include <vector>
 
+#include "engine/io/volume.h"
 #include "engine/render/camera.h"
 #include "engine/render/render_settings.h"
 #include "engine/render/transfer_function.h"
-#include "engine/io/volume.h"
 
 namespace seed::testing {
 
@@ -22,8 +22,7 @@ inline std::shared_ptr<const Volume> floatVolume(glm::ivec3 dims, const std::vec
 }
 
 // Smooth blobs (three Gaussians) plus a faint ripple: values in about [0, 1000].
-inline std::shared_ptr<const Volume> blobVolume(glm::ivec3 dims = {40, 36, 32},
-                                                glm::dvec3 spacing = {1, 1, 1}) {
+inline std::shared_ptr<const Volume> blobVolume(glm::ivec3 dims = {40, 36, 32}, glm::dvec3 spacing = {1, 1, 1}) {
   VolumeGeometry g;
   g.dims = dims;
   g.spacingMm = spacing;
@@ -39,9 +38,8 @@ inline std::shared_ptr<const Volume> blobVolume(glm::ivec3 dims = {40, 36, 32},
           const glm::vec3 d = p - c;
           return std::exp(-glm::dot(d, d) / (2 * s * s));
         };
-        v[(int64_t(k) * dims.y + j) * dims.x + i] =
-            900 * gauss(c1, 5) + 700 * gauss(c2, 4) + 500 * gauss(c3, 3) +
-            40 * (1 + std::sin(0.7f * i) * std::cos(0.5f * j));
+        v[(int64_t(k) * dims.y + j) * dims.x + i] = 900 * gauss(c1, 5) + 700 * gauss(c2, 4) + 500 * gauss(c3, 3) +
+                                                    40 * (1 + std::sin(0.7f * i) * std::cos(0.5f * j));
       }
   return std::make_shared<const Volume>(Volume::fromFloats(g, v, "blobs"));
 }

@@ -25,8 +25,7 @@ class VolumeIo : public testing::Test {
  protected:
   void SetUp() override {
     const auto* info = testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("seed_volume_io_" + std::to_string(::getpid()) + "_" + info->name());
+    dir_ = fs::temp_directory_path() / ("seed_volume_io_" + std::to_string(::getpid()) + "_" + info->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -110,8 +109,7 @@ void expectGeometryNear(const VolumeGeometry& a, const VolumeGeometry& b, double
   for (int d = 0; d < 3; ++d) {
     EXPECT_NEAR(a.spacingMm[d], b.spacingMm[d], tol) << "spacing " << d;
     EXPECT_NEAR(a.originMm[d], b.originMm[d], tol * 10) << "origin " << d;
-    for (int r = 0; r < 3; ++r)
-      EXPECT_NEAR(a.direction[d][r], b.direction[d][r], tol) << d << "," << r;
+    for (int r = 0; r < 3; ++r) EXPECT_NEAR(a.direction[d][r], b.direction[d][r], tol) << d << "," << r;
   }
 }
 
@@ -130,8 +128,8 @@ void expectSameVoxels(const Volume& a, const Volume& b) {
 
 // A MetaImage with the voxels inline: the header is text, so bad fields are easy to write.
 void writeMha(const fs::path& file, const std::string& headerLines, const std::string& voxels) {
-  writeFile(file, "ObjectType = Image\n" + headerLines + "ElementByteOrderMSB = False\n" +
-                      "ElementDataFile = LOCAL\n" + voxels);
+  writeFile(file, "ObjectType = Image\n" + headerLines + "ElementByteOrderMSB = False\n" + "ElementDataFile = LOCAL\n" +
+                      voxels);
 }
 
 TEST_F(VolumeIo, RoundTripsEveryTypeThroughEveryItkFormat) {
@@ -354,21 +352,18 @@ TEST_F(VolumeIo, MissingFileAndUnknownExtension) {
   Result<Volume> unknown = readVolume(path("data.xyz"));
   ASSERT_FALSE(unknown.ok());
   EXPECT_EQ(unknown.error().file, path("data.xyz").string());
-  EXPECT_TRUE(contains(unknown.error().reason, "unknown volume format '.xyz'"))
-      << unknown.error().reason;
+  EXPECT_TRUE(contains(unknown.error().reason, "unknown volume format '.xyz'")) << unknown.error().reason;
 
   const Status badWrite = writeVolume(makeVolume(ScalarType::U8, {2, 2, 2}), path("out.xyz"));
   ASSERT_FALSE(badWrite.ok());
   EXPECT_TRUE(contains(badWrite.error().reason, ".xyz")) << badWrite.error().reason;
-  const Status noDir =
-      writeVolume(makeVolume(ScalarType::U8, {2, 2, 2}), path("no/such/dir/a.nii"));
+  const Status noDir = writeVolume(makeVolume(ScalarType::U8, {2, 2, 2}), path("no/such/dir/a.nii"));
   EXPECT_FALSE(noDir.ok());
 }
 
 TEST_F(VolumeIo, AliasesResolveToDebianPaths) {
   EXPECT_EQ(resolveAlias("ch2"), fs::path("/usr/share/mricron/templates/ch2.nii.gz"));
-  EXPECT_EQ(resolveAlias("brainsmall"),
-            fs::path("/usr/share/doc/libvolpack1-dev/examples/brainsmall.den"));
+  EXPECT_EQ(resolveAlias("brainsmall"), fs::path("/usr/share/doc/libvolpack1-dev/examples/brainsmall.den"));
   EXPECT_EQ(resolveAlias("nonesuch"), fs::path());
 }
 
@@ -508,16 +503,13 @@ TEST_F(VolumeIo, TruncatedNiftiIsAnErrorNotACrash) {
 
 TEST_F(VolumeIo, ZeroAndNegativeSpacingAreRefused) {
   const std::string voxels(24, '\5');
-  writeMha(path("zero.mha"),
-           "NDims = 3\nDimSize = 4 3 2\nElementSpacing = 1 0 1\nElementType = MET_UCHAR\n", voxels);
+  writeMha(path("zero.mha"), "NDims = 3\nDimSize = 4 3 2\nElementSpacing = 1 0 1\nElementType = MET_UCHAR\n", voxels);
   Result<Volume> zero = readVolume(path("zero.mha"));
   ASSERT_FALSE(zero.ok());
   EXPECT_EQ(zero.error().field, "spacing[1]");
   EXPECT_TRUE(contains(zero.error().reason, "got 0")) << zero.error().reason;
 
-  writeMha(path("neg.mha"),
-           "NDims = 3\nDimSize = 4 3 2\nElementSpacing = 1 1 -2\nElementType = MET_UCHAR\n",
-           voxels);
+  writeMha(path("neg.mha"), "NDims = 3\nDimSize = 4 3 2\nElementSpacing = 1 1 -2\nElementType = MET_UCHAR\n", voxels);
   Result<Volume> negative = readVolume(path("neg.mha"));
   ASSERT_FALSE(negative.ok());
   EXPECT_EQ(negative.error().field, "spacing[2]");
@@ -538,8 +530,7 @@ TEST_F(VolumeIo, ZeroAndNegativeSpacingAreRefused) {
 }
 
 TEST_F(VolumeIo, MultiComponentAndComplexVoxelsAreRefused) {
-  writeMha(path("rgb.mha"),
-           "NDims = 3\nDimSize = 2 2 2\nElementNumberOfChannels = 3\nElementType = MET_UCHAR\n",
+  writeMha(path("rgb.mha"), "NDims = 3\nDimSize = 2 2 2\nElementNumberOfChannels = 3\nElementType = MET_UCHAR\n",
            std::string(24, '\1'));
   Result<Volume> rgb = readVolume(path("rgb.mha"));
   ASSERT_FALSE(rgb.ok());
@@ -562,8 +553,7 @@ TEST_F(VolumeIo, MultiComponentAndComplexVoxelsAreRefused) {
 
 TEST_F(VolumeIo, MemoryBudgetIsCheckedBeforeAllocating) {
   // 1000^3 float voxels declared, 4 bytes present: only a header check can answer without 4 GB.
-  writeMha(path("huge.mha"), "NDims = 3\nDimSize = 1000 1000 1000\nElementType = MET_FLOAT\n",
-           std::string(4, '\0'));
+  writeMha(path("huge.mha"), "NDims = 3\nDimSize = 1000 1000 1000\nElementType = MET_FLOAT\n", std::string(4, '\0'));
   Result<Volume> huge = readVolume(path("huge.mha"), ReadOptions{1 << 20});
   ASSERT_FALSE(huge.ok());
   EXPECT_EQ(huge.error().field, "dims");
@@ -590,15 +580,11 @@ TEST_F(VolumeIo, OtherScalarTypesAreConverted) {
       {"MET_CHAR", asBytes(i8), ScalarType::I16, {-128, -1, 0, 127}},
       {"MET_INT", asBytes(i32), ScalarType::F32, {-70000, 0, 5, 16777216}},
       {"MET_UINT", asBytes(u32), ScalarType::F32, {0, 1, double(float(4000000000u)), 65536}},
-      {"MET_DOUBLE",
-       asBytes(f64),
-       ScalarType::F32,
-       {0.5, double(float(-1e30)), 3.25, std::nan("")}},
+      {"MET_DOUBLE", asBytes(f64), ScalarType::F32, {0.5, double(float(-1e30)), 3.25, std::nan("")}},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.metType);
-    writeMha(path("c.mha"),
-             std::string("NDims = 3\nDimSize = 2 2 1\nElementType = ") + c.metType + "\n", c.bytes);
+    writeMha(path("c.mha"), std::string("NDims = 3\nDimSize = 2 2 1\nElementType = ") + c.metType + "\n", c.bytes);
     Result<Volume> v = readVolume(path("c.mha"));
     ASSERT_TRUE(v.ok()) << v.error().message();
     EXPECT_EQ(v->type(), c.expected);
@@ -612,8 +598,7 @@ TEST_F(VolumeIo, OtherScalarTypesAreConverted) {
 }
 
 TEST_F(VolumeIo, TwoDimensionalImageBecomesOneSlice) {
-  writeMha(path("flat.mha"),
-           "NDims = 2\nDimSize = 3 2\nElementSpacing = 0.5 0.25\nElementType = MET_USHORT\n",
+  writeMha(path("flat.mha"), "NDims = 2\nDimSize = 3 2\nElementSpacing = 0.5 0.25\nElementType = MET_USHORT\n",
            asBytes(std::vector<uint16_t>{1, 2, 3, 4, 5, 60000}));
   Result<Volume> v = readVolume(path("flat.mha"));
   ASSERT_TRUE(v.ok()) << v.error().message();
@@ -621,8 +606,7 @@ TEST_F(VolumeIo, TwoDimensionalImageBecomesOneSlice) {
   EXPECT_EQ(v->spacingMm(), glm::dvec3(0.5, 0.25, 1.0));
   EXPECT_EQ(v->at(2, 1, 0), 60000.0);
 
-  writeMha(path("4d.mha"), "NDims = 4\nDimSize = 2 2 1 2\nElementType = MET_UCHAR\n",
-           std::string(8, '\0'));
+  writeMha(path("4d.mha"), "NDims = 4\nDimSize = 2 2 1 2\nElementType = MET_UCHAR\n", std::string(8, '\0'));
   Result<Volume> fourD = readVolume(path("4d.mha"));
   ASSERT_FALSE(fourD.ok());
   EXPECT_EQ(fourD.error().field, "dim[4]");
@@ -657,8 +641,7 @@ TEST_F(VolumeIo, DetachedNrrdHeaderReads) {
   writeFile(path("d.nhdr"),
             "NRRD0004\ntype: short\ndimension: 3\nsizes: 2 2 2\nspacings: 0.5 0.5 2\n"
             "endian: big\nencoding: raw\ndata file: d.raw\n\n");
-  writeFile(path("d.raw"),
-            std::string("\x00\x01\x00\x02\x00\x03\x00\x04\x00\x05\x00\x06\x00\x07\xff\xff", 16));
+  writeFile(path("d.raw"), std::string("\x00\x01\x00\x02\x00\x03\x00\x04\x00\x05\x00\x06\x00\x07\xff\xff", 16));
   Result<Volume> v = readVolume(path("d.nhdr"));
   ASSERT_TRUE(v.ok()) << v.error().message();
   EXPECT_EQ(v->type(), ScalarType::I16);
@@ -689,11 +672,10 @@ TEST_F(VolumeIo, ReadsAreTimedOnTheRealData) {
     if (!fs::exists(file)) continue;
     const auto start = std::chrono::steady_clock::now();
     Result<Volume> v = readVolume(file);
-    const double ms =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     ASSERT_TRUE(v.ok()) << v.error().message();
-    std::printf("[ timing ] %s: %s %dx%dx%d read in %.1f ms\n", alias, scalarTypeName(v->type()),
-                v->dims().x, v->dims().y, v->dims().z, ms);
+    std::printf("[ timing ] %s: %s %dx%dx%d read in %.1f ms\n", alias, scalarTypeName(v->type()), v->dims().x,
+                v->dims().y, v->dims().z, ms);
   }
 }
 

@@ -14,8 +14,7 @@ namespace seed::fuzz {
 
 inline const std::filesystem::path& scratchDir() {
   static const std::filesystem::path dir = [] {
-    std::filesystem::path d = std::filesystem::temp_directory_path() /
-                              ("seedlings_fuzz_" + std::to_string(::getpid()));
+    std::filesystem::path d = std::filesystem::temp_directory_path() / ("seedlings_fuzz_" + std::to_string(::getpid()));
     std::filesystem::create_directories(d);
     std::atexit([] {
       std::error_code ec;

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "engine/scene/session.h"
 #include "engine/io/volume_io.h"
+#include "engine/scene/session.h"
 #include "tests/fuzz/fuzz_input.h"
 
 namespace fs = std::filesystem;
@@ -42,10 +42,24 @@ Volume tinyVolume(ScalarType type) {
   std::vector<uint8_t> bytes(n * scalarTypeBytes(type));
   for (size_t i = 0; i < n; ++i) {
     switch (type) {
-      case ScalarType::U8: bytes[i] = uint8_t(i * 9); break;
-      case ScalarType::I16: { int16_t v = int16_t(i * 1000 - 9000); std::memcpy(&bytes[2 * i], &v, 2); break; }
-      case ScalarType::U16: { uint16_t v = uint16_t(i * 2700); std::memcpy(&bytes[2 * i], &v, 2); break; }
-      case ScalarType::F32: { float v = float(i) * 0.25f - 1.0f; std::memcpy(&bytes[4 * i], &v, 4); break; }
+      case ScalarType::U8:
+        bytes[i] = uint8_t(i * 9);
+        break;
+      case ScalarType::I16: {
+        int16_t v = int16_t(i * 1000 - 9000);
+        std::memcpy(&bytes[2 * i], &v, 2);
+        break;
+      }
+      case ScalarType::U16: {
+        uint16_t v = uint16_t(i * 2700);
+        std::memcpy(&bytes[2 * i], &v, 2);
+        break;
+      }
+      case ScalarType::F32: {
+        float v = float(i) * 0.25f - 1.0f;
+        std::memcpy(&bytes[4 * i], &v, 4);
+        break;
+      }
     }
   }
   return Volume(g, type, std::move(bytes), "tiny");
@@ -82,7 +96,8 @@ int main(int argc, char** argv) {
       const std::string body = readAll(file);
       const std::string tag = std::string(1, char(e));
       const std::string stem = std::string(exts[e] + 1) + "_" + scalarTypeName(t);
-      for (char& c : const_cast<std::string&>(stem)) if (c == '.') c = '_';
+      for (char& c : const_cast<std::string&>(stem))
+        if (c == '.') c = '_';
       writeAll(dir / "volume" / (stem + "_valid"), tag + body);
       if (t != ScalarType::U8) continue;
       writeAll(dir / "volume" / (stem + "_truncated"), tag + body.substr(0, body.size() / 2));
@@ -117,17 +132,24 @@ int main(int argc, char** argv) {
   {
     const std::string data = fuzz::kDetachedData;
     writeAll(dir / "volume" / "nhdr_uint8_detached",
-             std::string(1, char(5)) + "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 8 8 8\nspacings: 1 1 2\n"
-                                       "encoding: raw\ndata file: " + data + "\n\n");
+             std::string(1, char(5)) +
+                 "NRRD0004\ntype: uint8\ndimension: 3\nsizes: 8 8 8\nspacings: 1 1 2\n"
+                 "encoding: raw\ndata file: " +
+                 data + "\n\n");
     writeAll(dir / "volume" / "nhdr_int16_detached",
-             std::string(1, char(5)) + "NRRD0004\ntype: short\ndimension: 3\nsizes: 8 8 4\nendian: little\n"
-                                       "encoding: raw\ndata file: " + data + "\n\n");
+             std::string(1, char(5)) +
+                 "NRRD0004\ntype: short\ndimension: 3\nsizes: 8 8 4\nendian: little\n"
+                 "encoding: raw\ndata file: " +
+                 data + "\n\n");
     writeAll(dir / "volume" / "mhd_uint8_detached",
-             std::string(1, char(6)) + "ObjectType = Image\nNDims = 3\nDimSize = 8 8 8\nElementSpacing = 1 1 2\n"
-                                       "ElementType = MET_UCHAR\nElementDataFile = " + data + "\n");
-    writeAll(dir / "volume" / "mhd_float_detached",
-             std::string(1, char(6)) + "ObjectType = Image\nNDims = 3\nDimSize = 8 8 4\n"
-                                       "ElementType = MET_FLOAT\nElementDataFile = " + data + "\n");
+             std::string(1, char(6)) +
+                 "ObjectType = Image\nNDims = 3\nDimSize = 8 8 8\nElementSpacing = 1 1 2\n"
+                 "ElementType = MET_UCHAR\nElementDataFile = " +
+                 data + "\n");
+    writeAll(dir / "volume" / "mhd_float_detached", std::string(1, char(6)) +
+                                                        "ObjectType = Image\nNDims = 3\nDimSize = 8 8 4\n"
+                                                        "ElementType = MET_FLOAT\nElementDataFile = " +
+                                                        data + "\n");
   }
   {
     std::string nii(352, '\0');
@@ -147,8 +169,8 @@ int main(int argc, char** argv) {
   }
 
   // raw: spec (int32 dims x3, type, bigEndian, uint64 headerBytes, double spacing x3), then data.
-  auto rawSeed = [&](const std::string& name, glm::ivec3 dims, uint8_t type, bool big,
-                     uint64_t header, glm::dvec3 spacing, size_t dataBytes) {
+  auto rawSeed = [&](const std::string& name, glm::ivec3 dims, uint8_t type, bool big, uint64_t header,
+                     glm::dvec3 spacing, size_t dataBytes) {
     std::string b;
     for (int a = 0; a < 3; ++a) b += bytesOf(int32_t(dims[a]));
     b += char(type);
@@ -182,8 +204,7 @@ int main(int argc, char** argv) {
   writeAll(dir / "session" / "raw_dataset.json",
            R"({"dataset": {"source": "x.raw", "raw": {"dims": [2, 2, 2], "type": "uint16",)"
            R"( "spacing": [1, 1, 1], "bigEndian": true, "headerBytes": 0}}})");
-  for (int i = 2; i < argc; ++i)
-    writeAll(dir / "session" / fs::path(argv[i]).filename(), readAll(argv[i]));
+  for (int i = 2; i < argc; ++i) writeAll(dir / "session" / fs::path(argv[i]).filename(), readAll(argv[i]));
   fs::remove_all(scratch);
   std::printf("seeds written to %s\n", dir.c_str());
   return 0;

@@ -30,8 +30,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   seed::Result<seed::Volume> v = seed::readRawVolume(file, spec, options);
   if (v) {
     // A raw read succeeds only when the file holds exactly header + voxels.
-    const uint64_t expected = uint64_t(dims[0]) * uint64_t(dims[1]) * uint64_t(dims[2]) *
-                              seed::scalarTypeBytes(spec.type);
+    const uint64_t expected =
+        uint64_t(dims[0]) * uint64_t(dims[1]) * uint64_t(dims[2]) * seed::scalarTypeBytes(spec.type);
     if (v->dims() != spec.dims || v->bytes().size() != expected) std::abort();
     if (spec.headerBytes + expected != size - kSpecBytes) std::abort();
   }

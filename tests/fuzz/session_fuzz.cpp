@@ -15,8 +15,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const nlohmann::json j = seed::toJson(*s);
   seed::Result<seed::Session> again = seed::sessionFromJson(j, "round-trip");
   if (!again) {
-    std::fprintf(stderr, "saved session does not load again: %s\n%s\n",
-                 again.error().message().c_str(), j.dump().c_str());
+    std::fprintf(stderr, "saved session does not load again: %s\n%s\n", again.error().message().c_str(),
+                 j.dump().c_str());
     std::abort();
   }
   if (seed::toJson(*again) != j) {

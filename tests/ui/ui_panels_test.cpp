@@ -239,7 +239,7 @@ TEST_F(Headless, PlaybackButtonsReportActions) {
   frame(draw);
   mouse(grow, false);
   EXPECT_TRUE(frame(draw));  // a button fires on release
-  v.canGrow = false;          // disabled: no action
+  v.canGrow = false;         // disabled: no action
   mouse(grow, true);
   frame(draw);
   mouse(grow, false);
@@ -254,11 +254,14 @@ TEST_F(Headless, PlaybackReplaysForwardAndBackwardAtTheChosenRate) {
   v.timelineSteps = 1000;
   v.shownStep = 100;
   PlaybackAction action = PlaybackAction::None;
-  auto draw = [&] { action = editPlayback("pb", c, v); return true; };
+  auto draw = [&] {
+    action = editPlayback("pb", c, v);
+    return true;
+  };
   mouse(ImVec2(-100, -100), false);
   frame(draw);
   EXPECT_EQ(action, PlaybackAction::None);  // stopped: nothing happens by itself
-  c.playDirection = +1;                      // what "play >>" sets
+  c.playDirection = +1;                     // what "play >>" sets
   std::vector<int64_t> shown;
   for (int i = 0; i < 6; ++i) {
     frame(draw);

@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# Applies .clang-format to every tracked C++ file; --check lists the files it would change and
+# exits 1 (CI runs it through ctest's format_check).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+command -v clang-format >/dev/null || { echo "clang-format missing: skipped"; exit 77; }
+mapfile -t files < <(git ls-files '*.cpp' '*.h' 2>/dev/null || find engine ui app tests -name '*.cpp' -o -name '*.h')
+if [ "${1:-}" = "--check" ]; then
+  bad=()
+  for f in "${files[@]}"; do clang-format --dry-run --Werror "$f" >/dev/null 2>&1 || bad+=("$f"); done
+  [ ${#bad[@]} -eq 0 ] && { echo "format: ${#files[@]} files clean"; exit 0; }
+  printf 'format: not clang-formatted: %s\n' "${bad[@]}" >&2
+  exit 1
+fi
+clang-format -i "${files[@]}"
