@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/base/memory_stage.h"
 #include "engine/base/parallel.h"
 #include "engine/base/progress_bar.h"
 #include "engine/base/timing.h"
@@ -162,6 +163,7 @@ int runRender(const CommonOptions& o, const RenderOptions& r) {
   Result<LoadedSession> ls = openSessionOrVolume(o.input, o.sets);
   if (!ls) return fail(ls.error());
   const Session& s = ls->session;
+  const MemoryStage stage("session", s.memoryBudgetBytes);  // the budget an out-of-memory report names
   const auto start = Clock::now();
   const Sampler sampler(ls->volume, s.threads);
   const ViewGeometry view(s.camera, ls->volume->geometry());
@@ -187,6 +189,7 @@ int runCacheStats(const CommonOptions& o) {
   Result<LoadedSession> ls = openSessionOrVolume(o.input, o.sets);
   if (!ls) return fail(ls.error());
   const Session& s = ls->session;
+  const MemoryStage stage("session", s.memoryBudgetBytes);  // the budget an out-of-memory report names
   const Sampler sampler(ls->volume, s.threads);
   const ViewGeometry view(s.camera, ls->volume->geometry());
   const auto start = Clock::now();
@@ -236,6 +239,7 @@ int runBench(const CommonOptions& o, int repeats) {
   Result<LoadedSession> ls = openSessionOrVolume(o.input, o.sets);
   if (!ls) return fail(ls.error());
   const Session& s = ls->session;
+  const MemoryStage stage("session", s.memoryBudgetBytes);  // the budget an out-of-memory report names
 
   auto samplerStart = Clock::now();
   const Sampler sampler(ls->volume, s.threads);

@@ -14,6 +14,8 @@
 #include <nlohmann/json.hpp>
 
 #include "app/cli_commands.h"
+#include "engine/base/atomic_file.h"
+#include "engine/base/memory_stage.h"
 #include "engine/base/parallel.h"
 #include "engine/base/progress_bar.h"
 #include "engine/base/timing.h"
@@ -223,6 +225,7 @@ int runGrow(const CommonOptions& o, const GrowOptions& g) {
   Result<LoadedSession> ls = openSessionOrVolume(o.input, o.sets);
   if (!ls) return fail(ls.error());
   const Session& s = ls->session;
+  const MemoryStage stage("session", s.memoryBudgetBytes);  // the budget an out-of-memory report names
   const bool isPhantom = s.dataset.source == "phantom";
   std::optional<VesselPhantom> phantom;
   if (isPhantom) phantom.emplace(makeVesselPhantom(s.dataset.phantom));
@@ -271,11 +274,8 @@ int runGrow(const CommonOptions& o, const GrowOptions& g) {
     std::filesystem::create_directories(g.frames, ec);
     if (ec) return fail(Error{g.frames, "", "cannot create folder: " + ec.message()});
   }
-  std::ofstream csv;
-  const std::string csvTmp = g.csv + ".tmp";  // renamed over g.csv only when complete
+  std::ostringstream csv;  // written atomically to g.csv when complete
   if (!g.csv.empty()) {
-    csv.open(csvTmp, std::ios::trunc);
-    if (!csv) return fail(Error{g.csv, "", "cannot write"});
     csv << "step,voxels,queue_size,priority,grow_ms,distance_ms,composite_ms,rays_touched,dice,precision,recall\n";
   }
 
@@ -294,7 +294,7 @@ int runGrow(const CommonOptions& o, const GrowOptions& g) {
     for (const Growth& gr : rig.growths) queue += gr.queueSize();
     const Growth& first = rig.growths[0];
     const double priority = first.size() > 0 ? first.voxelAt(first.size() - 1).priority : 0.0;
-    if (csv.is_open()) {
+    if (!g.csv.empty()) {
       char buf[256];
       std::snprintf(buf, sizeof buf, "%lld,%lld,%lld,%.6g,%.4f,%.4f,%.4f,%lld,", static_cast<long long>(step),
                     static_cast<long long>(unionVoxels), static_cast<long long>(queue), priority, growMs, distMs,
@@ -363,12 +363,8 @@ int runGrow(const CommonOptions& o, const GrowOptions& g) {
   if (video) {
     if (Status st = video->finish(); !st) return fail(st.error());
   }
-  if (csv.is_open()) {
-    csv.close();
-    if (!csv) return fail(Error{g.csv, "", "write failed"});
-    std::error_code ec;
-    std::filesystem::rename(csvTmp, g.csv, ec);
-    if (ec) return fail(Error{g.csv, "", "cannot rename: " + ec.message()});
+  if (!g.csv.empty()) {
+    if (Status st = writeFileAtomic(g.csv, csv.str()); !st) return fail(st.error());
   }
   if (!g.mask.empty()) {
     VolumeGeometry geom = ls->volume->geometry();
@@ -394,6 +390,7 @@ int runBenchGrow(const CommonOptions& o, int frameCount, int jumpCount) {
   Result<LoadedSession> ls = openSessionOrVolume(o.input, o.sets);
   if (!ls) return fail(ls.error());
   const Session& s = ls->session;
+  const MemoryStage stage("session", s.memoryBudgetBytes);  // the budget an out-of-memory report names
   std::optional<VesselPhantom> phantom;
   if (s.dataset.source == "phantom") phantom.emplace(makeVesselPhantom(s.dataset.phantom));
   std::vector<Seedling> seedlings = s.seedlings;

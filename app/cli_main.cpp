@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "app/cli_commands.h"
+#include "engine/base/memory_stage.h"
 
 namespace seed::cli {
 int failWith(const Error& error) {
@@ -147,8 +148,13 @@ int main(int argc, char** argv) {
     if (accuracyCmd->parsed()) return runAccuracy(accuracyOpts, accuracy);
     if (scalingCmd->parsed()) return runScaling(scalingOut, scalingQuick, scalingThreads);
   } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "seedlings-cli: internal error: out of memory\n");
-    return kExitInternal;
+    // The machine or ulimit -v gave less than a stage needed: an Error naming the stage and the
+    // budget (engine/base/memory_stage.h), exit 2, not an internal error.
+    std::string input = "seedlings-cli";
+    for (const CommonOptions* c :
+         {&infoOpts, &renderOpts, &statsOpts, &benchOpts, &sessionOpts, &growOpts, &benchGrowOpts, &accuracyOpts})
+      if (!c->input.empty()) input = c->input;
+    return failWith(seed::outOfMemoryError(input));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "seedlings-cli: internal error: %s\n", e.what());
     return kExitInternal;

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/cli_commands.h"
+#include "engine/base/atomic_file.h"
 #include "engine/base/progress_bar.h"
 #include "engine/scene/session.h"
 #include "engine/studies/plot.h"
@@ -161,13 +162,7 @@ int runTune(const TuneOptions& o) {
         summary[withVesselness ? "best_with_vesselness" : "best_without_vesselness"] = summarize(c);
         break;
       }
-  {
-    std::FILE* f = std::fopen((dir / "summary.json").string().c_str(), "w");
-    if (f) {
-      std::fprintf(f, "%s\n", summary.dump(2).c_str());
-      std::fclose(f);
-    }
-  }
+  if (Status st = writeFileAtomic(dir / "summary.json", summary.dump(2) + "\n"); !st) return fail(st.error());
   std::printf("%zu rows (%zu configurations x %zu datasets%s) -> %s\n", rows.size(), configs.size(),
               spec.datasets.size(), o.shard.empty() ? "" : (", shard " + o.shard).c_str(), dir.string().c_str());
   std::printf("%s\n", summary.dump(2).c_str());

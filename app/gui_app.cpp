@@ -10,6 +10,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/base/atomic_file.h"
+
 namespace seed::gui {
 namespace {
 
@@ -70,7 +72,8 @@ void saveLayout(const Layout& l, const std::filesystem::path& file) {
   for (int p = 0; p < kPanelCount; ++p) j["show"][kPanelNames[p]] = l.show[p];
   std::error_code ec;
   std::filesystem::create_directories(file.parent_path(), ec);
-  std::ofstream(file) << j.dump(2) << "\n";
+  // The layout is a preference, not user data: a failed save is not worth a message.
+  [[maybe_unused]] const Status saved = writeFileAtomic(file, j.dump(2) + "\n");
 }
 
 Result<std::vector<ScriptLine>> readScript(const std::filesystem::path& file) {

@@ -5,7 +5,8 @@
 # (2) a click at the centre of the picker's slice plants a seed at the volume centre, (3) growing
 # the session's own seedling (eligibility 0.2, in the vessel) changes the image, (4) scrubbing back to step k restores exactly the
 # image of step k, (5) recording writes an MP4 with one frame per growth image (ffprobe), (6) a
-# failed open keeps the session and a good one replaces it, (7) an added seedling grows on its own. Exit 77 (skipped) without Xvfb.
+# failed open keeps the session and a good one replaces it, (7) an added seedling grows on its own,
+# (8) a recording into a missing folder reports the errno text and keeps the scene. Exit 77 (skipped) without Xvfb.
 # Env: SEEDLINGS, SEEDLINGS_CLI.
 set -euo pipefail
 command -v Xvfb >/dev/null || { echo "Xvfb missing: skipped"; exit 77; }
@@ -73,6 +74,9 @@ print-status
 open brainsmall
 wait-open
 wait-idle 60
+print-status
+record-start no-such-folder/rec.mp4
+wait-idle
 print-status
 quit
 SCRIPT
@@ -145,7 +149,7 @@ PY
 python3 - "$tmp/status.json" <<'PY' || fail=1
 import json, sys
 lines = [json.loads(l) for l in open(sys.argv[1]) if l.startswith("{")]
-assert len(lines) == 3, lines
+assert len(lines) == 4, lines
 failed, opened = lines[1], lines[2]
 ok = failed["volume"] == lines[0]["volume"] and failed["status"].startswith("open failed") \
      and "no-such-volume" in failed["status"] and opened["volume"] != lines[0]["volume"] \
@@ -153,6 +157,16 @@ ok = failed["volume"] == lines[0]["volume"] and failed["status"].startswith("ope
 print(f"after a bad open: {failed['volume']!r} / {failed['status']!r}; after opening brainsmall: {opened['volume']!r}")
 if not ok:
     print("FAIL: open did not keep the session on error or did not replace it on success"); sys.exit(1)
+PY
+# (8) A recording that cannot be written says why in the status line and keeps the scene.
+python3 - "$tmp/status.json" <<'PY' || fail=1
+import json, sys
+lines = [json.loads(l) for l in open(sys.argv[1]) if l.startswith("{")]
+before, after = lines[2], lines[3]
+print(f"after a failed record-start: {after['recordStatus']!r}")
+if not (after["recordStatus"] == "record: no-such-folder/rec.mp4: no such file or directory"
+        and after["volume"] == before["volume"] and after["error"] == ""):
+    print("FAIL: a failed recording did not report its cause or lost the scene"); sys.exit(1)
 PY
 [ "$fail" = 0 ] && echo "gui test passed"
 exit "$fail"

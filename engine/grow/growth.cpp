@@ -5,6 +5,8 @@
 #include <cmath>
 #include <string>
 
+#include "engine/base/memory_stage.h"
+
 namespace seed {
 namespace {
 
@@ -136,6 +138,7 @@ void Growth::visitNeighbours(uint32_t index) {
 }
 
 std::vector<GrownVoxel> Growth::advance(int64_t n) {
+  MemoryStage stage("growth");
   std::vector<GrownVoxel> out;
   out.reserve(size_t(std::clamp<int64_t>(n, 0, 1 << 16)));
   auto currentStop = [&] {

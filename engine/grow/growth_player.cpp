@@ -3,6 +3,8 @@
 
 #include <algorithm>
 
+#include "engine/base/memory_stage.h"
+
 namespace seed {
 namespace {
 
@@ -19,6 +21,7 @@ void mergeDirty(DirtyRays& into, const DirtyRays& more) {
 
 DirtyRays GrowthPlayer::seek(SampleCache& cache, const std::vector<GrownVoxel>& timeline, const Growth& growth,
                              int64_t step, int threads) {
+  MemoryStage stage("checkpoints");  // and the distance updates replayed between them
   step = std::clamp<int64_t>(step, 0, int64_t(timeline.size()));
   DirtyRays dirty;
   if (step < step_) {

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "engine/base/check.h"
+#include "engine/base/memory_stage.h"
 #include "engine/base/parallel.h"
 
 namespace seed {
@@ -103,6 +104,7 @@ struct Scale {
 }  // namespace
 
 PriorityField computeVesselness(const Sampler& sampler, const VesselnessParams& params, Progress* progress) {
+  MemoryStage stage("vesselness");
   const glm::ivec3 d = sampler.volume().dims();
   const int nx = d.x, ny = d.y, nz = d.z;
   const int64_t slice = int64_t(nx) * ny;

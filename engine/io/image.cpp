@@ -1,12 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "engine/io/image.h"
 
-#include <unistd.h>
-
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <cstdio>
 #include <exception>
 #include <limits>
 #include <string>
@@ -15,6 +11,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "engine/base/atomic_file.h"
 #include "engine/base/check.h"
 
 namespace seed {
@@ -32,28 +29,6 @@ uint8_t toByte(float v) {
 }
 
 std::string fileName(const std::filesystem::path& file) { return file.string(); }
-
-// Writes all of `bytes` to `file`, reporting short writes and failed flushes (a full disk or a
-// file size limit shows up only there).
-Status writeAll(const std::vector<uchar>& bytes, const std::filesystem::path& file, const std::string& shownName) {
-  std::FILE* f = std::fopen(file.c_str(), "wb");
-  if (!f) return Error{shownName, "", "cannot create " + file.filename().string()};
-  const size_t written = bytes.empty() ? 0 : std::fwrite(bytes.data(), 1, bytes.size(), f);
-  const bool flushed = std::fflush(f) == 0;
-  const bool closed = std::fclose(f) == 0;
-  if (written != bytes.size() || !flushed || !closed)
-    return Error{shownName, "",
-                 "short write (" + std::to_string(written) + " of " + std::to_string(bytes.size()) + " bytes)"};
-  return okStatus();
-}
-
-std::filesystem::path temporaryNameFor(const std::filesystem::path& file) {
-  static std::atomic<uint64_t> counter{0};
-  // Same folder (rename stays atomic) and a .png extension (keeps the encoder choice obvious).
-  std::string stem =
-      "." + file.stem().string() + ".tmp" + std::to_string(::getpid()) + "-" + std::to_string(counter.fetch_add(1));
-  return file.parent_path() / (stem + ".png");
-}
 
 }  // namespace
 
@@ -124,21 +99,9 @@ Status writePng(const Image& image, const std::filesystem::path& file, bool with
     return Error{shown, "", e.what()};
   }
 
-  // Encode in memory, write a temporary sibling, then rename over the target: readers never see
-  // a half-written file and a failed write leaves the old one intact.
-  const std::filesystem::path temporary = temporaryNameFor(file);
-  Status written = writeAll(encoded, temporary, shown);
-  if (!written.ok()) {
-    std::filesystem::remove(temporary, ec);
-    return written;
-  }
-  std::filesystem::rename(temporary, file, ec);
-  if (ec) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    return Error{shown, "", "cannot replace file: " + ec.message()};
-  }
-  return okStatus();
+  // Encoded in memory, then written atomically: readers never see a half-written file and a
+  // failed write leaves the old one intact.
+  return writeFileAtomic(file, std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
 }
 
 Result<Image> readPng(const std::filesystem::path& file) {

@@ -1,21 +1,24 @@
 // SPDX-License-Identifier: MIT
 #include "engine/io/video_writer.h"
 
+#include "engine/base/atomic_file.h"
+#include "engine/base/memory_stage.h"
+
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <optional>
 
 #include <opencv2/core.hpp>
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/videoio.hpp>
 
-#include <unistd.h>
-
 namespace seed {
 
 struct VideoWriter::Impl {
   cv::VideoWriter writer;
-  std::filesystem::path file, tmp;
+  std::filesystem::path file;
+  std::optional<AtomicPath> out;  // the temporary the backend writes
   int width = 0, height = 0;
   cv::Mat bgr;
   bool finished = false;
@@ -25,22 +28,22 @@ VideoWriter::VideoWriter(VideoWriter&&) noexcept = default;
 VideoWriter& VideoWriter::operator=(VideoWriter&&) noexcept = default;
 
 VideoWriter::~VideoWriter() {
-  if (impl_ && !impl_->finished) {
-    impl_->writer.release();
-    std::error_code ignored;
-    std::filesystem::remove(impl_->tmp, ignored);
-  }
+  if (impl_ && !impl_->finished) impl_->writer.release();  // then ~AtomicPath removes the temporary
 }
 
 Result<VideoWriter> VideoWriter::open(const std::filesystem::path& file, int width, int height,
                                       double framesPerSecond) {
   if (width < 1 || height < 1) return Error{file.string(), "size", "frames must be at least 1x1"};
+  MemoryStage stage("video");
   VideoWriter v;
   v.impl_ = std::make_unique<Impl>();
   Impl& m = *v.impl_;
   m.file = file;
-  // Same folder (rename stays atomic) and still ".mp4" (the backend picks the container by it).
-  m.tmp = file.parent_path() / ("." + file.stem().string() + ".tmp" + std::to_string(::getpid()) + ".mp4");
+  // Same folder (rename stays atomic) and the same extension (the backend picks the container by it).
+  Result<AtomicPath> out = AtomicPath::reserve(file, file.extension().string());
+  if (!out) return out.error();
+  m.out.emplace(std::move(*out));
+  const std::string tmp = m.out->temporary().string();
   m.width = width;
   m.height = height;
   const cv::Size size(width + (width & 1), height + (height & 1));
@@ -52,9 +55,8 @@ Result<VideoWriter> VideoWriter::open(const std::filesystem::path& file, int wid
       const char* codec;
     };
     for (Candidate c : {Candidate{"avc1", "h264"}, Candidate{"mp4v", "mpeg4"}}) {
-      m.writer.open(m.tmp.string(), cv::CAP_FFMPEG,
-                    cv::VideoWriter::fourcc(c.fourcc[0], c.fourcc[1], c.fourcc[2], c.fourcc[3]), framesPerSecond, size,
-                    true);
+      m.writer.open(tmp, cv::CAP_FFMPEG, cv::VideoWriter::fourcc(c.fourcc[0], c.fourcc[1], c.fourcc[2], c.fourcc[3]),
+                    framesPerSecond, size, true);
       if (m.writer.isOpened()) {
         v.codec_ = c.codec;
         break;
@@ -64,16 +66,16 @@ Result<VideoWriter> VideoWriter::open(const std::filesystem::path& file, int wid
   } catch (const std::exception& e) {
     return Error{file.string(), "", std::string("cannot open video writer: ") + e.what()};
   }
-  if (!m.writer.isOpened()) {
-    std::error_code ignored;
-    std::filesystem::remove(m.tmp, ignored);
-    return Error{file.string(), "", "no MP4 encoder (avc1 or mp4v) available in OpenCV's FFmpeg backend"};
-  }
+  // A full or read-only disk also shows up here, as no encoder opening: say which it was.
+  if (!m.writer.isOpened())
+    return Error{file.string(), "",
+                 m.out->failureReason("no MP4 encoder (avc1 or mp4v) available in OpenCV's FFmpeg backend")};
   m.bgr = cv::Mat(size, CV_8UC3, cv::Scalar(0, 0, 0));
   return v;
 }
 
 Status VideoWriter::write(const Image& frame) {
+  MemoryStage stage("video");
   Impl& m = *impl_;
   if (frame.width != m.width || frame.height != m.height)
     return Error{m.file.string(), "frame",
@@ -99,16 +101,26 @@ Status VideoWriter::write(const Image& frame) {
 }
 
 Status VideoWriter::finish() {
+  MemoryStage stage("video");
   Impl& m = *impl_;
   m.writer.release();
-  std::error_code ec;
-  std::filesystem::rename(m.tmp, m.file, ec);
-  if (ec) {
-    std::filesystem::remove(m.tmp, ec);
-    return Error{m.file.string(), "", "cannot rename temporary video: " + ec.message()};
-  }
-  m.finished = true;
-  return okStatus();
+  // FFmpeg reports no write errors through OpenCV: the file must decode to as many frames.
+  const int64_t expected = frames_;
+  Status st = m.out->commit([expected](const std::filesystem::path& written) -> std::string {
+    try {
+      cv::VideoCapture in(written.string(), cv::CAP_FFMPEG);
+      if (!in.isOpened()) return "the video does not open";
+      cv::Mat frame;
+      int64_t decoded = 0;
+      while (in.read(frame)) ++decoded;
+      if (decoded != expected) return std::to_string(decoded) + " of " + std::to_string(expected) + " frames decode";
+    } catch (const std::exception& e) {
+      return e.what();
+    }
+    return {};
+  });
+  m.finished = st.ok();
+  return st;
 }
 
 }  // namespace seed

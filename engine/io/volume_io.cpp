@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: MIT
 #include "engine/io/volume_io.h"
 
+#include "engine/base/atomic_file.h"
+
 #include <unistd.h>
 
 #include <array>
-#include <atomic>
 #include <bit>
 #include <cctype>
 #include <cmath>
@@ -54,11 +55,6 @@ std::string packageFor(const fs::path& file) {
   if (file == fs::path(kCh2Path)) return kCh2Package;
   if (file == fs::path(kBrainsmallPath)) return kBrainsmallPackage;
   return {};
-}
-
-std::string tempSuffix() {
-  static std::atomic<int> counter{0};
-  return ".tmp" + std::to_string(::getpid()) + "_" + std::to_string(counter.fetch_add(1));
 }
 
 }  // namespace
@@ -223,27 +219,15 @@ Status writeDenVolume(const Volume& volume, const fs::path& file) {
   }
   fields[28] = 0;
   const int32_t mapLength = int32_t(volume.geometry().voxelCount());
-  const fs::path temp = file.parent_path() / (file.filename().string() + tempSuffix());
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (!out) return Error{name, "", "cannot create " + temp.string()};
-    out.write(reinterpret_cast<const char*>(fields.data()), kDenShorts * 2);
-    out.write(reinterpret_cast<const char*>(&mapLength), 4);
-    out.write(reinterpret_cast<const char*>(volume.bytes().data()), std::streamsize(volume.bytes().size()));
-    out.close();
-    if (!out) {
-      std::error_code ec;
-      fs::remove(temp, ec);
-      return Error{name, "", "write failed (disk full?)"};
-    }
-  }
-  std::error_code ec;
-  fs::rename(temp, file, ec);
-  if (ec) {
-    fs::remove(temp, ec);
-    return Error{name, "", "cannot rename the temporary file into place: " + ec.message()};
-  }
-  return okStatus();
+  Result<AtomicFile> out = AtomicFile::create(file);
+  if (!out) return out.error();
+  if (Status st = out->write(std::string_view(reinterpret_cast<const char*>(fields.data()), kDenShorts * 2)); !st)
+    return st;
+  if (Status st = out->write(std::string_view(reinterpret_cast<const char*>(&mapLength), 4)); !st) return st;
+  const std::vector<uint8_t>& voxels = volume.bytes();
+  if (Status st = out->write(std::string_view(reinterpret_cast<const char*>(voxels.data()), voxels.size())); !st)
+    return st;
+  return out->commit();
 }
 
 fs::path resolveAlias(const std::string& alias) {

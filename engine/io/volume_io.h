@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 // Reading and writing volumes. Every failure is an Error{file, field, reason}; no reader throws,
-// crashes or returns a silently wrong volume. ITK is used only inside volume_io_itk.cpp.
+// crashes or returns a silently wrong volume. ITK is used only inside volume_io_itk{,_write}.cpp.
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -63,6 +63,7 @@ Result<Volume> readWithItk(const std::filesystem::path& file, const ReadOptions&
 // Run before GDCM, which allocates a declared length before it reads (engine/io/dicom_lengths.cpp).
 std::optional<Error> checkDicomElementLengths(const std::filesystem::path& file);
 Status writeWithItk(const Volume& volume, const std::filesystem::path& file);
+void registerItkFactories();  // once, thread-safe; for the two ITK files only
 }  // namespace detail
 
 }  // namespace seed

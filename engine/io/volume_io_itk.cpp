@@ -4,12 +4,10 @@
 #include <itkGDCMImageIOFactory.h>
 #include <itkGDCMSeriesFileNames.h>
 #include <itkImage.h>
-#include <itkImageFileWriter.h>
 #include <itkImageIOBase.h>
 #include <itkImageIOFactory.h>
 #include <itkImageRegionConstIterator.h>
 #include <itkImageSeriesReader.h>
-#include <itkMetaDataObject.h>
 #include <itkMetaImageIO.h>
 #include <itkMetaImageIOFactory.h>
 #include <itkMultiThreaderBase.h>
@@ -18,14 +16,10 @@
 #include <itkNrrdImageIO.h>
 #include <itkNrrdImageIOFactory.h>
 #include <itk_zlib.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cctype>
-#include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -37,6 +31,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/io/header_checks.h"
 #include "engine/io/isolated_read.h"
 #include "engine/io/volume_io.h"
 
@@ -46,16 +41,24 @@ namespace {
 namespace fs = std::filesystem;
 using itk::IOComponentEnum;
 
+}  // namespace
+
 // ITK's automatic factory registration needs its CMake use-file; we register by hand, once.
-void registerFactories() {
+void registerItkFactories() {
   static std::once_flag once;
   std::call_once(once, [] {
     itk::NiftiImageIOFactory::RegisterOneFactory();
     itk::NrrdImageIOFactory::RegisterOneFactory();
     itk::MetaImageIOFactory::RegisterOneFactory();
     itk::GDCMImageIOFactory::RegisterOneFactory();
+    // No ITK thread pool: the engine runs its own threads, and ITK's pool, created on the first
+    // writer, calls std::terminate when it cannot start its threads (under ulimit -v).
+    itk::MultiThreaderBase::SetGlobalDefaultThreader(itk::MultiThreaderBase::ThreaderEnum::Platform);
+    itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(1);
   });
 }
+
+namespace {
 
 // The type a file's component type is stored as in a Volume, or false if it is not a real scalar.
 bool targetType(IOComponentEnum c, ScalarType& out) {
@@ -244,24 +247,6 @@ std::string metaKey(const std::string& l) {
   return k;
 }
 
-// MetaIO loops NDims times over every per-axis field, so "NDims = 3666...6" (it saturates to
-// 2^31 - 1) hangs it for minutes (found by fuzzing). NDims must be a small whole number.
-std::optional<Error> checkMetaImageHeader(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::string line;
-  for (int lines = 0; lines < 200 && std::getline(in, line); ++lines) {
-    const std::string key = metaKey(line);
-    if (key == "NDims") {
-      const std::string v = metaValue(line);
-      const bool digits = !v.empty() && v.size() <= 2 && v.find_first_not_of("0123456789") == std::string::npos;
-      if (!digits || std::atoi(v.c_str()) < 1 || std::atoi(v.c_str()) > 16)
-        return Error{file.string(), "NDims", "must be a whole number from 1 to 16, got '" + v.substr(0, 40) + "'"};
-    }
-    if (key == "ElementDataFile") break;
-  }
-  return std::nullopt;
-}
-
 std::optional<Error> checkMetaImageData(const fs::path& file, uint64_t needBytes) {
   std::ifstream in(file, std::ios::binary);
   if (!in) return std::nullopt;
@@ -400,13 +385,17 @@ Result<Volume> readSingleFile(const fs::path& file, const ReadOptions& options) 
                  "not a readable " + (format.empty() ? std::string("NIfTI, NRRD or MetaImage") : format) +
                      " file (ITK's reader refuses it)"};
   io->SetFileName(name);
-  if (format == "MetaImage")
+  if (format == "MetaImage") {
     if (auto e = checkMetaImageHeader(file)) return *e;
+  }
+  if (format == "NRRD")
+    if (auto e = checkNrrdSizes(file)) return *e;
   // NIfTI fields ITK takes on trust: non-finite orientation values reach vnl's SVD, which aborts
   // the process on them (found by fuzzing); pixdim <= 0 silently becomes 1.
   std::optional<NiftiHeader> nifti;
   if (isNifti(file)) nifti = readNiftiHeader(name);
   if (nifti) {
+    if (auto e = checkNiftiDims(name, nifti->dim)) return *e;
     static const char* const kOrientation[18] = {"quatern_b", "quatern_c", "quatern_d", "qoffset_x", "qoffset_y",
                                                  "qoffset_z", "srow_x[0]", "srow_x[1]", "srow_x[2]", "srow_x[3]",
                                                  "srow_y[0]", "srow_y[1]", "srow_y[2]", "srow_y[3]", "srow_z[0]",
@@ -560,138 +549,13 @@ Result<Volume> readDicomSeries(const fs::path& dir, const ReadOptions& options) 
   return Error{name, "", "unreachable"};
 }
 
-template <typename T>
-typename itk::Image<T, 3>::Pointer toItkImage(const Volume& v) {
-  using ImageT = itk::Image<T, 3>;
-  auto image = ImageT::New();
-  typename ImageT::SizeType size;
-  typename ImageT::SpacingType spacing;
-  typename ImageT::PointType origin;
-  typename ImageT::DirectionType direction;
-  const VolumeGeometry& g = v.geometry();
-  for (unsigned d = 0; d < 3; ++d) {
-    size[d] = g.dims[d];
-    spacing[d] = g.spacingMm[d];
-    origin[d] = g.originMm[d];
-    for (unsigned r = 0; r < 3; ++r) direction[r][d] = g.direction[d][r];
-  }
-  image->SetRegions(typename ImageT::RegionType(size));
-  image->SetSpacing(spacing);
-  image->SetOrigin(origin);
-  image->SetDirection(direction);
-  image->Allocate();
-  std::memcpy(image->GetBufferPointer(), v.bytes().data(), v.bytes().size());
-  return image;
-}
-
-std::string tempSuffix() {
-  static std::atomic<int> counter{0};
-  return ".tmp" + std::to_string(::getpid()) + "_" + std::to_string(counter.fetch_add(1));
-}
-
-template <typename T>
-void writeFileAs(const Volume& v, const std::string& path) {
-  using ImageT = itk::Image<T, 3>;
-  auto writer = itk::ImageFileWriter<ImageT>::New();
-  writer->SetFileName(path);
-  writer->SetInput(toItkImage<T>(v));
-  writer->SetUseCompression(detail::lowerExtension(path) == ".nii.gz");
-  writer->Update();
-}
-
-// One DICOM file per k slice, sharing study and series UIDs. Each slice is written as a 3-D
-// image one voxel thick, so GDCM takes position, orientation and spacing from its geometry.
-template <typename T>
-void writeDicomAs(const Volume& v, const fs::path& dir) {
-  using SliceT = itk::Image<T, 3>;
-  const VolumeGeometry& g = v.geometry();
-  const std::string uidRoot = "1.2.826.0.1.3680043.10.1." + std::to_string(::getpid()) + "." +
-                              std::to_string(std::chrono::system_clock::now().time_since_epoch().count() % 1000000000);
-  const std::string studyUid = uidRoot + ".1", seriesUid = uidRoot + ".2";
-  const size_t sliceVoxels = size_t(g.dims.x) * g.dims.y;
-  for (int k = 0; k < g.dims.z; ++k) {
-    auto slice = SliceT::New();
-    typename SliceT::SizeType size;
-    size[0] = g.dims.x;
-    size[1] = g.dims.y;
-    size[2] = 1;
-    slice->SetRegions(typename SliceT::RegionType(size));
-    typename SliceT::SpacingType spacing;
-    typename SliceT::PointType origin;
-    typename SliceT::DirectionType direction;
-    const glm::dvec3 position = g.originMm + g.direction[2] * (double(k) * g.spacingMm.z);
-    for (unsigned d = 0; d < 3; ++d) {
-      spacing[d] = g.spacingMm[d];
-      origin[d] = position[d];
-      for (unsigned r = 0; r < 3; ++r) direction[r][d] = g.direction[d][r];
-    }
-    slice->SetSpacing(spacing);
-    slice->SetOrigin(origin);
-    slice->SetDirection(direction);
-    slice->Allocate();
-    std::memcpy(slice->GetBufferPointer(), v.bytes().data() + k * sliceVoxels * sizeof(T), sliceVoxels * sizeof(T));
-    itk::MetaDataDictionary& dict = slice->GetMetaDataDictionary();
-    // MR Image Storage: unlike Secondary Capture it carries position, orientation and spacing.
-    itk::EncapsulateMetaData<std::string>(dict, "0008|0060", "MR");
-    itk::EncapsulateMetaData<std::string>(dict, "0008|0016", "1.2.840.10008.5.1.4.1.1.4");
-    itk::EncapsulateMetaData<std::string>(dict, "0020|000d", studyUid);
-    itk::EncapsulateMetaData<std::string>(dict, "0020|000e", seriesUid);
-    itk::EncapsulateMetaData<std::string>(dict, "0008|0018", seriesUid + "." + std::to_string(k + 1));
-    itk::EncapsulateMetaData<std::string>(dict, "0020|0013", std::to_string(k + 1));
-    auto io = itk::GDCMImageIO::New();
-    io->KeepOriginalUIDOn();
-    auto writer = itk::ImageFileWriter<SliceT>::New();
-    writer->SetImageIO(io);
-    char fileName[32];
-    std::snprintf(fileName, sizeof fileName, "slice_%05d.dcm", k);
-    writer->SetFileName((dir / fileName).string());
-    writer->SetInput(slice);
-    writer->Update();
-  }
-}
-
-Status writeDicomSeries(const Volume& v, const fs::path& dir) {
-  const std::string name = dir.string();
-  if (v.type() == ScalarType::F32)
-    return Error{name, "type", "DICOM output supports uint8, int16 and uint16 voxels, not float32"};
-  std::error_code ec;
-  if (fs::exists(dir, ec)) return Error{name, "", "DICOM output directory already exists"};
-  const fs::path parent = dir.parent_path().empty() ? fs::path(".") : dir.parent_path();
-  const fs::path temp = parent / (dir.filename().string() + tempSuffix());
-  if (!fs::create_directory(temp, ec)) return Error{name, "", "cannot create directory " + temp.string()};
-  try {
-    switch (v.type()) {
-      case ScalarType::U8:
-        writeDicomAs<uint8_t>(v, temp);
-        break;
-      case ScalarType::I16:
-        writeDicomAs<int16_t>(v, temp);
-        break;
-      case ScalarType::U16:
-        writeDicomAs<uint16_t>(v, temp);
-        break;
-      case ScalarType::F32:
-        break;
-    }
-  } catch (const itk::ExceptionObject& e) {
-    fs::remove_all(temp, ec);
-    return Error{name, "", std::string("cannot write DICOM series: ") + e.GetDescription()};
-  }
-  fs::rename(temp, dir, ec);
-  if (ec) {
-    fs::remove_all(temp, ec);
-    return Error{name, "", "cannot rename the temporary directory into place"};
-  }
-  return okStatus();
-}
-
 }  // namespace
 
 namespace {
 
 Result<Volume> readWithItkHere(const fs::path& file, const ReadOptions& options) {
   try {
-    registerFactories();
+    registerItkFactories();
     std::error_code ec;
     if (fs::is_directory(file, ec)) return readDicomSeries(file, options);
     return readSingleFile(file, options);
@@ -723,53 +587,6 @@ Result<Volume> readWithItk(const fs::path& file, const ReadOptions& options) {
         return readWithItkHere(file, options);
       },
       space, options.itkTimeoutSeconds);
-}
-
-Status writeWithItk(const Volume& volume, const fs::path& file) {
-  const std::string name = file.string();
-  try {
-    registerFactories();
-    if (detail::lowerExtension(file) == ".dcmdir") return writeDicomSeries(volume, file);
-    const std::string ext = detail::lowerExtension(file);
-    if (ext != ".nii" && ext != ".nii.gz" && ext != ".nrrd" && ext != ".mha")
-      return Error{name, "", "cannot write '" + ext + "' files; use .nii, .nii.gz, .nrrd, .mha, .den or .dcmdir"};
-    std::string stem = file.filename().string();
-    stem.resize(stem.size() - ext.size());
-    const fs::path temp = file.parent_path() / (stem + tempSuffix() + ext);
-    try {
-      switch (volume.type()) {
-        case ScalarType::U8:
-          writeFileAs<uint8_t>(volume, temp.string());
-          break;
-        case ScalarType::I16:
-          writeFileAs<int16_t>(volume, temp.string());
-          break;
-        case ScalarType::U16:
-          writeFileAs<uint16_t>(volume, temp.string());
-          break;
-        case ScalarType::F32:
-          writeFileAs<float>(volume, temp.string());
-          break;
-      }
-    } catch (...) {
-      std::error_code ec;
-      fs::remove(temp, ec);
-      throw;
-    }
-    std::error_code ec;
-    fs::rename(temp, file, ec);
-    if (ec) {
-      fs::remove(temp, ec);
-      return Error{name, "", "cannot rename the temporary file into place: " + ec.message()};
-    }
-    return okStatus();
-  } catch (const itk::ExceptionObject& e) {
-    return Error{name, "", std::string("cannot write: ") + e.GetDescription()};
-  } catch (const std::bad_alloc&) {
-    return Error{name, "", "out of memory while writing"};
-  } catch (const std::exception& e) {
-    return Error{name, "", e.what()};
-  }
 }
 
 }  // namespace seed::detail

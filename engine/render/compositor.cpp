@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <atomic>
 
+#include "engine/base/memory_stage.h"
 #include "engine/base/parallel.h"
 
 namespace seed {
@@ -201,6 +202,7 @@ glm::vec4 Compositor::mipRay(int64_t r) const noexcept {
 }
 
 void Compositor::compositeAll(Image& image, int threads) const {
+  MemoryStage stage("composite");
   const ViewGeometry& view = cache_.view();
   if (image.width != view.width() || image.height != view.height()) image = Image(view.width(), view.height());
   std::atomic<int64_t> visited{0};
@@ -213,6 +215,7 @@ void Compositor::compositeAll(Image& image, int threads) const {
 }
 
 void Compositor::compositeRays(const std::vector<uint32_t>& rays, Image& image, int threads) const {
+  MemoryStage stage("composite");
   SEED_CHECK_EQ(image.width, cache_.view().width());
   SEED_CHECK_EQ(image.height, cache_.view().height());
   std::atomic<int64_t> visited{0};

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/base/memory_stage.h"
 #include "engine/base/parallel.h"
 
 namespace seed {
@@ -34,6 +35,7 @@ void phongTerms(glm::vec3 n, glm::vec3 toLight, glm::vec3 toEye, float shininess
 Image renderReference(const Sampler& sampler, const ViewGeometry& view, const Sampling& sampling,
                       const Shading& shading, const MapSettings& maps, RenderMode mode, int threads, Progress* progress,
                       const Quantization& q) {
+  MemoryStage stage("reference render");
   Image image(view.width(), view.height());
   const glm::vec3 spacing = sampler.spacingMm();
   const glm::vec3 invSpacing = 1.0f / spacing;

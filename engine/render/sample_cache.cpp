@@ -6,6 +6,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "engine/base/memory_stage.h"
 #include "engine/base/parallel.h"
 
 namespace seed {
@@ -58,6 +59,7 @@ std::string mib(uint64_t bytes) {
 Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometry& view, const Sampling& sampling,
                                        const Shading& shading, CacheChannels channels,
                                        const CacheBuildOptions& options) {
+  MemoryStage stage("sample cache", options.memoryBudgetBytes);
   if (!(sampling.stepVoxels > 0.0f) || !std::isfinite(sampling.stepVoxels))
     return Error{"", "sampling.stepVoxels", "must be a finite number > 0"};
   SampleCache cache(view);

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/base/memory_stage.h"
 #include "engine/base/parallel.h"
 #include "engine/render/sample_cache.h"
 
@@ -43,6 +44,7 @@ Footprint footprint(const ViewGeometry& view, glm::vec3 centerMm, float radiusMm
 }  // namespace
 
 DirtyRays SampleCache::applyDistances(const DistanceUpdates& updates, int threads) {
+  MemoryStage stage("distance channel");
   DirtyRays dirty;
   SEED_CHECK(updates.seedling >= 0 && updates.seedling < channels_.seedlings);
   if (updates.voxels.empty()) return dirty;

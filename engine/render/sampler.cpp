@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "engine/base/memory_stage.h"
 #include "engine/base/parallel.h"
 
 namespace seed {
@@ -49,14 +50,26 @@ inline T trilinear(const T* v, const Corner& c) noexcept {
   return c0 + (c1 - c0) * c.fz;
 }
 
+// The two buffers of the sampler, allocated inside its memory stage.
+std::vector<float> floatsOf(const Volume& v) {
+  MemoryStage stage("sampler");
+  return v.toFloats();
+}
+template <typename T>
+std::vector<T> sized(size_t n) {
+  MemoryStage stage("sampler");
+  return std::vector<T>(n);
+}
+
 }  // namespace
 
 Sampler::Sampler(std::shared_ptr<const Volume> volume, int threads)
     : volume_(std::move(volume)),
       dims_(volume_->dims()),
       spacing_(volume_->spacingMm()),
-      values_(volume_->toFloats()),
-      gradients_(values_.size()) {
+      values_(floatsOf(*volume_)),
+      gradients_(sized<decltype(gradients_)::value_type>(values_.size())) {
+  MemoryStage stage("sampler");
   minValue_ = float(volume_->minValue());
   maxValue_ = float(volume_->maxValue());
   const int nx = dims_.x, ny = dims_.y, nz = dims_.z;

@@ -12,7 +12,9 @@
 #include <sstream>
 #include <string_view>
 
+#include "engine/base/atomic_file.h"
 #include "engine/base/check.h"
+#include "engine/scene/json_limits.h"
 
 namespace seed {
 
@@ -581,9 +583,13 @@ std::string jsonReason(const std::exception& e) {
 Result<json> readJsonFile(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) return Error{file.string(), "", std::string("cannot open: ") + std::strerror(errno)};
+  std::error_code ec;
+  const uint64_t bytes = std::filesystem::file_size(file, ec);
+  if (auto e = checkJsonSize(ec ? 0 : bytes, file.string())) return *e;  // before reading it all
   std::stringstream buffer;
   buffer << in.rdbuf();
   const std::string text = buffer.str();
+  if (auto e = checkJsonLimits(text, file.string())) return *e;
   try {
     return json::parse(text);
   } catch (const json::parse_error& e) {
@@ -779,31 +785,10 @@ Result<Session> loadSession(const std::filesystem::path& file) {
 }
 
 Status saveSession(const Session& session, const std::filesystem::path& file) {
-  namespace fs = std::filesystem;
   std::string text;
   writePretty(toJson(session), 0, text);
   text += "\n";
-  fs::path tmp = file;
-  tmp += ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return Error{file.string(), "", std::string("cannot write: ") + std::strerror(errno)};
-    out << text;
-    out.close();
-    if (!out) {
-      std::error_code ignored;
-      fs::remove(tmp, ignored);
-      return Error{file.string(), "", "write failed"};
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, file, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    return Error{file.string(), "", "cannot rename temporary file: " + ec.message()};
-  }
-  return okStatus();
+  return writeFileAtomic(file, text);
 }
 
 Status applyOverride(nlohmann::json& sessionJson, const std::string& assignment) {
@@ -813,6 +798,7 @@ Status applyOverride(nlohmann::json& sessionJson, const std::string& assignment)
   const std::string text = assignment.substr(eq + 1);
   if (pointer.empty() || pointer[0] != '/')
     return Error{"--set", pointer, "a JSON pointer starts with '/', e.g. /camera/width=64"};
+  if (auto e = checkJsonLimits(text, "--set")) return Error{"--set", pointer, e->reason};
   json value = json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (value.is_discarded()) value = text;
   try {

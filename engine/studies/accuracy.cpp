@@ -9,6 +9,7 @@
 #include <limits>
 #include <sstream>
 
+#include "engine/base/atomic_file.h"
 #include "engine/base/timing.h"
 #include "engine/grow/growth.h"
 #include "engine/render/compositor.h"
@@ -391,17 +392,8 @@ Status writeAccuracyReport(const AccuracyReport& r, const std::filesystem::path&
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) return Error{dir.string(), "", "cannot create folder: " + ec.message()};
-  auto writeText = [&](const std::filesystem::path& file, const std::string& text) -> Status {
-    const std::filesystem::path tmp = file.string() + ".tmp";
-    {
-      std::ofstream out(tmp);
-      out << text;
-      out.close();
-      if (!out) return Error{file.string(), "", "cannot write"};
-    }
-    std::filesystem::rename(tmp, file, ec);
-    if (ec) return Error{file.string(), "", "cannot rename: " + ec.message()};
-    return okStatus();
+  auto writeText = [](const std::filesystem::path& file, const std::string& text) {
+    return writeFileAtomic(file, text);
   };
   std::ostringstream csv, md;
   csv << "scene,knob,setting,time_ms,rmse,psnr_db,max_abs,default\n";

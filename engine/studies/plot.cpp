@@ -9,6 +9,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "engine/base/atomic_file.h"
+
 namespace seed {
 namespace {
 
@@ -108,20 +110,13 @@ Status writeLinePlot(const LinePlot& plot, const std::filesystem::path& file) {
     cv::putText(img, plot.series[i].label, {lx + 32, ly}, font, 0.4, black, 1, cv::LINE_AA);
   }
 
-  std::filesystem::path tmp = file;
-  tmp += ".tmp.png";
+  std::vector<uchar> encoded;
   try {
-    if (!cv::imwrite(tmp.string(), img)) return Error{file.string(), "", "cannot write PNG"};
+    if (!cv::imencode(".png", img, encoded)) return Error{file.string(), "", "PNG encoding failed"};
   } catch (const std::exception& e) {
-    return Error{file.string(), "", std::string("cannot write PNG: ") + e.what()};
+    return Error{file.string(), "", std::string("PNG encoding failed: ") + e.what()};
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    return Error{file.string(), "", "cannot rename temporary PNG: " + ec.message()};
-  }
-  return okStatus();
+  return writeFileAtomic(file, std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
 }
 
 }  // namespace seed

@@ -7,6 +7,7 @@
 #include <memory>
 #include <sstream>
 
+#include "engine/base/atomic_file.h"
 #include "engine/base/timing.h"
 #include "engine/grow/growth.h"
 #include "engine/io/phantom.h"
@@ -176,14 +177,7 @@ Status writeScalingReport(const ScalingReport& r, const std::filesystem::path& d
   for (const auto& f : r.fits) md << "- " << f << "\n";
   for (const auto& [name, text] :
        {std::pair<std::string, std::string>{"scaling.csv", csv.str()}, {"scaling.md", md.str()}}) {
-    const auto tmp = dir / (name + ".tmp");
-    {
-      std::ofstream out(tmp);
-      out << text;
-      if (!out) return Error{(dir / name).string(), "", "cannot write"};
-    }
-    std::filesystem::rename(tmp, dir / name, ec);
-    if (ec) return Error{(dir / name).string(), "", "cannot rename: " + ec.message()};
+    if (Status st = writeFileAtomic(dir / name, text); !st) return st;
   }
   struct Axis {
     const char* sweep;

@@ -7,14 +7,17 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <sstream>
 #include <thread>
 
+#include "engine/base/atomic_file.h"
 #include "engine/base/check.h"
 #include "engine/base/parallel.h"
 #include "engine/io/phantom.h"
 #include "engine/io/volume_io.h"
+#include "engine/scene/json_limits.h"
 
 namespace seed {
 namespace {
@@ -93,9 +96,11 @@ std::vector<std::string> splitCsv(const std::string& line) {
 Result<TuneSpec> loadTuneSpec(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) return Error{file.string(), "", "cannot open"};
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (auto e = checkJsonLimits(text, file.string())) return *e;  // before the recursive parser
   json j;
   try {
-    j = json::parse(in);
+    j = json::parse(text);
   } catch (const json::exception& e) {
     return Error{file.string(), "", e.what()};
   }
@@ -371,10 +376,9 @@ Status writeTuneResults(const std::vector<TuneRow>& rows, const std::filesystem:
   std::filesystem::create_directories(dir, ec);
   if (ec) return Error{dir.string(), "", "cannot create folder: " + ec.message()};
   for (const char* name : {"results.csv", "curves.csv"}) {
-    const std::filesystem::path file = dir / name, tmp = dir / (std::string(name) + ".tmp");
+    const std::filesystem::path file = dir / name;
     {
-      std::ofstream out(tmp, std::ios::trunc);
-      if (!out) return Error{file.string(), "", "cannot write"};
+      std::ostringstream out;
       char buf[512];
       if (std::string(name) == "results.csv") {
         out << csvHeader() << "\n";
@@ -398,11 +402,8 @@ Status writeTuneResults(const std::vector<TuneRow>& rows, const std::filesystem:
             out << buf;
           }
       }
-      out.close();
-      if (!out) return Error{file.string(), "", "write failed"};
+      if (Status st = writeFileAtomic(file, out.str()); !st) return st;
     }
-    std::filesystem::rename(tmp, file, ec);
-    if (ec) return Error{file.string(), "", "cannot rename: " + ec.message()};
   }
   return okStatus();
 }

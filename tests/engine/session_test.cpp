@@ -84,7 +84,7 @@ TEST(Session, SaveAndLoadRoundTrip) {
   const fs::path dir = tempDir("save");
   const Session s = everyFieldSession();
   ASSERT_TRUE(saveSession(s, dir / "s.json").ok());
-  EXPECT_FALSE(fs::exists(dir / "s.json.tmp"));
+  for (const auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path().filename(), "s.json");  // no temporary left
   Result<Session> back = loadSession(dir / "s.json");
   ASSERT_TRUE(back.ok()) << back.error().message();
   EXPECT_TRUE(*back == s);

@@ -5,7 +5,7 @@
 # Debian's ITK 5.2 headers refuse clang: itk_compiler_detection.h knows only GNU ("Unsupported
 # compiler"). Clang is GNU-compatible, so engine/io/volume_io_itk.cpp is compiled here with
 # __clang__ undefined and a GNU version that ITK accepts (10.2: glibc 2.36 uses GCC 11's
-# malloc(deallocator) attribute, which clang lacks, from 11 on). That file then gets coverage
+# malloc(deallocator) attribute, which clang lacks, from 11 on); so is volume_io_itk_write.cpp. That file then gets coverage
 # like the rest: the fuzzer sees which branches of our ITK glue an input reaches. ITK's own
 # libraries are Debian's, uninstrumented.
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
@@ -20,7 +20,8 @@ file(GLOB_RECURSE fuzz_engine_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/en
 # ITK_INCLUDE_DIRS holds /usr/include too; as an -I it would break libstdc++'s #include_next.
 set(itk_includes ${ITK_INCLUDE_DIRS})
 list(REMOVE_ITEM itk_includes /usr/include)
-set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/io/volume_io_itk.cpp PROPERTIES
+set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/io/volume_io_itk.cpp
+  ${PROJECT_SOURCE_DIR}/engine/io/volume_io_itk_write.cpp PROPERTIES
   COMPILE_OPTIONS "-U__clang__;-fgnuc-version=10.2.0;-Wno-unknown-warning-option;-Wno-builtin-macro-redefined"
   INCLUDE_DIRECTORIES "${itk_includes}")
 add_library(seedlings_fuzz_engine STATIC ${fuzz_engine_sources})

@@ -1,0 +1,154 @@
+// SPDX-License-Identifier: MIT
+// seedlings-cli on a full disk (a 64 KiB tmpfs, root only), under `ulimit -v`, and two processes
+// writing the same output name at once.
+#include <filesystem>
+#include <set>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "tests/app/cli_test_util.h"
+#include "tests/engine/small_disk.h"
+
+namespace seed {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::CliRun;
+using testing::SmallDisk;
+
+const std::string kPhantom = std::string(SEEDLINGS_SOURCE_DIR) + "/assets/sessions/phantom.json";
+// 32x32 pixels of a 48^3 phantom: each run takes well under a second.
+const std::string kSmall = " --set /camera/width=32 --set /camera/height=32 --set /dataset/phantom/size=48";
+
+fs::path testDir() { return testing::cliTestDir("seedlings_cli_robust_", true); }
+
+bool contains(const std::string& text, const std::string& words) { return text.find(words) != std::string::npos; }
+
+struct Output {
+  std::string flag, name;
+};
+
+TEST(CliWrites, EveryGrowAndRenderOutputOnAFullDiskExitsTwoAndKeepsTheEarlierFile) {
+  const fs::path dir = testDir();
+  for (const Output& o :
+       {Output{"grow --mask", "m.nii.gz"}, Output{"grow --csv", "g.csv"}, Output{"grow --video", "g.mp4"},
+        Output{"render -o", "x.png"}, Output{"session -o", "t.json"}}) {
+    SCOPED_TRACE(o.flag);
+    SmallDisk disk("cli");
+    if (!disk.ok()) GTEST_SKIP() << disk.why();
+    const fs::path file = disk.dir() / o.name;
+    testing::writeText(file, "earlier");
+    disk.fill();
+    const std::string command = o.flag.substr(0, o.flag.find(' '));
+    const std::string flag = o.flag.substr(o.flag.find(' ') + 1);
+    const CliRun r = testing::runCli(dir, command + " phantom" + kSmall + " " + flag + " \"" + file.string() + "\"");
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_TRUE(contains(r.err, file.string() + ": no space left on device")) << r.err;
+    EXPECT_EQ(testing::readText(file), "earlier");
+    EXPECT_EQ(disk.names(), std::set<std::string>{o.name});  // no temporary left behind
+  }
+}
+
+TEST(CliWrites, ReadOnlyFolderExitsTwoAndSaysSo) {
+  const fs::path dir = testDir();
+  SmallDisk disk("cliro");
+  if (!disk.ok()) GTEST_SKIP() << disk.why();
+  testing::writeText(disk.dir() / "x.png", "earlier");
+  ASSERT_TRUE(disk.makeReadOnly());
+  const CliRun r = testing::runCli(dir, "render phantom" + kSmall + " -o \"" + (disk.dir() / "x.png").string() + "\"");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, (disk.dir() / "x.png").string() + ": read-only file system")) << r.err;
+  EXPECT_EQ(testing::readText(disk.dir() / "x.png"), "earlier");
+}
+
+TEST(CliWrites, TwoProcessesWritingOneNameNeverMix) {
+  // A composite and a MIP render race for one PNG, and two grows of different lengths for one
+  // mask, five times each: both processes finish and the file is one of the two whole outputs.
+  // (Not the CSV: its timing columns differ from run to run.)
+  const fs::path dir = testDir();
+  struct Race {
+    std::string name, a, b;
+  };
+  const std::string cli = std::string("\"") + SEEDLINGS_CLI + "\" ";
+  const std::string session = "phantom" + kSmall;
+  for (const Race& race : {Race{"x.png", "render " + session, "render " + session + " --mip"},
+                           Race{"m.nii", "grow " + session + " --steps 200", "grow " + session + " --steps 400"}}) {
+    SCOPED_TRACE(race.name);
+    const std::string flag = race.name == "x.png" ? " -o " : " --mask ";
+    ASSERT_EQ(testing::runCli(dir, race.a + flag + "\"" + (dir / ("a_" + race.name)).string() + "\"").code, 0);
+    ASSERT_EQ(testing::runCli(dir, race.b + flag + "\"" + (dir / ("b_" + race.name)).string() + "\"").code, 0);
+    const std::string a = testing::readText(dir / ("a_" + race.name)), b = testing::readText(dir / ("b_" + race.name));
+    ASSERT_NE(a, b);
+    const fs::path target = dir / race.name;
+    for (int round = 0; round < 5; ++round) {
+      const std::string both = "(" + cli + race.a + flag + "\"" + target.string() + "\" >/dev/null 2>\"" +
+                               (dir / "err_a").string() + "\"; echo $? > \"" + (dir / "rc_a").string() + "\") & (" +
+                               cli + race.b + flag + "\"" + target.string() + "\" >/dev/null 2>\"" +
+                               (dir / "err_b").string() + "\"; echo $? > \"" + (dir / "rc_b").string() + "\") & wait";
+      ASSERT_EQ(std::system(("bash -c '" + both + "'").c_str()), 0);
+      EXPECT_EQ(testing::slurp(dir / "rc_a"), "0\n") << testing::slurp(dir / "err_a");
+      EXPECT_EQ(testing::slurp(dir / "rc_b"), "0\n") << testing::slurp(dir / "err_b");
+      const std::string got = testing::readText(target);
+      EXPECT_TRUE(got == a || got == b) << "round " << round << ": " << got.size() << " bytes, a mix";
+    }
+    for (const auto& e : fs::directory_iterator(dir))
+      EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+  }
+}
+
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr bool kSanitized = true;  // the sanitizers reserve terabytes of shadow address space
+#else
+constexpr bool kSanitized = false;
+#endif
+
+// Runs the CLI with the address space limited to `kib` KiB, as `ulimit -v` does.
+CliRun runLimited(const fs::path& dir, unsigned kib, const std::string& args) {
+  const std::string cmd = "bash -c 'ulimit -v " + std::to_string(kib) + "; exec \"" + SEEDLINGS_CLI + "\" " + args +
+                          "' >\"" + (dir / "stdout").string() + "\" 2>\"" + (dir / "stderr").string() + "\"";
+  const int status = std::system(cmd.c_str());
+  CliRun r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = testing::slurp(dir / "stdout");
+  r.err = testing::slurp(dir / "stderr");
+  return r;
+}
+
+TEST(CliMemory, RenderAndGrowUnderUlimitNameTheStageAndExitTwo) {
+  if (kSanitized) GTEST_SKIP() << "ulimit -v cannot apply to a sanitizer build (shadow memory)";
+  const fs::path dir = testDir();
+  // A 200^3 phantom loads in 400 MB, but its sampler (floats and gradients, 128 MB) does not fit
+  // beside it and the phantom's own buffers.
+  const std::string big = "phantom --set /dataset/phantom/size=200 --set /camera/width=64 --set /camera/height=64";
+  for (const std::string& args : {"render " + big + " -o \"" + (dir / "x.png").string() + "\"",
+                                  "grow " + big + " --mask \"" + (dir / "m.nii.gz").string() + "\""}) {
+    SCOPED_TRACE(args);
+    const CliRun r = runLimited(dir, 400000, args);
+    EXPECT_EQ(r.code, 2) << r.err;
+    EXPECT_TRUE(contains(r.err, "out of memory")) << r.err;
+    EXPECT_TRUE(contains(r.err, "memory budget of 4096 MiB")) << r.err;
+    EXPECT_FALSE(contains(r.err, "terminate called")) << r.err;
+    EXPECT_FALSE(contains(r.err, "internal error")) << r.err;
+    // The stage is the field between the file and the reason.
+    EXPECT_TRUE(contains(r.err, "phantom: sampler: out of memory")) << r.err;
+  }
+}
+
+TEST(CliMemory, ShippedSessionsUnderUlimit) {
+  // The issue's two commands: grow phantom.json --mask and render ch2.json at 400 MB.
+  if (kSanitized) GTEST_SKIP() << "ulimit -v cannot apply to a sanitizer build (shadow memory)";
+  const fs::path dir = testDir();
+  const std::string ch2 = std::string(SEEDLINGS_SOURCE_DIR) + "/assets/sessions/ch2.json";
+  for (const std::string& args : {"grow \"" + kPhantom + "\" --mask \"" + (dir / "m.nii.gz").string() + "\"",
+                                  "render \"" + ch2 + "\" -o \"" + (dir / "x.png").string() + "\""}) {
+    SCOPED_TRACE(args);
+    const CliRun r = runLimited(dir, 400000, args);
+    EXPECT_TRUE(r.code == 0 || r.code == 2) << r.err;
+    if (r.code == 2) EXPECT_TRUE(contains(r.err, "out of memory")) << r.err;
+    EXPECT_FALSE(contains(r.err, "terminate called")) << r.err;
+  }
+}
+
+}  // namespace
+}  // namespace seed
