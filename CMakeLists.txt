@@ -18,6 +18,12 @@ if(SEEDLINGS_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+option(SEEDLINGS_TSAN "Build with ThreadSanitizer (scripts/tsan.sh)" OFF)
+if(SEEDLINGS_TSAN)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+endif()
+
 find_package(Threads REQUIRED)
 find_package(glm REQUIRED)
 find_package(nlohmann_json REQUIRED)

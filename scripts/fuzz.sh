@@ -5,6 +5,10 @@
 # New interesting inputs go to BUILD/work/T, crashes to BUILD/crashes/. Exits non-zero on a crash.
 #   scripts/fuzz.sh [SECONDS]    fuzz every target
 #   scripts/fuzz.sh --seeds      regenerate tests/fuzz/corpus with the engine's writers
+#   scripts/fuzz.sh --minutes N  a long run: N minutes shared by all targets, crashes do not stop
+#                                it (-fork=1 -ignore_crashes=1); each crash is filed under
+#                                tests/fuzz/regressions/T/ with a one-line summary appended to
+#                                tests/fuzz/regressions/SUMMARY.md, to be fixed and kept as a test
 # FUZZ_TARGETS="volume raw" limits the targets; FUZZ_JOBS=N forks N processes per target.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -21,7 +25,13 @@ if [ "${1:-}" = "--seeds" ]; then
   rm -rf tests/fuzz/corpus
   exec "$bin/fuzz_make_seeds" tests/fuzz/corpus assets/sessions/*.json
 fi
-seconds=${1:-20}
+long=0
+if [ "${1:-}" = "--minutes" ]; then
+  long=1
+  seconds=$(( ${2:?--minutes N} * 60 / ${#targets[@]} ))
+else
+  seconds=${1:-20}
+fi
 export ASAN_OPTIONS=detect_leaks=1:allocator_may_return_null=1
 export LSAN_OPTIONS=suppressions=$root/tests/fuzz/lsan.supp:print_suppressions=0
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
@@ -44,6 +54,7 @@ for t in "${targets[@]}"; do
   # reproducible (the same binary explores the same inputs), so CI cannot go red by chance.
   [ -n "${FUZZ_SEED:-}" ] && jobs+=(-seed="$FUZZ_SEED")
   [ -n "${FUZZ_RUNS:-}" ] && jobs+=(-runs="$FUZZ_RUNS")
+  [ "$long" = 1 ] && jobs=(-fork="${FUZZ_JOBS:-1}" -ignore_crashes=1)
   # fuzz_volume reads through ITK in a child process; libFuzzer's malloc hook lives on in the
   # child and would report GDCM's contained allocations (up to 4 GiB: 32-bit DICOM lengths) as
   # crashes of ours. Our own code stays under the 64 MiB read budget; -rss_limit_mb still
@@ -59,6 +70,23 @@ for t in "${targets[@]}"; do
   if [ "$status" -ne 0 ] || [ "$(ls "$build/crashes" | wc -l)" -ne "$before" ]; then
     failed+=("$t")
     grep -E -A12 'ERROR: |runtime error|SUMMARY|Test unit written' "$log" | head -60 || tail -40 "$log"
+  fi
+  if [ "$long" = 1 ]; then
+    # File every new crash input of this target, named by its hash, with the first line that
+    # says what went wrong (sanitizer summary, abort message or timeout).
+    summary=$(grep -a -m1 -E 'SUMMARY: |ERROR: libFuzzer|runtime error|Assertion|terminate called|abort' "$log" \
+      | cut -c1-200 || true)
+    mkdir -p "tests/fuzz/regressions/$t"
+    for crash in "$build"/crashes/"$t"-*; do
+      [ -f "$crash" ] || continue
+      name=$(sha1sum "$crash" | cut -c1-12)
+      dest=tests/fuzz/regressions/$t/found-$name
+      [ -f "$dest" ] && continue
+      cp "$crash" "$dest"
+      echo "- \`$t/found-$name\` ($(date -u +%F), $(basename "$crash" | cut -d- -f2)): ${summary:-see $log}" \
+        >> tests/fuzz/regressions/SUMMARY.md
+      echo "fuzz: filed $dest"
+    done
   fi
 done
 if [ ${#failed[@]} -gt 0 ]; then
