@@ -64,8 +64,10 @@ for t in "${targets[@]}"; do
   "$bin/fuzz_$t" -max_total_time="$seconds" -max_len=8192 -timeout=10 -rss_limit_mb=1536 \
     -malloc_limit_mb="$malloc_limit" "${jobs[@]}" -artifact_prefix="$build/crashes/$t-" \
     -print_final_stats=1 "${dirs[@]}" >"$log" 2>&1 || status=$?
-  runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1)
-  cov=$(grep -o 'cov: [0-9]* ft: [0-9]*' "$log" | tail -1)
+  # Fork mode (--minutes) prints no final stats: take the last "#N: cov: ..." progress line.
+  runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' | tail -1 || true)
+  [ -z "$runs" ] && runs=$(grep -o '^#[0-9]*' "$log" | tail -1 | tr -d '#' || true)
+  cov=$(grep -o 'cov: [0-9]* ft: [0-9]*' "$log" | tail -1 || true)
   echo "fuzz $t: ${seconds} s, ${runs:-?} runs, ${cov:-no coverage line}, exit $status"
   if [ "$status" -ne 0 ] || [ "$(ls "$build/crashes" | wc -l)" -ne "$before" ]; then
     failed+=("$t")
