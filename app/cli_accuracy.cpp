@@ -5,6 +5,7 @@
 
 #include "app/cli_commands.h"
 #include "engine/base/progress_bar.h"
+#include "engine/scene/dataset.h"
 #include "engine/studies/accuracy.h"
 
 namespace seed::cli {

@@ -19,7 +19,10 @@
 #include "engine/render/reference_renderer.h"
 #include "engine/render/sample_cache.h"
 #include "engine/render/sampler.h"
+#include "engine/scene/dataset.h"
+#include "engine/scene/scene.h"
 #include "engine/scene/session.h"
+#include "engine/scene/session_json.h"
 
 namespace seed::cli {
 namespace {
@@ -37,22 +40,6 @@ CacheBuildOptions buildOptions(const Session& s, Progress* progress) {
   return o;
 }
 
-CacheChannels channelsFor(const TransferFunction& tf) {
-  CacheChannels channels;
-  channels.gradientMagnitude = tf.usesGradient();
-  return channels;
-}
-
-// Builds the cache with a progress bar; the error (e.g. memory budget) is returned.
-Result<SampleCache> buildCache(const Sampler& sampler, const ViewGeometry& view, const Session& s,
-                               CacheChannels channels) {
-  std::optional<Result<SampleCache>> cache;
-  runWithProgressBar("cache", [&](Progress* p) {
-    cache.emplace(SampleCache::build(sampler, view, s.sampling, s.shading, channels, buildOptions(s, p)));
-  });
-  return std::move(*cache);
-}
-
 Image reference(const Sampler& sampler, const ViewGeometry& view, const Session& s, const MapSettings& maps,
                 RenderMode mode) {
   Image image;
@@ -61,6 +48,19 @@ Image reference(const Sampler& sampler, const ViewGeometry& view, const Session&
   });
   return image;
 }
+
+}  // namespace
+
+Result<std::unique_ptr<Scene>> openScene(LoadedSession loaded, const SceneOptions& options) {
+  Result<std::unique_ptr<Scene>> scene = Scene::create(std::move(loaded), options);
+  if (!scene) return scene;
+  std::optional<Result<SceneWork>> done;
+  runWithProgressBar("scene", [&](Progress* p) { done.emplace((*scene)->update(p)); });
+  if (!*done) return done->error();
+  return scene;
+}
+
+namespace {
 
 // Exact percentiles over the finite voxels (nth_element on a float copy).
 std::vector<double> percentiles(const Volume& v, const std::vector<double>& ps) {
@@ -161,19 +161,21 @@ int runInfo(const CommonOptions& o) {
 int runRender(const CommonOptions& o, const RenderOptions& r) {
   Result<LoadedSession> ls = openSessionOrVolume(o.input, o.sets);
   if (!ls) return fail(ls.error());
-  const Session& s = ls->session;
+  if (r.mip) ls->session.renderMode = RenderMode::Mip;
   const auto start = Clock::now();
-  const Sampler sampler(ls->volume, s.threads);
-  const ViewGeometry view(s.camera, ls->volume->geometry());
-  const MapSettings maps{s.activeTf(), s.seeds, {}};
-  const RenderMode mode = r.mip ? RenderMode::Mip : RenderMode::Composite;
   Image image;
   if (r.reference) {
+    // The oracle: seeds and cut-aways, no cache, so no seedling distances.
+    const Session& s = ls->session;
+    const Sampler sampler(ls->volume, s.threads);
+    const ViewGeometry view(s.camera, ls->volume->geometry());
+    const MapSettings maps{s.activeTf(), s.seeds, {}};
+    const RenderMode mode = s.renderMode == RenderMode::Mip ? RenderMode::Mip : RenderMode::Composite;
     image = reference(sampler, view, s, maps, mode);
   } else {
-    Result<SampleCache> cache = buildCache(sampler, view, s, channelsFor(s.activeTf()));
-    if (!cache) return fail(cache.error());
-    Compositor(*cache, s.shading, maps, mode).compositeAll(image, s.threads);
+    Result<std::unique_ptr<Scene>> scene = openScene(std::move(*ls), SceneOptions{.growable = false});
+    if (!scene) return fail(scene.error());
+    image = (*scene)->image();
   }
   const double ms = msSince(start);
   Status written = writePng(image, r.output);
@@ -186,14 +188,11 @@ int runRender(const CommonOptions& o, const RenderOptions& r) {
 int runCacheStats(const CommonOptions& o) {
   Result<LoadedSession> ls = openSessionOrVolume(o.input, o.sets);
   if (!ls) return fail(ls.error());
-  const Session& s = ls->session;
-  const Sampler sampler(ls->volume, s.threads);
-  const ViewGeometry view(s.camera, ls->volume->geometry());
-  const auto start = Clock::now();
-  Result<SampleCache> cache = buildCache(sampler, view, s, channelsFor(s.activeTf()));
-  if (!cache) return fail(cache.error());
-  const double buildMs = msSince(start);
-  const CacheStats st = cache->stats();
+  Result<std::unique_ptr<Scene>> scene = openScene(std::move(*ls), SceneOptions{.growable = false});
+  if (!scene) return fail(scene.error());
+  const Session& s = (*scene)->session();
+  const double buildMs = (*scene)->timings().castMs;
+  const CacheStats st = (*scene)->cache()->stats();
   if (o.json) {
     json j = cacheStatsJson(st);
     j["build_ms"] = buildMs;

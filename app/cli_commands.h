@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "engine/base/result.h"
+#include "engine/scene/scene.h"
 
 namespace seed::cli {
 
@@ -22,6 +23,9 @@ struct CommonOptions {
   std::vector<std::string> sets;  // "--set /json/pointer=VALUE", applied in order
   bool json = false;              // machine-readable report on stdout
 };
+
+// A scene brought up to date with a progress bar (cache build, seedling timelines replayed).
+Result<std::unique_ptr<Scene>> openScene(LoadedSession loaded, const SceneOptions& options = {});
 
 int runInfo(const CommonOptions& options);
 
@@ -48,6 +52,7 @@ struct GrowOptions {
   int64_t steps = 0;  // voxels per seedling to grow; 0 = until every seedling stops
   int64_t every = 0;  // voxels between recorded steps; 0 = about 100 records
   std::string mask, video, frames, csv, truth;
+  std::string save;  // the session after growing (SESSION.json)
   bool mip = false;
 };
 int runGrow(const CommonOptions& options, const GrowOptions& grow);

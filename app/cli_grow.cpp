@@ -28,6 +28,8 @@
 #include "engine/render/compositor.h"
 #include "engine/render/sample_cache.h"
 #include "engine/render/sampler.h"
+#include "engine/scene/dataset.h"
+#include "engine/scene/scene.h"
 #include "engine/scene/session.h"
 
 namespace seed::cli {
@@ -54,25 +56,6 @@ Result<std::vector<double>> parseList(const std::string& flag, const std::string
                      ? "expected " + std::to_string(lo) + " comma-separated numbers"
                      : "expected " + std::to_string(lo) + " to " + std::to_string(hi) + " comma-separated numbers"};
   return out;
-}
-
-// The seedling grown when a session has none: from the phantom's root vessel, or the volume's
-// centre with the active opacity map as the material.
-Seedling defaultSeedling(const Session& s, const Volume& v, const VesselPhantom* phantom) {
-  Seedling sl;
-  if (phantom) {
-    sl.growth.seedVoxel = glm::ivec3(glm::round(phantom->rootVoxel));
-    sl.growth.weights = PriorityWeights{0.5f, 0, 0, 0.5f};
-    sl.growth.material = TargetMaterial{MaterialSource::ValueRange, 600, 2000, 200, {}};
-    sl.growth.eligibility = 0.3f;
-  } else {
-    sl.growth.seedVoxel = v.dims() / 2;
-    sl.growth.material.source = MaterialSource::OpacityMap;
-    sl.growth.material.opacityMap = s.activeTf();
-    sl.growth.eligibility = 0.5f;
-  }
-  sl.matte.tintStrength = 0.6f;
-  return sl;
 }
 
 Status applyGrowFlags(const GrowOptions& g, GrowthSettings& s) {
@@ -123,82 +106,6 @@ Status applyGrowFlags(const GrowOptions& g, GrowthSettings& s) {
   return okStatus();
 }
 
-// Everything a growing, rendered seedling needs. Members borrowed by Growth stay at fixed
-// addresses (unique_ptr), so the rig itself may move.
-struct Rig {
-  std::shared_ptr<const Volume> volume;
-  std::unique_ptr<Sampler> sampler;
-  std::unique_ptr<PriorityField> vesselness;  // only if some seedling weights it
-  std::vector<Growth> growths;
-  std::vector<GrowthPlayer> players;
-  std::optional<SampleCache> cache;
-  MapSettings maps;
-  double vesselnessMs = 0, cacheMs = 0;
-};
-
-Result<Rig> makeRig(const LoadedSession& ls, const std::vector<Seedling>& seedlings) {
-  const Session& s = ls.session;
-  Rig rig;
-  rig.volume = ls.volume;
-  rig.sampler = std::make_unique<Sampler>(ls.volume, s.threads);
-  const bool needVesselness = std::any_of(seedlings.begin(), seedlings.end(),
-                                          [](const Seedling& x) { return x.growth.weights.vesselness > 0; });
-  if (needVesselness) {
-    const auto start = Clock::now();
-    runWithProgressBar("vesselness", [&](Progress* p) {
-      VesselnessParams params;
-      params.threads = s.threads;
-      rig.vesselness = std::make_unique<PriorityField>(computeVesselness(*rig.sampler, params, p));
-    });
-    rig.vesselnessMs = msSince(start);
-  }
-  for (size_t i = 0; i < seedlings.size(); ++i) {
-    Result<Growth> g = Growth::create(*rig.sampler, rig.vesselness.get(), seedlings[i].growth);
-    if (!g) {
-      Error e = g.error();
-      e.file = ls.sessionFile.empty() ? s.dataset.source : ls.sessionFile.string();
-      e.field = "/seedlings/" + std::to_string(i) + "/growth" + (e.field.empty() ? "" : "/" + e.field);
-      return e;
-    }
-    rig.growths.push_back(std::move(g).value());
-    rig.players.emplace_back(int(i));
-    rig.maps.seedlings.push_back(seedlings[i].matte);
-  }
-  rig.maps.transfer = s.activeTf();
-  rig.maps.seeds = s.seeds;
-  CacheChannels channels;
-  channels.gradientMagnitude = s.activeTf().usesGradient();
-  channels.seedlings = int(seedlings.size());
-  channels.maxDistanceMm = s.seedlingMaxDistanceMm;
-  const ViewGeometry view(s.camera, ls.volume->geometry());
-  CacheBuildOptions options;
-  options.memoryBudgetBytes = s.memoryBudgetBytes;
-  options.threads = s.threads;
-  const auto start = Clock::now();
-  std::optional<Result<SampleCache>> cache;
-  runWithProgressBar("cache", [&](Progress* p) {
-    options.progress = p;
-    cache.emplace(SampleCache::build(*rig.sampler, view, s.sampling, s.shading, channels, options));
-  });
-  if (!*cache) return cache->error();
-  rig.cache.emplace(std::move(*cache).value());
-  rig.cacheMs = msSince(start);
-  return rig;
-}
-
-// Sorted union of ray lists.
-void mergeRays(std::vector<uint32_t>& into, const std::vector<uint32_t>& more) {
-  if (more.empty()) return;
-  if (into.empty()) {
-    into = more;
-    return;
-  }
-  std::vector<uint32_t> out;
-  out.reserve(into.size() + more.size());
-  std::set_union(into.begin(), into.end(), more.begin(), more.end(), std::back_inserter(out));
-  into.swap(out);
-}
-
 Result<std::vector<uint8_t>> readTruth(const std::string& path, const Volume& volume) {
   Result<Volume> t = readVolume(path);
   if (!t) return t.error();
@@ -217,20 +124,31 @@ std::string frameName(int64_t frame) {
   return buf;
 }
 
+// A relative dataset path resolves against the session's folder: a session saved elsewhere
+// names it absolutely.
+DatasetSpec datasetFor(const LoadedSession& ls, const std::string& savedTo) {
+  DatasetSpec d = ls.session.dataset;
+  namespace fs = std::filesystem;
+  const fs::path source(d.source);
+  if (ls.sessionFile.empty() || !source.is_relative() || !fs::exists(ls.sessionFile.parent_path() / source)) return d;
+  if (fs::absolute(savedTo).parent_path() == fs::absolute(ls.sessionFile).parent_path()) return d;
+  d.source = fs::absolute(ls.sessionFile.parent_path() / source).lexically_normal().string();
+  return d;
+}
+
 }  // namespace
 
 int runGrow(const CommonOptions& o, const GrowOptions& g) {
   Result<LoadedSession> ls = openSessionOrVolume(o.input, o.sets);
   if (!ls) return fail(ls.error());
-  const Session& s = ls->session;
-  const bool isPhantom = s.dataset.source == "phantom";
-  std::optional<VesselPhantom> phantom;
-  if (isPhantom) phantom.emplace(makeVesselPhantom(s.dataset.phantom));
-
-  std::vector<Seedling> seedlings = s.seedlings;
-  if (seedlings.empty()) seedlings.push_back(defaultSeedling(s, *ls->volume, phantom ? &*phantom : nullptr));
-  if (Status st = applyGrowFlags(g, seedlings[0].growth); !st) return fail(st.error());
+  if (ls->session.seedlings.empty()) ls->session.seedlings.push_back(defaultSeedling(ls->session, *ls->volume));
+  if (g.mip && ls->session.renderMode == RenderMode::Composite) ls->session.renderMode = RenderMode::SideBySide;
+  GrowthSettings flagged = ls->session.seedlings[0].growth;
+  if (Status st = applyGrowFlags(g, flagged); !st) return fail(st.error());
   if (g.steps < 0 || g.every < 0) return fail(Error{"--steps/--every", "", "must be >= 0"});
+  const bool isPhantom = ls->session.dataset.source == "phantom";
+  std::optional<VesselPhantom> phantom;
+  if (isPhantom) phantom.emplace(makeVesselPhantom(ls->session.dataset.phantom));
 
   std::optional<std::vector<uint8_t>> truth;
   if (!g.truth.empty()) {
@@ -240,16 +158,20 @@ int runGrow(const CommonOptions& o, const GrowOptions& g) {
   } else if (phantom) {
     truth = phantom->mask;
   }
-
-  Result<Rig> rigResult = makeRig(*ls, seedlings);
-  if (!rigResult) return fail(rigResult.error());
-  Rig& rig = *rigResult;
-  SampleCache& cache = *rig.cache;
-  const Compositor compositor(cache, s.shading, rig.maps);
-  Image image, mip;
-  compositor.compositeAll(image, s.threads);
-  if (g.mip) Compositor(cache, s.shading, rig.maps, RenderMode::Mip).compositeAll(mip, s.threads);
-  auto frameImage = [&]() { return g.mip ? hconcat(image, mip) : image; };
+  const LoadedSession opened = *ls;
+  Result<std::unique_ptr<Scene>> sceneResult = openScene(std::move(*ls));
+  if (!sceneResult) return fail(sceneResult.error());
+  Scene& scene = **sceneResult;
+  // The flags change the first seedling from its shown step on (a saved timeline stays as it grew).
+  if (!(flagged == scene.session().seedlings[0].growth)) {
+    Session next = scene.session();
+    next.seedlings[0].growth = flagged;
+    scene.edit(next);
+  }
+  const Session& s = scene.session();
+  const std::vector<Seedling>& seedlings = s.seedlings;
+  const int count = scene.seedlingCount();
+  auto frameImage = [&]() -> const Image& { return scene.image(); };
 
   // Total voxels per seedling and the record interval.
   int64_t total = g.steps;
@@ -280,20 +202,37 @@ int runGrow(const CommonOptions& o, const GrowOptions& g) {
   }
 
   // The union of all seedlings (label = first seedling that grew the voxel, 1-based).
-  const int64_t voxelCount = ls->volume->geometry().voxelCount();
+  const int64_t voxelCount = opened.volume->geometry().voxelCount();
   std::vector<uint8_t> labels(size_t(voxelCount), 0);
   std::optional<IncrementalOverlap> overlap;
   if (truth) overlap.emplace(*truth);
   int64_t unionVoxels = 0;
-  std::vector<int64_t> seen(rig.growths.size(), 0);
+  std::vector<int64_t> seen(size_t(count), 0);
+  auto account = [&] {
+    for (int i = 0; i < count; ++i) {
+      const Growth* gr = scene.growth(i);
+      if (!gr) continue;
+      const int64_t shown = scene.session().seedlings[size_t(i)].shownVoxels;
+      for (int64_t k = seen[size_t(i)]; k < shown; ++k) {
+        const uint32_t idx = gr->voxelAt(k).index;
+        if (labels[idx]) continue;
+        labels[idx] = uint8_t(std::min(255, i + 1));
+        ++unionVoxels;
+        if (overlap) overlap->add(idx);
+      }
+      seen[size_t(i)] = shown;
+    }
+  };
+  account();  // a session's saved timelines
 
   int64_t step = 0, frames = 0;
+  for (const Seedling& sl : seedlings) step = std::max(step, sl.shownVoxels);
   Status status = okStatus();
   auto record = [&](double growMs, double distMs, double compMs, int64_t rays) {
     int64_t queue = 0;
-    for (const Growth& gr : rig.growths) queue += gr.queueSize();
-    const Growth& first = rig.growths[0];
-    const double priority = first.size() > 0 ? first.voxelAt(first.size() - 1).priority : 0.0;
+    for (int i = 0; i < count; ++i) queue += scene.growth(i) ? scene.growth(i)->queueSize() : 0;
+    const Growth* first = scene.growth(0);
+    const double priority = first && first->size() > 0 ? first->voxelAt(first->size() - 1).priority : 0.0;
     if (csv.is_open()) {
       char buf[256];
       std::snprintf(buf, sizeof buf, "%lld,%lld,%lld,%.6g,%.4f,%.4f,%.4f,%lld,", static_cast<long long>(step),
@@ -319,44 +258,36 @@ int runGrow(const CommonOptions& o, const GrowOptions& g) {
 
   auto finished = [&] {
     bool all = true;
-    for (const Growth& gr : rig.growths) all = all && gr.finished();
+    for (int i = 0; i < count; ++i) all = all && scene.growth(i) && scene.growth(i)->finished();
     return all || (total > 0 && step >= total);
   };
   runWithProgressBar("grow", [&](Progress* progress) {
     record(0, 0, 0, 0);
     while (status && !finished() && !cancelled(progress)) {
       const int64_t target = total > 0 ? std::min(total, step + every) : step + every;
-      auto t0 = Clock::now();
       int64_t added = 0;
-      for (Growth& gr : rig.growths) added += int64_t(gr.advance(std::max<int64_t>(0, target - gr.size())).size());
-      const double growMs = msSince(t0);
-      if (added == 0) break;  // every seedling is behind its stop condition
-      t0 = Clock::now();
-      std::vector<uint32_t> rays;
-      for (size_t i = 0; i < rig.growths.size(); ++i) {
-        const Growth& gr = rig.growths[i];
-        DirtyRays d = rig.players[i].seek(cache, gr.timeline(), gr, gr.size(), s.threads);
-        mergeRays(rays, d.rays);
-      }
-      const double distMs = msSince(t0);
-      t0 = Clock::now();
-      compositor.compositeRays(rays, image, s.threads);
-      const double compMs = msSince(t0);
-      for (size_t i = 0; i < rig.growths.size(); ++i) {
-        const Growth& gr = rig.growths[i];
-        for (int64_t k = seen[i]; k < gr.size(); ++k) {
-          const uint32_t idx = gr.voxelAt(k).index;
-          if (labels[idx]) continue;
-          labels[idx] = uint8_t(std::min<size_t>(255, i + 1));
-          ++unionVoxels;
-          if (overlap) overlap->add(idx);
+      double growMs = 0, distMs = 0;
+      for (int i = 0; i < count; ++i) {
+        Result<GrowReport> r = scene.grow(i, target);
+        if (!r) {
+          status = r.error();
+          return;
         }
-        seen[i] = gr.size();
+        added += r->added;
+        growMs += r->growMs;
+        distMs += r->distanceMs;
       }
+      if (added == 0) break;  // every seedling is behind its stop condition
+      if (Result<SceneWork> u = scene.update(); !u) {
+        status = u.error();
+        return;
+      }
+      account();
       step = target;
-      record(growMs, distMs, compMs, int64_t(rays.size()));
+      record(growMs, distMs, scene.timings().compositeMs, scene.timings().raysTouched);
       const int64_t budget = total > 0 ? total : seedlings[0].growth.maxVoxels;
-      reportProgress(progress, budget > 0 ? double(rig.growths[0].size()) / double(budget) : 0.0);
+      const Growth* first = scene.growth(0);
+      reportProgress(progress, budget > 0 && first ? double(first->size()) / double(budget) : 0.0);
     }
   });
   if (!status) return fail(status.error());
@@ -370,15 +301,20 @@ int runGrow(const CommonOptions& o, const GrowOptions& g) {
     std::filesystem::rename(csvTmp, g.csv, ec);
     if (ec) return fail(Error{g.csv, "", "cannot rename: " + ec.message()});
   }
+  if (!g.save.empty()) {
+    Session saved = scene.session();
+    saved.dataset = datasetFor(opened, g.save);
+    if (Status st = saveSession(saved, g.save); !st) return fail(st.error());
+  }
   if (!g.mask.empty()) {
-    VolumeGeometry geom = ls->volume->geometry();
+    VolumeGeometry geom = opened.volume->geometry();
     Volume maskVolume(geom, ScalarType::U8, labels, "seedling-mask");
     if (Status st = writeVolume(maskVolume, g.mask); !st) return fail(st.error());
   }
-  const Growth& first = rig.growths[0];
-  std::printf("grew %lld voxels (%zu seedling%s) in %lld recorded steps; first seedling stopped: %s\n",
-              static_cast<long long>(unionVoxels), rig.growths.size(), rig.growths.size() == 1 ? "" : "s",
-              static_cast<long long>(frames), growthStopName(first.stop()));
+  const Growth* first = scene.growth(0);
+  std::printf("grew %lld voxels (%d seedling%s) in %lld recorded steps; first seedling stopped: %s\n",
+              static_cast<long long>(unionVoxels), count, count == 1 ? "" : "s", static_cast<long long>(frames),
+              first ? growthStopName(first->stop()) : "not grown");
   if (overlap) {
     const OverlapScores sc = overlap->scores();
     std::printf("vs truth: dice %.4f, precision %.4f, recall %.4f (%lld truth voxels)\n", sc.dice, sc.precision,
@@ -393,50 +329,41 @@ int runGrow(const CommonOptions& o, const GrowOptions& g) {
 int runBenchGrow(const CommonOptions& o, int frameCount, int jumpCount) {
   Result<LoadedSession> ls = openSessionOrVolume(o.input, o.sets);
   if (!ls) return fail(ls.error());
-  const Session& s = ls->session;
-  std::optional<VesselPhantom> phantom;
-  if (s.dataset.source == "phantom") phantom.emplace(makeVesselPhantom(s.dataset.phantom));
-  std::vector<Seedling> seedlings = s.seedlings;
-  if (seedlings.empty()) seedlings.push_back(defaultSeedling(s, *ls->volume, phantom ? &*phantom : nullptr));
-  seedlings.resize(1);
-  seedlings[0].growth.maxVoxels = 0;
-
-  Result<Rig> rigResult = makeRig(*ls, seedlings);
-  if (!rigResult) return fail(rigResult.error());
-  Rig& rig = *rigResult;
-  SampleCache& cache = *rig.cache;
-  const Compositor compositor(cache, s.shading, rig.maps);
-  Image image, full;
-  compositor.compositeAll(image, s.threads);
-  compositor.compositeAll(full, s.threads);
+  std::vector<Seedling>& sls = ls->session.seedlings;
+  if (sls.empty()) sls.push_back(defaultSeedling(ls->session, *ls->volume));
+  sls.resize(1);
+  sls[0].growth.maxVoxels = 0;
+  sls[0].shownVoxels = 0;
+  sls[0].history.clear();
+  Result<std::unique_ptr<Scene>> sceneResult = openScene(std::move(*ls));
+  if (!sceneResult) return fail(sceneResult.error());
+  Scene& scene = **sceneResult;
+  const Session& s = scene.session();
+  const double cacheMs = scene.timings().castMs;
 
   // Frames of a 1/30 s budget: the batch adapts so grow + distances + dirty composite fill it.
   constexpr double kFrameMs = 1000.0 / 30.0;
-  Growth& growth = rig.growths[0];
-  GrowthPlayer& player = rig.players[0];
   int64_t batch = 64;
-  (void)kFrameMs;
   struct Frame {
     double growMs, distMs, compMs, fullMs;
     int64_t voxels;
   };
   std::vector<Frame> timed;
-  for (int f = 0; f < frameCount + 5 && !growth.finished(); ++f) {
+  Image full;
+  auto grown = [&] { return scene.growth(0) ? scene.growth(0)->size() : 0; };
+  for (int f = 0; f < frameCount + 5 && !(scene.growth(0) && scene.growth(0)->finished()); ++f) {
+    const int64_t before = grown();
+    Result<GrowReport> r = scene.grow(0, before + batch);
+    if (!r) return fail(r.error());
     auto t0 = Clock::now();
-    const int64_t before = growth.size();
-    growth.advance(batch);
-    const double gMs = msSince(t0);
-    t0 = Clock::now();
-    DirtyRays d = player.seek(cache, growth.timeline(), growth, growth.size(), s.threads);
-    const double dMs = msSince(t0);
-    t0 = Clock::now();
-    compositor.compositeRays(d.rays, image, s.threads);
+    if (Result<SceneWork> u = scene.update(); !u) return fail(u.error());
     const double cMs = msSince(t0);
     t0 = Clock::now();
-    compositor.compositeAll(full, s.threads);  // the same frame without the dirty list, not in the budget
+    // The same frame without the dirty list, not in the budget.
+    Compositor(*scene.cache(), s.shading, scene.mapSettings()).compositeAll(full, s.threads);
     const double aMs = msSince(t0);
-    timed.push_back({gMs, dMs, cMs, aMs, growth.size() - before});
-    const double frame = gMs + dMs + cMs;
+    timed.push_back({r->growMs, r->distanceMs, cMs, aMs, grown() - before});
+    const double frame = r->growMs + r->distanceMs + cMs;
     const double factor = std::clamp(kFrameMs / std::max(frame, 1e-3), 0.5, 2.0);
     batch = std::max<int64_t>(1, int64_t(double(batch) * factor));
   }
@@ -457,42 +384,46 @@ int runBenchGrow(const CommonOptions& o, int frameCount, int jumpCount) {
     frameVoxelsPerS.push_back(frame > 0 ? 1000.0 * double(t.voxels) / frame : 0.0);
     ++framesRun;
   }
-  const bool imageMatches = compareImages(image, full).maxAbs == 0.0;
-  const int64_t sustainedVoxels = growth.size();
-  const char* sustainedStop = growthStopName(growth.stop());
+  const bool imageMatches = compareImages(scene.image(), full).maxAbs == 0.0;
+  const int64_t sustainedVoxels = grown();
+  const char* sustainedStop = scene.growth(0) ? growthStopName(scene.growth(0)->stop()) : "not grown";
 
   // Jumps on a 20,000-voxel seedling: the same settings if they reach it, else a position-only
   // ball (every voxel eligible), which always does.
   constexpr int64_t kJumpVoxels = 20000;
-  GrowthSettings js = seedlings[0].growth;
-  js.maxVoxels = kJumpVoxels;
   std::string jumpSettings = "session seedling";
-  Result<Growth> jg = Growth::create(*rig.sampler, rig.vesselness.get(), js);
-  if (!jg) return fail(jg.error());
-  jg->advance(kJumpVoxels);
-  if (jg->size() < kJumpVoxels) {
+  auto growJumpSeedling = [&](const GrowthSettings& js) -> Status {
+    scene.reset(0);
+    Session next = scene.session();
+    next.seedlings[0].growth = js;
+    scene.edit(next);
+    Result<GrowReport> r = scene.grow(0, kJumpVoxels);
+    if (!r) return r.error();
+    if (Result<SceneWork> u = scene.update(); !u) return u.error();
+    return okStatus();
+  };
+  GrowthSettings js = s.seedlings[0].growth;
+  js.maxVoxels = kJumpVoxels;
+  if (Status st = growJumpSeedling(js); !st) return fail(st.error());
+  if (grown() < kJumpVoxels) {
     js.weights = PriorityWeights{0, 0, 1, 0};
     js.positionFalloffMm = 1e4f;
     js.eligibility = 0;
     js.useValueRange = false;
     jumpSettings = "position-only ball";
-    jg = Growth::create(*rig.sampler, rig.vesselness.get(), js);
-    if (!jg) return fail(jg.error());
-    jg->advance(kJumpVoxels);
+    if (Status st = growJumpSeedling(js); !st) return fail(st.error());
   }
-  cache.clearDistances(0);
-  GrowthPlayer jumper(0);
-  jumper.seek(cache, jg->timeline(), *jg, jg->size(), s.threads);  // plays forward, checkpoints
+  const int64_t jumpVoxels = grown();
   std::mt19937_64 rng(20000);
-  std::uniform_int_distribution<int64_t> pick(0, jg->size());
+  std::uniform_int_distribution<int64_t> pick(0, jumpVoxels);
   std::vector<double> jumpMs, jumpCompMs;
   for (int i = 0; i < jumpCount; ++i) {
     const int64_t to = pick(rng);
-    auto t0 = Clock::now();
-    DirtyRays d = jumper.seek(cache, jg->timeline(), *jg, to, s.threads);
-    jumpMs.push_back(msSince(t0));
-    t0 = Clock::now();
-    compositor.compositeRays(d.rays, image, s.threads);
+    Result<GrowReport> r = scene.show(0, to);
+    if (!r) return fail(r.error());
+    jumpMs.push_back(r->distanceMs);
+    const auto t0 = Clock::now();
+    if (Result<SceneWork> u = scene.update(); !u) return fail(u.error());
     jumpCompMs.push_back(msSince(t0));
   }
 
@@ -514,14 +445,14 @@ int runBenchGrow(const CommonOptions& o, int frameCount, int jumpCount) {
             {"dirty_equals_full_image", imageMatches},
             {"seedling_voxels", sustainedVoxels},
             {"seedling_stop", sustainedStop},
-            {"jump_voxels", jg->size()},
+            {"jump_voxels", jumpVoxels},
             {"jump_settings", jumpSettings},
             {"jumps", jumpCount},
             {"jump_ms", median(jumpMs)},
             {"jump_ms_max", jumpMs.empty() ? 0.0 : *std::max_element(jumpMs.begin(), jumpMs.end())},
             {"jump_composite_ms", median(jumpCompMs)},
-            {"vesselness_ms", rig.vesselnessMs},
-            {"cache_build_ms", rig.cacheMs}};
+            {"vesselness_ms", scene.timings().vesselnessMs},
+            {"cache_build_ms", cacheMs}};
   if (o.json) {
     std::printf("%s\n", j.dump(2).c_str());
     return kExitOk;

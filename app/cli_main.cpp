@@ -89,6 +89,9 @@ int main(int argc, char** argv) {
   growCmd->add_option("--csv", grow.csv, "a row per recorded step: timings, rays touched, Dice/precision/recall");
   growCmd->add_option("--truth", grow.truth, "ground-truth mask (default: the phantom's own mask)");
   growCmd->add_flag("--mip", grow.mip, "frames side by side with a MIP of the same view");
+  growCmd->add_option("--save", grow.save,
+                      "write the session as it stands after growing (timelines included): render of it equals the "
+                      "last frame");
 
   int benchFrames = 90, benchJumps = 50;
   CLI::App* benchGrow = app.add_subcommand(

@@ -10,6 +10,7 @@
 
 #include "app/cli_commands.h"
 #include "engine/base/progress_bar.h"
+#include "engine/scene/dataset.h"
 #include "engine/scene/session.h"
 #include "engine/studies/plot.h"
 #include "engine/studies/tuning.h"

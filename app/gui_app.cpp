@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "app/gui_app.h"
+#include "engine/scene/session_json.h"
 
 #include <algorithm>
 #include <cmath>
@@ -243,7 +244,7 @@ void GuiApp::drawPanel(Panel p) {
       bool cameraChanged = false;
       switch (ui::editSession("session", sessionPanel_, edit_.camera, cameraChanged, view)) {
         case ui::SessionAction::Save: {
-          Status s = saveSession(edit_, sessionPanel_.savePath);
+          Status s = saveSession(wb_->sessionForSave(edit_), sessionPanel_.savePath);
           status_ = s ? "saved " + sessionPanel_.savePath : s.error().file + ": " + s.error().reason;
           break;
         }
@@ -475,7 +476,7 @@ void GuiApp::draw() {
   if (ImGui::BeginMenuBar()) {
     if (ImGui::BeginMenu("File")) {
       if (ImGui::MenuItem("Save session")) {
-        Status s = saveSession(edit_, sessionPanel_.savePath);
+        Status s = saveSession(wb_->sessionForSave(edit_), sessionPanel_.savePath);
         status_ = s ? "saved " + sessionPanel_.savePath : s.error().reason;
       }
       if (ImGui::MenuItem("Quit")) quit_ = true;
@@ -715,7 +716,7 @@ void GuiApp::runScript() {
       pendingScreenshot_ = arg(1);
       return;
     } else if (cmd == "save-session") {
-      Status s = saveSession(edit_, arg(1));
+      Status s = saveSession(wb_->sessionForSave(edit_), arg(1));
       if (!s) return fail(where + ": " + s.error().reason);
     } else if (cmd == "print-status") {
       const WorkerStatus st = wb_->status();

@@ -1,11 +1,9 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// The workbench's model and its worker: the loaded session, the sampler, the current sample
-// cache, the seedlings' growth timelines, and one worker thread that builds caches, composites,
-// grows and records. The GUI thread posts value snapshots (versioned requests) and commands and
-// polls results; it never waits for the worker. Images are published by swapping a
-// shared_ptr<const Image>. The worker is the one owner of growth: Growth timelines played into
-// the cache's distance channels by GrowthPlayer (exact for any step, checkpointed).
+// The workbench's worker: one thread that drives the engine's Scene (engine/scene/scene.h: the
+// same assembly of cache, mattes and growth every CLI command uses) and records videos. The GUI
+// thread posts value snapshots (versioned requests) and commands and polls results; it never
+// waits for the worker. Images are published by swapping a shared_ptr<const Image>.
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
@@ -17,14 +15,10 @@
 #include <vector>
 
 #include "engine/base/progress.h"
-#include "engine/grow/growth.h"
-#include "engine/grow/growth_player.h"
-#include "engine/grow/priority.h"
 #include "engine/io/image.h"
 #include "engine/io/video_writer.h"
-#include "engine/render/compositor.h"
-#include "engine/render/sample_cache.h"
 #include "engine/render/sampler.h"
+#include "engine/scene/scene.h"
 #include "engine/scene/session.h"
 
 namespace seed::gui {
@@ -96,7 +90,10 @@ class Workbench {
   Workbench(const Workbench&) = delete;
 
   const LoadedSession& loaded() const { return loaded_; }
-  const Sampler& sampler() const { return *sampler_; }
+  const Sampler& sampler() const { return scene_->sampler(); }  // immutable: any thread
+  // `edit` (the GUI's values) with each seedling's timeline as the worker holds it (shown voxels,
+  // and the settings it grew with as history), so the saved session re-opens to the live image.
+  Session sessionForSave(const Session& edit) const;
 
   // GUI thread: post the current values. A request that needs a rebuild (camera, step,
   // transparent range, lights, gradient channel) is held until rebuild().
@@ -111,39 +108,23 @@ class Workbench {
   // Shown growth voxels of all seedlings (GUI markers), at most maxCount, evenly sampled.
   std::vector<glm::ivec3> seedlingVoxels(int64_t maxCount) const;
 
-  // Value and depth along the pixel's ray: the first sample where accumulated TF opacity exceeds
-  // 0.5 (the visible surface), or the maximum value when none does.
-  struct Probe {
-    bool hit = false;
-    float value = 0, depthMm = 0;
-    glm::vec3 voxel{0.0f};
-  };
+  // Value and depth along the pixel's ray (engine probeRay; reads only the sampler).
+  using Probe = Scene::Probe;
   Probe probe(const ViewGeometry& view, const Sampling& sampling, const TransferFunction& tf, int x, int y) const;
 
  private:
   Workbench() = default;
-  struct Track {
-    std::optional<Growth> growth;
-    GrowthPlayer player{0};
-    bool withVesselness = false;    // growth_ borrows vesselness_
-    std::vector<glm::ivec3> shown;  // voxels of the shown steps (markers), guarded by m_
-  };
   void run();
-  void preview(const RenderRequest& r);
-  bool buildCache(const RenderRequest& r);
-  void compositeAll(const RenderRequest& r);
-  void compositeDirty(const RenderRequest& r, const DirtyRays& dirty, double distanceMs);
-  bool ensureGrowth(int i, const GrowthSettings& settings);
-  bool ensureVesselness();
-  void growTo(const RenderRequest& r, int i, const GrowthSettings& settings, int64_t target);
-  void seek(const RenderRequest& r, int i, int64_t step);
+  Session sessionFor(const RenderRequest& r) const;  // the scene's session with the GUI's values
+  void rebuildScene(const Session& next, uint64_t version);
+  void apply(const GrowRequest& g, const RenderRequest& r, bool& growthImage);
+  void afterGrowth();  // markers and timelines for the GUI thread
   void record(bool start, const std::string& file);
   void publish(uint64_t requestVersion, bool preview = false);
   void setError(const std::string& e);
-  int64_t checkpointEvery() const;
 
   LoadedSession loaded_;
-  std::unique_ptr<Sampler> sampler_;
+  std::unique_ptr<Scene> scene_;  // worker-owned after open()
 
   mutable std::mutex m_;
   std::condition_variable cv_;
@@ -156,11 +137,12 @@ class Workbench {
   WorkerStatus status_;
   Progress progress_;
 
-  // Worker-owned (tracks_[i].shown also read by the GUI under m_).
-  std::unique_ptr<SampleCache> cache_;
+  // Guarded by m_: what the GUI thread reads of the scene.
+  std::vector<glm::ivec3> markers_;  // shown seedling voxels, evenly sampled
+  std::vector<Seedling> timelines_;  // the scene's seedlings (shownVoxels, history, growth)
+
+  // Worker-owned.
   Image work_;
-  std::vector<Track> tracks_;
-  std::unique_ptr<PriorityField> vesselness_;
   bool growing_ = false;
   GrowRequest growSettings_;
   std::optional<VideoWriter> video_;

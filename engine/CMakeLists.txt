@@ -16,3 +16,9 @@ target_include_directories(seedlings_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(seedlings_engine
   PUBLIC glm::glm nlohmann_json::nlohmann_json Threads::Threads
   PRIVATE ${OpenCV_LIBS} ${ITK_LIBRARIES})
+
+# The alias "phantom" is the shipped phantom session, compiled in (engine/scene/dataset.cpp).
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/assets/sessions/phantom.json)
+file(READ ${PROJECT_SOURCE_DIR}/assets/sessions/phantom.json SEEDLINGS_PHANTOM_SESSION)
+configure_file(scene/builtin_sessions.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/engine/scene/builtin_sessions.h @ONLY)
+target_include_directories(seedlings_engine PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)

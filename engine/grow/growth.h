@@ -28,10 +28,22 @@ struct GrowthSettings {
   bool operator==(const GrowthSettings&) const = default;
 };
 
-// One seedling of a session: how it grows and how its matte shows it (engine/render/matte.h).
-struct Seedling {
+// Settings a seedling grew with before its current ones: used until the timeline held
+// untilVoxels voxels (ascending over a seedling's history).
+struct GrowthSegment {
+  int64_t untilVoxels = 0;
   GrowthSettings growth;
+  bool operator==(const GrowthSegment&) const = default;
+};
+
+// One seedling of a session: how it grows, how its matte shows it (engine/render/matte.h) and
+// where its timeline stands. Re-growing history then `growth` up to shownVoxels gives the same
+// voxels in the same order (growth is deterministic), so a saved session re-opens to its image.
+struct Seedling {
+  GrowthSettings growth;  // the current settings: growing on uses them
   SeedlingMatte matte;
+  int64_t shownVoxels = 0;             // timeline position: voxels grown and shown, >= 0
+  std::vector<GrowthSegment> history;  // earlier settings, oldest first
   bool operator==(const Seedling&) const = default;
 };
 

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "engine/io/image.h"
-#include "engine/render/reference_renderer.h"
+#include "engine/render/render_settings.h"
 #include "engine/render/sample_cache.h"
 
 namespace seed {

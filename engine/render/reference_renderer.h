@@ -15,26 +15,6 @@
 
 namespace seed {
 
-// Mip: the maximum value along the ray, shown as grey over the volume's value range.
-enum class RenderMode { Composite, Mip };
-
-// Everything a re-composite may change without rebuilding a cache.
-struct MapSettings {
-  TransferFunction transfer;
-  std::vector<Seed> seeds;
-  std::vector<SeedlingMatte> seedlings;  // one per distance channel of the cache
-  bool operator==(const MapSettings&) const = default;
-};
-
-// Sample k of a ray lies at t = ray.tNear + (k + 0.5) * stepMm, k < sampleCount(ray, stepMm).
-float stepMm(const Sampling& sampling, glm::vec3 spacingMm);
-int sampleCount(const Ray& ray, float stepMm);
-
-// Phong terms of one light, map-independent: diffuse |n.l| and specular |n.h|^shininess
-// (two-sided, so thin structures seen from behind are lit).
-void phongTerms(glm::vec3 normal, glm::vec3 toLight, glm::vec3 toEye, float shininess, float& diffuse,
-                float& specular) noexcept;
-
 // Quantization applied by the reference for accuracy studies (0 = float): value to 2^bits levels
 // over the volume's range, diffuse/specular to 2^bits levels over [0,1], seed distances to
 // maxDistanceMm / (2^bits - 2) steps. The cache uses 8 / 8 / 8.

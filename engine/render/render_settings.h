@@ -1,9 +1,14 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// Plain settings shared by the reference renderer, the sample cache and the compositor.
+// Plain settings shared by the reference renderer, the sample cache and the compositor: what is
+// sampled, how it is lit, what the maps are, and where sample k of a ray lies.
 #include <vector>
 
 #include <glm/glm.hpp>
+
+#include "engine/render/camera.h"
+#include "engine/render/matte.h"
+#include "engine/render/transfer_function.h"
 
 namespace seed {
 
@@ -48,5 +53,28 @@ struct Shading {
   glm::vec3 background{0.0f};
   bool operator==(const Shading&) const = default;
 };
+
+// Mip: the maximum value along the ray, shown as grey over the volume's value range.
+// SideBySide: the composite with the MIP to its right (an image twice the view's width); a
+// scene-level layout, the compositor and the oracle take Composite or Mip only.
+enum class RenderMode { Composite, Mip, SideBySide };
+const char* renderModeName(RenderMode mode);  // "composite", "mip", "side-by-side"
+
+// Everything a re-composite may change without rebuilding a cache.
+struct MapSettings {
+  TransferFunction transfer;
+  std::vector<Seed> seeds;
+  std::vector<SeedlingMatte> seedlings;  // one per distance channel of the cache
+  bool operator==(const MapSettings&) const = default;
+};
+
+// Sample k of a ray lies at t = ray.tNear + (k + 0.5) * stepMm, k < sampleCount(ray, stepMm).
+float stepMm(const Sampling& sampling, glm::vec3 spacingMm);
+int sampleCount(const Ray& ray, float stepMm);
+
+// Phong terms of one light, map-independent: diffuse |n.l| and specular |n.h|^shininess
+// (two-sided, so thin structures seen from behind are lit).
+void phongTerms(glm::vec3 normal, glm::vec3 toLight, glm::vec3 toEye, float shininess, float& diffuse,
+                float& specular) noexcept;
 
 }  // namespace seed

@@ -18,7 +18,6 @@
 #include "engine/base/progress.h"
 #include "engine/base/result.h"
 #include "engine/render/camera.h"
-#include "engine/render/reference_renderer.h"
 #include "engine/render/render_settings.h"
 #include "engine/render/sampler.h"
 

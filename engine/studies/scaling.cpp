@@ -12,6 +12,7 @@
 #include "engine/io/phantom.h"
 #include "engine/render/compositor.h"
 #include "engine/render/sample_cache.h"
+#include "engine/scene/dataset.h"
 #include "engine/scene/session.h"
 #include "engine/studies/plot.h"
 
@@ -58,11 +59,18 @@ std::string fmt(double v, int digits = 2) {
 
 Result<ScalingReport> measureScaling(const ScalingOptions& o) {
   ScalingReport r;
-  // Sessions come from the phantom defaults (opaque TF, transparent range) as the CLI makes them.
+  // Sessions come from the phantom defaults (opaque TF scaled to the volume's range, transparent
+  // range), not the shipped phantom session, whose TF is fixed for the 128^3 phantom.
   auto sessionFor = [&](int volumeSize, int image) -> Result<LoadedSession> {
-    auto ls = openSessionOrVolume(
-        "phantom", {"/dataset/phantom/size=" + std::to_string(volumeSize), "/camera/width=" + std::to_string(image),
-                    "/camera/height=" + std::to_string(image)});
+    DatasetSpec spec;
+    spec.phantom.size = volumeSize;
+    auto volume = loadDataset(spec, {});
+    if (!volume) return volume.error();
+    LoadedSession ls;
+    ls.volume = *volume;
+    ls.session = defaultSessionFor(*ls.volume, "phantom");
+    ls.session.dataset = spec;
+    ls.session.camera.width = ls.session.camera.height = image;
     return ls;
   };
   auto renderCosts = [&](const std::string& sweep, double x, int volumeSize, int image) -> Status {

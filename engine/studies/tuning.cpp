@@ -15,6 +15,8 @@
 #include "engine/base/parallel.h"
 #include "engine/io/phantom.h"
 #include "engine/io/volume_io.h"
+#include "engine/scene/dataset.h"
+#include "engine/scene/session_json.h"
 
 namespace seed {
 namespace {

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "engine/studies/accuracy.h"
+#include "engine/scene/dataset.h"
 
 #include <filesystem>
 #include <map>

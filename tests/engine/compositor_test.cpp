@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "engine/render/compositor.h"
+#include "engine/render/reference_renderer.h"
 
 #include <cmath>
 #include <cstring>

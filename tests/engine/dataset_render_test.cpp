@@ -8,6 +8,8 @@
 #include <gtest/gtest.h>
 
 #include "engine/render/compositor.h"
+#include "engine/render/reference_renderer.h"
+#include "engine/scene/dataset.h"
 #include "engine/scene/session.h"
 
 namespace seed {

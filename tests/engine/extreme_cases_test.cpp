@@ -9,6 +9,7 @@
 
 #include "engine/io/phantom.h"
 #include "engine/render/compositor.h"
+#include "engine/render/reference_renderer.h"
 #include "tests/engine/test_scenes.h"
 
 namespace seed {

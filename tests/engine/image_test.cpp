@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "engine/io/image.h"
+#include "engine/render/reference_renderer.h"
 
 #include <signal.h>
 #include <sys/resource.h>

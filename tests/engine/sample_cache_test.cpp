@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "engine/render/sample_cache.h"
+#include "engine/render/reference_renderer.h"
 
 #include <gtest/gtest.h>
 

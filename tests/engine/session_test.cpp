@@ -1,5 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "engine/scene/session.h"
+#include "engine/scene/dataset.h"
+#include "engine/scene/session_json.h"
 
 #include <filesystem>
 #include <fstream>
@@ -444,6 +446,54 @@ TEST(Session, PhantomAssetHasARootSeedling) {
   const VesselPhantom p = makeVesselPhantom(s->dataset.phantom);
   EXPECT_EQ(glm::vec3(s->seedlings[0].growth.seedVoxel), p.rootVoxel);
   EXPECT_GT(s->seedlings[0].growth.weights.vesselness, 0.0f);
+}
+
+// Sessions of schema version 1 (before render modes and timelines: the shipped sessions as they
+// were) still load, as composite with ungrown seedlings; a newer version is refused by name.
+TEST(Session, SchemaVersionOneStillLoadsAndNewerIsRefused) {
+  const fs::path v1 = fs::path(SEEDLINGS_SOURCE_DIR) / "tests" / "data" / "session_v1_phantom.json";
+  Result<Session> s = loadSession(v1);
+  ASSERT_TRUE(s.ok()) << s.error().message();
+  EXPECT_EQ(s->renderMode, RenderMode::Composite);
+  ASSERT_EQ(s->seedlings.size(), 1u);
+  EXPECT_EQ(s->seedlings[0].shownVoxels, 0);
+  Result<Session> shipped = loadSession(fs::path(SEEDLINGS_SOURCE_DIR) / "assets" / "sessions" / "phantom.json");
+  ASSERT_TRUE(shipped.ok());
+  EXPECT_EQ(*s, *shipped) << "version 2 only adds fields with the old meaning as defaults";
+  json j = toJson(*s);
+  EXPECT_EQ(j["schemaVersion"], kSessionSchemaVersion);
+  j["schemaVersion"] = kSessionSchemaVersion + 1;
+  Result<Session> newer = sessionFromJson(j, "new.json");
+  ASSERT_FALSE(newer.ok());
+  EXPECT_EQ(newer.error().field, "/schemaVersion");
+  j["schemaVersion"] = kSessionSchemaVersion;
+  j["renderMode"] = "sideways";
+  Result<Session> bad = sessionFromJson(j, "x.json");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.error().field, "/renderMode");
+}
+
+// A seedling's timeline (shown voxels and the settings it grew with before its current ones)
+// round-trips; a history past the shown step is refused.
+TEST(Session, SeedlingTimelineRoundTrips) {
+  Session s;
+  s.transferFunctions["opaque"] = TransferFunction{};
+  Seedling sl;
+  sl.shownVoxels = 1234;
+  GrowthSegment seg;
+  seg.untilVoxels = 1000;
+  seg.growth.eligibility = 0.7f;
+  sl.history.push_back(seg);
+  s.seedlings.push_back(sl);
+  s.renderMode = RenderMode::SideBySide;
+  Result<Session> back = sessionFromJson(toJson(s), "t.json");
+  ASSERT_TRUE(back.ok()) << back.error().message();
+  EXPECT_EQ(*back, s);
+  json j = toJson(s);
+  j["seedlings"][0]["timeline"]["history"][0]["untilVoxels"] = 2000;
+  Result<Session> bad = sessionFromJson(j, "t.json");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_EQ(bad.error().field, "/seedlings/0/timeline/history");
 }
 
 }  // namespace

@@ -24,7 +24,7 @@ set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/io/volume_io_itk.cpp PR
   COMPILE_OPTIONS "-U__clang__;-fgnuc-version=10.2.0;-Wno-unknown-warning-option;-Wno-builtin-macro-redefined"
   INCLUDE_DIRECTORIES "${itk_includes}")
 add_library(seedlings_fuzz_engine STATIC ${fuzz_engine_sources})
-target_include_directories(seedlings_fuzz_engine PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(seedlings_fuzz_engine PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/engine/generated)
 target_compile_options(seedlings_fuzz_engine PRIVATE -fsanitize=fuzzer-no-link ${seed_san} -g -O1)
 target_link_options(seedlings_fuzz_engine INTERFACE ${seed_san})
 target_link_libraries(seedlings_fuzz_engine

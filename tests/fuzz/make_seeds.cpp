@@ -11,7 +11,9 @@
 #include <vector>
 
 #include "engine/io/volume_io.h"
+#include "engine/scene/dataset.h"
 #include "engine/scene/session.h"
+#include "engine/scene/session_json.h"
 #include "tests/fuzz/fuzz_input.h"
 
 namespace fs = std::filesystem;

@@ -6,6 +6,7 @@
 #include <cstdlib>
 
 #include "engine/scene/session.h"
+#include "engine/scene/session_json.h"
 #include "tests/fuzz/fuzz_input.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {

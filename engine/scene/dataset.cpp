@@ -1,0 +1,186 @@
+// SPDX-License-Identifier: MIT
+// Datasets and defaults: what a volume, an alias or a session file opens as. The one place for
+// defaults, so the GUI and the CLI open the same scene from the same argument.
+#include "engine/scene/dataset.h"
+
+#include <algorithm>
+#include <cctype>
+
+#include "engine/base/check.h"
+#include "engine/scene/json_reader.h"
+#include "engine/scene/builtin_sessions.h"
+#include "engine/scene/session_json.h"
+
+namespace seed {
+
+using namespace detail;
+
+namespace {
+
+bool isJsonPath(const std::string& arg) {
+  std::string ext = std::filesystem::path(arg).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext == ".json";
+}
+
+bool isBuiltinSource(const std::string& s) { return s == "phantom" || s == "slab" || s == "sphere"; }
+
+constexpr int kAnalyticSize = 64;
+
+}  // namespace
+
+Session defaultSessionFor(const Volume& volume, const std::string& source) {
+  Session s;
+  s.dataset.source = source;
+  float lo = float(volume.minValue()), hi = float(volume.maxValue());
+  if (!(hi > lo)) hi = lo + 1;
+  if (source == "slab" || source == "sphere") {
+    // Signed distances in mm: an opaque (or faint) medium inside, nothing beyond 1 mm outside.
+    const float edge = std::min(1.0f, hi);
+    auto medium = [&](float opacity) {
+      TransferFunction tf;
+      tf.opacity = {{lo, opacity}, {0.0f, opacity}, {edge, 0.0f}, {hi, 0.0f}};
+      if (edge >= hi) tf.opacity.pop_back();
+      tf.color = {{lo, glm::vec3(0.9f, 0.8f, 0.7f)}, {hi, glm::vec3(0.9f, 0.8f, 0.7f)}};
+      return tf;
+    };
+    s.transferFunctions["opaque"] = medium(1.0f);
+    s.transferFunctions["translucent"] = medium(0.05f);
+    s.sampling.transparent = {edge < hi, edge, hi};
+  } else {
+    const std::string preset = source == "phantom" ? "mra-vessels" : "mri-brain";
+    TransferFunction opaque, translucent;
+    const bool found = presetTransferFunction(preset, lo, hi, opaque) &&
+                       presetTransferFunction(preset + "-translucent", lo, hi, translucent);
+    SEED_CHECK(found);
+    s.transferFunctions["opaque"] = opaque;
+    s.transferFunctions["translucent"] = translucent;
+    s.sampling.transparent = {true, lo, lo + 0.15f * (hi - lo)};
+  }
+  s.activeTransferFunction = "opaque";
+  s.camera = CameraPose{};
+  s.camera.width = s.camera.height = 512;
+  s.camera.projection = Projection::Orthographic;
+  // The Pareto choices of docs/accuracy.md for the built-in scenes. A volume opened without a
+  // session gets ch2's (a whole-head 1 mm MRI): the 1-voxel step keeps its translucent
+  // re-composite within 30 frames/s, and early termination at 0.999 is invisible on every volume
+  // measured.
+  const bool slab = source == "slab", sphere = source == "sphere", phantom = source == "phantom";
+  s.sampling.stepVoxels = slab ? 2.0f : phantom ? 0.25f : 1.0f;
+  s.sampling.earlyTermination = slab || sphere || phantom ? 0.99f : 0.999f;
+  s.shading = Shading{};  // one headlight
+  s.seedlings.push_back(defaultSeedling(s, volume));
+  return s;
+}
+
+Seedling defaultSeedling(const Session& session, const Volume& volume) {
+  Seedling sl;
+  sl.growth.seedVoxel = volume.dims() / 2;
+  sl.growth.material.source = MaterialSource::OpacityMap;
+  sl.growth.material.opacityMap = session.activeTf();
+  sl.growth.eligibility = 0.5f;
+  sl.matte.tintStrength = 0.6f;
+  return sl;
+}
+
+const std::string& builtinPhantomSessionText() {
+  static const std::string text = kBuiltinPhantomSession;
+  return text;
+}
+
+Result<std::shared_ptr<const Volume>> loadDataset(const DatasetSpec& spec, const std::filesystem::path& baseDir,
+                                                  const ReadOptions& options) {
+  try {
+    if (spec.source == "phantom")
+      return std::shared_ptr<const Volume>(std::make_shared<Volume>(makeVesselPhantom(spec.phantom).volume));
+    if (spec.source == "slab")
+      return std::shared_ptr<const Volume>(
+          std::make_shared<Volume>(makeSlabVolume(glm::ivec3(kAnalyticSize), glm::dvec3(1.0), 10.0f)));
+    if (spec.source == "sphere")
+      return std::shared_ptr<const Volume>(
+          std::make_shared<Volume>(makeSphereVolume(glm::ivec3(kAnalyticSize), glm::dvec3(1.0), 20.0f)));
+    std::filesystem::path file = resolveAlias(spec.source);
+    if (file.empty()) {
+      file = spec.source;
+      if (file.is_relative()) file = baseDir / file;
+    }
+    Result<Volume> v = spec.raw ? readRawVolume(file, *spec.raw, options) : readVolume(file, options);
+    if (!v) return v.error();
+    return std::shared_ptr<const Volume>(std::make_shared<Volume>(std::move(v).value()));
+  } catch (const std::bad_alloc&) {
+    return Error{spec.source, "", "out of memory while loading the volume"};
+  }
+}
+
+Result<LoadedSession> openSessionOrVolume(const std::string& arg, const std::vector<std::string>& overrides) {
+  namespace fs = std::filesystem;
+  LoadedSession out;
+  if (isJsonPath(arg)) {
+    Result<json> j = readJsonFile(arg);
+    if (!j) return j.error();
+    for (const std::string& o : overrides) {
+      Status st = applyOverride(*j, o);
+      if (!st) return st.error();
+    }
+    Result<Session> s = sessionFromJson(*j, arg, false);
+    if (!s) return s.error();
+    out.session = std::move(s).value();
+    out.sessionFile = arg;
+    auto volume =
+        loadDataset(out.session.dataset, fs::path(arg).parent_path(), ReadOptions{out.session.memoryBudgetBytes});
+    if (!volume) return volume.error();
+    out.volume = std::move(volume).value();
+    if (out.session.transferFunctions.empty()) {
+      out.session.transferFunctions = defaultSessionFor(*out.volume, out.session.dataset.source).transferFunctions;
+      if (!out.session.transferFunctions.count(out.session.activeTransferFunction))
+        return Error{
+            arg, "/activeTransferFunction",
+            "no transfer function named \"" + out.session.activeTransferFunction + "\" (have: opaque, translucent)"};
+    }
+    return out;
+  }
+
+  if (arg == "phantom") {
+    // The alias is the shipped session, so `grow phantom` grows what the session file grows.
+    json j = json::parse(builtinPhantomSessionText());
+    for (const std::string& o : overrides)
+      if (Status st = applyOverride(j, o); !st) return st.error();
+    Result<Session> s = sessionFromJson(j, "phantom");
+    if (!s) return s.error();
+    out.session = std::move(s).value();
+    auto volume = loadDataset(out.session.dataset, fs::current_path(), ReadOptions{out.session.memoryBudgetBytes});
+    if (!volume) return volume.error();
+    out.volume = std::move(volume).value();
+    return out;
+  }
+  DatasetSpec spec;
+  if (isBuiltinSource(arg) || !resolveAlias(arg).empty()) {
+    spec.source = arg;
+  } else {
+    std::error_code ec;
+    fs::path abs = fs::absolute(arg, ec);
+    spec.source = (ec ? fs::path(arg) : abs.lexically_normal()).string();
+  }
+  auto volume = loadDataset(spec, fs::current_path(), ReadOptions{});
+  if (!volume) return volume.error();
+  out.volume = std::move(volume).value();
+  out.session = defaultSessionFor(*out.volume, spec.source);
+  if (!overrides.empty()) {
+    json j = toJson(out.session);
+    for (const std::string& o : overrides) {
+      Status st = applyOverride(j, o);
+      if (!st) return st.error();
+    }
+    Result<Session> s = sessionFromJson(j, arg);
+    if (!s) return s.error();
+    out.session = std::move(s).value();
+    if (!(out.session.dataset == spec) || out.session.memoryBudgetBytes != Session{}.memoryBudgetBytes) {
+      auto again = loadDataset(out.session.dataset, fs::current_path(), ReadOptions{out.session.memoryBudgetBytes});
+      if (!again) return again.error();
+      out.volume = std::move(again).value();
+    }
+  }
+  return out;
+}
+
+}  // namespace seed

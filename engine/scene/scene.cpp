@@ -1,0 +1,454 @@
+// SPDX-License-Identifier: MIT
+#include "engine/scene/scene.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "engine/base/check.h"
+#include "engine/base/timing.h"
+#include "engine/render/compositor.h"
+#include "engine/render/reference_renderer.h"
+
+namespace seed {
+namespace {
+
+bool weightsVesselness(const Seedling& s) {
+  if (s.growth.weights.vesselness > 0) return true;
+  return std::any_of(s.history.begin(), s.history.end(),
+                     [](const GrowthSegment& g) { return g.growth.weights.vesselness > 0; });
+}
+
+// Sorted union of ray lists.
+void mergeRays(std::vector<uint32_t>& into, const std::vector<uint32_t>& more) {
+  if (more.empty()) return;
+  if (into.empty()) {
+    into = more;
+    return;
+  }
+  std::vector<uint32_t> out;
+  out.reserve(into.size() + more.size());
+  std::set_union(into.begin(), into.end(), more.begin(), more.end(), std::back_inserter(out));
+  into.swap(out);
+}
+
+// The settings seedling `s` grows with at timeline step `step` (history, then the current ones).
+const GrowthSettings& settingsAt(const Seedling& s, int64_t step) {
+  for (const GrowthSegment& seg : s.history)
+    if (step < seg.untilVoxels) return seg.growth;
+  return s.growth;
+}
+
+}  // namespace
+
+const char* sceneWorkName(SceneWork work) {
+  switch (work) {
+    case SceneWork::None:
+      return "none";
+    case SceneWork::DirtyRays:
+      return "dirty rays";
+    case SceneWork::Recomposite:
+      return "re-composite";
+    case SceneWork::Rebuild:
+      return "rebuild";
+  }
+  return "?";
+}
+
+Image upscale(const Image& small, int width, int height) {
+  Image out(width, height);
+  if (small.width <= 0 || small.height <= 0) return out;
+  const float sx = float(small.width) / float(width), sy = float(small.height) / float(height);
+  for (int y = 0; y < height; ++y) {
+    const float fy = std::clamp((float(y) + 0.5f) * sy - 0.5f, 0.0f, float(small.height - 1));
+    const int y0 = int(fy), y1 = std::min(y0 + 1, small.height - 1);
+    const float ty = fy - float(y0);
+    for (int x = 0; x < width; ++x) {
+      const float fx = std::clamp((float(x) + 0.5f) * sx - 0.5f, 0.0f, float(small.width - 1));
+      const int x0 = int(fx), x1 = std::min(x0 + 1, small.width - 1);
+      const float tx = fx - float(x0);
+      const glm::vec4 top = glm::mix(small.at(x0, y0), small.at(x1, y0), tx);
+      const glm::vec4 bottom = glm::mix(small.at(x0, y1), small.at(x1, y1), tx);
+      out.at(x, y) = glm::mix(top, bottom, ty);
+    }
+  }
+  return out;
+}
+
+Scene::Scene(LoadedSession loaded, const SceneOptions& options)
+    : loaded_(std::move(loaded)), options_(options), session_(loaded_.session) {}
+
+Result<std::unique_ptr<Scene>> Scene::create(LoadedSession loaded, const SceneOptions& options) {
+  std::unique_ptr<Scene> scene(new Scene(std::move(loaded), options));
+  scene->sampler_ = std::make_unique<Sampler>(scene->loaded_.volume, scene->session_.threads);
+  scene->tracks_.resize(scene->session_.seedlings.size());
+  for (int i = 0; i < int(scene->tracks_.size()); ++i) scene->tracks_[i].player = GrowthPlayer(i);
+  return scene;
+}
+
+MapSettings Scene::maps() const {
+  MapSettings m{session_.activeTf(), session_.seeds, {}};
+  // An ungrown seedling has no distance to show: its matte stays out (it would dim everything to mn).
+  const int channels = cache_ ? cache_->channels().seedlings : 0;
+  for (int i = 0; i < int(session_.seedlings.size()) && i < channels; ++i) {
+    SeedlingMatte matte = session_.seedlings[i].matte;
+    if (i >= int(tracks_.size()) || tracks_[i].player.step() == 0) matte.enabled = false;
+    m.seedlings.push_back(matte);
+  }
+  return m;
+}
+
+CacheChannels Scene::channels() const {
+  CacheChannels c;
+  c.gradientMagnitude = session_.activeTf().usesGradient();
+  c.seedlings = int(session_.seedlings.size());
+  if (!options_.growable) {
+    c.seedlings = 0;
+    for (int i = 0; i < int(session_.seedlings.size()); ++i)
+      if (session_.seedlings[size_t(i)].shownVoxels > 0) c.seedlings = i + 1;
+  }
+  c.maxDistanceMm = session_.seedlingMaxDistanceMm;
+  return c;
+}
+
+int64_t Scene::checkpointEvery() const {
+  // Each checkpoint costs one byte per kept sample: keep ~100 of them for a 200k-voxel timeline
+  // within ~256 MiB, and no closer than 256 steps (a back-scrub replays < checkpointEvery voxels).
+  const int64_t kept = cache_ ? cache_->stats().samplesKept : 0;
+  const int64_t byBudget = kept > 0 ? int64_t(200000.0 * double(kept) / double(256 << 20)) : 0;
+  return std::clamp<int64_t>(byBudget, 256, 20000);
+}
+
+SceneWork Scene::classify(const Session& next) const {
+  const Session& s = session_;
+  SEED_CHECK(next.dataset == s.dataset);
+  if (!cache_) return SceneWork::Rebuild;
+  const bool gradient = next.activeTf().usesGradient();
+  if (!(next.camera == s.camera) || !cache_->compatibleWith(next.sampling, next.shading, next.activeTf()) ||
+      next.seedlings.size() != s.seedlings.size() || next.seedlingMaxDistanceMm != s.seedlingMaxDistanceMm ||
+      (gradient && !cache_->channels().gradientMagnitude))
+    return SceneWork::Rebuild;
+  SceneWork work = SceneWork::None;
+  for (size_t i = 0; i < next.seedlings.size(); ++i)
+    if (next.seedlings[i].shownVoxels != s.seedlings[i].shownVoxels ||
+        next.seedlings[i].history != s.seedlings[i].history)
+      work = SceneWork::DirtyRays;
+  if (!(next.activeTf() == s.activeTf()) || !(next.shading == s.shading) || !(next.seeds == s.seeds) ||
+      next.renderMode != s.renderMode)
+    return SceneWork::Recomposite;
+  for (size_t i = 0; i < next.seedlings.size(); ++i)
+    if (!(next.seedlings[i].matte == s.seedlings[i].matte)) return SceneWork::Recomposite;
+  return work;
+}
+
+SceneWork Scene::edit(const Session& next) {
+  const SceneWork work = classify(next);
+  SEED_CHECK(next.threads == session_.threads);
+  // A timeline whose recorded history differs from the next one's is re-grown.
+  for (size_t i = 0; i < next.seedlings.size() && i < tracks_.size(); ++i)
+    if (next.seedlings[i].history != session_.seedlings[i].history ||
+        (tracks_[i].growth && next.seedlings[i].shownVoxels > tracks_[i].growth->size()))
+      tracks_[i].growth.reset();
+  const size_t had = tracks_.size();
+  tracks_.resize(next.seedlings.size());
+  for (size_t i = had; i < tracks_.size(); ++i) tracks_[i].player = GrowthPlayer(int(i));
+  session_ = next;
+  pending_ = std::max(pending_, work);
+  return work;
+}
+
+Status Scene::ensureVesselness(Progress* progress) {
+  if (vesselness_) return okStatus();
+  const auto start = Clock::now();
+  VesselnessParams params;
+  params.threads = session_.threads;
+  auto field = std::make_unique<PriorityField>(computeVesselness(*sampler_, params, progress));
+  if (cancelled(progress)) return Error{"", "vesselness", "cancelled"};
+  vesselness_ = std::move(field);
+  timings_.vesselnessMs = msSince(start);
+  return okStatus();
+}
+
+Error Scene::seedlingError(int i, Error e) const {
+  if (e.file.empty()) e.file = loaded_.sessionFile.empty() ? session_.dataset.source : loaded_.sessionFile.string();
+  e.field = "/seedlings/" + std::to_string(i) + "/growth" + (e.field.empty() ? "" : "/" + e.field);
+  return e;
+}
+
+Status Scene::replay(int i, Progress* progress) {
+  const Seedling& s = session_.seedlings[size_t(i)];
+  Track& t = tracks_[size_t(i)];
+  if (weightsVesselness(s))
+    if (Status st = ensureVesselness(progress); !st) return st;
+  Result<Growth> g = Growth::create(*sampler_, vesselness_.get(), settingsAt(s, 0));
+  if (!g) return seedlingError(i, g.error());
+  for (size_t k = 0; k < s.history.size(); ++k) {
+    g->advance(std::max<int64_t>(0, s.history[k].untilVoxels - g->size()));
+    const GrowthSettings& next = k + 1 < s.history.size() ? s.history[k + 1].growth : s.growth;
+    if (!(next == g->settings()))
+      if (Status st = g->setSettings(next); !st) return seedlingError(i, st.error());
+  }
+  g->advance(std::max<int64_t>(0, s.shownVoxels - g->size()));
+  t.growth.emplace(std::move(*g));
+  t.withVesselness = vesselness_ != nullptr;
+  // The channel held another timeline (or none): cleared, then played to the shown step.
+  if (cache_) {
+    if (t.player.step() > 0) mergeRays(dirty_, cache_->clearDistances(i).rays);
+    t.player = GrowthPlayer(i, checkpointEvery());
+    const DirtyRays d = t.player.seek(*cache_, t.growth->timeline(), *t.growth, s.shownVoxels, session_.threads);
+    mergeRays(dirty_, d.rays);
+  }
+  return okStatus();
+}
+
+Status Scene::ensureGrowth(int i, Progress* progress) {
+  Seedling& s = session_.seedlings[size_t(i)];
+  Track& t = tracks_[size_t(i)];
+  if (!t.growth || (weightsVesselness(s) && !t.withVesselness))
+    if (Status st = replay(i, progress); !st) return st;
+  // Growing on after a back-scrub continues from the shown step: the timeline past it and the
+  // history past it are dropped.
+  const int64_t shown = t.player.step();
+  if (shown < t.growth->size()) {
+    t.growth->truncate(shown);
+    t.player.invalidateAfter(shown);
+  }
+  s.shownVoxels = shown;
+  while (!s.history.empty() && s.history.back().untilVoxels > shown) {
+    if (s.history.size() == 1 || s.history[s.history.size() - 2].untilVoxels < shown) {
+      s.history.back().untilVoxels = shown;
+      break;
+    }
+    s.history.pop_back();
+  }
+  if (!s.history.empty() && s.history.back().untilVoxels == 0) s.history.pop_back();
+  if (!(t.growth->settings() == s.growth)) {
+    const GrowthSettings before = t.growth->settings();
+    if (Status st = t.growth->setSettings(s.growth); !st) return seedlingError(i, st.error());
+    if (shown > 0) s.history.push_back(GrowthSegment{shown, before});
+  }
+  return okStatus();
+}
+
+Result<GrowReport> Scene::grow(int i, int64_t voxels, Progress* progress) {
+  SEED_CHECK(i >= 0 && i < seedlingCount());
+  if (!cache_) return Error{"", "/seedlings/" + std::to_string(i), "the cache is not built yet"};
+  if (i >= cache_->channels().seedlings)
+    return Error{"", "/seedlings/" + std::to_string(i), "this scene was opened to show, not to grow"};
+  GrowReport report;
+  auto start = Clock::now();
+  if (Status st = ensureGrowth(i, progress); !st) return st.error();
+  Track& t = tracks_[size_t(i)];
+  const int64_t before = t.growth->size();
+  t.growth->advance(std::max<int64_t>(0, voxels - before));
+  report.added = t.growth->size() - before;
+  report.growMs = msSince(start);
+  start = Clock::now();
+  const DirtyRays d = t.player.seek(*cache_, t.growth->timeline(), *t.growth, t.growth->size(), session_.threads);
+  report.distanceMs = msSince(start);
+  report.raysChanged = int64_t(d.rays.size());
+  mergeRays(dirty_, d.rays);
+  const bool wasEmpty = session_.seedlings[size_t(i)].shownVoxels == 0;
+  session_.seedlings[size_t(i)].shownVoxels = t.player.step();
+  // The first voxel turns the seedling's matte on: every ray changes, not only the dirty ones.
+  pending_ = std::max(pending_, wasEmpty && t.player.step() > 0 ? SceneWork::Recomposite : SceneWork::DirtyRays);
+  return report;
+}
+
+Result<GrowReport> Scene::show(int i, int64_t voxels) {
+  SEED_CHECK(i >= 0 && i < seedlingCount());
+  Track& t = tracks_[size_t(i)];
+  GrowReport report;
+  if (!cache_ || !t.growth) return report;
+  const int64_t before = t.player.step();
+  const auto start = Clock::now();
+  const DirtyRays d = t.player.seek(*cache_, t.growth->timeline(), *t.growth, voxels, session_.threads);
+  report.distanceMs = msSince(start);
+  report.raysChanged = int64_t(d.rays.size());
+  mergeRays(dirty_, d.rays);
+  session_.seedlings[size_t(i)].shownVoxels = t.player.step();
+  const bool toggled = (before == 0) != (t.player.step() == 0);
+  pending_ = std::max(pending_, toggled ? SceneWork::Recomposite : SceneWork::DirtyRays);
+  return report;
+}
+
+void Scene::reset(int i) {
+  SEED_CHECK(i >= 0 && i < seedlingCount());
+  Track& t = tracks_[size_t(i)];
+  const bool shown = t.player.step() > 0;
+  if (cache_) mergeRays(dirty_, cache_->clearDistances(i).rays);
+  t.growth.reset();
+  t.player = GrowthPlayer(i, checkpointEvery());
+  Seedling& s = session_.seedlings[size_t(i)];
+  s.shownVoxels = 0;
+  if (!s.history.empty()) s.growth = s.history.front().growth;  // back to how it started
+  s.history.clear();
+  pending_ = std::max(pending_, shown ? SceneWork::Recomposite : SceneWork::DirtyRays);
+}
+
+const Growth* Scene::growth(int i) const {
+  return i >= 0 && i < int(tracks_.size()) && tracks_[size_t(i)].growth ? &*tracks_[size_t(i)].growth : nullptr;
+}
+
+int64_t Scene::recordedVoxels(int i) const {
+  const Growth* g = growth(i);
+  return g ? g->size() : 0;
+}
+
+std::vector<glm::ivec3> Scene::shownVoxels(int64_t maxCount) const {
+  int64_t total = 0;
+  for (const Track& t : tracks_) total += t.growth ? t.player.step() : 0;
+  std::vector<glm::ivec3> out;
+  const double stride = std::max(1.0, double(total) / double(std::max<int64_t>(1, maxCount)));
+  double next = 0;
+  int64_t k = 0;
+  for (const Track& t : tracks_) {
+    if (!t.growth) continue;
+    for (int64_t s = 0; s < t.player.step(); ++s)
+      if (double(k++) >= next) {
+        out.push_back(t.growth->voxelOf(t.growth->voxelAt(s).index));
+        next += stride;
+      }
+  }
+  return out;
+}
+
+void Scene::composite(bool all) {
+  const auto start = Clock::now();
+  const MapSettings m = maps();
+  const RenderMode mode = session_.renderMode;
+  const bool wantComposite = mode != RenderMode::Mip, wantMip = mode != RenderMode::Composite;
+  const int threads = session_.threads;
+  const bool sized = composite_.width == cache_->view().width() && composite_.height == cache_->view().height();
+  const bool mipSized = mip_.width == composite_.width && mip_.height == composite_.height;
+  if (wantComposite) {
+    const Compositor c(*cache_, session_.shading, m, RenderMode::Composite);
+    if (all || !sized)
+      c.compositeAll(composite_, threads);
+    else
+      c.compositeRays(dirty_, composite_, threads);
+  }
+  if (wantMip) {
+    const Compositor c(*cache_, session_.shading, m, RenderMode::Mip);
+    if (all || !sized || !mipSized)
+      c.compositeAll(mip_, threads);
+    else
+      c.compositeRays(dirty_, mip_, threads);
+  }
+  image_ = mode == RenderMode::Composite ? composite_ : mode == RenderMode::Mip ? mip_ : hconcat(composite_, mip_);
+  timings_.compositeMs = msSince(start);
+  timings_.raysTouched = all ? cache_->view().rayCount() : int64_t(dirty_.size());
+  dirty_.clear();
+}
+
+Result<SceneWork> Scene::update(Progress* progress, bool allowRebuild) {
+  SceneWork work = cache_ ? pending_ : SceneWork::Rebuild;
+  if (work == SceneWork::Rebuild) {
+    if (!allowRebuild) return SceneWork::Rebuild;
+    CacheBuildOptions options;
+    options.memoryBudgetBytes = session_.memoryBudgetBytes;
+    options.threads = session_.threads;
+    options.progress = progress;
+    const auto start = Clock::now();
+    const ViewGeometry view(session_.camera, loaded_.volume->geometry());
+    Result<SampleCache> built =
+        SampleCache::build(*sampler_, view, session_.sampling, session_.shading, channels(), options);
+    if (!built) {
+      if (cancelled(progress)) return Error{"", "cache", "cancelled"};
+      return built.error();
+    }
+    cache_.emplace(std::move(*built));
+    timings_.castMs = msSince(start);
+    // A new cache has empty distance channels: each seedling's shown steps are played into its own.
+    for (int i = 0; i < int(tracks_.size()); ++i) tracks_[size_t(i)].player = GrowthPlayer(i, checkpointEvery());
+    dirty_.clear();
+  }
+  // Timelines brought to the session's shown steps (after a load, a rebuild or an edit).
+  for (int i = 0; i < int(tracks_.size()); ++i) {
+    Track& t = tracks_[size_t(i)];
+    const int64_t want = session_.seedlings[size_t(i)].shownVoxels;
+    if (i >= cache_->channels().seedlings) continue;
+    if (t.growth && t.player.step() == want) continue;
+    if (!t.growth && want == 0) continue;
+    const bool toggled = (t.player.step() == 0) != (want == 0);
+    if (!t.growth || want > t.growth->size()) {
+      if (Status st = replay(i, progress); !st) return st.error();
+    } else {
+      const DirtyRays d = t.player.seek(*cache_, t.growth->timeline(), *t.growth, want, session_.threads);
+      mergeRays(dirty_, d.rays);
+    }
+    session_.seedlings[size_t(i)].shownVoxels = t.player.step();
+    work = std::max(work, toggled ? SceneWork::Recomposite : SceneWork::DirtyRays);
+  }
+  if (work >= SceneWork::Recomposite)
+    composite(true);
+  else if (work == SceneWork::DirtyRays)
+    composite(false);
+  pending_ = SceneWork::None;
+  return work;
+}
+
+Image Scene::preview(Progress* progress) const {
+  CameraPose small = session_.camera;
+  small.width = std::max(1, session_.camera.width / 4);
+  small.height = std::max(1, session_.camera.height / 4);
+  const ViewGeometry view(small, loaded_.volume->geometry());
+  const MapSettings m{session_.activeTf(), session_.seeds, {}};
+  const RenderMode mode = session_.renderMode == RenderMode::Mip ? RenderMode::Mip : RenderMode::Composite;
+  const Image img =
+      renderReference(*sampler_, view, session_.sampling, session_.shading, m, mode, session_.threads, progress);
+  Image full = upscale(img, session_.camera.width, session_.camera.height);
+  if (session_.renderMode != RenderMode::SideBySide) return full;
+  const Image mip = renderReference(*sampler_, view, session_.sampling, session_.shading, m, RenderMode::Mip,
+                                    session_.threads, progress);
+  return hconcat(full, upscale(mip, session_.camera.width, session_.camera.height));
+}
+
+void Scene::addSeedling(const Seedling& seedling) {
+  session_.seedlings.push_back(seedling);
+  tracks_.emplace_back();
+  tracks_.back().player = GrowthPlayer(int(tracks_.size()) - 1);
+  pending_ = SceneWork::Rebuild;
+}
+
+void Scene::removeSeedling(int i) {
+  SEED_CHECK(i >= 0 && i < seedlingCount());
+  session_.seedlings.erase(session_.seedlings.begin() + i);
+  tracks_.erase(tracks_.begin() + i);
+  pending_ = SceneWork::Rebuild;
+}
+
+Scene::Probe Scene::probe(int x, int y) const {
+  const ViewGeometry view(session_.camera, loaded_.volume->geometry());
+  return probeRay(*sampler_, view, session_.sampling, session_.activeTf(), x, y);
+}
+
+Scene::Probe probeRay(const Sampler& sampler, const ViewGeometry& view, const Sampling& sampling,
+                      const TransferFunction& tf, int x, int y) {
+  Scene::Probe p;
+  if (x < 0 || y < 0 || x >= view.width() || y >= view.height()) return p;
+  const Ray ray = view.ray(x, y);
+  if (!ray.hits()) return p;
+  const glm::vec3 spacing = sampler.spacingMm();
+  const float step = stepMm(sampling, spacing);
+  const int n = sampleCount(ray, step);
+  float acc = 0, best = -INFINITY, bestT = ray.tNear;
+  for (int k = 0; k < n; ++k) {
+    const float t = ray.tNear + (float(k) + 0.5f) * step;
+    const glm::vec3 voxel = (ray.originMm + t * ray.dirMm) / spacing;
+    const float v = sampler.value(voxel);
+    if (v > best) best = v, bestT = t;
+    if (sampling.transparent.contains(v)) continue;
+    acc += (1.0f - acc) * correctOpacity(evalOpacity(tf, v), sampling.stepVoxels);
+    if (acc > 0.5f) {
+      best = v, bestT = t;
+      break;
+    }
+  }
+  p.hit = true;
+  p.value = best;
+  p.depthMm = bestT - ray.tNear;
+  p.voxel = (ray.originMm + bestT * ray.dirMm) / spacing;
+  return p;
+}
+
+}  // namespace seed

@@ -1,0 +1,154 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// A session made live: the one place that turns a Session into a sampler, cache channels, map
+// settings, seedling growth and the image. Every front end (the workbench's worker, every CLI
+// command, the studies) drives a Scene, so what the CLI renders is what the GUI shows.
+//
+// Edits are values: edit(next) takes the whole next Session and says what it will cost
+// (SceneWork); update() does that work and no more. Growth is the exception, since a timeline
+// is recorded state: grow() and show() move one seedling's timeline and keep the session's
+// shownVoxels and history current, so session() saved at any time re-opens to the same image.
+// Not thread-safe: one thread drives a Scene (the workbench's worker, or the CLI's main thread).
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/base/progress.h"
+#include "engine/grow/growth.h"
+#include "engine/grow/growth_player.h"
+#include "engine/grow/priority.h"
+#include "engine/io/image.h"
+#include "engine/render/sample_cache.h"
+#include "engine/render/sampler.h"
+#include "engine/scene/session.h"
+
+namespace seed {
+
+// The least work an edit needs, in increasing cost.
+enum class SceneWork : uint8_t {
+  None,         // nothing shown changed
+  DirtyRays,    // distance channels moved: only the rays they touch are re-composited
+  Recomposite,  // maps changed (TF, mattes, seeds, lights' colours, render mode): every ray, no cast
+  Rebuild,      // the cache no longer fits (camera, step, transparent range, baked shading,
+                // gradient channel, seedling count or distance range): re-cast, replay timelines
+};
+const char* sceneWorkName(SceneWork work);
+
+struct SceneTimings {
+  double castMs = 0;        // last cache build (or preview)
+  double vesselnessMs = 0;  // once, when a seedling first weights vesselness
+  double compositeMs = 0;   // last update's compositing
+  int64_t raysTouched = 0;  // by the last update
+};
+
+// One growth or seek of one seedling.
+struct GrowReport {
+  int64_t added = 0;  // voxels grown by this call (0 for a seek)
+  double growMs = 0, distanceMs = 0;
+  int64_t raysChanged = 0;
+};
+
+struct SceneOptions {
+  // false: a scene that only shows (render, cache-stats): the cache gets distance channels only
+  // for seedlings that have grown voxels, and grow() is refused.
+  bool growable = true;
+};
+
+class Scene {
+ public:
+  // Takes the loaded session; builds the sampler (the cache and the timelines come with the
+  // first update()).
+  static Result<std::unique_ptr<Scene>> create(LoadedSession loaded, const SceneOptions& options = {});
+  Scene(const Scene&) = delete;
+
+  const Session& session() const { return session_; }
+  const LoadedSession& loaded() const { return loaded_; }
+  const Sampler& sampler() const { return *sampler_; }
+  const SampleCache* cache() const { return cache_ ? &*cache_ : nullptr; }
+  const PriorityField* vesselness() const { return vesselness_.get(); }
+  const SceneTimings& timings() const { return timings_; }
+
+  // What taking `next` as the session would cost. The dataset, threads and memory budget are
+  // fixed for a scene's life (a new dataset is a new Scene): a change there is SEED_CHECKed.
+  SceneWork classify(const Session& next) const;
+  // Takes `next` (seedlings' timelines follow their shownVoxels; a new seedling count or growth
+  // settings that differ from a timeline's take effect at the shown step). Returns classify().
+  SceneWork edit(const Session& next);
+  // Does the pending work: with allowRebuild false a needed rebuild waits (returns Rebuild and
+  // leaves the image as it was). Errors: the cache over the memory budget, cancel, growth.
+  Result<SceneWork> update(Progress* progress = nullptr, bool allowRebuild = true);
+  bool needsRebuild() const { return pending_ == SceneWork::Rebuild || !cache_; }
+
+  // The map settings the image is composited with (ungrown seedlings' mattes off).
+  MapSettings mapSettings() const { return maps(); }
+  // The session's image in its render mode, current after update(). SideBySide is twice as wide.
+  const Image& image() const { return image_; }
+  // A quarter-size oracle render upscaled to the view (the live view while a cache builds).
+  Image preview(Progress* progress = nullptr) const;
+
+  // Seedling i grows (with its session settings, from its shown step on; vesselness is computed
+  // on first need) until it holds `voxels` voxels or stops. Marks the touched rays dirty.
+  Result<GrowReport> grow(int i, int64_t voxels, Progress* progress = nullptr);
+  // Shows the first `voxels` voxels of seedling i's recorded timeline (clamped).
+  Result<GrowReport> show(int i, int64_t voxels);
+  // Clears seedling i's timeline and channel.
+  void reset(int i);
+  const Growth* growth(int i) const;  // nullptr before its first growth
+  int64_t recordedVoxels(int i) const;
+  int seedlingCount() const { return int(session_.seedlings.size()); }
+  // Shown voxels of every seedling, at most maxCount evenly sampled (markers for views).
+  std::vector<glm::ivec3> shownVoxels(int64_t maxCount) const;
+
+  // Seedlings added at the end or removed by index: one distance channel each, so a rebuild.
+  void addSeedling(const Seedling& seedling);
+  void removeSeedling(int i);
+
+  // The probe of pixel (x, y) of the current view (see probeRay).
+  struct Probe {
+    bool hit = false;
+    float value = 0, depthMm = 0;
+    glm::vec3 voxel{0.0f};  // continuous voxel index, 0-based
+  };
+  Probe probe(int x, int y) const;
+
+ private:
+  Scene(LoadedSession loaded, const SceneOptions& options);
+  struct Track {
+    std::optional<Growth> growth;
+    GrowthPlayer player{0};
+    bool withVesselness = false;  // growth borrows vesselness_
+  };
+  MapSettings maps() const;
+  CacheChannels channels() const;
+  int64_t checkpointEvery() const;
+  Status ensureVesselness(Progress* progress);
+  Status ensureGrowth(int i, Progress* progress);
+  Status replay(int i, Progress* progress);  // regrow seedling i to its session's timeline
+  void composite(bool all);
+  Error seedlingError(int i, Error e) const;
+
+  LoadedSession loaded_;
+  SceneOptions options_;
+  Session session_;  // == loaded_.session after create; follows edits
+  std::unique_ptr<Sampler> sampler_;
+  std::unique_ptr<PriorityField> vesselness_;
+  std::optional<SampleCache> cache_;
+  std::vector<Track> tracks_;
+  SceneWork pending_ = SceneWork::Rebuild;
+  std::vector<uint32_t> dirty_;  // rays to re-composite (sorted, unique)
+  Image image_, composite_, mip_;
+  SceneTimings timings_;
+};
+
+// Value and depth along pixel (x, y)'s ray: the first sample where the accumulated opacity of
+// `tf` passes 0.5 (the visible surface), else the ray's maximum. Reads only the sampler, so any
+// thread may call it while a Scene works.
+Scene::Probe probeRay(const Sampler& sampler, const ViewGeometry& view, const Sampling& sampling,
+                      const TransferFunction& tf, int x, int y);
+
+// Bilinear upscale (previews keep the view's texture size).
+Image upscale(const Image& small, int width, int height);
+
+}  // namespace seed

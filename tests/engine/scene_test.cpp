@@ -1,0 +1,153 @@
+// SPDX-License-Identifier: MIT
+#include "engine/scene/scene.h"
+
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "engine/io/phantom.h"
+#include "engine/scene/dataset.h"
+
+namespace seed {
+namespace {
+
+// The shipped phantom session on a 48^3 phantom at 40x32, its seedling seeded at that phantom's root.
+LoadedSession smallPhantom() {
+  const std::vector<std::string> sets = {"/dataset/phantom/size=48", "/camera/width=40", "/camera/height=32"};
+  Result<LoadedSession> ls = openSessionOrVolume("phantom", sets);
+  SEED_CHECK(ls.ok());
+  VesselPhantomParams p = ls->session.dataset.phantom;
+  ls->session.seedlings[0].growth.seedVoxel = glm::ivec3(glm::round(makeVesselPhantom(p).rootVoxel));
+  ls->session.seedlings[0].growth.weights = PriorityWeights{1, 0, 0, 0};  // no vesselness: fast
+  return *ls;
+}
+
+std::unique_ptr<Scene> scene(LoadedSession ls, SceneOptions o = {}) {
+  Result<std::unique_ptr<Scene>> s = Scene::create(std::move(ls), o);
+  SEED_CHECK(s.ok());
+  Result<SceneWork> w = (*s)->update();
+  SEED_CHECK(w.ok());
+  return std::move(*s);
+}
+
+// The saved session of a scene, opened afresh.
+std::unique_ptr<Scene> reopened(const Scene& live) {
+  LoadedSession ls = live.loaded();
+  ls.session = live.session();
+  return scene(ls, SceneOptions{.growable = false});
+}
+
+void expectSameImage(const Image& a, const Image& b) {
+  ASSERT_EQ(a.width, b.width);
+  ASSERT_EQ(a.height, b.height);
+  EXPECT_EQ(compareImages(a, b).maxAbs, 0.0) << "bit-identical images expected";
+}
+
+// Incremental (grow, scrub back, change settings, grow on) equals the saved session rebuilt from
+// scratch, bit for bit, at each step.
+TEST(Scene, SavedSessionReopensToTheSameImage) {
+  std::unique_ptr<Scene> live = scene(smallPhantom());
+  const Image before = live->image();
+  ASSERT_TRUE(live->grow(0, 300).ok());
+  ASSERT_TRUE(live->update().ok());
+  EXPECT_EQ(live->session().seedlings[0].shownVoxels, 300);
+  EXPECT_GT(compareImages(before, live->image()).maxAbs, 0.0) << "growing shows";
+  expectSameImage(live->image(), reopened(*live)->image());
+
+  ASSERT_TRUE(live->show(0, 120).ok());
+  ASSERT_TRUE(live->update().ok());
+  expectSameImage(live->image(), reopened(*live)->image());
+
+  Session next = live->session();
+  next.seedlings[0].growth.eligibility = 0.05f;
+  next.seedlings[0].growth.weights = PriorityWeights{0.5f, 0, 0.5f, 0};
+  EXPECT_EQ(live->edit(next), SceneWork::None) << "settings act on the next growth only";
+  ASSERT_TRUE(live->grow(0, 500).ok());
+  ASSERT_TRUE(live->update().ok());
+  ASSERT_EQ(live->session().seedlings[0].history.size(), 1u);
+  EXPECT_EQ(live->session().seedlings[0].history[0].untilVoxels, 120);
+  const std::unique_ptr<Scene> back = reopened(*live);
+  expectSameImage(live->image(), back->image());
+  ASSERT_NE(back->growth(0), nullptr);
+  EXPECT_EQ(back->growth(0)->timeline(), std::vector<GrownVoxel>(live->growth(0)->timeline().begin(),
+                                                                 live->growth(0)->timeline().begin() + 500));
+}
+
+TEST(Scene, EditsSayTheLeastWorkTheyNeed) {
+  std::unique_ptr<Scene> s = scene(smallPhantom());
+  Session next = s->session();
+  EXPECT_EQ(s->classify(next), SceneWork::None);
+  next.transferFunctions.at(next.activeTransferFunction).opacity.back().opacity = 0.5f;
+  EXPECT_EQ(s->classify(next), SceneWork::Recomposite);
+  next = s->session();
+  next.renderMode = RenderMode::Mip;
+  EXPECT_EQ(s->classify(next), SceneWork::Recomposite);
+  next = s->session();
+  next.seedlings[0].matte.radiusMm = 2.0f;
+  EXPECT_EQ(s->classify(next), SceneWork::Recomposite);
+  next = s->session();
+  next.camera.azimuthDeg += 10.0f;
+  EXPECT_EQ(s->classify(next), SceneWork::Rebuild);
+  next = s->session();
+  next.sampling.stepVoxels *= 2.0f;
+  EXPECT_EQ(s->classify(next), SceneWork::Rebuild);
+  next = s->session();
+  next.seedlingMaxDistanceMm = 30.0f;
+  EXPECT_EQ(s->classify(next), SceneWork::Rebuild);
+  next = s->session();
+  next.seedlings[0].shownVoxels = 50;
+  EXPECT_EQ(s->classify(next), SceneWork::DirtyRays);
+  // A rebuild waits when it is not allowed, and the image stays.
+  next = s->session();
+  next.camera.azimuthDeg += 10.0f;
+  const Image old = s->image();
+  s->edit(next);
+  Result<SceneWork> held = s->update(nullptr, false);
+  ASSERT_TRUE(held.ok());
+  EXPECT_EQ(*held, SceneWork::Rebuild);
+  expectSameImage(s->image(), old);
+  Result<SceneWork> done = s->update();
+  ASSERT_TRUE(done.ok());
+  EXPECT_EQ(*done, SceneWork::Rebuild);
+  EXPECT_GT(compareImages(s->image(), old).maxAbs, 0.0);
+}
+
+// An ungrown seedling shows nothing (it does not dim the volume to its mn), and side-by-side is
+// the composite with the MIP to its right.
+TEST(Scene, UngrownSeedlingsAndSideBySide) {
+  LoadedSession with = smallPhantom(), without = smallPhantom();
+  without.session.seedlings.clear();
+  expectSameImage(scene(with)->image(), scene(without)->image());
+
+  LoadedSession mip = smallPhantom(), both = smallPhantom();
+  mip.session.renderMode = RenderMode::Mip;
+  both.session.renderMode = RenderMode::SideBySide;
+  const Image composite = scene(smallPhantom())->image(), mipImage = scene(mip)->image();
+  const Image side = scene(both)->image();
+  expectSameImage(side, hconcat(composite, mipImage));
+  EXPECT_GT(compareImages(composite, mipImage).maxAbs, 0.0);
+}
+
+// Growing keeps both halves of a side-by-side image current through dirty rays only.
+TEST(Scene, SideBySideFollowsGrowth) {
+  LoadedSession both = smallPhantom();
+  both.session.renderMode = RenderMode::SideBySide;
+  std::unique_ptr<Scene> live = scene(both);
+  ASSERT_TRUE(live->grow(0, 200).ok());
+  ASSERT_TRUE(live->update().ok());
+  ASSERT_TRUE(live->grow(0, 400).ok());
+  Result<SceneWork> w = live->update();
+  ASSERT_TRUE(w.ok());
+  EXPECT_EQ(*w, SceneWork::DirtyRays);
+  expectSameImage(live->image(), reopened(*live)->image());
+}
+
+TEST(Scene, ShowOnlyScenesRefuseToGrow) {
+  std::unique_ptr<Scene> s = scene(smallPhantom(), SceneOptions{.growable = false});
+  EXPECT_EQ(s->cache()->channels().seedlings, 0) << "no channel for an ungrown seedling";
+  EXPECT_FALSE(s->grow(0, 10).ok());
+}
+
+}  // namespace
+}  // namespace seed
