@@ -59,12 +59,26 @@ int runBenchGrow(const CommonOptions& options, int frames, int jumps);
 // `tune`: a sweep of seedling settings over datasets with ground truth (engine/studies/tuning.h).
 struct TuneOptions {
   std::string spec;                // SPEC.json
-  std::string shard;               // "i/N", empty = all configurations
+  std::string shard;               // "i/N"; empty = the Slurm array task's shard, else all
   int jobs = 0;                    // 0 = all cores
-  std::string output;              // DIR
-  std::vector<std::string> merge;  // shard result folders to merge instead of running
+  std::string output;              // DIR (a shard writes DIR/shard-III-of-NNN only)
+  std::vector<std::string> merge;  // result folders, or folders of complete shard folders
 };
 int runTune(const TuneOptions& options);
+
+// `batch`: the `render` and `grow` lines of `list` (one command each, as typed after
+// seedlings-cli; # comments) run in this process, outputs in `output`/items/NNNN, a summary.csv
+// of exit code, wall time, voxels, Dice and step times per item. `shard` ("i/N", else the Slurm
+// array task's) runs items k % N == i into `output`/shard-III-of-NNN; `merge` joins the shards.
+struct BatchOptions {
+  std::string list, output, shard;
+  bool merge = false;
+};
+int runBatch(const BatchOptions& options);
+
+// A whole command line (argv[0] first) as main() runs it: parse, dispatch, map exceptions to
+// exit codes. Not reentrant with itself on other threads (commands print to stdout).
+int runCli(int argc, char** argv);
 
 // `accuracy`: error against run time for step, quantization widths, cache vs direct, RLE,
 // early termination and MIP (engine/studies/accuracy.h), written into `output`.

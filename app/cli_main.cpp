@@ -36,8 +36,8 @@ void addCommon(CLI::App* cmd, seed::cli::CommonOptions& o, const char* inputName
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  using namespace seed::cli;
+namespace seed::cli {
+int runCli(int argc, char** argv) {
   CLI::App app{"Seedlings: ray-cast volume rendering with a run-length encoded sample cache.", "seedlings-cli"};
   app.footer(kFooter);
   app.require_subcommand(1);
@@ -101,10 +101,15 @@ int main(int argc, char** argv) {
   CLI::App* tuneCmd = app.add_subcommand(
       "tune", "sweep seedling settings over datasets with ground truth; results.csv, best_session.json, plot");
   tuneCmd->add_option("SPEC", tune.spec, "sweep specification .json")->required();
-  tuneCmd->add_option("--shard", tune.shard, "run every N-th configuration, starting at i")->type_name("i/N");
+  tuneCmd
+      ->add_option("--shard", tune.shard,
+                   "run every N-th configuration from i into DIR/shard-III-of-NNN (default: the Slurm array task's)")
+      ->type_name("i/N");
   tuneCmd->add_option("--jobs", tune.jobs, "parallel configurations (0 = all cores)")->check(CLI::Range(0, 4096));
   tuneCmd->add_option("-o,--output", tune.output, "output folder")->required();
-  tuneCmd->add_option("--merge", tune.merge, "merge these shard output folders instead of running")->expected(1, -1);
+  tuneCmd
+      ->add_option("--merge", tune.merge, "merge result folders (or a folder of all shard folders) instead of running")
+      ->expected(1, -1);
 
   CommonOptions accuracyOpts;
   AccuracyCliOptions accuracy;
@@ -118,6 +123,15 @@ int main(int argc, char** argv) {
   accuracyCmd->add_flag("--apply", accuracy.apply,
                         "write the Pareto choices of step and early termination into SESSION (a .json; "
                         "nothing else in it changes)");
+
+  BatchOptions batch;
+  CLI::App* batchCmd =
+      app.add_subcommand("batch", "run the render/grow lines of LIST; summary.csv of Dice, voxels, times");
+  batchCmd->add_option("LIST", batch.list, "a text file: one render or grow command line per line")->required();
+  batchCmd->add_option("-o,--output", batch.output, "output folder")->required();
+  batchCmd->add_option("--shard", batch.shard, "run every N-th item from i (default: the Slurm array task's)")
+      ->type_name("i/N");
+  batchCmd->add_flag("--merge", batch.merge, "join DIR's shard folders into DIR/summary.csv");
 
   std::string scalingOut;
   bool scalingQuick = false;
@@ -146,6 +160,7 @@ int main(int argc, char** argv) {
     if (tuneCmd->parsed()) return runTune(tune);
     if (accuracyCmd->parsed()) return runAccuracy(accuracyOpts, accuracy);
     if (scalingCmd->parsed()) return runScaling(scalingOut, scalingQuick, scalingThreads);
+    if (batchCmd->parsed()) return runBatch(batch);
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "seedlings-cli: internal error: out of memory\n");
     return kExitInternal;
@@ -155,3 +170,6 @@ int main(int argc, char** argv) {
   }
   return kExitInternal;
 }
+}  // namespace seed::cli
+
+int main(int argc, char** argv) { return seed::cli::runCli(argc, argv); }

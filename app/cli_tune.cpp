@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// seedlings-cli tune: run (a shard of) a sweep, or merge shard folders; then pick the best
-// configuration on the train datasets and report it, with held-out test Dice.
+// seedlings-cli tune: run a sweep, or one shard of it (--shard or a Slurm array task) into its own
+// folder, or merge shard folders; a whole sweep then picks the best configuration on the train
+// datasets and reports it, with held-out test Dice.
 #include <algorithm>
 #include <cstdio>
 #include <map>
@@ -12,6 +13,7 @@
 #include "engine/base/progress_bar.h"
 #include "engine/scene/session.h"
 #include "engine/studies/plot.h"
+#include "engine/studies/shard.h"
 #include "engine/studies/tuning.h"
 
 namespace seed::cli {
@@ -21,19 +23,20 @@ using json = nlohmann::json;
 
 int fail(const Error& e) { return failWith(e); }
 
-Status parseShard(const std::string& text, int& shard, int& count) {
-  shard = 0;
-  count = 1;
-  if (text.empty()) return okStatus();
-  const size_t slash = text.find('/');
-  char* end = nullptr;
-  if (slash != std::string::npos) {
-    shard = int(std::strtol(text.c_str(), &end, 10));
-    const bool firstOk = end == text.c_str() + slash;
-    count = int(std::strtol(text.c_str() + slash + 1, &end, 10));
-    if (firstOk && *end == '\0' && count >= 1 && shard >= 0 && shard < count) return okStatus();
+// The folders --merge names: a folder with results.csv is one part; any other folder holds shard
+// folders (shard-III-of-NNN, as sharded runs write them), which must be complete.
+Result<std::vector<std::filesystem::path>> mergeParts(const std::vector<std::string>& args) {
+  std::vector<std::filesystem::path> parts;
+  for (const std::string& arg : args) {
+    if (std::filesystem::exists(std::filesystem::path(arg) / "results.csv")) {
+      parts.push_back(arg);
+      continue;
+    }
+    const std::vector<ShardFolder> shards = listShardFolders(arg);
+    if (Status st = checkShardsComplete(shards, arg); !st) return st.error();
+    for (const ShardFolder& f : shards) parts.push_back(f.path);
   }
-  return Error{"--shard", text, "expected i/N with 0 <= i < N"};
+  return parts;
 }
 
 std::string describe(const Seedling& s) {
@@ -58,12 +61,20 @@ int runTune(const TuneOptions& o) {
   if (!specResult) return fail(specResult.error());
   const TuneSpec& spec = *specResult;
   const std::vector<Seedling> configs = tuneConfigurations(spec);
-  int shard = 0, shardCount = 1;
-  if (Status st = parseShard(o.shard, shard, shardCount); !st) return fail(st.error());
+  std::optional<Shard> shard;
+  if (o.merge.empty()) {
+    auto resolved = resolveShard(o.shard, processEnvironment());
+    if (!resolved) return fail(resolved.error());
+    shard = *resolved;
+  } else if (!o.shard.empty()) {
+    return fail(Error{"--shard", o.shard, "cannot be combined with --merge"});
+  }
 
   std::vector<TuneRow> rows;
   if (!o.merge.empty()) {
-    for (const std::string& dir : o.merge) {
+    auto parts = mergeParts(o.merge);
+    if (!parts) return fail(parts.error());
+    for (const std::filesystem::path& dir : *parts) {
       auto part = readTuneResults(dir, configs);
       if (!part) return fail(part.error());
       rows.insert(rows.end(), part->begin(), part->end());
@@ -73,6 +84,9 @@ int runTune(const TuneOptions& o) {
     std::stable_sort(rows.begin(), rows.end(), [&](const TuneRow& a, const TuneRow& b) {
       return a.config != b.config ? a.config < b.config : order[a.dataset] < order[b.dataset];
     });
+    std::string where;
+    for (const std::string& m : o.merge) where += (where.empty() ? "" : " ") + m;
+    if (Status st = checkTuneCoverage(rows, spec, where); !st) return fail(st.error());
   } else {
     const bool needVesselness = std::any_of(spec.weights.begin(), spec.weights.end(),
                                             [](const PriorityWeights& w) { return w.vesselness > 0; });
@@ -84,7 +98,21 @@ int runTune(const TuneOptions& o) {
       if (!*d) return fail(d->error());
       data.push_back(std::move(*d).value());
     }
-    runWithProgressBar("tune", [&](Progress* p) { rows = runTuning(spec, data, shard, shardCount, o.jobs, p); });
+    const Shard part = shard.value_or(Shard{});
+    runWithProgressBar("tune", [&](Progress* p) { rows = runTuning(spec, data, part.index, part.count, o.jobs, p); });
+  }
+  if (shard) {
+    // A shard's rows only (the report needs them all: --merge), published as one folder.
+    const std::filesystem::path target = std::filesystem::path(o.output) / shardFolderName(*shard);
+    auto tmp = makeTemporaryFolder(target);
+    if (!tmp) return fail(tmp.error());
+    if (Status st = writeTuneResults(rows, *tmp); !st) return fail(st.error());
+    if (Status st = publishFolder(*tmp, target); !st) return fail(st.error());
+    std::printf("shard %d of %d%s: %zu rows (%zu of %zu configurations x %zu datasets) -> %s\n", shard->index,
+                shard->count, o.shard.empty() ? " (from SLURM_ARRAY_TASK_ID)" : "", rows.size(),
+                rows.size() / std::max<size_t>(1, spec.datasets.size()), configs.size(), spec.datasets.size(),
+                target.string().c_str());
+    return kExitOk;
   }
   if (Status st = writeTuneResults(rows, o.output); !st) return fail(st.error());
   const std::filesystem::path dir = o.output;
@@ -168,8 +196,8 @@ int runTune(const TuneOptions& o) {
       std::fclose(f);
     }
   }
-  std::printf("%zu rows (%zu configurations x %zu datasets%s) -> %s\n", rows.size(), configs.size(),
-              spec.datasets.size(), o.shard.empty() ? "" : (", shard " + o.shard).c_str(), dir.string().c_str());
+  std::printf("%zu rows (%zu configurations x %zu datasets) -> %s\n", rows.size(), configs.size(), spec.datasets.size(),
+              dir.string().c_str());
   std::printf("%s\n", summary.dump(2).c_str());
   return kExitOk;
 }

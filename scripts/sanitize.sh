@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: MIT
 # The whole ctest suite under ASan + UBSan: configures ${ASAN_BUILD_DIR:-build-asan} with
 # -DSEEDLINGS_SANITIZE=ON (RelWithDebInfo at -O1), builds, runs ctest. Extra arguments go to
-# ctest (e.g. -R VolumeIo). Leaks are errors except those suppressed in tests/fuzz/lsan.supp
+# ctest (e.g. -R VolumeIo). The cluster test (a Slurm run of the Release sweep) is left out; its
+# shard logic runs here through app_tests. Leaks are errors except those suppressed in tests/fuzz/lsan.supp
 # (ITK/teem frames only) and in the gui-labelled test (see below). Exits non-zero on any finding.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -21,7 +22,7 @@ export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
 cmake --build "$build" -j "${JOBS:-$(nproc)}"
 built=$(date +%s)
 status=0
-(cd "$build" && ctest --output-on-failure -j "${JOBS:-$(nproc)}" -LE gui "$@") || status=$?
+(cd "$build" && ctest --output-on-failure -j "${JOBS:-$(nproc)}" -LE 'gui|cluster' "$@") || status=$?
 # The Xvfb workbench test: ASan and UBSan stay on, leak checking is off. Mesa's GL driver is
 # dlclose'd at exit and leaves unattributable "<unknown module>" leaks (112 bytes) that no
 # suppression can name without also hiding ours.

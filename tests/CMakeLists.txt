@@ -21,3 +21,9 @@ add_subdirectory(ui)
 # House style: every C++ file is as .clang-format writes it (scripts/format.sh applies it).
 add_test(NAME format_check COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/format.sh --check)
 set_tests_properties(format_check PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
+
+# A real single-node Slurm on localhost running scripts/slurm-tune.sh (docs/cluster.md); skipped
+# (exit 77, reason printed) only where Slurm cannot run. Serial: it wants both cores.
+add_test(NAME slurm_tune COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cluster/slurm_tune_test.sh
+         $<TARGET_FILE:seedlings-cli>)
+set_tests_properties(slurm_tune PROPERTIES LABELS "cluster;slow" SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL TRUE)

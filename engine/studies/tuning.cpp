@@ -76,7 +76,7 @@ Result<std::vector<uint8_t>> readMask(const std::filesystem::path& path, const V
 
 const char* csvHeader() {
   return "config,dataset,role,w_class,w_grad,w_pos,w_vessel,material_lo,material_hi,softness,eligibility,"
-         "dice,precision,recall,voxels,truth_voxels,true_positive,stop,time_ms";
+         "dice,precision,recall,voxels,truth_voxels,true_positive,stop";
 }
 
 std::vector<std::string> splitCsv(const std::string& line) {
@@ -370,7 +370,7 @@ Status writeTuneResults(const std::vector<TuneRow>& rows, const std::filesystem:
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) return Error{dir.string(), "", "cannot create folder: " + ec.message()};
-  for (const char* name : {"results.csv", "curves.csv"}) {
+  for (const char* name : {"results.csv", "curves.csv", "timings.csv"}) {
     const std::filesystem::path file = dir / name, tmp = dir / (std::string(name) + ".tmp");
     {
       std::ofstream out(tmp, std::ios::trunc);
@@ -381,12 +381,18 @@ Status writeTuneResults(const std::vector<TuneRow>& rows, const std::filesystem:
         for (const TuneRow& r : rows) {
           const GrowthSettings& g = r.seedling.growth;
           std::snprintf(buf, sizeof buf,
-                        "%d,%s,%s,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.6f,%.6f,%.6f,%lld,%lld,%lld,%s,%.3f\n",
-                        r.config, r.dataset.c_str(), r.test ? "test" : "train", g.weights.classification,
-                        g.weights.gradient, g.weights.position, g.weights.vesselness, g.material.lo, g.material.hi,
-                        g.material.softness, g.eligibility, r.scores.dice, r.scores.precision, r.scores.recall,
+                        "%d,%s,%s,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.6f,%.6f,%.6f,%lld,%lld,%lld,%s\n", r.config,
+                        r.dataset.c_str(), r.test ? "test" : "train", g.weights.classification, g.weights.gradient,
+                        g.weights.position, g.weights.vesselness, g.material.lo, g.material.hi, g.material.softness,
+                        g.eligibility, r.scores.dice, r.scores.precision, r.scores.recall,
                         static_cast<long long>(r.scores.grown), static_cast<long long>(r.scores.truth),
-                        static_cast<long long>(r.scores.truePositive), growthStopName(r.stop), r.timeMs);
+                        static_cast<long long>(r.scores.truePositive), growthStopName(r.stop));
+          out << buf;
+        }
+      } else if (std::string(name) == "timings.csv") {
+        out << "config,dataset,time_ms\n";
+        for (const TuneRow& r : rows) {
+          std::snprintf(buf, sizeof buf, "%d,%s,%.3f\n", r.config, r.dataset.c_str(), r.timeMs);
           out << buf;
         }
       } else {
@@ -418,7 +424,7 @@ Result<std::vector<TuneRow>> readTuneResults(const std::filesystem::path& dir, c
   std::map<std::pair<int, std::string>, size_t> byKey;
   for (int lineNo = 2; std::getline(in, line); ++lineNo) {
     const std::vector<std::string> f = splitCsv(line);
-    if (f.size() != 19) return Error{file.string(), "line " + std::to_string(lineNo), "expected 19 columns"};
+    if (f.size() != 18) return Error{file.string(), "line " + std::to_string(lineNo), "expected 18 columns"};
     TuneRow r;
     r.config = std::atoi(f[0].c_str());
     if (r.config < 0 || r.config >= int(configs.size()))
@@ -429,7 +435,6 @@ Result<std::vector<TuneRow>> readTuneResults(const std::filesystem::path& dir, c
     r.scores = overlapScores(std::atoll(f[14].c_str()), std::atoll(f[15].c_str()), std::atoll(f[16].c_str()));
     for (GrowthStop s : {GrowthStop::None, GrowthStop::Exhausted, GrowthStop::Budget, GrowthStop::BelowFloor})
       if (f[17] == growthStopName(s)) r.stop = s;
-    r.timeMs = std::atof(f[18].c_str());
     byKey[{r.config, r.dataset}] = rows.size();
     rows.push_back(r);
   }
@@ -443,7 +448,42 @@ Result<std::vector<TuneRow>> readTuneResults(const std::filesystem::path& dir, c
       if (it != byKey.end()) rows[it->second].curve.push_back({std::atof(f[2].c_str()), std::atof(f[3].c_str())});
     }
   }
+  std::ifstream tin(dir / "timings.csv");  // optional: rows are complete without it
+  if (tin) {
+    std::getline(tin, line);
+    while (std::getline(tin, line)) {
+      const std::vector<std::string> f = splitCsv(line);
+      if (f.size() != 3) continue;
+      auto it = byKey.find({std::atoi(f[0].c_str()), f[1]});
+      if (it != byKey.end()) rows[it->second].timeMs = std::atof(f[2].c_str());
+    }
+  }
   return rows;
+}
+
+Status checkTuneCoverage(const std::vector<TuneRow>& rows, const TuneSpec& spec, const std::string& where) {
+  const int configCount = int(tuneConfigurations(spec).size());
+  std::map<std::pair<int, std::string>, int> seen;
+  for (const TuneRow& r : rows)
+    if (++seen[{r.config, r.dataset}] > 1)
+      return Error{where, "config " + std::to_string(r.config) + ", " + r.dataset,
+                   "appears twice (overlapping shards?)"};
+  std::vector<int> missing;
+  for (int c = 0; c < configCount; ++c)
+    for (const TuneDataset& d : spec.datasets)
+      if (!seen.count({c, d.name})) {
+        missing.push_back(c);
+        break;
+      }
+  if (rows.size() != size_t(configCount) * spec.datasets.size() && missing.empty())
+    return Error{where, "dataset", "rows name datasets that are not in the spec"};
+  if (missing.empty()) return okStatus();
+  std::string list;
+  for (size_t i = 0; i < missing.size() && i < 8; ++i) list += (i ? ", " : "") + std::to_string(missing[i]);
+  if (missing.size() > 8) list += ", ...";
+  return Error{
+      where, "configurations",
+      std::to_string(missing.size()) + " of " + std::to_string(configCount) + " have no results (" + list + ")"};
 }
 
 }  // namespace seed

@@ -88,9 +88,15 @@ TuneChoice chooseBest(const std::vector<TuneRow>& rows);
 // Configurations by mean train Dice, best first.
 std::vector<int> rankConfigurations(const std::vector<TuneRow>& rows);
 
-// results.csv (one row per configuration and dataset) and curves.csv (config, dataset, voxels,
-// dice); readTuneResults reads both back (seedlings rebuilt from `configs`).
+// results.csv (one row per configuration and dataset; deterministic, so byte-identical whatever
+// the shard or job count), curves.csv (config, dataset, voxels, dice) and timings.csv (config,
+// dataset, time_ms: the only column that varies run to run); readTuneResults reads them back
+// (seedlings rebuilt from `configs`; timings.csv is optional).
 Status writeTuneResults(const std::vector<TuneRow>& rows, const std::filesystem::path& dir);
 Result<std::vector<TuneRow>> readTuneResults(const std::filesystem::path& dir, const std::vector<Seedling>& configs);
+
+// Every (configuration, dataset) of the spec exactly once: else an Error at `where` listing the
+// configurations without rows, so a merge never passes a partial sweep off as whole.
+Status checkTuneCoverage(const std::vector<TuneRow>& rows, const TuneSpec& spec, const std::string& where);
 
 }  // namespace seed

@@ -176,13 +176,10 @@ TEST(CliGrow, BenchGrowReportsEveryKey) {
   EXPECT_TRUE(j["dirty_equals_full_image"].get<bool>()) << "dirty re-composites keep the full image";
 }
 
-// Rows of results.csv keyed by (config, dataset) -> every column but the time.
+// Rows of results.csv keyed by (config, dataset) -> every column (times are in timings.csv).
 std::map<std::pair<int, std::string>, std::vector<std::string>> resultRows(const fs::path& file) {
   std::map<std::pair<int, std::string>, std::vector<std::string>> out;
-  for (std::vector<std::string> row : readCsv(file)) {
-    row.pop_back();
-    out[{std::stoi(row[0]), row[1]}] = row;
-  }
+  for (std::vector<std::string> row : readCsv(file)) out[{std::stoi(row[0]), row[1]}] = row;
   return out;
 }
 
@@ -200,12 +197,14 @@ TEST(CliGrow, TuneShardsCoverTheSameRowsAndBestSessionReproduces) {
   const std::string specArg = "tune \"" + (dir / "spec.json").string() + "\"";
   CliRun r = run(dir, specArg + " --jobs 2 -o \"" + (dir / "all").string() + "\"");
   ASSERT_EQ(r.code, 0) << r.err;
-  r = run(dir, specArg + " --shard 0/2 --jobs 1 -o \"" + (dir / "s0").string() + "\"");
+  r = run(dir, specArg + " --shard 0/2 --jobs 1 -o \"" + (dir / "s").string() + "\"");
   ASSERT_EQ(r.code, 0) << r.err;
-  r = run(dir, specArg + " --shard 1/2 -o \"" + (dir / "s1").string() + "\"");
+  r = run(dir, specArg + " --shard 1/2 -o \"" + (dir / "s").string() + "\"");
   ASSERT_EQ(r.code, 0) << r.err;
+  const fs::path s0Dir = dir / "s" / "shard-000-of-002", s1Dir = dir / "s" / "shard-001-of-002";
+  EXPECT_FALSE(fs::exists(s0Dir / "best_session.json")) << "a shard writes its rows only";
   const auto all = resultRows(dir / "all" / "results.csv");
-  const auto s0 = resultRows(dir / "s0" / "results.csv"), s1 = resultRows(dir / "s1" / "results.csv");
+  const auto s0 = resultRows(s0Dir / "results.csv"), s1 = resultRows(s1Dir / "results.csv");
   EXPECT_EQ(all.size(), 4u * 3u);
   auto both = s0;
   for (const auto& [key, row] : s1) EXPECT_TRUE(both.emplace(key, row).second) << "shards overlap";
@@ -213,10 +212,12 @@ TEST(CliGrow, TuneShardsCoverTheSameRowsAndBestSessionReproduces) {
   for (const auto& [key, row] : s0) EXPECT_EQ(key.first % 2, 0);
 
   // Merging the shards gives the unsharded results and the same choice.
-  r = run(dir, specArg + " --merge \"" + (dir / "s0").string() + "\" \"" + (dir / "s1").string() + "\" -o \"" +
+  r = run(dir, specArg + " --merge \"" + s0Dir.string() + "\" \"" + s1Dir.string() + "\" -o \"" +
                    (dir / "merged").string() + "\"");
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(resultRows(dir / "merged" / "results.csv"), all);
+  EXPECT_EQ(slurp(dir / "merged" / "results.csv"), slurp(dir / "all" / "results.csv")) << "byte for byte";
+  EXPECT_EQ(slurp(dir / "merged" / "curves.csv"), slurp(dir / "all" / "curves.csv"));
+  EXPECT_EQ(readCsv(dir / "merged" / "timings.csv").size(), all.size());
   EXPECT_EQ(slurp(dir / "merged" / "best_session.json"), slurp(dir / "all" / "best_session.json"));
   EXPECT_TRUE(fs::file_size(dir / "all" / "dice_vs_voxels.png") > 1000);
 
