@@ -102,10 +102,14 @@ std::vector<std::string> splitCsvLine(const std::string& line) {
   bool quoted = false;
   for (size_t i = 0; i < line.size(); ++i) {
     const char c = line[i];
-    if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"') out.back() += '"', ++i;
-    else if (c == '"') quoted = !quoted;
-    else if (c == ',' && !quoted) out.emplace_back();
-    else out.back() += c;
+    if (quoted && c == '"' && i + 1 < line.size() && line[i + 1] == '"')
+      out.back() += '"', ++i;
+    else if (c == '"')
+      quoted = !quoted;
+    else if (c == ',' && !quoted)
+      out.emplace_back();
+    else
+      out.back() += c;
   }
   return out;
 }
@@ -211,9 +215,8 @@ int runItems(const std::vector<BatchItem>& items, const fs::path& dir, const std
     char wall[32];
     std::snprintf(wall, sizeof wall, "%.3f", wallMs);
     summary << item.index << "," << args[0] << "," << csvField(item.args[1]) << "," << code << "," << wall << ","
-            << (g ? g->voxels : "") << ","
-            << (g ? g->dice : "") << "," << (g ? g->precision : "") << "," << (g ? g->recall : "") << "," << times
-            << "," << csvField(name) << "," << csvField(item.line) << "\n";
+            << (g ? g->voxels : "") << "," << (g ? g->dice : "") << "," << (g ? g->precision : "") << ","
+            << (g ? g->recall : "") << "," << times << "," << csvField(name) << "," << csvField(item.line) << "\n";
     std::printf("%s item %d (line %d) %s %s: exit %d, %.0f ms%s%s\n", label.c_str(), item.index, item.lineNo,
                 args[0].c_str(), args[1].c_str(), code, wallMs, g && !g->dice.empty() ? ", dice " : "",
                 g ? g->dice.c_str() : "");
@@ -246,8 +249,10 @@ int mergeShards(const std::vector<BatchItem>& items, const BatchOptions& o) {
   std::string missing, failed;
   for (const BatchItem& item : items) {
     auto it = rows.find(item.index);
-    if (it == rows.end()) missing += (missing.empty() ? "" : ", ") + std::to_string(item.index);
-    else if (it->second[3] != "0") failed += (failed.empty() ? "" : ", ") + std::to_string(item.index);
+    if (it == rows.end())
+      missing += (missing.empty() ? "" : ", ") + std::to_string(item.index);
+    else if (it->second[3] != "0")
+      failed += (failed.empty() ? "" : ", ") + std::to_string(item.index);
   }
   if (!missing.empty())
     return failWith(Error{o.output, "items", "the shards hold no rows for items " + missing + " of " + o.list});

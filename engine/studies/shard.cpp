@@ -114,8 +114,7 @@ std::vector<ShardFolder> listShardFolders(const std::filesystem::path& dir) {
   return out;
 }
 
-Status checkShardsComplete(const std::vector<ShardFolder>& found, const std::filesystem::path& dir,
-                           int expectedCount) {
+Status checkShardsComplete(const std::vector<ShardFolder>& found, const std::filesystem::path& dir, int expectedCount) {
   std::set<int> counts;
   for (const ShardFolder& f : found) counts.insert(f.shard.count);
   if (counts.size() > 1) {

@@ -38,9 +38,12 @@ Csv readCsv(const fs::path& file) {
     std::vector<std::string> cells(1);
     bool quoted = false;
     for (char c : line) {
-      if (c == '"') quoted = !quoted;
-      else if (c == ',' && !quoted) cells.emplace_back();
-      else cells.back() += c;
+      if (c == '"')
+        quoted = !quoted;
+      else if (c == ',' && !quoted)
+        cells.emplace_back();
+      else
+        cells.back() += c;
     }
     if (header)
       for (size_t i = 0; i < cells.size(); ++i) t.col[cells[i]] = i;

@@ -60,9 +60,8 @@ TEST(CliShard, SlurmArrayShardsMergeToTheUnshardedRunByteForByte) {
 
   // --array=1-3 (1-based, MIN/MAX only): tasks 1, 2, 3 are shards 0, 1, 2 of 3.
   for (int task = 1; task <= 3; ++task) {
-    ScopedEnv env({{"SLURM_ARRAY_TASK_ID", std::to_string(task)},
-                   {"SLURM_ARRAY_TASK_MIN", "1"},
-                   {"SLURM_ARRAY_TASK_MAX", "3"}});
+    ScopedEnv env(
+        {{"SLURM_ARRAY_TASK_ID", std::to_string(task)}, {"SLURM_ARRAY_TASK_MIN", "1"}, {"SLURM_ARRAY_TASK_MAX", "3"}});
     r = testing::runCli(dir, "tune " + q(spec) + " --jobs 1 -o " + q(dir / "shards"));
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_NE(r.out.find("from SLURM_ARRAY_TASK_ID"), std::string::npos) << r.out;

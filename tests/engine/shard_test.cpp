@@ -31,9 +31,8 @@ TEST(Shard, SlurmArrayVariablesGiveTheShard) {
   EXPECT_FALSE(shardFromSlurm(envOf({{"SLURM_JOB_ID", "7"}}))->has_value());
   // --array=0-3: task 2 of 4, from COUNT or from MAX/MIN.
   EXPECT_EQ(**shardFromSlurm(envOf({{"SLURM_ARRAY_TASK_ID", "2"}, {"SLURM_ARRAY_TASK_COUNT", "4"}})), (Shard{2, 4}));
-  EXPECT_EQ(**shardFromSlurm(envOf({{"SLURM_ARRAY_TASK_ID", "2"},
-                                    {"SLURM_ARRAY_TASK_MIN", "0"},
-                                    {"SLURM_ARRAY_TASK_MAX", "3"}})),
+  EXPECT_EQ(**shardFromSlurm(
+                envOf({{"SLURM_ARRAY_TASK_ID", "2"}, {"SLURM_ARRAY_TASK_MIN", "0"}, {"SLURM_ARRAY_TASK_MAX", "3"}})),
             (Shard{2, 4}));
   // --array=1-4 (1-based): task 4 is the last shard, 3 of 4.
   EXPECT_EQ(**shardFromSlurm(envOf({{"SLURM_ARRAY_TASK_ID", "4"},
@@ -51,8 +50,8 @@ TEST(Shard, SlurmArrayVariablesGiveTheShard) {
 
 TEST(Shard, SlurmVariablesThatDoNotMapAreErrorsNamingTheVariable) {
   // A sparse array (--array=1,5): COUNT 2 but task 5 is not shard 0 or 1.
-  auto sparse = shardFromSlurm(envOf(
-      {{"SLURM_ARRAY_TASK_ID", "5"}, {"SLURM_ARRAY_TASK_MIN", "1"}, {"SLURM_ARRAY_TASK_COUNT", "2"}}));
+  auto sparse = shardFromSlurm(
+      envOf({{"SLURM_ARRAY_TASK_ID", "5"}, {"SLURM_ARRAY_TASK_MIN", "1"}, {"SLURM_ARRAY_TASK_COUNT", "2"}}));
   ASSERT_FALSE(sparse.ok());
   EXPECT_EQ(sparse.error().file, "SLURM_ARRAY_TASK_ID");
   auto noCount = shardFromSlurm(envOf({{"SLURM_ARRAY_TASK_ID", "0"}}));
