@@ -1,14 +1,30 @@
 #!/usr/bin/env bash
 # SPDX-License-Identifier: MIT
-# Installs the Debian packages Seedlings builds, tests and runs with. Idempotent; quiet when all
-# are present. Needs root (or sudo) only when something is missing.
+# Installs the Debian packages Seedlings needs. Idempotent; quiet when all are present. Needs root
+# (or sudo) only when something is missing.
+#   scripts/install-deps.sh           build and run (./run.sh)
+#   scripts/install-deps.sh --test    also what the test suite runs (./test.sh)
+#   scripts/install-deps.sh --fuzz    also the libFuzzer toolchain (scripts/fuzz.sh, .ci/run)
+# Flags combine. Each package is listed with what uses it.
 set -euo pipefail
-pkgs=(cmake ninja-build g++ pkg-config
-      libinsighttoolkit5-dev nlohmann-json3-dev libcli11-dev libglm-dev libopencv-dev
-      libgtest-dev libgmock-dev libbenchmark-dev
-      libglfw3-dev libimgui-dev libgl-dev xvfb xauth xdotool ffmpeg
-      mricron-data libvolpack1-dev libgdcm-tools
-      clang clang-14 libclang-rt-14-dev clang-format)  # fuzzing (scripts/fuzz.sh), format check
+pkgs=(cmake ninja-build g++ pkg-config      # the build
+      libinsighttoolkit5-dev                # NIfTI, NRRD, MetaImage, DICOM reading (engine/io)
+      nlohmann-json3-dev libcli11-dev libglm-dev libopencv-dev  # sessions, flags, maths, PNG/MP4
+      libgtest-dev                          # tests/ is part of the default build
+      libglfw3-dev libimgui-dev libgl-dev   # the workbench (app/gui_*)
+      mricron-data libvolpack1-dev)         # the ch2 and brainsmall aliases
+for arg in "$@"; do
+  case "$arg" in
+    --test) pkgs+=(xvfb xauth                    # the GUI test runs under Xvfb (scripts/gui_test.sh)
+                   xdotool                       # real clicks in the GUI monkey test
+                   imagemagick                   # `compare` of GUI read-backs (scripts/gui_test.sh)
+                   ffmpeg                        # ffprobe counts video frames (tests/app, gui_test.sh)
+                   python3                       # JSON checks in scripts/gui_test.sh
+                   clang-format) ;;              # format_check (scripts/format.sh)
+    --fuzz) pkgs+=(clang clang-14 libclang-rt-14-dev) ;;  # libFuzzer + sanitizer runtimes (scripts/fuzz.sh)
+    *) echo "install-deps: unknown flag $arg (expected --test, --fuzz)" >&2; exit 2 ;;
+  esac
+done
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
