@@ -132,7 +132,7 @@ void GuiApp::pollOpen() {
   Result<std::unique_ptr<Workbench>> r = opening_.get();
   if (!r) {
     const Error& e = r.error();
-    status_ = "open failed: " + e.file + (e.field.empty() ? "" : ": " + e.field) + ": " + e.reason;
+    status_ = "open failed: " + e.message();
     return;
   }
   adopt(std::move(*r));
@@ -244,7 +244,7 @@ void GuiApp::drawPanel(Panel p) {
       switch (ui::editSession("session", sessionPanel_, edit_.camera, cameraChanged, view)) {
         case ui::SessionAction::Save: {
           Status s = saveSession(edit_, sessionPanel_.savePath);
-          status_ = s ? "saved " + sessionPanel_.savePath : s.error().file + ": " + s.error().reason;
+          status_ = s ? "saved " + sessionPanel_.savePath : s.error().message();
           break;
         }
         case ui::SessionAction::Open:
@@ -476,7 +476,7 @@ void GuiApp::draw() {
     if (ImGui::BeginMenu("File")) {
       if (ImGui::MenuItem("Save session")) {
         Status s = saveSession(edit_, sessionPanel_.savePath);
-        status_ = s ? "saved " + sessionPanel_.savePath : s.error().reason;
+        status_ = s ? "saved " + sessionPanel_.savePath : s.error().message();
       }
       if (ImGui::MenuItem("Quit")) quit_ = true;
       ImGui::EndMenu();
@@ -548,7 +548,7 @@ void GuiApp::injectInput() {
 void GuiApp::afterRender(int width, int height) {
   if (pendingScreenshot_.empty()) return;
   Status s = writeFramebufferPng(width, height, pendingScreenshot_);
-  if (!s) fail(s.error().file + ": " + s.error().reason);
+  if (!s) fail(s.error().message());
   pendingScreenshot_.clear();
 }
 
@@ -617,9 +617,9 @@ void GuiApp::runScript() {
     } else if (cmd == "set") {
       nlohmann::json j = toJson(edit_);
       Status s = applyOverride(j, arg(1) + "=" + arg(2));
-      if (!s) return fail(where + ": " + s.error().field + ": " + s.error().reason);
+      if (!s) return fail(where + ": " + s.error().message());
       Result<Session> parsed = sessionFromJson(j, "script");
-      if (!parsed) return fail(where + ": " + parsed.error().field + ": " + parsed.error().reason);
+      if (!parsed) return fail(where + ": " + parsed.error().message());
       edit_ = std::move(*parsed);
     } else if (cmd == "rebuild") {
       postedVersion_ = wb_->post(request());
@@ -710,13 +710,13 @@ void GuiApp::runScript() {
       return;
     } else if (cmd == "save-live-image") {
       Status s = writePng(live_.read(), arg(1));
-      if (!s) return fail(where + ": " + s.error().reason);
+      if (!s) return fail(where + ": " + s.error().message());
     } else if (cmd == "screenshot") {
       pendingScreenshot_ = arg(1);
       return;
     } else if (cmd == "save-session") {
       Status s = saveSession(edit_, arg(1));
-      if (!s) return fail(where + ": " + s.error().reason);
+      if (!s) return fail(where + ": " + s.error().message());
     } else if (cmd == "print-status") {
       const WorkerStatus st = wb_->status();
       const int sel = selectedSeedling_;

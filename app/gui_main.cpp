@@ -2,6 +2,7 @@
 // seedlings: the GLFW + OpenGL 3.3 core + Dear ImGui workbench. Loop as in Dear ImGui's
 // example_glfw_opengl3: poll, skip when iconified, NewFrame x3, panels, Render, draw, swap.
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -62,6 +63,18 @@ std::vector<seed::gui::ScriptLine> benchScript() {
   return out;
 }
 
+std::string& lastGlfwError() {
+  static std::string text;
+  return text;
+}
+bool glfwReady = false;  // set once glfwInit succeeded
+
+// GLFW's messages are kept for the one clear sentence main prints; printed raw only after init.
+void reportGlfwError(int code, const char* text) {
+  lastGlfwError() = text ? text : "";
+  if (glfwReady) std::fprintf(stderr, "seedlings: glfw error %d: %s\n", code, text);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -82,14 +95,14 @@ int main(int argc, char** argv) {
 
   auto wb = seed::gui::Workbench::open(input, sets);
   if (!wb) {
-    std::fprintf(stderr, "%s: %s: %s\n", wb.error().file.c_str(), wb.error().field.c_str(), wb.error().reason.c_str());
+    std::fprintf(stderr, "%s\n", wb.error().message().c_str());
     return 2;
   }
   std::vector<seed::gui::ScriptLine> lines;
   if (!script.empty()) {
     auto parsed = seed::gui::readScript(script);
     if (!parsed) {
-      std::fprintf(stderr, "%s: %s\n", parsed.error().file.c_str(), parsed.error().reason.c_str());
+      std::fprintf(stderr, "%s\n", parsed.error().message().c_str());
       return 2;
     }
     lines = std::move(*parsed);
@@ -98,14 +111,25 @@ int main(int argc, char** argv) {
   }
   const bool scripted = !lines.empty();
 
-  glfwSetErrorCallback([](int code, const char* text) { std::fprintf(stderr, "glfw error %d: %s\n", code, text); });
-  if (!glfwInit()) return 1;
+  glfwSetErrorCallback(reportGlfwError);
+  if (!glfwInit()) {
+    // GLFW_PLATFORM_ERROR (65544) at init is, in practice, "no X display" (DISPLAY unset or unreachable).
+    if (std::getenv("DISPLAY") == nullptr || *std::getenv("DISPLAY") == '\0')
+      std::fprintf(stderr,
+                   "seedlings: no display (DISPLAY is not set): the workbench needs a window. Run it on a "
+                   "desktop, under xvfb-run, or use seedlings-cli for headless work.\n");
+    else
+      std::fprintf(stderr, "seedlings: cannot open the display %s (%s). Use seedlings-cli for headless work.\n",
+                   std::getenv("DISPLAY"), lastGlfwError().c_str());
+    return 1;
+  }
+  glfwReady = true;
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
   GLFWwindow* window = glfwCreateWindow(width, height, "Seedlings", nullptr, nullptr);
   if (!window) {
-    std::fprintf(stderr, "seedlings: cannot create an OpenGL 3.3 core window (is DISPLAY set?)\n");
+    std::fprintf(stderr, "seedlings: cannot create an OpenGL 3.3 core window: %s\n", lastGlfwError().c_str());
     glfwTerminate();
     return 1;
   }

@@ -13,11 +13,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
-std::string describe(const Error& e) {
-  std::string s = e.file;
-  if (!e.field.empty()) s += (s.empty() ? "" : ": ") + e.field;
-  return s + (s.empty() ? "" : ": ") + e.reason;
-}
+std::string describe(const Error& e) { return e.message(); }
 
 // Bilinear upscale of a small preview to the view's size (the texture keeps one size).
 Image upscale(const Image& small, int width, int height) {

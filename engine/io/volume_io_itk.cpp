@@ -50,6 +50,9 @@ using itk::IOComponentEnum;
 void registerFactories() {
   static std::once_flag once;
   std::call_once(once, [] {
+    // ITK's warnings (e.g. "no DICOM series in this folder") would reach the terminal ahead of
+    // our own `file: field: reason`; every failure we care about comes back as an Error instead.
+    itk::Object::GlobalWarningDisplayOff();
     itk::NiftiImageIOFactory::RegisterOneFactory();
     itk::NrrdImageIOFactory::RegisterOneFactory();
     itk::MetaImageIOFactory::RegisterOneFactory();

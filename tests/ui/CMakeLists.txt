@@ -11,3 +11,12 @@ if(TARGET seedlings)
                    bash ${PROJECT_SOURCE_DIR}/scripts/gui_test.sh)
   set_tests_properties(gui_workbench PROPERTIES LABELS gui TIMEOUT 90 SKIP_RETURN_CODE 77)
 endif()
+
+# Without a display the workbench says so in one sentence (not a raw "glfw error 65544").
+if(TARGET seedlings)
+  add_test(NAME gui_without_display
+           COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY --unset=WAYLAND_DISPLAY $<TARGET_FILE:seedlings> slab)
+  set_tests_properties(gui_without_display PROPERTIES LABELS unit
+                       PASS_REGULAR_EXPRESSION "seedlings: no display \\(DISPLAY is not set\\)"
+                       FAIL_REGULAR_EXPRESSION "glfw error")
+endif()
