@@ -115,9 +115,14 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
   Sampling truthSampling = s.sampling;
   truthSampling.stepVoxels = sweep.back() / 8;
   truthSampling.earlyTermination = 1.0f;
-  const Image truth = renderReference(sampler, view, truthSampling, s.shading, maps, RenderMode::Composite, o.threads);
-  const Image truthMip = renderReference(sampler, view, truthSampling, s.shading, maps, RenderMode::Mip, o.threads);
-  reportProgress(o.progress, 0.1);
+  // These two 1/64-voxel renders take about a third of the run: they report their own rays, so
+  // the bar moves from the start instead of sitting at 0% until they are done.
+  Progress truthProgress(o.progress, 0.0, 0.25), truthMipProgress(o.progress, 0.25, 0.3);
+  const Image truth =
+      renderReference(sampler, view, truthSampling, s.shading, maps, RenderMode::Composite, o.threads, &truthProgress);
+  const Image truthMip =
+      renderReference(sampler, view, truthSampling, s.shading, maps, RenderMode::Mip, o.threads, &truthMipProgress);
+  reportProgress(o.progress, 0.3);
 
   auto add = [&](const std::string& knob, const std::string& setting, double x, double ms, const Image& img,
                  const Image& ref, bool isDefault) {
@@ -132,7 +137,7 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
   std::vector<double> steps, refErr, cacheErr;
   for (size_t i = 0; i < sweep.size(); ++i) {
     if (cancelled(o.progress)) return Error{"", "", "cancelled"};
-    reportProgress(o.progress, 0.1 + 0.4 * double(i) / double(sweep.size()));
+    reportProgress(o.progress, 0.3 + 0.3 * double(i) / double(sweep.size()));
     const bool isDefault = sweep[i] == step0;
     Sampling sampling = s.sampling;
     sampling.stepVoxels = sweep[i];
@@ -190,7 +195,7 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
       renderReference(sampler, view, sameStep, s.shading, distanceMaps, RenderMode::Composite, o.threads);
   for (int bits : {4, 6, 8, 10, 12}) {
     if (cancelled(o.progress)) return Error{"", "", "cancelled"};
-    reportProgress(o.progress, 0.5 + 0.2 * (bits - 4) / 8.0);
+    reportProgress(o.progress, 0.6 + 0.15 * (bits - 4) / 8.0);
     for (const std::string which : {"value bits", "illumination bits", "distance bits"}) {
       Quantization q;
       q.maxDistanceMm = s.seedlingMaxDistanceMm;
@@ -208,7 +213,7 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
   }
 
   // Cached re-composite vs direct rendering at the session's settings.
-  reportProgress(o.progress, 0.7);
+  reportProgress(o.progress, 0.75);
   Image direct;
   const double directMs = warmMedianMs(o.repeats, [&] {
     direct = renderReference(sampler, view, s.sampling, s.shading, maps, RenderMode::Composite, o.threads);
@@ -419,15 +424,18 @@ Status writeAccuracyReport(const AccuracyReport& r, const std::filesystem::path&
   if (Status st = writeText(dir / "accuracy.csv", csv.str()); !st.ok()) return st;
   if (Status st = writeText(dir / "accuracy.md", md.str()); !st.ok()) return st;
 
-  // Error (log10 RMSE) against time (log10 ms), one curve per timed knob, defaults marked.
+  // RMSE against time, both on log axes, one curve per timed knob, defaults marked.
   LinePlot timePlot;
   timePlot.title = r.scene + ": error against run time";
-  timePlot.xLabel = "log10 time (ms)";
-  timePlot.yLabel = "log10 RMSE vs fine reference";
+  timePlot.xLabel = "run time (log scale)";
+  timePlot.yLabel = "RMSE vs fine reference (log scale)";
+  timePlot.xAxis = {AxisScale::Log10, TickUnit::Milliseconds};
+  timePlot.yAxis = {AxisScale::Log10, TickUnit::Plain};
   LinePlot bitsPlot;
   bitsPlot.title = r.scene + ": error against quantization width";
   bitsPlot.xLabel = "bits";
-  bitsPlot.yLabel = "log10 RMSE vs float";
+  bitsPlot.yLabel = "RMSE vs float (log scale)";
+  bitsPlot.yAxis = {AxisScale::Log10, TickUnit::Plain};
   PlotSeries defaults{"defaults (ring)", {}, true};
   std::vector<std::string> knobs;
   for (const auto& p : r.points)
@@ -437,8 +445,8 @@ Status writeAccuracyReport(const AccuracyReport& r, const std::filesystem::path&
     const bool bits = k.find("bits") != std::string::npos;
     for (const auto& p : r.points) {
       if (p.knob != k) continue;
-      const double y = std::log10(std::max(p.rmse, 1e-7));
-      series.points.push_back(bits ? glm::dvec2(p.x, y) : glm::dvec2(std::log10(std::max(p.timeMs, 1e-3)), y));
+      const double y = std::max(p.rmse, 1e-7);
+      series.points.push_back(bits ? glm::dvec2(p.x, y) : glm::dvec2(std::max(p.timeMs, 1e-3), y));
       if (p.isDefault && !bits) defaults.points.push_back(series.points.back());
     }
     (bits ? bitsPlot : timePlot).series.push_back(series);

@@ -65,6 +65,9 @@ Result<ScalingReport> measureScaling(const ScalingOptions& o) {
                     "/camera/height=" + std::to_string(image)});
     return ls;
   };
+  const size_t configurations = o.imageSizes.size() + o.volumeSizes.size() + o.seedlingSizes.size();
+  size_t configurationsDone = 0;
+  auto configurationDone = [&] { reportProgress(o.progress, double(++configurationsDone) / double(configurations)); };
   auto renderCosts = [&](const std::string& sweep, double x, int volumeSize, int image) -> Status {
     auto ls = sessionFor(volumeSize, image);
     if (!ls.ok()) return ls.error();
@@ -89,6 +92,7 @@ Result<ScalingReport> measureScaling(const ScalingOptions& o) {
     p.samplesKept = cache->stats().samplesKept;
     p.peakMiB = peakOk ? peakMiB() : -1;
     r.points.push_back(p);
+    configurationDone();
     return okStatus();
   };
   for (int image : o.imageSizes)
@@ -133,6 +137,7 @@ Result<ScalingReport> measureScaling(const ScalingOptions& o) {
     p.samplesKept = cache->stats().samplesKept;
     p.peakMiB = peakOk ? peakMiB() : -1;
     r.points.push_back(p);
+    configurationDone();
   }
 
   auto fit = [&](const std::string& what, const std::string& sweep, double ScalingPoint::*y) {
@@ -189,21 +194,22 @@ Status writeScalingReport(const ScalingReport& r, const std::filesystem::path& d
     const char* sweep;
     const char* label;
   };
-  for (const Axis& a : {Axis{"image", "log10 image edge (px)"}, Axis{"volume", "log10 volume edge (voxels)"},
-                        Axis{"seedling", "log10 seedling voxels"}}) {
+  for (const Axis& a : {Axis{"image", "image edge (px, log scale)"}, Axis{"volume", "volume edge (voxels, log scale)"},
+                        Axis{"seedling", "seedling voxels (log scale)"}}) {
     LinePlot plot;
     plot.title = std::string("cost against ") + a.sweep + " size";
     plot.xLabel = a.label;
-    plot.yLabel = "log10 ms";
+    plot.yLabel = "ms, and MiB for peak RSS (log scale)";
+    plot.xAxis = {AxisScale::Log10, TickUnit::Plain};
+    plot.yAxis = {AxisScale::Log10, TickUnit::Plain};
     const bool seedling = std::string(a.sweep) == "seedling";
-    PlotSeries s1{seedling ? "growth" : "sampler + cache build", {}},
-        s2{seedling ? "distance updates" : "re-composite", {}}, s3{"peak RSS (log10 MiB)", {}};
+    PlotSeries s1{seedling ? "growth (ms)" : "sampler + cache build (ms)", {}},
+        s2{seedling ? "distance updates (ms)" : "re-composite (ms)", {}}, s3{"peak RSS (MiB)", {}};
     for (const auto& p : r.points) {
       if (p.sweep != a.sweep) continue;
-      const double x = std::log10(p.x);
-      s1.points.push_back({x, std::log10(std::max(1e-3, seedling ? p.growMs : p.buildMs))});
-      s2.points.push_back({x, std::log10(std::max(1e-3, seedling ? p.distanceMs : p.recomposeMs))});
-      if (p.peakMiB > 0) s3.points.push_back({x, std::log10(p.peakMiB)});
+      s1.points.push_back({p.x, std::max(1e-3, seedling ? p.growMs : p.buildMs)});
+      s2.points.push_back({p.x, std::max(1e-3, seedling ? p.distanceMs : p.recomposeMs)});
+      if (p.peakMiB > 0) s3.points.push_back({p.x, p.peakMiB});
     }
     plot.series = {s1, s2, s3};
     if (Status st = writeLinePlot(plot, dir / (std::string("scaling_") + a.sweep + ".png")); !st.ok()) return st;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/base/progress.h"
 #include "engine/base/result.h"
 
 namespace seed {
@@ -19,6 +20,7 @@ struct ScalingOptions {
   int volumeSize = 128;
   int repeats = 3;
   int threads = 0;
+  Progress* progress = nullptr;  // moves by one configuration at a time (may be null)
 };
 
 struct ScalingPoint {

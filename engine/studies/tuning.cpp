@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "engine/base/check.h"
+#include "engine/base/number_text.h"
 #include "engine/base/parallel.h"
 #include "engine/io/phantom.h"
 #include "engine/io/volume_io.h"
@@ -254,7 +255,8 @@ std::vector<Seedling> tuneConfigurations(const TuneSpec& spec) {
   return out;
 }
 
-Result<TuneData> loadTuneData(const TuneSpec& spec, size_t datasetIndex, bool needVesselness, int threads) {
+Result<TuneData> loadTuneData(const TuneSpec& spec, size_t datasetIndex, bool needVesselness, int threads,
+                              Progress* progress) {
   SEED_CHECK_LT(datasetIndex, spec.datasets.size());
   TuneData d;
   d.spec = spec.datasets[datasetIndex];
@@ -275,12 +277,18 @@ Result<TuneData> loadTuneData(const TuneSpec& spec, size_t datasetIndex, bool ne
       d.truth = std::move(m).value();
       d.seedVoxel = d.spec.seedVoxel;
     }
+    // Shares of the time measured on the 128^3 phantom: volume 25%, sampler 5%, vesselness 70%.
+    const double volumeDone = needVesselness ? 0.25 : 0.8, samplerDone = needVesselness ? 0.3 : 1.0;
+    reportProgress(progress, volumeDone);
     d.sampler = std::make_unique<Sampler>(d.volume, threads);
+    reportProgress(progress, samplerDone);
     if (needVesselness) {
       VesselnessParams params = spec.vesselness;
       params.threads = threads;
-      d.vesselness = std::make_unique<PriorityField>(computeVesselness(*d.sampler, params));
+      Progress vesselnessProgress(progress, samplerDone, 1.0);
+      d.vesselness = std::make_unique<PriorityField>(computeVesselness(*d.sampler, params, &vesselnessProgress));
     }
+    reportProgress(progress, 1.0);
   } catch (const std::bad_alloc&) {
     return Error{d.spec.name, "", "out of memory while loading"};
   }
@@ -380,12 +388,13 @@ Status writeTuneResults(const std::vector<TuneRow>& rows, const std::filesystem:
         out << csvHeader() << "\n";
         for (const TuneRow& r : rows) {
           const GrowthSettings& g = r.seedling.growth;
-          std::snprintf(buf, sizeof buf,
-                        "%d,%s,%s,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.6f,%.6f,%.6f,%lld,%lld,%lld,%s,%.3f\n",
-                        r.config, r.dataset.c_str(), r.test ? "test" : "train", g.weights.classification,
-                        g.weights.gradient, g.weights.position, g.weights.vesselness, g.material.lo, g.material.hi,
-                        g.material.softness, g.eligibility, r.scores.dice, r.scores.precision, r.scores.recall,
-                        static_cast<long long>(r.scores.grown), static_cast<long long>(r.scores.truth),
+          // Settings as their shortest round-trip text (0.04, not 0.0399999991): merge reads them back exactly.
+          out << r.config << ',' << r.dataset << ',' << (r.test ? "test" : "train");
+          for (float v : {g.weights.classification, g.weights.gradient, g.weights.position, g.weights.vesselness,
+                          g.material.lo, g.material.hi, g.material.softness, g.eligibility})
+            out << ',' << numberText(v);
+          std::snprintf(buf, sizeof buf, ",%.6f,%.6f,%.6f,%lld,%lld,%lld,%s,%.3f\n", r.scores.dice, r.scores.precision,
+                        r.scores.recall, static_cast<long long>(r.scores.grown), static_cast<long long>(r.scores.truth),
                         static_cast<long long>(r.scores.truePositive), growthStopName(r.stop), r.timeMs);
           out << buf;
         }

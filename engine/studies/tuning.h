@@ -57,7 +57,9 @@ struct TuneData {
   std::vector<uint8_t> truth;
   glm::ivec3 seedVoxel{0};
 };
-Result<TuneData> loadTuneData(const TuneSpec& spec, size_t datasetIndex, bool needVesselness, int threads);
+// `progress` (may be null) moves through reading or making the volume, the sampler and the vesselness.
+Result<TuneData> loadTuneData(const TuneSpec& spec, size_t datasetIndex, bool needVesselness, int threads,
+                              Progress* progress = nullptr);
 
 struct TuneRow {
   int config = 0;
