@@ -4,6 +4,7 @@
 #include <string>
 
 #include "app/cli_commands.h"
+#include "engine/base/number_text.h"
 #include "engine/base/progress_bar.h"
 #include "engine/studies/accuracy.h"
 
@@ -36,9 +37,10 @@ int runAccuracy(const CommonOptions& o, const AccuracyCliOptions& a) {
     if (!report->paretoEarlyTermination.empty())
       saved->sampling.earlyTermination = std::stof(report->paretoEarlyTermination);
     if (Status st = saveSession(*saved, ls->sessionFile); !st.ok()) return failWith(st.error());
-    std::printf("applied to %s: step %g -> %g voxels, early termination %g -> %g (%s)\n",
-                ls->sessionFile.string().c_str(), before.stepVoxels, saved->sampling.stepVoxels,
-                before.earlyTermination, saved->sampling.earlyTermination,
+    std::printf("applied to %s: step %s -> %s voxels, early termination %s -> %s (%s)\n",
+                ls->sessionFile.string().c_str(), numberText(before.stepVoxels).c_str(),
+                numberText(saved->sampling.stepVoxels).c_str(), numberText(before.earlyTermination).c_str(),
+                numberText(saved->sampling.earlyTermination).c_str(),
                 before == saved->sampling ? "unchanged" : "changed");
   }
   std::printf("wrote %s/accuracy.md, accuracy.csv, error_vs_time.png, error_vs_bits.png\n", a.output.c_str());

@@ -11,6 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/cli_print.h"
+#include "engine/base/number_text.h"
 #include "engine/base/parallel.h"
 #include "engine/base/progress_bar.h"
 #include "engine/base/timing.h"
@@ -140,20 +142,22 @@ int runInfo(const CommonOptions& o) {
                {{"bins", h.counts.size()},
                 {"peak_value", peakValue},
                 {"peak_fraction", h.counts.empty() ? 0.0 : double(*peak) / voxels}}}};
-    std::printf("%s\n", j.dump(2).c_str());
+    printJson(j);
     return kExitOk;
   }
   std::printf("name       %s\n", v.name().c_str());
   std::printf("source     %s\n", ls->session.dataset.source.c_str());
   std::printf("dims       %d x %d x %d (%lld voxels)\n", g.dims.x, g.dims.y, g.dims.z,
               static_cast<long long>(g.voxelCount()));
-  std::printf("spacing    %g x %g x %g mm\n", g.spacingMm.x, g.spacingMm.y, g.spacingMm.z);
+  std::printf("spacing    %s x %s x %s mm\n", numberText(g.spacingMm.x).c_str(), numberText(g.spacingMm.y).c_str(),
+              numberText(g.spacingMm.z).c_str());
   std::printf("type       %s (%zu bytes)\n", scalarTypeName(v.type()), v.bytes().size());
-  std::printf("range      [%g, %g]\n", v.minValue(), v.maxValue());
-  std::printf("percentile p1 %g, p50 %g, p99 %g\n", pct[0], pct[1], pct[2]);
+  std::printf("range      [%s, %s]\n", numberText(v.minValue()).c_str(), numberText(v.maxValue()).c_str());
+  std::printf("percentile p1 %s, p50 %s, p99 %s\n", numberText(pct[0]).c_str(), numberText(pct[1]).c_str(),
+              numberText(pct[2]).c_str());
   if (!h.counts.empty())
-    std::printf("histogram  %zu bins, peak at %g holds %.1f%% of voxels\n", h.counts.size(), peakValue,
-                100.0 * double(*peak) / voxels);
+    std::printf("histogram  %zu bins, peak at %s holds %s%% of voxels\n", h.counts.size(),
+                numberText(peakValue).c_str(), fixedText(100.0 * double(*peak) / voxels, 1).c_str());
   std::printf("nonfinite  %lld\n", static_cast<long long>(v.nonFiniteCount()));
   return kExitOk;
 }
@@ -178,8 +182,18 @@ int runRender(const CommonOptions& o, const RenderOptions& r) {
   const double ms = msSince(start);
   Status written = writePng(image, r.output);
   if (!written) return fail(written.error());
-  std::printf("%s: %dx%d, %s, %.1f ms\n", r.output.c_str(), image.width, image.height,
-              r.reference ? "reference" : "cache + compositor", ms);
+  if (o.json) {
+    printJson({{"output", r.output},
+               {"source", s.dataset.source},
+               {"width", image.width},
+               {"height", image.height},
+               {"mode", r.mip ? "mip" : "composite"},
+               {"renderer", r.reference ? "reference" : "cache+compositor"},
+               {"ms", ms}});
+    return kExitOk;
+  }
+  std::printf("%s: %dx%d, %s, %s ms\n", r.output.c_str(), image.width, image.height,
+              r.reference ? "reference" : "cache + compositor", fixedText(ms, 1).c_str());
   return kExitOk;
 }
 
@@ -200,12 +214,12 @@ int runCacheStats(const CommonOptions& o) {
     j["width"] = s.camera.width;
     j["height"] = s.camera.height;
     j["step_voxels"] = s.sampling.stepVoxels;
-    std::printf("%s\n", j.dump(2).c_str());
+    printJson(j);
     return kExitOk;
   }
   const double total = std::max<double>(1, double(st.samplesTotal));
-  std::printf("image      %dx%d, step %g voxels, %lld rays hit the box\n", s.camera.width, s.camera.height,
-              s.sampling.stepVoxels, static_cast<long long>(st.raysHit));
+  std::printf("image      %dx%d, step %s voxels, %lld rays hit the box\n", s.camera.width, s.camera.height,
+              numberText(s.sampling.stepVoxels).c_str(), static_cast<long long>(st.raysHit));
   std::printf("samples    %lld total, %lld kept (%.1f%%), %lld skipped\n", static_cast<long long>(st.samplesTotal),
               static_cast<long long>(st.samplesKept), 100.0 * double(st.samplesKept) / total,
               static_cast<long long>(st.samplesTotal - st.samplesKept));
@@ -223,7 +237,7 @@ int runSession(const CommonOptions& o, const std::string& output) {
   Result<LoadedSession> ls = openSessionOrVolume(o.input, o.sets);
   if (!ls) return fail(ls.error());
   if (output.empty()) {
-    std::printf("%s\n", toJson(ls->session).dump(2).c_str());
+    printJson(toJson(ls->session));
     return kExitOk;
   }
   Status saved = saveSession(ls->session, output);
@@ -310,11 +324,11 @@ int runBench(const CommonOptions& o, int repeats) {
               {"max_abs", diff.maxAbs},
               {"psnr_db", std::isfinite(diff.psnrDb) ? json(diff.psnrDb) : json("inf")}}}};
   if (o.json) {
-    std::printf("%s\n", j.dump(2).c_str());
+    printJson(j);
     return kExitOk;
   }
-  std::printf("%s, %dx%d, step %g, %d threads, medians of %d\n", s.dataset.source.c_str(), s.camera.width,
-              s.camera.height, s.sampling.stepVoxels, effectiveThreads(s), repeats);
+  std::printf("%s, %dx%d, step %s, %d threads, medians of %d\n", s.dataset.source.c_str(), s.camera.width,
+              s.camera.height, numberText(s.sampling.stepVoxels).c_str(), effectiveThreads(s), repeats);
   std::printf("sampler                 %9.2f ms\n", samplerMs);
   std::printf("cache build             %9.2f ms\n", buildMs);
   for (const auto& [name, ms] : recompositeMs) std::printf("%-24s%9.2f ms\n", ("recomposite " + name).c_str(), ms);

@@ -25,6 +25,7 @@ struct CommonOptions {
 
 int runInfo(const CommonOptions& options);
 
+// With options.json, render prints {"output", "width", "height", "renderer", "ms", ...}.
 struct RenderOptions {
   std::string output;  // PNG path
   bool mip = false;
@@ -46,7 +47,7 @@ int runBench(const CommonOptions& options, int repeats);
 struct GrowOptions {
   std::string seed, weights, material, eligibility, range, maxVoxels;
   int64_t steps = 0;  // voxels per seedling to grow; 0 = until every seedling stops
-  int64_t every = 0;  // voxels between recorded steps; 0 = about 100 records
+  int64_t every = 0;  // voxels between recorded steps; 0 = max(50, grown/40): follows the growth
   std::string mask, video, frames, csv, truth;
   bool mip = false;
 };
@@ -63,6 +64,7 @@ struct TuneOptions {
   int jobs = 0;                    // 0 = all cores
   std::string output;              // DIR
   std::vector<std::string> merge;  // shard result folders to merge instead of running
+  bool json = false;               // stdout: the summary JSON only
 };
 int runTune(const TuneOptions& options);
 

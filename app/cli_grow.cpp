@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/cli_commands.h"
+#include "app/cli_print.h"
 #include "engine/base/parallel.h"
 #include "engine/base/progress_bar.h"
 #include "engine/base/timing.h"
@@ -251,10 +252,11 @@ int runGrow(const CommonOptions& o, const GrowOptions& g) {
   if (g.mip) Compositor(cache, s.shading, rig.maps, RenderMode::Mip).compositeAll(mip, s.threads);
   auto frameImage = [&]() { return g.mip ? hconcat(image, mip) : image; };
 
-  // Total voxels per seedling and the record interval.
+  // Total voxels per seedling and the record interval. The default follows the growth, not the
+  // budget (which a seedling rarely reaches): a record every 50 voxels, then every 1/40 of what has
+  // grown, so ~40 records per e-fold of size and a 30 frames/s video of 3-10 s from 1e4 to 1e6 voxels.
   int64_t total = g.steps;
-  const int64_t budget0 = total > 0 ? total : seedlings[0].growth.maxVoxels;
-  const int64_t every = g.every > 0 ? g.every : std::max<int64_t>(1, (budget0 > 0 ? budget0 : 20000) / 100);
+  auto recordEvery = [&](int64_t grown) { return g.every > 0 ? g.every : std::max<int64_t>(50, grown / 40); };
 
   std::optional<VideoWriter> video;
   if (!g.video.empty()) {
@@ -325,7 +327,7 @@ int runGrow(const CommonOptions& o, const GrowOptions& g) {
   runWithProgressBar("grow", [&](Progress* progress) {
     record(0, 0, 0, 0);
     while (status && !finished() && !cancelled(progress)) {
-      const int64_t target = total > 0 ? std::min(total, step + every) : step + every;
+      const int64_t target = total > 0 ? std::min(total, step + recordEvery(step)) : step + recordEvery(step);
       auto t0 = Clock::now();
       int64_t added = 0;
       for (Growth& gr : rig.growths) added += int64_t(gr.advance(std::max<int64_t>(0, target - gr.size())).size());
@@ -376,6 +378,23 @@ int runGrow(const CommonOptions& o, const GrowOptions& g) {
     if (Status st = writeVolume(maskVolume, g.mask); !st) return fail(st.error());
   }
   const Growth& first = rig.growths[0];
+  if (o.json) {
+    json j = {{"source", s.dataset.source},
+              {"seedlings", rig.growths.size()},
+              {"voxels", unionVoxels},
+              {"recorded_steps", frames},
+              {"first_seedling_stop", growthStopName(first.stop())}};
+    if (overlap) {
+      const OverlapScores sc = overlap->scores();
+      j["vs_truth"] = {
+          {"dice", sc.dice}, {"precision", sc.precision}, {"recall", sc.recall}, {"truth_voxels", sc.truth}};
+    }
+    if (video) j["video"] = {{"file", g.video}, {"frames", video->frames()}, {"codec", video->codec()}};
+    for (const auto& [key, file] : {std::pair{"mask", g.mask}, {"csv", g.csv}, {"frames_dir", g.frames}})
+      if (!file.empty()) j[key] = file;
+    printJson(j);
+    return kExitOk;
+  }
   std::printf("grew %lld voxels (%zu seedling%s) in %lld recorded steps; first seedling stopped: %s\n",
               static_cast<long long>(unionVoxels), rig.growths.size(), rig.growths.size() == 1 ? "" : "s",
               static_cast<long long>(frames), growthStopName(first.stop()));
@@ -523,7 +542,7 @@ int runBenchGrow(const CommonOptions& o, int frameCount, int jumpCount) {
             {"vesselness_ms", rig.vesselnessMs},
             {"cache_build_ms", rig.cacheMs}};
   if (o.json) {
-    std::printf("%s\n", j.dump(2).c_str());
+    printJson(j);
     return kExitOk;
   }
   for (const auto& [key, value] : j.items()) std::printf("%-28s %s\n", key.c_str(), value.dump().c_str());

@@ -17,21 +17,52 @@ int failWith(const Error& error) {
 
 namespace {
 
-constexpr const char* kFooter =
+constexpr const char* kSessionFooter =
     "SESSION is a session .json, a volume file (.nii, .nii.gz, .nrrd, .mha, .mhd, .den), an alias\n"
     "(ch2, brainsmall) or a built-in scene (phantom, slab, sphere); volumes get a default session.\n"
     "--set /json/pointer=VALUE edits the session before use (VALUE is JSON, else a string), e.g.\n"
     "  seedlings-cli render phantom -o out.png --set /camera/width=256 --set /camera/azimuthDeg=30\n"
-    "\n"
+    "Voxel indices (I,J,K) are 0-based; positions in mm are RAS world coordinates.\n"
+    "\n";
+constexpr const char* kExitFooter =
     "Exit codes: 0 success; 2 bad input (unreadable file, bad session field or --set value, bad\n"
     "flag; the reason is printed to stderr as 'file: field: reason'); 1 internal error.";
 
+// The subcommand's input (SESSION or VOLUME), --set, and --json when it has a JSON report; the
+// footer that explains them. Subcommands without a session input get only the exit codes.
 void addCommon(CLI::App* cmd, seed::cli::CommonOptions& o, const char* inputName, bool json) {
   cmd->add_option(inputName, o.input, "session .json, volume path, alias or phantom")->required();
   cmd->add_option("--set", o.sets, "override a session field: /json/pointer=VALUE (repeatable)")
       ->type_name("/PTR=VALUE")
+      ->default_str("")  // an empty list is no default worth showing
       ->allow_extra_args(false);
   if (json) cmd->add_flag("--json", o.json, "print a JSON object instead of text");
+  std::string footer = kSessionFooter;
+  if (std::string(inputName) != "SESSION") footer.replace(0, 7, std::string(inputName));
+  cmd->footer(footer + kExitFooter);
+}
+
+std::string subcommandList(const CLI::App& app) {
+  std::string names;
+  for (const CLI::App* sub : app.get_subcommands({})) names += (names.empty() ? "" : ", ") + sub->get_name();
+  return names;
+}
+
+// CLI11 reads an unknown word as a stray positional and says "A subcommand is required"; say
+// what happened instead. Returns false (after printing) when argv's first word is no subcommand.
+bool knownSubcommand(const CLI::App& app, int argc, char** argv) {
+  if (argc < 2) {
+    std::fprintf(stderr, "seedlings-cli: a subcommand is required: %s (seedlings-cli --help)\n",
+                 subcommandList(app).c_str());
+    return false;
+  }
+  const std::string word = argv[1];
+  if (word.empty() || word[0] == '-') return true;  // --help, --version, or a flag error CLI11 reports
+  for (const CLI::App* sub : app.get_subcommands({}))
+    if (sub->get_name() == word) return true;
+  std::fprintf(stderr, "seedlings-cli: unknown subcommand '%s'; valid subcommands: %s (seedlings-cli --help)\n",
+               word.c_str(), subcommandList(app).c_str());
+  return false;
 }
 
 }  // namespace
@@ -39,8 +70,10 @@ void addCommon(CLI::App* cmd, seed::cli::CommonOptions& o, const char* inputName
 int main(int argc, char** argv) {
   using namespace seed::cli;
   CLI::App app{"Seedlings: ray-cast volume rendering with a run-length encoded sample cache.", "seedlings-cli"};
-  app.footer(kFooter);
+  app.footer(std::string(kSessionFooter) + kExitFooter);
   app.require_subcommand(1);
+  app.set_version_flag("--version", std::string("seedlings-cli ") + SEEDLINGS_VERSION);
+  app.option_defaults()->always_capture_default();  // --help shows each option's default
 
   CommonOptions infoOpts, renderOpts, statsOpts, benchOpts;
   CLI::App* info = app.add_subcommand("info", "volume dims, spacing, type, value range, percentiles");
@@ -48,7 +81,7 @@ int main(int argc, char** argv) {
 
   RenderOptions render;
   CLI::App* renderCmd = app.add_subcommand("render", "render a session to a PNG");
-  addCommon(renderCmd, renderOpts, "SESSION", false);
+  addCommon(renderCmd, renderOpts, "SESSION", true);
   renderCmd->add_option("-o,--output", render.output, "output PNG")->required();
   renderCmd->add_flag("--mip", render.mip, "maximum intensity projection");
   renderCmd->add_flag("--reference", render.reference, "use the reference renderer (no cache)");
@@ -73,7 +106,7 @@ int main(int argc, char** argv) {
   GrowOptions grow;
   CLI::App* growCmd = app.add_subcommand(
       "grow", "grow the session's seedlings with live incremental rendering; mask, video, frames, CSV");
-  addCommon(growCmd, growOpts, "SESSION", false);
+  addCommon(growCmd, growOpts, "SESSION", true);
   growCmd->add_option("--seed", grow.seed, "first seedling's seed voxel")->type_name("I,J,K");
   growCmd->add_option("--weights", grow.weights, "priority weights: classification, gradient, position[, vesselness]")
       ->type_name("C,G,P[,V]");
@@ -82,7 +115,11 @@ int main(int argc, char** argv) {
   growCmd->add_option("--range", grow.range, "hard value range a voxel must lie in")->type_name("LO,HI");
   growCmd->add_option("--max-voxels", grow.maxVoxels, "voxel budget (0 = none)")->type_name("N");
   growCmd->add_option("--steps", grow.steps, "voxels to grow per seedling (0 = until it stops)")->type_name("N");
-  growCmd->add_option("--every", grow.every, "voxels between recorded steps (0 = ~100 records)")->type_name("K");
+  growCmd
+      ->add_option("--every", grow.every,
+                   "voxels between recorded steps (0 = follow the growth: every max(50, grown/40) voxels, "
+                   "so a video lasts seconds whatever size the seedling reaches)")
+      ->type_name("K");
   growCmd->add_option("--mask", grow.mask, "write the grown set as a uint8 volume (.nii.gz, ...)");
   growCmd->add_option("--video", grow.video, "write an MP4 (H.264) of the recorded steps");
   growCmd->add_option("--frames", grow.frames, "write each recorded step as DIR/frame_NNNNNN.png");
@@ -104,7 +141,11 @@ int main(int argc, char** argv) {
   tuneCmd->add_option("--shard", tune.shard, "run every N-th configuration, starting at i")->type_name("i/N");
   tuneCmd->add_option("--jobs", tune.jobs, "parallel configurations (0 = all cores)")->check(CLI::Range(0, 4096));
   tuneCmd->add_option("-o,--output", tune.output, "output folder")->required();
-  tuneCmd->add_option("--merge", tune.merge, "merge these shard output folders instead of running")->expected(1, -1);
+  tuneCmd->add_option("--merge", tune.merge, "merge these shard output folders instead of running")
+      ->expected(1, -1)
+      ->default_str("");
+  tuneCmd->add_flag("--json", tune.json, "stdout is the summary JSON only (the text line goes to stderr)");
+  tuneCmd->footer(kExitFooter);
 
   CommonOptions accuracyOpts;
   AccuracyCliOptions accuracy;
@@ -114,7 +155,8 @@ int main(int argc, char** argv) {
   accuracyCmd->add_option("-o,--output", accuracy.output, "output folder")->required();
   accuracyCmd->add_option("--size", accuracy.size, "image width and height for the study")->check(CLI::Range(8, 2048));
   accuracyCmd->add_option("--repeats", accuracy.repeats, "timed runs per setting (medians)")->check(CLI::Range(1, 100));
-  accuracyCmd->add_option("--name", accuracy.name, "scene name in the report (default: SESSION)");
+  accuracyCmd->add_option("--name", accuracy.name,
+                          "scene name in the report and plots (default: SESSION's file name without extension)");
   accuracyCmd->add_flag("--apply", accuracy.apply,
                         "write the Pareto choices of step and early termination into SESSION (a .json; "
                         "nothing else in it changes)");
@@ -127,6 +169,9 @@ int main(int argc, char** argv) {
   scalingCmd->add_option("-o,--output", scalingOut, "output folder")->required();
   scalingCmd->add_flag("--quick", scalingQuick, "tiny sizes: a smoke run in seconds");
   scalingCmd->add_option("--threads", scalingThreads, "threads (0 = all cores)")->check(CLI::Range(0, 4096));
+  scalingCmd->footer(kExitFooter);
+
+  if (!knownSubcommand(app, argc, argv)) return kExitBadInput;
 
   try {
     app.parse(argc, argv);

@@ -19,7 +19,10 @@ int runScaling(const std::string& output, bool quick, int threads) {
     o.repeats = 1;
   }
   Result<ScalingReport> report = Error{};
-  runWithProgressBar("scaling", [&](Progress*) { report = measureScaling(o); });
+  runWithProgressBar("scaling", [&](Progress* progress) {
+    o.progress = progress;
+    report = measureScaling(o);
+  });
   if (!report.ok()) return failWith(report.error());
   if (Status st = writeScalingReport(*report, output); !st.ok()) return failWith(st.error());
   for (const std::string& f : report->fits) std::printf("%s\n", f.c_str());

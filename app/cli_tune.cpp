@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 
 #include "app/cli_commands.h"
+#include "app/cli_print.h"
+#include "engine/base/number_text.h"
 #include "engine/base/progress_bar.h"
 #include "engine/scene/session.h"
 #include "engine/studies/plot.h"
@@ -38,11 +40,10 @@ Status parseShard(const std::string& text, int& shard, int& count) {
 
 std::string describe(const Seedling& s) {
   const GrowthSettings& g = s.growth;
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "w=(%g,%g,%g,%g) m=[%g,%g]~%g e=%g", g.weights.classification, g.weights.gradient,
-                g.weights.position, g.weights.vesselness, g.material.lo, g.material.hi, g.material.softness,
-                g.eligibility);
-  return buf;
+  auto n = [](float v) { return numberText(v); };
+  return "w=(" + n(g.weights.classification) + "," + n(g.weights.gradient) + "," + n(g.weights.position) + "," +
+         n(g.weights.vesselness) + ") m=[" + n(g.material.lo) + "," + n(g.material.hi) + "]~" + n(g.material.softness) +
+         " e=" + n(g.eligibility);
 }
 
 const TuneRow* findRow(const std::vector<TuneRow>& rows, int config, const std::string& dataset) {
@@ -80,7 +81,7 @@ int runTune(const TuneOptions& o) {
     for (size_t i = 0; i < spec.datasets.size(); ++i) {
       std::optional<Result<TuneData>> d;
       runWithProgressBar("load " + spec.datasets[i].name,
-                         [&](Progress*) { d.emplace(loadTuneData(spec, i, needVesselness, o.jobs)); });
+                         [&](Progress* p) { d.emplace(loadTuneData(spec, i, needVesselness, o.jobs, p)); });
       if (!*d) return fail(d->error());
       data.push_back(std::move(*d).value());
     }
@@ -164,13 +165,30 @@ int runTune(const TuneOptions& o) {
   {
     std::FILE* f = std::fopen((dir / "summary.json").string().c_str(), "w");
     if (f) {
-      std::fprintf(f, "%s\n", summary.dump(2).c_str());
+      printJson(summary, f);
       std::fclose(f);
     }
   }
-  std::printf("%zu rows (%zu configurations x %zu datasets%s) -> %s\n", rows.size(), configs.size(),
-              spec.datasets.size(), o.shard.empty() ? "" : (", shard " + o.shard).c_str(), dir.string().c_str());
-  std::printf("%s\n", summary.dump(2).c_str());
+  // With --json stdout is one JSON document (json.load works on it); the text line goes to stderr.
+  std::fprintf(o.json ? stderr : stdout, "%zu rows (%zu configurations x %zu datasets%s) -> %s\n", rows.size(),
+               configs.size(), spec.datasets.size(), o.shard.empty() ? "" : (", shard " + o.shard).c_str(),
+               dir.string().c_str());
+  if (o.json) {
+    printJson(summary);
+    return kExitOk;
+  }
+  for (const char* key : {"best", "best_without_vesselness", "best_with_vesselness"}) {
+    if (!summary.contains(key)) continue;
+    const json& b = summary[key];
+    std::string test;
+    if (b.contains("test_dice"))
+      for (const auto& [name, dice] : b["test_dice"].items())
+        test += (test.empty() ? ", test Dice " : ", ") + name + " " + fixedText(dice.get<double>(), 4);
+    std::printf("%-24s #%d %s: mean train Dice %s%s\n", key, b["config"].get<int>(),
+                b["settings"].get<std::string>().c_str(), fixedText(b["mean_train_dice"].get<double>(), 4).c_str(),
+                test.c_str());
+  }
+  std::printf("summary: %s\n", (dir / "summary.json").string().c_str());
   return kExitOk;
 }
 

@@ -8,6 +8,7 @@
 # FUZZ_TARGETS="volume raw" limits the targets; FUZZ_JOBS=N forks N processes per target.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+scripts/install-deps.sh --fuzz
 root=$(pwd)
 build=${FUZZ_BUILD_DIR:-build-fuzz}
 targets=(${FUZZ_TARGETS:-volume raw session})

@@ -6,6 +6,7 @@
 # (ITK/teem frames only) and in the gui-labelled test (see below). Exits non-zero on any finding.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+scripts/install-deps.sh --test
 root=$(pwd)
 build=${ASAN_BUILD_DIR:-build-asan}
 start=$(date +%s)
