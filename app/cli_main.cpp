@@ -107,18 +107,24 @@ int main(int argc, char** argv) {
   CLI::App* growCmd = app.add_subcommand(
       "grow", "grow the session's seedlings with live incremental rendering; mask, video, frames, CSV");
   addCommon(growCmd, growOpts, "SESSION", true);
-  growCmd->add_option("--seed", grow.seed, "first seedling's seed voxel")->type_name("I,J,K");
-  growCmd->add_option("--weights", grow.weights, "priority weights: classification, gradient, position[, vesselness]")
-      ->type_name("C,G,P[,V]");
-  growCmd->add_option("--material", grow.material, "material value range (classification term)")->type_name("LO,HI");
-  growCmd->add_option("--eligibility", grow.eligibility, "priority threshold for queueing, [0, 1]")->type_name("T");
-  growCmd->add_option("--range", grow.range, "hard value range a voxel must lie in")->type_name("LO,HI");
-  growCmd->add_option("--max-voxels", grow.maxVoxels, "voxel budget (0 = none)")->type_name("N");
-  growCmd->add_option("--steps", grow.steps, "voxels to grow per seedling (0 = until it stops)")->type_name("N");
+  growCmd->add_option("--seed", grow.seed, "first seedling's seed, 0-based voxel indices (default: the session's)")
+      ->type_name("I,J,K");
   growCmd
-      ->add_option("--every", grow.every,
-                   "voxels between recorded steps (0 = follow the growth: every max(50, grown/40) voxels, "
-                   "so a video lasts seconds whatever size the seedling reaches)")
+      ->add_option("--weights", grow.weights,
+                   "priority weights: classification, gradient, position[, vesselness] (default: the session's)")
+      ->type_name("C,G,P[,V]");
+  growCmd->add_option("--material", grow.material, "material value range, classification term (default: the session's)")
+      ->type_name("LO,HI");
+  growCmd
+      ->add_option("--eligibility", grow.eligibility,
+                   "priority threshold for queueing, [0, 1] (default: the session's)")
+      ->type_name("T");
+  growCmd->add_option("--range", grow.range, "hard value range a voxel must lie in (default: the session's)")
+      ->type_name("LO,HI");
+  growCmd->add_option("--max-voxels", grow.maxVoxels, "voxel budget, 0 = none (default: the session's)")
+      ->type_name("N");
+  growCmd->add_option("--steps", grow.steps, "voxels to grow per seedling (0 = until it stops)")->type_name("N");
+  growCmd->add_option("--every", grow.every, "voxels between recorded steps; 0 = follow the growth: max(50, grown/40)")
       ->type_name("K");
   growCmd->add_option("--mask", grow.mask, "write the grown set as a uint8 volume (.nii.gz, ...)");
   growCmd->add_option("--video", grow.video, "write an MP4 (H.264) of the recorded steps");

@@ -183,7 +183,7 @@ int runTune(const TuneOptions& o) {
     std::string test;
     if (b.contains("test_dice"))
       for (const auto& [name, dice] : b["test_dice"].items())
-        test += (test.empty() ? ", test Dice " : ", ") + name + " " + fixedText(dice.get<double>(), 4);
+        test += (test.empty() ? ", held-out Dice " : ", ") + name + "=" + fixedText(dice.get<double>(), 4);
     std::printf("%-24s #%d %s: mean train Dice %s%s\n", key, b["config"].get<int>(),
                 b["settings"].get<std::string>().c_str(), fixedText(b["mean_train_dice"].get<double>(), 4).c_str(),
                 test.c_str());

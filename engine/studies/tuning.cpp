@@ -277,7 +277,7 @@ Result<TuneData> loadTuneData(const TuneSpec& spec, size_t datasetIndex, bool ne
       d.truth = std::move(m).value();
       d.seedVoxel = d.spec.seedVoxel;
     }
-    // Shares of the time measured on the 128^3 phantom: volume 25%, sampler 5%, vesselness 70%.
+    // Rough shares of the time (seen on a 96^3 phantom): volume 25%, sampler 5%, vesselness 70%.
     const double volumeDone = needVesselness ? 0.25 : 0.8, samplerDone = needVesselness ? 0.3 : 1.0;
     reportProgress(progress, volumeDone);
     d.sampler = std::make_unique<Sampler>(d.volume, threads);

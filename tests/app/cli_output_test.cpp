@@ -2,6 +2,7 @@
 // What seedlings-cli says: subcommand errors, --version, each subcommand's --help (only options it
 // takes, with defaults), and the --json reports, read back with a real JSON parser.
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <regex>
 #include <set>
@@ -153,6 +154,28 @@ TEST(CliOutput, RenderAndGrowJsonSummaries) {
   EXPECT_EQ(g["recorded_steps"].get<int64_t>(), int64_t(std::count(csv.begin(), csv.end(), '\n')) - 1);
   EXPECT_GE(g["vs_truth"]["dice"].get<double>(), 0.0);
   EXPECT_LE(g["vs_truth"]["dice"].get<double>(), 1.0);
+}
+
+// Without --every a step is recorded every max(50, grown/40) voxels: 50 at a time up to 2,000,
+// then 2.5% of the size, so a video's length grows with the log of what was actually grown.
+TEST(CliOutput, GrowDefaultCadenceFollowsTheGrowth) {
+  const fs::path dir = testDir();
+  // A ball (position only, everything eligible): it grows exactly --steps voxels.
+  const CliRun r = cli("grow phantom --weights 0,0,1 --eligibility 0 --seed 24,24,24 --steps 6000 --csv \"" +
+                       (dir / "ball.csv").string() + "\"" + kSmall);
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::istringstream csv(testing::slurp(dir / "ball.csv"));
+  std::string line;
+  std::getline(csv, line);  // header
+  std::vector<int64_t> steps;
+  while (std::getline(csv, line)) steps.push_back(std::stoll(line.substr(0, line.find(','))));
+  ASSERT_GE(steps.size(), 3u);
+  EXPECT_EQ(steps.front(), 0);
+  EXPECT_EQ(steps.back(), 6000);
+  for (size_t i = 1; i + 1 < steps.size(); ++i)
+    EXPECT_EQ(steps[i] - steps[i - 1], std::max<int64_t>(50, steps[i - 1] / 40)) << "row " << i;
+  // 40 records to 2,000, then 40 ln(3) = 44 more to 6,000 (a fixed 50 would give 120).
+  EXPECT_NEAR(double(steps.size()), 1 + 40 + 40 * std::log(3.0), 3.0);
 }
 
 // Floats print as their shortest decimal: the session's 0.04 step stays 0.04 in every report.
