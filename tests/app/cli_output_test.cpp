@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -154,6 +155,29 @@ TEST(CliOutput, RenderAndGrowJsonSummaries) {
   EXPECT_EQ(g["recorded_steps"].get<int64_t>(), int64_t(std::count(csv.begin(), csv.end(), '\n')) - 1);
   EXPECT_GE(g["vs_truth"]["dice"].get<double>(), 0.0);
   EXPECT_LE(g["vs_truth"]["dice"].get<double>(), 1.0);
+}
+
+// tune --json: stdout is one JSON document (the text line goes to stderr), the same as summary.json.
+TEST(CliOutput, TuneJsonStdoutIsPureJson) {
+  const fs::path dir = testDir();
+  const json spec = {{"base", {{"growth", {{"maxVoxels", 2000}}}}},
+                     {"grid", {{"weights", {{1, 0, 0}}}, {"material", {{600, 2000}}}, {"eligibility", {0.3, 0.5}}}},
+                     {"datasets",
+                      {{{"name", "train"}, {"phantom", {{"size", 40}, {"seed", 1}}}},
+                       {{"name", "test"}, {"role", "test"}, {"phantom", {{"size", 40}, {"seed", 9}}}}}}};
+  std::ofstream(dir / "spec.json") << spec.dump(2);
+  const CliRun r = cli("tune \"" + (dir / "spec.json").string() + "\" --json -o \"" + (dir / "out").string() + "\"");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json out = json::parse(r.out);  // throws (fails) on any text around the JSON
+  EXPECT_EQ(out, json::parse(testing::slurp(dir / "out" / "summary.json")));
+  EXPECT_EQ(out["configurations"], 2);
+  EXPECT_EQ(out["rows"], 4);
+  EXPECT_NE(r.err.find("4 rows"), std::string::npos) << r.err;
+  // Without --json: text, no JSON.
+  const CliRun text = cli("tune \"" + (dir / "spec.json").string() + "\" -o \"" + (dir / "out2").string() + "\"");
+  ASSERT_EQ(text.code, 0) << text.err;
+  EXPECT_NE(text.out.find("mean train Dice"), std::string::npos) << text.out;
+  EXPECT_EQ(text.out.find('{'), std::string::npos) << text.out;
 }
 
 // Without --every a step is recorded every max(50, grown/40) voxels: 50 at a time up to 2,000,
