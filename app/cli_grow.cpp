@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/cli_commands.h"
+#include "app/cli_print.h"
 #include "engine/base/parallel.h"
 #include "engine/base/progress_bar.h"
 #include "engine/base/timing.h"
@@ -173,10 +174,11 @@ int runGrow(const CommonOptions& o, const GrowOptions& g) {
   const int count = scene.seedlingCount();
   auto frameImage = [&]() -> const Image& { return scene.image(); };
 
-  // Total voxels per seedling and the record interval.
+  // Total voxels per seedling and the record interval. The default follows the growth, not the
+  // budget (which a seedling rarely reaches): a record every 50 voxels, then every 1/40 of what has
+  // grown, so ~40 records per e-fold of size and a 30 frames/s video of 3-10 s from 1e4 to 1e6 voxels.
   int64_t total = g.steps;
-  const int64_t budget0 = total > 0 ? total : seedlings[0].growth.maxVoxels;
-  const int64_t every = g.every > 0 ? g.every : std::max<int64_t>(1, (budget0 > 0 ? budget0 : 20000) / 100);
+  auto recordEvery = [&](int64_t grown) { return g.every > 0 ? g.every : std::max<int64_t>(50, grown / 40); };
 
   std::optional<VideoWriter> video;
   if (!g.video.empty()) {
@@ -264,7 +266,7 @@ int runGrow(const CommonOptions& o, const GrowOptions& g) {
   runWithProgressBar("grow", [&](Progress* progress) {
     record(0, 0, 0, 0);
     while (status && !finished() && !cancelled(progress)) {
-      const int64_t target = total > 0 ? std::min(total, step + every) : step + every;
+      const int64_t target = total > 0 ? std::min(total, step + recordEvery(step)) : step + recordEvery(step);
       int64_t added = 0;
       double growMs = 0, distMs = 0;
       for (int i = 0; i < count; ++i) {
@@ -312,9 +314,27 @@ int runGrow(const CommonOptions& o, const GrowOptions& g) {
     if (Status st = writeVolume(maskVolume, g.mask); !st) return fail(st.error());
   }
   const Growth* first = scene.growth(0);
+  const char* firstStop = first ? growthStopName(first->stop()) : "not grown";
+  if (o.json) {
+    json j = {{"source", s.dataset.source},
+              {"seedlings", count},
+              {"voxels", unionVoxels},
+              {"recorded_steps", frames},
+              {"first_seedling_stop", firstStop}};
+    if (overlap) {
+      const OverlapScores sc = overlap->scores();
+      j["vs_truth"] = {
+          {"dice", sc.dice}, {"precision", sc.precision}, {"recall", sc.recall}, {"truth_voxels", sc.truth}};
+    }
+    if (video) j["video"] = {{"file", g.video}, {"frames", video->frames()}, {"codec", video->codec()}};
+    for (const auto& [key, file] : {std::pair{"mask", g.mask}, {"csv", g.csv}, {"frames_dir", g.frames}})
+      if (!file.empty()) j[key] = file;
+    printJson(j);
+    return kExitOk;
+  }
   std::printf("grew %lld voxels (%d seedling%s) in %lld recorded steps; first seedling stopped: %s\n",
               static_cast<long long>(unionVoxels), count, count == 1 ? "" : "s", static_cast<long long>(frames),
-              first ? growthStopName(first->stop()) : "not grown");
+              firstStop);
   if (overlap) {
     const OverlapScores sc = overlap->scores();
     std::printf("vs truth: dice %.4f, precision %.4f, recall %.4f (%lld truth voxels)\n", sc.dice, sc.precision,
@@ -454,7 +474,7 @@ int runBenchGrow(const CommonOptions& o, int frameCount, int jumpCount) {
             {"vesselness_ms", scene.timings().vesselnessMs},
             {"cache_build_ms", cacheMs}};
   if (o.json) {
-    std::printf("%s\n", j.dump(2).c_str());
+    printJson(j);
     return kExitOk;
   }
   for (const auto& [key, value] : j.items()) std::printf("%-28s %s\n", key.c_str(), value.dump().c_str());

@@ -14,11 +14,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 
-std::string describe(const Error& e) {
-  std::string s = e.file;
-  if (!e.field.empty()) s += (s.empty() ? "" : ": ") + e.field;
-  return s + (s.empty() ? "" : ": ") + e.reason;
-}
+std::string describe(const Error& e) { return e.message(); }
 
 }  // namespace
 

@@ -7,8 +7,8 @@
 #include <cctype>
 
 #include "engine/base/check.h"
-#include "engine/scene/json_reader.h"
 #include "engine/scene/builtin_sessions.h"
+#include "engine/scene/json_reader.h"
 #include "engine/scene/session_json.h"
 
 namespace seed {

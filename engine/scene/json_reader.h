@@ -25,8 +25,8 @@ inline constexpr double kInf = std::numeric_limits<double>::infinity();
 // 0.039999999105930328 while reading them back stays exact.
 json num(float f);
 inline json vec(glm::vec3 v) { return json::array({num(v.x), num(v.y), num(v.z)}); }
-std::string fmtNumber(double v);    // shortest round-trip decimal
-std::string shortDump(const json& j);  // at most 40 characters of j's text
+std::string fmtNumber(double v);                  // shortest round-trip decimal
+std::string shortDump(const json& j);             // at most 40 characters of j's text
 std::string escapeToken(const std::string& key);  // a JSON-pointer token (~0, ~1)
 // nlohmann's what() is "[json.exception.type_error.302] message"; users need the message.
 std::string jsonReason(const std::exception& e);

@@ -23,17 +23,17 @@ json growthJson(const GrowthSettings& g) {
       {"source", materialSourceName(m.source)}, {"lo", num(m.lo)}, {"hi", num(m.hi)}, {"softness", num(m.softness)}};
   if (!(m.opacityMap == TransferFunction{})) material["opacityMap"] = tfJson(m.opacityMap);
   return json({{"seedVoxel", {g.seedVoxel.x, g.seedVoxel.y, g.seedVoxel.z}},
-                 {"weights",
-                  {{"classification", num(g.weights.classification)},
-                   {"gradient", num(g.weights.gradient)},
-                   {"position", num(g.weights.position)},
-                   {"vesselness", num(g.weights.vesselness)}}},
-                 {"material", material},
-                 {"positionFalloffMm", num(g.positionFalloffMm)},
-                 {"eligibility", num(g.eligibility)},
-                 {"valueRange", {{"enabled", g.useValueRange}, {"lo", num(g.rangeLo)}, {"hi", num(g.rangeHi)}}},
-                 {"maxVoxels", uint64_t(std::max<int64_t>(0, g.maxVoxels))},
-                 {"priorityFloor", num(g.priorityFloor)}});
+               {"weights",
+                {{"classification", num(g.weights.classification)},
+                 {"gradient", num(g.weights.gradient)},
+                 {"position", num(g.weights.position)},
+                 {"vesselness", num(g.weights.vesselness)}}},
+               {"material", material},
+               {"positionFalloffMm", num(g.positionFalloffMm)},
+               {"eligibility", num(g.eligibility)},
+               {"valueRange", {{"enabled", g.useValueRange}, {"lo", num(g.rangeLo)}, {"hi", num(g.rangeHi)}}},
+               {"maxVoxels", uint64_t(std::max<int64_t>(0, g.maxVoxels))},
+               {"priorityFloor", num(g.priorityFloor)}});
 }
 
 void readGrowth(Reader& r, const json& gjRef, const std::string& pg, GrowthSettings& g) {
@@ -97,13 +97,13 @@ void readGrowth(Reader& r, const json& gjRef, const std::string& pg, GrowthSetti
 json seedlingJson(const Seedling& sl) {
   const SeedlingMatte& mt = sl.matte;
   json j({{"growth", growthJson(sl.growth)},
-               {"matte",
-                {{"mn", num(mt.mn)},
-                 {"mx", num(mt.mx)},
-                 {"radiusMm", num(mt.radiusMm)},
-                 {"tint", vec(mt.tint)},
-                 {"tintStrength", num(mt.tintStrength)},
-                 {"enabled", mt.enabled}}}});
+          {"matte",
+           {{"mn", num(mt.mn)},
+            {"mx", num(mt.mx)},
+            {"radiusMm", num(mt.radiusMm)},
+            {"tint", vec(mt.tint)},
+            {"tintStrength", num(mt.tintStrength)},
+            {"enabled", mt.enabled}}}});
   // Absent means an ungrown seedling, which keeps version-1 files of such sessions unchanged.
   if (sl.shownVoxels > 0 || !sl.history.empty()) {
     json history = json::array();

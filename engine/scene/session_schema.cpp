@@ -53,13 +53,13 @@ void readOpacityPoints(Reader& r, const json& j, const std::string& p, std::vect
 
 json cameraJson(const CameraPose& c) {
   return {{"azimuthDeg", num(c.azimuthDeg)},
-                 {"elevationDeg", num(c.elevationDeg)},
-                 {"zoom", num(c.zoom)},
-                 {"width", c.width},
-                 {"height", c.height},
-                 {"projection", projectionName(c.projection)},
-                 {"fovDeg", num(c.fovDeg)},
-                 {"distanceScale", num(c.distanceScale)}};
+          {"elevationDeg", num(c.elevationDeg)},
+          {"zoom", num(c.zoom)},
+          {"width", c.width},
+          {"height", c.height},
+          {"projection", projectionName(c.projection)},
+          {"fovDeg", num(c.fovDeg)},
+          {"distanceScale", num(c.distanceScale)}};
 }
 
 void readCamera(Reader& r, const json& j, const std::string& p, CameraPose& c) {
@@ -85,11 +85,10 @@ void readCamera(Reader& r, const json& j, const std::string& p, CameraPose& c) {
 
 json samplingJson(const Sampling& s) {
   const Sampling& sa = s;
-  return {
-      {"stepVoxels", num(sa.stepVoxels)},
-      {"earlyTermination", num(sa.earlyTermination)},
-      {"transparent",
-       {{"enabled", sa.transparent.enabled}, {"lo", num(sa.transparent.lo)}, {"hi", num(sa.transparent.hi)}}}};
+  return {{"stepVoxels", num(sa.stepVoxels)},
+          {"earlyTermination", num(sa.earlyTermination)},
+          {"transparent",
+           {{"enabled", sa.transparent.enabled}, {"lo", num(sa.transparent.lo)}, {"hi", num(sa.transparent.hi)}}}};
 }
 
 void readSampling(Reader& r, const json& j, const std::string& p, Sampling& s) {
@@ -114,12 +113,12 @@ json shadingJson(const Shading& s) {
         {{"directionView", vec(l.directionView)}, {"color", vec(l.color)}, {"intensity", num(l.intensity)}});
   const Material& m = s.material;
   return {{"lights", lights},
-                  {"material",
-                   {{"ambient", num(m.ambient)},
-                    {"diffuse", num(m.diffuse)},
-                    {"specular", num(m.specular)},
-                    {"shininess", num(m.shininess)}}},
-                  {"background", vec(s.background)}};
+          {"material",
+           {{"ambient", num(m.ambient)},
+            {"diffuse", num(m.diffuse)},
+            {"specular", num(m.specular)},
+            {"shininess", num(m.shininess)}}},
+          {"background", vec(s.background)}};
 }
 
 void readShading(Reader& r, const json& j, const std::string& p, Shading& s) {
@@ -184,11 +183,11 @@ json seedsJson(const std::vector<Seed>& seeds) {
   json out = json::array();
   for (const Seed& sd : seeds)
     out.push_back({{"positionVoxel", vec(sd.positionVoxel)},
-                     {"mn", num(sd.mn)},
-                     {"mx", num(sd.mx)},
-                     {"radiusMm", num(sd.radiusMm)},
-                     {"enabled", sd.enabled},
-                     {"cut", cutName(sd.cut)}});
+                   {"mn", num(sd.mn)},
+                   {"mx", num(sd.mx)},
+                   {"radiusMm", num(sd.radiusMm)},
+                   {"enabled", sd.enabled},
+                   {"cut", cutName(sd.cut)}});
   return out;
 }
 

@@ -70,8 +70,8 @@ TEST(Scene, SavedSessionReopensToTheSameImage) {
   const std::unique_ptr<Scene> back = reopened(*live);
   expectSameImage(live->image(), back->image());
   ASSERT_NE(back->growth(0), nullptr);
-  EXPECT_EQ(back->growth(0)->timeline(), std::vector<GrownVoxel>(live->growth(0)->timeline().begin(),
-                                                                 live->growth(0)->timeline().begin() + 500));
+  EXPECT_EQ(back->growth(0)->timeline(),
+            std::vector<GrownVoxel>(live->growth(0)->timeline().begin(), live->growth(0)->timeline().begin() + 500));
 }
 
 TEST(Scene, EditsSayTheLeastWorkTheyNeed) {
