@@ -10,34 +10,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ui/item_record.h"
+#include "ui/widgets.h"
+
 namespace seed::gui {
 namespace {
 
 const char* kPanelNames[kPanelCount] = {"Session",  "Transfer function", "Matte",
                                         "Priority", "Seedling playback", "Cache statistics"};
-
-double secondsNow() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const size_t k = std::min(v.size() - 1, size_t(std::llround(p * double(v.size() - 1))));
-  return v[k];
-}
-
-// A vertical splitter between two columns: drag to change `width` (sign = +1 grows to the right).
-void splitter(const char* id, float height, float& width, float sign, float lo, float hi) {
-  ImGui::SameLine(0, 0);
-  ImGui::InvisibleButton(id, ImVec2(6, height));
-  if (ImGui::IsItemActive()) width = std::clamp(width + sign * ImGui::GetIO().MouseDelta.x, lo, hi);
-  const ImU32 col =
-      ImGui::IsItemHovered() || ImGui::IsItemActive() ? IM_COL32(120, 120, 160, 255) : IM_COL32(50, 50, 60, 255);
-  ImGui::GetWindowDrawList()->AddRectFilled(ImGui::GetItemRectMin(), ImGui::GetItemRectMax(), col);
-  if (ImGui::IsItemHovered()) ImGui::SetMouseCursor(ImGuiMouseCursor_ResizeEW);
-  ImGui::SameLine(0, 0);
-}
 
 }  // namespace
 
@@ -73,23 +53,6 @@ void saveLayout(const Layout& l, const std::filesystem::path& file) {
   std::ofstream(file) << j.dump(2) << "\n";
 }
 
-Result<std::vector<ScriptLine>> readScript(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) return Error{file.string(), "", "cannot open script"};
-  std::vector<ScriptLine> out;
-  std::string line;
-  for (int n = 1; std::getline(in, line); ++n) {
-    std::istringstream ss(line);
-    ScriptLine s{n, {}};
-    for (std::string w; ss >> w;) {
-      if (w[0] == '#') break;
-      s.words.push_back(w);
-    }
-    if (!s.words.empty()) out.push_back(std::move(s));
-  }
-  return out;
-}
-
 GuiApp::GuiApp(std::unique_ptr<Workbench> wb, Layout layout) : layout_(layout) { adopt(std::move(wb)); }
 
 void GuiApp::adopt(std::unique_ptr<Workbench> wb) {
@@ -100,7 +63,9 @@ void GuiApp::adopt(std::unique_ptr<Workbench> wb) {
   picker_.invalidate();
   uploadedVersion_ = uploadedRequest_ = postedVersion_ = 0;
   seedlingMarkers_.clear();
-  matteKind_ = ui::MatteKind::SeedSphere;
+  grownWith_.assign(edit_.seedlings.size(), std::nullopt);
+  savedJson_ = toJson(edit_).dump();
+  rebuildSent_ = false;
   const Volume& v = *wb_->loaded().volume;
   // Default iso value: the lowest value the active TF makes visible, else mid-range.
   float isoValue = float(0.5 * (v.minValue() + v.maxValue()));
@@ -202,15 +167,97 @@ void GuiApp::seedlingAction(const ui::SeedlingListAction& a) {
   wb_->grow(g);
 }
 
-GuiApp::~GuiApp() = default;
+GuiApp::~GuiApp() {
+  if (frameLog_) std::fclose(frameLog_);
+}
 
 RenderRequest GuiApp::request() const {
-  RenderRequest r{edit_.camera, edit_.sampling, edit_.shading, MapSettings{edit_.activeTf(), {}, {}}};
-  if (matteKind_ == ui::MatteKind::SeedSphere)
-    r.maps.seeds = edit_.seeds;
-  else
-    for (const Seedling& s : edit_.seedlings) r.maps.seedlings.push_back(s.matte);
+  // Seeds and seedling mattes at once. A seedling with no shown voxel has no matte yet: its
+  // distance channel is empty, and its mn would dim the whole image.
+  RenderRequest r{edit_.camera, edit_.sampling, edit_.shading, MapSettings{edit_.activeTf(), edit_.seeds, {}}, mode_};
+  const WorkerStatus st = wb_->status();
+  for (int i = 0; i < int(edit_.seedlings.size()); ++i) {
+    SeedlingMatte m = edit_.seedlings[i].matte;
+    if (i >= int(st.seedlings.size()) || st.seedlings[i].shownStep == 0) m.enabled = false;
+    r.maps.seedlings.push_back(m);
+  }
   return r;
+}
+
+bool GuiApp::dirty() const { return toJson(edit_).dump() != savedJson_; }
+
+bool GuiApp::save(const std::string& file) {
+  const Status s = saveSession(edit_, file);
+  if (!s) {
+    status_ = "save failed: " + s.error().message();
+    return false;
+  }
+  savedJson_ = toJson(edit_).dump();
+  std::error_code ec;
+  status_ = "saved " + std::filesystem::absolute(file, ec).string();
+  return true;
+}
+
+void GuiApp::requestQuit() {
+  if (dirty())
+    askQuit_ = true;
+  else
+    quit_ = true;
+}
+
+void GuiApp::startRecording(const std::filesystem::path& file) {
+  GrowRequest g{GrowCommand::RecordStart};
+  std::error_code ec;
+  g.videoFile = std::filesystem::absolute(file, ec).string();
+  wb_->grow(g);
+}
+
+void GuiApp::growSelected(GrowCommand command, int64_t target) {
+  Seedling* sl = selectedSeedling();
+  if (!sl) return;
+  const int i = selectedSeedling_;
+  const WorkerStatus st = wb_->status();
+  const SeedlingStatus ss = i < int(st.seedlings.size()) ? st.seedlings[i] : SeedlingStatus{};
+  grownWith_.resize(edit_.seedlings.size());
+  const std::optional<GrowthSettings>& before = grownWith_[i];
+  const bool changed = before && !(*before == sl->growth);
+  const std::string name = "seedling " + std::to_string(i);
+  bool regrow = false;
+  if (changed && ss.timelineSteps > 0 && before->seedVoxel != sl->growth.seedVoxel) {
+    regrow = true;
+    const glm::ivec3 v = sl->growth.seedVoxel;
+    status_ = name + ": new seed at voxel (" + std::to_string(v.x) + ", " + std::to_string(v.y) + ", " +
+              std::to_string(v.z) + "): re-growing from it (the old timeline is dropped)";
+  } else if (changed && !ss.stop.empty()) {
+    regrow = true;
+    status_ = name + " had stopped (" + ss.stop + ") and its settings changed: re-growing from its seed";
+  } else if (changed) {
+    status_ = name + ": growing on from voxel " + std::to_string(ss.shownStep) + " with the new settings";
+  } else if (!ss.stop.empty() && ss.shownStep >= ss.timelineSteps) {
+    status_ = name + " has stopped (" + ss.stop +
+              "): no eligible voxel is left; lower the eligibility or change the weights, then grow re-grows it";
+    return;
+  }
+  if (regrow) wb_->grow(GrowRequest{GrowCommand::Reset, i});
+  grownWith_[i] = sl->growth;
+  wb_->grow(GrowRequest{command, i, sl->growth, playback_.voxelsPerFrame, target});
+}
+
+void GuiApp::autoRebuild() {
+  // A change that the cache cannot serve (camera, step, transparent range...) rebuilds by itself
+  // once the values have been still for 0.4 s; meanwhile the worker shows a coarse preview.
+  const RenderRequest r = request();
+  const auto now = Clock::now();
+  if (!(r == seenRequest_)) {
+    seenRequest_ = r;
+    seenSince_ = now;
+    rebuildSent_ = false;
+  }
+  if (rebuildSent_ || std::chrono::duration<double>(now - seenSince_).count() < 0.4) return;
+  const WorkerStatus st = wb_->status();
+  if (st.building || !wb_->needsRebuild(r)) return;
+  wb_->rebuild();
+  rebuildSent_ = true;
 }
 
 void GuiApp::plantSeed(glm::vec3 voxel) {
@@ -220,7 +267,17 @@ void GuiApp::plantSeed(glm::vec3 voxel) {
                                                               wb_->sampler().spacingMm())));
   edit_.seeds.push_back(s);
   selectedSeed_ = int(edit_.seeds.size()) - 1;
-  status_ = "seed planted (Seedling playback > add seedling grows from it)";
+  // The model: a planted seed is the selected seedling's seed (grow re-grows it from there).
+  const glm::ivec3 v = glm::clamp(glm::ivec3(glm::round(voxel)), glm::ivec3(0), wb_->loaded().volume->dims() - 1);
+  const std::string at =
+      "voxel (" + std::to_string(v.x) + ", " + std::to_string(v.y) + ", " + std::to_string(v.z) + ")";
+  if (Seedling* sl = selectedSeedling()) {
+    sl->growth.seedVoxel = v;
+    status_ =
+        "seed planted at " + at + ": seedling " + std::to_string(selectedSeedling_) + " grows from it (press grow)";
+  } else {
+    status_ = "seed planted at " + at + ": add seedling to grow from it";
+  }
 }
 
 void GuiApp::fail(const std::string& message) {
@@ -242,19 +299,19 @@ void GuiApp::drawPanel(Panel p) {
       view.status = st.building ? st.task : !st.error.empty() ? st.error : status_;
       bool cameraChanged = false;
       switch (ui::editSession("session", sessionPanel_, edit_.camera, cameraChanged, view)) {
-        case ui::SessionAction::Save: {
-          Status s = saveSession(edit_, sessionPanel_.savePath);
-          status_ = s ? "saved " + sessionPanel_.savePath : s.error().message();
+        case ui::SessionAction::Save:
+          save(sessionPanel_.savePath);
           break;
-        }
         case ui::SessionAction::Open:
           open(sessionPanel_.openPath);
           break;
         case ui::SessionAction::Rebuild:
           wb_->rebuild();
+          rebuildSent_ = true;
           break;
         case ui::SessionAction::CancelBuild:
           wb_->cancelBuild();
+          rebuildSent_ = true;  // no automatic restart of a cancelled build
           break;
         case ui::SessionAction::None:
           break;
@@ -262,27 +319,19 @@ void GuiApp::drawPanel(Panel p) {
       break;
     }
     case kTfPanel: {
-      if (ImGui::BeginCombo("active", edit_.activeTransferFunction.c_str())) {
-        for (const auto& [name, tf] : edit_.transferFunctions)
-          if (ImGui::Selectable(name.c_str(), name == edit_.activeTransferFunction))
-            edit_.activeTransferFunction = name;
-        ImGui::EndCombo();
-      }
+      ui::chooseTransferFunction("active", edit_.transferFunctions, edit_.activeTransferFunction);
       TransferFunction& tf = edit_.transferFunctions[edit_.activeTransferFunction];
       ui::chooseTfPreset("presets", tf, lo, hi);
       ui::editTransferFunction("tf", tf, vol.histogram(), tfState_);
       if (ui::editTransparentRange("transparent", edit_.sampling.transparent, lo, hi) || wb_->needsRebuild(request()))
-        ImGui::TextColored(ImVec4(1, 0.7f, 0.2f, 1), "the cache will be rebuilt (Session > rebuild cache)");
+        ImGui::TextColored(ImVec4(1, 0.7f, 0.2f, 1), "the cache is rebuilt when you stop editing");
       break;
     }
     case kMattePanel: {
-      SeedlingMatte none;
       Seedling* sl = selectedSeedling();
-      ui::editMattes(matteKind_, edit_.seeds, selectedSeed_,
-                     0.5f * float(st.view ? st.view->boundingRadiusMm() * 2 : 100), sl ? sl->matte : none,
+      ui::editMattes(edit_.seeds, selectedSeed_, 0.5f * float(st.view ? st.view->boundingRadiusMm() * 2 : 100),
+                     sl ? &sl->matte : nullptr, selectedSeedling_,
                      st.maxDistanceMm > 0 ? st.maxDistanceMm : edit_.seedlingMaxDistanceMm);
-      if (matteKind_ == ui::MatteKind::Seedling)
-        ImGui::TextDisabled(sl ? "(seedling %d)" : "(no seedling selected)", selectedSeedling_);
       break;
     }
     case kPriorityPanel:
@@ -294,68 +343,20 @@ void GuiApp::drawPanel(Panel p) {
         ImGui::TextDisabled("no seedling selected (Seedling playback > add seedling)");
       }
       break;
-    case kPlaybackPanel: {
-      ui::PlaybackView v;
-      const int sel = selectedSeedling_;
-      const bool known = sel >= 0 && sel < int(st.seedlings.size());
-      v.timelineSteps = known ? st.seedlings[sel].timelineSteps : 0;
-      v.shownStep = known ? st.seedlings[sel].shownStep : 0;
-      v.growing = st.growing && st.growingSeedling == sel;
-      v.canGrow = known;
-      v.recording = st.recording;
-      v.status = st.growthStatus;
-      v.recordStatus = st.recordStatus;
-      GrowRequest g;
-      g.seedling = sel;
-      if (Seedling* sl = selectedSeedling()) g.settings = sl->growth;
-      g.voxelsPerStep = playback_.voxelsPerFrame;
-      switch (ui::editPlayback("playback", playback_, v)) {
-        case ui::PlaybackAction::Grow:
-          g.command = GrowCommand::Grow;
-          matteKind_ = ui::MatteKind::Seedling;
-          break;
-        case ui::PlaybackAction::Pause:
-          g.command = GrowCommand::Pause;
-          break;
-        case ui::PlaybackAction::Step:
-          g.command = GrowCommand::Step;
-          matteKind_ = ui::MatteKind::Seedling;
-          break;
-        case ui::PlaybackAction::Reset:
-          g.command = GrowCommand::Reset;
-          break;
-        case ui::PlaybackAction::Scrub:
-          g.command = GrowCommand::Scrub;
-          g.scrubStep = playback_.scrubStep;
-          break;
-        case ui::PlaybackAction::RecordStart:
-          g.command = GrowCommand::RecordStart;
-          g.videoFile = playback_.videoFile;
-          break;
-        case ui::PlaybackAction::RecordStop:
-          g.command = GrowCommand::RecordStop;
-          break;
-        case ui::PlaybackAction::None:
-          break;
-      }
-      if (g.command != GrowCommand::None) wb_->grow(g);
-      ImGui::Separator();
-      std::vector<int64_t> voxels;
-      for (const SeedlingStatus& s : st.seedlings) voxels.push_back(s.shownStep);
-      seedlingAction(
-          ui::editSeedlingList("seedlings", edit_.seedlings, selectedSeedling_, voxels, prototypeSeedling()));
+    case kPlaybackPanel:
+      drawPlayback(st);
       break;
-    }
     case kStatsPanel: {
       ui::StageTimings t;
       t.castMs = st.castMs;
       t.distanceMs = st.distanceMs;
       t.compositeMs = st.compositeMs;
       t.raysTouched = st.raysTouched;
-      const std::vector<double> recent(frameMs_.begin(), frameMs_.end());
+      std::vector<double> recent(frameMs_.begin(), frameMs_.end());
       t.frameMs = recent.empty() ? 0 : recent.back();
-      t.frameMedianMs = percentile(recent, 0.5);
-      t.frameP95Ms = percentile(recent, 0.95);
+      std::sort(recent.begin(), recent.end());
+      t.frameMedianMs = recent.empty() ? 0 : recent[recent.size() / 2];
+      t.frameP95Ms = recent.empty() ? 0 : recent[std::min(recent.size() - 1, size_t(0.95 * double(recent.size())))];
       ui::showCacheStats(st.stats ? &*st.stats : nullptr, t);
       uint64_t mv = 0;
       double ms = 0;
@@ -369,6 +370,74 @@ void GuiApp::drawPanel(Panel p) {
   }
 }
 
+void GuiApp::drawPlayback(const WorkerStatus& st) {
+  const int sel = selectedSeedling_;
+  // The seed-versus-seedling model, said where growing happens.
+  if (const Seedling* sl = selectedSeedling()) {
+    const glm::ivec3 v = sl->growth.seedVoxel;
+    ImGui::TextWrapped(
+        "seedling %d grows from voxel (%d, %d, %d). Clicking the slice plants a seed there and makes it this "
+        "seedling's seed: grow then re-grows from it. add seedling keeps this one and starts another.",
+        sel, v.x, v.y, v.z);
+  } else {
+    ImGui::TextWrapped("no seedling: plant a seed on the slice, then add seedling grows from it.");
+  }
+  ui::PlaybackView v;
+  const bool known = sel >= 0 && sel < int(st.seedlings.size());
+  v.timelineSteps = known ? st.seedlings[sel].timelineSteps : 0;
+  v.shownStep = known ? st.seedlings[sel].shownStep : 0;
+  v.growing = st.growing && st.growingSeedling == sel;
+  v.canGrow = known;
+  v.recording = st.recording;
+  v.status = st.growthStatus;
+  v.recordStatus = st.recordStatus;
+  std::error_code ec;
+  v.videoPath = std::filesystem::absolute(playback_.videoFile, ec).string();
+  switch (ui::editPlayback("playback", playback_, v)) {
+    case ui::PlaybackAction::Grow:
+      growSelected(GrowCommand::Grow, 0);
+      break;
+    case ui::PlaybackAction::Step:
+      growSelected(GrowCommand::Step, 0);
+      break;
+    case ui::PlaybackAction::Pause:
+      wb_->grow(GrowRequest{GrowCommand::Pause, sel});
+      break;
+    case ui::PlaybackAction::Reset:
+      wb_->grow(GrowRequest{GrowCommand::Reset, sel});
+      if (sel >= 0 && sel < int(grownWith_.size())) grownWith_[sel].reset();
+      break;
+    case ui::PlaybackAction::Scrub: {
+      GrowRequest g{GrowCommand::Scrub, sel};
+      g.scrubStep = playback_.scrubStep;
+      wb_->grow(g);
+      break;
+    }
+    case ui::PlaybackAction::RecordStart:
+      if (std::filesystem::exists(v.videoPath, ec)) {
+        overwriteFile_ = v.videoPath;
+        askOverwrite_ = true;
+      } else {
+        startRecording(v.videoPath);
+      }
+      break;
+    case ui::PlaybackAction::RecordStop:
+      wb_->grow(GrowRequest{GrowCommand::RecordStop});
+      break;
+    case ui::PlaybackAction::None:
+      break;
+  }
+  ImGui::Separator();
+  std::vector<int64_t> voxels;
+  for (const SeedlingStatus& s : st.seedlings) voxels.push_back(s.shownStep);
+  const ui::SeedlingListAction a =
+      ui::editSeedlingList("seedlings", edit_.seedlings, selectedSeedling_, voxels, prototypeSeedling());
+  if (a.kind == ui::SeedlingListAction::Add) grownWith_.resize(edit_.seedlings.size());
+  if (a.kind == ui::SeedlingListAction::Remove && a.index < int(grownWith_.size()))
+    grownWith_.erase(grownWith_.begin() + a.index);
+  seedlingAction(a);
+}
+
 void GuiApp::drawPanels(Panel first, Panel last) {
   for (int p = first; p <= last; ++p) {
     if (!layout_.show[p]) continue;
@@ -378,68 +447,67 @@ void GuiApp::drawPanels(Panel first, Panel last) {
   }
 }
 
-void GuiApp::drawPicker(ImVec2 size) {
-  ImGui::SetNextItemWidth(std::min(200.0f, size.x * 0.3f));
-  const Volume& vol = *wb_->loaded().volume;
-  bool isoChanged = ImGui::SliderFloat("iso", &iso_.isoValue, float(vol.minValue()), float(vol.maxValue()), "%.4g");
-  ImGui::SameLine();
-  ImGui::SetNextItemWidth(std::min(120.0f, size.x * 0.2f));
-  isoChanged |= ImGui::SliderInt("res", &iso_.resolution, 16, 192);
-  if (isoChanged) isoWorker_->request(iso_);
-  ImGui::SameLine();
-  ImGui::SetNextItemWidth(std::min(160.0f, size.x * 0.25f));
-  ImGui::SliderFloat("slice depth", &picker_.slice.depth, 0.0f, 1.0f, "%.3f");
-  const WorkerStatus st = wb_->status();
-  uint64_t meshVersion = 0;
-  const std::shared_ptr<const Mesh> mesh = isoWorker_->mesh(&meshVersion);
-  PickerInput in;
-  in.sampler = &wb_->sampler();
-  in.renderView = st.view ? &*st.view : nullptr;
-  in.seeds = &edit_.seeds;
-  in.seedlingVoxels = &seedlingMarkers_;
-  const ImVec2 avail = ImGui::GetContentRegionAvail();
-  const std::optional<SlicePick> pick =
-      picker_.draw("picker", ImVec2(avail.x, avail.y - 4), in, mesh.get(), meshVersion);
-  if (pick) plantSeed(pick->voxel);
+void GuiApp::drawModals() {
+  if (askQuit_) {
+    ImGui::OpenPopup("Unsaved changes");
+    askQuit_ = false;
+  }
+  if (askOverwrite_) {
+    ImGui::OpenPopup("Overwrite the recording?");
+    askOverwrite_ = false;
+  }
+  if (ImGui::BeginPopupModal("Unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    std::error_code ec;
+    ImGui::Text("The session has changes that are not saved to %s.",
+                std::filesystem::absolute(sessionPanel_.savePath, ec).string().c_str());
+    if (ImGui::Button("save and quit")) {
+      if (save(sessionPanel_.savePath)) quit_ = true;
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("quit without saving")) {
+      quit_ = true;
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("cancel##quit")) ImGui::CloseCurrentPopup();
+    ImGui::EndPopup();
+  }
+  if (ImGui::BeginPopupModal("Overwrite the recording?", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::Text("%s exists.", overwriteFile_.string().c_str());
+    if (ImGui::Button("overwrite")) {
+      startRecording(overwriteFile_);
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("cancel##record")) ImGui::CloseCurrentPopup();
+    ImGui::EndPopup();
+  }
 }
 
-void GuiApp::drawLive(ImVec2 size) {
-  const WorkerStatus st = wb_->status();
-  const ImVec2 avail = ImGui::GetContentRegionAvail();
-  if (!live_.id()) {
-    ImGui::Text(st.building ? "%s... %.0f%%" : "no image yet", st.task.c_str(), 100.0 * st.buildFraction);
-    return;
+void GuiApp::setDumpFiles(const std::filesystem::path& dumpFile, const std::filesystem::path& frameLog) {
+  dumpFile_ = dumpFile;
+  if (!frameLog.empty()) frameLog_ = std::fopen(frameLog.c_str(), "w");
+}
+
+void GuiApp::writeDumps() {
+  // Every third frame, replaced atomically so a reader never sees half a file.
+  if (dumpFile_.empty() || frameIndex_ % 3 != 0) return;
+  const std::filesystem::path tmp = dumpFile_.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << ui::lastFrameJson(frameIndex_);
   }
-  const float aspect = float(live_.width()) / float(std::max(1, live_.height()));
-  ImVec2 s(avail.x, avail.x / aspect);
-  if (s.y > avail.y - 20) s = ImVec2((avail.y - 20) * aspect, avail.y - 20);
-  liveMin_ = ImGui::GetCursorScreenPos();
-  liveSize_ = s;
-  ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(live_.id())), s);
-  ImDrawList* dl = ImGui::GetWindowDrawList();
-  const glm::vec3 spacing = wb_->sampler().spacingMm();
-  const float scale = s.x / float(std::max(1, live_.width()));
-  const bool preview = wb_->latest().preview;
-  if (!st.view || preview) {
-    ImGui::Text("%dx%d  preview: %s... %.0f%%", live_.width(), live_.height(), st.task.c_str(),
-                100.0 * st.buildFraction);
-    return;
-  }
-  auto screen = [&](glm::vec3 voxel) {
-    const glm::vec3 q = st.view->project(voxel * spacing);
-    return ImVec2(liveMin_.x + q.x * scale, liveMin_.y + q.y * scale);
-  };
-  for (const Seed& seed : edit_.seeds)
-    dl->AddCircle(screen(seed.positionVoxel), 7.0f, IM_COL32(60, 255, 120, 255), 16, 2.0f);
-  if (ImGui::IsItemHovered()) {
-    const ImVec2 m = ImGui::GetIO().MousePos;
-    const int x = int((m.x - liveMin_.x) / scale), y = int((m.y - liveMin_.y) / scale);
-    const Workbench::Probe p = wb_->probe(*st.view, edit_.sampling, edit_.activeTf(), x, y);
-    if (p.hit)
-      ImGui::SetTooltip("pixel (%d, %d)\nvalue %.4g\ndepth %.1f mm\nvoxel (%.1f, %.1f, %.1f)", x, y, p.value, p.depthMm,
-                        p.voxel.x, p.voxel.y, p.voxel.z);
-  }
-  ImGui::Text("%dx%d  %s", live_.width(), live_.height(), st.building ? "rebuilding..." : "");
+  std::error_code ec;
+  std::filesystem::rename(tmp, dumpFile_, ec);
+}
+
+void GuiApp::afterRender(int width, int height) {
+  writeDumps();
+  if (pendingScreenshot_.empty()) return;
+  Status s = writeFramebufferPng(width, height, pendingScreenshot_);
+  if (!s) fail(s.error().message());
+  pendingScreenshot_.clear();
 }
 
 void GuiApp::draw() {
@@ -450,17 +518,21 @@ void GuiApp::draw() {
     frameMs_.push_back(frameMs);
     if (frameMs_.size() > 240) frameMs_.pop_front();
     if (!benchPhases_.empty() && benchPhases_.back().endS == 0) benchPhases_.back().frameMs.push_back(frameMs);
+    if (frameLog_) std::fprintf(frameLog_, "%d %.2f\n", frameIndex_, frameMs);
+    if (frameLog_ && frameIndex_ % 30 == 0) std::fflush(frameLog_);
   }
   pollOpen();
   runScript();
 
   postedVersion_ = wb_->post(request());
+  autoRebuild();
   const PublishedImage img = wb_->latest();
   if (img.image && img.version != uploadedVersion_) {
     live_.upload(*img.image);
     uploadedVersion_ = img.version;
     uploadedRequest_ = img.requestVersion;
-    if (!benchPhases_.empty() && benchPhases_.back().endS == 0) benchPhases_.back().imageTimes.push_back(secondsNow());
+    if (!benchPhases_.empty() && benchPhases_.back().endS == 0)
+      benchPhases_.back().imageTimes.push_back(std::chrono::duration<double>(Clock::now().time_since_epoch()).count());
     seedlingMarkers_ = wb_->seedlingVoxels(3000);
   }
 
@@ -474,11 +546,8 @@ void GuiApp::draw() {
   ImGui::PopStyleVar();
   if (ImGui::BeginMenuBar()) {
     if (ImGui::BeginMenu("File")) {
-      if (ImGui::MenuItem("Save session")) {
-        Status s = saveSession(edit_, sessionPanel_.savePath);
-        status_ = s ? "saved " + sessionPanel_.savePath : s.error().message();
-      }
-      if (ImGui::MenuItem("Quit")) quit_ = true;
+      if (ImGui::MenuItem("Save session")) save(sessionPanel_.savePath);
+      if (ImGui::MenuItem("Quit")) requestQuit();
       ImGui::EndMenu();
     }
     if (ImGui::BeginMenu("View")) {
@@ -498,298 +567,19 @@ void GuiApp::draw() {
     ImGui::BeginChild("left", ImVec2(layout_.leftWidth, h), true);
     drawPanels(kSessionPanel, kMattePanel);
     ImGui::EndChild();
-    splitter("##split-left", h, layout_.leftWidth, +1, 200, avail.x * 0.5f);
+    ui::splitter("##split-left", h, layout_.leftWidth, +1, 200, avail.x * 0.5f);
   }
   const float rightW = anyRight ? layout_.rightWidth + 6 : 0;
   const float centerW = std::max(100.0f, ImGui::GetContentRegionAvail().x - rightW);
-  const float pickerW = std::max(50.0f, (centerW - 6) * layout_.pickerFraction);
-  ImGui::BeginChild("picker", ImVec2(pickerW, h), true,
-                    ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse);
-  drawPicker(ImVec2(pickerW, h));
-  ImGui::EndChild();
-  float pw = pickerW;
-  splitter("##split-center", h, pw, +1, 50, centerW - 50);
-  layout_.pickerFraction = std::clamp(pw / std::max(1.0f, centerW - 6), 0.1f, 0.9f);
-  ImGui::BeginChild("live", ImVec2(centerW - 6 - pickerW, h), true, ImGuiWindowFlags_NoScrollbar);
-  drawLive(ImVec2(centerW - 6 - pickerW, h));
-  ImGui::EndChild();
+  drawCenter(centerW, h);
   if (anyRight) {
-    splitter("##split-right", h, layout_.rightWidth, -1, 200, avail.x * 0.5f);
+    ui::splitter("##split-right", h, layout_.rightWidth, -1, 200, avail.x * 0.5f);
     ImGui::BeginChild("right", ImVec2(0, h), true);
     drawPanels(kPriorityPanel, kStatsPanel);
     ImGui::EndChild();
   }
+  drawModals();
   ImGui::End();
-}
-
-// ---- Scripted actions (tests, --bench-ui) ----
-
-void GuiApp::setScript(std::vector<ScriptLine> script, bool bench) {
-  script_ = std::move(script);
-  pc_ = 0;
-  bench_ = bench;
-}
-
-bool GuiApp::scriptIdle() const {
-  const WorkerStatus st = wb_->status();
-  // The worker publishes before it reports idle, so idle + the newest image uploaded = settled.
-  return st.idle && !st.building && uploadedRequest_ >= postedVersion_ && uploadedVersion_ > 0 &&
-         wb_->latest().version == uploadedVersion_ && !isoWorker_->busy() && isoWorker_->mesh() != nullptr;
-}
-
-void GuiApp::injectInput() {
-  if (clickPhase_ < 0) return;
-  ImGuiIO& io = ImGui::GetIO();
-  io.MousePos = clickPos_;
-  io.MouseDown[0] = clickPhase_ == 1;
-  if (++clickPhase_ > 3) clickPhase_ = -1;
-}
-
-void GuiApp::afterRender(int width, int height) {
-  if (pendingScreenshot_.empty()) return;
-  Status s = writeFramebufferPng(width, height, pendingScreenshot_);
-  if (!s) fail(s.error().message());
-  pendingScreenshot_.clear();
-}
-
-void GuiApp::runScript() {
-  // Per-frame bench actions.
-  if (benchDragFrames_ > 0) {
-    TransferFunction& tf = edit_.transferFunctions[edit_.activeTransferFunction];
-    if (!tf.opacity.empty()) {
-      OpacityPoint& p = tf.opacity[tf.opacity.size() / 2];
-      p.opacity = std::clamp(0.5f + 0.4f * std::sin(0.2f * float(benchDragFrames_)), 0.0f, 1.0f);
-    }
-    --benchDragFrames_;
-    return;
-  }
-  if (benchGrowFrames_ > 0) {
-    if (--benchGrowFrames_ == 0) wb_->grow(GrowRequest{GrowCommand::Pause});
-    return;
-  }
-  if (benchScrubFrames_ > 0) {
-    GrowRequest g{GrowCommand::Scrub, selectedSeedling_};
-    g.scrubStep = int64_t(benchScrubTotal_) * (benchScrubFrames_ % 30) / 30;
-    wb_->grow(g);
-    --benchScrubFrames_;
-    return;
-  }
-  if (benchSweepFrames_ > 0) {
-    GrowRequest g{GrowCommand::Scrub, selectedSeedling_};
-    const double f = double(benchSweepFrames_) / double(std::max(1, benchSweepLength_));  // 1 -> 0
-    g.scrubStep = int64_t(double(benchScrubTotal_) * std::abs(2.0 * f - 1.0));
-    wb_->grow(g);
-    --benchSweepFrames_;
-    return;
-  }
-  if (clickPhase_ >= 0) return;
-  if (waitFrames_ > 0) {
-    --waitFrames_;
-    return;
-  }
-  while (pc_ < script_.size()) {
-    const ScriptLine& line = script_[pc_];
-    const std::vector<std::string>& w = line.words;
-    const std::string& cmd = w[0];
-    auto arg = [&](size_t i) -> std::string { return i < w.size() ? w[i] : std::string(); };
-    auto num = [&](size_t i) { return std::strtod(arg(i).c_str(), nullptr); };
-    const std::string where = "line " + std::to_string(line.line) + ": " + cmd;
-    if (cmd == "wait-idle" || cmd == "wait-growth") {
-      if (!waiting_) {
-        waiting_ = true;
-        waitStart_ = Clock::now();
-      }
-      const double timeout = w.size() > 1 ? num(1) : 60.0;
-      const WorkerStatus st = wb_->status();
-      const bool done = cmd == "wait-idle" ? scriptIdle() : (!st.growing && scriptIdle());
-      if (!done) {
-        if (std::chrono::duration<double>(Clock::now() - waitStart_).count() > timeout) fail(where + ": timed out");
-        return;
-      }
-      waiting_ = false;
-      ++pc_;
-      continue;
-    }
-    ++pc_;
-    if (cmd == "wait-frames") {
-      waitFrames_ = int(num(1));
-      return;
-    } else if (cmd == "set") {
-      nlohmann::json j = toJson(edit_);
-      Status s = applyOverride(j, arg(1) + "=" + arg(2));
-      if (!s) return fail(where + ": " + s.error().message());
-      Result<Session> parsed = sessionFromJson(j, "script");
-      if (!parsed) return fail(where + ": " + parsed.error().message());
-      edit_ = std::move(*parsed);
-    } else if (cmd == "rebuild") {
-      postedVersion_ = wb_->post(request());
-      wb_->rebuild();
-      waitFrames_ = 1;
-      return;
-    } else if (cmd == "click-slice") {
-      const ImVec2 m = picker_.lastMin(), s = picker_.lastSize();
-      clickPos_ = ImVec2(m.x + float(num(1)) * s.x, m.y + float(num(2)) * s.y);
-      clickPhase_ = 0;
-      return;
-    } else if (cmd == "slice-depth") {
-      picker_.slice.depth = float(num(1));
-    } else if (cmd == "picker-rotate") {
-      picker_.azimuthDeg = float(num(1));
-      picker_.elevationDeg = float(num(2));
-    } else if (cmd == "matte") {
-      matteKind_ = arg(1) == "seedling" ? ui::MatteKind::Seedling : ui::MatteKind::SeedSphere;
-    } else if (cmd == "seedling-matte") {
-      const float v = float(num(2));
-      Seedling* sl = selectedSeedling();
-      if (!sl) return fail(where + ": no seedling selected");
-      if (arg(1) == "mn")
-        sl->matte.mn = v;
-      else if (arg(1) == "mx")
-        sl->matte.mx = v;
-      else if (arg(1) == "r")
-        sl->matte.radiusMm = v;
-      else if (arg(1) == "tint-strength")
-        sl->matte.tintStrength = v;
-      else
-        return fail(where + ": unknown field " + arg(1));
-    } else if (cmd == "priority") {
-      if (!setPriority(arg(1), float(num(2)))) return fail(where + ": no seedling selected or unknown field " + arg(1));
-    } else if (cmd == "seedling-add") {
-      Seedling proto = prototypeSeedling();
-      edit_.seedlings.push_back(proto);
-      selectedSeedling_ = int(edit_.seedlings.size()) - 1;
-      seedlingAction({ui::SeedlingListAction::Add, selectedSeedling_});
-    } else if (cmd == "seedling-remove") {
-      const int i = int(num(1));
-      if (i < 0 || i >= int(edit_.seedlings.size())) return fail(where + ": no seedling " + arg(1));
-      edit_.seedlings.erase(edit_.seedlings.begin() + i);
-      selectedSeedling_ = edit_.seedlings.empty() ? -1 : std::min(selectedSeedling_, int(edit_.seedlings.size()) - 1);
-      seedlingAction({ui::SeedlingListAction::Remove, i});
-    } else if (cmd == "seedling-select") {
-      const int i = int(num(1));
-      if (i < 0 || i >= int(edit_.seedlings.size())) return fail(where + ": no seedling " + arg(1));
-      selectedSeedling_ = i;
-    } else if (cmd == "record-start") {
-      GrowRequest g{GrowCommand::RecordStart};
-      g.videoFile = arg(1);
-      wb_->grow(g);
-      waitFrames_ = 1;
-      return;
-    } else if (cmd == "record-stop") {
-      wb_->grow(GrowRequest{GrowCommand::RecordStop});
-      waitFrames_ = 1;
-      return;
-    } else if (cmd == "open") {
-      open(arg(1));
-    } else if (cmd == "wait-open") {
-      if (opening_.valid()) {
-        --pc_;  // poll again next frame
-        return;
-      }
-    } else if (cmd == "grow") {  // grow to N voxels in total (one step), then wait-idle
-      Seedling* sl = selectedSeedling();
-      if (!sl) return fail(where + ": no seedling selected");
-      matteKind_ = ui::MatteKind::Seedling;
-      GrowRequest g{GrowCommand::Step, selectedSeedling_, sl->growth, playback_.voxelsPerFrame, int64_t(num(1))};
-      wb_->grow(g);
-      waitFrames_ = 1;
-      return;
-    } else if (cmd == "grow-start") {
-      matteKind_ = ui::MatteKind::Seedling;
-      Seedling* sl = selectedSeedling();
-      if (!sl) return fail(where + ": no seedling selected");
-      wb_->grow(GrowRequest{GrowCommand::Grow, selectedSeedling_, sl->growth,
-                            w.size() > 1 ? int(num(1)) : playback_.voxelsPerFrame});
-    } else if (cmd == "grow-pause") {
-      wb_->grow(GrowRequest{GrowCommand::Pause});
-    } else if (cmd == "scrub") {
-      GrowRequest g{GrowCommand::Scrub, selectedSeedling_};
-      g.scrubStep = int64_t(num(1));
-      wb_->grow(g);
-      waitFrames_ = 1;
-      return;
-    } else if (cmd == "save-live-image") {
-      Status s = writePng(live_.read(), arg(1));
-      if (!s) return fail(where + ": " + s.error().message());
-    } else if (cmd == "screenshot") {
-      pendingScreenshot_ = arg(1);
-      return;
-    } else if (cmd == "save-session") {
-      Status s = saveSession(edit_, arg(1));
-      if (!s) return fail(where + ": " + s.error().message());
-    } else if (cmd == "print-status") {
-      const WorkerStatus st = wb_->status();
-      const int sel = selectedSeedling_;
-      const bool known = sel >= 0 && sel < int(st.seedlings.size());
-      nlohmann::json j = {{"timeline", known ? st.seedlings[sel].timelineSteps : 0},
-                          {"shown", known ? st.seedlings[sel].shownStep : 0},
-                          {"seeds", edit_.seeds.size()},
-                          {"seedlings", edit_.seedlings.size()},
-                          {"selectedSeedling", sel},
-                          {"framesRecorded", st.framesRecorded},
-                          {"recordStatus", st.recordStatus},
-                          {"volume", wb_->loaded().volume->name()},
-                          {"status", status_},
-                          {"error", st.error}};
-      std::printf("%s\n", j.dump().c_str());
-      std::fflush(stdout);
-    } else if (cmd == "bench-phase") {
-      if (!benchPhases_.empty() && benchPhases_.back().endS == 0) benchPhases_.back().endS = secondsNow();
-      benchPhases_.push_back(BenchPhase{arg(1), {}, {}, secondsNow(), 0});
-    } else if (cmd == "bench-end") {
-      if (!benchPhases_.empty()) benchPhases_.back().endS = secondsNow();
-    } else if (cmd == "bench-drag") {
-      benchDragFrames_ = int(num(1));
-      return;
-    } else if (cmd == "bench-grow") {
-      matteKind_ = ui::MatteKind::Seedling;
-      Seedling* sl = selectedSeedling();
-      if (!sl) return fail(where + ": no seedling selected");
-      wb_->grow(GrowRequest{GrowCommand::Grow, selectedSeedling_, sl->growth, int(num(2))});
-      benchGrowFrames_ = int(num(1));
-      return;
-    } else if (cmd == "bench-scrub") {
-      benchScrubFrames_ = int(num(1));
-      const WorkerStatus st = wb_->status();
-      benchScrubTotal_ = selectedSeedling_ >= 0 && selectedSeedling_ < int(st.seedlings.size())
-                             ? int(st.seedlings[selectedSeedling_].timelineSteps)
-                             : 0;
-      return;
-    } else if (cmd == "bench-sweep") {
-      benchSweepFrames_ = benchSweepLength_ = int(num(1));
-      const WorkerStatus st = wb_->status();
-      benchScrubTotal_ = selectedSeedling_ >= 0 && selectedSeedling_ < int(st.seedlings.size())
-                             ? int(st.seedlings[selectedSeedling_].timelineSteps)
-                             : 0;
-      return;
-    } else if (cmd == "bench-print") {
-      nlohmann::json j;
-      j["image"] = {edit_.camera.width, edit_.camera.height};
-      for (const BenchPhase& p : benchPhases_) {
-        std::vector<double> intervals;
-        for (size_t i = 1; i < p.imageTimes.size(); ++i)
-          intervals.push_back(1000.0 * (p.imageTimes[i] - p.imageTimes[i - 1]));
-        j[p.name] = {{"frames", p.frameMs.size()},
-                     {"frame_ms_median", percentile(p.frameMs, 0.5)},
-                     {"frame_ms_p95", percentile(p.frameMs, 0.95)},
-                     {"image_updates", p.imageTimes.size()},
-                     {"image_interval_ms_median", percentile(intervals, 0.5)},
-                     {"image_interval_ms_p95", percentile(intervals, 0.95)},
-                     {"seconds", p.endS - p.startS}};
-      }
-      const WorkerStatus st = wb_->status();
-      j["grown_voxels"] = selectedSeedling_ >= 0 && selectedSeedling_ < int(st.seedlings.size())
-                              ? st.seedlings[selectedSeedling_].timelineSteps
-                              : 0;
-      std::printf("%s\n", j.dump(2).c_str());
-      std::fflush(stdout);
-    } else if (cmd == "quit") {
-      quit_ = true;
-      return;
-    } else {
-      return fail(where + ": unknown command");
-    }
-  }
 }
 
 }  // namespace seed::gui

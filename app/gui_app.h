@@ -1,15 +1,19 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// The workbench window's contents: a tiled layout (left panels | picker | live image | right
-// panels) with draggable splitters, the View menu, and the scripted-actions runner used by tests
-// and --bench-ui. GUI thread only; all engine work goes through the Workbench's worker.
+// The workbench window's contents: a tiled layout (left panels | picker and live image, side by
+// side or stacked, whichever shows them larger | right panels) with draggable splitters, the
+// View menu, confirmations (quit with unsaved changes, overwriting a recording), and the
+// scripted-actions runner used by tests and --bench-ui (app/gui_script.cpp). GUI thread only;
+// all engine work goes through the Workbench's worker.
 #include <array>
 #include <chrono>
+#include <cstdio>
 #include <deque>
 #include <filesystem>
 #include <future>
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,6 +21,7 @@
 
 #include "app/gui_gl.h"
 #include "app/gui_picker.h"
+#include "app/gui_script.h"
 #include "app/workbench.h"
 #include "ui/matte_panel.h"
 #include "ui/playback_panel.h"
@@ -39,11 +44,8 @@ std::filesystem::path configDir();  // $SEEDLINGS_CONFIG_DIR, else $XDG_CONFIG_H
 Layout loadLayout(const std::filesystem::path& file);  // defaults when missing or unreadable
 void saveLayout(const Layout& layout, const std::filesystem::path& file);
 
-struct ScriptLine {
-  int line = 0;
-  std::vector<std::string> words;
-};
-Result<std::vector<ScriptLine>> readScript(const std::filesystem::path& file);
+// How the live image is magnified to fit its panel.
+enum class LiveFilter { Linear, Nearest };
 
 class GuiApp {
  public:
@@ -52,12 +54,18 @@ class GuiApp {
   // error the status line says why and the current session stays.
   void open(const std::string& path);
   ~GuiApp();
+  GuiApp(const GuiApp&) = delete;
   void setScript(std::vector<ScriptLine> script, bool bench);
   // Per frame, in this order: injectInput (after the backend's NewFrame, before ImGui's),
   // draw (between NewFrame and Render), afterRender (after the draw data is rendered).
   void injectInput();
   void draw();
   void afterRender(int framebufferWidth, int framebufferHeight);
+  // The window's close button or File > Quit: asks first when the session has unsaved changes.
+  void requestQuit();
+  // Test hooks: every few frames the item record (ui/item_record.h) is written to `dumpFile`;
+  // each frame's time in ms is appended to `frameLog`, one line per frame.
+  void setDumpFiles(const std::filesystem::path& dumpFile, const std::filesystem::path& frameLog);
   bool quit() const { return quit_; }
   int exitCode() const { return exitCode_; }
   const Layout& layout() const { return layout_; }
@@ -70,12 +78,24 @@ class GuiApp {
   Seedling* selectedSeedling();
   bool setPriority(const std::string& field, float value);
   void seedlingAction(const ui::SeedlingListAction& action);
+  // Grow or Step the selected seedling; re-grows from its seed when the seed moved, or when it
+  // had stopped and its settings changed since; says in the status line what it did and why.
+  void growSelected(GrowCommand command, int64_t target);
+  void startRecording(const std::filesystem::path& file);
+  bool save(const std::string& file);
+  bool dirty() const;
+  void autoRebuild();
   void drawPanels(Panel first, Panel last);
   void drawPanel(Panel p);
+  void drawPlayback(const WorkerStatus& st);
   void drawPicker(ImVec2 size);
   void drawLive(ImVec2 size);
+  void drawCenter(float width, float height);
+  void drawModals();
+  void writeDumps();
   void plantSeed(glm::vec3 voxel);
   void runScript();
+  bool runBenchFrame();
   bool scriptIdle() const;
   void fail(const std::string& message);
 
@@ -83,7 +103,19 @@ class GuiApp {
   Session edit_;
   Layout layout_;
   ui::TfEditorState tfState_;
-  ui::MatteKind matteKind_ = ui::MatteKind::SeedSphere;
+  RenderMode mode_ = RenderMode::Composite;
+  LiveFilter liveFilter_ = LiveFilter::Linear;
+  std::vector<std::optional<GrowthSettings>> grownWith_;  // per seedling: settings of its last grow
+  std::string savedJson_;                                 // the session as last opened or saved
+  bool askQuit_ = false, askOverwrite_ = false;
+  std::filesystem::path overwriteFile_;
+  // Automatic rebuilds: the request as last seen, when it last changed, and whether this
+  // version was already sent to rebuild().
+  RenderRequest seenRequest_;
+  std::chrono::steady_clock::time_point seenSince_ = std::chrono::steady_clock::now();
+  bool rebuildSent_ = false;
+  std::filesystem::path dumpFile_;
+  std::FILE* frameLog_ = nullptr;
   int selectedSeed_ = -1;
   int selectedSeedling_ = -1;
   std::future<Result<std::unique_ptr<Workbench>>> opening_;

@@ -15,7 +15,7 @@
 
 namespace seed::gui {
 
-// An RGBA8 texture; (re)allocated when the size changes. Linear filtering.
+// An RGBA8 texture; (re)allocated when the size changes. Linear filtering unless setNearest.
 class Texture {
  public:
   Texture() = default;
@@ -23,6 +23,8 @@ class Texture {
   Texture(const Texture&) = delete;
   void upload(const Image& image);  // linear rgb clamped to [0,1], alpha 1
   void uploadRgba8(int width, int height, const uint8_t* rgba);
+  // Magnification filter: nearest (pixels stay square) or linear.
+  void setNearest(bool nearest);
   GLuint id() const { return id_; }
   int width() const { return width_; }
   int height() const { return height_; }
@@ -32,6 +34,7 @@ class Texture {
  private:
   GLuint id_ = 0;
   int width_ = 0, height_ = 0;
+  bool nearest_ = false;
   std::vector<uint8_t> staging_;
 };
 

@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: MIT
 // seedlings: the GLFW + OpenGL 3.3 core + Dear ImGui workbench. Loop as in Dear ImGui's
 // example_glfw_opengl3: poll, skip when iconified, NewFrame x3, panels, Render, draw, swap.
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <GLFW/glfw3.h>
@@ -13,55 +15,9 @@
 #include <CLI/CLI.hpp>
 
 #include "app/gui_app.h"
+#include "ui/item_record.h"
 
 namespace {
-
-std::vector<seed::gui::ScriptLine> benchScript() {
-  const char* lines[] = {"wait-idle 120",
-                         "bench-phase drag",
-                         "bench-drag 90",
-                         "wait-idle",
-                         "bench-end",
-                         "click-slice 0.5 0.5",
-                         "wait-frames 2",
-                         "seedling-add",
-                         "wait-frames 2",
-                         "matte seedling",
-                         "priority eligibility 0",
-                         "priority max-voxels 40000",
-                         "wait-idle",
-                         "bench-phase grow",
-                         "bench-grow 60 100",
-                         "wait-idle",
-                         "bench-end",
-                         "bench-phase scrub",
-                         "bench-scrub 90",
-                         "wait-idle",
-                         "bench-end",
-                         "bench-phase scrub_sweep",
-                         "bench-sweep 90",
-                         "wait-idle",
-                         "bench-end",
-                         "bench-print",
-                         "quit"};
-  std::vector<seed::gui::ScriptLine> out;
-  int n = 0;
-  for (const char* l : lines) {
-    seed::gui::ScriptLine s{++n, {}};
-    std::string w;
-    for (const char* c = l;; ++c) {
-      if (*c == ' ' || *c == 0) {
-        if (!w.empty()) s.words.push_back(w);
-        w.clear();
-        if (*c == 0) break;
-      } else {
-        w += *c;
-      }
-    }
-    out.push_back(s);
-  }
-  return out;
-}
 
 std::string& lastGlfwError() {
   static std::string text;
@@ -79,7 +35,7 @@ void reportGlfwError(int code, const char* text) {
 
 int main(int argc, char** argv) {
   CLI::App cli{"seedlings: volume seedlings workbench"};
-  std::string input = "phantom", script, bench;
+  std::string input = "phantom", script, bench, dumpWidgets, frameLog;
   std::vector<std::string> sets;
   int width = 1600, height = 1000;
   cli.add_option("input", input, "SESSION.json, a volume file, an alias or \"phantom\" (default)");
@@ -90,6 +46,10 @@ int main(int argc, char** argv) {
   cli.add_option("--set", sets, "session override /json/pointer=VALUE");
   cli.add_option("--window-width", width, "window width in pixels");
   cli.add_option("--window-height", height, "window height in pixels");
+  cli.add_option("--dump-widgets", dumpWidgets,
+                 "every third frame, write every visible ImGui item's ID, label and rectangle to FILE (JSON; GUI "
+                 "tests); also turns on the duplicate-ID check");
+  cli.add_option("--frame-log", frameLog, "append each frame's time in ms to FILE (GUI tests)");
   CLI11_PARSE(cli, argc, argv);
   if (!bench.empty()) input = bench;
 
@@ -107,7 +67,7 @@ int main(int argc, char** argv) {
     }
     lines = std::move(*parsed);
   } else if (!bench.empty()) {
-    lines = benchScript();
+    lines = seed::gui::benchScript();
   }
   const bool scripted = !lines.empty();
 
@@ -143,14 +103,26 @@ int main(int argc, char** argv) {
   ImGui::StyleColorsDark();
   ImGui_ImplGlfw_InitForOpenGL(window, true);
   ImGui_ImplOpenGL3_Init("#version 330 core");
+#ifdef NDEBUG
+  const bool checkIds = !dumpWidgets.empty() || std::getenv("SEEDLINGS_CHECK_IDS") != nullptr;
+#else
+  const bool checkIds = true;  // debug builds: a duplicate ImGui ID aborts (ui/item_record.h)
+#endif
+  if (checkIds) seed::ui::startItemRecord(seed::ui::OnDuplicate::Abort);
 
   const std::filesystem::path layoutFile = seed::gui::configDir() / "layout.json";
   int exitCode = 0;
   {
     seed::gui::GuiApp app(std::move(*wb), seed::gui::loadLayout(layoutFile));
     if (scripted) app.setScript(std::move(lines), !bench.empty());
-    while (!glfwWindowShouldClose(window) && !app.quit()) {
+    app.setDumpFiles(dumpWidgets, frameLog);
+    auto frameStart = std::chrono::steady_clock::now();
+    while (!app.quit()) {
       glfwPollEvents();
+      if (glfwWindowShouldClose(window)) {  // the window's close button: asks about unsaved changes
+        glfwSetWindowShouldClose(window, GLFW_FALSE);
+        app.requestQuit();
+      }
       if (!scripted && glfwGetWindowAttrib(window, GLFW_ICONIFIED)) {
         glfwWaitEventsTimeout(0.05);
         continue;
@@ -169,10 +141,14 @@ int main(int argc, char** argv) {
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
       app.afterRender(w, h);
       glfwSwapBuffers(window);
+      // At most ~60 frames/s (Xvfb has no vsync), so a test's GUI does not starve the worker.
+      if (bench.empty()) std::this_thread::sleep_until(frameStart + std::chrono::milliseconds(16));
+      frameStart = std::chrono::steady_clock::now();
     }
     if (!scripted) seed::gui::saveLayout(app.layout(), layoutFile);
     exitCode = app.exitCode();
   }
+  seed::ui::stopItemRecord();
   ImGui_ImplOpenGL3_Shutdown();
   ImGui_ImplGlfw_Shutdown();
   ImGui::DestroyContext();

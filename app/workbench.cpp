@@ -185,6 +185,25 @@ void Workbench::preview(const RenderRequest& r) {
   publish(0, true);
 }
 
+void Workbench::previewPose(const RenderRequest& r) {
+  // A camera the cache does not serve yet: a quarter-size reference render follows it while the
+  // GUI waits for the camera to rest before it rebuilds. work_ keeps the cached image, which
+  // incremental updates draw on.
+  CameraPose small = r.camera;
+  small.width = std::max(1, r.camera.width / 4);
+  small.height = std::max(1, r.camera.height / 4);
+  const ViewGeometry view(small, loaded_.volume->geometry());
+  const MapSettings maps{r.maps.transfer, r.maps.seeds, {}};
+  auto image = std::make_shared<const Image>(
+      upscale(renderReference(*sampler_, view, r.sampling, r.shading, maps, r.mode, loaded_.session.threads),
+              r.camera.width, r.camera.height));
+  std::lock_guard lk(m_);
+  published_.image = std::move(image);
+  ++published_.version;
+  published_.requestVersion = 0;
+  published_.preview = true;
+}
+
 bool Workbench::buildCache(const RenderRequest& r) {
   if (!cache_ || !(cache_->view().pose() == r.camera)) preview(r);
   {
@@ -450,6 +469,11 @@ void Workbench::run() {
       good.maps.seedlings.resize(size_t(cache_->channels().seedlings));  // after a removal
       recomposite = true;
     }
+    const bool poseMoved = !(cache_->view().pose() == r.camera);
+    if (poseMoved && previewedVersion_ != version) {
+      previewPose(r);
+      previewedVersion_ = version;
+    }
     if (!haveGood) {
       std::lock_guard lk(m_);
       doneVersion_ = version;
@@ -518,9 +542,11 @@ void Workbench::run() {
       status_.growing = growing_;
       status_.growingSeedling = growing_ ? growSettings_.seedling : -1;
       for (size_t i = 0; i < tracks_.size(); ++i)
-        status_.seedlings[i] = {tracks_[i].growth ? tracks_[i].growth->size() : 0, tracks_[i].player.step()};
+        status_.seedlings[i] = {
+            tracks_[i].growth ? tracks_[i].growth->size() : 0, tracks_[i].player.step(),
+            tracks_[i].growth && tracks_[i].growth->finished() ? growthStopName(tracks_[i].growth->stop()) : ""};
     }
-    publish(version);
+    if (!poseMoved) publish(version);  // else the preview of the new pose stays up
     if (video_ && growthImage) {
       const Status st = video_->write(work_);
       std::lock_guard lk(m_);

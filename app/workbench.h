@@ -55,6 +55,7 @@ struct GrowRequest {
 struct SeedlingStatus {
   int64_t timelineSteps = 0;  // recorded voxels
   int64_t shownStep = 0;      // voxels applied to the cache's channel
+  std::string stop;           // why its growth stopped (growthStopName), empty while it can grow
 };
 
 struct WorkerStatus {
@@ -130,6 +131,7 @@ class Workbench {
   };
   void run();
   void preview(const RenderRequest& r);
+  void previewPose(const RenderRequest& r);
   bool buildCache(const RenderRequest& r);
   void compositeAll(const RenderRequest& r);
   void compositeDirty(const RenderRequest& r, const DirtyRays& dirty, double distanceMs);
@@ -165,6 +167,7 @@ class Workbench {
   GrowRequest growSettings_;
   std::optional<VideoWriter> video_;
   std::string videoFile_;
+  uint64_t previewedVersion_ = 0;  // the request shown by previewPose
   std::thread worker_;
 };
 

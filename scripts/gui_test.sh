@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: MIT
 # The workbench under Xvfb (llvmpipe): drives `seedlings --script` on a 256x256 phantom session
 # and checks (1) the live view's texture matches `seedlings-cli render` of the same session,
-# (2) a click at the centre of the picker's slice plants a seed at the volume centre, (3) growing
+# (2) a click at the centre of the picker's slice plants a seed at the volume centre and makes it the
+# selected seedling's seed, (3) growing
 # the session's own seedling (eligibility 0.2, in the vessel) changes the image, (4) scrubbing back to step k restores exactly the
 # image of step k, (5) recording writes an MP4 with one frame per growth image (ffprobe), (6) a
 # failed open keeps the session and a good one replaces it, (7) an added seedling grows on its own. Exit 77 (skipped) without Xvfb.
@@ -29,10 +30,6 @@ export DISPLAY="$display" SEEDLINGS_CONFIG_DIR="$tmp/config"
 cat > "$tmp/script.txt" <<'SCRIPT'
 wait-idle 60
 save-live-image live.png
-click-slice 0.5 0.5
-wait-frames 3
-save-session after.json
-matte seedling
 wait-idle 60
 save-live-image before_grow.png
 grow 1500
@@ -58,6 +55,9 @@ grow 2000
 wait-idle
 record-stop
 wait-idle
+click-slice 0.5 0.5
+wait-frames 3
+save-session after.json
 seedling-add
 wait-idle 60
 priority eligibility 0
@@ -93,13 +93,19 @@ awk -v p="$psnr" -v m="$maxerr" 'BEGIN { ok = (p == "inf" || p + 0 >= 40) && m +
 # within 1.5 voxels (one picker pixel is about 0.7 mm here).
 python3 - "$tmp/after.json" <<'PY' || fail=1
 import json, sys
-seeds = json.load(open(sys.argv[1]))["seeds"]
+session = json.load(open(sys.argv[1]))
+seeds = session["seeds"]
 assert len(seeds) == 1, f"expected one planted seed, got {len(seeds)}"
 p = seeds[0]["positionVoxel"]
 err = max(abs(c - 63.5) for c in p)
 print(f"seed at {p}, max |delta| {err:.2f} voxels")
 if err > 1.5:
     print("FAIL: seed not at the slice centre"); sys.exit(1)
+# The model (issue 10 item 3): the planted seed is the selected seedling's seed.
+sv = session["seedlings"][0]["growth"]["seedVoxel"]
+print(f"seedling 0 seed voxel {sv}")
+if max(abs(a - round(b)) for a, b in zip(sv, p)) > 0:
+    print("FAIL: the planted seed did not become the selected seedling's seed"); sys.exit(1)
 PY
 
 # (3) Growth changes the image: at least 200 pixels differ by more than 2%.

@@ -9,7 +9,7 @@ gtest_discover_tests(engine_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # The command line, run as a user runs it (the seedlings-cli binary in a folder per test).
 file(GLOB app_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*_test.cpp)
-add_executable(app_tests ${app_tests})
+add_executable(app_tests ${app_tests} ${PROJECT_SOURCE_DIR}/app/gui_script_parse.cpp)
 target_link_libraries(app_tests PRIVATE seedlings_engine GTest::gtest_main)
 target_compile_definitions(app_tests PRIVATE
   SEEDLINGS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

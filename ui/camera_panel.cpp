@@ -5,10 +5,13 @@
 
 #include <imgui.h>
 
+#include "ui/widgets.h"
+
 namespace seed::ui {
 
 bool editCamera(const char* id, CameraPose& pose) {
   ImGui::PushID(id);
+  pushLabelColumn({"image size", "elevation"});
   bool changed = ImGui::SliderFloat("azimuth", &pose.azimuthDeg, -180.0f, 180.0f, "%.1f deg");
   changed |= ImGui::SliderFloat("elevation", &pose.elevationDeg, -89.0f, 89.0f, "%.1f deg");
   changed |= ImGui::SliderFloat("zoom", &pose.zoom, 0.25f, 8.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
@@ -24,6 +27,7 @@ bool editCamera(const char* id, CameraPose& pose) {
     changed = true;
   }
   if (persp) changed |= ImGui::SliderFloat("fov", &pose.fovDeg, 5.0f, 120.0f, "%.0f deg");
+  ImGui::PopItemWidth();
   ImGui::PopID();
   return changed;
 }

@@ -6,10 +6,13 @@
 
 #include <imgui.h>
 
+#include "ui/widgets.h"
+
 namespace seed::ui {
 
 bool editSeed(const char* id, Seed& seed, float maxRadiusMm) {
   ImGui::PushID(id);
+  pushLabelColumn({"cut-away", "r (mm)"});
   bool changed = ImGui::Checkbox("enabled", &seed.enabled);
   changed |= ImGui::SliderFloat("mn", &seed.mn, 0.0f, 1.0f, "%.3f");
   changed |= ImGui::SliderFloat("mx", &seed.mx, 0.0f, 1.0f, "%.3f");
@@ -21,12 +24,14 @@ bool editSeed(const char* id, Seed& seed, float maxRadiusMm) {
     changed = true;
   }
   ImGui::Text("at voxel (%.1f, %.1f, %.1f)", seed.positionVoxel.x, seed.positionVoxel.y, seed.positionVoxel.z);
+  ImGui::PopItemWidth();
   ImGui::PopID();
   return changed;
 }
 
 bool editSeedlingMatte(const char* id, SeedlingMatte& m, float maxDistanceMm) {
   ImGui::PushID(id);
+  pushLabelColumn({"strength", "r (mm)"});
   bool changed = ImGui::Checkbox("enabled", &m.enabled);
   changed |= ImGui::SliderFloat("mn", &m.mn, 0.0f, 1.0f, "%.3f");
   changed |= ImGui::SliderFloat("mx", &m.mx, 0.0f, 1.0f, "%.3f");
@@ -38,39 +43,39 @@ bool editSeedlingMatte(const char* id, SeedlingMatte& m, float maxDistanceMm) {
   const float clamped = std::clamp(m.radiusMm, 0.0f, maxDistanceMm);
   changed |= clamped != m.radiusMm;  // the cache holds distances up to maxDistanceMm only
   m.radiusMm = clamped;
+  ImGui::PopItemWidth();
   ImGui::PopID();
   return changed;
 }
 
-bool editMattes(MatteKind& kind, std::vector<Seed>& seeds, int& selected, float maxSeedRadiusMm,
-                SeedlingMatte& seedling, float maxDistanceMm) {
+bool editMattes(std::vector<Seed>& seeds, int& selected, float maxSeedRadiusMm, SeedlingMatte* seedling,
+                int seedlingIndex, float maxDistanceMm) {
   bool changed = false;
-  int k = int(kind);
-  changed |= ImGui::RadioButton("seed sphere", &k, int(MatteKind::SeedSphere));
-  ImGui::SameLine();
-  changed |= ImGui::RadioButton("seedling", &k, int(MatteKind::Seedling));
-  kind = MatteKind(k);
-  if (kind == MatteKind::SeedSphere) {
-    if (seeds.empty()) ImGui::TextDisabled("no seeds: click the slice in the picker to plant one");
-    for (int i = 0; i < int(seeds.size()); ++i) {
-      ImGui::PushID(i);
-      char label[64];
-      std::snprintf(label, sizeof label, "seed %d%s", i, seeds[i].enabled ? "" : " (off)");
-      if (ImGui::Selectable(label, i == selected, 0, ImVec2(120, 0))) selected = i;
-      ImGui::SameLine();
-      if (ImGui::SmallButton("delete")) {
-        seeds.erase(seeds.begin() + i);
-        selected = std::min(selected, int(seeds.size()) - 1);
-        changed = true;
-        ImGui::PopID();
-        break;
-      }
+  ImGui::Text("seeds (sphere mattes)");
+  if (seeds.empty()) ImGui::TextDisabled("no seeds: click the slice in the picker to plant one");
+  for (int i = 0; i < int(seeds.size()); ++i) {
+    ImGui::PushID(i);
+    char label[64];
+    std::snprintf(label, sizeof label, "seed %d%s", i, seeds[i].enabled ? "" : " (off)");
+    if (ImGui::Selectable(label, i == selected, 0, ImVec2(120, 0))) selected = i;
+    ImGui::SameLine();
+    if (ImGui::SmallButton("delete")) {
+      seeds.erase(seeds.begin() + i);
+      selected = std::min(selected, int(seeds.size()) - 1);
+      changed = true;
       ImGui::PopID();
+      break;
     }
-    if (selected >= 0 && selected < int(seeds.size())) changed |= editSeed("seed", seeds[selected], maxSeedRadiusMm);
-  } else {
-    changed |= editSeedlingMatte("seedling", seedling, maxDistanceMm);
+    ImGui::PopID();
+  }
+  if (selected >= 0 && selected < int(seeds.size())) changed |= editSeed("seed", seeds[selected], maxSeedRadiusMm);
+  ImGui::Separator();
+  if (seedling) {
+    ImGui::Text("seedling %d matte (shown once it has grown)", seedlingIndex);
+    changed |= editSeedlingMatte("seedling", *seedling, maxDistanceMm);
     ImGui::TextDisabled("r up to %.1f mm without a cache rebuild", maxDistanceMm);
+  } else {
+    ImGui::TextDisabled("no seedling selected");
   }
   return changed;
 }

@@ -6,6 +6,8 @@
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
+#include "ui/widgets.h"
+
 namespace seed::ui {
 
 PlaybackAction editPlayback(const char* id, PlaybackControls& c, const PlaybackView& v) {
@@ -18,10 +20,18 @@ PlaybackAction editPlayback(const char* id, PlaybackControls& c, const PlaybackV
     action = PlaybackAction::Grow;
   }
   ImGui::SameLine();
-  if (ImGui::Button("step")) action = PlaybackAction::Step;
+  if (ImGui::Button("step")) {
+    if (v.shownStep < v.timelineSteps) {
+      c.scrubStep = std::min<int64_t>(v.shownStep + c.voxelsPerFrame, v.timelineSteps);
+      action = PlaybackAction::Scrub;
+    } else {
+      action = PlaybackAction::Step;
+    }
+  }
   ImGui::SameLine();
   if (ImGui::Button("reset")) action = PlaybackAction::Reset;
   if (!v.canGrow) ImGui::EndDisabled();
+  pushLabelColumn({"voxels/frame", "timeline"});
   ImGui::SliderInt("voxels/frame", &c.voxelsPerFrame, 1, 5000, "%d", ImGuiSliderFlags_Logarithmic);
   c.voxelsPerFrame = std::max(1, c.voxelsPerFrame);
   int step = int(std::min<int64_t>(v.growing ? v.shownStep : c.scrubStep, 1 << 30));
@@ -30,6 +40,7 @@ PlaybackAction editPlayback(const char* id, PlaybackControls& c, const PlaybackV
     c.scrubStep = std::clamp<int64_t>(step, 0, v.timelineSteps);
     action = PlaybackAction::Scrub;
   }
+  ImGui::PopItemWidth();
   // Replay forward or backward through the recorded timeline at voxels/frame, paced by what is
   // shown (scrubs coalesce in the app, so a slow frame does not queue up steps).
   const bool canPlay = !v.growing && v.timelineSteps > 0;
@@ -52,16 +63,15 @@ PlaybackAction editPlayback(const char* id, PlaybackControls& c, const PlaybackV
     }
   }
   if (!v.growing && action != PlaybackAction::Scrub) c.scrubStep = v.shownStep;
-  ImGui::Text("shown %lld / %lld voxels  %s", static_cast<long long>(v.shownStep),
-              static_cast<long long>(v.timelineSteps), v.status.c_str());
-  ImGui::SetNextItemWidth(160);
+  ImGui::TextWrapped("shown %lld / %lld voxels  %s", static_cast<long long>(v.shownStep),
+                     static_cast<long long>(v.timelineSteps), v.status.c_str());
+  const char* recordLabel = v.recording ? "stop recording" : "record";
+  ImGui::SetNextItemWidth(
+      -(ImGui::CalcTextSize(recordLabel).x + 2 * ImGui::GetStyle().FramePadding.x + ImGui::GetStyle().ItemSpacing.x));
   ImGui::InputText("##video", &c.videoFile);
   ImGui::SameLine();
-  if (v.recording) {
-    if (ImGui::Button("stop recording")) action = PlaybackAction::RecordStop;
-  } else if (ImGui::Button("record")) {
-    action = PlaybackAction::RecordStart;
-  }
+  if (ImGui::Button(recordLabel)) action = v.recording ? PlaybackAction::RecordStop : PlaybackAction::RecordStart;
+  if (!v.videoPath.empty()) ImGui::TextWrapped("writes %s", v.videoPath.c_str());
   if (!v.recordStatus.empty()) ImGui::TextWrapped("%s", v.recordStatus.c_str());
   ImGui::PopID();
   return action;

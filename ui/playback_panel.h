@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// Seedling playback: grow, pause, step, scrub over recorded steps, speed, reset, record video,
-// (the per-seedling list is ui/seedling_list_panel.h). The panel edits controls and reports what was asked; the app
-// acts on it.
+// Seedling playback: grow, pause, step, scrub over recorded steps, speed, reset, record video
+// (the per-seedling list is ui/seedling_list_panel.h). The panel edits controls and reports what
+// was asked; the app acts on it. "step" moves one batch forward: along the recorded timeline
+// while the shown step is behind its end (a Scrub), past it by growing (a Step), so it never
+// drops recorded voxels.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -28,6 +30,7 @@ struct PlaybackView {
   bool canGrow = false;      // a seed exists and the cache has a distance channel
   std::string status;        // e.g. "queue empty"
   std::string recordStatus;  // e.g. "recording growth.mp4: 40 frames"
+  std::string videoPath;     // the absolute path "record" writes (shown under the file name)
 };
 
 enum class PlaybackAction { None, Grow, Pause, Step, Scrub, Reset, RecordStart, RecordStop };

@@ -5,10 +5,13 @@
 
 #include <imgui.h>
 
+#include "ui/widgets.h"
+
 namespace seed::ui {
 
 bool editGrowthSettings(const char* id, GrowthSettings& g, float lo, float hi, bool hasVesselness) {
   ImGui::PushID(id);
+  pushLabelColumn({"classification", "position falloff (mm)", "max voxels (0: none)"});
   bool changed = false;
   PriorityWeights& w = g.weights;
   changed |= ImGui::SliderFloat("classification", &w.classification, 0.0f, 1.0f, "%.2f");
@@ -41,6 +44,7 @@ bool editGrowthSettings(const char* id, GrowthSettings& g, float lo, float hi, b
     g.maxVoxels = std::max(0, maxVoxels);
     changed = true;
   }
+  ImGui::PopItemWidth();
   ImGui::PopID();
   return changed;
 }

@@ -26,7 +26,8 @@ SessionAction editSession(const char* id, SessionPanelState& s, CameraPose& came
     ImGui::SameLine();
     if (ImGui::Button("cancel")) action = SessionAction::CancelBuild;
   } else {
-    if (v.rebuildNeeded) ImGui::TextColored(ImVec4(1, 0.7f, 0.2f, 1), "settings changed: the cache will be rebuilt");
+    if (v.rebuildNeeded)
+      ImGui::TextColored(ImVec4(1, 0.7f, 0.2f, 1), "settings changed: the cache is rebuilt when you stop editing");
     if (ImGui::Button("rebuild cache")) action = SessionAction::Rebuild;
   }
   if (!v.status.empty()) ImGui::TextWrapped("%s", v.status.c_str());

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <string>
 
+#include "ui/widgets.h"
+
 namespace seed::ui {
 namespace {
 
@@ -169,10 +171,13 @@ bool editTransferFunction(const char* id, TransferFunction& tf, const Histogram&
   // Numeric entry for the selected point.
   if (s.selected >= 0 && s.selected < int(tf.opacity.size())) {
     OpacityPoint& q = tf.opacity[s.selected];
-    ImGui::SetNextItemWidth(width * 0.45f);
+    const ImGuiStyle& style = ImGui::GetStyle();
+    const float labels = ImGui::CalcTextSize("valueopacity").x + 2 * style.ItemInnerSpacing.x + style.ItemSpacing.x;
+    const float field = std::max(40.0f, 0.5f * (ImGui::GetContentRegionAvail().x - labels) - 1.0f);
+    ImGui::SetNextItemWidth(field);
     if (ImGui::InputFloat("value##sel", &q.value, 0, 0, "%.4g")) changed = true;
     ImGui::SameLine();
-    ImGui::SetNextItemWidth(width * 0.3f);
+    ImGui::SetNextItemWidth(field);
     if (ImGui::InputFloat("opacity##sel", &q.opacity, 0, 0, "%.5f")) changed = true;
     if (changed) clampBetweenNeighbours(tf, s.selected, s.valueLo, s.valueHi);
   } else {
@@ -214,6 +219,7 @@ bool editTransferFunction(const char* id, TransferFunction& tf, const Histogram&
 
 bool chooseTfPreset(const char* id, TransferFunction& tf, float lo, float hi) {
   bool changed = false;
+  ImGui::SetNextItemWidth(labelColumnWidth({id}));
   if (ImGui::BeginCombo(id, "preset...")) {
     for (const std::string& name : presetNames()) {
       if (ImGui::Selectable(name.c_str())) {
@@ -234,11 +240,13 @@ bool editTransparentRange(const char* id, TransparentRange& r, float lo, float h
   bool changed = ImGui::Checkbox("a-priori transparent", &r.enabled);
   if (r.enabled) {
     float v[2] = {r.lo, r.hi};
+    pushLabelColumn({"range"});
     if (ImGui::DragFloat2("range", v, (hi - lo) / 1000.0f, lo, hi, "%.4g")) {
       r.lo = std::min(v[0], v[1]);
       r.hi = std::max(v[0], v[1]);
       changed = true;
     }
+    ImGui::PopItemWidth();
   }
   ImGui::PopID();
   return changed;

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 # Headless panel tests (label unit) and the Xvfb workbench test (label gui).
-add_executable(ui_tests ui_panels_test.cpp)
+add_executable(ui_tests ui_panels_test.cpp ui_item_check_test.cpp)
 target_link_libraries(ui_tests PRIVATE seedlings_ui GTest::gtest_main)
 gtest_discover_tests(ui_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
@@ -19,4 +19,21 @@ if(TARGET seedlings)
   set_tests_properties(gui_without_display PROPERTIES LABELS unit
                        PASS_REGULAR_EXPRESSION "seedlings: no display \\(DISPLAY is not set\\)"
                        FAIL_REGULAR_EXPRESSION "glfw error")
+endif()
+
+# The monkey (scripts/gui_monkey.py): every widget clicked, dragged, ctrl+clicked and typed into
+# with real X input; the slow one adds three minutes of random input (fixed seed).
+if(TARGET seedlings)
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME gui_monkey
+             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/gui_monkey.py
+                     --seedlings $<TARGET_FILE:seedlings> --cli $<TARGET_FILE:seedlings-cli> --budget 70)
+    set_tests_properties(gui_monkey PROPERTIES LABELS gui TIMEOUT 170 SKIP_RETURN_CODE 77)
+    add_test(NAME gui_monkey_random
+             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/gui_monkey.py
+                     --seedlings $<TARGET_FILE:seedlings> --cli $<TARGET_FILE:seedlings-cli> --budget 40
+                     --random 180 --seed 1)
+    set_tests_properties(gui_monkey_random PROPERTIES LABELS "gui;slow" TIMEOUT 330 SKIP_RETURN_CODE 77)
+  endif()
 endif()

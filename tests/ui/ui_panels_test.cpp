@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <imgui.h>
 
+#include "tests/ui/headless.h"
 #include "ui/matte_panel.h"
 #include "ui/playback_panel.h"
 #include "ui/priority_panel.h"
@@ -14,39 +15,6 @@
 
 namespace seed::ui {
 namespace {
-
-class Headless : public ::testing::Test {
- protected:
-  void SetUp() override {
-    ImGui::CreateContext();
-    ImGuiIO& io = ImGui::GetIO();
-    io.IniFilename = nullptr;
-    unsigned char* pixels = nullptr;
-    int w = 0, h = 0;
-    io.Fonts->GetTexDataAsRGBA32(&pixels, &w, &h);
-    io.DisplaySize = ImVec2(800, 600);
-    io.DeltaTime = 1.0f / 60.0f;
-  }
-  void TearDown() override { ImGui::DestroyContext(); }
-
-  // One frame with `body` inside a fixed window at the origin; returns its result.
-  bool frame(const std::function<bool()>& body) {
-    ImGui::NewFrame();
-    ImGui::SetNextWindowPos(ImVec2(0, 0));
-    ImGui::SetNextWindowSize(ImVec2(600, 500));
-    ImGui::Begin("test", nullptr, ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize);
-    const bool r = body();
-    ImGui::End();
-    ImGui::Render();
-    return r;
-  }
-  void mouse(ImVec2 pos, bool left, bool right = false) {
-    ImGuiIO& io = ImGui::GetIO();
-    io.MousePos = pos;
-    io.MouseDown[0] = left;
-    io.MouseDown[1] = right;
-  }
-};
 
 TransferFunction ramp() {
   TransferFunction tf;
@@ -211,12 +179,10 @@ TEST_F(Headless, SeedRadiusSliderIsLimitedToTheCacheRange) {
   std::vector<Seed> seeds(1);
   seeds[0].radiusMm = 5.0f;
   int selected = 0;
-  MatteKind kind = MatteKind::SeedSphere;
   SeedlingMatte sm;
   sm.radiusMm = 50.0f;  // over the cache range: clamped
   mouse(ImVec2(-100, -100), false);
-  kind = MatteKind::Seedling;
-  EXPECT_TRUE(frame([&] { return editMattes(kind, seeds, selected, 40.0f, sm, 12.0f); }));
+  EXPECT_TRUE(frame([&] { return editMattes(seeds, selected, 40.0f, &sm, 0, 12.0f); }));
   EXPECT_FLOAT_EQ(sm.radiusMm, 12.0f);
   EXPECT_FLOAT_EQ(seeds[0].radiusMm, 5.0f);
 }

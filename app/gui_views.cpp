@@ -1,0 +1,139 @@
+// SPDX-License-Identifier: MIT
+// The workbench's two views: the seed picker and the live image, laid out side by side or
+// stacked (whichever shows a square image larger), each scaled to fill its panel.
+#include <algorithm>
+#include <cmath>
+
+#include "app/gui_app.h"
+#include "ui/widgets.h"
+
+namespace seed::gui {
+namespace {
+
+constexpr RenderMode kModes[] = {RenderMode::Composite, RenderMode::Mip};
+const char* modeName(RenderMode m) {
+  switch (m) {
+    case RenderMode::Composite:
+      return "composite";
+    case RenderMode::Mip:
+      return "mip (maximum intensity)";
+  }
+  return "?";
+}
+
+}  // namespace
+
+void GuiApp::drawCenter(float w, float h) {
+  // Side by side gives each view min((w - 6) / 2, h); stacked gives min(w, (h - 6) / 2).
+  const bool stacked = std::min(w, 0.5f * (h - 6)) > std::min(0.5f * (w - 6), h);
+  const ImGuiWindowFlags flags = ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse;
+  if (!stacked) {
+    const float pickerW = std::max(50.0f, (w - 6) * layout_.pickerFraction);
+    ImGui::BeginChild("picker", ImVec2(pickerW, h), true, flags);
+    drawPicker(ImVec2(pickerW, h));
+    ImGui::EndChild();
+    float pw = pickerW;
+    ui::splitter("##split-center", h, pw, +1, 50, w - 50);
+    layout_.pickerFraction = std::clamp(pw / std::max(1.0f, w - 6), 0.1f, 0.9f);
+    ImGui::BeginChild("live", ImVec2(w - 6 - pickerW, h), true, flags);
+    drawLive(ImVec2(w - 6 - pickerW, h));
+    ImGui::EndChild();
+    return;
+  }
+  ImGui::BeginGroup();
+  const float pickerH = std::max(50.0f, (h - 6) * layout_.pickerFraction);
+  ImGui::BeginChild("picker", ImVec2(w, pickerH), true, flags);
+  drawPicker(ImVec2(w, pickerH));
+  ImGui::EndChild();
+  float ph = pickerH;
+  ImGui::SetCursorPosY(ImGui::GetCursorPosY() - ImGui::GetStyle().ItemSpacing.y);
+  ui::splitterRow("##split-center-row", w, ph, 50, h - 50);
+  layout_.pickerFraction = std::clamp(ph / std::max(1.0f, h - 6), 0.1f, 0.9f);
+  ImGui::SetCursorPosY(ImGui::GetCursorPosY() - ImGui::GetStyle().ItemSpacing.y);
+  const float liveH = std::max(50.0f, ImGui::GetContentRegionAvail().y);
+  ImGui::BeginChild("live", ImVec2(w, liveH), true, flags);
+  drawLive(ImVec2(w, liveH));
+  ImGui::EndChild();
+  ImGui::EndGroup();
+}
+
+void GuiApp::drawPicker(ImVec2 size) {
+  const Volume& vol = *wb_->loaded().volume;
+  bool isoChanged = false;
+  ui::editPickerControls("picker controls", ImGui::GetContentRegionAvail().x, iso_, float(vol.minValue()),
+                         float(vol.maxValue()), picker_.slice.depth, isoChanged);
+  if (isoChanged) isoWorker_->request(iso_);
+  const WorkerStatus st = wb_->status();
+  uint64_t meshVersion = 0;
+  const std::shared_ptr<const Mesh> mesh = isoWorker_->mesh(&meshVersion);
+  PickerInput in;
+  in.sampler = &wb_->sampler();
+  in.renderView = st.view ? &*st.view : nullptr;
+  in.seeds = &edit_.seeds;
+  in.seedlingVoxels = &seedlingMarkers_;
+  const ImVec2 avail = ImGui::GetContentRegionAvail();
+  const std::optional<SlicePick> pick =
+      picker_.draw("picker", ImVec2(avail.x, avail.y - 4), in, mesh.get(), meshVersion);
+  if (pick) plantSeed(pick->voxel);
+}
+
+void GuiApp::drawLive(ImVec2 size) {
+  const WorkerStatus st = wb_->status();
+  // The render mode is the live view's, apart from the matte editor.
+  int mode = 0;
+  for (int i = 0; i < int(std::size(kModes)); ++i)
+    if (kModes[i] == mode_) mode = i;
+  ImGui::SetNextItemWidth(std::min(220.0f, 0.45f * size.x));
+  if (ImGui::BeginCombo("render mode", modeName(mode_))) {
+    for (int i = 0; i < int(std::size(kModes)); ++i)
+      if (ImGui::Selectable(modeName(kModes[i]), i == mode)) mode_ = kModes[i];
+    ImGui::EndCombo();
+  }
+  ImGui::SameLine();
+  bool nearest = liveFilter_ == LiveFilter::Nearest;
+  if (ImGui::Checkbox("nearest pixels", &nearest)) liveFilter_ = nearest ? LiveFilter::Nearest : LiveFilter::Linear;
+  live_.setNearest(liveFilter_ == LiveFilter::Nearest);
+  if (!live_.id()) {
+    ImGui::Text(st.building ? "%s... %.0f%%" : "no image yet", st.task.c_str(), 100.0 * st.buildFraction);
+    return;
+  }
+  // Fit the panel, aspect kept, centred; one text line stays below for the status.
+  const ImVec2 avail = ImGui::GetContentRegionAvail();
+  const float textH = ImGui::GetTextLineHeightWithSpacing();
+  const float aspect = float(live_.width()) / float(std::max(1, live_.height()));
+  ImVec2 s(std::max(1.0f, avail.x), std::max(1.0f, avail.x) / aspect);
+  if (s.y > avail.y - textH) s = ImVec2(std::max(1.0f, avail.y - textH) * aspect, std::max(1.0f, avail.y - textH));
+  const ImVec2 cursor = ImGui::GetCursorPos();
+  ImGui::SetCursorPos(ImVec2(cursor.x + 0.5f * (avail.x - s.x), cursor.y + 0.5f * (avail.y - textH - s.y)));
+  liveMin_ = ImGui::GetCursorScreenPos();
+  liveSize_ = s;
+  ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(live_.id())), s);
+  const bool hovered = ImGui::IsItemHovered();
+  ImDrawList* dl = ImGui::GetWindowDrawList();
+  const glm::vec3 spacing = wb_->sampler().spacingMm();
+  const float scale = s.x / float(std::max(1, live_.width()));
+  const bool preview = wb_->latest().preview;
+  if (!st.view || preview) {
+    ImGui::Text("%dx%d  preview: %s %.0f%%", live_.width(), live_.height(),
+                st.building ? st.task.c_str() : "the cache is rebuilt when the camera stops", 100.0 * st.buildFraction);
+    return;
+  }
+  auto screen = [&](glm::vec3 voxel) {
+    const glm::vec3 q = st.view->project(voxel * spacing);
+    return ImVec2(liveMin_.x + q.x * scale, liveMin_.y + q.y * scale);
+  };
+  for (const Seed& seed : edit_.seeds)
+    dl->AddCircle(screen(seed.positionVoxel), 7.0f, IM_COL32(60, 255, 120, 255), 16, 2.0f);
+  if (hovered) {
+    const ImVec2 m = ImGui::GetIO().MousePos;
+    const int x = int((m.x - liveMin_.x) / scale), y = int((m.y - liveMin_.y) / scale);
+    const Workbench::Probe p = wb_->probe(*st.view, edit_.sampling, edit_.activeTf(), x, y);
+    if (p.hit)
+      ImGui::SetTooltip("pixel (%d, %d)\nvalue %.4g\ndepth %.1f mm\nvoxel (%.1f, %.1f, %.1f)", x, y, p.value, p.depthMm,
+                        p.voxel.x, p.voxel.y, p.voxel.z);
+  }
+  ImGui::Text("%dx%d shown at %.0f%%  %s", live_.width(), live_.height(), 100.0 * scale,
+              st.building ? "rebuilding..." : "");
+}
+
+}  // namespace seed::gui

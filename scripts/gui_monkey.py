@@ -1,0 +1,337 @@
+#!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
+"""Monkey test of the workbench under Xvfb with real X input (xdotool).
+
+The workbench runs with --dump-widgets (every visible ImGui item's ID, label and rectangle, and
+the open windows, rewritten every third frame) and --frame-log (each frame's time). The fast pass
+clicks, drags and ctrl+clicks every widget of every panel and view it can see (popups and menus
+included, as they open), and types into each text field it finds (an item still active after its
+click). --random SECONDS adds random clicks, drags, wheel and keys with a fixed RNG seed.
+Then it signals the workbench's script, which rebuilds, resets growth (seedlings are not in
+`seedlings-cli render` yet), saves the session and the live image, and quits.
+
+Asserts: the process stays alive and exits 0; no frame over 1 s; the live image equals
+`seedlings-cli render` of the saved session (max error <= 2/255, as scripts/gui_test.sh).
+Exit 77 (skipped) without Xvfb, xdotool or ImageMagick. Standard library only.
+"""
+import argparse
+import json
+import os
+import random
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+# Items the monkey never clicks: they end the session it is testing.
+EXCLUDED_LABELS = {"Quit", "save and quit", "quit without saving"}
+FRAME_LIMIT_MS = 1000.0
+
+
+def log(*a):
+    print(*a, flush=True)
+
+
+class Monkey:
+    def __init__(self, args, tmp):
+        self.args = args
+        self.tmp = tmp
+        self.dump = os.path.join(tmp, "widgets.json")
+        self.proc = None
+        self.window_origin = (0, 0)
+        self.actions = 0
+        self.last = None
+
+    # ---- process and X helpers ----
+    def xdo(self, *words):
+        subprocess.run(["xdotool", *map(str, words)], check=False, stdout=subprocess.DEVNULL,
+                       stderr=subprocess.DEVNULL, env=self.env)
+
+    def alive(self):
+        return self.proc.poll() is None
+
+    def read_dump(self):
+        try:
+            with open(self.dump) as f:
+                return json.load(f)
+        except (OSError, ValueError):
+            return None
+
+    def settle(self, frames=3, timeout=20.0):
+        """Waits until the workbench has drawn `frames` more frames; returns the newest dump."""
+        start = time.time()
+        first = self.read_dump()
+        base = first["frame"] if first else -1
+        while time.time() - start < timeout:
+            if not self.alive():
+                raise RuntimeError(f"the workbench died (exit {self.proc.returncode}) after {self.last}")
+            d = self.read_dump()
+            if d and d["frame"] >= base + 3 * frames:
+                return d
+            time.sleep(0.02)
+        raise RuntimeError(f"the workbench drew no frame for {timeout:.0f} s after {self.last}")
+
+    def screen(self, x, y):
+        return int(self.window_origin[0] + x), int(self.window_origin[1] + y)
+
+    def move(self, x, y):
+        self.xdo("mousemove", *self.screen(x, y))
+
+    def click(self, x, y, button=1, ctrl=False):
+        self.move(x, y)
+        time.sleep(0.03)
+        if ctrl:
+            self.xdo("keydown", "ctrl")
+        self.xdo("mousedown", button)
+        time.sleep(0.05)
+        self.xdo("mouseup", button)
+        if ctrl:
+            self.xdo("keyup", "ctrl")
+
+    def drag(self, x, y, dx, dy):
+        self.move(x, y)
+        time.sleep(0.03)
+        self.xdo("mousedown", 1)
+        for k in range(1, 6):
+            time.sleep(0.03)
+            self.move(x + dx * k / 5, y + dy * k / 5)
+        time.sleep(0.05)
+        self.xdo("mouseup", 1)
+
+    # ---- the session ----
+    def start(self):
+        a = self.args
+        subprocess.run([a.cli, "session", os.path.join(a.src, "assets/sessions/phantom.json"), "--set",
+                        "/camera/width=256", "--set", "/camera/height=256", "-o", "s.json"],
+                       cwd=self.tmp, check=True, stdout=subprocess.DEVNULL)
+        with open(os.path.join(self.tmp, "script.txt"), "w") as f:
+            f.write("wait-idle 120\nwait-file go.flag 1200\n"
+                    "save-live-image live_as_left.png\nsave-session as_left.json\n"
+                    "mode composite\nreset-growth\nrebuild\nwait-idle 120\n"
+                    "save-session saved.json\nsave-live-image live.png\nprint-status\nquit\n")
+        self.stdout = open(os.path.join(self.tmp, "status.json"), "w")
+        self.stderr = open(os.path.join(self.tmp, "stderr.txt"), "w")
+        self.proc = subprocess.Popen([a.seedlings, "s.json", "--script", "script.txt", "--dump-widgets", self.dump,
+                                      "--frame-log", "frames.txt"], cwd=self.tmp, env=self.env,
+                                     stdout=self.stdout, stderr=self.stderr)
+        start = time.time()
+        while self.read_dump() is None:
+            if not self.alive() or time.time() - start > 60:
+                raise RuntimeError("the workbench did not start")
+            time.sleep(0.1)
+        wid = subprocess.run(["xdotool", "search", "--sync", "--name", "^Seedlings$"], env=self.env,
+                             capture_output=True, text=True, timeout=30).stdout.split()
+        if wid:
+            geo = subprocess.run(["xdotool", "getwindowgeometry", "--shell", wid[0]], env=self.env,
+                                 capture_output=True, text=True).stdout
+            kv = dict(l.split("=", 1) for l in geo.split() if "=" in l)
+            self.window_origin = (int(kv.get("X", 0)), int(kv.get("Y", 0)))
+            self.xdo("windowfocus", wid[0])
+        # Let the first cache build finish before the monkey starts.
+        deadline = time.time() + 120
+        while time.time() < deadline and not any(w["name"].startswith("Seedlings/live") for w in
+                                                  (self.read_dump() or {}).get("windows", [])):
+            time.sleep(0.2)
+        time.sleep(3)
+
+    # ---- the passes ----
+    @staticmethod
+    def key(item):
+        return (item["window"], item["label"], item["id"])
+
+    @staticmethod
+    def centre(r):
+        return (0.5 * (r[0] + r[2]), 0.5 * (r[1] + r[3]))
+
+    def act(self, what, fn):
+        self.last = what
+        self.actions += 1
+        fn()
+        return self.settle()
+
+    def type_if_editing(self, d, item):
+        if d and d.get("active") == item["id"]:
+            self.last = f"typing into {item['label']!r}"
+            self.xdo("type", "--delay", "20", "7")
+            self.xdo("key", "Return")
+            self.settle()
+
+    def every_widget(self, budget_s):
+        visited = set()
+        start = time.time()
+        stuck = 0
+        while time.time() - start < budget_s:
+            d = self.settle(1)
+            todo = [it for it in d["items"] if self.key(it) not in visited and it["label"] not in EXCLUDED_LABELS
+                    and it["rect"][2] - it["rect"][0] >= 3 and it["rect"][3] - it["rect"][1] >= 3]
+            popups = [w for w in d["windows"] if w["popup"]]
+            if not todo:
+                if popups and stuck < 3:  # a popup whose items are all done: close it
+                    stuck += 1
+                    self.act("Escape", lambda: self.xdo("key", "Escape"))
+                    continue
+                break
+            stuck = 0
+            it = todo[0]
+            visited.add(self.key(it))
+            x, y = self.centre(it["rect"])
+            name = f"{it['window']} / {it['label']!r}"
+            d = self.act(f"click on {name}", lambda: self.click(x, y))
+            self.type_if_editing(d, it)
+            if any(w["popup"] for w in d["windows"]):
+                continue  # the click opened a popup: its items come next
+            same = [i for i in d["items"] if i["id"] == it["id"]]
+            if not same:
+                continue
+            x, y = self.centre(same[0]["rect"])
+            d = self.act(f"drag on {name}", lambda: self.drag(x, y, 40, 12))
+            if any(w["popup"] for w in d["windows"]):
+                continue
+            same = [i for i in d["items"] if i["id"] == it["id"]]
+            if not same:
+                continue
+            x, y = self.centre(same[0]["rect"])
+            d = self.act(f"ctrl+click on {name}", lambda: self.click(x, y, ctrl=True))
+            self.type_if_editing(d, it)
+        # The views: clicks and drags over the picker and the live image.
+        d = self.settle(1)
+        for w in d["windows"]:
+            if not (w["name"].startswith("Seedlings/picker") or w["name"].startswith("Seedlings/live")):
+                continue
+            r = w["rect"]
+            for fx, fy in ((0.5, 0.55), (0.3, 0.7), (0.7, 0.4)):
+                x, y = r[0] + fx * (r[2] - r[0]), r[1] + fy * (r[3] - r[1])
+                self.act(f"click in {w['name']} at ({fx}, {fy})", lambda: self.click(x, y))
+                self.act(f"drag in {w['name']}", lambda: self.drag(x, y, 30, -20))
+                self.act(f"wheel in {w['name']}", lambda: (self.move(x, y), self.xdo("click", 4), self.xdo("click", 5)))
+        return len(visited)
+
+    def random_session(self, seconds, seed):
+        rng = random.Random(seed)
+        keys = ["Escape", "Return", "Tab", "Delete", "BackSpace", "Left", "Right", "a", "7", "minus", "period"]
+        start = time.time()
+        while time.time() - start < seconds:
+            d = self.settle(1)
+            items = [it for it in d["items"] if it["label"] not in EXCLUDED_LABELS]
+            windows = [w for w in d["windows"] if not w["popup"]]
+            kind = rng.choice(["click", "click", "click", "drag", "ctrl", "wheel", "key", "view"])
+            if kind in ("click", "drag", "ctrl") and items:
+                it = rng.choice(items)
+                x, y = self.centre(it["rect"])
+                what = f"{kind} on {it['window']} / {it['label']!r}"
+                if kind == "drag":
+                    dx, dy = rng.uniform(-80, 80), rng.uniform(-30, 30)
+                    d = self.act(what, lambda: self.drag(x, y, dx, dy))
+                else:
+                    d = self.act(what, lambda: self.click(x, y, ctrl=kind == "ctrl"))
+                self.type_if_editing(d, it)
+            elif kind in ("wheel", "view") and windows:
+                w = rng.choice([w for w in windows if w["name"] != "Seedlings"] or windows)
+                r = w["rect"]
+                x, y = rng.uniform(r[0] + 2, r[2] - 2), rng.uniform(r[1] + 2, r[3] - 2)
+                if kind == "wheel":
+                    b = rng.choice([4, 5])
+                    self.act(f"wheel {b} in {w['name']}", lambda: (self.move(x, y), self.xdo("click", b)))
+                else:
+                    self.act(f"click in {w['name']}", lambda: self.click(x, y))
+            else:
+                k = rng.choice(keys)
+                self.act(f"key {k}", lambda: self.xdo("key", k))
+
+    def finish(self):
+        self.last = "the final script (save, quit)"
+        open(os.path.join(self.tmp, "go.flag"), "w").close()
+        try:
+            code = self.proc.wait(timeout=240)
+        except subprocess.TimeoutExpired:
+            self.proc.kill()
+            raise RuntimeError("the workbench did not quit within 240 s of the signal")
+        return code
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--seedlings", default=os.environ.get("SEEDLINGS"))
+    p.add_argument("--cli", default=os.environ.get("SEEDLINGS_CLI"))
+    p.add_argument("--src", default=os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    p.add_argument("--budget", type=float, default=75, help="seconds for the every-widget pass")
+    p.add_argument("--random", type=float, default=0, help="seconds of random input after it")
+    p.add_argument("--seed", type=int, default=1, help="RNG seed of the random session")
+    p.add_argument("--keep", help="copy the work folder here (screens, logs)")
+    args = p.parse_args()
+    for tool in ("Xvfb", "xdotool", "compare", "convert"):
+        if not shutil.which(tool):
+            print(f"{tool} missing: skipped")
+            return 77
+    if not args.seedlings or not args.cli:
+        print("set SEEDLINGS and SEEDLINGS_CLI (or --seedlings, --cli)")
+        return 2
+    tmp = tempfile.mkdtemp(prefix="seedlings-monkey-")
+    display = f":{random.Random(os.getpid()).randint(500, 900)}"
+    xvfb = subprocess.Popen(["Xvfb", display, "-screen", "0", "1600x1000x24"], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+    time.sleep(1)
+    env = dict(os.environ, DISPLAY=display, SEEDLINGS_CONFIG_DIR=os.path.join(tmp, "config"))
+    m = Monkey(args, tmp)
+    m.env = env
+    fail = []
+    try:
+        m.start()
+        t0 = time.time()
+        n = m.every_widget(args.budget)
+        log(f"every-widget pass: {n} widgets, {m.actions} actions in {time.time() - t0:.0f} s")
+        if args.random > 0:
+            t0, a0 = time.time(), m.actions
+            m.random_session(args.random, args.seed)
+            log(f"random session (seed {args.seed}): {m.actions - a0} actions in {time.time() - t0:.0f} s")
+        code = m.finish()
+        if code != 0:
+            fail.append(f"exit code {code}")
+    except RuntimeError as e:
+        fail.append(str(e))
+        if m.proc and m.alive():
+            m.proc.kill()
+    finally:
+        xvfb.kill()
+    for name in ("stderr.txt", "status.json"):
+        path = os.path.join(tmp, name)
+        if os.path.exists(path) and os.path.getsize(path):
+            log(f"--- {name}:\n" + open(path).read().strip()[-3000:])
+    frames = []
+    if os.path.exists(os.path.join(tmp, "frames.txt")):
+        frames = [float(l.split()[1]) for l in open(os.path.join(tmp, "frames.txt")) if len(l.split()) == 2]
+    if frames:
+        s = sorted(frames)
+        log(f"frames: {len(s)}, median {s[len(s) // 2]:.1f} ms, p99 {s[int(0.99 * (len(s) - 1))]:.1f} ms, "
+            f"max {s[-1]:.1f} ms")
+        if s[-1] > FRAME_LIMIT_MS:
+            fail.append(f"a frame took {s[-1]:.0f} ms (limit {FRAME_LIMIT_MS:.0f})")
+    if not fail:
+        cli = os.path.join(tmp, "cli.png")
+        r = subprocess.run([args.cli, "render", "saved.json", "-o", cli], cwd=tmp, capture_output=True, text=True)
+        if r.returncode != 0:
+            fail.append(f"seedlings-cli render failed: {r.stderr.strip()}")
+        else:
+            live = os.path.join(tmp, "live.png")
+            ae = subprocess.run(["compare", "-metric", "AE", live, cli, "null:"], capture_output=True,
+                                text=True).stderr.split()[0]
+            mx = subprocess.run(["convert", live, cli, "-compose", "difference", "-composite", "-separate",
+                                 "-format", "%[fx:maxima]\n", "info:"], capture_output=True, text=True).stdout
+            maxerr = max(float(v) for v in mx.split()) if mx.split() else 1.0
+            log(f"live vs cli render of the saved session: {ae} pixels differ, max error {maxerr * 255:.1f}/255")
+            if maxerr > 2.0 / 255 + 1e-6:
+                fail.append("the live image differs from seedlings-cli render of the saved session")
+    if args.keep:
+        shutil.copytree(tmp, args.keep, dirs_exist_ok=True)
+    shutil.rmtree(tmp, ignore_errors=True)
+    if fail:
+        for f in fail:
+            log("FAIL: " + f)
+        return 1
+    log("monkey test passed")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
