@@ -30,7 +30,6 @@ double percentile(std::vector<double> v, double p) {
 
 }  // namespace
 
-
 void GuiApp::setScript(std::vector<ScriptLine> script, bool bench) {
   script_ = std::move(script);
   pc_ = 0;
@@ -99,8 +98,10 @@ void GuiApp::runScript() {
     const std::string where = "line " + std::to_string(line.line) + ": " + cmd;
     if (cmd == "wait-idle" || cmd == "wait-growth") {
       if (!waiting_) {
+        // Never in the frame of the commands before it: their edits are posted after this call.
         waiting_ = true;
         waitStart_ = Clock::now();
+        return;
       }
       const double timeout = w.size() > 1 ? num(1) : 60.0;
       const WorkerStatus st = wb_->status();
@@ -299,6 +300,18 @@ void GuiApp::runScript() {
                               : 0;
       std::printf("%s\n", j.dump(2).c_str());
       std::fflush(stdout);
+    } else if (cmd == "press-quit") {  // as File > Quit: asks when there are unsaved changes
+      requestQuit();
+    } else if (cmd == "press-record") {  // as the record button: asks before overwriting FILE
+      playback_.videoFile = arg(1);
+      std::error_code ec;
+      const std::filesystem::path file = std::filesystem::absolute(arg(1), ec);
+      if (std::filesystem::exists(file, ec)) {
+        overwriteFile_ = file;
+        askOverwrite_ = true;
+      } else {
+        startRecording(file);
+      }
     } else if (cmd == "quit") {
       quit_ = true;
       return;

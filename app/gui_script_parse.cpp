@@ -14,16 +14,19 @@ namespace {
 // Command -> (fewest, most) arguments.
 const std::map<std::string, std::pair<int, int>>& commands() {
   static const std::map<std::string, std::pair<int, int>> kCommands = {
-      {"wait-idle", {0, 1}},     {"wait-growth", {0, 1}},     {"wait-frames", {1, 1}},     {"wait-open", {0, 0}},
-      {"wait-file", {1, 2}},     {"set", {2, 2}},             {"rebuild", {0, 0}},         {"click-slice", {2, 2}},
-      {"slice-depth", {1, 1}},   {"picker-rotate", {2, 2}},   {"mode", {1, 1}},            {"seedling-matte", {2, 2}},
-      {"priority", {2, 2}},      {"seedling-add", {0, 0}},    {"seedling-remove", {1, 1}}, {"seedling-select", {1, 1}},
-      {"reset-growth", {0, 0}},  {"record-start", {1, 1}},    {"record-stop", {0, 0}},     {"open", {1, 1}},
-      {"grow", {1, 1}},          {"grow-start", {0, 1}},      {"grow-pause", {0, 0}},      {"scrub", {1, 1}},
-      {"save-live-image", {1, 1}}, {"screenshot", {1, 1}},    {"save-session", {1, 1}},    {"print-status", {0, 0}},
-      {"dump-widgets", {1, 1}},  {"bench-phase", {1, 1}},     {"bench-end", {0, 0}},       {"bench-drag", {1, 1}},
-      {"bench-grow", {2, 2}},    {"bench-scrub", {1, 1}},     {"bench-sweep", {1, 1}},     {"bench-print", {0, 0}},
-      {"quit", {0, 0}}};
+      {"wait-idle", {0, 1}},       {"wait-growth", {0, 1}},  {"wait-frames", {1, 1}},
+      {"wait-open", {0, 0}},       {"wait-file", {1, 2}},    {"set", {2, 2}},
+      {"rebuild", {0, 0}},         {"click-slice", {2, 2}},  {"slice-depth", {1, 1}},
+      {"picker-rotate", {2, 2}},   {"mode", {1, 1}},         {"seedling-matte", {2, 2}},
+      {"priority", {2, 2}},        {"seedling-add", {0, 0}}, {"seedling-remove", {1, 1}},
+      {"seedling-select", {1, 1}}, {"reset-growth", {0, 0}}, {"record-start", {1, 1}},
+      {"record-stop", {0, 0}},     {"open", {1, 1}},         {"grow", {1, 1}},
+      {"grow-start", {0, 1}},      {"grow-pause", {0, 0}},   {"scrub", {1, 1}},
+      {"save-live-image", {1, 1}}, {"screenshot", {1, 1}},   {"save-session", {1, 1}},
+      {"print-status", {0, 0}},    {"dump-widgets", {1, 1}}, {"bench-phase", {1, 1}},
+      {"bench-end", {0, 0}},       {"bench-drag", {1, 1}},   {"bench-grow", {2, 2}},
+      {"bench-scrub", {1, 1}},     {"bench-sweep", {1, 1}},  {"bench-print", {0, 0}},
+      {"press-quit", {0, 0}},      {"press-record", {1, 1}}, {"quit", {0, 0}}};
   return kCommands;
 }
 

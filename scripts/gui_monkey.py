@@ -26,6 +26,9 @@ import time
 
 # Items the monkey never clicks: they end the session it is testing.
 EXCLUDED_LABELS = {"Quit", "save and quit", "quit without saving"}
+# Items that hide others (collapsing headers, the menus that toggle panels): clicked last.
+LAST_LABELS = {"File", "View", "Session", "Transfer function", "Matte", "Priority", "Seedling playback",
+               "Cache statistics", "Reset layout"}
 FRAME_LIMIT_MS = 1000.0
 
 
@@ -42,6 +45,8 @@ class Monkey:
         self.window_origin = (0, 0)
         self.actions = 0
         self.last = None
+        self.history = []  # (frame when it began, time, action)
+        self.first_frame = 0  # frames before this one are start-up (shader compilation, first cache)
 
     # ---- process and X helpers ----
     def xdo(self, *words):
@@ -67,7 +72,7 @@ class Monkey:
             if not self.alive():
                 raise RuntimeError(f"the workbench died (exit {self.proc.returncode}) after {self.last}")
             d = self.read_dump()
-            if d and d["frame"] >= base + 3 * frames:
+            if d and d["frame"] >= base + 2 + frames:
                 return d
             time.sleep(0.02)
         raise RuntimeError(f"the workbench drew no frame for {timeout:.0f} s after {self.last}")
@@ -79,25 +84,19 @@ class Monkey:
         self.xdo("mousemove", *self.screen(x, y))
 
     def click(self, x, y, button=1, ctrl=False):
-        self.move(x, y)
-        time.sleep(0.03)
-        if ctrl:
-            self.xdo("keydown", "ctrl")
-        self.xdo("mousedown", button)
-        time.sleep(0.05)
-        self.xdo("mouseup", button)
-        if ctrl:
-            self.xdo("keyup", "ctrl")
+        # One xdotool run per action; the pauses let the workbench see hover, press and release
+        # in separate frames.
+        words = ["mousemove", *self.screen(x, y), "sleep", "0.03"]
+        words += ["keydown", "ctrl"] if ctrl else []
+        words += ["mousedown", button, "sleep", "0.05", "mouseup", button]
+        words += ["keyup", "ctrl"] if ctrl else []
+        self.xdo(*words)
 
     def drag(self, x, y, dx, dy):
-        self.move(x, y)
-        time.sleep(0.03)
-        self.xdo("mousedown", 1)
-        for k in range(1, 6):
-            time.sleep(0.03)
-            self.move(x + dx * k / 5, y + dy * k / 5)
-        time.sleep(0.05)
-        self.xdo("mouseup", 1)
+        words = ["mousemove", *self.screen(x, y), "sleep", "0.03", "mousedown", 1]
+        for k in range(1, 4):
+            words += ["sleep", "0.04", "mousemove", *self.screen(x + dx * k / 3, y + dy * k / 3)]
+        self.xdo(*words, "sleep", "0.04", "mouseup", 1)
 
     # ---- the session ----
     def start(self):
@@ -113,7 +112,7 @@ class Monkey:
         self.stdout = open(os.path.join(self.tmp, "status.json"), "w")
         self.stderr = open(os.path.join(self.tmp, "stderr.txt"), "w")
         self.proc = subprocess.Popen([a.seedlings, "s.json", "--script", "script.txt", "--dump-widgets", self.dump,
-                                      "--frame-log", "frames.txt"], cwd=self.tmp, env=self.env,
+                                      "--frame-log", "frames.txt", "--window-width", "1280", "--window-height", "860"], cwd=self.tmp, env=self.env,
                                      stdout=self.stdout, stderr=self.stderr)
         start = time.time()
         while self.read_dump() is None:
@@ -134,6 +133,7 @@ class Monkey:
                                                   (self.read_dump() or {}).get("windows", [])):
             time.sleep(0.2)
         time.sleep(3)
+        self.first_frame = self.read_dump()["frame"]
 
     # ---- the passes ----
     @staticmethod
@@ -147,40 +147,48 @@ class Monkey:
     def act(self, what, fn):
         self.last = what
         self.actions += 1
+        d = self.read_dump()
+        self.history.append((d["frame"] if d else 0, time.time(), what))
         fn()
         return self.settle()
 
     def type_if_editing(self, d, item):
         if d and d.get("active") == item["id"]:
             self.last = f"typing into {item['label']!r}"
-            self.xdo("type", "--delay", "20", "7")
-            self.xdo("key", "Return")
-            self.settle()
+            self.xdo("type", "--delay", "20", "7", "key", "Return")
+            return self.settle()
+        return d
 
     def every_widget(self, budget_s):
         visited = set()
+        per_window = {}
         start = time.time()
         stuck = 0
+        d = self.settle(1)
         while time.time() - start < budget_s:
-            d = self.settle(1)
             todo = [it for it in d["items"] if self.key(it) not in visited and it["label"] not in EXCLUDED_LABELS
                     and it["rect"][2] - it["rect"][0] >= 3 and it["rect"][3] - it["rect"][1] >= 3]
             popups = [w for w in d["windows"] if w["popup"]]
             if not todo:
                 if popups and stuck < 3:  # a popup whose items are all done: close it
                     stuck += 1
-                    self.act("Escape", lambda: self.xdo("key", "Escape"))
+                    d = self.act("Escape", lambda: self.xdo("key", "Escape"))
                     continue
                 break
             stuck = 0
-            it = todo[0]
+            # Round robin over windows (panels, views, popups), so a short budget still reaches
+            # every panel; items that hide others go last.
+            it = min(todo, key=lambda i: (i["label"] in LAST_LABELS, per_window.get(i["window"], 0)))
+            per_window[it["window"]] = per_window.get(it["window"], 0) + 1
             visited.add(self.key(it))
             x, y = self.centre(it["rect"])
             name = f"{it['window']} / {it['label']!r}"
             d = self.act(f"click on {name}", lambda: self.click(x, y))
-            self.type_if_editing(d, it)
+            d = self.type_if_editing(d, it)
             if any(w["popup"] for w in d["windows"]):
                 continue  # the click opened a popup: its items come next
+            if it["rect"][2] - it["rect"][0] < 60:
+                continue  # a button: sliders, fields and combos (wide) are dragged and ctrl+clicked too
             same = [i for i in d["items"] if i["id"] == it["id"]]
             if not same:
                 continue
@@ -193,7 +201,7 @@ class Monkey:
                 continue
             x, y = self.centre(same[0]["rect"])
             d = self.act(f"ctrl+click on {name}", lambda: self.click(x, y, ctrl=True))
-            self.type_if_editing(d, it)
+            d = self.type_if_editing(d, it)
         # The views: clicks and drags over the picker and the live image.
         d = self.settle(1)
         for w in d["windows"]:
@@ -211,8 +219,8 @@ class Monkey:
         rng = random.Random(seed)
         keys = ["Escape", "Return", "Tab", "Delete", "BackSpace", "Left", "Right", "a", "7", "minus", "period"]
         start = time.time()
+        d = self.settle(1)
         while time.time() - start < seconds:
-            d = self.settle(1)
             items = [it for it in d["items"] if it["label"] not in EXCLUDED_LABELS]
             windows = [w for w in d["windows"] if not w["popup"]]
             kind = rng.choice(["click", "click", "click", "drag", "ctrl", "wheel", "key", "view"])
@@ -225,19 +233,19 @@ class Monkey:
                     d = self.act(what, lambda: self.drag(x, y, dx, dy))
                 else:
                     d = self.act(what, lambda: self.click(x, y, ctrl=kind == "ctrl"))
-                self.type_if_editing(d, it)
+                d = self.type_if_editing(d, it)
             elif kind in ("wheel", "view") and windows:
                 w = rng.choice([w for w in windows if w["name"] != "Seedlings"] or windows)
                 r = w["rect"]
                 x, y = rng.uniform(r[0] + 2, r[2] - 2), rng.uniform(r[1] + 2, r[3] - 2)
                 if kind == "wheel":
                     b = rng.choice([4, 5])
-                    self.act(f"wheel {b} in {w['name']}", lambda: (self.move(x, y), self.xdo("click", b)))
+                    d = self.act(f"wheel {b} in {w['name']}", lambda: (self.move(x, y), self.xdo("click", b)))
                 else:
-                    self.act(f"click in {w['name']}", lambda: self.click(x, y))
+                    d = self.act(f"click in {w['name']}", lambda: self.click(x, y))
             else:
                 k = rng.choice(keys)
-                self.act(f"key {k}", lambda: self.xdo("key", k))
+                d = self.act(f"key {k}", lambda: self.xdo("key", k))
 
     def finish(self):
         self.last = "the final script (save, quit)"
@@ -267,9 +275,10 @@ def main():
     if not args.seedlings or not args.cli:
         print("set SEEDLINGS and SEEDLINGS_CLI (or --seedlings, --cli)")
         return 2
+    args.seedlings, args.cli = os.path.abspath(args.seedlings), os.path.abspath(args.cli)
     tmp = tempfile.mkdtemp(prefix="seedlings-monkey-")
     display = f":{random.Random(os.getpid()).randint(500, 900)}"
-    xvfb = subprocess.Popen(["Xvfb", display, "-screen", "0", "1600x1000x24"], stdout=subprocess.DEVNULL,
+    xvfb = subprocess.Popen(["Xvfb", display, "-screen", "0", "1280x860x24"], stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL)
     time.sleep(1)
     env = dict(os.environ, DISPLAY=display, SEEDLINGS_CONFIG_DIR=os.path.join(tmp, "config"))
@@ -288,7 +297,7 @@ def main():
         code = m.finish()
         if code != 0:
             fail.append(f"exit code {code}")
-    except RuntimeError as e:
+    except (RuntimeError, OSError, subprocess.SubprocessError) as e:
         fail.append(str(e))
         if m.proc and m.alive():
             m.proc.kill()
@@ -300,13 +309,24 @@ def main():
             log(f"--- {name}:\n" + open(path).read().strip()[-3000:])
     frames = []
     if os.path.exists(os.path.join(tmp, "frames.txt")):
-        frames = [float(l.split()[1]) for l in open(os.path.join(tmp, "frames.txt")) if len(l.split()) == 2]
+        frames = [(int(l.split()[0]), float(l.split()[1])) for l in open(os.path.join(tmp, "frames.txt"))
+                  if len(l.split()) == 2]
+    with open(os.path.join(tmp, "actions.txt"), "w") as f:
+        for frame, t, what in m.history:
+            f.write(f"{frame} {t:.2f} {what}\n")
+    startup = [ms for i, ms in frames if i <= m.first_frame]
+    frames = [(i, ms) for i, ms in frames if i > m.first_frame]
+    if startup:
+        log(f"start-up: {len(startup)} frames, max {max(startup):.0f} ms (not checked: shaders, first cache)")
     if frames:
-        s = sorted(frames)
+        s = sorted(ms for _, ms in frames)
         log(f"frames: {len(s)}, median {s[len(s) // 2]:.1f} ms, p99 {s[int(0.99 * (len(s) - 1))]:.1f} ms, "
             f"max {s[-1]:.1f} ms")
-        if s[-1] > FRAME_LIMIT_MS:
-            fail.append(f"a frame took {s[-1]:.0f} ms (limit {FRAME_LIMIT_MS:.0f})")
+        for i, ms in frames:
+            if ms > FRAME_LIMIT_MS:
+                before = [what for frame, _, what in m.history if frame <= i]
+                fail.append(f"frame {i} took {ms:.0f} ms (limit {FRAME_LIMIT_MS:.0f}), after "
+                            f"{before[-1] if before else 'start-up'}")
     if not fail:
         cli = os.path.join(tmp, "cli.png")
         r = subprocess.run([args.cli, "render", "saved.json", "-o", cli], cwd=tmp, capture_output=True, text=True)

@@ -6,7 +6,9 @@
 # selected seedling's seed, (3) growing
 # the session's own seedling (eligibility 0.2, in the vessel) changes the image, (4) scrubbing back to step k restores exactly the
 # image of step k, (5) recording writes an MP4 with one frame per growth image (ffprobe), (6) a
-# failed open keeps the session and a good one replaces it, (7) an added seedling grows on its own. Exit 77 (skipped) without Xvfb.
+# failed open keeps the session and a good one replaces it, (7) an added seedling grows on its own,
+# (8) a camera change rebuilds by itself, (9) grow re-grows a stopped seedling whose settings
+# changed, (10) saving clears the unsaved-changes state. Exit 77 (skipped) without Xvfb.
 # Env: SEEDLINGS, SEEDLINGS_CLI.
 set -euo pipefail
 command -v Xvfb >/dev/null || { echo "Xvfb missing: skipped"; exit 77; }
@@ -30,6 +32,11 @@ export DISPLAY="$display" SEEDLINGS_CONFIG_DIR="$tmp/config"
 cat > "$tmp/script.txt" <<'SCRIPT'
 wait-idle 60
 save-live-image live.png
+set /camera/azimuthDeg 35
+wait-idle 60
+save-session camera.json
+save-live-image camera.png
+set /camera/azimuthDeg 20
 wait-idle 60
 save-live-image before_grow.png
 grow 1500
@@ -65,6 +72,15 @@ grow 300
 wait-idle 60
 screenshot screen.png
 wait-frames 1
+print-status
+priority max-voxels 400
+grow 600
+wait-idle 60
+priority max-voxels 0
+grow 600
+wait-idle 60
+print-status
+save-session final.json
 print-status
 open no-such-volume.nii.gz
 wait-open
@@ -151,14 +167,32 @@ PY
 python3 - "$tmp/status.json" <<'PY' || fail=1
 import json, sys
 lines = [json.loads(l) for l in open(sys.argv[1]) if l.startswith("{")]
-assert len(lines) == 3, lines
-failed, opened = lines[1], lines[2]
+assert len(lines) == 5, lines
+failed, opened = lines[3], lines[4]
 ok = failed["volume"] == lines[0]["volume"] and failed["status"].startswith("open failed") \
      and "no-such-volume" in failed["status"] and opened["volume"] != lines[0]["volume"] \
      and opened["status"].startswith("opened")
 print(f"after a bad open: {failed['volume']!r} / {failed['status']!r}; after opening brainsmall: {opened['volume']!r}")
 if not ok:
     print("FAIL: open did not keep the session on error or did not replace it on success"); sys.exit(1)
+PY
+# (8) A camera change rebuilds by itself (no rebuild command): the image equals the CLI's.
+"$SEEDLINGS_CLI" render "$tmp/camera.json" -o "$tmp/camera_cli.png" >/dev/null 2>&1
+cam=$(compare -metric AE "$tmp/camera.png" "$tmp/camera_cli.png" null: 2>&1 | awk '{print $1}' || true)
+echo "after a camera change without rebuild: $cam pixels differ from seedlings-cli render"
+[ "$cam" = 0 ] || { echo "FAIL: the camera change did not rebuild by itself"; fail=1; }
+
+# (9) Grow on a seedling that stopped (its budget of 400 voxels) after its
+# settings changed re-grows from its seed and says so; (10) saving clears "unsaved changes".
+python3 - "$tmp/status.json" <<'PY' || fail=1
+import json, sys
+lines = [json.loads(l) for l in open(sys.argv[1]) if l.startswith("{")]
+regrown, saved = lines[1], lines[2]
+print(f"after the stop and a settings change: {regrown['timeline']} voxels, {regrown['status']!r}")
+if not (regrown["timeline"] == 600 and "re-growing from its seed" in regrown["status"]):
+    print("FAIL: grow did not re-grow the stopped seedling"); sys.exit(1)
+if not (lines[0]["dirty"] and not saved["dirty"]):
+    print("FAIL: unsaved changes not tracked"); sys.exit(1)
 PY
 [ "$fail" = 0 ] && echo "gui test passed"
 exit "$fail"

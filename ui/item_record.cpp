@@ -19,9 +19,10 @@ struct State {
   ImGuiID newFrameHook = 0, endFrameHook = 0;
   OnDuplicate onDuplicate = OnDuplicate::Abort;
   std::vector<ItemRecord> current, last;
-  std::unordered_map<ImGuiID, std::string> labels;     // GetID(label) calls of this frame
-  std::unordered_map<uint64_t, size_t> seen;           // (window ID, item ID) -> index in current
+  std::unordered_map<ImGuiID, std::string> labels;  // GetID(label) calls of this frame
+  std::unordered_map<uint64_t, size_t> seen;        // (window ID, item ID) -> index in current
   std::vector<std::string> duplicates;
+  std::string lastPushed;  // PushID(label) + Selectable(""), as BeginMenu and MenuItem do
 };
 State* gState = nullptr;  // the wrapped ImGui functions are free functions: one record per process
 
@@ -33,6 +34,8 @@ void noteItem(const ImRect& bb, ImGuiID id, bool visible) {
   ItemRecord r;
   r.id = id;
   if (auto it = gState->labels.find(id); it != gState->labels.end()) r.label = it->second;
+  if (r.label.empty()) r.label = gState->lastPushed;
+  gState->lastPushed.clear();
   r.window = w->Name;
   r.x0 = std::max(bb.Min.x, w->ClipRect.Min.x);
   r.y0 = std::max(bb.Min.y, w->ClipRect.Min.y);
@@ -137,7 +140,8 @@ std::string lastFrameJson(long frame) {
                     ",\"active\":" + std::to_string(GImGui ? GImGui->ActiveId : 0) + ",\"items\":[";
   bool first = true;
   for (const ItemRecord& r : lastFrameItems()) {
-    if (!r.visible) continue;
+    ImGuiWindow* w = GImGui ? ImGui::FindWindowByName(r.window.c_str()) : nullptr;
+    if (!r.visible || !w || !w->Active || w->Hidden) continue;  // e.g. the unused implicit window
     out += first ? "" : ",";
     first = false;
     out += "{\"id\":" + std::to_string(r.id) + ",\"label\":";
@@ -169,14 +173,20 @@ std::string lastFrameJson(long frame) {
 
 // The linker's --wrap=SYMBOL sends every call of SYMBOL from another object file to
 // __wrap_SYMBOL and makes __real_SYMBOL the original (ui/CMakeLists.txt). The mangled names are
-// ImGui::ItemAdd(const ImRect&, ImGuiID, const ImRect*, ImGuiItemFlags) and
-// ImGuiWindow::GetID(const char*, const char*) (this as the first argument).
+// ImGui::ItemAdd(const ImRect&, ImGuiID, const ImRect*, ImGuiItemFlags),
+// ImGuiWindow::GetID(const char*, const char*) (this as the first argument) and
+// ImGui::PushID(const char*).
 extern "C" {
 bool __real__ZN5ImGui7ItemAddERK6ImRectjPS1_i(const ImRect& bb, ImGuiID id, const ImRect* navBb, ImGuiItemFlags flags);
 bool __wrap__ZN5ImGui7ItemAddERK6ImRectjPS1_i(const ImRect& bb, ImGuiID id, const ImRect* navBb, ImGuiItemFlags flags) {
   const bool visible = __real__ZN5ImGui7ItemAddERK6ImRectjPS1_i(bb, id, navBb, flags);
   if (id != 0 && seed::ui::active()) seed::ui::noteItem(bb, id, visible);
   return visible;
+}
+void __real__ZN5ImGui6PushIDEPKc(const char* str);
+void __wrap__ZN5ImGui6PushIDEPKc(const char* str) {
+  __real__ZN5ImGui6PushIDEPKc(str);
+  if (seed::ui::active()) seed::ui::gState->lastPushed = str;
 }
 ImGuiID __real__ZN11ImGuiWindow5GetIDEPKcS1_(ImGuiWindow* window, const char* str, const char* end);
 ImGuiID __wrap__ZN11ImGuiWindow5GetIDEPKcS1_(ImGuiWindow* window, const char* str, const char* end) {

@@ -3,7 +3,8 @@
 // A per-frame record of every ImGui item (ID, label, window, rectangle), for what ImGui 1.86
 // lacks: a duplicate-ID check (two items with one ID share hover and active state, so a click on
 // one drives the other: issue 10's abort in ButtonBehavior) and a widget dump that GUI tests use
-// to find controls. ImGui::ItemAdd and ImGuiWindow::GetID are hooked with the linker's --wrap
+// to find controls. ImGui::ItemAdd, ImGuiWindow::GetID and ImGui::PushID(const char*) are hooked
+// with the linker's --wrap
 // (seedlings_ui links with it), so every widget of imgui_widgets.cpp is seen without a call per
 // widget. The record is process-wide (the wrapped functions are free functions) and belongs to
 // one ImGui context; GUI thread only. Off until started: then it costs one branch per item.
@@ -14,8 +15,8 @@ namespace seed::ui {
 
 struct ItemRecord {
   unsigned id = 0;
-  std::string label;   // as passed to the widget ("timeline##scrub"); empty when it took none
-  std::string window;  // the window's name ("Seedlings/right_8A3F2C10" for a child)
+  std::string label;                     // as passed to the widget ("timeline##scrub"); empty when it took none
+  std::string window;                    // the window's name ("Seedlings/right_8A3F2C10" for a child)
   float x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // screen pixels, clipped to the window
   bool visible = false;                  // not clipped away (ItemAdd's answer)
   bool cutRight = false;                 // reaches past its window's right edge: a cut label or frame

@@ -29,7 +29,7 @@ void showCacheStats(const CacheStats* st, const StageTimings& t) {
   }
   ImGui::Separator();
   ImGui::Text("rays touched by last change %lld", static_cast<long long>(t.raysTouched));
-  ImGui::Text("cast %.1f ms  distance %.2f ms  composite %.2f ms", t.castMs, t.distanceMs, t.compositeMs);
+  ImGui::TextWrapped("cast %.1f ms  distance %.2f ms  composite %.2f ms", t.castMs, t.distanceMs, t.compositeMs);
   ImGui::Text("frame %.1f ms (median %.1f, p95 %.1f)", t.frameMs, t.frameMedianMs, t.frameP95Ms);
 }
 

@@ -22,7 +22,7 @@ if(TARGET seedlings)
 endif()
 
 # The monkey (scripts/gui_monkey.py): every widget clicked, dragged, ctrl+clicked and typed into
-# with real X input; the slow one adds three minutes of random input (fixed seed).
+# with real X input; the slow one has a longer every-widget pass and 90 s of random input (fixed seed).
 if(TARGET seedlings)
   find_package(Python3 COMPONENTS Interpreter)
   if(Python3_Interpreter_FOUND)
@@ -32,8 +32,8 @@ if(TARGET seedlings)
     set_tests_properties(gui_monkey PROPERTIES LABELS gui TIMEOUT 170 SKIP_RETURN_CODE 77)
     add_test(NAME gui_monkey_random
              COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/gui_monkey.py
-                     --seedlings $<TARGET_FILE:seedlings> --cli $<TARGET_FILE:seedlings-cli> --budget 40
-                     --random 180 --seed 1)
+                     --seedlings $<TARGET_FILE:seedlings> --cli $<TARGET_FILE:seedlings-cli> --budget 170
+                     --random 90 --seed 1)
     set_tests_properties(gui_monkey_random PROPERTIES LABELS "gui;slow" TIMEOUT 330 SKIP_RETURN_CODE 77)
   endif()
 endif()

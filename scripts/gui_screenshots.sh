@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
+# Regenerates the workbench screenshots of docs/img/ under Xvfb with the app's own `screenshot`
+# script command (issue 10: the seed model and playback, the render-mode combo, the quit and
+# overwrite confirmations, the preview that follows the camera). Env: SEEDLINGS, SEEDLINGS_CLI.
+set -euo pipefail
+: "${SEEDLINGS:?path of seedlings}" "${SEEDLINGS_CLI:?path of seedlings-cli}"
+SRC="$(cd "$(dirname "$0")/.." && pwd)"
+out="$SRC/docs/img"
+work="$(mktemp -d /tmp/seedlings-demo.XXXX)"
+display=":$(( 100 + RANDOM % 400 ))"
+Xvfb "$display" -screen 0 1600x1000x24 >/dev/null 2>&1 &
+xvfb_pid=$!
+trap 'kill $xvfb_pid 2>/dev/null || true; rm -rf "$work"' EXIT
+sleep 1
+export DISPLAY="$display" SEEDLINGS_CONFIG_DIR="$work/config"
+cp "$SRC/assets/sessions/phantom.json" "$work/phantom.json"
+touch "$work/growth.mp4"
+cat > "$work/script.txt" <<'SCRIPT'
+wait-idle 120
+grow 9000
+wait-idle 120
+screenshot workbench.png
+wait-frames 2
+mode mip
+wait-idle 60
+screenshot workbench_mip.png
+wait-frames 2
+mode composite
+set /camera/azimuthDeg 60
+wait-frames 3
+screenshot workbench_preview.png
+wait-frames 2
+wait-idle 120
+press-record growth.mp4
+wait-frames 3
+screenshot workbench_record.png
+wait-frames 2
+press-quit
+wait-frames 3
+screenshot workbench_quit.png
+wait-frames 2
+quit
+SCRIPT
+(cd "$work" && timeout 300 "$SEEDLINGS" phantom.json --script script.txt)
+for f in workbench workbench_mip workbench_preview; do
+  convert "$work/$f.png" -resize 1200x "$out/$f.png"
+done
+# The dialogs: the middle of the window.
+for f in workbench_record workbench_quit; do
+  convert "$work/$f.png" -gravity center -crop 900x300+0+0 +repage "$out/$f.png"
+done
+ls -la "$out"/workbench*.png
