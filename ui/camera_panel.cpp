@@ -12,9 +12,12 @@ namespace seed::ui {
 bool editCamera(const char* id, CameraPose& pose) {
   ImGui::PushID(id);
   pushLabelColumn({"image size", "elevation"});
-  bool changed = ImGui::SliderFloat("azimuth", &pose.azimuthDeg, -180.0f, 180.0f, "%.1f deg");
-  changed |= ImGui::SliderFloat("elevation", &pose.elevationDeg, -89.0f, 89.0f, "%.1f deg");
-  changed |= ImGui::SliderFloat("zoom", &pose.zoom, 0.25f, 8.0f, "%.2f", ImGuiSliderFlags_Logarithmic);
+  bool changed =
+      ImGui::SliderFloat("azimuth", &pose.azimuthDeg, -180.0f, 180.0f, "%.1f deg", ImGuiSliderFlags_AlwaysClamp);
+  changed |=
+      ImGui::SliderFloat("elevation", &pose.elevationDeg, -89.0f, 89.0f, "%.1f deg", ImGuiSliderFlags_AlwaysClamp);
+  changed |= ImGui::SliderFloat("zoom", &pose.zoom, 0.25f, 8.0f, "%.2f",
+                                ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp);
   int size[2] = {pose.width, pose.height};
   if (ImGui::InputInt2("image size", size)) {
     pose.width = std::clamp(size[0], 1, 4096);
@@ -26,7 +29,7 @@ bool editCamera(const char* id, CameraPose& pose) {
     pose.projection = persp ? Projection::Perspective : Projection::Orthographic;
     changed = true;
   }
-  if (persp) changed |= ImGui::SliderFloat("fov", &pose.fovDeg, 5.0f, 120.0f, "%.0f deg");
+  if (persp) changed |= ImGui::SliderFloat("fov", &pose.fovDeg, 5.0f, 120.0f, "%.0f deg", ImGuiSliderFlags_AlwaysClamp);
   ImGui::PopItemWidth();
   ImGui::PopID();
   return changed;

@@ -14,9 +14,9 @@ bool editSeed(const char* id, Seed& seed, float maxRadiusMm) {
   ImGui::PushID(id);
   pushLabelColumn({"cut-away", "r (mm)"});
   bool changed = ImGui::Checkbox("enabled", &seed.enabled);
-  changed |= ImGui::SliderFloat("mn", &seed.mn, 0.0f, 1.0f, "%.3f");
-  changed |= ImGui::SliderFloat("mx", &seed.mx, 0.0f, 1.0f, "%.3f");
-  changed |= ImGui::SliderFloat("r (mm)", &seed.radiusMm, 0.0f, maxRadiusMm, "%.2f");
+  changed |= ImGui::SliderFloat("mn", &seed.mn, 0.0f, 1.0f, "%.3f", ImGuiSliderFlags_AlwaysClamp);
+  changed |= ImGui::SliderFloat("mx", &seed.mx, 0.0f, 1.0f, "%.3f", ImGuiSliderFlags_AlwaysClamp);
+  changed |= ImGui::SliderFloat("r (mm)", &seed.radiusMm, 0.0f, maxRadiusMm, "%.2f", ImGuiSliderFlags_AlwaysClamp);
   int cut = int(seed.cut);
   const char* cuts[] = {"no cut-away", "cut away the front", "cut away the back"};
   if (ImGui::Combo("cut-away", &cut, cuts, 3)) {
@@ -33,13 +33,13 @@ bool editSeedlingMatte(const char* id, SeedlingMatte& m, float maxDistanceMm) {
   ImGui::PushID(id);
   pushLabelColumn({"strength", "r (mm)"});
   bool changed = ImGui::Checkbox("enabled", &m.enabled);
-  changed |= ImGui::SliderFloat("mn", &m.mn, 0.0f, 1.0f, "%.3f");
-  changed |= ImGui::SliderFloat("mx", &m.mx, 0.0f, 1.0f, "%.3f");
-  changed |= ImGui::SliderFloat("r (mm)", &m.radiusMm, 0.0f, maxDistanceMm, "%.2f");
+  changed |= ImGui::SliderFloat("mn", &m.mn, 0.0f, 1.0f, "%.3f", ImGuiSliderFlags_AlwaysClamp);
+  changed |= ImGui::SliderFloat("mx", &m.mx, 0.0f, 1.0f, "%.3f", ImGuiSliderFlags_AlwaysClamp);
+  changed |= ImGui::SliderFloat("r (mm)", &m.radiusMm, 0.0f, maxDistanceMm, "%.2f", ImGuiSliderFlags_AlwaysClamp);
   changed |= ImGui::ColorEdit3("tint", &m.tint.x, ImGuiColorEditFlags_NoInputs);
   ImGui::SameLine();
   ImGui::SetNextItemWidth(100);
-  changed |= ImGui::SliderFloat("strength", &m.tintStrength, 0.0f, 1.0f, "%.2f");
+  changed |= ImGui::SliderFloat("strength", &m.tintStrength, 0.0f, 1.0f, "%.2f", ImGuiSliderFlags_AlwaysClamp);
   const float clamped = std::clamp(m.radiusMm, 0.0f, maxDistanceMm);
   changed |= clamped != m.radiusMm;  // the cache holds distances up to maxDistanceMm only
   m.radiusMm = clamped;

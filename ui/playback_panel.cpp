@@ -32,11 +32,12 @@ PlaybackAction editPlayback(const char* id, PlaybackControls& c, const PlaybackV
   if (ImGui::Button("reset")) action = PlaybackAction::Reset;
   if (!v.canGrow) ImGui::EndDisabled();
   pushLabelColumn({"voxels/frame", "timeline"});
-  ImGui::SliderInt("voxels/frame", &c.voxelsPerFrame, 1, 5000, "%d", ImGuiSliderFlags_Logarithmic);
+  ImGui::SliderInt("voxels/frame", &c.voxelsPerFrame, 1, 5000, "%d",
+                   ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp);
   c.voxelsPerFrame = std::max(1, c.voxelsPerFrame);
   int step = int(std::min<int64_t>(v.growing ? v.shownStep : c.scrubStep, 1 << 30));
   const int steps = int(std::min<int64_t>(v.timelineSteps, 1 << 30));
-  if (ImGui::SliderInt("timeline##scrub", &step, 0, std::max(1, steps))) {
+  if (ImGui::SliderInt("timeline##scrub", &step, 0, std::max(1, steps), "%d", ImGuiSliderFlags_AlwaysClamp)) {
     c.scrubStep = std::clamp<int64_t>(step, 0, v.timelineSteps);
     action = PlaybackAction::Scrub;
   }

@@ -14,26 +14,29 @@ bool editGrowthSettings(const char* id, GrowthSettings& g, float lo, float hi, b
   pushLabelColumn({"classification", "position falloff (mm)", "max voxels (0: none)"});
   bool changed = false;
   PriorityWeights& w = g.weights;
-  changed |= ImGui::SliderFloat("classification", &w.classification, 0.0f, 1.0f, "%.2f");
-  changed |= ImGui::SliderFloat("gradient", &w.gradient, 0.0f, 1.0f, "%.2f");
-  changed |= ImGui::SliderFloat("position", &w.position, 0.0f, 1.0f, "%.2f");
-  if (hasVesselness) changed |= ImGui::SliderFloat("vesselness", &w.vesselness, 0.0f, 1.0f, "%.2f");
+  changed |= ImGui::SliderFloat("classification", &w.classification, 0.0f, 1.0f, "%.2f", ImGuiSliderFlags_AlwaysClamp);
+  changed |= ImGui::SliderFloat("gradient", &w.gradient, 0.0f, 1.0f, "%.2f", ImGuiSliderFlags_AlwaysClamp);
+  changed |= ImGui::SliderFloat("position", &w.position, 0.0f, 1.0f, "%.2f", ImGuiSliderFlags_AlwaysClamp);
+  if (hasVesselness)
+    changed |= ImGui::SliderFloat("vesselness", &w.vesselness, 0.0f, 1.0f, "%.2f", ImGuiSliderFlags_AlwaysClamp);
   if (w.sum() <= 0) {
     w.classification = 1;  // the engine needs a positive sum
     changed = true;
   }
   if (w.position > 0)
-    changed |= ImGui::SliderFloat("position falloff (mm)", &g.positionFalloffMm, 1.0f, 200.0f, "%.0f");
+    changed |= ImGui::SliderFloat("position falloff (mm)", &g.positionFalloffMm, 1.0f, 200.0f, "%.0f",
+                                  ImGuiSliderFlags_AlwaysClamp);
   ImGui::Separator();
   ImGui::Text("target material");
   float range[2] = {g.material.lo, g.material.hi};
-  if (ImGui::DragFloat2("value range", range, (hi - lo) / 1000.0f, lo, hi, "%.4g")) {
+  if (ImGui::DragFloat2("value range", range, (hi - lo) / 1000.0f, lo, hi, "%.4g", ImGuiSliderFlags_AlwaysClamp)) {
     g.material.lo = std::min(range[0], range[1]);
     g.material.hi = std::max(range[0], range[1]);
     changed = true;
   }
-  changed |= ImGui::DragFloat("softness", &g.material.softness, (hi - lo) / 1000.0f, 0.0f, hi - lo, "%.4g");
-  changed |= ImGui::SliderFloat("eligibility", &g.eligibility, 0.0f, 1.0f, "%.3f");
+  changed |= ImGui::DragFloat("softness", &g.material.softness, (hi - lo) / 1000.0f, 0.0f, hi - lo, "%.4g",
+                              ImGuiSliderFlags_AlwaysClamp);
+  changed |= ImGui::SliderFloat("eligibility", &g.eligibility, 0.0f, 1.0f, "%.3f", ImGuiSliderFlags_AlwaysClamp);
   changed |= ImGui::Checkbox("also require value in range", &g.useValueRange);
   if (g.useValueRange) {
     g.rangeLo = g.material.lo;

@@ -187,7 +187,8 @@ bool editTransferFunction(const char* id, TransferFunction& tf, const Histogram&
     for (int i = 0; i < int(tf.color.size()); ++i) {
       ImGui::PushID(i);
       ImGui::SetNextItemWidth(80);
-      if (ImGui::DragFloat("##v", &tf.color[i].value, (s.valueHi - s.valueLo) / 500.0f, s.valueLo, s.valueHi, "%.4g")) {
+      if (ImGui::DragFloat("##v", &tf.color[i].value, (s.valueHi - s.valueLo) / 500.0f, s.valueLo, s.valueHi, "%.4g",
+                           ImGuiSliderFlags_AlwaysClamp)) {
         std::stable_sort(tf.color.begin(), tf.color.end(),
                          [](const ColorPoint& a, const ColorPoint& b) { return a.value < b.value; });
         changed = true;
@@ -241,7 +242,7 @@ bool editTransparentRange(const char* id, TransparentRange& r, float lo, float h
   if (r.enabled) {
     float v[2] = {r.lo, r.hi};
     pushLabelColumn({"range"});
-    if (ImGui::DragFloat2("range", v, (hi - lo) / 1000.0f, lo, hi, "%.4g")) {
+    if (ImGui::DragFloat2("range", v, (hi - lo) / 1000.0f, lo, hi, "%.4g", ImGuiSliderFlags_AlwaysClamp)) {
       r.lo = std::min(v[0], v[1]);
       r.hi = std::max(v[0], v[1]);
       changed = true;

@@ -53,13 +53,13 @@ bool editPickerControls(const char* id, float width, IsosurfaceSettings& iso, fl
   for (const char* l : labels) labelsW += ImGui::CalcTextSize(l).x + st.ItemInnerSpacing.x + st.ItemSpacing.x;
   const float sliders = std::max(60.0f, width - labelsW);
   ImGui::SetNextItemWidth(share[0] * sliders);
-  isoChanged = ImGui::SliderFloat(labels[0], &iso.isoValue, valueLo, valueHi, "%.4g");
+  isoChanged = ImGui::SliderFloat(labels[0], &iso.isoValue, valueLo, valueHi, "%.4g", ImGuiSliderFlags_AlwaysClamp);
   ImGui::SameLine();
   ImGui::SetNextItemWidth(share[1] * sliders);
-  isoChanged |= ImGui::SliderInt(labels[1], &iso.resolution, 16, 192);
+  isoChanged |= ImGui::SliderInt(labels[1], &iso.resolution, 16, 192, "%d", ImGuiSliderFlags_AlwaysClamp);
   ImGui::SameLine();
   ImGui::SetNextItemWidth(share[2] * sliders);
-  const bool slice = ImGui::SliderFloat(labels[2], &sliceDepth, 0.0f, 1.0f, "%.3f");
+  const bool slice = ImGui::SliderFloat(labels[2], &sliceDepth, 0.0f, 1.0f, "%.3f", ImGuiSliderFlags_AlwaysClamp);
   ImGui::PopID();
   return isoChanged || slice;
 }

@@ -249,3 +249,39 @@ TEST_F(Headless, LabelsFitThePanelsAtTheirDefaultWidths) {
 
 }  // namespace
 }  // namespace seed::ui
+
+namespace seed::ui {
+namespace {
+
+// Found by the monkey test: ctrl+click turns a slider into a text field, and a typed value
+// ignored the slider's range (weights of 7, a slice depth of 7, a mesh resolution below the
+// extractor's minimum). Every slider now clamps what is typed.
+TEST_F(Headless, ValuesTypedIntoASliderStayInItsRange) {
+  ImGuiIO& io = ImGui::GetIO();
+  io.KeyMap[ImGuiKey_Enter] = 13;
+  GrowthSettings g;
+  mouse(ImVec2(-100, -100), false);
+  auto draw = [&] { return editGrowthSettings("priority", g, 0, 100, true); };
+  frame(draw);
+  frame(draw);
+  const ImVec2 p = centre(item("eligibility"));
+  io.KeyCtrl = true;
+  mouse(p, false);
+  frame(draw);
+  mouse(p, true);
+  frame(draw);
+  io.KeyCtrl = false;
+  mouse(p, false);
+  frame(draw);
+  ASSERT_EQ(ImGui::GetActiveID(), item("eligibility").id);  // a text field now, its text selected
+  io.AddInputCharacter('7');
+  frame(draw);
+  io.KeysDown[13] = true;
+  frame(draw);
+  io.KeysDown[13] = false;
+  frame(draw);
+  EXPECT_EQ(g.eligibility, 1.0f);  // typed 7, kept in [0, 1]
+}
+
+}  // namespace
+}  // namespace seed::ui
