@@ -218,8 +218,11 @@ void Workbench::afterGrowth() {
   timelines_ = scene_->session().seedlings;
   status_.hasVesselness = scene_->vesselness() != nullptr;
   status_.seedlings.resize(size_t(scene_->seedlingCount()));
-  for (int i = 0; i < scene_->seedlingCount(); ++i)
-    status_.seedlings[size_t(i)] = {scene_->recordedVoxels(i), scene_->session().seedlings[size_t(i)].shownVoxels};
+  for (int i = 0; i < scene_->seedlingCount(); ++i) {
+    const Growth* g = scene_->growth(i);
+    status_.seedlings[size_t(i)] = {scene_->recordedVoxels(i), scene_->session().seedlings[size_t(i)].shownVoxels,
+                                    g && g->finished() ? growthStopName(g->stop()) : ""};
+  }
 }
 
 void Workbench::apply(const GrowRequest& g, const RenderRequest& r, bool& growthImage) {
@@ -290,7 +293,9 @@ void Workbench::run() {
     std::vector<GrowRequest> commands;
     {
       std::unique_lock lk(m_);
-      status_.idle = !rebuildRequested_ && requestVersion_ == doneVersion_ && growQueue_.empty() && !growing_;
+      // A request the cache cannot serve is pending work: the GUI rebuilds it after a short rest.
+      status_.idle = !rebuildRequested_ && requestVersion_ == doneVersion_ && growQueue_.empty() && !growing_ &&
+                     status_.cacheMatchesRequest;
       cv_.wait(lk, [&] {
         return quit_ || rebuildRequested_ || requestVersion_ != doneVersion_ || !growQueue_.empty() || growing_;
       });

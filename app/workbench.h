@@ -49,6 +49,7 @@ struct GrowRequest {
 struct SeedlingStatus {
   int64_t timelineSteps = 0;  // recorded voxels
   int64_t shownStep = 0;      // voxels applied to the cache's channel
+  std::string stop;           // why its growth stopped (growthStopName), empty while it can grow
 };
 
 struct WorkerStatus {

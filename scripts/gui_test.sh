@@ -2,10 +2,13 @@
 # SPDX-License-Identifier: MIT
 # The workbench under Xvfb (llvmpipe): drives `seedlings --script` on a 256x256 phantom session
 # and checks (1) the live view's texture matches `seedlings-cli render` of the same session,
-# (2) a click at the centre of the picker's slice plants a seed at the volume centre, (3) growing
+# (2) a click at the centre of the picker's slice plants a seed at the volume centre and makes it the
+# selected seedling's seed, (3) growing
 # the session's own seedling (eligibility 0.2, in the vessel) changes the image, (4) scrubbing back to step k restores exactly the
 # image of step k, (5) recording writes an MP4 with one frame per growth image (ffprobe), (6) a
-# failed open keeps the session and a good one replaces it, (7) an added seedling grows on its own. Exit 77 (skipped) without Xvfb.
+# failed open keeps the session and a good one replaces it, (7) an added seedling grows on its own,
+# (8) a camera change rebuilds by itself, (9) grow re-grows a stopped seedling whose settings
+# changed, (10) saving clears the unsaved-changes state. Exit 77 (skipped) without Xvfb.
 # Env: SEEDLINGS, SEEDLINGS_CLI.
 set -euo pipefail
 command -v Xvfb >/dev/null || { echo "Xvfb missing: skipped"; exit 77; }
@@ -29,10 +32,11 @@ export DISPLAY="$display" SEEDLINGS_CONFIG_DIR="$tmp/config"
 cat > "$tmp/script.txt" <<'SCRIPT'
 wait-idle 60
 save-live-image live.png
-click-slice 0.5 0.5
-wait-frames 3
-save-session after.json
-matte seedling
+set /camera/azimuthDeg 35
+wait-idle 60
+save-session camera.json
+save-live-image camera.png
+set /camera/azimuthDeg 20
 wait-idle 60
 save-live-image before_grow.png
 grow 1500
@@ -58,6 +62,9 @@ grow 2000
 wait-idle
 record-stop
 wait-idle
+click-slice 0.5 0.5
+wait-frames 3
+save-session after.json
 seedling-add
 wait-idle 60
 priority eligibility 0
@@ -65,6 +72,15 @@ grow 300
 wait-idle 60
 screenshot screen.png
 wait-frames 1
+print-status
+priority max-voxels 400
+grow 600
+wait-idle 60
+priority max-voxels 0
+grow 600
+wait-idle 60
+print-status
+save-session final.json
 print-status
 open no-such-volume.nii.gz
 wait-open
@@ -93,13 +109,19 @@ awk -v p="$psnr" -v m="$maxerr" 'BEGIN { ok = (p == "inf" || p + 0 >= 40) && m +
 # within 1.5 voxels (one picker pixel is about 0.7 mm here).
 python3 - "$tmp/after.json" <<'PY' || fail=1
 import json, sys
-seeds = json.load(open(sys.argv[1]))["seeds"]
+session = json.load(open(sys.argv[1]))
+seeds = session["seeds"]
 assert len(seeds) == 1, f"expected one planted seed, got {len(seeds)}"
 p = seeds[0]["positionVoxel"]
 err = max(abs(c - 63.5) for c in p)
 print(f"seed at {p}, max |delta| {err:.2f} voxels")
 if err > 1.5:
     print("FAIL: seed not at the slice centre"); sys.exit(1)
+# The model (issue 10 item 3): the planted seed is the selected seedling's seed.
+sv = session["seedlings"][0]["growth"]["seedVoxel"]
+print(f"seedling 0 seed voxel {sv}")
+if max(abs(a - round(b)) for a, b in zip(sv, p)) > 0:
+    print("FAIL: the planted seed did not become the selected seedling's seed"); sys.exit(1)
 PY
 
 # (3) Growth changes the image: at least 200 pixels differ by more than 2%.
@@ -145,14 +167,32 @@ PY
 python3 - "$tmp/status.json" <<'PY' || fail=1
 import json, sys
 lines = [json.loads(l) for l in open(sys.argv[1]) if l.startswith("{")]
-assert len(lines) == 3, lines
-failed, opened = lines[1], lines[2]
+assert len(lines) == 5, lines
+failed, opened = lines[3], lines[4]
 ok = failed["volume"] == lines[0]["volume"] and failed["status"].startswith("open failed") \
      and "no-such-volume" in failed["status"] and opened["volume"] != lines[0]["volume"] \
      and opened["status"].startswith("opened")
 print(f"after a bad open: {failed['volume']!r} / {failed['status']!r}; after opening brainsmall: {opened['volume']!r}")
 if not ok:
     print("FAIL: open did not keep the session on error or did not replace it on success"); sys.exit(1)
+PY
+# (8) A camera change rebuilds by itself (no rebuild command): the image equals the CLI's.
+"$SEEDLINGS_CLI" render "$tmp/camera.json" -o "$tmp/camera_cli.png" >/dev/null 2>&1
+cam=$(compare -metric AE "$tmp/camera.png" "$tmp/camera_cli.png" null: 2>&1 | awk '{print $1}' || true)
+echo "after a camera change without rebuild: $cam pixels differ from seedlings-cli render"
+[ "$cam" = 0 ] || { echo "FAIL: the camera change did not rebuild by itself"; fail=1; }
+
+# (9) Grow on a seedling that stopped (its budget of 400 voxels) after its
+# settings changed re-grows from its seed and says so; (10) saving clears "unsaved changes".
+python3 - "$tmp/status.json" <<'PY' || fail=1
+import json, sys
+lines = [json.loads(l) for l in open(sys.argv[1]) if l.startswith("{")]
+regrown, saved = lines[1], lines[2]
+print(f"after the stop and a settings change: {regrown['timeline']} voxels, {regrown['status']!r}")
+if not (regrown["timeline"] == 600 and "re-growing from its seed" in regrown["status"]):
+    print("FAIL: grow did not re-grow the stopped seedling"); sys.exit(1)
+if not (lines[0]["dirty"] and not saved["dirty"]):
+    print("FAIL: unsaved changes not tracked"); sys.exit(1)
 PY
 [ "$fail" = 0 ] && echo "gui test passed"
 exit "$fail"
