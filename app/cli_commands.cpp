@@ -93,6 +93,7 @@ json cacheStatsJson(const CacheStats& st) {
           {"samples_skipped", st.samplesTotal - st.samplesKept},
           {"runs", st.runs},
           {"encoded_bytes", st.encodedBytes},
+          {"bytes_per_kept_sample", st.samplesKept ? double(st.encodedBytes) / double(st.samplesKept) : 0.0},
           {"raw3_bytes", st.raw3Bytes},
           {"ratio", st.ratio},
           {"kept_per_ray", {{"min", st.minKeptPerRay}, {"mean", st.meanKeptPerRay}, {"max", st.maxKeptPerRay}}},
@@ -228,6 +229,8 @@ int runCacheStats(const CommonOptions& o) {
   std::printf("bytes      %llu encoded vs %llu raw (3 B/sample): ratio %.2f\n",
               static_cast<unsigned long long>(st.encodedBytes), static_cast<unsigned long long>(st.raw3Bytes),
               st.ratio);
+  std::printf("per kept   %.2f B per stored sample, runs and ray records included\n",
+              st.samplesKept ? double(st.encodedBytes) / double(st.samplesKept) : 0.0);
   std::printf("channels   %s\n", joined(st.channels).c_str());
   std::printf("build      %.1f ms\n", buildMs);
   return kExitOk;
@@ -277,9 +280,12 @@ int runBench(const CommonOptions& o, int repeats) {
 
   Image image;
   std::map<std::string, double> recompositeMs;
+  std::map<std::string, int64_t> visited;
   for (const std::string& name : measured) {
     const TransferFunction& tf = s.transferFunctions.at(name);
-    Compositor(c, s.shading, MapSettings{tf, s.seeds, {}}).compositeAll(image, s.threads);  // warm-up
+    const Compositor warmUp(c, s.shading, MapSettings{tf, s.seeds, {}});
+    warmUp.compositeAll(image, s.threads);
+    visited[name] = warmUp.lastSamplesVisited();
     int repeat = 0;
     recompositeMs[name] = medianMs(repeats, [&] {
       const Compositor compositor(c, s.shading, MapSettings{nudged(tf, repeat++), s.seeds, {}});
@@ -299,6 +305,8 @@ int runBench(const CommonOptions& o, int repeats) {
     auto it = recompositeMs.find(name);
     return it == recompositeMs.end() ? json(nullptr) : json(it->second);
   };
+  json nsPerVisited = json::object();  // wall time on the session's threads
+  for (const auto& [name, n] : visited) nsPerVisited[name] = n > 0 ? recompositeMs.at(name) * 1e6 / double(n) : 0.0;
   json j = {{"source", s.dataset.source},
             {"width", s.camera.width},
             {"height", s.camera.height},
@@ -312,6 +320,8 @@ int runBench(const CommonOptions& o, int repeats) {
             {"recomposite_opaque_ms", msOrNull("opaque")},
             {"recomposite_translucent_ms", msOrNull("translucent")},
             {"reference_ms", referenceMs},
+            {"visited_samples", visited},
+            {"ns_per_visited_sample", nsPerVisited},
             {"speedup", activeMs > 0 ? referenceMs / activeMs : 0.0},
             {"cache_bytes", st.encodedBytes},
             {"raw3_bytes", st.raw3Bytes},

@@ -27,9 +27,7 @@ CompositeLuts bakeLuts(const SampleCache& cache, const TransferFunction& tf) {
 
 Compositor::Compositor(const SampleCache& cache, const Shading& shading, const MapSettings& maps, RenderMode mode)
     : cache_(cache), shading_(shading), maps_(maps), mode_(mode), luts_(bakeLuts(cache, maps.transfer)) {
-  SEED_CHECK_EQ(int(shading.lights.size()), cache.lightCount());
-  SEED_CHECK_GE(cache.lightCount(), 1);
-  for (const Light& l : shading.lights) lightColor_.push_back(l.color * (l.intensity / 255.0f));
+  if (mode != RenderMode::Mip) shade_ = cache.shadingLut(shading);
   matte_ = anySeedActive(maps.seeds);
   SEED_CHECK_LE(int(maps.seedlings.size()), cache.channels().seedlings);
   for (int i = 0; i < int(maps.seedlings.size()); ++i) {
@@ -43,28 +41,19 @@ Compositor::Compositor(const SampleCache& cache, const Shading& shading, const M
       lut.matte[c] = std::clamp(sm.mn + (sm.mx - sm.mn) * beta, 0.0f, 1.0f);
       lut.tint[c] = std::clamp(sm.tintStrength, 0.0f, 1.0f) * beta;
     }
-    lut.tintColor = V4{sm.tint.r, sm.tint.g, sm.tint.b, 0.0f};
+    lut.tintColor = V4{sm.tint.r, sm.tint.g, sm.tint.b, 1.0f};
     seedlingLuts_.push_back(lut);
   }
-  const Material& m = shading.material;
-  const float* lut[3] = {luts_.r, luts_.g, luts_.b};
   for (int c = 0; c < 256; ++c) {
-    Entry& e = entries_[c];
-    for (int ch = 0; ch < 3; ++ch) {
-      e.ambient[ch] = lut[ch][c] * m.ambient;
-      e.diffuse[ch] = lut[ch][c] * m.diffuse * lightColor_[0][ch];
-    }
-    e.ambient[3] = 1.0f;
-    e.diffuse[3] = 0.0f;
+    rgb_[c] = V4{luts_.r[c], luts_.g[c], luts_.b[c], 1.0f};
     alpha_[c] = luts_.a[c];
   }
-  for (int ch = 0; ch < 3; ++ch) specular0_[ch] = m.specular * lightColor_[0][ch];
-  specular0_[3] = 0.0f;
 }
 
-// The hot loop: one specialisation per (matte, gradient factor, single light) so the common
-// case carries no branches for features it does not use. Front to back in transmittance form.
-template <bool kMatte, bool kSeedling, bool kGradient, bool kOneLight>
+// The hot loop: one specialisation per (matte, seedlings, gradient factor) so the common case
+// carries no branches for features it does not use. Front to back in transmittance form: the
+// loop-carried chain is one multiply (T *= 1 - alpha), so loads and LUT lookups overlap.
+template <bool kMatte, bool kSeedling, bool kGradient>
 glm::vec4 Compositor::compositeRay(int64_t r, int64_t& visited) const noexcept {
   const SampleCache::RaySpan rec = cache_.ray(r);
   const glm::vec3 bg = shading_.background;
@@ -73,9 +62,9 @@ glm::vec4 Compositor::compositeRay(int64_t r, int64_t& visited) const noexcept {
   const CacheRun* runEnd = run + rec.runCount;
   const uint8_t* val = cache_.values();
   const uint8_t* grad = cache_.gradients();
-  const uint8_t* dif0 = cache_.diffuse(0);
-  const uint8_t* spe0 = cache_.specular(0);
-  const float stopAt = cache_.sampling().earlyTermination;
+  const uint16_t* nrm = cache_.normals();
+  const ShadingLut::Entry* shade = shade_->entries.data();
+  const float stopBelow = 1.0f - cache_.sampling().earlyTermination;
 
   Ray ray;  // sample positions are needed only for mattes
   if constexpr (kMatte) {
@@ -85,9 +74,9 @@ glm::vec4 Compositor::compositeRay(int64_t r, int64_t& visited) const noexcept {
   const float step = cache_.stepMm();
   const glm::vec3 toEye = cache_.view().towardEyeMm();
   const glm::vec3 spacing = cache_.spacingMm();
-  const V4 spec = specular0_;
 
-  V4 acc = {0, 0, 0, 0};  // premultiplied colour; lane 3 is the accumulated opacity
+  V4 acc = {0, 0, 0, 0};  // premultiplied colour
+  float T = 1.0f;         // transmittance so far
   uint64_t s = rec.firstSample;
   [[maybe_unused]] int64_t k = 0;
   for (; run != runEnd; ++run) {
@@ -112,37 +101,28 @@ glm::vec4 Compositor::compositeRay(int64_t r, int64_t& visited) const noexcept {
       }
       if (alpha <= 0.0f) continue;
       if constexpr (kGradient) alpha *= luts_.gradientFactor[grad[s]];
-      const float w = (1.0f - acc[3]) * alpha;
-      V4 c;
-      if constexpr (kOneLight) {
-        const Entry& e = entries_[code];
-        c = e.ambient + e.diffuse * float(dif0[s]) + spec * float(spe0[s]);
-      } else {
-        c = shadeAllLights(V4{luts_.r[code], luts_.g[code], luts_.b[code], 0.0f}, s);
-      }
+      const ShadingLut::Entry& e = shade[nrm[s]];
+      V4 c = rgb_[code] * e.scale + e.add;
       if constexpr (kSeedling) {
-        if (tintWeight > 0.0f) c = c + tintWeight * (tinted(*tintLut, s) - c);
+        if (tintWeight > 0.0f) c = c + tintWeight * (tintLut->tintColor * e.scale + e.add - c);
       }
-      acc += w * c;
-      if (acc[3] >= stopAt) {
+      acc += (T * alpha) * c;
+      T *= 1.0f - alpha;
+      if (T <= stopBelow) {
         visited -= int64_t(end - s - 1);
         break;
       }
     }
-    if (acc[3] >= stopAt) break;
+    if (T <= stopBelow) break;
   }
-  const float t = 1.0f - acc[3];
-  return glm::vec4(acc[0] + t * bg.r, acc[1] + t * bg.g, acc[2] + t * bg.b, acc[3]);
+  return glm::vec4(acc[0] + T * bg.r, acc[1] + T * bg.g, acc[2] + T * bg.b, 1.0f - T);
 }
 
 glm::vec4 Compositor::shadeRay(int64_t r, int64_t& visited) const noexcept {
-  const bool one = cache_.lightCount() == 1;
   const bool grad = luts_.useGradient;
   const bool sl = !seedlingLuts_.empty();
-  // Dispatch to the 16 specialisations of compositeRay.
-#define SEED_DISPATCH(M, S)                                                                                        \
-  if (grad) return one ? compositeRay<M, S, true, true>(r, visited) : compositeRay<M, S, true, false>(r, visited); \
-  return one ? compositeRay<M, S, false, true>(r, visited) : compositeRay<M, S, false, false>(r, visited);
+  // Dispatch to the 8 specialisations of compositeRay.
+#define SEED_DISPATCH(M, S) return grad ? compositeRay<M, S, true>(r, visited) : compositeRay<M, S, false>(r, visited);
   if (matte_) {
     if (sl) {
       SEED_DISPATCH(true, true)
@@ -168,25 +148,6 @@ float Compositor::seedlingMatte(uint64_t s, float& tintWeight, const SeedlingLut
     }
   }
   return best;
-}
-
-// The shaded colour of sample s had its transfer-function colour been the seedling's tint.
-Compositor::V4 Compositor::tinted(const SeedlingLut& lut, uint64_t s) const noexcept {
-  return shadeAllLights(lut.tintColor, s);
-}
-
-// Phong over every light for colour rgb at sample s; the fourth lane is 1 (opacity weight).
-Compositor::V4 Compositor::shadeAllLights(V4 rgb, uint64_t s) const noexcept {
-  const Material& m = shading_.material;
-  V4 dsum = {0, 0, 0, 0}, ssum = {0, 0, 0, 0};
-  for (int l = 0; l < cache_.lightCount(); ++l) {
-    const V4 lc = {lightColor_[l].r, lightColor_[l].g, lightColor_[l].b, 0.0f};
-    dsum += lc * float(cache_.diffuse(l)[s]);
-    ssum += lc * float(cache_.specular(l)[s]);
-  }
-  V4 c = rgb * (m.ambient + m.diffuse * dsum) + m.specular * ssum;
-  c[3] = 1.0f;
-  return c;
 }
 
 glm::vec4 Compositor::mipRay(int64_t r) const noexcept {

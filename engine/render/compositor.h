@@ -1,9 +1,11 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// Re-renders an image from a SampleCache after any transfer-function, matte or light-colour
-// change: small LUTs baked per change, then front-to-back compositing of the stored samples with
-// early termination. Whole image or a list of dirty rays; bit-identical for any thread count.
+// Re-renders an image from a SampleCache after any transfer-function, matte or shading change
+// (lights, their count, directions and colours, material, shininess): small LUTs baked per
+// change, then front-to-back compositing of the stored samples in transmittance form with early
+// termination. Whole image or a list of dirty rays; bit-identical for any thread count.
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "engine/io/image.h"
@@ -23,7 +25,8 @@ CompositeLuts bakeLuts(const SampleCache& cache, const TransferFunction& tf);
 
 class Compositor {
  public:
-  // Prepares LUTs and per-light colour terms for the given maps. Cheap (microseconds).
+  // Prepares LUTs for the given maps: 256-entry TF tables (microseconds); the 64K-entry shading
+  // table comes from the cache's memo (SampleCache::shadingLut), baked only when shading changed.
   Compositor(const SampleCache& cache, const Shading& shading, const MapSettings& maps,
              RenderMode mode = RenderMode::Composite);
   // Every ray into `image` (resized to the view).
@@ -33,16 +36,10 @@ class Compositor {
   // Samples visited in the last call (for statistics; summed across threads).
   int64_t lastSamplesVisited() const { return lastVisited_; }
 
-  // Per value code, shading folded in: colour = ambient + diffuse * D + specular * S, as four
-  // lanes (r, g, b, 1) so the fourth lane of the accumulated colour is the opacity.
   typedef float V4 __attribute__((vector_size(16)));
-  struct alignas(32) Entry {
-    V4 ambient;  // rgb * ka, and 1 in the fourth lane
-    V4 diffuse;  // rgb * kd * light colour / 255 (first light), 0 in the fourth lane
-  };
 
  private:
-  template <bool kMatte, bool kSeedling, bool kGradient, bool kOneLight>
+  template <bool kMatte, bool kSeedling, bool kGradient>
   glm::vec4 compositeRay(int64_t ray, int64_t& visited) const noexcept;
   glm::vec4 shadeRay(int64_t ray, int64_t& visited) const noexcept;
   glm::vec4 mipRay(int64_t ray) const noexcept;
@@ -51,22 +48,19 @@ class Compositor {
   MapSettings maps_;
   RenderMode mode_;
   CompositeLuts luts_;
-  std::vector<glm::vec3> lightColor_;  // color * intensity / 255 per light
-  Entry entries_[256];
-  float alpha_[256];          // step-corrected opacity per value code
-  V4 specular0_{0, 0, 0, 0};  // ks * first light colour / 255
+  std::shared_ptr<const ShadingLut> shade_;  // null for MIP
+  V4 rgb_[256];                              // TF colour per value code, 1 in the fourth lane
+  float alpha_[256];                         // step-corrected opacity per value code
   bool matte_ = false;
   // Seedling mattes: per enabled seedling, distance code -> matte and tint weight.
   struct SeedlingLut {
     int channel;
     float matte[256];
     float tint[256];
-    V4 tintColor;  // tint rgb, 0
+    V4 tintColor;  // tint rgb, 1
   };
   std::vector<SeedlingLut> seedlingLuts_;
   float seedlingMatte(uint64_t sample, float& tintWeight, const SeedlingLut*& tintLut) const noexcept;
-  V4 tinted(const SeedlingLut& lut, uint64_t sample) const noexcept;
-  V4 shadeAllLights(V4 rgb, uint64_t sample) const noexcept;
   mutable int64_t lastVisited_ = 0;
 };
 

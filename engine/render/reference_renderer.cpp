@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "engine/base/parallel.h"
+#include "engine/render/normal_codec.h"
 
 namespace seed {
 
@@ -81,10 +82,25 @@ Image renderReference(const Sampler& sampler, const ViewGeometry& view, const Sa
           if (matte) alpha *= evalMatte(maps.seeds, spacing, p, toEye, -1.0f, distanceQuantum);
           if (!(alpha > 0.0f)) continue;
           const glm::vec3 normal = shadingNormal(g, toEye, zeroGradient);
+          // Emulated normal codes (the cache's): -g in the view frame turned toward the viewer,
+          // encoded, decoded, shaded in the view frame (the eye at +z).
+          glm::vec3 codedNormal(0.0f, 0.0f, 1.0f);
+          if (q.normalBits > 0) {
+            glm::vec3 nv = -glm::vec3(glm::dot(g, view.rightMm()), glm::dot(g, view.upMm()), glm::dot(g, toEye));
+            if (nv.z < 0.0f) nv = -nv;
+            const uint32_t code =
+                glm::length(g) > zeroGradient ? encodeNormal(nv, q.normalBits) : zeroGradientCode(q.normalBits);
+            codedNormal = decodeFacingNormal(code, q.normalBits);
+          }
           glm::vec3 diffuse(0.0f), specular(0.0f);
           for (size_t l = 0; l < toLight.size(); ++l) {
             float d, s;
-            phongTerms(normal, toLight[l], toEye, mat.shininess, d, s);
+            if (q.normalBits > 0) {
+              phongTerms(codedNormal, glm::normalize(shading.lights[l].directionView), glm::vec3(0.0f, 0.0f, 1.0f),
+                         mat.shininess, d, s);
+            } else {
+              phongTerms(normal, toLight[l], toEye, mat.shininess, d, s);
+            }
             d = roundTo(d, 0.0f, 1.0f, q.illuminationBits);
             s = roundTo(s, 0.0f, 1.0f, q.illuminationBits);
             const glm::vec3 lc = shading.lights[l].color * shading.lights[l].intensity;

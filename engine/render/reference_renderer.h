@@ -37,10 +37,14 @@ void phongTerms(glm::vec3 normal, glm::vec3 toLight, glm::vec3 toEye, float shin
 
 // Quantization applied by the reference for accuracy studies (0 = float): value to 2^bits levels
 // over the volume's range, diffuse/specular to 2^bits levels over [0,1], seed distances to
-// maxDistanceMm / (2^bits - 2) steps. The cache uses 8 / 8 / 8.
+// maxDistanceMm / (2^bits - 2) steps, the shading normal to an octahedral code of `normalBits`
+// per axis (normal_codec.h, in the view frame). The cache stores value 8, normal 8 (a 16-bit
+// code, shading from it in float) and distance 8 bits; illuminationBits emulates the former
+// layout (8-bit diffuse and specular per light).
 struct Quantization {
   int valueBits = 0;
   int illuminationBits = 0;
+  int normalBits = 0;
   int distanceBits = 0;
   float maxDistanceMm = 12.0f;
   bool operator==(const Quantization&) const = default;

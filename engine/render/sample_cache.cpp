@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "engine/base/parallel.h"
+#include "engine/render/normal_codec.h"
 
 namespace seed {
 namespace {
@@ -63,8 +64,6 @@ Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometr
   SampleCache cache(view);
   cache.sampling_ = sampling;
   cache.channels_ = channels;
-  cache.lightCount_ = int(shading.lights.size());
-  cache.shininess_ = shading.material.shininess;
   cache.spacing_ = sampler.spacingMm();
   cache.stepMm_ = seed::stepMm(sampling, cache.spacing_);
   cache.valueMin_ = sampler.minValue();
@@ -72,7 +71,6 @@ Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometr
   cache.valueScale_ = range > 0 ? range / 255.0f : 1.0f;
   const float maxG = sampler.maxGradientMagnitude();
   cache.gradScale_ = maxG > 0 ? maxG / 255.0f : 1.0f;
-  for (const Light& l : shading.lights) cache.lightDirs_.push_back(l.directionView);
 
   const int64_t rayCount = view.rayCount();
   const int width = view.width();
@@ -130,13 +128,16 @@ Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometr
     if ((r & 63) == 0) cache.rayRank_[r >> 6] = uint32_t(cache.records_.size());
     if (keptPerRay[r] == 0) continue;
     cache.rayBits_[r >> 6] |= uint64_t(1) << (r & 63);
-    cache.records_.push_back({sampleOffset, uint32_t(runOffset), view.ray(int(r % width), int(r / width)).tNear});
+    cache.records_.push_back(
+        {uint32_t(sampleOffset), uint32_t(runOffset), view.ray(int(r % width), int(r / width)).tNear});
     sampleOffset += keptPerRay[r];
     runOffset += runsPerRay[r];
   }
-  cache.records_.push_back({sampleOffset, uint32_t(runOffset), 0.0f});
+  cache.records_.push_back({uint32_t(sampleOffset), uint32_t(runOffset), 0.0f});
   for (int64_t t : totalPerRow) cache.samplesTotal_ += t;
   if (runOffset > 0xffffffffull) return Error{"", "sampling.stepVoxels", "too many runs for one cache"};
+  if (sampleOffset > 0xffffffffull)
+    return Error{"", "sampling.stepVoxels", "more than 2^32 stored samples for one cache; use a larger step"};
 
   const uint64_t kept = sampleOffset;
   if (channels.seedlings < 0 || channels.seedlings > 64)
@@ -144,7 +145,7 @@ Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometr
   if (channels.seedlings > 0 && !(channels.maxDistanceMm > 0.0f && std::isfinite(channels.maxDistanceMm)))
     return Error{"", "maxDistanceMm", "must be a finite number > 0"};
   cache.distScale_ = channels.maxDistanceMm / 254.0f;
-  const int bytesPerSample = 1 + 2 * cache.lightCount_ + (channels.gradientMagnitude ? 1 : 0) + channels.seedlings;
+  const int bytesPerSample = 3 + (channels.gradientMagnitude ? 1 : 0) + channels.seedlings;
   const uint64_t need =
       kept * bytesPerSample + runOffset * sizeof(CacheRun) + cache.records_.size() * sizeof(RayRecord) + words * 12;
   if (need > options.memoryBudgetBytes) {
@@ -157,8 +158,7 @@ Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometr
   try {
     cache.runs_.resize(runOffset);
     cache.value_.resize(kept);
-    cache.diffuse_.assign(cache.lightCount_, std::vector<uint8_t>(kept));
-    cache.specular_.assign(cache.lightCount_, std::vector<uint8_t>(kept));
+    cache.normal_.resize(kept);
     if (channels.gradientMagnitude) cache.grad_.resize(kept);
     cache.dist_.assign(channels.seedlings, std::vector<uint8_t>(kept, 255));
   } catch (const std::bad_alloc&) {
@@ -166,13 +166,11 @@ Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometr
   }
 
   // Pass 2: fill channels.
-  std::vector<glm::vec3> toLight;
-  for (const Light& l : shading.lights) toLight.push_back(glm::normalize(view.volumeFromView(l.directionView)));
-  const glm::vec3 toEye = view.towardEyeMm();
+  const glm::vec3 right = view.rightMm(), up = view.upMm(), back = view.towardEyeMm();
+  const uint32_t zeroCode = zeroGradientCode();
   const float zeroGradient =
       1e-6f * std::max(range, 1e-30f) / std::min({cache.spacing_.x, cache.spacing_.y, cache.spacing_.z});
   const float invValue = 1.0f / cache.valueScale_, invGrad = 1.0f / cache.gradScale_;
-  const float shininess = shading.material.shininess;
   parallelFor(view.height(), options.threads, 1, [&](int64_t y0, int64_t y1) {
     for (int y = int(y0); y < y1; ++y) {
       if (cancelled(options.progress)) return;
@@ -197,14 +195,13 @@ Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometr
           glm::vec3 g;
           sampler.sample(p, v, g);
           cache.value_[s] = quantize((v - cache.valueMin_) * invValue / 255.0f);
-          const glm::vec3 normal = shadingNormal(g, toEye, zeroGradient);
-          for (int l = 0; l < cache.lightCount_; ++l) {
-            float d, sp;
-            phongTerms(normal, toLight[l], toEye, shininess, d, sp);
-            cache.diffuse_[l][s] = quantize(d);
-            cache.specular_[l][s] = quantize(sp);
-          }
-          if (channels.gradientMagnitude) cache.grad_[s] = quantize(glm::length(g) * invGrad / 255.0f);
+          // shadingNormal in the view frame, -g (any length; the codec normalises) turned toward
+          // the viewer as two-sided shading does; +z for a zero gradient.
+          const float len = glm::length(g);
+          glm::vec3 nv = -glm::vec3(glm::dot(g, right), glm::dot(g, up), glm::dot(g, back));
+          if (nv.z < 0.0f) nv = -nv;
+          cache.normal_[s] = uint16_t(len > zeroGradient ? encodeNormal(nv) : zeroCode);
+          if (channels.gradientMagnitude) cache.grad_[s] = quantize(len * invGrad / 255.0f);
           ++s;
         }
         runs.finish(emit);
@@ -220,10 +217,18 @@ Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometr
 
 bool SampleCache::compatibleWith(const Sampling& sampling, const Shading& shading, const TransferFunction& tf) const {
   if (sampling.stepVoxels != sampling_.stepVoxels || !(sampling.transparent == sampling_.transparent)) return false;
-  if (int(shading.lights.size()) != lightCount_ || shading.material.shininess != shininess_) return false;
-  for (int l = 0; l < lightCount_; ++l)
-    if (shading.lights[l].directionView != lightDirs_[l]) return false;
   return !tf.usesGradient() || channels_.gradientMagnitude;
+}
+
+std::shared_ptr<const ShadingLut> SampleCache::shadingLut(const Shading& shading, int threads) const {
+  {
+    std::lock_guard<std::mutex> lock(*lutMutex_);
+    if (lut_ && lut_->bakedFor(shading)) return lut_;
+  }
+  auto lut = std::make_shared<const ShadingLut>(bakeShadingLut(shading, threads));
+  std::lock_guard<std::mutex> lock(*lutMutex_);
+  lut_ = lut;
+  return lut;
 }
 
 CacheStats SampleCache::stats() const {
@@ -232,7 +237,7 @@ CacheStats SampleCache::stats() const {
   st.samplesTotal = samplesTotal_;
   st.samplesKept = int64_t(value_.size());
   st.runs = int64_t(runs_.size());
-  const int bytesPerSample = 1 + 2 * lightCount_ + (channels_.gradientMagnitude ? 1 : 0) + channels_.seedlings;
+  const int bytesPerSample = 3 + (channels_.gradientMagnitude ? 1 : 0) + channels_.seedlings;
   st.encodedBytes = uint64_t(st.samplesKept) * bytesPerSample + runs_.size() * sizeof(CacheRun) +
                     records_.size() * sizeof(RayRecord) + rayBits_.size() * sizeof(uint64_t) +
                     rayRank_.size() * sizeof(uint32_t);
@@ -249,11 +254,7 @@ CacheStats SampleCache::stats() const {
   st.minKeptPerRay = st.raysHit ? int(lo) : 0;
   st.maxKeptPerRay = int(hi);
   st.meanKeptPerRay = st.raysHit ? double(hitKept) / st.raysHit : 0;
-  st.channels = {"value:u8"};
-  for (int l = 0; l < lightCount_; ++l) {
-    st.channels.push_back("diffuse" + std::to_string(l) + ":u8");
-    st.channels.push_back("specular" + std::to_string(l) + ":u8");
-  }
+  st.channels = {"value:u8", "normal:oct" + std::to_string(2 * kNormalBits)};
   if (channels_.gradientMagnitude) st.channels.push_back("gradient:u8");
   for (int i = 0; i < channels_.seedlings; ++i) st.channels.push_back("distance" + std::to_string(i) + ":u8");
   return st;

@@ -4,14 +4,18 @@
 // Per ray: runs of stored samples separated by skipped runs of a-priori transparent samples.
 // Per stored sample, structure of arrays, only the channels the session needs:
 //   value      u8  quantized over the volume's value range (always)
-//   diffuse    u8  per light, |n.l|                         (always, one per light)
-//   specular   u8  per light, |n.h|^shininess               (always, one per light)
+//   normal     u16 octahedral code (normal_codec.h) of the shading normal in the view frame
+//                  (x right, y up, z toward the viewer); a zero gradient has the code of +z.
+//                  Shading is a per-code LUT at composite time (compositor.h), so lights and
+//                  shininess change without a rebuild, for any number of lights.
 //   gradient   u8  |grad| over [0, max |grad|]              (only if the TF uses it)
 //   distance   u8  per seedling: distance to its nearest voxel over [0, maxDistanceMm];
 //                  255 = farther (or none yet). Updated incrementally by applyDistances.
 // The cache never stops at opacity 1 (maps change later); the compositor does.
 #include <algorithm>
 #include <cstdint>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -21,6 +25,7 @@
 #include "engine/render/reference_renderer.h"
 #include "engine/render/render_settings.h"
 #include "engine/render/sampler.h"
+#include "engine/render/shading_lut.h"
 
 namespace seed {
 
@@ -79,14 +84,14 @@ class SampleCache {
   SampleCache& operator=(SampleCache&&) = default;
   SampleCache(const SampleCache&) = delete;
 
-  // False if these settings change map-independent data (step, transparent range, light
-  // directions, shininess, a gradient channel the TF now needs): the cache must be rebuilt.
+  // False if these settings change map-independent data (step, transparent range, a gradient
+  // channel the TF now needs): the cache must be rebuilt. Shading (lights, their count and
+  // directions, material, shininess) never forces a rebuild: normals are stored, not shading.
   bool compatibleWith(const Sampling& sampling, const Shading& shading, const TransferFunction& tf) const;
 
   const ViewGeometry& view() const { return view_; }
   const Sampling& sampling() const { return sampling_; }
   const CacheChannels& channels() const { return channels_; }
-  int lightCount() const { return lightCount_; }
   float stepMm() const { return stepMm_; }
   float valueMin() const { return valueMin_; }        // value code 0
   float valueScale() const { return valueScale_; }    // value = valueMin + code * valueScale
@@ -122,8 +127,10 @@ class SampleCache {
   int64_t rayCount() const { return view_.rayCount(); }
   const std::vector<CacheRun>& runs() const { return runs_; }
   const uint8_t* values() const { return value_.data(); }
-  const uint8_t* diffuse(int light) const { return diffuse_[light].data(); }
-  const uint8_t* specular(int light) const { return specular_[light].data(); }
+  const uint16_t* normals() const { return normal_.data(); }  // octahedral, kNormalBits per axis
+  // The shading table for these lights and material: the last one is kept, so TF changes reuse
+  // it and a light edit bakes one (bakeShadingLut). Thread-safe.
+  std::shared_ptr<const ShadingLut> shadingLut(const Shading& shading, int threads = 0) const;
   const uint8_t* gradients() const { return grad_.data(); }
   const uint8_t* distances(int seedling) const { return dist_[seedling].data(); }
   // Snapshot and restore of one distance channel (timeline checkpoints).
@@ -134,17 +141,14 @@ class SampleCache {
   SampleCache(const ViewGeometry& view) : view_(view) {}
   ViewGeometry view_;
   Sampling sampling_;
-  std::vector<glm::vec3> lightDirs_;
-  float shininess_ = 0;
   CacheChannels channels_;
-  int lightCount_ = 0;
   float stepMm_ = 0, valueMin_ = 0, valueScale_ = 1, gradScale_ = 1, distScale_ = 1;
   glm::vec3 spacing_{1.0f};
   int64_t samplesTotal_ = 0;
-  struct RayRecord {
-    uint64_t firstSample = 0;
+  struct RayRecord {  // 12 bytes: a cache holds fewer than 2^32 samples and runs (build checks)
+    uint32_t firstSample = 0;
     uint32_t firstRun = 0;
-    float tNear = 0;  // fills what would be padding
+    float tNear = 0;
   };
   // Calls f(x, span) for the rays of row y with stored samples and x0 <= x <= x1, walking the
   // bitmap word by word (empty rays cost nothing).
@@ -156,7 +160,9 @@ class SampleCache {
   std::vector<CacheRun> runs_;
   std::vector<uint8_t> value_, grad_;
   std::vector<std::vector<uint8_t>> dist_;
-  std::vector<std::vector<uint8_t>> diffuse_, specular_;
+  std::vector<uint16_t> normal_;
+  mutable std::unique_ptr<std::mutex> lutMutex_ = std::make_unique<std::mutex>();
+  mutable std::shared_ptr<const ShadingLut> lut_;
 };
 
 template <typename F>

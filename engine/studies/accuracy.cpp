@@ -196,11 +196,12 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
   for (int bits : {4, 6, 8, 10, 12}) {
     if (cancelled(o.progress)) return Error{"", "", "cancelled"};
     reportProgress(o.progress, 0.6 + 0.15 * (bits - 4) / 8.0);
-    for (const std::string which : {"value bits", "illumination bits", "distance bits"}) {
+    for (const std::string which : {"value bits", "illumination bits", "normal bits", "distance bits"}) {
       Quantization q;
       q.maxDistanceMm = s.seedlingMaxDistanceMm;
       if (which == "value bits") q.valueBits = bits;
       if (which == "illumination bits") q.illuminationBits = bits;
+      if (which == "normal bits") q.normalBits = bits;
       if (which == "distance bits") q.distanceBits = bits;
       const bool distance = which == "distance bits";
       Image img;
@@ -368,18 +369,24 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
   }
   // Widths cost memory, not time: the choice is the narrowest whole-byte width whose error stays
   // below the quantum of an 8-bit display (RMSE of rounding to 1/255: 1/(255 sqrt 12)).
-  for (const std::string knob : {"value bits", "illumination bits", "distance bits"}) {
+  for (const std::string knob : {"value bits", "illumination bits", "normal bits", "distance bits"}) {
     int enough = 0;
     for (const AccuracyPoint& p : report.points)
       if (p.knob == knob && p.rmse <= displayQuantum && (enough == 0 || p.x < enough)) enough = int(p.x);
+    // Normal bits are per octahedral axis: 8 of them are the cache's 16-bit code.
+    const bool normal = knob == "normal bits";
     const std::string bytes = enough == 0   ? "none of the widths tried"
-                              : enough <= 8 ? "8 (one byte)"
-                                            : "16 (two bytes)";
+                              : enough <= 8 ? (normal ? "8 per axis (a 16-bit code)" : "8 (one byte)")
+                                            : (normal ? "16 per axis (too wide for the code)" : "16 (two bytes)");
+    const std::string stores = knob == "illumination bits" ? "the former layout stored 8 per light; the cache now "
+                                                             "stores normals instead."
+                               : normal                    ? "the cache stores 8 per axis."
+                                                           : "the cache stores 8.";
     report.notes.push_back("Pareto choice for " + knob + ": " + bytes + "; " +
                            (enough
                                 ? std::to_string(enough) + " bits already keep RMSE under the 8-bit display quantum " +
-                                      fmt(displayQuantum) + "; the cache stores 8."
-                                : "the cache stores 8."));
+                                      fmt(displayQuantum) + "; " + stores
+                                : stores));
   }
   report.notes.push_back("Convergence in the step: reference order " + fmt(report.stepOrderReference) +
                          ", cache order " + fmt(report.stepOrderCache) +

@@ -24,14 +24,15 @@ TEST(Accuracy, ReportsEveryKnobWithSaneErrors) {
     rmse[p.knob][p.setting] = p.rmse;
     defaults += p.isDefault;
   }
-  for (const char* knob : {"step (reference)", "step (cache)", "value bits", "illumination bits", "distance bits",
-                           "cache vs direct", "RLE", "early termination", "MIP"})
+  for (const char* knob : {"step (reference)", "step (cache)", "value bits", "illumination bits", "normal bits",
+                           "distance bits", "cache vs direct", "RLE", "early termination", "MIP"})
     EXPECT_TRUE(rmse.count(knob)) << knob;
   EXPECT_GE(defaults, 9);
   // Finer steps are closer to the fine reference; more bits are closer to float.
   EXPECT_LT(rmse["step (reference)"]["0.25"], rmse["step (reference)"]["2"]);
   EXPECT_LT(rmse["value bits"]["12"], rmse["value bits"]["4"]);
   EXPECT_LT(rmse["illumination bits"]["12"], rmse["illumination bits"]["4"]);
+  EXPECT_LT(rmse["normal bits"]["12"], rmse["normal bits"]["4"]);
   EXPECT_LT(rmse["distance bits"]["12"], rmse["distance bits"]["4"]);
   // Stopping at 0.9 opacity costs accuracy; 1.0 (never) is at least as good as 0.99.
   EXPECT_LE(rmse["early termination"]["1"], rmse["early termination"]["0.9"]);

@@ -30,8 +30,8 @@ Scene makeScene(std::shared_ptr<const Volume> vol, CameraPose pose, float step =
   return Scene{Sampler(std::move(vol), 2), ViewGeometry(pose, g), sampling, testing::twoLights()};
 }
 
-// The cache path differs from the oracle only by 8-bit quantization of value, diffuse and
-// specular. Over these scenes that stays below 1.5/255 RMSE and 12/255 at worst (steep opacity
+// The cache path differs from the oracle only by 8-bit quantization of value and the 16-bit
+// octahedral normal code. Over these scenes that stays below 1.5/255 RMSE and 12/255 at worst (steep opacity
 // ramps over one value code): tolerances from measured errors with about 2x margin.
 void expectMatchesReference(const Scene& s, const MapSettings& maps, const SampleCache& cache, double minPsnr = 45.0,
                             double maxAbs = 0.05) {
@@ -57,7 +57,7 @@ TEST(Compositor, MatchesTheReferenceForSeveralTfsWithoutRebuilding) {
 }
 
 // Oracle for the quantization itself: the reference with the cache's widths (8-bit value and
-// illumination codes) must reproduce the cache path to float rounding.
+// 8+8-bit normal codes) must reproduce the cache path to float rounding.
 TEST(Compositor, EqualsTheReferenceWithTheSameQuantization) {
   Scene s = makeScene(blobVolume(), smallPose(64, 56));
   auto cache = SampleCache::build(s.sampler, s.view, s.sampling, s.shading, {});
@@ -70,13 +70,54 @@ TEST(Compositor, EqualsTheReferenceWithTheSameQuantization) {
     Compositor(*cache, s.shading, maps).compositeAll(img);
     Quantization q;
     q.valueBits = 8;
-    q.illuminationBits = 8;
+    q.normalBits = 8;
     const Image ref =
         renderReference(s.sampler, s.view, s.sampling, s.shading, maps, RenderMode::Composite, 2, nullptr, q);
     EXPECT_LT(compareImages(img, ref).maxAbs, 2e-4);
     // ... while the float reference differs by the quantization error.
     const Image exact = renderReference(s.sampler, s.view, s.sampling, s.shading, maps);
     EXPECT_GT(compareImages(img, exact).maxAbs, 2e-4);
+  }
+}
+
+// Light edits need no rebuild: one cache built under two lights re-composites moved, added and
+// removed lights and a new shininess, orthographic and perspective, equal to the reference with
+// the cache's quantization (to float rounding) and near the float reference.
+TEST(Compositor, LightEditsWithoutRebuildMatchTheReference) {
+  CameraPose perspective = smallPose(48, 44);
+  perspective.projection = Projection::Perspective;
+  perspective.fovDeg = 50;
+  for (const CameraPose& pose : {smallPose(64, 56), perspective}) {
+    Scene s = makeScene(blobVolume(), pose);
+    auto cache = SampleCache::build(s.sampler, s.view, s.sampling, s.shading, {});
+    ASSERT_TRUE(cache.ok());
+    Shading moved = s.shading;
+    moved.lights[0].directionView = {0.7f, -0.2f, 0.4f};
+    moved.material.shininess = 6.0f;
+    Shading three = moved;
+    three.lights.push_back(Light{{-0.8f, 0.1f, 0.3f}, {0.2f, 0.4f, 1.0f}, 0.7f});
+    Shading none = s.shading;
+    none.lights.clear();
+    Shading backLit = s.shading;
+    backLit.lights = {Light{{0, 0, -1}, {1, 1, 1}, 1.0f}};  // lights only faces turned away
+    const MapSettings maps{blobTf(false), {}, {}};
+    Quantization q;
+    q.valueBits = 8;
+    q.normalBits = 8;
+    Image before;
+    Compositor(*cache, s.shading, maps).compositeAll(before, 2);
+    for (const Shading& shading : {moved, three, none, backLit}) {
+      ASSERT_TRUE(cache->compatibleWith(s.sampling, shading, maps.transfer));
+      Image img;
+      Compositor(*cache, shading, maps).compositeAll(img, 2);
+      const Image same =
+          renderReference(s.sampler, s.view, s.sampling, shading, maps, RenderMode::Composite, 2, nullptr, q);
+      EXPECT_LT(compareImages(img, same).maxAbs, 2e-4);
+      const ImageDifference d = compareImages(img, renderReference(s.sampler, s.view, s.sampling, shading, maps));
+      EXPECT_GT(d.psnrDb, 40.0) << "rmse " << d.rmse;
+      EXPECT_LT(d.maxAbs, 0.05);
+      EXPECT_GT(compareImages(img, before).maxAbs, 0.02);  // the edit did change the image
+    }
   }
 }
 

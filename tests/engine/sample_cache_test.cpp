@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "engine/render/sample_cache.h"
 
+#include <cstring>
+
 #include <gtest/gtest.h>
 
 #include "engine/render/compositor.h"
@@ -97,10 +99,19 @@ TEST(SampleCache, ChannelsAreOnlyThoseAskedFor) {
   auto plain = SampleCache::build(sampler, view, Sampling{}, Shading{}, {});
   auto full = SampleCache::build(sampler, view, Sampling{}, testing::twoLights(), {true, 1});
   ASSERT_TRUE(plain.ok() && full.ok());
-  EXPECT_EQ(plain->stats().channels, (std::vector<std::string>{"value:u8", "diffuse0:u8", "specular0:u8"}));
-  EXPECT_EQ(full->stats().channels.size(), 7u);
+  EXPECT_EQ(plain->stats().channels, (std::vector<std::string>{"value:u8", "normal:oct16"}));
+  EXPECT_EQ(full->stats().channels,
+            (std::vector<std::string>{"value:u8", "normal:oct16", "gradient:u8", "distance0:u8"}));
   const auto a = plain->stats(), b = full->stats();
-  EXPECT_EQ(b.encodedBytes - a.encodedBytes, uint64_t(a.samplesKept) * 4);
+  ASSERT_GT(a.samplesKept, 0);
+  EXPECT_EQ(b.encodedBytes - a.encodedBytes, uint64_t(a.samplesKept) * 2);  // gradient + one seedling
+  // The layout does not grow with the lights: 3 bytes per stored sample plus runs and records.
+  auto three = SampleCache::build(sampler, view, Sampling{}, testing::twoLights(), {});
+  ASSERT_TRUE(three.ok());
+  EXPECT_EQ(three->stats().encodedBytes, a.encodedBytes);
+  EXPECT_EQ(0, std::memcmp(three->normals(), plain->normals(), size_t(a.samplesKept) * 2));
+  EXPECT_LT(a.encodedBytes, uint64_t(a.samplesKept) * 3 + uint64_t(a.runs) * 4 + uint64_t(a.raysHit + 1) * 12 +
+                                uint64_t(a.rays) / 8 * 2);
 }
 
 TEST(SampleCache, MemoryBudgetIsAClearError) {
@@ -139,9 +150,18 @@ TEST(SampleCache, CompatibilityTellsWhenToRebuild) {
   recoloured.lights[1].color = {0.2f, 0.3f, 1.0f};
   recoloured.material.diffuse = 0.1f;
   EXPECT_TRUE(cache->compatibleWith(sampling, recoloured, tf));
+  // Normals are stored, not shading: moved, added or removed lights and a new shininess keep it.
   Shading moved = shading;
   moved.lights[0].directionView = {0, 1, 0};
-  EXPECT_FALSE(cache->compatibleWith(sampling, moved, tf));
+  moved.material.shininess = 3.0f;
+  EXPECT_TRUE(cache->compatibleWith(sampling, moved, tf));
+  moved.lights.push_back(moved.lights[0]);
+  EXPECT_TRUE(cache->compatibleWith(sampling, moved, tf));
+  moved.lights.clear();
+  EXPECT_TRUE(cache->compatibleWith(sampling, moved, tf));
+  Sampling opened = sampling;
+  opened.transparent = {true, -1e9f, 10.0f};
+  EXPECT_FALSE(cache->compatibleWith(opened, shading, tf));
   Sampling finer = sampling;
   finer.stepVoxels = 0.5f;
   EXPECT_FALSE(cache->compatibleWith(finer, shading, tf));
