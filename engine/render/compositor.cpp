@@ -75,7 +75,7 @@ glm::vec4 Compositor::compositeRay(int64_t r, int64_t& visited) const noexcept {
   const glm::vec3 toEye = cache_.view().towardEyeMm();
   const glm::vec3 spacing = cache_.spacingMm();
 
-  V4 acc = {0, 0, 0, 0};  // premultiplied colour
+  V4 acc = {0, 0, 0, 0};  // premultiplied colour; lane 3 the accumulated opacity
   float T = 1.0f;         // transmittance so far
   uint64_t s = rec.firstSample;
   [[maybe_unused]] int64_t k = 0;
@@ -115,7 +115,9 @@ glm::vec4 Compositor::compositeRay(int64_t r, int64_t& visited) const noexcept {
     }
     if (T <= stopBelow) break;
   }
-  return glm::vec4(acc[0] + T * bg.r, acc[1] + T * bg.g, acc[2] + T * bg.b, 1.0f - T);
+  // Lane 3 of every shaded colour is 1, so acc[3] is the opacity summed as sum(T * alpha): exact
+  // for tiny opacities where 1 - T cancels (1 - 1e-9 rounds to 1 in float).
+  return glm::vec4(acc[0] + T * bg.r, acc[1] + T * bg.g, acc[2] + T * bg.b, std::min(acc[3], 1.0f));
 }
 
 glm::vec4 Compositor::shadeRay(int64_t r, int64_t& visited) const noexcept {
