@@ -55,10 +55,10 @@ Csv readCsv(const fs::path& file) {
 
 fs::path writeList(const fs::path& dir) {
   std::ofstream(dir / "list.txt") << "# two phantoms grown, one rendered, one missing session\n"
-                                  << "grow phantom --every 400" << kSmall << "\n"
+                                  << "grow phantom --every 400 --seed 20,21,5" << kSmall << "\n"
                                   << "\n"
                                   << "render phantom --mip" << kSmall << "\n"
-                                  << "grow phantom --every 400 --set /dataset/phantom/seed=3" << kSmall
+                                  << "grow phantom --every 400 --set /dataset/phantom/seed=3 --seed 21,24,5" << kSmall
                                   << " --mask '{dir}/mask.nii.gz'\n"
                                   << "grow " << q(dir / "no-such-session.json") << "\n";
   return dir / "list.txt";
@@ -84,7 +84,8 @@ TEST(CliBatch, SummaryJoinsWhatEachLineReportsRunAlone) {
 
   // The oracle: the same grow lines run alone; the summary carries their last step.
   for (size_t item : {0u, 2u}) {
-    const std::string extra = item == 2 ? " --set /dataset/phantom/seed=3" : "";
+    // Each small phantom's root vessel (the shipped session's seed is the 128^3 phantom's).
+    const std::string extra = item == 2 ? " --set /dataset/phantom/seed=3 --seed 21,24,5" : " --seed 20,21,5";
     const fs::path csv = dir / ("alone" + std::to_string(item) + ".csv");
     ASSERT_EQ(testing::runCli(dir, "grow phantom --every 400" + extra + kSmall + " --csv " + q(csv)).code, 0);
     const Csv alone = readCsv(csv);
