@@ -11,7 +11,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "app/cli_print.h"
 #include "engine/base/memory_stage.h"
+#include "engine/base/number_text.h"
 #include "engine/base/parallel.h"
 #include "engine/base/progress_bar.h"
 #include "engine/base/timing.h"
@@ -20,7 +22,10 @@
 #include "engine/render/reference_renderer.h"
 #include "engine/render/sample_cache.h"
 #include "engine/render/sampler.h"
+#include "engine/scene/dataset.h"
+#include "engine/scene/scene.h"
 #include "engine/scene/session.h"
+#include "engine/scene/session_json.h"
 
 namespace seed::cli {
 namespace {
@@ -38,22 +43,6 @@ CacheBuildOptions buildOptions(const Session& s, Progress* progress) {
   return o;
 }
 
-CacheChannels channelsFor(const TransferFunction& tf) {
-  CacheChannels channels;
-  channels.gradientMagnitude = tf.usesGradient();
-  return channels;
-}
-
-// Builds the cache with a progress bar; the error (e.g. memory budget) is returned.
-Result<SampleCache> buildCache(const Sampler& sampler, const ViewGeometry& view, const Session& s,
-                               CacheChannels channels) {
-  std::optional<Result<SampleCache>> cache;
-  runWithProgressBar("cache", [&](Progress* p) {
-    cache.emplace(SampleCache::build(sampler, view, s.sampling, s.shading, channels, buildOptions(s, p)));
-  });
-  return std::move(*cache);
-}
-
 Image reference(const Sampler& sampler, const ViewGeometry& view, const Session& s, const MapSettings& maps,
                 RenderMode mode) {
   Image image;
@@ -62,6 +51,19 @@ Image reference(const Sampler& sampler, const ViewGeometry& view, const Session&
   });
   return image;
 }
+
+}  // namespace
+
+Result<std::unique_ptr<Scene>> openScene(LoadedSession loaded, const SceneOptions& options) {
+  Result<std::unique_ptr<Scene>> scene = Scene::create(std::move(loaded), options);
+  if (!scene) return scene;
+  std::optional<Result<SceneWork>> done;
+  runWithProgressBar("scene", [&](Progress* p) { done.emplace((*scene)->update(p)); });
+  if (!*done) return done->error();
+  return scene;
+}
+
+namespace {
 
 // Exact percentiles over the finite voxels (nth_element on a float copy).
 std::vector<double> percentiles(const Volume& v, const std::vector<double>& ps) {
@@ -92,6 +94,7 @@ json cacheStatsJson(const CacheStats& st) {
           {"samples_skipped", st.samplesTotal - st.samplesKept},
           {"runs", st.runs},
           {"encoded_bytes", st.encodedBytes},
+          {"bytes_per_kept_sample", st.samplesKept ? double(st.encodedBytes) / double(st.samplesKept) : 0.0},
           {"raw3_bytes", st.raw3Bytes},
           {"ratio", st.ratio},
           {"kept_per_ray", {{"min", st.minKeptPerRay}, {"mean", st.meanKeptPerRay}, {"max", st.maxKeptPerRay}}},
@@ -141,20 +144,22 @@ int runInfo(const CommonOptions& o) {
                {{"bins", h.counts.size()},
                 {"peak_value", peakValue},
                 {"peak_fraction", h.counts.empty() ? 0.0 : double(*peak) / voxels}}}};
-    std::printf("%s\n", j.dump(2).c_str());
+    printJson(j);
     return kExitOk;
   }
   std::printf("name       %s\n", v.name().c_str());
   std::printf("source     %s\n", ls->session.dataset.source.c_str());
   std::printf("dims       %d x %d x %d (%lld voxels)\n", g.dims.x, g.dims.y, g.dims.z,
               static_cast<long long>(g.voxelCount()));
-  std::printf("spacing    %g x %g x %g mm\n", g.spacingMm.x, g.spacingMm.y, g.spacingMm.z);
+  std::printf("spacing    %s x %s x %s mm\n", numberText(g.spacingMm.x).c_str(), numberText(g.spacingMm.y).c_str(),
+              numberText(g.spacingMm.z).c_str());
   std::printf("type       %s (%zu bytes)\n", scalarTypeName(v.type()), v.bytes().size());
-  std::printf("range      [%g, %g]\n", v.minValue(), v.maxValue());
-  std::printf("percentile p1 %g, p50 %g, p99 %g\n", pct[0], pct[1], pct[2]);
+  std::printf("range      [%s, %s]\n", numberText(v.minValue()).c_str(), numberText(v.maxValue()).c_str());
+  std::printf("percentile p1 %s, p50 %s, p99 %s\n", numberText(pct[0]).c_str(), numberText(pct[1]).c_str(),
+              numberText(pct[2]).c_str());
   if (!h.counts.empty())
-    std::printf("histogram  %zu bins, peak at %g holds %.1f%% of voxels\n", h.counts.size(), peakValue,
-                100.0 * double(*peak) / voxels);
+    std::printf("histogram  %zu bins, peak at %s holds %s%% of voxels\n", h.counts.size(),
+                numberText(peakValue).c_str(), fixedText(100.0 * double(*peak) / voxels, 1).c_str());
   std::printf("nonfinite  %lld\n", static_cast<long long>(v.nonFiniteCount()));
   return kExitOk;
 }
@@ -162,53 +167,64 @@ int runInfo(const CommonOptions& o) {
 int runRender(const CommonOptions& o, const RenderOptions& r) {
   Result<LoadedSession> ls = openSessionOrVolume(o.input, o.sets);
   if (!ls) return fail(ls.error());
-  const Session& s = ls->session;
-  const MemoryStage stage("session", s.memoryBudgetBytes);  // the budget an out-of-memory report names
+  const MemoryStage stage("session", ls->session.memoryBudgetBytes);  // the budget an out-of-memory report names
+  if (r.mip) ls->session.renderMode = RenderMode::Mip;
+  const std::string source = ls->session.dataset.source;
+  const RenderMode shownMode = ls->session.renderMode;
   const auto start = Clock::now();
-  const Sampler sampler(ls->volume, s.threads);
-  const ViewGeometry view(s.camera, ls->volume->geometry());
-  const MapSettings maps{s.activeTf(), s.seeds, {}};
-  const RenderMode mode = r.mip ? RenderMode::Mip : RenderMode::Composite;
   Image image;
   if (r.reference) {
+    // The oracle: seeds and cut-aways, no cache, so no seedling distances.
+    const Session& s = ls->session;
+    const Sampler sampler(ls->volume, s.threads);
+    const ViewGeometry view(s.camera, ls->volume->geometry());
+    const MapSettings maps{s.activeTf(), s.seeds, {}};
+    const RenderMode mode = s.renderMode == RenderMode::Mip ? RenderMode::Mip : RenderMode::Composite;
     image = reference(sampler, view, s, maps, mode);
   } else {
-    Result<SampleCache> cache = buildCache(sampler, view, s, channelsFor(s.activeTf()));
-    if (!cache) return fail(cache.error());
-    Compositor(*cache, s.shading, maps, mode).compositeAll(image, s.threads);
+    Result<std::unique_ptr<Scene>> scene = openScene(std::move(*ls), SceneOptions{.growable = false});
+    if (!scene) return fail(scene.error());
+    image = (*scene)->image();
   }
   const double ms = msSince(start);
   Status written = writePng(image, r.output);
   if (!written) return fail(written.error());
-  std::printf("%s: %dx%d, %s, %.1f ms\n", r.output.c_str(), image.width, image.height,
-              r.reference ? "reference" : "cache + compositor", ms);
+  if (o.json) {
+    printJson({{"output", r.output},
+               {"source", source},
+               {"width", image.width},
+               {"height", image.height},
+               {"mode", renderModeName(shownMode)},
+               {"renderer", r.reference ? "reference" : "cache+compositor"},
+               {"ms", ms}});
+    return kExitOk;
+  }
+  std::printf("%s: %dx%d, %s, %s ms\n", r.output.c_str(), image.width, image.height,
+              r.reference ? "reference" : "cache + compositor", fixedText(ms, 1).c_str());
   return kExitOk;
 }
 
 int runCacheStats(const CommonOptions& o) {
   Result<LoadedSession> ls = openSessionOrVolume(o.input, o.sets);
   if (!ls) return fail(ls.error());
-  const Session& s = ls->session;
-  const MemoryStage stage("session", s.memoryBudgetBytes);  // the budget an out-of-memory report names
-  const Sampler sampler(ls->volume, s.threads);
-  const ViewGeometry view(s.camera, ls->volume->geometry());
-  const auto start = Clock::now();
-  Result<SampleCache> cache = buildCache(sampler, view, s, channelsFor(s.activeTf()));
-  if (!cache) return fail(cache.error());
-  const double buildMs = msSince(start);
-  const CacheStats st = cache->stats();
+  const MemoryStage stage("session", ls->session.memoryBudgetBytes);  // the budget an out-of-memory report names
+  Result<std::unique_ptr<Scene>> scene = openScene(std::move(*ls), SceneOptions{.growable = false});
+  if (!scene) return fail(scene.error());
+  const Session& s = (*scene)->session();
+  const double buildMs = (*scene)->timings().castMs;
+  const CacheStats st = (*scene)->cache()->stats();
   if (o.json) {
     json j = cacheStatsJson(st);
     j["build_ms"] = buildMs;
     j["width"] = s.camera.width;
     j["height"] = s.camera.height;
     j["step_voxels"] = s.sampling.stepVoxels;
-    std::printf("%s\n", j.dump(2).c_str());
+    printJson(j);
     return kExitOk;
   }
   const double total = std::max<double>(1, double(st.samplesTotal));
-  std::printf("image      %dx%d, step %g voxels, %lld rays hit the box\n", s.camera.width, s.camera.height,
-              s.sampling.stepVoxels, static_cast<long long>(st.raysHit));
+  std::printf("image      %dx%d, step %s voxels, %lld rays hit the box\n", s.camera.width, s.camera.height,
+              numberText(s.sampling.stepVoxels).c_str(), static_cast<long long>(st.raysHit));
   std::printf("samples    %lld total, %lld kept (%.1f%%), %lld skipped\n", static_cast<long long>(st.samplesTotal),
               static_cast<long long>(st.samplesKept), 100.0 * double(st.samplesKept) / total,
               static_cast<long long>(st.samplesTotal - st.samplesKept));
@@ -217,6 +233,8 @@ int runCacheStats(const CommonOptions& o) {
   std::printf("bytes      %llu encoded vs %llu raw (3 B/sample): ratio %.2f\n",
               static_cast<unsigned long long>(st.encodedBytes), static_cast<unsigned long long>(st.raw3Bytes),
               st.ratio);
+  std::printf("per kept   %.2f B per stored sample, runs and ray records included\n",
+              st.samplesKept ? double(st.encodedBytes) / double(st.samplesKept) : 0.0);
   std::printf("channels   %s\n", joined(st.channels).c_str());
   std::printf("build      %.1f ms\n", buildMs);
   return kExitOk;
@@ -226,7 +244,7 @@ int runSession(const CommonOptions& o, const std::string& output) {
   Result<LoadedSession> ls = openSessionOrVolume(o.input, o.sets);
   if (!ls) return fail(ls.error());
   if (output.empty()) {
-    std::printf("%s\n", toJson(ls->session).dump(2).c_str());
+    printJson(toJson(ls->session));
     return kExitOk;
   }
   Status saved = saveSession(ls->session, output);
@@ -267,9 +285,12 @@ int runBench(const CommonOptions& o, int repeats) {
 
   Image image;
   std::map<std::string, double> recompositeMs;
+  std::map<std::string, int64_t> visited;
   for (const std::string& name : measured) {
     const TransferFunction& tf = s.transferFunctions.at(name);
-    Compositor(c, s.shading, MapSettings{tf, s.seeds, {}}).compositeAll(image, s.threads);  // warm-up
+    const Compositor warmUp(c, s.shading, MapSettings{tf, s.seeds, {}});
+    warmUp.compositeAll(image, s.threads);
+    visited[name] = warmUp.lastSamplesVisited();
     int repeat = 0;
     recompositeMs[name] = medianMs(repeats, [&] {
       const Compositor compositor(c, s.shading, MapSettings{nudged(tf, repeat++), s.seeds, {}});
@@ -289,6 +310,8 @@ int runBench(const CommonOptions& o, int repeats) {
     auto it = recompositeMs.find(name);
     return it == recompositeMs.end() ? json(nullptr) : json(it->second);
   };
+  json nsPerVisited = json::object();  // wall time on the session's threads
+  for (const auto& [name, n] : visited) nsPerVisited[name] = n > 0 ? recompositeMs.at(name) * 1e6 / double(n) : 0.0;
   json j = {{"source", s.dataset.source},
             {"width", s.camera.width},
             {"height", s.camera.height},
@@ -302,6 +325,8 @@ int runBench(const CommonOptions& o, int repeats) {
             {"recomposite_opaque_ms", msOrNull("opaque")},
             {"recomposite_translucent_ms", msOrNull("translucent")},
             {"reference_ms", referenceMs},
+            {"visited_samples", visited},
+            {"ns_per_visited_sample", nsPerVisited},
             {"speedup", activeMs > 0 ? referenceMs / activeMs : 0.0},
             {"cache_bytes", st.encodedBytes},
             {"raw3_bytes", st.raw3Bytes},
@@ -314,11 +339,11 @@ int runBench(const CommonOptions& o, int repeats) {
               {"max_abs", diff.maxAbs},
               {"psnr_db", std::isfinite(diff.psnrDb) ? json(diff.psnrDb) : json("inf")}}}};
   if (o.json) {
-    std::printf("%s\n", j.dump(2).c_str());
+    printJson(j);
     return kExitOk;
   }
-  std::printf("%s, %dx%d, step %g, %d threads, medians of %d\n", s.dataset.source.c_str(), s.camera.width,
-              s.camera.height, s.sampling.stepVoxels, effectiveThreads(s), repeats);
+  std::printf("%s, %dx%d, step %s, %d threads, medians of %d\n", s.dataset.source.c_str(), s.camera.width,
+              s.camera.height, numberText(s.sampling.stepVoxels).c_str(), effectiveThreads(s), repeats);
   std::printf("sampler                 %9.2f ms\n", samplerMs);
   std::printf("cache build             %9.2f ms\n", buildMs);
   for (const auto& [name, ms] : recompositeMs) std::printf("%-24s%9.2f ms\n", ("recomposite " + name).c_str(), ms);

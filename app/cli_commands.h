@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "engine/base/result.h"
+#include "engine/scene/scene.h"
 
 namespace seed::cli {
 
@@ -23,8 +24,12 @@ struct CommonOptions {
   bool json = false;              // machine-readable report on stdout
 };
 
+// A scene brought up to date with a progress bar (cache build, seedling timelines replayed).
+Result<std::unique_ptr<Scene>> openScene(LoadedSession loaded, const SceneOptions& options = {});
+
 int runInfo(const CommonOptions& options);
 
+// With options.json, render prints {"output", "width", "height", "renderer", "ms", ...}.
 struct RenderOptions {
   std::string output;  // PNG path
   bool mip = false;
@@ -46,8 +51,9 @@ int runBench(const CommonOptions& options, int repeats);
 struct GrowOptions {
   std::string seed, weights, material, eligibility, range, maxVoxels;
   int64_t steps = 0;  // voxels per seedling to grow; 0 = until every seedling stops
-  int64_t every = 0;  // voxels between recorded steps; 0 = about 100 records
+  int64_t every = 0;  // voxels between recorded steps; 0 = max(50, grown/40): follows the growth
   std::string mask, video, frames, csv, truth;
+  std::string save;  // the session after growing (SESSION.json)
   bool mip = false;
 };
 int runGrow(const CommonOptions& options, const GrowOptions& grow);
@@ -59,12 +65,27 @@ int runBenchGrow(const CommonOptions& options, int frames, int jumps);
 // `tune`: a sweep of seedling settings over datasets with ground truth (engine/studies/tuning.h).
 struct TuneOptions {
   std::string spec;                // SPEC.json
-  std::string shard;               // "i/N", empty = all configurations
+  std::string shard;               // "i/N"; empty = the Slurm array task's shard, else all
   int jobs = 0;                    // 0 = all cores
-  std::string output;              // DIR
-  std::vector<std::string> merge;  // shard result folders to merge instead of running
+  std::string output;              // DIR (a shard writes DIR/shard-III-of-NNN only)
+  std::vector<std::string> merge;  // result folders, or folders of complete shard folders
+  bool json = false;               // stdout: the summary JSON only
 };
 int runTune(const TuneOptions& options);
+
+// `batch`: the `render` and `grow` lines of `list` (one command each, as typed after
+// seedlings-cli; # comments) run in this process, outputs in `output`/items/NNNN, a summary.csv
+// of exit code, wall time, voxels, Dice and step times per item. `shard` ("i/N", else the Slurm
+// array task's) runs items k % N == i into `output`/shard-III-of-NNN; `merge` joins the shards.
+struct BatchOptions {
+  std::string list, output, shard;
+  bool merge = false;
+};
+int runBatch(const BatchOptions& options);
+
+// A whole command line (argv[0] first) as main() runs it: parse, dispatch, map exceptions to
+// exit codes. Not reentrant with itself on other threads (commands print to stdout).
+int runCli(int argc, char** argv);
 
 // `accuracy`: error against run time for step, quantization widths, cache vs direct, RLE,
 // early termination and MIP (engine/studies/accuracy.h), written into `output`.

@@ -9,7 +9,7 @@ gtest_discover_tests(engine_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
 # The command line, run as a user runs it (the seedlings-cli binary in a folder per test).
 file(GLOB app_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/app/*_test.cpp)
-add_executable(app_tests ${app_tests})
+add_executable(app_tests ${app_tests} ${PROJECT_SOURCE_DIR}/app/gui_script_parse.cpp)
 target_link_libraries(app_tests PRIVATE seedlings_engine GTest::gtest_main)
 target_compile_definitions(app_tests PRIVATE
   SEEDLINGS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -21,3 +21,9 @@ add_subdirectory(ui)
 # House style: every C++ file is as .clang-format writes it (scripts/format.sh applies it).
 add_test(NAME format_check COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/format.sh --check)
 set_tests_properties(format_check PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
+
+# A real single-node Slurm on localhost running scripts/slurm-tune.sh (docs/cluster.md); skipped
+# (exit 77, reason printed) only where Slurm cannot run. Serial: it wants both cores.
+add_test(NAME slurm_tune COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cluster/slurm_tune_test.sh
+         $<TARGET_FILE:seedlings-cli>)
+set_tests_properties(slurm_tune PROPERTIES LABELS "cluster;slow" SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL TRUE)

@@ -6,31 +6,9 @@
 
 #include "engine/base/memory_stage.h"
 #include "engine/base/parallel.h"
+#include "engine/render/normal_codec.h"
 
 namespace seed {
-
-float stepMm(const Sampling& sampling, glm::vec3 spacingMm) {
-  const float unit = std::min({spacingMm.x, spacingMm.y, spacingMm.z});
-  return sampling.stepVoxels * unit;
-}
-
-int sampleCount(const Ray& ray, float step) {
-  if (!ray.hits() || !(step > 0.0f)) return 0;
-  const double n = std::ceil(double(ray.tFar - ray.tNear) / step - 1e-6);
-  return int(std::clamp(n, 0.0, 2.0e9));
-}
-
-void phongTerms(glm::vec3 n, glm::vec3 toLight, glm::vec3 toEye, float shininess, float& diffuse,
-                float& specular) noexcept {
-  if (glm::dot(n, toEye) < 0.0f) n = -n;  // two-sided: the normal faces the viewer
-  const float nl = glm::dot(n, toLight);
-  diffuse = std::max(0.0f, nl);
-  specular = 0.0f;
-  if (nl > 0.0f) {
-    const glm::vec3 h = glm::normalize(toLight + toEye);
-    specular = std::pow(std::max(0.0f, glm::dot(n, h)), shininess);
-  }
-}
 
 Image renderReference(const Sampler& sampler, const ViewGeometry& view, const Sampling& sampling,
                       const Shading& shading, const MapSettings& maps, RenderMode mode, int threads, Progress* progress,
@@ -83,10 +61,25 @@ Image renderReference(const Sampler& sampler, const ViewGeometry& view, const Sa
           if (matte) alpha *= evalMatte(maps.seeds, spacing, p, toEye, -1.0f, distanceQuantum);
           if (!(alpha > 0.0f)) continue;
           const glm::vec3 normal = shadingNormal(g, toEye, zeroGradient);
+          // Emulated normal codes (the cache's): -g in the view frame turned toward the viewer,
+          // encoded, decoded, shaded in the view frame (the eye at +z).
+          glm::vec3 codedNormal(0.0f, 0.0f, 1.0f);
+          if (q.normalBits > 0) {
+            glm::vec3 nv = -glm::vec3(glm::dot(g, view.rightMm()), glm::dot(g, view.upMm()), glm::dot(g, toEye));
+            if (nv.z < 0.0f) nv = -nv;
+            const uint32_t code =
+                glm::length(g) > zeroGradient ? encodeNormal(nv, q.normalBits) : zeroGradientCode(q.normalBits);
+            codedNormal = decodeFacingNormal(code, q.normalBits);
+          }
           glm::vec3 diffuse(0.0f), specular(0.0f);
           for (size_t l = 0; l < toLight.size(); ++l) {
             float d, s;
-            phongTerms(normal, toLight[l], toEye, mat.shininess, d, s);
+            if (q.normalBits > 0) {
+              phongTerms(codedNormal, glm::normalize(shading.lights[l].directionView), glm::vec3(0.0f, 0.0f, 1.0f),
+                         mat.shininess, d, s);
+            } else {
+              phongTerms(normal, toLight[l], toEye, mat.shininess, d, s);
+            }
             d = roundTo(d, 0.0f, 1.0f, q.illuminationBits);
             s = roundTo(s, 0.0f, 1.0f, q.illuminationBits);
             const glm::vec3 lc = shading.lights[l].color * shading.lights[l].intensity;

@@ -14,10 +14,13 @@
 
 #include "engine/base/atomic_file.h"
 #include "engine/base/check.h"
+#include "engine/base/number_text.h"
 #include "engine/base/parallel.h"
 #include "engine/io/phantom.h"
 #include "engine/io/volume_io.h"
+#include "engine/scene/dataset.h"
 #include "engine/scene/json_limits.h"
+#include "engine/scene/session_json.h"
 
 namespace seed {
 namespace {
@@ -79,7 +82,7 @@ Result<std::vector<uint8_t>> readMask(const std::filesystem::path& path, const V
 
 const char* csvHeader() {
   return "config,dataset,role,w_class,w_grad,w_pos,w_vessel,material_lo,material_hi,softness,eligibility,"
-         "dice,precision,recall,voxels,truth_voxels,true_positive,stop,time_ms";
+         "dice,precision,recall,voxels,truth_voxels,true_positive,stop";
 }
 
 std::vector<std::string> splitCsv(const std::string& line) {
@@ -259,7 +262,8 @@ std::vector<Seedling> tuneConfigurations(const TuneSpec& spec) {
   return out;
 }
 
-Result<TuneData> loadTuneData(const TuneSpec& spec, size_t datasetIndex, bool needVesselness, int threads) {
+Result<TuneData> loadTuneData(const TuneSpec& spec, size_t datasetIndex, bool needVesselness, int threads,
+                              Progress* progress) {
   SEED_CHECK_LT(datasetIndex, spec.datasets.size());
   TuneData d;
   d.spec = spec.datasets[datasetIndex];
@@ -280,12 +284,18 @@ Result<TuneData> loadTuneData(const TuneSpec& spec, size_t datasetIndex, bool ne
       d.truth = std::move(m).value();
       d.seedVoxel = d.spec.seedVoxel;
     }
+    // Rough shares of the time (seen on a 96^3 phantom): volume 25%, sampler 5%, vesselness 70%.
+    const double volumeDone = needVesselness ? 0.25 : 0.8, samplerDone = needVesselness ? 0.3 : 1.0;
+    reportProgress(progress, volumeDone);
     d.sampler = std::make_unique<Sampler>(d.volume, threads);
+    reportProgress(progress, samplerDone);
     if (needVesselness) {
       VesselnessParams params = spec.vesselness;
       params.threads = threads;
-      d.vesselness = std::make_unique<PriorityField>(computeVesselness(*d.sampler, params));
+      Progress vesselnessProgress(progress, samplerDone, 1.0);
+      d.vesselness = std::make_unique<PriorityField>(computeVesselness(*d.sampler, params, &vesselnessProgress));
     }
+    reportProgress(progress, 1.0);
   } catch (const std::bad_alloc&) {
     return Error{d.spec.name, "", "out of memory while loading"};
   }
@@ -375,7 +385,7 @@ Status writeTuneResults(const std::vector<TuneRow>& rows, const std::filesystem:
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) return Error{dir.string(), "", "cannot create folder: " + ec.message()};
-  for (const char* name : {"results.csv", "curves.csv"}) {
+  for (const char* name : {"results.csv", "curves.csv", "timings.csv"}) {
     const std::filesystem::path file = dir / name;
     {
       std::ostringstream out;
@@ -384,13 +394,20 @@ Status writeTuneResults(const std::vector<TuneRow>& rows, const std::filesystem:
         out << csvHeader() << "\n";
         for (const TuneRow& r : rows) {
           const GrowthSettings& g = r.seedling.growth;
-          std::snprintf(buf, sizeof buf,
-                        "%d,%s,%s,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.6f,%.6f,%.6f,%lld,%lld,%lld,%s,%.3f\n",
-                        r.config, r.dataset.c_str(), r.test ? "test" : "train", g.weights.classification,
-                        g.weights.gradient, g.weights.position, g.weights.vesselness, g.material.lo, g.material.hi,
-                        g.material.softness, g.eligibility, r.scores.dice, r.scores.precision, r.scores.recall,
-                        static_cast<long long>(r.scores.grown), static_cast<long long>(r.scores.truth),
-                        static_cast<long long>(r.scores.truePositive), growthStopName(r.stop), r.timeMs);
+          // Settings as their shortest round-trip text (0.04, not 0.0399999991): merge reads them back exactly.
+          out << r.config << ',' << r.dataset << ',' << (r.test ? "test" : "train");
+          for (float v : {g.weights.classification, g.weights.gradient, g.weights.position, g.weights.vesselness,
+                          g.material.lo, g.material.hi, g.material.softness, g.eligibility})
+            out << ',' << numberText(v);
+          std::snprintf(buf, sizeof buf, ",%.6f,%.6f,%.6f,%lld,%lld,%lld,%s\n", r.scores.dice, r.scores.precision,
+                        r.scores.recall, static_cast<long long>(r.scores.grown), static_cast<long long>(r.scores.truth),
+                        static_cast<long long>(r.scores.truePositive), growthStopName(r.stop));
+          out << buf;
+        }
+      } else if (std::string(name) == "timings.csv") {
+        out << "config,dataset,time_ms\n";
+        for (const TuneRow& r : rows) {
+          std::snprintf(buf, sizeof buf, "%d,%s,%.3f\n", r.config, r.dataset.c_str(), r.timeMs);
           out << buf;
         }
       } else {
@@ -419,7 +436,7 @@ Result<std::vector<TuneRow>> readTuneResults(const std::filesystem::path& dir, c
   std::map<std::pair<int, std::string>, size_t> byKey;
   for (int lineNo = 2; std::getline(in, line); ++lineNo) {
     const std::vector<std::string> f = splitCsv(line);
-    if (f.size() != 19) return Error{file.string(), "line " + std::to_string(lineNo), "expected 19 columns"};
+    if (f.size() != 18) return Error{file.string(), "line " + std::to_string(lineNo), "expected 18 columns"};
     TuneRow r;
     r.config = std::atoi(f[0].c_str());
     if (r.config < 0 || r.config >= int(configs.size()))
@@ -430,7 +447,6 @@ Result<std::vector<TuneRow>> readTuneResults(const std::filesystem::path& dir, c
     r.scores = overlapScores(std::atoll(f[14].c_str()), std::atoll(f[15].c_str()), std::atoll(f[16].c_str()));
     for (GrowthStop s : {GrowthStop::None, GrowthStop::Exhausted, GrowthStop::Budget, GrowthStop::BelowFloor})
       if (f[17] == growthStopName(s)) r.stop = s;
-    r.timeMs = std::atof(f[18].c_str());
     byKey[{r.config, r.dataset}] = rows.size();
     rows.push_back(r);
   }
@@ -444,7 +460,42 @@ Result<std::vector<TuneRow>> readTuneResults(const std::filesystem::path& dir, c
       if (it != byKey.end()) rows[it->second].curve.push_back({std::atof(f[2].c_str()), std::atof(f[3].c_str())});
     }
   }
+  std::ifstream tin(dir / "timings.csv");  // optional: rows are complete without it
+  if (tin) {
+    std::getline(tin, line);
+    while (std::getline(tin, line)) {
+      const std::vector<std::string> f = splitCsv(line);
+      if (f.size() != 3) continue;
+      auto it = byKey.find({std::atoi(f[0].c_str()), f[1]});
+      if (it != byKey.end()) rows[it->second].timeMs = std::atof(f[2].c_str());
+    }
+  }
   return rows;
+}
+
+Status checkTuneCoverage(const std::vector<TuneRow>& rows, const TuneSpec& spec, const std::string& where) {
+  const int configCount = int(tuneConfigurations(spec).size());
+  std::map<std::pair<int, std::string>, int> seen;
+  for (const TuneRow& r : rows)
+    if (++seen[{r.config, r.dataset}] > 1)
+      return Error{where, "config " + std::to_string(r.config) + ", " + r.dataset,
+                   "appears twice (overlapping shards?)"};
+  std::vector<int> missing;
+  for (int c = 0; c < configCount; ++c)
+    for (const TuneDataset& d : spec.datasets)
+      if (!seen.count({c, d.name})) {
+        missing.push_back(c);
+        break;
+      }
+  if (rows.size() != size_t(configCount) * spec.datasets.size() && missing.empty())
+    return Error{where, "dataset", "rows name datasets that are not in the spec"};
+  if (missing.empty()) return okStatus();
+  std::string list;
+  for (size_t i = 0; i < missing.size() && i < 8; ++i) list += (i ? ", " : "") + std::to_string(missing[i]);
+  if (missing.size() > 8) list += ", ...";
+  return Error{
+      where, "configurations",
+      std::to_string(missing.size()) + " of " + std::to_string(configCount) + " have no results (" + list + ")"};
 }
 
 }  // namespace seed

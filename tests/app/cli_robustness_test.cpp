@@ -19,7 +19,10 @@ using testing::SmallDisk;
 
 const std::string kPhantom = std::string(SEEDLINGS_SOURCE_DIR) + "/assets/sessions/phantom.json";
 // 32x32 pixels of a 48^3 phantom: each run takes well under a second.
-const std::string kSmall = " --set /camera/width=32 --set /camera/height=32 --set /dataset/phantom/size=48";
+// The shipped phantom session seeds the 128^3 phantom's root; (20, 21, 5) is the 48^3 one's.
+const std::string kSmall =
+    " --set /camera/width=32 --set /camera/height=32 --set /dataset/phantom/size=48 --set "
+    "/seedlings/0/growth/seedVoxel=[20,21,5]";
 
 fs::path testDir() { return testing::cliTestDir("seedlings_cli_robust_", true); }
 

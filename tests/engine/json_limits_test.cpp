@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/scene/session.h"
+#include "engine/scene/session_json.h"
 
 namespace seed {
 namespace {

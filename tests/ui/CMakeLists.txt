@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 # Headless panel tests (label unit) and the Xvfb workbench test (label gui).
-add_executable(ui_tests ui_panels_test.cpp)
+add_executable(ui_tests ui_panels_test.cpp ui_item_check_test.cpp)
 target_link_libraries(ui_tests PRIVATE seedlings_ui GTest::gtest_main)
 gtest_discover_tests(ui_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
@@ -10,4 +10,30 @@ if(TARGET seedlings)
                    SEEDLINGS_CLI=$<TARGET_FILE:seedlings-cli>
                    bash ${PROJECT_SOURCE_DIR}/scripts/gui_test.sh)
   set_tests_properties(gui_workbench PROPERTIES LABELS gui TIMEOUT 90 SKIP_RETURN_CODE 77)
+endif()
+
+# Without a display the workbench says so in one sentence (not a raw "glfw error 65544").
+if(TARGET seedlings)
+  add_test(NAME gui_without_display
+           COMMAND ${CMAKE_COMMAND} -E env --unset=DISPLAY --unset=WAYLAND_DISPLAY $<TARGET_FILE:seedlings> slab)
+  set_tests_properties(gui_without_display PROPERTIES LABELS unit
+                       PASS_REGULAR_EXPRESSION "seedlings: no display \\(DISPLAY is not set\\)"
+                       FAIL_REGULAR_EXPRESSION "glfw error")
+endif()
+
+# The monkey (scripts/gui_monkey.py): every widget clicked, dragged, ctrl+clicked and typed into
+# with real X input; the slow one has a longer every-widget pass and 90 s of random input (fixed seed).
+if(TARGET seedlings)
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME gui_monkey
+             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/gui_monkey.py
+                     --seedlings $<TARGET_FILE:seedlings> --cli $<TARGET_FILE:seedlings-cli> --budget 70)
+    set_tests_properties(gui_monkey PROPERTIES LABELS gui TIMEOUT 170 SKIP_RETURN_CODE 77)
+    add_test(NAME gui_monkey_random
+             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/gui_monkey.py
+                     --seedlings $<TARGET_FILE:seedlings> --cli $<TARGET_FILE:seedlings-cli> --budget 170
+                     --random 90 --seed 1)
+    set_tests_properties(gui_monkey_random PROPERTIES LABELS "gui;slow" TIMEOUT 330 SKIP_RETURN_CODE 77)
+  endif()
 endif()
