@@ -34,17 +34,8 @@ using testing::slurp;
 fs::path testDir() { return testing::cliTestDir("seedlings_cli_grow_test_", true); }
 CliRun run(const fs::path& dir, const std::string& args) { return testing::runCli(dir, args); }
 
-// A 48^3 phantom seen at 32x32: every run takes well under a second. The shipped phantom
-// session's seed is the 128^3 phantom's root vessel; the small one's is set to its own root.
-std::string smallFlags() {
-  VesselPhantomParams p;
-  p.size = 48;
-  const glm::ivec3 root = glm::ivec3(glm::round(makeVesselPhantom(p).rootVoxel));
-  return " --set /camera/width=32 --set /camera/height=32 --set /dataset/phantom/size=48 --set "
-         "/seedlings/0/growth/seedVoxel=[" +
-         std::to_string(root.x) + "," + std::to_string(root.y) + "," + std::to_string(root.z) + "]";
-}
-const std::string kSmall = smallFlags();
+// A 48^3 phantom seen at 32x32: every run takes well under a second.
+const std::string kSmall = testing::smallPhantomFlags(32, 32);
 
 using Table = std::vector<std::vector<std::string>>;
 Table readCsv(const fs::path& file, std::string* header = nullptr) {

@@ -20,14 +20,7 @@ fs::path testDir() { return testing::cliTestDir("seedlings_cli_scene_test_", tru
 testing::CliRun run(const fs::path& dir, const std::string& args) { return testing::runCli(dir, args); }
 
 // A 48^3 phantom at 40x32 with its seedling at that phantom's root.
-std::string small() {
-  VesselPhantomParams p;
-  p.size = 48;
-  const glm::ivec3 root = glm::ivec3(glm::round(makeVesselPhantom(p).rootVoxel));
-  return " --set /camera/width=40 --set /camera/height=32 --set /dataset/phantom/size=48 --set "
-         "/seedlings/0/growth/seedVoxel=[" +
-         std::to_string(root.x) + "," + std::to_string(root.y) + "," + std::to_string(root.z) + "]";
-}
+std::string small() { return testing::smallPhantomFlags(40, 32); }
 
 Image png(const fs::path& file) {
   Result<Image> i = readPng(file);

@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include "engine/io/phantom.h"
+
 namespace seed::testing {
 
 // A folder for the current test (so ctest may run tests in parallel); `fresh` empties it first.
@@ -44,6 +46,17 @@ inline CliRun runCli(const std::filesystem::path& dir, const std::string& args) 
   r.out = slurp(dir / "stdout");
   r.err = slurp(dir / "stderr");
   return r;
+}
+
+// --set flags for a small vessel phantom (size^3) seen at width x height, with the shipped phantom
+// session's seedling moved to that phantom's root vessel (the shipped seed is the 128^3 one's).
+inline std::string smallPhantomFlags(int width, int height, int size = 48) {
+  VesselPhantomParams p;
+  p.size = size;
+  const glm::ivec3 root = glm::ivec3(glm::round(makeVesselPhantom(p).rootVoxel));
+  return " --set /camera/width=" + std::to_string(width) + " --set /camera/height=" + std::to_string(height) +
+         " --set /dataset/phantom/size=" + std::to_string(size) + " --set /seedlings/0/growth/seedVoxel=[" +
+         std::to_string(root.x) + "," + std::to_string(root.y) + "," + std::to_string(root.z) + "]";
 }
 
 }  // namespace seed::testing
