@@ -26,9 +26,11 @@ status=0
 (cd "$build" && ctest --output-on-failure -j "${JOBS:-$(nproc)}" -LE 'gui|cluster' "$@") || status=$?
 # The Xvfb workbench test: ASan and UBSan stay on, leak checking is off. Mesa's GL driver is
 # dlclose'd at exit and leaves unattributable "<unknown module>" leaks (112 bytes) that no
-# suppression can name without also hiding ours.
+# suppression can name without also hiding ours. The monkey tests are left out: they assert
+# frame times (no frame over 1 s), which ASan's 3-5x slowdown makes meaningless; the Release
+# suite runs them.
 ASAN_OPTIONS=${ASAN_OPTIONS/detect_leaks=1/detect_leaks=0} \
-  bash -c 'cd "$0" && ctest --output-on-failure -L gui "${@}"' "$build" "$@" || status=$?
+  bash -c 'cd "$0" && ctest --output-on-failure -L gui -E gui_monkey "${@}"' "$build" "$@" || status=$?
 end=$(date +%s)
 echo "sanitize: build $((built - start)) s, tests $((end - built)) s, exit $status"
 exit $status
