@@ -178,7 +178,7 @@ int runRender(const CommonOptions& o, const RenderOptions& r) {
     const Session& s = ls->session;
     const Sampler sampler(ls->volume, s.threads);
     const ViewGeometry view(s.camera, ls->volume->geometry());
-    const MapSettings maps{s.activeTf(), s.seeds, {}};
+    const MapSettings maps = seedMaps(s);
     const RenderMode mode = s.renderMode == RenderMode::Mip ? RenderMode::Mip : RenderMode::Composite;
     image = reference(sampler, view, s, maps, mode);
   } else {
@@ -256,55 +256,69 @@ int runBench(const CommonOptions& o, int repeats) {
   repeats = std::max(1, repeats);
   Result<LoadedSession> ls = openSessionOrVolume(o.input, o.sets);
   if (!ls) return fail(ls.error());
+  const MemoryStage stage("session", ls->session.memoryBudgetBytes);  // the budget an out-of-memory report names
+  // What is timed is what a user waits for: the Scene the GUI and `render` open (its sampler,
+  // then its cache with the channels the session uses), and its re-composite after a TF edit.
+  std::unique_ptr<Scene> scene;
+  std::vector<double> samplerRuns, castRuns;
+  for (int r = 0; r < std::min(repeats, 3); ++r) {
+    scene.reset();
+    const auto start = Clock::now();
+    Result<std::unique_ptr<Scene>> made = Scene::create(*ls, SceneOptions{.growable = false});
+    if (!made) return fail(made.error());
+    samplerRuns.push_back(msSince(start));
+    scene = std::move(*made);
+    Result<SceneWork> built = scene->update();
+    if (!built) return fail(built.error());
+    castRuns.push_back(scene->timings().castMs);
+  }
+  const double samplerMs = median(samplerRuns), castMs = median(castRuns);
   const Session& s = ls->session;
-  const MemoryStage stage("session", s.memoryBudgetBytes);  // the budget an out-of-memory report names
 
-  auto samplerStart = Clock::now();
-  const Sampler sampler(ls->volume, s.threads);
-  const double samplerMs = msSince(samplerStart);
-  const ViewGeometry view(s.camera, ls->volume->geometry());
-
-  // One cache serves every measured TF, so it carries every channel any of them needs.
+  // The measured TFs: the session's opaque and translucent ones and its active one. Switching to
+  // one that needs another channel (the gradient) is a rebuild, done once before its timing.
   std::vector<std::string> measured;
   for (const char* name : {"opaque", "translucent"})
     if (s.transferFunctions.count(name)) measured.push_back(name);
   if (std::find(measured.begin(), measured.end(), s.activeTransferFunction) == measured.end())
     measured.push_back(s.activeTransferFunction);
-  CacheChannels channels;
-  for (const std::string& name : measured)
-    channels.gradientMagnitude = channels.gradientMagnitude || s.transferFunctions.at(name).usesGradient();
-
-  std::optional<Result<SampleCache>> cache;
-  const int buildRuns = std::min(repeats, 3);
-  const double buildMs = medianMs(buildRuns, [&] {
-    cache.reset();
-    cache.emplace(SampleCache::build(sampler, view, s.sampling, s.shading, channels, buildOptions(s, nullptr)));
-  });
-  if (!*cache) return fail(cache->error());
-  const SampleCache& c = cache->value();
-
-  Image image;
+  std::rotate(measured.begin(), std::find(measured.begin(), measured.end(), s.activeTransferFunction),
+              measured.end());  // the active one first, on the cache just built
   std::map<std::string, double> recompositeMs;
   std::map<std::string, int64_t> visited;
+  CacheStats st;
   for (const std::string& name : measured) {
     const TransferFunction& tf = s.transferFunctions.at(name);
-    const Compositor warmUp(c, s.shading, MapSettings{tf, s.seeds, {}});
-    warmUp.compositeAll(image, s.threads);
-    visited[name] = warmUp.lastSamplesVisited();
+    Session edit = scene->session();
+    edit.activeTransferFunction = name;
+    scene->edit(edit);
+    if (Result<SceneWork> w = scene->update(); !w) return fail(w.error());
+    if (name == s.activeTransferFunction) st = scene->cache()->stats();
+    const Compositor counter(*scene->cache(), s.shading, scene->mapSettings());
+    Image scratch;
+    counter.compositeAll(scratch, s.threads);
+    visited[name] = counter.lastSamplesVisited();
     int repeat = 0;
     recompositeMs[name] = medianMs(repeats, [&] {
-      const Compositor compositor(c, s.shading, MapSettings{nudged(tf, repeat++), s.seeds, {}});
-      compositor.compositeAll(image, s.threads);
+      edit.transferFunctions[name] = nudged(tf, ++repeat);
+      scene->edit(edit);
+      (void)scene->update();
     });
+    edit.transferFunctions[name] = tf;
+    scene->edit(edit);
+    if (Result<SceneWork> w = scene->update(); !w) return fail(w.error());
   }
-  const MapSettings maps{s.activeTf(), s.seeds, {}};
-  Compositor(c, s.shading, maps).compositeAll(image, s.threads);
+  Session back = scene->session();
+  back.activeTransferFunction = s.activeTransferFunction;
+  scene->edit(back);
+  if (Result<SceneWork> w = scene->update(); !w) return fail(w.error());
+  const Image& image = scene->image();
+  const ViewGeometry view(s.camera, ls->volume->geometry());
   Image ref;
-  const double referenceMs = medianMs(
-      3, [&] { ref = renderReference(sampler, view, s.sampling, s.shading, maps, RenderMode::Composite, s.threads); });
+  const double referenceMs = medianMs(3, [&] {
+    ref = renderReference(scene->sampler(), view, s.sampling, s.shading, seedMaps(s), RenderMode::Composite, s.threads);
+  });
   const ImageDifference diff = compareImages(ref, image);
-
-  const CacheStats st = c.stats();
   const double activeMs = recompositeMs.at(s.activeTransferFunction);
   auto msOrNull = [&](const char* name) -> json {
     auto it = recompositeMs.find(name);
@@ -320,7 +334,7 @@ int runBench(const CommonOptions& o, int repeats) {
             {"repeats", repeats},
             {"active_transfer_function", s.activeTransferFunction},
             {"sampler_ms", samplerMs},
-            {"cache_build_ms", buildMs},
+            {"cache_build_ms", castMs},
             {"recomposite_ms", activeMs},
             {"recomposite_opaque_ms", msOrNull("opaque")},
             {"recomposite_translucent_ms", msOrNull("translucent")},
@@ -345,7 +359,7 @@ int runBench(const CommonOptions& o, int repeats) {
   std::printf("%s, %dx%d, step %s, %d threads, medians of %d\n", s.dataset.source.c_str(), s.camera.width,
               s.camera.height, numberText(s.sampling.stepVoxels).c_str(), effectiveThreads(s), repeats);
   std::printf("sampler                 %9.2f ms\n", samplerMs);
-  std::printf("cache build             %9.2f ms\n", buildMs);
+  std::printf("cache build             %9.2f ms\n", castMs);
   for (const auto& [name, ms] : recompositeMs) std::printf("%-24s%9.2f ms\n", ("recomposite " + name).c_str(), ms);
   std::printf("reference               %9.2f ms (speedup %.1fx for \"%s\")\n", referenceMs,
               activeMs > 0 ? referenceMs / activeMs : 0.0, s.activeTransferFunction.c_str());

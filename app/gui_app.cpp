@@ -177,7 +177,7 @@ GuiApp::~GuiApp() {
 RenderRequest GuiApp::request() const {
   // Seeds and seedling mattes at once. A seedling with no shown voxel has no matte yet: its
   // distance channel is empty, and its mn would dim the whole image.
-  RenderRequest r{edit_.camera, edit_.sampling, edit_.shading, MapSettings{edit_.activeTf(), edit_.seeds, {}}, mode_};
+  RenderRequest r{edit_.camera, edit_.sampling, edit_.shading, seedMaps(edit_), mode_};
   // An ungrown seedling's matte stays out of the image: the engine's Scene decides that.
   for (const Seedling& sl : edit_.seedlings) r.maps.seedlings.push_back(sl.matte);
   return r;

@@ -38,6 +38,48 @@ const GrowthSettings& settingsAt(const Seedling& s, int64_t step) {
   return s.growth;
 }
 
+// The rays a seed edit can change, when the change stays inside the seeds' spheres: each changed
+// seed keeps its mn and has no cut-away before or after, and is enabled in both (a matte is the
+// max over seeds of mn + (mx - mn) * beta, so outside both spheres the changed seed still gives
+// mn). Then only pixels whose rays meet the old or the new sphere change: the screen rectangles
+// of the spheres' bounding boxes, a pixel wider. nullopt when the change reaches further.
+std::optional<std::vector<uint32_t>> seedEditRays(const std::vector<Seed>& before, const std::vector<Seed>& after,
+                                                  const ViewGeometry& view, glm::vec3 spacingMm) {
+  if (before.size() != after.size()) return std::nullopt;
+  const int w = view.width(), h = view.height();
+  std::vector<uint8_t> hit;
+  auto addSphere = [&](const Seed& seed) {
+    if (seed.radiusMm <= 0) return true;  // beta is 0 everywhere: the seed gives mn everywhere
+    const glm::vec3 c = seed.positionVoxel * spacingMm;
+    glm::vec2 lo(INFINITY), hi(-INFINITY);
+    for (int corner = 0; corner < 8; ++corner) {
+      const glm::vec3 d((corner & 1) ? 1.0f : -1.0f, (corner & 2) ? 1.0f : -1.0f, (corner & 4) ? 1.0f : -1.0f);
+      const glm::vec3 p = view.project(c + seed.radiusMm * d);
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) return false;
+      if (view.pose().projection == Projection::Perspective && p.z <= 0) return false;  // behind the eye
+      lo = glm::min(lo, glm::vec2(p));
+      hi = glm::max(hi, glm::vec2(p));
+    }
+    const int x0 = std::max(0, int(std::floor(lo.x)) - 1), x1 = std::min(w - 1, int(std::ceil(hi.x)) + 1);
+    const int y0 = std::max(0, int(std::floor(lo.y)) - 1), y1 = std::min(h - 1, int(std::ceil(hi.y)) + 1);
+    if (hit.empty()) hit.assign(size_t(w) * size_t(h), 0);
+    for (int y = y0; y <= y1; ++y)
+      for (int x = x0; x <= x1; ++x) hit[size_t(y) * size_t(w) + size_t(x)] = 1;
+    return true;
+  };
+  for (size_t i = 0; i < before.size(); ++i) {
+    const Seed &a = before[i], &b = after[i];
+    if (a == b || (!a.enabled && !b.enabled)) continue;
+    if (!a.enabled || !b.enabled || a.mn != b.mn || a.cut != CutSide::None || b.cut != CutSide::None)
+      return std::nullopt;
+    if (!addSphere(a) || !addSphere(b)) return std::nullopt;
+  }
+  std::vector<uint32_t> rays;
+  for (size_t i = 0; i < hit.size(); ++i)
+    if (hit[i]) rays.push_back(uint32_t(i));
+  return rays;
+}
+
 }  // namespace
 
 const char* sceneWorkName(SceneWork work) {
@@ -85,8 +127,23 @@ Result<std::unique_ptr<Scene>> Scene::create(LoadedSession loaded, const SceneOp
   return scene;
 }
 
+MapSettings seedMaps(const Session& session) { return MapSettings{session.activeTf(), session.seeds, {}}; }
+
+CacheChannels sceneChannels(const Session& session, bool growable) {
+  CacheChannels c;
+  c.gradientMagnitude = session.activeTf().usesGradient();
+  c.seedlings = int(session.seedlings.size());
+  if (!growable) {
+    c.seedlings = 0;
+    for (int i = 0; i < int(session.seedlings.size()); ++i)
+      if (session.seedlings[size_t(i)].shownVoxels > 0) c.seedlings = i + 1;
+  }
+  c.maxDistanceMm = session.seedlingMaxDistanceMm;
+  return c;
+}
+
 MapSettings Scene::maps() const {
-  MapSettings m{session_.activeTf(), session_.seeds, {}};
+  MapSettings m = seedMaps(session_);
   // An ungrown seedling has no distance to show: its matte stays out (it would dim everything to mn).
   const int channels = cache_ ? cache_->channels().seedlings : 0;
   for (int i = 0; i < int(session_.seedlings.size()) && i < channels; ++i) {
@@ -97,18 +154,7 @@ MapSettings Scene::maps() const {
   return m;
 }
 
-CacheChannels Scene::channels() const {
-  CacheChannels c;
-  c.gradientMagnitude = session_.activeTf().usesGradient();
-  c.seedlings = int(session_.seedlings.size());
-  if (!options_.growable) {
-    c.seedlings = 0;
-    for (int i = 0; i < int(session_.seedlings.size()); ++i)
-      if (session_.seedlings[size_t(i)].shownVoxels > 0) c.seedlings = i + 1;
-  }
-  c.maxDistanceMm = session_.seedlingMaxDistanceMm;
-  return c;
-}
+CacheChannels Scene::channels() const { return sceneChannels(session_, options_.growable); }
 
 int64_t Scene::checkpointEvery() const {
   // Each checkpoint costs one byte per kept sample: keep ~100 of them for a 200k-voxel timeline
@@ -132,9 +178,12 @@ SceneWork Scene::classify(const Session& next) const {
     if (next.seedlings[i].shownVoxels != s.seedlings[i].shownVoxels ||
         next.seedlings[i].history != s.seedlings[i].history)
       work = SceneWork::DirtyRays;
-  if (!(next.activeTf() == s.activeTf()) || !(next.shading == s.shading) || !(next.seeds == s.seeds) ||
-      next.renderMode != s.renderMode)
+  if (!(next.activeTf() == s.activeTf()) || !(next.shading == s.shading) || next.renderMode != s.renderMode)
     return SceneWork::Recomposite;
+  if (!(next.seeds == s.seeds)) {
+    if (!seedEditRays(s.seeds, next.seeds, cache_->view(), sampler_->spacingMm())) return SceneWork::Recomposite;
+    work = SceneWork::DirtyRays;
+  }
   for (size_t i = 0; i < next.seedlings.size(); ++i)
     if (!(next.seedlings[i].matte == s.seedlings[i].matte)) return SceneWork::Recomposite;
   return work;
@@ -143,6 +192,8 @@ SceneWork Scene::classify(const Session& next) const {
 SceneWork Scene::edit(const Session& next) {
   const SceneWork work = classify(next);
   SEED_CHECK(next.threads == session_.threads);
+  if (work == SceneWork::DirtyRays && !(next.seeds == session_.seeds))
+    mergeRays(dirty_, *seedEditRays(session_.seeds, next.seeds, cache_->view(), sampler_->spacingMm()));
   // A timeline whose recorded history differs from the next one's is re-grown.
   for (size_t i = 0; i < next.seedlings.size() && i < tracks_.size(); ++i)
     if (next.seedlings[i].history != session_.seedlings[i].history ||

@@ -29,7 +29,7 @@ namespace seed {
 // The least work an edit needs, in increasing cost.
 enum class SceneWork : uint8_t {
   None,         // nothing shown changed
-  DirtyRays,    // distance channels moved: only the rays they touch are re-composited
+  DirtyRays,    // distance channels moved, or a seed changed inside its spheres: only those rays
   Recomposite,  // maps changed (TF, mattes, seeds, lights' colours, render mode): every ray, no cast
   Rebuild,      // the cache no longer fits (camera, step, transparent range, baked shading,
                 // gradient channel, seedling count or distance range): re-cast, replay timelines
@@ -141,6 +141,14 @@ class Scene {
   Image image_, composite_, mip_;
   SceneTimings timings_;
 };
+
+// The cache channels a session's scene carries: the active TF's gradient, one distance channel
+// per seedling (a show-only scene: up to the last grown one) and the distance range. Studies
+// that build caches at other sampling settings take their channels from here too.
+CacheChannels sceneChannels(const Session& session, bool growable);
+// The session's active TF and seeds without seedling mattes: what the oracle renders, and the
+// base of a scene's map settings.
+MapSettings seedMaps(const Session& session);
 
 // Value and depth along pixel (x, y)'s ray: the first sample where the accumulated opacity of
 // `tf` passes 0.5 (the visible surface), else the ray's maximum. Reads only the sampler, so any

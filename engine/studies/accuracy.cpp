@@ -15,6 +15,7 @@
 #include "engine/render/compositor.h"
 #include "engine/render/reference_renderer.h"
 #include "engine/render/sample_cache.h"
+#include "engine/scene/scene.h"
 #include "engine/studies/plot.h"
 
 namespace seed {
@@ -102,9 +103,11 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
   s.camera.height = o.height;
   const Sampler sampler(loaded.volume, o.threads);
   const ViewGeometry view(s.camera, loaded.volume->geometry());
-  const MapSettings maps{s.activeTf(), s.seeds, {}};
-  CacheChannels channels;
-  channels.gradientMagnitude = maps.transfer.usesGradient();
+  // The scene's own maps and channels (the study composites without seedling mattes, so without
+  // distance channels: the seedling-distance rows below build theirs).
+  const MapSettings maps = seedMaps(s);
+  CacheChannels channels = sceneChannels(s, false);
+  channels.seedlings = 0;
   const float step0 = s.sampling.stepVoxels;
 
   // Steps 2 .. 1/8 voxel plus the session's own, coarsest first.

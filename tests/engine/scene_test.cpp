@@ -113,6 +113,65 @@ TEST(Scene, EditsSayTheLeastWorkTheyNeed) {
   EXPECT_GT(compareImages(s->image(), old).maxAbs, 0.0);
 }
 
+// A seed moved, resized or brightened inside its spheres re-composites only the rays that meet
+// them, and the image equals a scene built afresh for the edited session, bit for bit. A change
+// that reaches everywhere (its mn, a cut-away, a toggle, a new seed) re-composites every ray.
+TEST(Scene, SeedEditsRecompositeOnlyTheRaysTheirSpheresMeet) {
+  for (Projection projection : {Projection::Orthographic, Projection::Perspective})
+    for (RenderMode mode : {RenderMode::Composite, RenderMode::SideBySide}) {
+      SCOPED_TRACE(std::string(projection == Projection::Perspective ? "perspective " : "orthographic ") +
+                   renderModeName(mode));
+      LoadedSession ls = smallPhantom();
+      ls.session.camera.projection = projection;
+      ls.session.renderMode = mode;
+      Seed a, b;
+      a.positionVoxel = {20, 21, 8};
+      a.radiusMm = 6;
+      a.mn = 0.2f;
+      b.positionVoxel = {30, 28, 30};
+      b.radiusMm = 5;
+      b.mn = 0.2f;
+      ls.session.seeds = {a, b};
+      std::unique_ptr<Scene> s = scene(ls);
+      const int64_t all = int64_t(ls.session.camera.width) * ls.session.camera.height;
+      uint32_t rng = 7;
+      auto uniform = [&](float lo, float hi) {
+        rng = rng * 1664525u + 1013904223u;
+        return lo + (hi - lo) * float(rng >> 8) / float(1 << 24);
+      };
+      for (int step = 0; step < 12; ++step) {
+        SCOPED_TRACE("edit " + std::to_string(step));
+        Session next = s->session();
+        Seed& seed = next.seeds[size_t(step % 2)];
+        seed.positionVoxel += glm::vec3(uniform(-3, 3), uniform(-3, 3), uniform(-3, 3));
+        if (step % 3 == 1) seed.radiusMm = uniform(2, 8);
+        if (step % 3 == 2) seed.mx = uniform(0.5f, 1.0f);
+        ASSERT_EQ(s->edit(next), SceneWork::DirtyRays);
+        Result<SceneWork> done = s->update();
+        ASSERT_TRUE(done.ok());
+        EXPECT_EQ(*done, SceneWork::DirtyRays);
+        EXPECT_GT(s->timings().raysTouched, 0);
+        EXPECT_LT(s->timings().raysTouched, all);
+        expectSameImage(s->image(), reopened(*s)->image());
+      }
+      Session next = s->session();
+      next.seeds[0].mn = 0.5f;
+      EXPECT_EQ(s->classify(next), SceneWork::Recomposite);
+      next = s->session();
+      next.seeds[1].cut = CutSide::KeepBehind;
+      EXPECT_EQ(s->classify(next), SceneWork::Recomposite);
+      next = s->session();
+      next.seeds[1].enabled = false;
+      EXPECT_EQ(s->classify(next), SceneWork::Recomposite);
+      next = s->session();
+      next.seeds.push_back(a);
+      EXPECT_EQ(s->classify(next), SceneWork::Recomposite);
+      s->edit(next);
+      ASSERT_TRUE(s->update().ok());
+      expectSameImage(s->image(), reopened(*s)->image());
+    }
+}
+
 // An ungrown seedling shows nothing (it does not dim the volume to its mn), and side-by-side is
 // the composite with the MIP to its right.
 TEST(Scene, UngrownSeedlingsAndSideBySide) {
