@@ -142,7 +142,9 @@ void GuiApp::runScript() {
       picker_.azimuthDeg = float(num(1));
       picker_.elevationDeg = float(num(2));
     } else if (cmd == "mode") {
-      mode_ = arg(1) == "mip" ? RenderMode::Mip : RenderMode::Composite;
+      mode_ = arg(1) == "mip"            ? RenderMode::Mip
+              : arg(1) == "side-by-side" ? RenderMode::SideBySide
+                                         : RenderMode::Composite;
     } else if (cmd == "reset-growth") {
       for (int i = 0; i < int(edit_.seedlings.size()); ++i) wb_->grow(GrowRequest{GrowCommand::Reset, i});
       grownWith_.assign(edit_.seedlings.size(), std::nullopt);
@@ -232,6 +234,8 @@ void GuiApp::runScript() {
     } else if (cmd == "screenshot") {
       pendingScreenshot_ = arg(1);
       return;
+    } else if (cmd == "press-save") {  // as File > Save: a failure shows in the status line, the script goes on
+      save(arg(1));
     } else if (cmd == "save-session") {
       if (!save(arg(1))) return fail(where + ": " + status_);
     } else if (cmd == "print-status") {

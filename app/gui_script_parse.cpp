@@ -1,5 +1,9 @@
 // SPDX-License-Identifier: MIT
 // The workbench script's pure parser (no ImGui, no GL): a future fuzz target.
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -11,23 +15,73 @@
 namespace seed::gui {
 namespace {
 
-// Command -> (fewest, most) arguments.
-const std::map<std::string, std::pair<int, int>>& commands() {
-  static const std::map<std::string, std::pair<int, int>> kCommands = {
-      {"wait-idle", {0, 1}},       {"wait-growth", {0, 1}},  {"wait-frames", {1, 1}},
-      {"wait-open", {0, 0}},       {"wait-file", {1, 2}},    {"set", {2, 2}},
-      {"rebuild", {0, 0}},         {"click-slice", {2, 2}},  {"slice-depth", {1, 1}},
-      {"picker-rotate", {2, 2}},   {"mode", {1, 1}},         {"seedling-matte", {2, 2}},
-      {"priority", {2, 2}},        {"seedling-add", {0, 0}}, {"seedling-remove", {1, 1}},
-      {"seedling-select", {1, 1}}, {"reset-growth", {0, 0}}, {"record-start", {1, 1}},
-      {"record-stop", {0, 0}},     {"open", {1, 1}},         {"grow", {1, 1}},
-      {"grow-start", {0, 1}},      {"grow-pause", {0, 0}},   {"scrub", {1, 1}},
-      {"save-live-image", {1, 1}}, {"screenshot", {1, 1}},   {"save-session", {1, 1}},
-      {"print-status", {0, 0}},    {"dump-widgets", {1, 1}}, {"bench-phase", {1, 1}},
-      {"bench-end", {0, 0}},       {"bench-drag", {1, 1}},   {"bench-grow", {2, 2}},
-      {"bench-scrub", {1, 1}},     {"bench-sweep", {1, 1}},  {"bench-print", {0, 0}},
-      {"press-quit", {0, 0}},      {"press-record", {1, 1}}, {"quit", {0, 0}}};
+// Command -> its arguments' kinds and how many may be left out at the end. Kinds: 'n' a finite
+// number, 'i' a count (an integer 0 .. 2^31-1), 'w' a word (a path, a field name, a JSON value),
+// 'm' a render mode.
+struct Signature {
+  const char* kinds;
+  int optional;
+};
+
+const std::map<std::string, Signature>& commands() {
+  static const std::map<std::string, Signature> kCommands = {{"wait-idle", {"n", 1}},
+                                                             {"wait-growth", {"n", 1}},
+                                                             {"wait-frames", {"i", 0}},
+                                                             {"wait-open", {"", 0}},
+                                                             {"wait-file", {"wn", 1}},
+                                                             {"set", {"ww", 0}},
+                                                             {"rebuild", {"", 0}},
+                                                             {"click-slice", {"nn", 0}},
+                                                             {"slice-depth", {"n", 0}},
+                                                             {"picker-rotate", {"nn", 0}},
+                                                             {"mode", {"m", 0}},
+                                                             {"seedling-matte", {"wn", 0}},
+                                                             {"priority", {"wn", 0}},
+                                                             {"seedling-add", {"", 0}},
+                                                             {"seedling-remove", {"i", 0}},
+                                                             {"seedling-select", {"i", 0}},
+                                                             {"reset-growth", {"", 0}},
+                                                             {"record-start", {"w", 0}},
+                                                             {"record-stop", {"", 0}},
+                                                             {"open", {"w", 0}},
+                                                             {"grow", {"i", 0}},
+                                                             {"grow-start", {"i", 1}},
+                                                             {"grow-pause", {"", 0}},
+                                                             {"scrub", {"i", 0}},
+                                                             {"save-live-image", {"w", 0}},
+                                                             {"screenshot", {"w", 0}},
+                                                             {"save-session", {"w", 0}},
+                                                             {"print-status", {"", 0}},
+                                                             {"dump-widgets", {"w", 0}},
+                                                             {"bench-phase", {"w", 0}},
+                                                             {"bench-end", {"", 0}},
+                                                             {"bench-drag", {"i", 0}},
+                                                             {"bench-grow", {"ii", 0}},
+                                                             {"bench-scrub", {"i", 0}},
+                                                             {"bench-sweep", {"i", 0}},
+                                                             {"bench-print", {"", 0}},
+                                                             {"press-quit", {"", 0}},
+                                                             {"press-record", {"w", 0}},
+                                                             {"press-save", {"w", 0}},
+                                                             {"quit", {"", 0}}};
   return kCommands;
+}
+
+// Why `word` is not of `kind`, or empty when it is.
+std::string kindError(char kind, const std::string& word) {
+  if (kind == 'w') return "";
+  if (kind == 'm')
+    return word == "composite" || word == "mip" || word == "side-by-side"
+               ? ""
+               : "'" + word + "' is not a render mode (composite, mip, side-by-side)";
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(word.c_str(), &end);
+  if (end == word.c_str() || *end != '\0' || errno == ERANGE || !std::isfinite(v))
+    return "'" + word + "' is not a finite number";
+  if (kind == 'i' && (v < 0 || v > 2147483647.0 || v != std::floor(v)))
+    return "'" + word + "' is not a count (an integer from 0 to 2147483647)";
+  return "";
 }
 
 }  // namespace
@@ -52,11 +106,15 @@ Result<std::vector<ScriptLine>> parseScript(std::string_view text, const std::st
     const std::string where = "line " + std::to_string(n);
     if (it == commands().end()) return Error{file, where, "unknown command '" + s.words[0] + "'"};
     const int args = int(s.words.size()) - 1;
-    if (args < it->second.first || args > it->second.second)
+    const int most = int(std::strlen(it->second.kinds)), fewest = most - it->second.optional;
+    if (args < fewest || args > most)
       return Error{file, where,
-                   s.words[0] + " takes " + std::to_string(it->second.first) +
-                       (it->second.second != it->second.first ? " to " + std::to_string(it->second.second) : "") +
-                       " arguments, got " + std::to_string(args)};
+                   s.words[0] + " takes " + std::to_string(fewest) +
+                       (most != fewest ? " to " + std::to_string(most) : "") + " arguments, got " +
+                       std::to_string(args)};
+    for (int k = 0; k < args; ++k)
+      if (const std::string why = kindError(it->second.kinds[k], s.words[size_t(k) + 1]); !why.empty())
+        return Error{file, where, s.words[0] + ": argument " + std::to_string(k + 1) + ": " + why};
     out.push_back(std::move(s));
   }
   return out;

@@ -2,13 +2,15 @@
 # SPDX-License-Identifier: MIT
 # The workbench under Xvfb (llvmpipe): drives `seedlings --script` on a 256x256 phantom session
 # and checks (1) the live view's texture matches `seedlings-cli render` of the same session,
-# (2) a click at the centre of the picker's slice plants a seed at the volume centre and makes it the
+# (1b) GUI Save after growing (and after scrubbing back) then `render` equals the live image bit
+# for bit, (2) a click at the centre of the picker's slice plants a seed at the volume centre and makes it the
 # selected seedling's seed, (3) growing
 # the session's own seedling (eligibility 0.2, in the vessel) changes the image, (4) scrubbing back to step k restores exactly the
 # image of step k, (5) recording writes an MP4 with one frame per growth image (ffprobe), (6) a
 # failed open keeps the session and a good one replaces it, (7) an added seedling grows on its own,
 # (8) a camera change rebuilds by itself, (9) grow re-grows a stopped seedling whose settings
-# changed, (10) saving clears the unsaved-changes state. Exit 77 (skipped) without Xvfb.
+# changed, (10) saving clears the unsaved-changes state, (11) File > Save onto a full disk says
+# why and keeps the earlier file and the scene. Exit 77 (skipped) without Xvfb.
 # Env: SEEDLINGS, SEEDLINGS_CLI.
 set -euo pipefail
 command -v Xvfb >/dev/null || { echo "Xvfb missing: skipped"; exit 77; }
@@ -17,7 +19,11 @@ command -v compare >/dev/null || { echo "ImageMagick compare missing: skipped"; 
 SRC="$(cd "$(dirname "$0")/.." && pwd)"
 tmp="$(mktemp -d)"
 xvfb_pid=""
-cleanup() { [ -n "$xvfb_pid" ] && kill "$xvfb_pid" 2>/dev/null || true; rm -rf "$tmp"; }
+cleanup() {
+  [ -n "$xvfb_pid" ] && kill "$xvfb_pid" 2>/dev/null || true
+  mountpoint -q "$tmp/full" 2>/dev/null && umount -l "$tmp/full"
+  rm -rf "$tmp"
+}
 trap cleanup EXIT
 display=":$(( 100 + RANDOM % 400 ))"
 Xvfb "$display" -screen 0 1600x1000x24 >/dev/null 2>&1 &
@@ -28,6 +34,16 @@ export DISPLAY="$display" SEEDLINGS_CONFIG_DIR="$tmp/config"
 "$SEEDLINGS_CLI" session "$SRC/assets/sessions/phantom.json" --set /camera/width=256 --set /camera/height=256 \
   -o "$tmp/s.json" >/dev/null
 "$SEEDLINGS_CLI" render "$tmp/s.json" -o "$tmp/cli.png" >/dev/null 2>&1
+
+# (11) A full disk: a 64 KiB tmpfs (root only; skipped otherwise) holding an earlier s.json, filled.
+full_disk=0
+mkdir -p "$tmp/full"
+if mount -t tmpfs -o size=64k tmpfs "$tmp/full" 2>/dev/null; then
+  full_disk=1
+  echo '{"earlier": true}' > "$tmp/full/s.json"
+  dd if=/dev/zero of="$tmp/full/filler" bs=4k 2>/dev/null || true
+  while printf x >> "$tmp/full/filler" 2>/dev/null; do :; done
+fi
 
 cat > "$tmp/script.txt" <<'SCRIPT'
 wait-idle 60
@@ -42,12 +58,14 @@ save-live-image before_grow.png
 grow 1500
 wait-idle 60
 save-live-image grown.png
+save-session grown.json
 grow 4000
 wait-idle 60
 save-live-image grown_more.png
 scrub 1500
 wait-idle 60
 save-live-image scrubbed_back.png
+save-session scrubbed_back.json
 record-start rec.mp4
 wait-idle
 grow 4500
@@ -62,6 +80,8 @@ grow 2000
 wait-idle
 record-stop
 wait-idle
+save-live-image post_playback.png
+save-session post_playback.json
 click-slice 0.5 0.5
 wait-frames 3
 save-session after.json
@@ -90,6 +110,9 @@ open brainsmall
 wait-open
 wait-idle 60
 print-status
+press-save full/s.json
+wait-frames 1
+print-status
 quit
 SCRIPT
 (cd "$tmp" && timeout 90 "$SEEDLINGS" s.json --script script.txt > status.json)
@@ -104,6 +127,16 @@ maxerr=$(convert "$tmp/live.png" "$tmp/cli.png" -compose difference -composite -
 echo "live vs cli: PSNR $psnr dB, max error $maxerr"
 awk -v p="$psnr" -v m="$maxerr" 'BEGIN { ok = (p == "inf" || p + 0 >= 40) && m + 0 <= 2.0 / 255 + 1e-6; exit ok ? 0 : 1 }' \
   || { echo "FAIL: live image differs from seedlings-cli render"; fail=1; }
+
+# (1b) GUI Save after growing, then `render`, equals the live image bit for bit: after a grow,
+# after a scrub back (shown < recorded) and after grows and scrubs while recording.
+for state in grown scrubbed_back post_playback; do
+  "$SEEDLINGS_CLI" render "$tmp/$state.json" -o "$tmp/${state}_cli.png" >/dev/null 2>&1 \
+    || { echo "FAIL: seedlings-cli render $state.json failed"; fail=1; continue; }
+  ae=$(compare -metric AE "$tmp/$state.png" "$tmp/${state}_cli.png" null: 2>&1 | awk '{print $1}' || true)
+  echo "GUI Save after growth ($state) -> render: $ae pixels differ from the live image"
+  [ "$ae" = "0" ] || { echo "FAIL: the saved session ($state) does not render the live image"; fail=1; }
+done
 
 # (2) The seed: slice depth 0.5 through the centre of a 128^3 volume -> voxel (63.5, 63.5, 63.5),
 # within 1.5 voxels (one picker pixel is about 0.7 mm here).
@@ -167,7 +200,7 @@ PY
 python3 - "$tmp/status.json" <<'PY' || fail=1
 import json, sys
 lines = [json.loads(l) for l in open(sys.argv[1]) if l.startswith("{")]
-assert len(lines) == 5, lines
+assert len(lines) == 6, lines
 failed, opened = lines[3], lines[4]
 ok = failed["volume"] == lines[0]["volume"] and failed["status"].startswith("open failed") \
      and "no-such-volume" in failed["status"] and opened["volume"] != lines[0]["volume"] \
@@ -194,5 +227,24 @@ if not (regrown["timeline"] == 600 and "re-growing from its seed" in regrown["st
 if not (lines[0]["dirty"] and not saved["dirty"]):
     print("FAIL: unsaved changes not tracked"); sys.exit(1)
 PY
+# (11) File > Save onto a full disk: the status line names the file and the reason, the earlier
+# file is kept, no temporary file is left, the scene stays (same volume).
+if [ "$full_disk" = 1 ]; then
+  python3 - "$tmp/status.json" "$tmp/full" <<'PY' || fail=1
+import json, os, sys
+lines = [json.loads(l) for l in open(sys.argv[1]) if l.startswith("{")]
+opened, full = lines[4], lines[5]
+print(f"save onto a full disk: {full['status']!r}")
+kept = open(os.path.join(sys.argv[2], "s.json")).read() == '{"earlier": true}\n'
+left = sorted(f for f in os.listdir(sys.argv[2]) if f not in ("s.json", "filler"))
+if not (full["status"].startswith("save failed") and "s.json" in full["status"]
+        and "no space left on device" in full["status"].lower() and full["volume"] == opened["volume"]):
+    print("FAIL: a save onto a full disk did not say why, or lost the scene"); sys.exit(1)
+if not kept or left:
+    print(f"FAIL: the earlier file was not kept ({kept}) or temporary files were left: {left}"); sys.exit(1)
+PY
+else
+  echo "full-disk save: skipped (mounting a tmpfs needs root)"
+fi
 [ "$fail" = 0 ] && echo "gui test passed"
 exit "$fail"

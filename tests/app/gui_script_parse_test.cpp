@@ -2,6 +2,9 @@
 // The workbench script parser (app/gui_script_parse.cpp): pure, so it runs without a display.
 #include <gtest/gtest.h>
 
+#include <string>
+#include <utility>
+
 #include "app/gui_script.h"
 
 namespace seed::gui {
@@ -27,6 +30,31 @@ TEST(GuiScriptParse, UnknownCommandsAndWrongArgumentCountsNameTheLine) {
   r = parseScript("wait-idle 1 2\n", "s.txt");
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().reason.find("0 to 1"), std::string::npos) << r.error().reason;
+}
+
+TEST(GuiScriptParse, ArgumentsAreCheckedByKindBeforeAnythingRuns) {
+  // Each bad argument is refused naming the line, the argument and why (it used to run as 0).
+  const std::pair<const char*, const char*> bad[] = {
+      {"grow abc", "argument 1: 'abc' is not a finite number"},
+      {"grow -5", "not a count"},
+      {"grow 1.5", "not a count"},
+      {"grow 1e12", "not a count"},
+      {"wait-idle nan", "not a finite number"},
+      {"wait-idle inf", "not a finite number"},
+      {"click-slice 0.5 1e999", "argument 2: '1e999' is not a finite number"},
+      {"slice-depth 0.5x", "not a finite number"},
+      {"mode volume", "'volume' is not a render mode (composite, mip, side-by-side)"},
+      {"bench-grow 60 -1", "argument 2"},
+  };
+  for (const auto& [text, why] : bad) {
+    const auto r = parseScript(std::string("wait-frames 1\n") + text + "\n", "s.txt");
+    ASSERT_FALSE(r.ok()) << text;
+    EXPECT_EQ(r.error().field, "line 2") << text;
+    EXPECT_NE(r.error().reason.find(why), std::string::npos) << text << ": " << r.error().reason;
+  }
+  const auto good = parseScript(
+      "grow 0\ngrow 2147483647\nwait-idle 0.25\nclick-slice -0.1 1e-3\nmode side-by-side\nset /a 1e999\n", "s.txt");
+  EXPECT_TRUE(good.ok()) << good.error().message();  // a `set` value is JSON text, checked when it runs
 }
 
 TEST(GuiScriptParse, AnyBytesGiveAScriptOrAnError) {

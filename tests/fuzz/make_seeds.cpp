@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Writes the seed corpora under DIR/{volume,raw,session}: tiny valid files from the engine's own
+// Writes the seed corpora under DIR/{volume,raw,session,gui_script}: tiny valid files from the engine's own
 // writers plus hand-broken variants (truncated, header bytes flipped, absurd sizes). Each < 8 KiB.
 // Usage: fuzz_make_seeds DIR [SESSION.json ...]   (sessions are copied in as extra seeds)
 #include <cstdint>
@@ -207,6 +207,16 @@ int main(int argc, char** argv) {
            R"({"dataset": {"source": "x.raw", "raw": {"dims": [2, 2, 2], "type": "uint16",)"
            R"( "spacing": [1, 1, 1], "bigEndian": true, "headerBytes": 0}}})");
   for (int i = 2; i < argc; ++i) writeAll(dir / "session" / fs::path(argv[i]).filename(), readAll(argv[i]));
+
+  // gui_script: a script as the Xvfb tests write them, and lines each parser check refuses.
+  fs::create_directories(dir / "gui_script");
+  writeAll(dir / "gui_script" / "workbench.txt",
+           "wait-idle 60\nsave-live-image live.png\nset /camera/azimuthDeg 35\nwait-idle 60\n"
+           "click-slice 0.5 0.5\nwait-frames 3\nseedling-add\npriority eligibility 0\ngrow 300\n"
+           "scrub 150   # back\nmode side-by-side\nrecord-start rec.mp4\ngrow-start 50\ngrow-pause\n"
+           "record-stop\nsave-session s.json\nprint-status\nquit\n");
+  writeAll(dir / "gui_script" / "bad_kinds.txt", "grow abc\nwait-idle nan\nmode volume\nbench-grow 60 -1\n");
+  writeAll(dir / "gui_script" / "bad_counts.txt", "grow\nwait-idle 1 2\nfly 3\n\r\n# only a comment\n");
   fs::remove_all(scratch);
   std::printf("seeds written to %s\n", dir.c_str());
   return 0;
