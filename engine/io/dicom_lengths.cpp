@@ -3,13 +3,17 @@
 // allocates an element's declared length before reading it, so a 700-byte file that claims a
 // 540 MB value costs 540 MB (found by fuzzing). This walk reads only element headers (tag, VR,
 // length), enters sequences and items, skips values by seeking, and reports the first element
-// that claims more bytes than the file holds after it.
+// that claims more bytes than the file holds after it. It also compares the uncompressed pixel
+// data's length with Rows x Columns x samples x bits x frames: GDCM zero-pads a slice whose
+// Rows claim more than its pixel data holds.
 #include <algorithm>
 #include <array>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <string>
+#include <utility>
 
 #include "engine/io/volume_io.h"
 
@@ -23,6 +27,7 @@ enum class Walk { Ok, Bad, Unparseable };
 struct Reader {
   std::ifstream in;
   uint64_t size = 0;
+  std::string field;  // the element a Bad walk names, when one is to blame
   bool read(uint64_t pos, void* out, size_t n) {
     if (pos + n > size) return false;
     in.seekg(std::streamoff(pos));
@@ -70,6 +75,11 @@ Walk walk(Reader& r, uint64_t pos, bool explicitVr, bool bigEndian, std::string&
   std::string syntax;
   uint64_t metaEnd = 0;  // where (0002,0000), the meta group's length, says the group ends
   bool inMeta = false;   // the last element read belongs to the meta group
+  // The image pixel module: the first Rows, Columns, ... seen (nested icon images come later in
+  // tag order), and the last defined-length pixel data (the image's own ends the data set).
+  uint64_t rows = 0, columns = 0, samples = 1, bits = 0, frames = 1;
+  bool seen[5] = {};  // rows, columns, bits, samples, frames
+  int64_t pixelBytes = -1;
   while (pos + 8 <= r.size) {
     uint8_t h[12];
     if (!r.read(pos, h, 8)) return Walk::Unparseable;
@@ -128,6 +138,25 @@ Walk walk(Reader& r, uint64_t pos, bool explicitVr, bool bigEndian, std::string&
         return Walk::Bad;
       }
     }
+    if (!meta && group == 0x0028) {
+      uint8_t v[16] = {};
+      if (length == 2 && r.read(pos + header, v, 2)) {
+        const int which = element == 0x0010   ? 0
+                          : element == 0x0011 ? 1
+                          : element == 0x0100 ? 2
+                          : element == 0x0002 ? 3
+                                              : -1;
+        uint64_t* const slots[4] = {&rows, &columns, &bits, &samples};
+        if (which >= 0 && !seen[which]) {
+          *slots[which] = u16(v, big);
+          seen[which] = true;
+        }
+      } else if (element == 0x0008 && !seen[4] && length < sizeof v && r.read(pos + header, v, length)) {
+        frames = std::max<uint64_t>(1, std::strtoull(reinterpret_cast<const char*>(v), nullptr, 10));  // IS text
+        seen[4] = true;
+      }
+    }
+    if (group == 0x7fe0 && element == 0x0010) pixelBytes = int64_t(length);
     if (meta && element == 0x0010 && length <= 64) {  // transfer syntax UID
       syntax.resize(length);
       if (!r.read(pos + header, syntax.data(), length)) return Walk::Unparseable;
@@ -157,6 +186,25 @@ Walk walk(Reader& r, uint64_t pos, bool explicitVr, bool bigEndian, std::string&
       return Walk::Bad;
     }
   }
+  // Uncompressed syntaxes only (implicit, explicit little and big endian); encapsulated pixel
+  // data has undefined length and is left to the codec.
+  const bool uncompressed = syntax.empty() || syntax == "1.2.840.10008.1.2" || syntax == "1.2.840.10008.1.2.1" ||
+                            syntax == "1.2.840.10008.1.2.2";
+  if (uncompressed && pixelBytes >= 0 && rows > 0 && columns > 0 && bits > 0) {
+    // Each factor is below 2^16 except frames (IS text, any size): 128 bits hold the product.
+    const unsigned __int128 bitCount =
+        (unsigned __int128)(rows * columns) * samples * bits * std::min<uint64_t>(frames, uint64_t(1) << 40);
+    const bool huge = bitCount / 8 > (unsigned __int128)(uint64_t(1) << 62);
+    const uint64_t need = huge ? 0 : uint64_t((bitCount + 7) / 8);
+    if (huge || need > uint64_t(pixelBytes)) {
+      r.field = "Rows (0028,0010)";
+      why = std::to_string(rows) + " rows x " + std::to_string(columns) + " columns x " + std::to_string(samples) +
+            " samples x " + std::to_string(bits) + " bits x " + std::to_string(frames) + " frames need " +
+            (huge ? std::string("more") : std::to_string(need)) + " bytes of pixel data; (7fe0,0010) holds " +
+            std::to_string(pixelBytes);
+      return Walk::Bad;
+    }
+  }
   return Walk::Ok;
 }
 
@@ -175,9 +223,10 @@ std::optional<Error> checkDicomElementLengths(const fs::path& file) {
     // GDCM reads the meta group as explicit VR and, when that fails, again as implicit VR
     // ("compat"), allocating as it goes: both readings must be safe (found by fuzzing).
     const Walk explicitLe = walk(r, 132, true, false, why);
-    if (explicitLe == Walk::Bad) return Error{file.string(), "", why};
+    if (explicitLe == Walk::Bad) return Error{file.string(), r.field, why};
+    r.field.clear();
     if (explicitLe == Walk::Unparseable && walk(r, 132, false, false, why, /*implicitMeta=*/true) == Walk::Bad)
-      return Error{file.string(), "", why + " (read as implicit VR, as GDCM retries)"};
+      return Error{file.string(), r.field, why + " (read as implicit VR, as GDCM retries)"};
     return std::nullopt;
   }
   // No preamble: only files that start like a data set (group 0002 or 0008) are judged, and only
@@ -186,10 +235,11 @@ std::optional<Error> checkDicomElementLengths(const fs::path& file) {
   if (!r.read(0, first, 2) || (u16(first, false) != 0x0002 && u16(first, false) != 0x0008)) return std::nullopt;
   std::string whyImplicit, whyExplicit;
   const Walk implicit = walk(r, 0, false, false, whyImplicit);
+  const std::string fieldImplicit = std::exchange(r.field, {});
   const Walk explicitLe = walk(r, 0, true, false, whyExplicit);
   if (implicit == Walk::Ok || explicitLe == Walk::Ok) return std::nullopt;
-  if (implicit == Walk::Bad) return Error{file.string(), "", whyImplicit};
-  if (explicitLe == Walk::Bad) return Error{file.string(), "", whyExplicit};
+  if (implicit == Walk::Bad) return Error{file.string(), fieldImplicit, whyImplicit};
+  if (explicitLe == Walk::Bad) return Error{file.string(), r.field, whyExplicit};
   return std::nullopt;
 }
 
