@@ -31,14 +31,18 @@ target_link_options(seedlings_fuzz_engine INTERFACE ${seed_san})
 target_link_libraries(seedlings_fuzz_engine
   PUBLIC glm::glm nlohmann_json::nlohmann_json Threads::Threads ${OpenCV_LIBS} ${ITK_LIBRARIES})
 
-foreach(name volume raw session gui_script)
+foreach(name volume raw session)
   add_executable(fuzz_${name} ${name}_fuzz.cpp)
   target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer ${seed_san} -g -O1)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
   target_link_libraries(fuzz_${name} PRIVATE seedlings_fuzz_engine)
 endforeach()
-# The workbench's script parser: pure, so it needs only its own file from app/.
-target_sources(fuzz_gui_script PRIVATE ${PROJECT_SOURCE_DIR}/app/gui_script_parse.cpp)
+# The workbench's script parser: pure and header-only below it, so it needs only its own file
+# from app/ (not the engine).
+add_executable(fuzz_gui_script gui_script_fuzz.cpp ${PROJECT_SOURCE_DIR}/app/gui_script_parse.cpp)
+target_include_directories(fuzz_gui_script PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_options(fuzz_gui_script PRIVATE -fsanitize=fuzzer ${seed_san} -g -O1)
+target_link_options(fuzz_gui_script PRIVATE -fsanitize=fuzzer ${seed_san})
 
 # Writes the seed corpora with the engine's own writers (scripts/fuzz.sh --seeds).
 add_executable(fuzz_make_seeds make_seeds.cpp)
