@@ -4,9 +4,10 @@
 
 The workbench runs with --dump-widgets (every visible ImGui item's ID, label and rectangle, and
 the open windows, rewritten every third frame) and --frame-log (each frame's time). The fast pass
-clicks, drags and ctrl+clicks every widget of every panel and view it can see (popups and menus
-included, as they open), and types into each text field it finds (an item still active after its
-click). --random SECONDS adds random clicks, drags, wheel and keys with a fixed RNG seed.
+clicks every widget of every panel and view it can see (popups and menus included, as they
+open), types into each text field it finds (an item still active after its click), then drags
+and ctrl+clicks the wide ones (sliders, fields, combos); it reports how many of the widgets it
+saw it clicked, and with --require-all fails unless that is all of them. --random SECONDS adds random clicks, drags, wheel and keys with a fixed RNG seed.
 Then it signals the workbench's script, which rebuilds, resets growth (seedlings are not in
 `seedlings-cli render` yet), saves the session and the live image, and quits.
 
@@ -27,8 +28,9 @@ import time
 # Items the monkey never clicks: they end the session it is testing.
 EXCLUDED_LABELS = {"Quit", "save and quit", "quit without saving"}
 # Items that hide others (collapsing headers, the menus that toggle panels): clicked last.
+# Removing a seedling hides its widgets, so it goes last too.
 LAST_LABELS = {"File", "View", "Session", "Transfer function", "Matte", "Priority", "Seedling playback",
-               "Cache statistics", "Reset layout"}
+               "Cache statistics", "Reset layout", "remove"}
 FRAME_LIMIT_MS = 1000.0
 
 
@@ -138,7 +140,7 @@ class Monkey:
     # ---- the passes ----
     @staticmethod
     def key(item):
-        return (item["window"], item["label"], item["id"])
+        return (item["window"], item["id"])  # not the label: a label may change (a voxel count)
 
     @staticmethod
     def centre(r):
@@ -155,53 +157,90 @@ class Monkey:
     def type_if_editing(self, d, item):
         if d and d.get("active") == item["id"]:
             self.last = f"typing into {item['label']!r}"
-            self.xdo("type", "--delay", "20", "7", "key", "Return")
+            self.xdo("type", "--delay", "20", "7")  # `type` takes every later word as text
+            self.xdo("key", "Return")
             return self.settle()
         return d
 
+    def reachable(self, d):
+        return [it for it in d["items"] if it["label"] not in EXCLUDED_LABELS
+                and not it["window"].startswith("##Tooltip")  # shown on hover, not clickable
+                and it["rect"][2] - it["rect"][0] >= 3 and it["rect"][3] - it["rect"][1] >= 3]
+
     def every_widget(self, budget_s):
-        visited = set()
+        """Pass 1 clicks every widget it sees once (round robin over windows, popups' items as they
+        open, items that hide others last); pass 2 drags and ctrl+clicks the wide ones (sliders,
+        fields, combos) in what is left of the budget. Returns (clicked, seen, missed labels)."""
+        visited, seen = set(), {}
+        opener = {}  # an item seen in a popup -> the item whose click opened that popup
+        tried = set()  # items a reopen was tried for
+        last_outside = None  # the last item clicked outside popups: what opened a popup
         per_window = {}
         start = time.time()
         stuck = 0
         d = self.settle(1)
+        wide = []
         while time.time() - start < budget_s:
-            todo = [it for it in d["items"] if self.key(it) not in visited and it["label"] not in EXCLUDED_LABELS
-                    and it["rect"][2] - it["rect"][0] >= 3 and it["rect"][3] - it["rect"][1] >= 3]
             popups = [w for w in d["windows"] if w["popup"]]
+            in_popup = {w["name"] for w in popups}
+            for it in self.reachable(d):
+                if self.key(it) not in seen and it["window"] in in_popup and last_outside:
+                    opener[self.key(it)] = last_outside  # popups fill in a frame or two late
+                seen.setdefault(self.key(it), it)
+            todo = [it for it in self.reachable(d) if self.key(it) not in visited]
+            visible = {self.key(i): i for i in self.reachable(d)}
+            # Items seen in a popup that closed after one of its items was clicked (a combo, a
+            # menu): opened again from the item that opened it, before the items that hide others.
+            again = [k for k in seen if k not in visited and k not in tried and opener.get(k) in visible]
+            if all(i["label"] in LAST_LABELS for i in todo) and not popups and again:
+                tried.add(again[0])  # once each: an opener recorded a frame late does not loop
+                o = visible[opener[again[0]]]
+                last_outside = opener[again[0]]
+                x, y = self.centre(o["rect"])
+                d = self.act(f"reopen {o['window']} / {o['label']!r}", lambda: self.click(x, y))
+                continue
             if not todo:
                 if popups and stuck < 3:  # a popup whose items are all done: close it
                     stuck += 1
                     d = self.act("Escape", lambda: self.xdo("key", "Escape"))
                     continue
-                break
+                break  # the rest are hidden (behind a header clicked shut, or gone): missed
             stuck = 0
-            # Round robin over windows (panels, views, popups), so a short budget still reaches
-            # every panel; items that hide others go last.
-            it = min(todo, key=lambda i: (i["label"] in LAST_LABELS, per_window.get(i["window"], 0)))
+            # An open popup's items first (any other click closes it); then round robin over
+            # windows; items that hide others last.
+            it = min(todo, key=lambda i: (i["window"] not in in_popup, i["label"] in LAST_LABELS,
+                                          per_window.get(i["window"], 0)))
             per_window[it["window"]] = per_window.get(it["window"], 0) + 1
             visited.add(self.key(it))
+            if it["window"] not in in_popup:
+                last_outside = self.key(it)
             x, y = self.centre(it["rect"])
-            name = f"{it['window']} / {it['label']!r}"
-            d = self.act(f"click on {name}", lambda: self.click(x, y))
+            d = self.act(f"click on {it['window']} / {it['label']!r}", lambda: self.click(x, y))
             d = self.type_if_editing(d, it)
+            if it["rect"][2] - it["rect"][0] >= 60:
+                wide.append(it)
+        for it in wide:
+            if time.time() - start >= budget_s:
+                break
             if any(w["popup"] for w in d["windows"]):
-                continue  # the click opened a popup: its items come next
-            if it["rect"][2] - it["rect"][0] < 60:
-                continue  # a button: sliders, fields and combos (wide) are dragged and ctrl+clicked too
+                d = self.act("Escape", lambda: self.xdo("key", "Escape"))
             same = [i for i in d["items"] if i["id"] == it["id"]]
             if not same:
                 continue
+            name = f"{it['window']} / {it['label']!r}"
             x, y = self.centre(same[0]["rect"])
             d = self.act(f"drag on {name}", lambda: self.drag(x, y, 40, 12))
-            if any(w["popup"] for w in d["windows"]):
-                continue
             same = [i for i in d["items"] if i["id"] == it["id"]]
-            if not same:
+            if not same or any(w["popup"] for w in d["windows"]):
                 continue
             x, y = self.centre(same[0]["rect"])
             d = self.act(f"ctrl+click on {name}", lambda: self.click(x, y, ctrl=True))
             d = self.type_if_editing(d, it)
+        self.views()
+        missed = sorted(f"{k[0]} / {seen[k]['label']!r}" for k in seen if k not in visited)
+        return len(visited), len(seen), missed
+
+    def views(self):
         # The views: clicks and drags over the picker and the live image.
         d = self.settle(1)
         for w in d["windows"]:
@@ -213,7 +252,6 @@ class Monkey:
                 self.act(f"click in {w['name']} at ({fx}, {fy})", lambda: self.click(x, y))
                 self.act(f"drag in {w['name']}", lambda: self.drag(x, y, 30, -20))
                 self.act(f"wheel in {w['name']}", lambda: (self.move(x, y), self.xdo("click", 4), self.xdo("click", 5)))
-        return len(visited)
 
     def random_session(self, seconds, seed):
         rng = random.Random(seed)
@@ -267,6 +305,10 @@ def main():
     p.add_argument("--random", type=float, default=0, help="seconds of random input after it")
     p.add_argument("--seed", type=int, default=1, help="RNG seed of the random session")
     p.add_argument("--keep", help="copy the work folder here (screens, logs)")
+    p.add_argument("--min-coverage", type=float, default=0.0,
+                   help="fail when the every-widget pass clicks fewer than this share of the widgets it saw")
+    p.add_argument("--require-all", action="store_true",
+                   help="fail unless the every-widget pass clicked every widget it saw")
     args = p.parse_args()
     for tool in ("Xvfb", "xdotool", "compare", "convert"):
         if not shutil.which(tool):
@@ -288,8 +330,16 @@ def main():
     try:
         m.start()
         t0 = time.time()
-        n = m.every_widget(args.budget)
-        log(f"every-widget pass: {n} widgets, {m.actions} actions in {time.time() - t0:.0f} s")
+        clicked, seen, missed = m.every_widget(args.budget)
+        log(f"every-widget pass: clicked {clicked} of {seen} widgets seen, {m.actions} actions in "
+            f"{time.time() - t0:.0f} s")
+        if missed:
+            log("not clicked: " + "; ".join(missed[:40]) + (" ..." if len(missed) > 40 else ""))
+            if args.require_all:
+                fail.append(f"{len(missed)} of {seen} widgets seen were not clicked (--require-all)")
+        if seen and clicked < args.min_coverage * seen:
+            fail.append(f"the every-widget pass clicked {clicked} of {seen} widgets seen, under "
+                        f"--min-coverage {args.min_coverage}")
         if args.random > 0:
             t0, a0 = time.time(), m.actions
             m.random_session(args.random, args.seed)

@@ -40,7 +40,7 @@ SeedlingListAction editSeedlingList(const char* id, std::vector<Seedling>& seedl
     ImGui::SameLine();
     const glm::ivec3 s = seedlings[i].growth.seedVoxel;
     char label[96];
-    std::snprintf(label, sizeof label, "seedling %d at (%d, %d, %d): %lld voxels", i, s.x, s.y, s.z,
+    std::snprintf(label, sizeof label, "seedling %d at (%d, %d, %d): %lld voxels###row", i, s.x, s.y, s.z,
                   static_cast<long long>(i < int(voxels.size()) ? voxels[i] : 0));
     if (ImGui::Selectable(label, i == selected) && action.kind == SeedlingListAction::None) {
       selected = i;
