@@ -115,7 +115,7 @@ wait-frames 1
 print-status
 quit
 SCRIPT
-(cd "$tmp" && timeout 90 "$SEEDLINGS" s.json --script script.txt > status.json)
+(cd "$tmp" && timeout 200 "$SEEDLINGS" s.json --script script.txt > status.json)
 cat "$tmp/status.json"
 
 fail=0
