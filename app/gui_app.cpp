@@ -68,6 +68,7 @@ void GuiApp::adopt(std::unique_ptr<Workbench> wb) {
   seedlingMarkers_.clear();
   grownWith_.assign(edit_.seedlings.size(), std::nullopt);
   savedJson_ = toJson(edit_).dump();
+  history_.reset(edit_);
   rebuildSent_ = false;
   const Volume& v = *wb_->loaded().volume;
   // Default iso value: the lowest value the active TF makes visible, else mid-range.
@@ -446,44 +447,6 @@ void GuiApp::drawPanels(Panel first, Panel last) {
   }
 }
 
-void GuiApp::drawModals() {
-  if (askQuit_) {
-    ImGui::OpenPopup("Unsaved changes");
-    askQuit_ = false;
-  }
-  if (askOverwrite_) {
-    ImGui::OpenPopup("Overwrite the recording?");
-    askOverwrite_ = false;
-  }
-  if (ImGui::BeginPopupModal("Unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
-    std::error_code ec;
-    ImGui::Text("The session has changes that are not saved to %s.",
-                std::filesystem::absolute(sessionPanel_.savePath, ec).string().c_str());
-    if (ImGui::Button("save and quit")) {
-      if (save(sessionPanel_.savePath)) quit_ = true;
-      ImGui::CloseCurrentPopup();
-    }
-    ImGui::SameLine();
-    if (ImGui::Button("quit without saving")) {
-      quit_ = true;
-      ImGui::CloseCurrentPopup();
-    }
-    ImGui::SameLine();
-    if (ImGui::Button("cancel##quit")) ImGui::CloseCurrentPopup();
-    ImGui::EndPopup();
-  }
-  if (ImGui::BeginPopupModal("Overwrite the recording?", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
-    ImGui::Text("%s exists.", overwriteFile_.string().c_str());
-    if (ImGui::Button("overwrite")) {
-      startRecording(overwriteFile_);
-      ImGui::CloseCurrentPopup();
-    }
-    ImGui::SameLine();
-    if (ImGui::Button("cancel##record")) ImGui::CloseCurrentPopup();
-    ImGui::EndPopup();
-  }
-}
-
 void GuiApp::setDumpFiles(const std::filesystem::path& dumpFile, const std::filesystem::path& frameLog) {
   dumpFile_ = dumpFile;
   if (!frameLog.empty()) frameLog_ = std::fopen(frameLog.c_str(), "w");
@@ -549,6 +512,11 @@ void GuiApp::draw() {
       if (ImGui::MenuItem("Quit")) requestQuit();
       ImGui::EndMenu();
     }
+    if (ImGui::BeginMenu("Edit")) {
+      if (ImGui::MenuItem("Undo", "Ctrl+Z", false, history_.canUndo())) undoRedo(false);
+      if (ImGui::MenuItem("Redo", "Ctrl+Shift+Z", false, history_.canRedo())) undoRedo(true);
+      ImGui::EndMenu();
+    }
     if (ImGui::BeginMenu("View")) {
       for (int p = 0; p < kPanelCount; ++p) ImGui::MenuItem(kPanelNames[p], nullptr, &layout_.show[p]);
       if (ImGui::MenuItem("Reset layout")) layout_ = Layout{};
@@ -579,6 +547,24 @@ void GuiApp::draw() {
   }
   drawModals();
   ImGui::End();
+  // Edits rest when no widget is held: a drag becomes one undo step when it ends.
+  if (!ImGui::IsAnyItemActive()) history_.commit(edit_);
+}
+
+void GuiApp::shortcutUndo(bool redo) {
+  if (!ImGui::GetIO().WantTextInput) undoRedo(redo);  // a text field keeps Ctrl+Z for its own text
+}
+
+void GuiApp::undoRedo(bool redo) {
+  std::optional<Session> s = redo ? history_.redo(edit_) : history_.undo(edit_);
+  if (!s) {
+    status_ = redo ? "nothing to redo" : "nothing to undo (adding or removing a seedling starts the history anew)";
+    return;
+  }
+  edit_ = *s;
+  grownWith_.resize(edit_.seedlings.size());
+  status_ = std::string(redo ? "redo" : "undo") + ": step " + std::to_string(history_.position() + 1) + " of " +
+            std::to_string(history_.steps());
 }
 
 }  // namespace seed::gui

@@ -23,6 +23,7 @@
 #include "app/gui_picker.h"
 #include "app/gui_script.h"
 #include "app/workbench.h"
+#include "engine/scene/edit_history.h"
 #include "ui/matte_panel.h"
 #include "ui/playback_panel.h"
 #include "ui/priority_panel.h"
@@ -63,6 +64,9 @@ class GuiApp {
   void afterRender(int framebufferWidth, int framebufferHeight);
   // The window's close button or File > Quit: asks first when the session has unsaved changes.
   void requestQuit();
+  // Ctrl+Z (redo false), Ctrl+Shift+Z or Ctrl+Y (redo true), as pressed (app/gui_main.cpp
+  // catches them in GLFW's key callback); ignored while a text field has the keyboard.
+  void shortcutUndo(bool redo);
   // Test hooks: every few frames the item record (ui/item_record.h) is written to `dumpFile`;
   // each frame's time in ms is appended to `frameLog`, one line per frame.
   void setDumpFiles(const std::filesystem::path& dumpFile, const std::filesystem::path& frameLog);
@@ -98,9 +102,12 @@ class GuiApp {
   bool runBenchFrame();
   bool scriptIdle() const;
   void fail(const std::string& message);
+  // Edit > Undo/Redo and the shortcuts: the session one edit back or forward.
+  void undoRedo(bool redo);
 
   std::unique_ptr<Workbench> wb_;
   Session edit_;
+  EditHistory history_;  // committed each frame no widget is active, so a drag is one step
   Layout layout_;
   ui::TfEditorState tfState_;
   RenderMode mode_ = RenderMode::Composite;

@@ -19,6 +19,19 @@
 
 namespace {
 
+// Undo and redo shortcuts, caught in GLFW's key callback (chained after ImGui's): ImGui 1.86
+// reads key state once a frame, so a tap shorter than a frame (llvmpipe frames take 40-80 ms)
+// would be lost. Main thread only.
+GLFWkeyfun imguiKeyCallback = nullptr;
+std::vector<bool> pendingUndo;  // true: redo
+
+void keyCallback(GLFWwindow* window, int key, int scancode, int action, int mods) {
+  if (imguiKeyCallback) imguiKeyCallback(window, key, scancode, action, mods);
+  if (action != GLFW_PRESS || !(mods & GLFW_MOD_CONTROL)) return;
+  if (key == GLFW_KEY_Z) pendingUndo.push_back((mods & GLFW_MOD_SHIFT) != 0);
+  if (key == GLFW_KEY_Y) pendingUndo.push_back(true);
+}
+
 std::string& lastGlfwError() {
   static std::string text;
   return text;
@@ -102,6 +115,7 @@ int main(int argc, char** argv) {
   io.IniFilename = nullptr;  // the tiled layout is ours (layout.json)
   ImGui::StyleColorsDark();
   ImGui_ImplGlfw_InitForOpenGL(window, true);
+  imguiKeyCallback = glfwSetKeyCallback(window, keyCallback);
   ImGui_ImplOpenGL3_Init("#version 330 core");
 #ifdef NDEBUG
   const bool checkIds = !dumpWidgets.empty() || std::getenv("SEEDLINGS_CHECK_IDS") != nullptr;
@@ -119,6 +133,8 @@ int main(int argc, char** argv) {
     auto frameStart = std::chrono::steady_clock::now();
     while (!app.quit()) {
       glfwPollEvents();
+      for (bool redo : pendingUndo) app.shortcutUndo(redo);
+      pendingUndo.clear();
       if (glfwWindowShouldClose(window)) {  // the window's close button: asks about unsaved changes
         glfwSetWindowShouldClose(window, GLFW_FALSE);
         app.requestQuit();

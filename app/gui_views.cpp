@@ -136,4 +136,42 @@ void GuiApp::drawLive(ImVec2 size) {
               st.building ? "rebuilding..." : "");
 }
 
+void GuiApp::drawModals() {
+  if (askQuit_) {
+    ImGui::OpenPopup("Unsaved changes");
+    askQuit_ = false;
+  }
+  if (askOverwrite_) {
+    ImGui::OpenPopup("Overwrite the recording?");
+    askOverwrite_ = false;
+  }
+  if (ImGui::BeginPopupModal("Unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    std::error_code ec;
+    ImGui::Text("The session has changes that are not saved to %s.",
+                std::filesystem::absolute(sessionPanel_.savePath, ec).string().c_str());
+    if (ImGui::Button("save and quit")) {
+      if (save(sessionPanel_.savePath)) quit_ = true;
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("quit without saving")) {
+      quit_ = true;
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("cancel##quit")) ImGui::CloseCurrentPopup();
+    ImGui::EndPopup();
+  }
+  if (ImGui::BeginPopupModal("Overwrite the recording?", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
+    ImGui::Text("%s exists.", overwriteFile_.string().c_str());
+    if (ImGui::Button("overwrite")) {
+      startRecording(overwriteFile_);
+      ImGui::CloseCurrentPopup();
+    }
+    ImGui::SameLine();
+    if (ImGui::Button("cancel##record")) ImGui::CloseCurrentPopup();
+    ImGui::EndPopup();
+  }
+}
+
 }  // namespace seed::gui

@@ -10,6 +10,12 @@ if(TARGET seedlings)
                    SEEDLINGS_CLI=$<TARGET_FILE:seedlings-cli>
                    bash ${PROJECT_SOURCE_DIR}/scripts/gui_test.sh)
   set_tests_properties(gui_workbench PROPERTIES LABELS gui TIMEOUT 300 SKIP_RETURN_CODE 77)
+  # Undo and redo with real Ctrl+Z / Ctrl+Shift+Z (xdotool).
+  add_test(NAME gui_undo
+           COMMAND ${CMAKE_COMMAND} -E env SEEDLINGS=$<TARGET_FILE:seedlings>
+                   SEEDLINGS_CLI=$<TARGET_FILE:seedlings-cli>
+                   bash ${PROJECT_SOURCE_DIR}/scripts/gui_undo_test.sh)
+  set_tests_properties(gui_undo PROPERTIES LABELS gui TIMEOUT 300 SKIP_RETURN_CODE 77)
 endif()
 
 # Without a display the workbench says so in one sentence (not a raw "glfw error 65544").
