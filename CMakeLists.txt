@@ -35,6 +35,7 @@ add_subdirectory(engine)
 add_subdirectory(ui)
 add_subdirectory(app)
 add_subdirectory(tests)
+add_subdirectory(bench)
 
 # libFuzzer targets (clang only, a separate build tree): see tests/fuzz/CMakeLists.txt.
 option(SEEDLINGS_FUZZ "Build the libFuzzer targets under tests/fuzz (needs clang)" OFF)

@@ -50,8 +50,9 @@ int runBench(const CommonOptions& options, int repeats);
 // checked by runGrow, errors name the flag). Empty string = keep the session's value.
 struct GrowOptions {
   std::string seed, weights, material, eligibility, range, maxVoxels;
-  int64_t steps = 0;  // voxels per seedling to grow; 0 = until every seedling stops
-  int64_t every = 0;  // voxels between recorded steps; 0 = max(50, grown/40): follows the growth
+  std::string preset;  // "vessel": engine/grow/growth_presets.h, applied before the other flags
+  int64_t steps = 0;   // voxels per seedling to grow; 0 = until every seedling stops
+  int64_t every = 0;   // voxels between recorded steps; 0 = max(50, grown/40): follows the growth
   std::string mask, video, frames, csv, truth;
   std::string save;  // the session after growing (SESSION.json)
   bool mip = false;

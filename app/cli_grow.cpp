@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// seedlings-cli grow and bench-grow: seedlings grown with the image kept current through the
+// seedlings-cli grow: seedlings grown with the image kept current through the
 // incremental path Growth::advance -> GrowthPlayer::seek -> DirtyRays -> Compositor::compositeRays.
 #include <algorithm>
 #include <chrono>
@@ -22,6 +22,7 @@
 #include "engine/base/timing.h"
 #include "engine/grow/growth.h"
 #include "engine/grow/growth_player.h"
+#include "engine/grow/growth_presets.h"
 #include "engine/grow/metrics.h"
 #include "engine/grow/priority.h"
 #include "engine/io/image.h"
@@ -62,6 +63,11 @@ Result<std::vector<double>> parseList(const std::string& flag, const std::string
 }
 
 Status applyGrowFlags(const GrowOptions& g, GrowthSettings& s) {
+  if (!g.preset.empty()) {
+    Result<GrowthPreset> p = parseGrowthPreset(g.preset);
+    if (!p) return p.error();
+    s = applyGrowthPreset(*p, s);
+  }
   if (!g.seed.empty()) {
     auto v = parseList("--seed", g.seed, 3, 3);
     if (!v) return v.error();
@@ -211,6 +217,15 @@ int runGrow(const CommonOptions& o, const GrowOptions& g) {
   int64_t unionVoxels = 0;
   std::vector<int64_t> seen(size_t(count), 0);
   auto account = [&] {
+    // Leak control may prune a timeline below what was counted: count again from scratch.
+    bool shrank = false;
+    for (int i = 0; i < count; ++i) shrank |= scene.session().seedlings[size_t(i)].shownVoxels < seen[size_t(i)];
+    if (shrank) {
+      std::fill(labels.begin(), labels.end(), uint8_t(0));
+      std::fill(seen.begin(), seen.end(), int64_t(0));
+      unionVoxels = 0;
+      if (truth) overlap.emplace(*truth);
+    }
     for (int i = 0; i < count; ++i) {
       const Growth* gr = scene.growth(i);
       if (!gr) continue;
@@ -279,7 +294,7 @@ int runGrow(const CommonOptions& o, const GrowOptions& g) {
         growMs += r->growMs;
         distMs += r->distanceMs;
       }
-      if (added == 0) break;  // every seedling is behind its stop condition
+      if (added == 0) break;  // every seedling is behind its stop condition (added < 0: pruned)
       if (Result<SceneWork> u = scene.update(); !u) {
         status = u.error();
         return;
@@ -311,12 +326,27 @@ int runGrow(const CommonOptions& o, const GrowOptions& g) {
   }
   const Growth* first = scene.growth(0);
   const char* firstStop = first ? growthStopName(first->stop()) : "not grown";
+  const std::string why = first ? first->whyStopped() : std::string();
+  // The distance range follows a matte radius beyond the session's (never a silent clamp).
+  const float rangeMm = scene.cache() ? scene.cache()->channels().maxDistanceMm : s.seedlingMaxDistanceMm;
+  std::string rangeNote;
+  if (rangeMm > s.seedlingMaxDistanceMm) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "distance range: %.4g mm, widened from seedlingCache.maxDistanceMm %.4g mm to the largest matte "
+                  "radius (distance channels re-encoded, no re-cast)",
+                  rangeMm, s.seedlingMaxDistanceMm);
+    rangeNote = buf;
+  }
   if (o.json) {
     json j = {{"source", s.dataset.source},
               {"seedlings", count},
               {"voxels", unionVoxels},
               {"recorded_steps", frames},
-              {"first_seedling_stop", firstStop}};
+              {"first_seedling_stop", firstStop},
+              {"first_seedling_why", why},
+              {"distance_range_mm", rangeMm},
+              {"distance_range_follows_radius", rangeMm > s.seedlingMaxDistanceMm}};
     if (overlap) {
       const OverlapScores sc = overlap->scores();
       j["vs_truth"] = {
@@ -331,6 +361,8 @@ int runGrow(const CommonOptions& o, const GrowOptions& g) {
   std::printf("grew %lld voxels (%d seedling%s) in %lld recorded steps; first seedling stopped: %s\n",
               static_cast<long long>(unionVoxels), count, count == 1 ? "" : "s", static_cast<long long>(frames),
               firstStop);
+  if (!why.empty() && first && first->stop() == GrowthStop::Exhausted) std::printf("why: %s\n", why.c_str());
+  if (!rangeNote.empty()) std::printf("%s\n", rangeNote.c_str());
   if (overlap) {
     const OverlapScores sc = overlap->scores();
     std::printf("vs truth: dice %.4f, precision %.4f, recall %.4f (%lld truth voxels)\n", sc.dice, sc.precision,
@@ -339,142 +371,6 @@ int runGrow(const CommonOptions& o, const GrowOptions& g) {
   if (video)
     std::printf("video: %s, %lld frames, %s\n", g.video.c_str(), static_cast<long long>(video->frames()),
                 video->codec().c_str());
-  return kExitOk;
-}
-
-int runBenchGrow(const CommonOptions& o, int frameCount, int jumpCount) {
-  Result<LoadedSession> ls = openSessionOrVolume(o.input, o.sets);
-  if (!ls) return fail(ls.error());
-  const MemoryStage stage("session", ls->session.memoryBudgetBytes);  // the budget an out-of-memory report names
-  std::vector<Seedling>& sls = ls->session.seedlings;
-  if (sls.empty()) sls.push_back(defaultSeedling(ls->session, *ls->volume));
-  sls.resize(1);
-  sls[0].growth.maxVoxels = 0;
-  sls[0].shownVoxels = 0;
-  sls[0].history.clear();
-  Result<std::unique_ptr<Scene>> sceneResult = openScene(std::move(*ls));
-  if (!sceneResult) return fail(sceneResult.error());
-  Scene& scene = **sceneResult;
-  const Session& s = scene.session();
-  const double cacheMs = scene.timings().castMs;
-
-  // Frames of a 1/30 s budget: the batch adapts so grow + distances + dirty composite fill it.
-  constexpr double kFrameMs = 1000.0 / 30.0;
-  int64_t batch = 64;
-  struct Frame {
-    double growMs, distMs, compMs, fullMs;
-    int64_t voxels;
-  };
-  std::vector<Frame> timed;
-  Image full;
-  auto grown = [&] { return scene.growth(0) ? scene.growth(0)->size() : 0; };
-  for (int f = 0; f < frameCount + 5 && !(scene.growth(0) && scene.growth(0)->finished()); ++f) {
-    const int64_t before = grown();
-    Result<GrowReport> r = scene.grow(0, before + batch);
-    if (!r) return fail(r.error());
-    auto t0 = Clock::now();
-    if (Result<SceneWork> u = scene.update(); !u) return fail(u.error());
-    const double cMs = msSince(t0);
-    t0 = Clock::now();
-    // The same frame without the dirty list, not in the budget.
-    Compositor(*scene.cache(), s.shading, scene.mapSettings()).compositeAll(full, s.threads);
-    const double aMs = msSince(t0);
-    timed.push_back({r->growMs, r->distanceMs, cMs, aMs, grown() - before});
-    const double frame = r->growMs + r->distanceMs + cMs;
-    const double factor = std::clamp(kFrameMs / std::max(frame, 1e-3), 0.5, 2.0);
-    batch = std::max<int64_t>(1, int64_t(double(batch) * factor));
-  }
-  // The first frames, while the batch adapts to the budget, are left out when there are enough.
-  const size_t skip = timed.size() >= 10 ? 5 : 0;
-  std::vector<double> compMs, fullMs, frameVoxelsPerS;
-  double growSum = 0, distSum = 0, frameSum = 0;
-  int64_t voxelSum = 0, framesRun = 0;
-  for (size_t f = skip; f < timed.size(); ++f) {
-    const Frame& t = timed[f];
-    const double frame = t.growMs + t.distMs + t.compMs;
-    growSum += t.growMs;
-    distSum += t.distMs;
-    frameSum += frame;
-    voxelSum += t.voxels;
-    compMs.push_back(t.compMs);
-    fullMs.push_back(t.fullMs);
-    frameVoxelsPerS.push_back(frame > 0 ? 1000.0 * double(t.voxels) / frame : 0.0);
-    ++framesRun;
-  }
-  const bool imageMatches = compareImages(scene.image(), full).maxAbs == 0.0;
-  const int64_t sustainedVoxels = grown();
-  const char* sustainedStop = scene.growth(0) ? growthStopName(scene.growth(0)->stop()) : "not grown";
-
-  // Jumps on a 20,000-voxel seedling: the same settings if they reach it, else a position-only
-  // ball (every voxel eligible), which always does.
-  constexpr int64_t kJumpVoxels = 20000;
-  std::string jumpSettings = "session seedling";
-  auto growJumpSeedling = [&](const GrowthSettings& js) -> Status {
-    scene.reset(0);
-    Session next = scene.session();
-    next.seedlings[0].growth = js;
-    scene.edit(next);
-    Result<GrowReport> r = scene.grow(0, kJumpVoxels);
-    if (!r) return r.error();
-    if (Result<SceneWork> u = scene.update(); !u) return u.error();
-    return okStatus();
-  };
-  GrowthSettings js = s.seedlings[0].growth;
-  js.maxVoxels = kJumpVoxels;
-  if (Status st = growJumpSeedling(js); !st) return fail(st.error());
-  if (grown() < kJumpVoxels) {
-    js.weights = PriorityWeights{0, 0, 1, 0};
-    js.positionFalloffMm = 1e4f;
-    js.eligibility = 0;
-    js.useValueRange = false;
-    jumpSettings = "position-only ball";
-    if (Status st = growJumpSeedling(js); !st) return fail(st.error());
-  }
-  const int64_t jumpVoxels = grown();
-  std::mt19937_64 rng(20000);
-  std::uniform_int_distribution<int64_t> pick(0, jumpVoxels);
-  std::vector<double> jumpMs, jumpCompMs;
-  for (int i = 0; i < jumpCount; ++i) {
-    const int64_t to = pick(rng);
-    Result<GrowReport> r = scene.show(0, to);
-    if (!r) return fail(r.error());
-    jumpMs.push_back(r->distanceMs);
-    const auto t0 = Clock::now();
-    if (Result<SceneWork> u = scene.update(); !u) return fail(u.error());
-    jumpCompMs.push_back(msSince(t0));
-  }
-
-  const double rec = median(compMs), fullMed = median(fullMs);
-  json j = {{"source", s.dataset.source},
-            {"width", s.camera.width},
-            {"height", s.camera.height},
-            {"threads", s.threads > 0 ? s.threads : defaultThreadCount()},
-            {"frames", framesRun},
-            {"frame_budget_ms", kFrameMs},
-            {"voxels_grown", voxelSum},
-            {"voxels_per_s", frameSum > 0 ? 1000.0 * double(voxelSum) / frameSum : 0.0},
-            {"voxels_per_s_median_frame", median(frameVoxelsPerS)},
-            {"grow_ns_per_voxel", voxelSum > 0 ? 1e6 * growSum / double(voxelSum) : 0.0},
-            {"distance_ns_per_voxel", voxelSum > 0 ? 1e6 * distSum / double(voxelSum) : 0.0},
-            {"recomposite_ms_per_frame", rec},
-            {"full_recomposite_ms", fullMed},
-            {"speedup_vs_full", rec > 0 ? fullMed / rec : 0.0},
-            {"dirty_equals_full_image", imageMatches},
-            {"seedling_voxels", sustainedVoxels},
-            {"seedling_stop", sustainedStop},
-            {"jump_voxels", jumpVoxels},
-            {"jump_settings", jumpSettings},
-            {"jumps", jumpCount},
-            {"jump_ms", median(jumpMs)},
-            {"jump_ms_max", jumpMs.empty() ? 0.0 : *std::max_element(jumpMs.begin(), jumpMs.end())},
-            {"jump_composite_ms", median(jumpCompMs)},
-            {"vesselness_ms", scene.timings().vesselnessMs},
-            {"cache_build_ms", cacheMs}};
-  if (o.json) {
-    printJson(j);
-    return kExitOk;
-  }
-  for (const auto& [key, value] : j.items()) std::printf("%-28s %s\n", key.c_str(), value.dump().c_str());
   return kExitOk;
 }
 

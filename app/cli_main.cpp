@@ -124,6 +124,10 @@ int runCli(int argc, char** argv) {
       ->type_name("LO,HI");
   growCmd->add_option("--max-voxels", grow.maxVoxels, "voxel budget, 0 = none (default: the session's)")
       ->type_name("N");
+  growCmd
+      ->add_option("--preset", grow.preset,
+                   "growth preset: vessel (weights, eligibility, leak control; the other flags override it)")
+      ->type_name("NAME");
   growCmd->add_option("--steps", grow.steps, "voxels to grow per seedling (0 = until it stops)")->type_name("N");
   growCmd->add_option("--every", grow.every, "voxels between recorded steps; 0 = follow the growth: max(50, grown/40)")
       ->type_name("K");

@@ -329,8 +329,7 @@ void GuiApp::drawPanel(Panel p) {
     case kMattePanel: {
       Seedling* sl = selectedSeedling();
       ui::editMattes(edit_.seeds, selectedSeed_, 0.5f * float(st.view ? st.view->boundingRadiusMm() * 2 : 100),
-                     sl ? &sl->matte : nullptr, selectedSeedling_,
-                     st.maxDistanceMm > 0 ? st.maxDistanceMm : edit_.seedlingMaxDistanceMm);
+                     sl ? &sl->matte : nullptr, selectedSeedling_, edit_.seedlingMaxDistanceMm, st.maxDistanceMm);
       break;
     }
     case kPriorityPanel:

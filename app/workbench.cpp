@@ -266,7 +266,9 @@ void Workbench::apply(const GrowRequest& g, const RenderRequest& r, bool& growth
     status_.distanceMs = rep->distanceMs;
     if (gr && gr->finished()) {
       growing_ = false;
+      // Exhausted says why (the failing term and its values), e.g. a seed outside the material.
       status_.growthStatus = growthStopName(gr->stop());
+      if (gr->stop() == GrowthStop::Exhausted) status_.growthStatus += ": " + gr->whyStopped();
     }
   };
   if (g.command == GrowCommand::Grow) {

@@ -29,27 +29,26 @@ bool editSeed(const char* id, Seed& seed, float maxRadiusMm) {
   return changed;
 }
 
-bool editSeedlingMatte(const char* id, SeedlingMatte& m, float maxDistanceMm) {
+bool editSeedlingMatte(const char* id, SeedlingMatte& m, float maxRadiusMm) {
   ImGui::PushID(id);
   pushLabelColumn({"strength", "r (mm)"});
   bool changed = ImGui::Checkbox("enabled", &m.enabled);
   changed |= ImGui::SliderFloat("mn", &m.mn, 0.0f, 1.0f, "%.3f", ImGuiSliderFlags_AlwaysClamp);
   changed |= ImGui::SliderFloat("mx", &m.mx, 0.0f, 1.0f, "%.3f", ImGuiSliderFlags_AlwaysClamp);
-  changed |= ImGui::SliderFloat("r (mm)", &m.radiusMm, 0.0f, maxDistanceMm, "%.2f", ImGuiSliderFlags_AlwaysClamp);
+  // Not limited to the cache's distance range: the range follows r (re-encoding distances only).
+  changed |= ImGui::SliderFloat("r (mm)", &m.radiusMm, 0.0f, std::max(maxRadiusMm, m.radiusMm), "%.2f",
+                                ImGuiSliderFlags_AlwaysClamp);
   changed |= ImGui::ColorEdit3("tint", &m.tint.x, ImGuiColorEditFlags_NoInputs);
   ImGui::SameLine();
   ImGui::SetNextItemWidth(100);
   changed |= ImGui::SliderFloat("strength", &m.tintStrength, 0.0f, 1.0f, "%.2f", ImGuiSliderFlags_AlwaysClamp);
-  const float clamped = std::clamp(m.radiusMm, 0.0f, maxDistanceMm);
-  changed |= clamped != m.radiusMm;  // the cache holds distances up to maxDistanceMm only
-  m.radiusMm = clamped;
   ImGui::PopItemWidth();
   ImGui::PopID();
   return changed;
 }
 
 bool editMattes(std::vector<Seed>& seeds, int& selected, float maxSeedRadiusMm, SeedlingMatte* seedling,
-                int seedlingIndex, float maxDistanceMm) {
+                int seedlingIndex, float& distanceRangeMm, float cacheRangeMm) {
   bool changed = false;
   ImGui::Text("seeds (sphere mattes)");
   if (seeds.empty()) ImGui::TextDisabled("no seeds: click the slice in the picker to plant one");
@@ -72,8 +71,13 @@ bool editMattes(std::vector<Seed>& seeds, int& selected, float maxSeedRadiusMm, 
   ImGui::Separator();
   if (seedling) {
     ImGui::Text("seedling %d matte (shown once it has grown)", seedlingIndex);
-    changed |= editSeedlingMatte("seedling", *seedling, maxDistanceMm);
-    ImGui::TextDisabled("r up to %.1f mm without a cache rebuild", maxDistanceMm);
+    changed |= editSeedlingMatte("seedling", *seedling, maxSeedRadiusMm);
+    ImGui::SetNextItemWidth(120);
+    changed |= ImGui::DragFloat("distance range (mm)", &distanceRangeMm, 0.25f, 1.0f, 1000.0f, "%.1f",
+                                ImGuiSliderFlags_AlwaysClamp);
+    const float held = cacheRangeMm > 0 ? cacheRangeMm : distanceRangeMm;
+    ImGui::TextDisabled("cache holds %.1f mm (%.3f mm steps)", held, held / 254.0f);
+    ImGui::TextDisabled("a larger r widens it: no re-cast");
   } else {
     ImGui::TextDisabled("no seedling selected");
   }

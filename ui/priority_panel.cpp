@@ -5,6 +5,7 @@
 
 #include <imgui.h>
 
+#include "engine/grow/growth_presets.h"
 #include "ui/widgets.h"
 
 namespace seed::ui {
@@ -13,6 +14,17 @@ bool editGrowthSettings(const char* id, GrowthSettings& g, float lo, float hi, b
   ImGui::PushID(id);
   pushLabelColumn({"classification", "position falloff (mm)", "max voxels (0: none)"});
   bool changed = false;
+  // Presets set weights, eligibility and leak control; the seed, material range and budget stay.
+  if (ImGui::Button("vessel preset")) {
+    g = applyGrowthPreset(GrowthPreset::Vessel, g);
+    changed = true;
+  }
+  ImGui::SameLine();
+  bool leak = g.leakAfterVoxels > 0;
+  if (ImGui::Checkbox("leak control", &leak)) {
+    g.leakAfterVoxels = leak ? applyGrowthPreset(GrowthPreset::Vessel, g).leakAfterVoxels : 0;
+    changed = true;
+  }
   PriorityWeights& w = g.weights;
   changed |= ImGui::SliderFloat("classification", &w.classification, 0.0f, 1.0f, "%.2f", ImGuiSliderFlags_AlwaysClamp);
   changed |= ImGui::SliderFloat("gradient", &w.gradient, 0.0f, 1.0f, "%.2f", ImGuiSliderFlags_AlwaysClamp);

@@ -3,7 +3,10 @@
 // Seedling growth (paper section 4) as a reversible timeline: a priority queue over the 26
 // neighbours grows a voxel set from a seed, highest priority first; the order is recorded so the
 // caller can scrub back to any step and continue from there with other settings.
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -25,6 +28,15 @@ struct GrowthSettings {
   float rangeLo = 0, rangeHi = 0;
   int64_t maxVoxels = 0;       // timeline length budget; 0 = no limit
   float priorityFloor = 0.0f;  // stop when the best queued priority is below this
+  // Leak control (beyond the paper), on when leakAfterVoxels > 0: past that many voxels, a front
+  // whose priority collapses -- the running mean of grown priorities (over about leakWindow
+  // voxels) stays below leakCollapse x its peak for leakPatience voxels -- is a leak: growth
+  // stops (GrowthStop::Leak) and prunes the timeline back to where the collapse began. A short
+  // dip (a vessel crossing a signal dropout) recovers within the patience and grows on.
+  int64_t leakAfterVoxels = 0;
+  int64_t leakWindow = 256;     // >= 1
+  float leakCollapse = 0.5f;    // (0, 1)
+  int64_t leakPatience = 1000;  // >= 1
   bool operator==(const GrowthSettings&) const = default;
 };
 
@@ -58,15 +70,29 @@ enum class GrowthStop : uint8_t {
   Exhausted,   // the queue is empty
   Budget,      // size() == maxVoxels
   BelowFloor,  // the best queued voxel is below priorityFloor
+  Leak,        // leak control: the priority collapsed and the leak was pruned
 };
 const char* growthStopName(GrowthStop s);
 
+// The tie-break shell of a voxel: its distance to the seed in mm over a quarter of the smallest
+// spacing, rounded down. Equal priorities grow shell by shell, so growth spreads as a ball.
+inline uint32_t growthDistanceKey(glm::ivec3 voxel, glm::ivec3 seed, glm::vec3 spacingMm) {
+  const glm::vec3 d = glm::vec3(voxel - seed) * spacingMm;
+  const float minSpacing = std::min(spacingMm.x, std::min(spacingMm.y, spacingMm.z));
+  return uint32_t(std::sqrt(glm::dot(d, d)) * (4.0f / minSpacing));
+}
+
 // Move-only owner of the visited flags (1 byte per voxel of the grid padded by one voxel, so the
-// 26-neighbour loop has no bounds checks), the heap (8 bytes per queued voxel; each voxel is
-// queued at most once, so <= 8 bytes * voxels) and the timeline (8 bytes per grown voxel).
-// Order: highest priority first; equal priorities -> smaller linear index first. Priorities are
-// a pure function of the voxel, so the order is fully deterministic. Borrows the sampler and
-// vesselness field, which must outlive it. Not thread-safe: one thread drives it.
+// 26-neighbour loop has no bounds checks), the queue (16 bytes per queued voxel in the heap, 4 in a
+// shell FIFO; each voxel is queued at most once) and the timeline (8 bytes per grown voxel).
+// Order: highest priority first; equal priorities -> nearer the seed first (growthDistanceKey:
+// quarter-voxel shells), then first in, first out (queued in the order growth meets them, each
+// grown voxel visiting its neighbours in a fixed order). So ties spread out from the seed as a
+// ball, and the order is deterministic (any run, any thread count). Priority 1 (the most a voxel
+// can have: flat classification-only seedlings) is served from shell buckets in O(1), the rest
+// from a binary heap. The seed is always grown first, eligible or not (the paper's queue starts
+// with it).
+// Borrows the sampler and vesselness field, which must outlive it. Not thread-safe.
 class Growth {
  public:
   // Errors: seed outside the volume, bad weights/falloff, volume over 2^32 voxels, vesselness
@@ -86,13 +112,32 @@ class Growth {
   GrownVoxel voxelAt(int64_t step) const;  // 0 <= step < size()
   glm::ivec3 voxelOf(uint32_t index) const;
   const std::vector<GrownVoxel>& timeline() const { return timeline_; }
-  int64_t queueSize() const { return int64_t(heap_.size()); }
+  int64_t queueSize() const { return int64_t(heap_.size()) + laneCount_; }
   const GrowthSettings& settings() const { return settings_; }
+  // Whether `voxel` (any integer index, outside the volume: false) is among the first `step`
+  // voxels of the timeline. step >= size(): O(1); else O(1) after a one-off O(voxels) index
+  // (4 bytes per voxel, kept until truncate or new settings).
+  bool grownBefore(glm::ivec3 voxel, int64_t step) const;
+
+  // Why growth stopped, with the failing terms and their values ("" while it can grow), e.g.
+  // "no voxel next to the seed qualifies: the best, (3, 4, 5) value 80, has priority 0.1 <
+  // eligibility 0.5 (classification 0 x 1: value outside material [105, 135])".
+  std::string whyStopped() const;
+  // The terms of one voxel under the current settings (for whyStopped and the GUI).
+  struct VoxelTerms {
+    glm::ivec3 voxel{0};
+    float value = 0;
+    bool finite = true, inValueRange = true;
+    float classification = 0, gradient = 0, position = 0, vesselness = 0;  // each in [0, 1]
+    float priority = 0;
+  };
+  VoxelTerms terms(glm::ivec3 voxel) const;  // voxel inside the volume
+  std::string describe(const VoxelTerms& t) const;
 
   // Rewind: keeps the first `step` voxels (0 <= step <= size()) and rebuilds the queue from them.
   void truncate(int64_t step);
   // New settings from the current timeline on (same validation as create; on Error nothing
-  // changes). A different seed adds it to the queue if it is eligible and not grown.
+  // changes). A different seed is queued (eligible or not) unless it has grown.
   Status setSettings(const GrowthSettings& settings);
   // Rebuilding the queue costs O(voxels) to clear the flags (a memset) + O(26 size()) evaluations.
 
@@ -110,6 +155,7 @@ class Growth {
   PriorityFunction priority_;
   glm::ivec3 dims_;
   glm::ivec3 paddedDims_;
+  glm::vec3 spacingMm_;
   bool checkFinite_ = false;  // the volume has NaN/Inf voxels: they are never eligible
   int64_t paddedOffsets_[26];
   int64_t offsets_[26];
@@ -117,11 +163,36 @@ class Growth {
   std::vector<uint8_t> state_;  // padded grid: kUnseen, kQueued, kGrown, kRejected
   struct Entry {
     float priority;
+    uint32_t shell;  // growthDistanceKey: ties spread out from the seed
+    uint32_t seq;    // queue order: first in, first out among equals
     uint32_t index;
   };
   std::vector<Entry> heap_;
+  // Priority-1 entries: per shell a FIFO of voxel indices (read from head), the lowest
+  // non-empty shell at or above laneShell_.
+  struct Shell {
+    std::vector<uint32_t> items;
+    size_t head = 0;
+  };
+  std::vector<Shell> lane_;
+  uint32_t laneShell_ = 0;
+  int64_t laneCount_ = 0;
+  uint32_t seq_ = 0;
+  float invShellMm_ = 1;
+  void push(float priority, uint32_t index, glm::ivec3 voxel);
+  float topPriority() const;  // queue not empty
+  Entry pop();
   std::vector<GrownVoxel> timeline_;
   GrowthStop stop_ = GrowthStop::None;
+  // Leak control state: a function of the timeline's priorities (see GrowthSettings).
+  struct LeakState {
+    double mean = 0, peak = 0;
+    int64_t lowSince = -1;  // step where the current collapse began; -1: none
+    bool stopped = false;   // pruned: stays stopped until new settings or a rewind
+  };
+  LeakState leak_;
+  void leakStep(int64_t step, float priority);  // step: the voxel's timeline index
+  mutable std::vector<uint32_t> stepOf_;        // grownBefore's index: step + 1 per voxel, 0 = not grown
 };
 
 }  // namespace seed

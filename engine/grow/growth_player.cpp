@@ -54,7 +54,16 @@ DirtyRays GrowthPlayer::seek(SampleCache& cache, const std::vector<GrownVoxel>& 
     DistanceUpdates up;
     up.seedling = channel_;
     up.voxels.reserve(size_t(next - step_));
-    for (int64_t s = step_; s < next; ++s) up.voxels.push_back(growth.voxelOf(timeline[s].index));
+    up.neighbours.reserve(size_t(next - step_));
+    // Neighbours among the first `next` voxels clip each update to the voxel's Voronoi cell.
+    for (int64_t s = step_; s < next; ++s) {
+      const glm::ivec3 v = growth.voxelOf(timeline[s].index);
+      uint32_t present = 0;
+      for (int n = 0; n < 26; ++n)
+        if (growth.grownBefore(v + neighbourOffset(n), next)) present |= uint32_t(1) << n;
+      up.voxels.push_back(v);
+      up.neighbours.push_back(present);
+    }
     mergeDirty(dirty, cache.applyDistances(up, threads));
     step_ = next;
     if (every_ > 0 && step_ % every_ == 0 && (checkpoints_.empty() || checkpoints_.back().step < step_))

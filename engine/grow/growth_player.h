@@ -18,7 +18,9 @@ class GrowthPlayer {
   // kept sample); 0 = no checkpoints (backward jumps replay from step 0).
   GrowthPlayer(int channel, int64_t checkpointEvery = 2000) : channel_(channel), every_(checkpointEvery) {}
 
-  // Brings the cache's channel to step `step` of `timeline` (clamped to [0, timeline.size()]).
+  // Brings the cache's channel to step `step` of `timeline` (clamped to [0, timeline.size()]),
+  // `growth`'s timeline. Updates pass each voxel's neighbours (DistanceUpdates::neighbours), so a
+  // dense seedling costs what changes on its surface.
   // Returns the rays whose samples changed. Cost: forward O(samples near the new voxels), or a
   // restore when a checkpoint lies on the way; backward O(kept samples) for the restore + the
   // replay of at most checkpointEvery voxels.

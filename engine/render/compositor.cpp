@@ -41,6 +41,8 @@ Compositor::Compositor(const SampleCache& cache, const Shading& shading, const M
       const float beta = c == 255 ? 0.0f : matteBeta(c * cache.distanceScale(), r);
       lut.matte[c] = std::clamp(sm.mn + (sm.mx - sm.mn) * beta, 0.0f, 1.0f);
       lut.tint[c] = std::clamp(sm.tintStrength, 0.0f, 1.0f) * beta;
+      // The MIP shows the seedling growing even without a composite tint: at least half strength.
+      lut.mipTint[c] = std::max(0.5f, std::clamp(sm.tintStrength, 0.0f, 1.0f)) * beta;
     }
     lut.tintColor = V4{sm.tint.r, sm.tint.g, sm.tint.b, 1.0f};
     seedlingLuts_.push_back(lut);
@@ -159,9 +161,29 @@ glm::vec4 Compositor::mipRay(int64_t r) const noexcept {
   if (b == e) return glm::vec4(shading_.background, 0.0f);
   const uint8_t* val = cache_.values();
   uint8_t mx = 0;
-  for (uint64_t s = b; s < e; ++s) mx = std::max(mx, val[s]);
+  uint64_t at = b;  // the first brightest sample
+  for (uint64_t s = b; s < e; ++s)
+    if (val[s] > mx) {
+      mx = val[s];
+      at = s;
+    }
   const float gray = cache_.valueScale() > 0 ? mx / 255.0f : 1.0f;
-  return glm::vec4(gray, gray, gray, 1.0f);
+  // Seedlings (issue 12): the pixel takes the tint of the nearest seedling at that sample, so
+  // the MIP shows the seedling as it grows (its dirty rays are re-composited like the image's).
+  float w = 0.0f;
+  const SeedlingLut* tint = nullptr;
+  for (const SeedlingLut& lut : seedlingLuts_) {
+    const float t = lut.mipTint[cache_.distances(lut.channel)[at]];
+    if (t > w) {
+      w = t;
+      tint = &lut;
+    }
+  }
+  if (!tint) return glm::vec4(gray, gray, gray, 1.0f);
+  const float lit = 0.35f + 0.65f * gray;
+  const glm::vec3 c =
+      glm::mix(glm::vec3(gray), glm::vec3(tint->tintColor[0], tint->tintColor[1], tint->tintColor[2]) * lit, w);
+  return glm::vec4(c, 1.0f);
 }
 
 void Compositor::compositeAll(Image& image, int threads) const {

@@ -57,7 +57,8 @@ class Compositor {
     int channel;
     float matte[256];
     float tint[256];
-    V4 tintColor;  // tint rgb, 1
+    float mipTint[256];  // MIP: the seedling tinted where the brightest sample lies on it
+    V4 tintColor;        // tint rgb, 1
   };
   std::vector<SeedlingLut> seedlingLuts_;
   float seedlingMatte(uint64_t sample, float& tintWeight, const SeedlingLut*& tintLut) const noexcept;

@@ -29,7 +29,7 @@ struct Seed {
 struct SeedlingMatte {
   float mn = 0.05f;
   float mx = 1.0f;
-  float radiusMm = 4.0f;  // clamped to the cache's maximum distance (no rebuild up to it)
+  float radiusMm = 4.0f;  // > 0; the cache's distance range follows it (distanceRangeMm, scene.h)
   glm::vec3 tint{1.0f, 0.85f, 0.3f};
   float tintStrength = 0.0f;  // [0, 1]
   bool enabled = true;

@@ -36,10 +36,22 @@ struct CacheChannels {
 };
 
 // New voxels of one seedling, in growth order (continuous voxel indices of voxel centres).
+// neighbours (optional, one per voxel): bit n set when 26-neighbour n (neighbourOffset order)
+// is in the seedling once these voxels are in. A sample nearest to a voxel lies on its side of
+// the bisector plane with every neighbour present (its Voronoi cell), so the update is clipped
+// to those half-spaces: a dense seedling updates only outward from its surface, a thin one only
+// in wedges around it. Empty: no neighbours (the full ball). Exact either way: the min over the
+// clipped updates equals the min over full balls.
 struct DistanceUpdates {
   int seedling = 0;
   std::vector<glm::ivec3> voxels;
+  std::vector<uint32_t> neighbours;
 };
+// The 26 neighbour offsets: dz, then dy, then dx from -1 to 1, the centre left out.
+inline glm::ivec3 neighbourOffset(int n) {
+  const int m = n < 13 ? n : n + 1;
+  return {m % 3 - 1, m / 3 % 3 - 1, m / 9 - 1};
+}
 
 // Rays whose stored samples changed (ray index y * width + x, ascending, no repeats).
 struct DirtyRays {
@@ -99,12 +111,16 @@ class SampleCache {
   CacheStats stats() const;
 
   // Z-buffer-like min update of a seedling's distance channel for new voxels: touches only rays
-  // passing within maxDistanceMm of a voxel and only those rays' samples in that range.
+  // passing within maxDistanceMm of a voxel, only those rays' samples in that range, and only
+  // inside the voxel's Voronoi bound (DistanceUpdates::neighbours).
   // Deterministic for any thread count (min is order-free; threads own disjoint image rows).
   DirtyRays applyDistances(const DistanceUpdates& updates, int threads = 0);
   // Sets a seedling's distances to "none" (255); returns the rays that had any.
   DirtyRays clearDistances(int seedling);
   float distanceScale() const { return distScale_; }  // code = round(d / distanceScale)
+  // A new distance range (mm, finite, > 0; else an Error and nothing changes): every distance
+  // channel is cleared to "none" at the new scale (the caller replays its seedlings). O(samples).
+  Status setDistanceRange(float maxDistanceMm);
 
   // Per-ray access. Only rays with stored samples have a record (a bitmap with rank counts
   // finds it), so empty space costs 1 bit per ray. Samples of a ray are [firstSample, endSample),

@@ -41,12 +41,71 @@ Footprint footprint(const ViewGeometry& view, glm::vec3 centerMm, float radiusMm
   return f;
 }
 
+// A bisector plane r . n <= c (r relative to the voxel centre, mm); rn, un, dn: n against the
+// orthographic view's right, up and ray direction.
+struct Plane {
+  glm::vec3 n;
+  float c, rn, un, dn;
+};
+
+// Clips the convex polygon in[0, n) by a u + b s <= c into out (Sutherland-Hodgman); returns
+// the new count. Plain arrays, no copies: this runs per row and item.
+int clipPolygon(const float* inU, const float* inS, int n, float a, float b, float c, float* outU, float* outS) {
+  int m = 0;
+  for (int i = 0; i < n && m < 62; ++i) {
+    const int j = i + 1 == n ? 0 : i + 1;
+    const float fx = a * inU[i] + b * inS[i] - c, fy = a * inU[j] + b * inS[j] - c;
+    if (fx <= 0.0f) {
+      outU[m] = inU[i];
+      outS[m++] = inS[i];
+    }
+    if ((fx < 0.0f && fy > 0.0f) || (fx > 0.0f && fy < 0.0f)) {
+      const float t = fx / (fx - fy);
+      outU[m] = inU[i] + (inU[j] - inU[i]) * t;
+      outS[m++] = inS[i] + (inS[j] - inS[i]) * t;
+    }
+  }
+  return m;
+}
+
+// Orthographic: the rays of one image row at image-plane offset dv (mm, down) are
+// rel = u right - dv up, point = rel + s dir. The u-extent of those inside the box [lo, hi] and
+// the planes, within |u|, |s| <= reach; false when none is.
+bool rowExtent(glm::vec3 lo, glm::vec3 hi, glm::vec3 right, glm::vec3 up, glm::vec3 dir, float dv, float reach,
+               const Plane* planes, uint32_t count, float& umin, float& umax) {
+  float bufU[2][64], bufS[2][64];
+  int cur = 0, n = 4;
+  const float su[4] = {-reach, reach, reach, -reach}, ss[4] = {-reach, -reach, reach, reach};
+  for (int i = 0; i < 4; ++i) {
+    bufU[0][i] = su[i];
+    bufS[0][i] = ss[i];
+  }
+  auto clip = [&](float a, float b, float c) {
+    n = clipPolygon(bufU[cur], bufS[cur], n, a, b, c, bufU[1 - cur], bufS[1 - cur]);
+    cur = 1 - cur;
+  };
+  for (int a = 0; a < 3 && n > 0; ++a) {
+    clip(right[a], dir[a], hi[a] + dv * up[a]);
+    if (n > 0) clip(-right[a], -dir[a], -lo[a] - dv * up[a]);
+  }
+  for (uint32_t k = 0; k < count && n > 0; ++k) clip(planes[k].rn, planes[k].dn, planes[k].c + dv * planes[k].un);
+  if (n == 0) return false;
+  umin = 1e30f;
+  umax = -1e30f;
+  for (int i = 0; i < n; ++i) {
+    umin = std::min(umin, bufU[cur][i]);
+    umax = std::max(umax, bufU[cur][i]);
+  }
+  return true;
+}
+
 }  // namespace
 
 DirtyRays SampleCache::applyDistances(const DistanceUpdates& updates, int threads) {
   MemoryStage stage("distance channel");
   DirtyRays dirty;
   SEED_CHECK(updates.seedling >= 0 && updates.seedling < channels_.seedlings);
+  SEED_CHECK(updates.neighbours.empty() || updates.neighbours.size() == updates.voxels.size());
   if (updates.voxels.empty()) return dirty;
   uint8_t* dist = dist_[updates.seedling].data();
   const float maxD = channels_.maxDistanceMm, maxD2 = maxD * maxD;
@@ -62,42 +121,104 @@ DirtyRays SampleCache::applyDistances(const DistanceUpdates& updates, int thread
   struct Item {
     glm::vec3 centerMm;
     Footprint fp;
-    glm::vec3 q;  // projected pixel position (x, y) and depth
-    float depth;  // orthographic: t of the closest approach along every ray
+    glm::vec3 q;                      // projected pixel position (x, y) and depth
+    glm::vec3 lo, hi;                 // the update's box relative to the centre (mm): faces of its Voronoi bound
+    bool boxed;                       // some neighbour is present: rays are clipped to the box and the planes
+    uint32_t firstPlane, planeCount;  // bisector planes of present edge and corner neighbours
   };
+  std::vector<Plane> planes;
   const bool ortho = view_.pose().projection == Projection::Orthographic;
   const float invStep = 1.0f / stepMm_;
   // Orthographic pixel pitch in mm (equal in x and y by construction of ViewGeometry).
   const float pixelMm = ortho ? glm::length(view_.ray(1, 0).originMm - view_.ray(0, 0).originMm) : 0.0f;
+  const glm::vec3 right = view_.rightMm(), up = view_.upMm(), dirOrtho = -view_.towardEyeMm();
+  // A closed face bounds the box at the bisector, half a voxel out, widened by a hair so float
+  // rounding never cuts a sample whose nearest voxel this is.
+  const glm::vec3 halfVoxel = 0.5f * spacing_ + 1e-3f * (spacing_ + glm::vec3(maxD));
   std::vector<Item> items;
   items.reserve(updates.voxels.size());
   int minY = height, maxY = -1;
-  for (const glm::ivec3& v : updates.voxels) {
+  for (size_t i = 0; i < updates.voxels.size(); ++i) {
+    const glm::ivec3 v = updates.voxels[i];
+    const uint32_t present = updates.neighbours.empty() ? 0u : updates.neighbours[i];
     const glm::vec3 c = glm::vec3(v) * spacing_;
-    const Footprint fp = footprint(view_, c, maxD);
+    Footprint fp = footprint(view_, c, maxD);
     if (fp.x0 > fp.x1 || fp.y0 > fp.y1) continue;
-    const glm::vec3 q = view_.project(c);
-    items.push_back({c, fp, q, q.z});
-    minY = std::min(minY, fp.y0);
-    maxY = std::max(maxY, fp.y1);
+    Item it{c, fp, view_.project(c), glm::vec3(-maxD), glm::vec3(maxD), present != 0, uint32_t(planes.size()), 0};
+    for (int n = 0; n < 26; ++n) {
+      if (!(present & (uint32_t(1) << n))) continue;
+      const glm::ivec3 o = neighbourOffset(n);
+      if ((o.x != 0) + (o.y != 0) + (o.z != 0) == 1) {  // a face neighbour: a side of the box
+        const int a = o.x != 0 ? 0 : o.y != 0 ? 1 : 2;
+        if (o[a] < 0)
+          it.lo[a] = -halfVoxel[a];
+        else
+          it.hi[a] = halfVoxel[a];
+        continue;
+      }
+      // The bisector with an edge or corner neighbour, pushed out by a hair like the box.
+      const glm::vec3 nm = glm::vec3(o) * spacing_;
+      const float len = glm::length(nm);
+      planes.push_back({nm, 0.5f * len * len + 1e-3f * (len + maxD) * len, glm::dot(right, nm), glm::dot(up, nm),
+                        glm::dot(dirOrtho, nm)});
+      ++it.planeCount;
+    }
+    if (it.boxed) {
+      // The box's own footprint: the bounding rectangle of its projected corners (perspective:
+      // only when all corners are in front of the eye, else the sphere's).
+      glm::vec2 pmin(1e30f), pmax(-1e30f);
+      bool front = true;
+      for (int k = 0; k < 8; ++k) {
+        const glm::vec3 corner =
+            c + glm::vec3(k & 1 ? it.hi.x : it.lo.x, k & 2 ? it.hi.y : it.lo.y, k & 4 ? it.hi.z : it.lo.z);
+        const glm::vec3 pq = view_.project(corner);
+        front = front && pq.z > 1e-3f;
+        pmin = glm::min(pmin, glm::vec2(pq));
+        pmax = glm::max(pmax, glm::vec2(pq));
+      }
+      if (front || ortho) {
+        it.fp.x0 = std::max(it.fp.x0, int(std::floor(pmin.x)) - 1);
+        it.fp.x1 = std::min(it.fp.x1, int(std::ceil(pmax.x)) + 1);
+        it.fp.y0 = std::max(it.fp.y0, int(std::floor(pmin.y)) - 1);
+        it.fp.y1 = std::min(it.fp.y1, int(std::ceil(pmax.y)) + 1);
+        if (it.fp.x0 > it.fp.x1 || it.fp.y0 > it.fp.y1) continue;
+      }
+    }
+    items.push_back(it);
+    minY = std::min(minY, it.fp.y0);
+    maxY = std::max(maxY, it.fp.y1);
   }
   if (items.empty()) return dirty;
 
+  // Items per row (CSR, item order kept): a row visits only the items whose footprint covers it.
+  const int rows = maxY - minY + 1;
+  std::vector<uint32_t> rowStart(size_t(rows) + 1, 0);
+  for (const Item& it : items)
+    for (int y = it.fp.y0; y <= it.fp.y1; ++y) ++rowStart[size_t(y - minY) + 1];
+  for (int r = 0; r < rows; ++r) rowStart[size_t(r) + 1] += rowStart[size_t(r)];
+  std::vector<uint32_t> rowItems(rowStart.back());
+  {
+    std::vector<uint32_t> fill(rowStart.begin(), rowStart.end() - 1);
+    for (uint32_t i = 0; i < uint32_t(items.size()); ++i)
+      for (int y = items[i].fp.y0; y <= items[i].fp.y1; ++y) rowItems[fill[size_t(y - minY)]++] = i;
+  }
+
   // Each thread owns a band of rows: no two threads touch one ray, so no races and any thread
   // count gives the same bytes.
-  const int rows = maxY - minY + 1;
   std::vector<std::vector<uint32_t>> dirtyPerRow(rows);
   std::vector<int64_t> visitedPerRow(rows, 0), changedPerRow(rows, 0);
   parallelFor(rows, threads, 1, [&](int64_t r0, int64_t r1) {
     std::vector<uint8_t> rowTouched(width);
     for (int row = int(r0); row < r1; ++row) {
       const int y = minY + row;
+      if (rowStart[size_t(row)] == rowStart[size_t(row) + 1]) continue;
       std::fill(rowTouched.begin(), rowTouched.end(), 0);
       int64_t visited = 0, changed = 0;
-      for (const Item& it : items) {
-        if (y < it.fp.y0 || y > it.fp.y1) continue;
+      for (uint32_t e = rowStart[size_t(row)]; e < rowStart[size_t(row) + 1]; ++e) {
+        const Item& it = items[rowItems[e]];
         // Only pixels whose centre can lie within maxD of the voxel: a disc, row by row.
         int x0 = it.fp.x0, x1 = it.fp.x1;
+        const Plane* pl = planes.data() + it.firstPlane;
         if (ortho) {
           const float dy = (float(y) + 0.5f - it.q.y) * pixelMm;
           const float rem = maxD2 - dy * dy;
@@ -105,27 +226,68 @@ DirtyRays SampleCache::applyDistances(const DistanceUpdates& updates, int thread
           const float half = std::sqrt(rem) / pixelMm + 1.0f;
           x0 = std::max(x0, int(std::floor(it.q.x - half)));
           x1 = std::min(x1, int(std::ceil(it.q.x + half)));
+          float umin, umax;
+          if (it.boxed) {
+            // The row's rays inside the box and planes: its pixels, from the polygon's extent.
+            if (!rowExtent(it.lo, it.hi, right, up, dirOrtho, dy, std::sqrt(rem) + 1e-3f, pl, it.planeCount, umin,
+                           umax))
+              continue;
+            x0 = std::max(x0, int(std::floor(it.q.x - 0.5f + umin / pixelMm)) - 1);
+            x1 = std::min(x1, int(std::ceil(it.q.x - 0.5f + umax / pixelMm)) + 1);
+            if (x0 > x1) continue;
+          }
         }
         forEachStoredRay(y, x0, x1, [&](int x, const RaySpan& rec) {
           float t0, b2;
+          glm::vec3 rel, dir;  // the ray relative to the voxel centre: rel + s dir, t = t0 + s
           if (ortho) {
             // Orthographic rays are parallel: closest approach from the image-plane offset,
             // and t0 from the voxel's depth (exactly what ray(x, y) would give).
             const float du = (float(x) + 0.5f - it.q.x) * pixelMm;
             const float dv = (float(y) + 0.5f - it.q.y) * pixelMm;
             b2 = du * du + dv * dv;
-            t0 = it.depth;
+            t0 = it.q.z;
+            rel = du * right - dv * up;
+            dir = dirOrtho;
           } else {
             const Ray line = view_.ray(x, y);
             const glm::vec3 oc = it.centerMm - line.originMm;
             t0 = glm::dot(oc, line.dirMm);
             b2 = std::max(0.0f, glm::dot(oc, oc) - t0 * t0);
+            rel = -oc + t0 * line.dirMm;
+            dir = line.dirMm;
           }
           if (b2 >= maxD2) return;
           const float h = std::sqrt(maxD2 - b2);
-          // Samples k with t_k = tNear + (k + 0.5) step inside [t0 - h, t0 + h].
-          const float lo = (t0 - h - rec.tNear) * invStep - 0.5f;
-          const float hi = (t0 + h - rec.tNear) * invStep - 0.5f;
+          float sLo = -h, sHi = h;
+          if (it.boxed) {
+            for (int a = 0; a < 3; ++a) {
+              if (std::fabs(dir[a]) < 1e-12f) {
+                if (rel[a] < it.lo[a] || rel[a] > it.hi[a]) return;
+                continue;
+              }
+              const float inv = 1.0f / dir[a];
+              float s0 = (it.lo[a] - rel[a]) * inv, s1 = (it.hi[a] - rel[a]) * inv;
+              if (s0 > s1) std::swap(s0, s1);
+              sLo = std::max(sLo, s0);
+              sHi = std::min(sHi, s1);
+            }
+            for (uint32_t p = 0; p < it.planeCount && sLo <= sHi; ++p) {
+              const float ra = glm::dot(rel, pl[p].n);
+              const float da = ortho ? pl[p].dn : glm::dot(dir, pl[p].n);
+              if (std::fabs(da) < 1e-12f) {
+                if (ra > pl[p].c) return;
+              } else if (da > 0.0f) {
+                sHi = std::min(sHi, (pl[p].c - ra) / da);
+              } else {
+                sLo = std::max(sLo, (pl[p].c - ra) / da);
+              }
+            }
+            if (sLo > sHi) return;
+          }
+          // Samples k with t_k = tNear + (k + 0.5) step inside [t0 + sLo, t0 + sHi].
+          const float lo = (t0 + sLo - rec.tNear) * invStep - 0.5f;
+          const float hi = (t0 + sHi - rec.tNear) * invStep - 0.5f;
           if (hi < 0.0f) return;
           // ceil(lo) clamped at 0 and floor(hi) for hi >= 0, without libm calls.
           const int64_t k0 = lo <= 0.0f ? 0 : int64_t(lo) + (float(int64_t(lo)) < lo ? 1 : 0);
@@ -143,9 +305,12 @@ DirtyRays SampleCache::applyDistances(const DistanceUpdates& updates, int thread
             if (runEnd > k0) {
               const int64_t a = std::max(k, k0), b = std::min(runEnd - 1, k1);
               uint64_t idx = s + uint64_t(a - k);
-              float dt = rec.tNear + (float(a) + 0.5f) * stepMm_ - t0;
-              visited += b - a + 1;
-              for (int64_t kk = a; kk <= b; ++kk, ++idx, dt += stepMm_) {
+              // Each sample's offset from its own index (not accumulated): the same bytes
+              // whatever range a clipped update starts its walk at.
+              const float base = rec.tNear + 0.5f * stepMm_ - t0;
+              visited += std::max<int64_t>(0, b - a + 1);
+              for (int64_t kk = a; kk <= b; ++kk, ++idx) {
+                const float dt = base + float(kk) * stepMm_;
                 const float d2 = b2 + dt * dt;
                 const uint8_t old = dist[idx];
                 if (d2 < improve2[old]) {
@@ -193,6 +358,15 @@ DirtyRays raysWhere(const SampleCache& cache, const std::vector<uint8_t>& before
   return dirty;
 }
 }  // namespace
+
+Status SampleCache::setDistanceRange(float maxDistanceMm) {
+  if (!(maxDistanceMm > 0.0f && std::isfinite(maxDistanceMm)))
+    return Error{"", "maxDistanceMm", "must be a finite number > 0"};
+  channels_.maxDistanceMm = maxDistanceMm;
+  distScale_ = maxDistanceMm / 254.0f;
+  for (std::vector<uint8_t>& c : dist_) std::fill(c.begin(), c.end(), uint8_t(255));
+  return okStatus();
+}
 
 DirtyRays SampleCache::clearDistances(int seedling) {
   SEED_CHECK(seedling >= 0 && seedling < channels_.seedlings);

@@ -90,6 +90,8 @@ const char* sceneWorkName(SceneWork work) {
       return "dirty rays";
     case SceneWork::Recomposite:
       return "re-composite";
+    case SceneWork::Redistance:
+      return "re-encode distances";
     case SceneWork::Rebuild:
       return "rebuild";
   }
@@ -138,7 +140,7 @@ CacheChannels sceneChannels(const Session& session, bool growable) {
     for (int i = 0; i < int(session.seedlings.size()); ++i)
       if (session.seedlings[size_t(i)].shownVoxels > 0) c.seedlings = i + 1;
   }
-  c.maxDistanceMm = session.seedlingMaxDistanceMm;
+  c.maxDistanceMm = distanceRangeMm(session);
   return c;
 }
 
@@ -170,9 +172,10 @@ SceneWork Scene::classify(const Session& next) const {
   if (!cache_) return SceneWork::Rebuild;
   const bool gradient = next.activeTf().usesGradient();
   if (!(next.camera == s.camera) || !cache_->compatibleWith(next.sampling, next.shading, next.activeTf()) ||
-      next.seedlings.size() != s.seedlings.size() || next.seedlingMaxDistanceMm != s.seedlingMaxDistanceMm ||
-      (gradient && !cache_->channels().gradientMagnitude))
+      next.seedlings.size() != s.seedlings.size() || (gradient && !cache_->channels().gradientMagnitude))
     return SceneWork::Rebuild;
+  if (cache_->channels().seedlings > 0 && distanceRangeMm(next) != cache_->channels().maxDistanceMm)
+    return SceneWork::Redistance;
   SceneWork work = SceneWork::None;
   for (size_t i = 0; i < next.seedlings.size(); ++i)
     if (next.seedlings[i].shownVoxels != s.seedlings[i].shownVoxels ||
@@ -291,7 +294,8 @@ Result<GrowReport> Scene::grow(int i, int64_t voxels, Progress* progress) {
   Track& t = tracks_[size_t(i)];
   const int64_t before = t.growth->size();
   t.growth->advance(std::max<int64_t>(0, voxels - before));
-  report.added = t.growth->size() - before;
+  report.added = t.growth->size() - before;  // < 0 when leak control pruned
+  t.player.invalidateAfter(t.growth->size());
   report.growMs = msSince(start);
   start = Clock::now();
   const DirtyRays d = t.player.seek(*cache_, t.growth->timeline(), *t.growth, t.growth->size(), session_.threads);
@@ -412,6 +416,20 @@ Result<SceneWork> Scene::update(Progress* progress, bool allowRebuild) {
     // A new cache has empty distance channels: each seedling's shown steps are played into its own.
     for (int i = 0; i < int(tracks_.size()); ++i) tracks_[size_t(i)].player = GrowthPlayer(i, checkpointEvery());
     dirty_.clear();
+  } else if (work == SceneWork::Redistance) {
+    // Only the distance channels change: cleared at the new scale, then replayed below (the
+    // replay costs what the seedlings' surfaces cost, DistanceUpdates::openFaces).
+    const auto start = Clock::now();
+    if (Status st = cache_->setDistanceRange(distanceRangeMm(session_)); !st) return st.error();
+    for (int i = 0; i < int(tracks_.size()); ++i) tracks_[size_t(i)].player = GrowthPlayer(i, checkpointEvery());
+    for (int i = 0; i < int(tracks_.size()); ++i) {
+      Track& t = tracks_[size_t(i)];
+      const int64_t want = session_.seedlings[size_t(i)].shownVoxels;
+      if (i >= cache_->channels().seedlings || !t.growth || want == 0 || want > t.growth->size()) continue;
+      t.player.seek(*cache_, t.growth->timeline(), *t.growth, want, session_.threads);
+    }
+    timings_.redistanceMs = msSince(start);
+    dirty_.clear();
   }
   // Timelines brought to the session's shown steps (after a load, a rebuild or an edit).
   for (int i = 0; i < int(tracks_.size()); ++i) {
@@ -436,6 +454,12 @@ Result<SceneWork> Scene::update(Progress* progress, bool allowRebuild) {
     composite(false);
   pending_ = SceneWork::None;
   return work;
+}
+
+float distanceRangeMm(const Session& session) {
+  float range = session.seedlingMaxDistanceMm;
+  for (const Seedling& s : session.seedlings) range = std::max(range, s.matte.radiusMm);
+  return range;
 }
 
 Image Scene::preview(Progress* progress) const {

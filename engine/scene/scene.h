@@ -31,8 +31,10 @@ enum class SceneWork : uint8_t {
   None,         // nothing shown changed
   DirtyRays,    // distance channels moved, or a seed changed inside its spheres: only those rays
   Recomposite,  // maps changed (TF, mattes, seeds, lights' colours, render mode): every ray, no cast
+  Redistance,   // the distance range changed (distanceRangeMm): only the distance channels are
+                // re-encoded, by replaying the timelines; every ray re-composited, no cast
   Rebuild,      // the cache no longer fits (camera, step, transparent range, baked shading,
-                // gradient channel, seedling count or distance range): re-cast, replay timelines
+                // gradient channel or seedling count): re-cast, replay timelines
 };
 const char* sceneWorkName(SceneWork work);
 
@@ -40,6 +42,7 @@ struct SceneTimings {
   double castMs = 0;        // last cache build (or preview)
   double vesselnessMs = 0;  // once, when a seedling first weights vesselness
   double compositeMs = 0;   // last update's compositing
+  double redistanceMs = 0;  // last re-encoding of the distance channels (Redistance)
   int64_t raysTouched = 0;  // by the last update
 };
 
@@ -149,6 +152,10 @@ CacheChannels sceneChannels(const Session& session, bool growable);
 // The session's active TF and seeds without seedling mattes: what the oracle renders, and the
 // base of a scene's map settings.
 MapSettings seedMaps(const Session& session);
+// The distance range (mm) the cache's distance channels cover for a session: its
+// seedlingCache.maxDistanceMm, or the largest seedling matte radius when that is larger, so no
+// radius is ever cut down to the range (the range follows it; see SceneWork::Redistance).
+float distanceRangeMm(const Session& session);
 
 // Value and depth along pixel (x, y)'s ray: the first sample where the accumulated opacity of
 // `tf` passes 0.5 (the visible surface), else the ray's maximum. Reads only the sampler, so any

@@ -22,18 +22,25 @@ json growthJson(const GrowthSettings& g) {
   json material = {
       {"source", materialSourceName(m.source)}, {"lo", num(m.lo)}, {"hi", num(m.hi)}, {"softness", num(m.softness)}};
   if (!(m.opacityMap == TransferFunction{})) material["opacityMap"] = tfJson(m.opacityMap);
-  return json({{"seedVoxel", {g.seedVoxel.x, g.seedVoxel.y, g.seedVoxel.z}},
-               {"weights",
-                {{"classification", num(g.weights.classification)},
-                 {"gradient", num(g.weights.gradient)},
-                 {"position", num(g.weights.position)},
-                 {"vesselness", num(g.weights.vesselness)}}},
-               {"material", material},
-               {"positionFalloffMm", num(g.positionFalloffMm)},
-               {"eligibility", num(g.eligibility)},
-               {"valueRange", {{"enabled", g.useValueRange}, {"lo", num(g.rangeLo)}, {"hi", num(g.rangeHi)}}},
-               {"maxVoxels", uint64_t(std::max<int64_t>(0, g.maxVoxels))},
-               {"priorityFloor", num(g.priorityFloor)}});
+  json j({{"seedVoxel", {g.seedVoxel.x, g.seedVoxel.y, g.seedVoxel.z}},
+          {"weights",
+           {{"classification", num(g.weights.classification)},
+            {"gradient", num(g.weights.gradient)},
+            {"position", num(g.weights.position)},
+            {"vesselness", num(g.weights.vesselness)}}},
+          {"material", material},
+          {"positionFalloffMm", num(g.positionFalloffMm)},
+          {"eligibility", num(g.eligibility)},
+          {"valueRange", {{"enabled", g.useValueRange}, {"lo", num(g.rangeLo)}, {"hi", num(g.rangeHi)}}},
+          {"maxVoxels", uint64_t(std::max<int64_t>(0, g.maxVoxels))},
+          {"priorityFloor", num(g.priorityFloor)}});
+  // Written only when on, so sessions without leak control stay as they were.
+  if (g.leakAfterVoxels > 0)
+    j["leakControl"] = {{"afterVoxels", uint64_t(g.leakAfterVoxels)},
+                        {"window", uint64_t(g.leakWindow)},
+                        {"collapse", num(g.leakCollapse)},
+                        {"patience", uint64_t(g.leakPatience)}};
+  return j;
 }
 
 void readGrowth(Reader& r, const json& gjRef, const std::string& pg, GrowthSettings& g) {
@@ -41,7 +48,7 @@ void readGrowth(Reader& r, const json& gjRef, const std::string& pg, GrowthSetti
     const json* gj = &gjRef;
     if (!r.object(*gj, pg,
                   {"seedVoxel", "weights", "material", "positionFalloffMm", "eligibility", "valueRange", "maxVoxels",
-                   "priorityFloor"}))
+                   "priorityFloor", "leakControl"}))
       return;
     r.numbers(*gj, pg, "seedVoxel", g.seedVoxel, atLeast(0));
     if (const json* wj = Reader::find(*gj, "weights")) {
@@ -91,6 +98,22 @@ void readGrowth(Reader& r, const json& gjRef, const std::string& pg, GrowthSetti
       r.fail(pg + "/maxVoxels", "must be <= 4294967296, got " + std::to_string(maxVoxels));
     g.maxVoxels = int64_t(maxVoxels);
     r.number(*gj, pg, "priorityFloor", g.priorityFloor, closed(0, 1));
+    if (const json* lj = Reader::find(*gj, "leakControl")) {
+      const std::string pl = pg + "/leakControl";
+      if (!r.object(*lj, pl, {"afterVoxels", "window", "collapse", "patience"})) return;
+      uint64_t after = uint64_t(g.leakAfterVoxels), window = uint64_t(g.leakWindow),
+               patience = uint64_t(g.leakPatience);
+      r.unsignedInt(*lj, pl, "afterVoxels", after);
+      r.unsignedInt(*lj, pl, "window", window);
+      r.number(*lj, pl, "collapse", g.leakCollapse, closed(0, 1));
+      r.unsignedInt(*lj, pl, "patience", patience);
+      if (r.ok() && (window < 1 || patience < 1 || window > (uint64_t(1) << 32) || patience > (uint64_t(1) << 32)))
+        r.fail(pl, "window and patience must be in [1, 2^32]");
+      if (r.ok() && !(g.leakCollapse > 0 && g.leakCollapse < 1)) r.fail(pl + "/collapse", "must be in (0, 1)");
+      g.leakAfterVoxels = int64_t(std::min<uint64_t>(after, uint64_t(1) << 32));
+      g.leakWindow = int64_t(window);
+      g.leakPatience = int64_t(patience);
+    }
   }
 }
 

@@ -33,12 +33,12 @@ std::shared_ptr<const Volume> randomVolume(glm::ivec3 d, uint32_t seed) {
   return floatVolume(d, v);
 }
 
-// The oracle: plain 26-connected BFS flood fill from seed over voxels where inside(index).
+// The oracle: plain 26-connected BFS flood fill from seed over voxels where inside(index). The
+// seed itself is always in (the paper's queue starts with it).
 template <typename Inside>
 std::vector<uint8_t> floodFill(glm::ivec3 d, glm::ivec3 seed, Inside inside) {
   std::vector<uint8_t> in(size_t(d.x) * d.y * d.z, 0);
   auto idx = [&](glm::ivec3 p) { return (int64_t(p.z) * d.y + p.y) * d.x + p.x; };
-  if (!inside(idx(seed))) return in;
   std::deque<glm::ivec3> q{seed};
   in[idx(seed)] = 1;
   while (!q.empty()) {
@@ -155,9 +155,10 @@ TEST(Growth, PositionOnlyGrowsByNondecreasingDistanceInMm) {
   EXPECT_EQ(g.voxelAt(0).index, uint32_t(vol->index(5, 9, 3)));
 }
 
-// Each popped voxel is the best (priority, then smaller index) of the brute-force frontier:
-// eligible voxels adjacent to the grown set and not grown yet.
-// Quantized values make many equal priorities: the tie-break (smaller index first) is exercised.
+// Each popped voxel is the best (priority, then the nearer shell around the seed, then first met)
+// of the brute-force frontier: eligible voxels adjacent to the grown set and not grown yet; the
+// seed first. "First met": in the order grown voxels meet their neighbours (dz, dy, dx loops).
+// Quantized values make many equal priorities: the tie-breaks are exercised.
 void checkPopsBestFrontierVoxel(bool quantized) {
   const glm::ivec3 d{11, 10, 9};
   auto vol = randomVolume(d, 7);
@@ -177,9 +178,12 @@ void checkPopsBestFrontierVoxel(bool quantized) {
   PriorityFunction f(s, nullptr, gs.weights, gs.material, gs.seedVoxel, gs.positionFalloffMm);
   const int64_t n = vol->geometry().voxelCount();
   std::vector<uint8_t> grown(n, 0);
+  std::vector<int64_t> met(n, -1);
+  int64_t metCount = 0;
   int64_t steps = 0;
   for (;; ++steps) {
     float bestP = -1;
+    uint32_t bestShell = 0;
     int64_t best = -1;
     for (int64_t i = 0; i < n; ++i) {
       if (grown[i]) continue;
@@ -194,10 +198,13 @@ void checkPopsBestFrontierVoxel(bool quantized) {
           }
       if (!adjacent) continue;
       const float p = f(i, v, s.voxelValue(v.x, v.y, v.z));
-      if (p >= gs.eligibility && p > bestP) {
+      const uint32_t shell = growthDistanceKey(v, gs.seedVoxel, s.spacingMm());
+      if (steps == 0 || (p >= gs.eligibility && (p > bestP || (p == bestP && shell < bestShell) ||
+                                                 (p == bestP && shell == bestShell && met[i] < met[best])))) {
         bestP = p;
+        bestShell = shell;
         best = i;
-      }  // ties: first index wins
+      }
     }
     const std::vector<GrownVoxel> got = g.advance(1);
     if (best < 0) {
@@ -208,13 +215,22 @@ void checkPopsBestFrontierVoxel(bool quantized) {
     ASSERT_EQ(got[0].index, uint32_t(best)) << "step " << steps;
     ASSERT_EQ(got[0].priority, bestP);
     grown[best] = 1;
+    const glm::ivec3 b = g.voxelOf(uint32_t(best));
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const glm::ivec3 q = b + glm::ivec3(dx, dy, dz);
+          if (q.x < 0 || q.y < 0 || q.z < 0 || q.x >= d.x || q.y >= d.y || q.z >= d.z) continue;
+          const int64_t qi = vol->index(q.x, q.y, q.z);
+          if (!grown[qi] && met[qi] < 0) met[qi] = metCount++;
+        }
   }
   EXPECT_GT(steps, 50);
   EXPECT_EQ(g.stop(), GrowthStop::Exhausted);
 }
 
 TEST(Growth, EachStepPopsTheBestFrontierVoxel) { checkPopsBestFrontierVoxel(false); }
-TEST(Growth, EqualPrioritiesPopSmallerIndexFirst) { checkPopsBestFrontierVoxel(true); }
+TEST(Growth, EqualPrioritiesPopNearerShellThenFirstMet) { checkPopsBestFrontierVoxel(true); }
 
 GrowthSettings mixedSettings(glm::ivec3 seedVoxel) {
   GrowthSettings gs;
@@ -381,10 +397,15 @@ TEST(Growth, ConstantAndEmptyVolumes) {
   g.advance(1000);
   EXPECT_EQ(g.size(), 216);
   for (const GrownVoxel& v : g.timeline()) ASSERT_EQ(v.priority, 0.5f);
-  // Nothing of the material: the seed is not eligible, nothing grows.
+  // Nothing of the material: the seed is not eligible, it alone grows, and the stop says why.
   Growth e = mustCreate(s, nullptr, rangeSettings({2, 3, 4}, 50, 100));
-  EXPECT_TRUE(e.advance(1000).empty());
+  EXPECT_EQ(e.advance(1000).size(), 1u);
   EXPECT_EQ(e.stop(), GrowthStop::Exhausted);
+  EXPECT_EQ(e.voxelAt(0).index, uint32_t(vol->index(2, 3, 4)));
+  const std::string why = e.whyStopped();
+  EXPECT_NE(why.find("only the seed grew"), std::string::npos) << why;
+  EXPECT_NE(why.find("classification 0 x weight 1: value 42 vs material [50, 100]"), std::string::npos) << why;
+  EXPECT_NE(why.find("priority 0 < eligibility 0.5"), std::string::npos) << why;
 }
 
 TEST(Growth, NaNVoxelsAreNeverGrown) {
@@ -439,7 +460,7 @@ TEST(Growth, AllEligible256CubedStaysBoundedWithBudget) {
   const int64_t voxels = int64_t(n) * n * n;
   EXPECT_LE(g.queueSize(), voxels - g.size());
   // flags (padded grid) + heap + timeline, vectors at most doubling their capacity.
-  const size_t bound = size_t(n + 2) * (n + 2) * (n + 2) + 2 * 8 * size_t(g.queueSize()) + 2 * 8 * size_t(g.size());
+  const size_t bound = size_t(n + 2) * (n + 2) * (n + 2) + 2 * 16 * size_t(g.queueSize()) + 2 * 8 * size_t(g.size());
   EXPECT_LE(g.bytes(), bound);
   std::printf("256^3 all eligible, budget 3M: %.1f ns/voxel, queue %lld, %.1f MB\n", ms * 1e6 / double(g.size()),
               (long long)g.queueSize(), g.bytes() / 1e6);
@@ -526,68 +547,6 @@ TEST(Growth, VesselnessWeightedGrowthBridgesADropout) {
   EXPECT_EQ(fAbove, 0);  // the dropout is real: a threshold flood cannot cross it
   EXPECT_GT(gBelow, 100);
   EXPECT_GT(gAbove, 100);  // the vesselness growth does
-}
-
-TEST(Growth, BenchCh2WhiteMatterFlood) {
-  const std::filesystem::path file = resolveAlias("ch2");
-  if (file.empty() || !std::filesystem::exists(file)) GTEST_SKIP() << "ch2 not installed";
-  Result<Volume> r = readVolume(file);
-  ASSERT_TRUE(r.ok()) << r.error().message();
-  auto vol = std::make_shared<const Volume>(std::move(r).value());
-  const Histogram& h = vol->histogram();
-  std::printf("ch2 %dx%dx%d, values [%.0f, %.0f]; histogram mode above 10%% of the range: ", vol->dims().x,
-              vol->dims().y, vol->dims().z, h.minValue, h.maxValue);
-  size_t mode = 26;
-  for (size_t b = 26; b < h.counts.size(); ++b)
-    if (h.counts[b] > h.counts[mode]) mode = b;
-  std::printf("bin %zu (value %.0f)\n", mode, h.minValue + (mode + 0.5) * (h.maxValue - h.minValue) / h.counts.size());
-  Sampler s(vol, 0);
-  const float lo = 100, hi = 200;
-  auto in = [&](int i, int j, int k) {
-    const double v = vol->at(i, j, k);
-    return v >= lo && v <= hi;
-  };
-  // Seed: the voxel nearest the centre whose 3x3x3 neighbourhood is all white matter.
-  const glm::ivec3 d = vol->dims(), c = d / 2;
-  glm::ivec3 seedVoxel(-1);
-  for (int rad = 0; rad < 40 && seedVoxel.x < 0; ++rad)
-    for (int k = c.z - rad; k <= c.z + rad && seedVoxel.x < 0; ++k)
-      for (int j = c.y - rad; j <= c.y + rad && seedVoxel.x < 0; ++j)
-        for (int i = c.x - rad; i <= c.x + rad && seedVoxel.x < 0; ++i) {
-          bool all = true;
-          for (int q = 0; q < 27; ++q) all = all && in(i + q % 3 - 1, j + q / 3 % 3 - 1, k + q / 9 - 1);
-          if (all) seedVoxel = {i, j, k};
-        }
-  ASSERT_GE(seedVoxel.x, 0);
-  std::vector<double> growMs, bfsMs;
-  int64_t grown = 0;
-  for (int rep = 0; rep < 3; ++rep) {
-    auto t0 = std::chrono::steady_clock::now();
-    Growth g = mustCreate(s, nullptr, rangeSettings(seedVoxel, lo, hi));
-    g.advance(int64_t(1) << 40);
-    growMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-    grown = g.size();
-    t0 = std::chrono::steady_clock::now();
-    const auto m = floodFill(d, seedVoxel, [&](int64_t i) {
-      const double v = vol->at(i);
-      return v >= lo && v <= hi;
-    });
-    bfsMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-    ASSERT_EQ(std::count(m.begin(), m.end(), 1), grown);
-  }
-  std::sort(growMs.begin(), growMs.end());
-  std::sort(bfsMs.begin(), bfsMs.end());
-  std::printf(
-      "ch2 white matter [100, 200] from (%d,%d,%d): %lld voxels; growth median %.1f ms "
-      "(%.1f ns/voxel, incl. setup), test BFS %.1f ms, ratio %.2f\n",
-      seedVoxel.x, seedVoxel.y, seedVoxel.z, (long long)grown, growMs[1], growMs[1] * 1e6 / double(grown), bfsMs[1],
-      growMs[1] / bfsMs[1]);
-  const auto t0 = std::chrono::steady_clock::now();
-  const std::clock_t c0 = std::clock();
-  const PriorityField v = computeVesselness(s);
-  std::printf("ch2 vesselness: wall %.0f ms, CPU %.0f ms\n",
-              std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count(),
-              1000.0 * double(std::clock() - c0) / CLOCKS_PER_SEC);
 }
 
 }  // namespace

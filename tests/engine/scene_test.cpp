@@ -94,7 +94,7 @@ TEST(Scene, EditsSayTheLeastWorkTheyNeed) {
   EXPECT_EQ(s->classify(next), SceneWork::Rebuild);
   next = s->session();
   next.seedlingMaxDistanceMm = 30.0f;
-  EXPECT_EQ(s->classify(next), SceneWork::Rebuild);
+  EXPECT_EQ(s->classify(next), SceneWork::Redistance);
   next = s->session();
   next.seedlings[0].shownVoxels = 50;
   EXPECT_EQ(s->classify(next), SceneWork::DirtyRays);

@@ -62,6 +62,7 @@ TEST_F(Headless, EveryPanelSubmitsUniqueIds) {
   CameraPose camera;
   camera.projection = Projection::Perspective;  // shows fov
   CacheStats stats;
+  float range = 12.0f;
   mouse(ImVec2(-100, -100), false);
   for (bool building : {false, true}) {
     SessionPanelView sv;
@@ -74,7 +75,7 @@ TEST_F(Headless, EveryPanelSubmitsUniqueIds) {
         chooseTfPreset("presets", tf, 0, 100);
         editTransferFunction("tf", tf, hist, tfState);
         editTransparentRange("transparent", transparent, 0, 100);
-        editMattes(seeds, selectedSeed, 40.0f, &matte, 1, 12.0f);
+        editMattes(seeds, selectedSeed, 40.0f, &matte, 1, range, 30.0f);
         editGrowthSettings("priority", growth, 0, 100, true);
         editPlayback("playback", playback, pv);
         editSeedlingList("seedlings", seedlings, selectedSeedling, {1, 2, 3}, Seedling{});
@@ -208,6 +209,7 @@ TEST_F(Headless, LabelsFitThePanelsAtTheirDefaultWidths) {
   camera.projection = Projection::Perspective;
   IsosurfaceSettings iso;
   float depth = 0.5f;
+  float range = 12.0f;
   mouse(ImVec2(-100, -100), false);
   auto noCut = [&](const char* panel) {
     for (const ItemRecord& r : lastFrameItems())
@@ -223,7 +225,7 @@ TEST_F(Headless, LabelsFitThePanelsAtTheirDefaultWidths) {
           editTransferFunction("tf", tf, hist, tfState);
           editTransparentRange("transparent", transparent, 0, 100);
           SeedlingMatte m;
-          return editMattes(seeds, selectedSeed, 40.0f, &m, 0, 12.0f);
+          return editMattes(seeds, selectedSeed, 40.0f, &m, 0, range, 12.0f);
         },
         left + 16);
   noCut("left column");

@@ -175,16 +175,21 @@ TEST_F(Headless, PresetReplacesTheTransferFunction) {
   EXPECT_EQ(tf, expected);
 }
 
-TEST_F(Headless, SeedRadiusSliderIsLimitedToTheCacheRange) {
+// Issue 12: a seedling radius over the cache's distance range is kept (the range follows it),
+// never cut down in silence; the range is a field of its own.
+TEST_F(Headless, SeedlingRadiusIsNotCutToTheCacheRange) {
   std::vector<Seed> seeds(1);
   seeds[0].radiusMm = 5.0f;
   int selected = 0;
   SeedlingMatte sm;
-  sm.radiusMm = 50.0f;  // over the cache range: clamped
+  sm.radiusMm = 30.0f;  // over the session's 12 mm range
+  float range = 12.0f;
   mouse(ImVec2(-100, -100), false);
-  EXPECT_TRUE(frame([&] { return editMattes(seeds, selected, 40.0f, &sm, 0, 12.0f); }));
-  EXPECT_FLOAT_EQ(sm.radiusMm, 12.0f);
+  EXPECT_FALSE(frame([&] { return editMattes(seeds, selected, 40.0f, &sm, 0, range, 30.0f); }));
+  EXPECT_FLOAT_EQ(sm.radiusMm, 30.0f);
+  EXPECT_FLOAT_EQ(range, 12.0f);
   EXPECT_FLOAT_EQ(seeds[0].radiusMm, 5.0f);
+  item("distance range (mm)");  // the range field is there to edit
 }
 
 TEST_F(Headless, PlaybackButtonsReportActions) {
