@@ -90,8 +90,8 @@ void checkFacesEqualFullBalls(Projection projection, float distanceScale) {
         for (int64_t r = 0; r < clipped->rayCount(); ++r) {
           const auto sp = clipped->ray(r);
           if (q >= sp.firstSample && q < sp.endSample)
-            std::printf("DEBUG batch %d sample %zu ray %lld (x %lld y %lld) clipped %d full %d\n", batch, q, (long long)r,
-                        (long long)(r % view.width()), (long long)(r / view.width()), ca[q], cb[q]);
+            std::printf("DEBUG batch %d sample %zu ray %lld (x %lld y %lld) clipped %d full %d\n", batch, q,
+                        (long long)r, (long long)(r % view.width()), (long long)(r / view.width()), ca[q], cb[q]);
         }
         break;
       }
