@@ -18,7 +18,9 @@
 #include "engine/base/progress_bar.h"
 #include "engine/base/timing.h"
 #include "engine/io/image.h"
+#include "engine/io/world_frame.h"
 #include "engine/render/compositor.h"
+#include "engine/render/orientation_labels.h"
 #include "engine/render/reference_renderer.h"
 #include "engine/render/sample_cache.h"
 #include "engine/render/sampler.h"
@@ -128,12 +130,20 @@ int runInfo(const CommonOptions& o) {
   const double binWidth = h.counts.empty() ? 0 : (h.maxValue - h.minValue) / double(h.counts.size());
   const double peakValue = h.counts.empty() ? 0 : h.minValue + (double(peak - h.counts.begin()) + 0.5) * binWidth;
   const double voxels = double(g.voxelCount());
+  const glm::dmat4 affine = rasFromVoxelAffine(g);
+  json affineRows = json::array();
+  for (int r = 0; r < 4; ++r) affineRows.push_back({affine[0][r], affine[1][r], affine[2][r], affine[3][r]});
+  const std::string codes = axisCodes(g);
   if (o.json) {
     json j = {{"name", v.name()},
               {"source", ls->session.dataset.source},
               {"dims", {g.dims.x, g.dims.y, g.dims.z}},
               {"spacing", {g.spacingMm.x, g.spacingMm.y, g.spacingMm.z}},
               {"origin", {g.originMm.x, g.originMm.y, g.originMm.z}},
+              {"affine_ras", affineRows},
+              {"axcodes", codes},
+              {"frame", worldFrameName(g.frame)},
+              {"world", "RAS mm; voxel indices 0-based; affine_ras maps (i, j, k, 1) to (R, A, S, 1)"},
               {"type", scalarTypeName(v.type())},
               {"voxels", g.voxelCount()},
               {"bytes", v.bytes().size()},
@@ -153,6 +163,11 @@ int runInfo(const CommonOptions& o) {
               static_cast<long long>(g.voxelCount()));
   std::printf("spacing    %s x %s x %s mm\n", numberText(g.spacingMm.x).c_str(), numberText(g.spacingMm.y).c_str(),
               numberText(g.spacingMm.z).c_str());
+  const glm::dvec3 last = rasFromVoxel(g, glm::dvec3(g.dims - 1));
+  std::printf("world      %s, frame %s; voxel (0,0,0) at RAS (%s, %s, %s) mm, voxel (%d,%d,%d) at (%s, %s, %s) mm\n",
+              codes.c_str(), worldFrameName(g.frame), numberText(g.originMm.x).c_str(),
+              numberText(g.originMm.y).c_str(), numberText(g.originMm.z).c_str(), g.dims.x - 1, g.dims.y - 1,
+              g.dims.z - 1, numberText(last.x).c_str(), numberText(last.y).c_str(), numberText(last.z).c_str());
   std::printf("type       %s (%zu bytes)\n", scalarTypeName(v.type()), v.bytes().size());
   std::printf("range      [%s, %s]\n", numberText(v.minValue()).c_str(), numberText(v.maxValue()).c_str());
   std::printf("percentile p1 %s, p50 %s, p99 %s\n", numberText(pct[0]).c_str(), numberText(pct[1]).c_str(),
@@ -164,9 +179,44 @@ int runInfo(const CommonOptions& o) {
   return kExitOk;
 }
 
+void addMaskSeedlings(LoadedSession& ls, const std::string& fromMask, const std::string& cutMask, int label) {
+  namespace fs = std::filesystem;
+  Session& s = ls.session;
+  auto spec = [&](const std::string& file) {
+    return SeedlingImport{fs::absolute(file).lexically_normal().string(), label};
+  };
+  if (!fromMask.empty()) {
+    if (s.seedlings.empty()) s.seedlings.push_back(defaultSeedling(s, *ls.volume));
+    s.seedlings[0].fromMask = spec(fromMask);
+  }
+  if (!cutMask.empty()) {
+    Seedling cut = defaultSeedling(s, *ls.volume);
+    const glm::dvec3 sp = ls.volume->spacingMm();
+    cut.matte.mn = 1;
+    cut.matte.mx = 0;
+    cut.matte.radiusMm = float(2 * std::max({sp.x, sp.y, sp.z}));
+    cut.matte.tintStrength = 0;
+    cut.growth.maxVoxels = 1;  // the imported set only: it is already past the budget
+    cut.fromMask = spec(cutMask);
+    s.seedlings.push_back(cut);
+  }
+}
+
+Status applyNamedView(Session& session, const std::string& name, const char* flag) {
+  if (name.empty()) return okStatus();
+  const std::optional<NamedView> v = namedView(name);
+  if (!v) return Error{flag, name, std::string("not a named view; valid: ") + namedViewNames()};
+  session.camera.azimuthDeg = v->azimuthDeg;
+  session.camera.elevationDeg = v->elevationDeg;
+  return okStatus();
+}
+
 int runRender(const CommonOptions& o, const RenderOptions& r) {
   Result<LoadedSession> ls = openSessionOrVolume(o.input, o.sets);
   if (!ls) return fail(ls.error());
+  if (Status st = applyNamedView(ls->session, r.view, "--view"); !st) return fail(st.error());
+  addMaskSeedlings(*ls, "", r.cutMask, r.label);
+  const ViewGeometry shownView(ls->session.camera, ls->volume->geometry());
   const MemoryStage stage("session", ls->session.memoryBudgetBytes);  // the budget an out-of-memory report names
   if (r.mip) ls->session.renderMode = RenderMode::Mip;
   const std::string source = ls->session.dataset.source;
@@ -187,6 +237,7 @@ int runRender(const CommonOptions& o, const RenderOptions& r) {
     image = (*scene)->image();
   }
   const double ms = msSince(start);
+  if (r.labels) drawOrientationLabels(image, orientationLabels(shownView), image.width > shownView.width() ? 2 : 1);
   Status written = writePng(image, r.output);
   if (!written) return fail(written.error());
   if (o.json) {

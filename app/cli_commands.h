@@ -29,11 +29,25 @@ Result<std::unique_ptr<Scene>> openScene(LoadedSession loaded, const SceneOption
 
 int runInfo(const CommonOptions& options);
 
+// Label maps from the command line become seedlings (Seedling::fromMask, paths made absolute):
+// `fromMask` the first seedling's grown set (a default seedling when there is none), `cutMask` a
+// new seedling that removes what it covers (matte mn 1, mx 0, radius 2 voxels, maxVoxels 1 so it
+// never grows). `label` >= 0 selects one label of each. Empty paths: nothing changes.
+void addMaskSeedlings(LoadedSession& loaded, const std::string& fromMask, const std::string& cutMask, int label);
+
+// Sets the session camera to a named view (engine/render/camera.h namedView); `flag` names the
+// option in the error. Empty `name`: nothing changes.
+Status applyNamedView(Session& session, const std::string& name, const char* flag);
+
 // With options.json, render prints {"output", "width", "height", "renderer", "ms", ...}.
 struct RenderOptions {
   std::string output;  // PNG path
   bool mip = false;
   bool reference = false;  // the oracle (no cache) instead of cache + compositor
+  std::string view;        // a named view (camera/namedView): anterior, ..., inferior; empty = the session's
+  bool labels = false;     // orientation letters at the image edges
+  std::string cutMask;     // a label map cut away (addMaskSeedlings)
+  int label = -1;          // >= 0: the one label of cutMask that counts
 };
 int runRender(const CommonOptions& options, const RenderOptions& render);
 
@@ -49,12 +63,16 @@ int runBench(const CommonOptions& options, int repeats);
 // `grow`: the flags override the session's first seedling (strings as typed; parsed and
 // checked by runGrow, errors name the flag). Empty string = keep the session's value.
 struct GrowOptions {
-  std::string seed, weights, material, eligibility, range, maxVoxels;
+  std::string seed, seedRas, weights, material, eligibility, range, maxVoxels;
   int64_t steps = 0;  // voxels per seedling to grow; 0 = until every seedling stops
   int64_t every = 0;  // voxels between recorded steps; 0 = max(50, grown/40): follows the growth
   std::string mask, video, frames, csv, truth;
   std::string save;  // the session after growing (SESSION.json)
   bool mip = false;
+  std::string view;      // as RenderOptions::view
+  bool labels = false;   // orientation letters on every frame
+  int label = -1;        // >= 0: the label of every multi-label map given that counts (else any value > 0.5)
+  std::string fromMask;  // a label map: the first seedling's grown set
 };
 int runGrow(const CommonOptions& options, const GrowOptions& grow);
 

@@ -25,10 +25,13 @@
 #include "engine/grow/metrics.h"
 #include "engine/grow/priority.h"
 #include "engine/io/image.h"
+#include "engine/io/mask_io.h"
 #include "engine/io/phantom.h"
 #include "engine/io/video_writer.h"
 #include "engine/io/volume_io.h"
+#include "engine/io/world_frame.h"
 #include "engine/render/compositor.h"
+#include "engine/render/orientation_labels.h"
 #include "engine/render/sample_cache.h"
 #include "engine/render/sampler.h"
 #include "engine/scene/dataset.h"
@@ -61,7 +64,16 @@ Result<std::vector<double>> parseList(const std::string& flag, const std::string
   return out;
 }
 
-Status applyGrowFlags(const GrowOptions& g, GrowthSettings& s) {
+Status applyGrowFlags(const GrowOptions& g, const VolumeGeometry& geometry, GrowthSettings& s) {
+  if (!g.seed.empty() && !g.seedRas.empty())
+    return Error{"--seed-ras", g.seedRas, "give the seed once: --seed (voxel) or --seed-ras (RAS mm), not both"};
+  if (!g.seedRas.empty()) {
+    auto v = parseList("--seed-ras", g.seedRas, 3, 3);
+    if (!v) return v.error();
+    Result<glm::ivec3> voxel = voxelOfRas(geometry, glm::dvec3((*v)[0], (*v)[1], (*v)[2]));
+    if (!voxel) return Error{"--seed-ras", g.seedRas, voxel.error().reason};
+    s.seedVoxel = *voxel;
+  }
   if (!g.seed.empty()) {
     auto v = parseList("--seed", g.seed, 3, 3);
     if (!v) return v.error();
@@ -109,18 +121,6 @@ Status applyGrowFlags(const GrowOptions& g, GrowthSettings& s) {
   return okStatus();
 }
 
-Result<std::vector<uint8_t>> readTruth(const std::string& path, const Volume& volume) {
-  Result<Volume> t = readVolume(path);
-  if (!t) return t.error();
-  if (t->dims() != volume.dims())
-    return Error{path, "dims",
-                 "mask grid differs from the volume's (" + std::to_string(t->dims().x) + "x" +
-                     std::to_string(t->dims().y) + "x" + std::to_string(t->dims().z) + ")"};
-  std::vector<uint8_t> mask(size_t(t->geometry().voxelCount()));
-  for (size_t i = 0; i < mask.size(); ++i) mask[i] = t->at(int64_t(i)) > 0.5 ? 1 : 0;
-  return mask;
-}
-
 std::string frameName(int64_t frame) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "frame_%06lld.png", static_cast<long long>(frame));
@@ -146,9 +146,11 @@ int runGrow(const CommonOptions& o, const GrowOptions& g) {
   if (!ls) return fail(ls.error());
   const MemoryStage stage("session", ls->session.memoryBudgetBytes);  // the budget an out-of-memory report names
   if (ls->session.seedlings.empty()) ls->session.seedlings.push_back(defaultSeedling(ls->session, *ls->volume));
+  addMaskSeedlings(*ls, g.fromMask, "", g.label);
   if (g.mip && ls->session.renderMode == RenderMode::Composite) ls->session.renderMode = RenderMode::SideBySide;
   GrowthSettings flagged = ls->session.seedlings[0].growth;
-  if (Status st = applyGrowFlags(g, flagged); !st) return fail(st.error());
+  if (Status st = applyGrowFlags(g, ls->volume->geometry(), flagged); !st) return fail(st.error());
+  if (Status st = applyNamedView(ls->session, g.view, "--view"); !st) return fail(st.error());
   if (g.steps < 0 || g.every < 0) return fail(Error{"--steps/--every", "", "must be >= 0"});
   const bool isPhantom = ls->session.dataset.source == "phantom";
   std::optional<VesselPhantom> phantom;
@@ -156,7 +158,9 @@ int runGrow(const CommonOptions& o, const GrowOptions& g) {
 
   std::optional<std::vector<uint8_t>> truth;
   if (!g.truth.empty()) {
-    auto t = readTruth(g.truth, *ls->volume);
+    MaskSelect select;
+    if (g.label >= 0) select.label = g.label;
+    auto t = readMaskInGrid(g.truth, ls->volume->geometry(), select);
     if (!t) return fail(t.error());
     truth = std::move(t).value();
   } else if (phantom) {
@@ -175,7 +179,15 @@ int runGrow(const CommonOptions& o, const GrowOptions& g) {
   const Session& s = scene.session();
   const std::vector<Seedling>& seedlings = s.seedlings;
   const int count = scene.seedlingCount();
-  auto frameImage = [&]() -> const Image& { return scene.image(); };
+  const ViewGeometry shownView(s.camera, opened.volume->geometry());
+  const EdgeLabels edgeLabels = orientationLabels(shownView);
+  Image labelled;
+  auto frameImage = [&]() -> const Image& {
+    if (!g.labels) return scene.image();
+    labelled = scene.image();
+    drawOrientationLabels(labelled, edgeLabels, labelled.width > shownView.width() ? 2 : 1);
+    return labelled;
+  };
 
   // Total voxels per seedling and the record interval. The default follows the growth, not the
   // budget (which a seedling rarely reaches): a record every 50 voxels, then every 1/40 of what has

@@ -86,6 +86,14 @@ int runCli(int argc, char** argv) {
   renderCmd->add_option("-o,--output", render.output, "output PNG")->required();
   renderCmd->add_flag("--mip", render.mip, "maximum intensity projection");
   renderCmd->add_flag("--reference", render.reference, "use the reference renderer (no cache)");
+  renderCmd->add_option("--view", render.view, "named view: anterior, posterior, left, right, superior, inferior")
+      ->type_name("NAME");
+  renderCmd->add_flag("--labels", render.labels, "orientation letters (R/L/A/P/S/I) at the image edges");
+  renderCmd->add_option("--cut-mask", render.cutMask,
+                        "cut away what a mask or label map (NIfTI, NRRD; matched in world space) covers");
+  renderCmd->add_option("--label", render.label, "the label of a multi-label --cut-mask map (default: any > 0)")
+      ->type_name("N")
+      ->check(CLI::Range(0, 1 << 30));
 
   CLI::App* stats = app.add_subcommand("cache-stats", "build the sample cache and report its size");
   addCommon(stats, statsOpts, "SESSION", true);
@@ -111,6 +119,13 @@ int runCli(int argc, char** argv) {
   growCmd->add_option("--seed", grow.seed, "first seedling's seed, 0-based voxel indices (default: the session's)")
       ->type_name("I,J,K");
   growCmd
+      ->add_option("--seed-ras", grow.seedRas,
+                   "first seedling's seed in RAS millimetres, rounded to the nearest voxel (not with --seed)")
+      ->type_name("R,A,S");
+  growCmd->add_option("--view", grow.view, "named view: anterior, posterior, left, right, superior, inferior")
+      ->type_name("NAME");
+  growCmd->add_flag("--labels", grow.labels, "orientation letters (R/L/A/P/S/I) on every frame");
+  growCmd
       ->add_option("--weights", grow.weights,
                    "priority weights: classification, gradient, position[, vesselness] (default: the session's)")
       ->type_name("C,G,P[,V]");
@@ -131,7 +146,14 @@ int runCli(int argc, char** argv) {
   growCmd->add_option("--video", grow.video, "write an MP4 (H.264) of the recorded steps");
   growCmd->add_option("--frames", grow.frames, "write each recorded step as DIR/frame_NNNNNN.png");
   growCmd->add_option("--csv", grow.csv, "a row per recorded step: timings, rays touched, Dice/precision/recall");
-  growCmd->add_option("--truth", grow.truth, "ground-truth mask (default: the phantom's own mask)");
+  growCmd->add_option("--truth", grow.truth,
+                      "ground-truth mask or label map, matched in world space: another grid is resampled "
+                      "nearest-neighbour (default: the phantom's own mask)");
+  growCmd->add_option("--from-mask", grow.fromMask,
+                      "the first seedling starts as this mask or label map's voxels (matched in world space)");
+  growCmd->add_option("--label", grow.label, "the label of multi-label --truth and --from-mask maps (default: any > 0)")
+      ->type_name("N")
+      ->check(CLI::Range(0, 1 << 30));
   growCmd->add_flag("--mip", grow.mip, "frames side by side with a MIP of the same view");
   growCmd->add_option("--save", grow.save,
                       "write the session as it stands after growing (timelines included): render of it equals the "

@@ -105,6 +105,7 @@ class GuiApp {
   ui::TfEditorState tfState_;
   RenderMode mode_ = RenderMode::Composite;
   LiveFilter liveFilter_ = LiveFilter::Linear;
+  bool orientationLetters_ = true;                        // R/L/A/P/S/I at the live image's edges
   std::vector<std::optional<GrowthSettings>> grownWith_;  // per seedling: settings of its last grow
   std::string savedJson_;                                 // the session as last opened or saved
   bool askQuit_ = false, askOverwrite_ = false;

@@ -232,7 +232,7 @@ std::optional<SlicePick> PickerView::pickAt(ImVec2 f, const PickerInput& in) con
   CameraPose p = in.renderView->pose();
   p.projection = Projection::Orthographic;
   p.azimuthDeg += azimuthDeg;
-  p.elevationDeg = std::clamp(p.elevationDeg + elevationDeg, -89.0f, 89.0f);
+  p.elevationDeg = std::clamp(p.elevationDeg + elevationDeg, -90.0f, 90.0f);
   p.zoom = zoom;
   p.width = int(lastSize_.x);
   p.height = int(lastSize_.y);
@@ -266,7 +266,7 @@ std::optional<SlicePick> PickerView::draw(const char* id, ImVec2 size, const Pic
   CameraPose p = in.renderView->pose();
   p.projection = Projection::Orthographic;
   p.azimuthDeg += azimuthDeg;
-  p.elevationDeg = std::clamp(p.elevationDeg + elevationDeg, -89.0f, 89.0f);
+  p.elevationDeg = std::clamp(p.elevationDeg + elevationDeg, -90.0f, 90.0f);
   p.zoom = zoom;
   p.width = int(size.x);
   p.height = int(size.y);
@@ -289,7 +289,7 @@ std::optional<SlicePick> PickerView::draw(const char* id, ImVec2 size, const Pic
     if (std::abs(d.x) + std::abs(d.y) > 3.0f) dragged_ = true;
     if (dragged_) {
       azimuthDeg -= 0.4f * io.MouseDelta.x;
-      elevationDeg = std::clamp(elevationDeg + 0.4f * io.MouseDelta.y, -89.0f, 89.0f);
+      elevationDeg = std::clamp(elevationDeg + 0.4f * io.MouseDelta.y, -90.0f, 90.0f);
     }
   }
   if (pressed_ && ImGui::IsMouseReleased(ImGuiMouseButton_Left)) {

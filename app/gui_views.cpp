@@ -5,6 +5,8 @@
 #include <cmath>
 
 #include "app/gui_app.h"
+#include "engine/io/world_frame.h"
+#include "engine/render/orientation_labels.h"
 #include "ui/widgets.h"
 
 namespace seed::gui {
@@ -93,6 +95,9 @@ void GuiApp::drawLive(ImVec2 size) {
   bool nearest = liveFilter_ == LiveFilter::Nearest;
   if (ImGui::Checkbox("nearest pixels", &nearest)) liveFilter_ = nearest ? LiveFilter::Nearest : LiveFilter::Linear;
   live_.setNearest(liveFilter_ == LiveFilter::Nearest);
+  ImGui::SameLine();
+  ImGui::Checkbox("letters", &orientationLetters_);
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("orientation letters (R/L/A/P/S/I, patient directions) at the edges");
   if (!live_.id()) {
     ImGui::Text(st.building ? "%s... %.0f%%" : "no image yet", st.task.c_str(), 100.0 * st.buildFraction);
     return;
@@ -124,13 +129,31 @@ void GuiApp::drawLive(ImVec2 size) {
   };
   for (const Seed& seed : edit_.seeds)
     dl->AddCircle(screen(seed.positionVoxel), 7.0f, IM_COL32(60, 255, 120, 255), 16, 2.0f);
+  if (orientationLetters_) {
+    const EdgeLabels l = orientationLabels(*st.view);
+    const float pad = 4.0f, th = ImGui::GetTextLineHeight();
+    const auto letter = [&](char c, ImVec2 at) {
+      const char text[2] = {c, 0};
+      dl->AddText(ImVec2(at.x + 1, at.y + 1), IM_COL32(0, 0, 0, 255), text);
+      dl->AddText(at, IM_COL32(255, 255, 220, 255), text);
+    };
+    const float midX = liveMin_.x + 0.5f * s.x, midY = liveMin_.y + 0.5f * s.y - 0.5f * th;
+    letter(l.left, ImVec2(liveMin_.x + pad, midY));
+    letter(l.right, ImVec2(liveMin_.x + s.x - pad - ImGui::CalcTextSize("M").x, midY));
+    letter(l.top, ImVec2(midX, liveMin_.y + pad));
+    letter(l.bottom, ImVec2(midX, liveMin_.y + s.y - pad - th));
+  }
   if (hovered) {
     const ImVec2 m = ImGui::GetIO().MousePos;
     const int x = int((m.x - liveMin_.x) / scale), y = int((m.y - liveMin_.y) / scale);
     const Workbench::Probe p = wb_->probe(*st.view, edit_.sampling, edit_.activeTf(), x, y);
-    if (p.hit)
-      ImGui::SetTooltip("pixel (%d, %d)\nvalue %.4g\ndepth %.1f mm\nvoxel (%.1f, %.1f, %.1f)", x, y, p.value, p.depthMm,
-                        p.voxel.x, p.voxel.y, p.voxel.z);
+    if (p.hit) {
+      const glm::dvec3 ras = rasFromVoxel(wb_->loaded().volume->geometry(), glm::dvec3(p.voxel));
+      ImGui::SetTooltip(
+          "pixel (%d, %d)\nvoxel (%.1f, %.1f, %.1f) (0-based index)\nRAS (%.1f, %.1f, %.1f) mm\nvalue %.4g\n"
+          "depth %.1f mm",
+          x, y, p.voxel.x, p.voxel.y, p.voxel.z, ras.x, ras.y, ras.z, p.value, p.depthMm);
+    }
   }
   ImGui::Text("%dx%d shown at %.0f%%  %s", live_.width(), live_.height(), 100.0 * scale,
               st.building ? "rebuilding..." : "");

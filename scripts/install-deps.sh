@@ -22,6 +22,7 @@ for arg in "$@"; do
                    imagemagick                   # `compare` of GUI read-backs (scripts/gui_test.sh)
                    ffmpeg                        # ffprobe counts video frames (tests/app, gui_test.sh)
                    python3                       # JSON checks in scripts/gui_test.sh
+                   python3-nibabel               # RAS affines the info test compares with (tests/app)
                    clang-format) ;;              # format_check (scripts/format.sh)
     --fuzz) pkgs+=(clang clang-14 libclang-rt-14-dev) ;;  # libFuzzer + sanitizer runtimes (scripts/fuzz.sh)
     --cluster) pkgs+=(slurm-wlm munge) ;;  # a single-node Slurm (tests/cluster/)

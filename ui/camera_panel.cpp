@@ -15,7 +15,22 @@ bool editCamera(const char* id, CameraPose& pose) {
   bool changed =
       ImGui::SliderFloat("azimuth", &pose.azimuthDeg, -180.0f, 180.0f, "%.1f deg", ImGuiSliderFlags_AlwaysClamp);
   changed |=
-      ImGui::SliderFloat("elevation", &pose.elevationDeg, -89.0f, 89.0f, "%.1f deg", ImGuiSliderFlags_AlwaysClamp);
+      ImGui::SliderFloat("elevation", &pose.elevationDeg, -90.0f, 90.0f, "%.1f deg", ImGuiSliderFlags_AlwaysClamp);
+  // Slicer's named views: the eye on that side of the patient (engine/render/camera.h).
+  static const char* const kViews[] = {"anterior", "posterior", "left", "right", "superior", "inferior"};
+  static const char* const kShort[] = {"A", "P", "L", "R", "S", "I"};
+  for (int i = 0; i < 6; ++i) {
+    if (i > 0) ImGui::SameLine();
+    if (ImGui::SmallButton(kShort[i])) {
+      const NamedView v = *namedView(kViews[i]);
+      pose.azimuthDeg = v.azimuthDeg;
+      pose.elevationDeg = v.elevationDeg;
+      changed = true;
+    }
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s view", kViews[i]);
+  }
+  ImGui::SameLine();
+  ImGui::TextUnformatted("view");
   changed |= ImGui::SliderFloat("zoom", &pose.zoom, 0.25f, 8.0f, "%.2f",
                                 ImGuiSliderFlags_Logarithmic | ImGuiSliderFlags_AlwaysClamp);
   int size[2] = {pose.width, pose.height};

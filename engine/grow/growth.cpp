@@ -171,6 +171,16 @@ glm::ivec3 Growth::voxelOf(uint32_t index) const {
   return {int(int64_t(index) - row * dims_.x), int(row % dims_.y), int(row / dims_.y)};
 }
 
+void Growth::adopt(const std::vector<uint32_t>& indices) {
+  SEED_CHECK(timeline_.empty());
+  timeline_.reserve(indices.size());
+  for (uint32_t i : indices) {
+    SEED_CHECK(int64_t(i) < sampler_->volume().geometry().voxelCount());
+    timeline_.push_back({i, 1.0f});
+  }
+  rebuildQueue();
+}
+
 void Growth::truncate(int64_t step) {
   SEED_CHECK(step >= 0 && step <= size());
   timeline_.resize(size_t(step));

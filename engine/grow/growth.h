@@ -4,6 +4,8 @@
 // neighbours grows a voxel set from a seed, highest priority first; the order is recorded so the
 // caller can scrub back to any step and continue from there with other settings.
 #include <cstdint>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -16,7 +18,7 @@
 namespace seed {
 
 struct GrowthSettings {
-  glm::ivec3 seedVoxel{0};          // inside the volume, else Growth::create returns an Error
+  glm::ivec3 seedVoxel{0};          // 0-based voxel index inside the volume, else Growth::create errs
   PriorityWeights weights;          // >= 0, finite, sum > 0
   TargetMaterial material;          // for the classification term
   float positionFalloffMm = 50.0f;  // position term max(0, 1 - d / falloff); > 0 if weighted
@@ -25,6 +27,9 @@ struct GrowthSettings {
   float rangeLo = 0, rangeHi = 0;
   int64_t maxVoxels = 0;       // timeline length budget; 0 = no limit
   float priorityFloor = 0.0f;  // stop when the best queued priority is below this
+  // A session's "seedRas" (RAS mm) until the volume is known: resolveRasPositions
+  // (engine/scene/session.h) rounds it to seedVoxel and clears it.
+  std::optional<glm::vec3> seedRas;
   bool operator==(const GrowthSettings&) const = default;
 };
 
@@ -39,9 +44,21 @@ struct GrowthSegment {
 // One seedling of a session: how it grows, how its matte shows it (engine/render/matte.h) and
 // where its timeline stands. Re-growing history then `growth` up to shownVoxels gives the same
 // voxels in the same order (growth is deterministic), so a saved session re-opens to its image.
+// A label map (NIfTI or NRRD, e.g. a Slicer or ITK-SNAP segmentation export) whose voxels become
+// a seedling's first timeline steps, matched to the volume in world space (engine/io/mask_io.h).
+// JSON "fromMask": {"file", "label"}; a relative file resolves against the session's folder.
+struct SeedlingImport {
+  std::string file;
+  int label = -1;  // >= 0: only voxels of this value; -1: every voxel > 0.5
+  bool operator==(const SeedlingImport&) const = default;
+};
+
 struct Seedling {
   GrowthSettings growth;  // the current settings: growing on uses them
   SeedlingMatte matte;
+  // Imported voxels come first on the timeline and are always shown (shownVoxels >= their count
+  // once a Scene has read them). With matte mn 1, mx 0 the seedling is a mask cut-away.
+  std::optional<SeedlingImport> fromMask;
   int64_t shownVoxels = 0;             // timeline position: voxels grown and shown, >= 0
   std::vector<GrowthSegment> history;  // earlier settings, oldest first
   bool operator==(const Seedling&) const = default;
@@ -89,6 +106,10 @@ class Growth {
   int64_t queueSize() const { return int64_t(heap_.size()); }
   const GrowthSettings& settings() const { return settings_; }
 
+  // An imported grown set (a label map, engine/io/mask_io.h): on an empty timeline (SEED_CHECK),
+  // the voxels (linear indices, each < voxel count, no repeats) become its first steps with
+  // priority 1, in the order given; growing on continues from their neighbours. O(voxels).
+  void adopt(const std::vector<uint32_t>& indices);
   // Rewind: keeps the first `step` voxels (0 <= step <= size()) and rebuilds the queue from them.
   void truncate(int64_t step);
   // New settings from the current timeline on (same validation as create; on Error nothing

@@ -117,6 +117,7 @@ uint64_t currentAddressSpace() {
       w.pod(g.spacingMm);
       w.pod(g.originMm);
       w.pod(g.direction);
+      w.pod(g.frame);
       w.pod(int32_t(r->type()));
       w.text(r->name());
       w.pod(uint64_t(r->bytes().size()));
@@ -198,6 +199,7 @@ Result<Volume> readInChildProcess(const std::string& name, const std::function<R
   g.spacingMm = r.pod<glm::dvec3>();
   g.originMm = r.pod<glm::dvec3>();
   g.direction = r.pod<glm::dmat3>();
+  g.frame = r.pod<WorldFrame>();
   const auto type = ScalarType(r.pod<int32_t>());
   std::string volumeName = r.text();
   const uint64_t n = r.pod<uint64_t>();

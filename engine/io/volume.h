@@ -15,11 +15,21 @@ enum class ScalarType : uint8_t { U8, I16, U16, F32 };
 const char* scalarTypeName(ScalarType t);  // "uint8", "int16", "uint16", "float32"
 size_t scalarTypeBytes(ScalarType t);
 
+// Where a file's world coordinates come from: NIfTI's xform codes (scanner, aligned, talairach,
+// mni_152, template), a NRRD/MetaImage/DICOM header (scanner), or none given (voxel grid only:
+// phantoms, .den, raw, NIfTI with both codes 0, where the world is nibabel's default affine).
+enum class WorldFrame : uint8_t { Unknown, Scanner, Aligned, Talairach, Mni152, Template };
+const char* worldFrameName(WorldFrame f);  // "unknown", "scanner", "aligned", ...
+
+// World coordinates are RAS millimetres (x to the patient's Right, y Anterior, z Superior), as
+// nibabel and Slicer show them; ITK's LPS is converted at the ITK boundary. Voxel indices are
+// 0-based: voxel (i, j, k) sits at originMm + direction * (spacingMm * (i, j, k)).
 struct VolumeGeometry {
   glm::ivec3 dims{0};         // voxels along i, j, k; each >= 1
   glm::dvec3 spacingMm{1.0};  // each > 0
-  glm::dvec3 originMm{0.0};   // world position of voxel (0,0,0)
-  glm::dmat3 direction{1.0};  // columns: world directions of the i, j, k axes
+  glm::dvec3 originMm{0.0};   // RAS position of voxel (0,0,0)
+  glm::dmat3 direction{1.0};  // columns: unit RAS directions of the i, j, k axes
+  WorldFrame frame = WorldFrame::Unknown;
   bool operator==(const VolumeGeometry&) const = default;
   // Saturates at INT64_MAX (three dims near 2^21 and up overflow int64; found by fuzzing);
   // 0 when a dim is < 1, as a reader may ask before it validated them.

@@ -34,6 +34,7 @@
 #include "engine/io/header_checks.h"
 #include "engine/io/isolated_read.h"
 #include "engine/io/volume_io.h"
+#include "engine/io/volume_io_itk_nifti.h"
 
 namespace seed::detail {
 namespace {
@@ -145,94 +146,6 @@ bool isNifti(const fs::path& file) {
   const std::string ext = detail::lowerExtension(file);
   return ext == ".nii" || ext == ".nii.gz" || ext == ".hdr" || ext == ".img";
 }
-
-// nifti1_io, under ITK, silently turns pixdim <= 0 into 1, NaN/Inf float voxels into 0, and a
-// short .nii.gz into a zero-padded volume. So for single-file NIfTI-1 we read the header
-// ourselves, check pixdim, read float32 voxels ourselves and check that the data is all there.
-struct NiftiHeader {
-  bool swapped = false;
-  int16_t dim[8] = {};
-  int16_t datatype = 0, bitpix = 0;
-  float pixdim[8] = {};
-  float voxOffset = 0, sclSlope = 0, sclInter = 0;
-  int16_t qformCode = 0, sformCode = 0;
-  float orientation[18] = {};  // quatern_b/c/d, qoffset_x/y/z, srow_x/y/z (bytes 256..323)
-};
-
-class GzFile {
- public:
-  explicit GzFile(const std::string& name) : f_(gzopen(name.c_str(), "rb")) {}
-  ~GzFile() {
-    if (f_) gzclose(f_);
-  }
-  GzFile(const GzFile&) = delete;
-  GzFile& operator=(const GzFile&) = delete;
-  bool ok() const { return f_ != nullptr; }
-  // Bytes actually read from decompressed `offset`; -1 on a corrupt stream. `dst` may be null.
-  int64_t readAt(uint64_t offset, uint8_t* dst, uint64_t size) {
-    if (gzseek(f_, z_off_t(offset), SEEK_SET) < 0) return 0;
-    std::vector<uint8_t> scratch(dst ? 0 : (1u << 20));
-    uint64_t done = 0;
-    while (done < size) {
-      const unsigned chunk = unsigned(std::min<uint64_t>(size - done, dst ? (1u << 30) : scratch.size()));
-      const int got = gzread(f_, dst ? dst + done : scratch.data(), chunk);
-      if (got < 0) {
-        int code = 0;
-        gzerror(f_, &code);
-        return code == Z_BUF_ERROR ? int64_t(done) : -1;  // Z_BUF_ERROR: the stream just ends
-      }
-      if (got == 0) break;
-      done += unsigned(got);
-    }
-    return int64_t(done);
-  }
-
- private:
-  gzFile f_;
-};
-
-template <typename T>
-T swapped(T v) {
-  uint8_t b[sizeof(T)];
-  std::memcpy(b, &v, sizeof(T));
-  std::reverse(b, b + sizeof(T));
-  std::memcpy(&v, b, sizeof(T));
-  return v;
-}
-
-// Empty optional when the file is not a single-file NIfTI-1 (left entirely to ITK).
-std::optional<NiftiHeader> readNiftiHeader(const std::string& name) {
-  GzFile f(name);
-  if (!f.ok()) return std::nullopt;
-  uint8_t raw[348];
-  if (f.readAt(0, raw, sizeof raw) != int64_t(sizeof raw)) return std::nullopt;
-  // Any 348-byte header: nifticlib also reads a wrong magic ("n+2" here, found by fuzzing) or
-  // none (ANALYZE 7.5) as NIfTI-1, so these checks must not depend on it.
-  int32_t sizeofHdr;
-  std::memcpy(&sizeofHdr, raw, 4);
-  NiftiHeader h;
-  if (sizeofHdr != 348) {
-    if (swapped(sizeofHdr) != 348) return std::nullopt;
-    h.swapped = true;
-  }
-  auto get = [&](auto& out, size_t offset) {
-    std::memcpy(&out, raw + offset, sizeof out);
-    if (h.swapped) out = swapped(out);
-  };
-  for (int i = 0; i < 8; ++i) get(h.dim[i], 40 + 2 * i);
-  get(h.datatype, 70);
-  get(h.bitpix, 72);
-  for (int i = 0; i < 8; ++i) get(h.pixdim[i], 76 + 4 * i);
-  get(h.voxOffset, 108);
-  get(h.sclSlope, 112);
-  get(h.sclInter, 116);
-  get(h.qformCode, 252);
-  get(h.sformCode, 254);
-  for (int i = 0; i < 18; ++i) get(h.orientation[i], 256 + 4 * i);
-  return h;
-}
-
-constexpr int16_t kNiftiFloat32 = 16;
 
 // MetaIO reports a short data block on stderr and still succeeds, so an uncompressed
 // MetaImage's data size is checked here, from the text header, before reading.
@@ -358,6 +271,9 @@ Result<Header> validateHeader(const fs::path& file, itk::ImageIOBase& io, size_t
       h.geometry.direction[d] = column;
     }
   }
+  // ITK's world is LPS; ours is RAS (engine/io/volume.h): negate x and y.
+  h.geometry = rasFromLps(h.geometry);
+  h.geometry.frame = WorldFrame::Scanner;
   // Peak memory: native buffer plus the converted one when the type changes (saturating).
   constexpr uint64_t kMax = std::numeric_limits<uint64_t>::max();
   const uint64_t nativeBytes = h.geometry.byteCount(io.GetComponentSize());
@@ -430,17 +346,34 @@ Result<Volume> readSingleFile(const fs::path& file, const ReadOptions& options) 
   }
   Result<Header> header = validateHeader(file, *io, 1, options);
   if (!header) return header.error();
-  const Header& h = header.value();
+  Header& h = header.value();
+  if (nifti) {
+    // A degenerate sform (a zero column, as some writers leave it) falls back to the qform.
+    auto usable = [](const VolumeGeometry& g) {
+      for (int d = 0; d < 3; ++d)
+        if (!(g.spacingMm[d] > 0) || !std::isfinite(g.spacingMm[d]) ||
+            !(std::fabs(glm::determinant(g.direction)) > 1e-6))
+          return false;
+      return true;
+    };
+    VolumeGeometry g = niftiGeometry(*nifti, h.geometry.dims);
+    if (!usable(g) && nifti->sformCode > 0) {
+      NiftiHeader qformOnly = *nifti;
+      qformOnly.sformCode = 0;
+      g = niftiGeometry(qformOnly, h.geometry.dims);
+    }
+    if (!usable(g)) return Error{name, "srow_x", "the affine is singular (a voxel axis has no length)"};
+    h.geometry = g;
+  }
   const size_t n = size_t(h.geometry.voxelCount());
   std::vector<uint8_t> native(n * io->GetComponentSize());
   if (nifti) {
     // All of the voxel block must be present, whatever the type.
     const uint64_t offset = uint64_t(nifti->voxOffset);
     const uint64_t need = uint64_t(n) * uint64_t(std::max<int16_t>(nifti->bitpix, 8) / 8);
-    GzFile f(name);
     const bool ownFloatRead = nifti->datatype == kNiftiFloat32 && h.component == IOComponentEnum::FLOAT &&
                               (nifti->sclSlope == 0.0f || (nifti->sclSlope == 1.0f && nifti->sclInter == 0.0f));
-    const int64_t got = f.ok() ? f.readAt(offset, ownFloatRead ? native.data() : nullptr, need) : -1;
+    const int64_t got = readGzAt(name, offset, ownFloatRead ? native.data() : nullptr, need);
     if (got < 0) return Error{name, "voxels", "corrupt compressed data"};
     if (uint64_t(got) < need)
       return Error{name, "voxels",
@@ -499,6 +432,8 @@ Result<Volume> readSeriesAs(const fs::path& dir, const std::vector<std::string>&
       return Error{dir.string(), "spacing[" + std::to_string(d) + "]", os.str()};
     }
   }
+  g = rasFromLps(g);  // GDCM's IOP/IPP, through ITK, are LPS
+  g.frame = WorldFrame::Scanner;
   std::vector<uint8_t> bytes(size_t(g.voxelCount()) * sizeof(T));
   std::memcpy(bytes.data(), image->GetBufferPointer(), bytes.size());
   return Volume(g, type, std::move(bytes),

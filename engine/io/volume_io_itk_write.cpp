@@ -25,6 +25,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// Our RAS to ITK's LPS: x and y change sign.
+double lpsSign(unsigned axis) { return axis < 2 ? -1.0 : 1.0; }
+
 template <typename T>
 typename itk::Image<T, 3>::Pointer toItkImage(const Volume& v) {
   using ImageT = itk::Image<T, 3>;
@@ -37,8 +40,8 @@ typename itk::Image<T, 3>::Pointer toItkImage(const Volume& v) {
   for (unsigned d = 0; d < 3; ++d) {
     size[d] = g.dims[d];
     spacing[d] = g.spacingMm[d];
-    origin[d] = g.originMm[d];
-    for (unsigned r = 0; r < 3; ++r) direction[r][d] = g.direction[d][r];
+    origin[d] = lpsSign(d) * g.originMm[d];
+    for (unsigned r = 0; r < 3; ++r) direction[r][d] = lpsSign(r) * g.direction[d][r];
   }
   image->SetRegions(typename ImageT::RegionType(size));
   image->SetSpacing(spacing);
@@ -82,8 +85,8 @@ void writeDicomAs(const Volume& v, const fs::path& dir) {
     const glm::dvec3 position = g.originMm + g.direction[2] * (double(k) * g.spacingMm.z);
     for (unsigned d = 0; d < 3; ++d) {
       spacing[d] = g.spacingMm[d];
-      origin[d] = position[d];
-      for (unsigned r = 0; r < 3; ++r) direction[r][d] = g.direction[d][r];
+      origin[d] = lpsSign(d) * position[d];
+      for (unsigned r = 0; r < 3; ++r) direction[r][d] = lpsSign(r) * g.direction[d][r];
     }
     slice->SetSpacing(spacing);
     slice->SetOrigin(origin);

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "engine/base/check.h"
+#include "engine/io/world_frame.h"
 
 namespace seed {
 namespace {
@@ -32,6 +33,18 @@ bool clipToBox(glm::vec3 origin, glm::vec3 dir, glm::vec3 lo, glm::vec3 hi, floa
 
 }  // namespace
 
+std::optional<NamedView> namedView(const std::string& name) {
+  if (name == "anterior") return NamedView{0, 0};
+  if (name == "right") return NamedView{90, 0};
+  if (name == "posterior") return NamedView{180, 0};
+  if (name == "left") return NamedView{-90, 0};
+  if (name == "superior") return NamedView{180, 90};
+  if (name == "inferior") return NamedView{0, -90};
+  return std::nullopt;
+}
+
+const char* namedViewNames() { return "anterior, posterior, left, right, superior, inferior"; }
+
 ViewGeometry::ViewGeometry(const CameraPose& pose, const VolumeGeometry& volume) : pose_(pose) {
   SEED_CHECK(pose.width >= 1 && pose.height >= 1);
   SEED_CHECK(pose.zoom > 0);
@@ -41,11 +54,17 @@ ViewGeometry::ViewGeometry(const CameraPose& pose, const VolumeGeometry& volume)
   center_ = 0.5f * (boxMin_ + boxMax_);
   radius_ = std::max(1e-6f, 0.5f * glm::length(boxMax_ - boxMin_));
   const float az = pose.azimuthDeg * kPi / 180.0f;
-  const float el = std::clamp(pose.elevationDeg, -89.9f, 89.9f) * kPi / 180.0f;
-  back_ = glm::vec3(std::sin(az) * std::cos(el), std::cos(az) * std::cos(el), std::sin(el));
-  const glm::vec3 upWorld(0.0f, 0.0f, 1.0f);
-  right_ = glm::normalize(glm::cross(-back_, upWorld));
-  up_ = glm::cross(right_, -back_);
+  const float el = std::clamp(pose.elevationDeg, -90.0f, 90.0f) * kPi / 180.0f;
+  // The view frame in RAS. Right is horizontal whatever the elevation, so the poles are defined:
+  // cross(-back, S) normalised, written out.
+  backRas_ = glm::vec3(std::sin(az) * std::cos(el), std::cos(az) * std::cos(el), std::sin(el));
+  rightRas_ = glm::vec3(-std::cos(az), std::sin(az), 0.0f);
+  upRas_ = glm::cross(rightRas_, -backRas_);
+  // RAS vectors into the volume frame: the transpose of the (orthonormalised) direction.
+  const glm::mat3 volumeFromRas = glm::transpose(glm::mat3(orthonormalDirection(volume.direction)));
+  back_ = volumeFromRas * backRas_;
+  right_ = volumeFromRas * rightRas_;
+  up_ = volumeFromRas * upRas_;
   const float aspect = float(pose.width) / float(pose.height);
   // The bounding sphere fits the smaller image dimension at zoom 1.
   float halfH = radius_ / pose.zoom, halfW = halfH * aspect;

@@ -1,8 +1,13 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// A static camera orbiting the volume's centre, and the rays it casts. Everything is in the
-// volume frame: millimetres along the voxel axes, voxel (0,0,0) at the origin (the direction
-// cosines only label anatomy; they do not turn the rendering).
+// A static camera orbiting the volume's centre in patient space (RAS, engine/io/volume.h), and
+// the rays it casts. The pose is in RAS: azimuth about the patient's superior axis, elevation
+// toward it, image up superior; so any voxel order of the same anatomy gives the same image.
+// Rays, boxes and points are in the volume frame: millimetres along the voxel axes, voxel
+// (0,0,0) at the origin (ViewGeometry turns the RAS pose into it by the grid's direction).
+#include <optional>
+#include <string>
+
 #include <glm/glm.hpp>
 
 #include "engine/io/volume.h"
@@ -12,8 +17,8 @@ namespace seed {
 enum class Projection { Orthographic, Perspective };
 
 struct CameraPose {
-  float azimuthDeg = 0;           // about the volume's k axis; 0 puts the eye on the +j side
-  float elevationDeg = 0;         // above the i-j plane, [-89, 89]
+  float azimuthDeg = 0;           // about the patient's S axis: 0 eye anterior, 90 right, 180 posterior
+  float elevationDeg = 0;         // toward S, [-90, 90]: 90 looks down from superior (image up anterior)
   float zoom = 1;                 // > 0; 1 frames the bounding sphere
   int width = 512, height = 512;  // pixels, >= 1
   Projection projection = Projection::Orthographic;
@@ -21,6 +26,14 @@ struct CameraPose {
   float distanceScale = 2.5f;  // perspective eye distance in bounding-sphere radii; < 1 is inside
   bool operator==(const CameraPose&) const = default;
 };
+
+// Slicer's named views: the eye on that side of the patient looking at the centre, image up
+// superior ("superior" and "inferior": image up anterior). Empty for another name.
+struct NamedView {
+  float azimuthDeg = 0, elevationDeg = 0;
+};
+std::optional<NamedView> namedView(const std::string& name);
+const char* namedViewNames();  // "anterior, posterior, left, right, superior, inferior"
 
 struct Ray {
   glm::vec3 originMm{0.0f};
@@ -49,6 +62,10 @@ class ViewGeometry {
   glm::vec3 boxMinMm() const { return boxMin_; }
   glm::vec3 boxMaxMm() const { return boxMax_; }
   float boundingRadiusMm() const { return radius_; }
+  // The same view frame in RAS (for orientation labels and readouts).
+  glm::vec3 rightRas() const { return rightRas_; }
+  glm::vec3 upRas() const { return upRas_; }
+  glm::vec3 towardEyeRas() const { return backRas_; }
   // Light direction (toward the light) in the volume frame.
   glm::vec3 volumeFromView(glm::vec3 v) const { return v.x * right_ + v.y * up_ + v.z * back_; }
   // Pixel (fractional, y down) where a volume-frame point projects; z = depth along the view.
@@ -57,6 +74,7 @@ class ViewGeometry {
  private:
   CameraPose pose_;
   glm::vec3 right_, up_, back_, center_, eye_, boxMin_, boxMax_;
+  glm::vec3 rightRas_, upRas_, backRas_;
   float radius_ = 1;
   float halfWidthMm_ = 1, halfHeightMm_ = 1, tanHalfFov_ = 0;
 };

@@ -3,6 +3,7 @@
 // Seed mattes (paper section 2.1 and 4): a seed highlights a sphere,
 //   alpha(p) = mn + (mx - mn) * beta(d, r),  beta = cos^2(pi/2 * d/r) for d < r, else 0,
 // multiplying each sample's transfer-function opacity. Computed from sample positions, never stored.
+#include <optional>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -12,7 +13,7 @@ namespace seed {
 enum class CutSide { None, KeepBehind, KeepFront };
 
 struct Seed {
-  glm::vec3 positionVoxel{0.0f};  // continuous voxel index (i, j, k)
+  glm::vec3 positionVoxel{0.0f};  // continuous voxel index (i, j, k), 0-based
   float mn = 0.1f;                // matte far from the seed, [0, 1]; mn > mx is allowed
   float mx = 1.0f;                // matte at the seed, [0, 1]
   float radiusMm = 20.0f;         // r >= 0; r == 0 gives mn everywhere
@@ -20,6 +21,9 @@ struct Seed {
   // Cut-away: a plane through the seed facing the viewer; KeepBehind removes what lies between
   // the plane and the eye, KeepFront removes what lies behind it.
   CutSide cut = CutSide::None;
+  // A session's "positionRas" (RAS mm) until the volume is known: resolveRasPositions
+  // (engine/scene/session.h) turns it into positionVoxel and clears it. Never read when rendering.
+  std::optional<glm::vec3> positionRas;
   bool operator==(const Seed&) const = default;
 };
 

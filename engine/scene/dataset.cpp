@@ -130,6 +130,7 @@ Result<LoadedSession> openSessionOrVolume(const std::string& arg, const std::vec
         loadDataset(out.session.dataset, fs::path(arg).parent_path(), ReadOptions{out.session.memoryBudgetBytes});
     if (!volume) return volume.error();
     out.volume = std::move(volume).value();
+    if (Status st = resolveRasPositions(out.session, out.volume->geometry(), arg); !st) return st.error();
     if (out.session.transferFunctions.empty()) {
       out.session.transferFunctions = defaultSessionFor(*out.volume, out.session.dataset.source).transferFunctions;
       if (!out.session.transferFunctions.count(out.session.activeTransferFunction))
@@ -151,6 +152,7 @@ Result<LoadedSession> openSessionOrVolume(const std::string& arg, const std::vec
     auto volume = loadDataset(out.session.dataset, fs::current_path(), ReadOptions{out.session.memoryBudgetBytes});
     if (!volume) return volume.error();
     out.volume = std::move(volume).value();
+    if (Status st = resolveRasPositions(out.session, out.volume->geometry(), arg); !st) return st.error();
     return out;
   }
   DatasetSpec spec;
@@ -179,6 +181,7 @@ Result<LoadedSession> openSessionOrVolume(const std::string& arg, const std::vec
       if (!again) return again.error();
       out.volume = std::move(again).value();
     }
+    if (Status st = resolveRasPositions(out.session, out.volume->geometry(), arg); !st) return st.error();
   }
   return out;
 }

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "engine/scene/scene.h"
 
+#include "engine/io/mask_io.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -81,8 +83,37 @@ Result<std::unique_ptr<Scene>> Scene::create(LoadedSession loaded, const SceneOp
   std::unique_ptr<Scene> scene(new Scene(std::move(loaded), options));
   scene->sampler_ = std::make_unique<Sampler>(scene->loaded_.volume, scene->session_.threads);
   scene->tracks_.resize(scene->session_.seedlings.size());
-  for (int i = 0; i < int(scene->tracks_.size()); ++i) scene->tracks_[i].player = GrowthPlayer(i);
+  for (int i = 0; i < int(scene->tracks_.size()); ++i) {
+    scene->tracks_[i].player = GrowthPlayer(i);
+    if (Status st = scene->loadImport(i); !st) return st.error();
+  }
   return scene;
+}
+
+Status Scene::loadImport(int i) {
+  Seedling& s = session_.seedlings[size_t(i)];
+  Track& t = tracks_[size_t(i)];
+  if (t.importedFrom == s.fromMask) return okStatus();
+  t.growth.reset();
+  t.imported.clear();
+  t.importedFrom = s.fromMask;
+  if (!s.fromMask) return okStatus();
+  std::filesystem::path file = s.fromMask->file;
+  if (file.is_relative() && !loaded_.sessionFile.empty()) file = loaded_.sessionFile.parent_path() / file;
+  MaskSelect select;
+  if (s.fromMask->label >= 0) select.label = s.fromMask->label;
+  Result<std::vector<uint8_t>> mask = readMaskInGrid(file, loaded_.volume->geometry(), select);
+  if (!mask) {
+    t.importedFrom.reset();
+    Error e = mask.error();
+    e.field = "/seedlings/" + std::to_string(i) + "/fromMask" + (e.field.empty() ? "" : " (" + e.field + ")");
+    return e;
+  }
+  for (size_t n = 0; n < mask->size(); ++n)
+    if ((*mask)[n]) t.imported.push_back(uint32_t(n));
+  // A newly read map is shown whole.
+  s.shownVoxels = std::max(s.shownVoxels, int64_t(t.imported.size()));
+  return okStatus();
 }
 
 MapSettings Scene::maps() const {
@@ -179,8 +210,10 @@ Status Scene::replay(int i, Progress* progress) {
   Track& t = tracks_[size_t(i)];
   if (weightsVesselness(s))
     if (Status st = ensureVesselness(progress); !st) return st;
+  if (Status st = loadImport(i); !st) return st;
   Result<Growth> g = Growth::create(*sampler_, vesselness_.get(), settingsAt(s, 0));
   if (!g) return seedlingError(i, g.error());
+  if (!t.imported.empty()) g->adopt(t.imported);
   for (size_t k = 0; k < s.history.size(); ++k) {
     g->advance(std::max<int64_t>(0, s.history[k].untilVoxels - g->size()));
     const GrowthSettings& next = k + 1 < s.history.size() ? s.history[k + 1].growth : s.growth;
@@ -363,6 +396,8 @@ Result<SceneWork> Scene::update(Progress* progress, bool allowRebuild) {
     dirty_.clear();
   }
   // Timelines brought to the session's shown steps (after a load, a rebuild or an edit).
+  for (int i = 0; i < int(tracks_.size()); ++i)
+    if (Status st = loadImport(i); !st) return st.error();
   for (int i = 0; i < int(tracks_.size()); ++i) {
     Track& t = tracks_[size_t(i)];
     const int64_t want = session_.seedlings[size_t(i)].shownVoxels;

@@ -58,8 +58,8 @@ struct SceneOptions {
 
 class Scene {
  public:
-  // Takes the loaded session; builds the sampler (the cache and the timelines come with the
-  // first update()).
+  // Takes the loaded session; builds the sampler and reads seedlings' imported label maps
+  // (fromMask; errors name the map) (the cache and the timelines come with the first update()).
   static Result<std::unique_ptr<Scene>> create(LoadedSession loaded, const SceneOptions& options = {});
   Scene(const Scene&) = delete;
 
@@ -118,8 +118,11 @@ class Scene {
   struct Track {
     std::optional<Growth> growth;
     GrowthPlayer player{0};
-    bool withVesselness = false;  // growth borrows vesselness_
+    bool withVesselness = false;                 // growth borrows vesselness_
+    std::optional<SeedlingImport> importedFrom;  // the fromMask `imported` was read from
+    std::vector<uint32_t> imported;              // its voxels (linear indices), the timeline's first steps
   };
+  Status loadImport(int i);  // reads seedling i's fromMask label map when it changed
   MapSettings maps() const;
   CacheChannels channels() const;
   int64_t checkpointEvery() const;

@@ -22,28 +22,40 @@ json growthJson(const GrowthSettings& g) {
   json material = {
       {"source", materialSourceName(m.source)}, {"lo", num(m.lo)}, {"hi", num(m.hi)}, {"softness", num(m.softness)}};
   if (!(m.opacityMap == TransferFunction{})) material["opacityMap"] = tfJson(m.opacityMap);
-  return json({{"seedVoxel", {g.seedVoxel.x, g.seedVoxel.y, g.seedVoxel.z}},
-               {"weights",
-                {{"classification", num(g.weights.classification)},
-                 {"gradient", num(g.weights.gradient)},
-                 {"position", num(g.weights.position)},
-                 {"vesselness", num(g.weights.vesselness)}}},
-               {"material", material},
-               {"positionFalloffMm", num(g.positionFalloffMm)},
-               {"eligibility", num(g.eligibility)},
-               {"valueRange", {{"enabled", g.useValueRange}, {"lo", num(g.rangeLo)}, {"hi", num(g.rangeHi)}}},
-               {"maxVoxels", uint64_t(std::max<int64_t>(0, g.maxVoxels))},
-               {"priorityFloor", num(g.priorityFloor)}});
+  json j({{"weights",
+           {{"classification", num(g.weights.classification)},
+            {"gradient", num(g.weights.gradient)},
+            {"position", num(g.weights.position)},
+            {"vesselness", num(g.weights.vesselness)}}},
+          {"material", material},
+          {"positionFalloffMm", num(g.positionFalloffMm)},
+          {"eligibility", num(g.eligibility)},
+          {"valueRange", {{"enabled", g.useValueRange}, {"lo", num(g.rangeLo)}, {"hi", num(g.rangeHi)}}},
+          {"maxVoxels", uint64_t(std::max<int64_t>(0, g.maxVoxels))},
+          {"priorityFloor", num(g.priorityFloor)}});
+  if (g.seedRas)
+    j["seedRas"] = vec(*g.seedRas);
+  else
+    j["seedVoxel"] = {g.seedVoxel.x, g.seedVoxel.y, g.seedVoxel.z};
+  return j;
 }
 
 void readGrowth(Reader& r, const json& gjRef, const std::string& pg, GrowthSettings& g) {
   {
     const json* gj = &gjRef;
     if (!r.object(*gj, pg,
-                  {"seedVoxel", "weights", "material", "positionFalloffMm", "eligibility", "valueRange", "maxVoxels",
-                   "priorityFloor"}))
+                  {"seedVoxel", "seedRas", "weights", "material", "positionFalloffMm", "eligibility", "valueRange",
+                   "maxVoxels", "priorityFloor"}))
       return;
     r.numbers(*gj, pg, "seedVoxel", g.seedVoxel, atLeast(0));
+    if (Reader::find(*gj, "seedRas")) {
+      if (Reader::find(*gj, "seedVoxel"))
+        return r.fail(pg + "/seedRas",
+                      "give the seed once: seedVoxel (0-based voxel index) or seedRas (RAS mm), not both");
+      glm::vec3 ras(0.0f);
+      r.numbers(*gj, pg, "seedRas", ras);
+      g.seedRas = ras;
+    }
     if (const json* wj = Reader::find(*gj, "weights")) {
       const std::string pw = pg + "/weights";
       if (!r.object(*wj, pw, {"classification", "gradient", "position", "vesselness"})) return;
@@ -104,6 +116,10 @@ json seedlingJson(const Seedling& sl) {
             {"tint", vec(mt.tint)},
             {"tintStrength", num(mt.tintStrength)},
             {"enabled", mt.enabled}}}});
+  if (sl.fromMask) {
+    j["fromMask"] = {{"file", sl.fromMask->file}};
+    if (sl.fromMask->label >= 0) j["fromMask"]["label"] = sl.fromMask->label;
+  }
   // Absent means an ungrown seedling, which keeps version-1 files of such sessions unchanged.
   if (sl.shownVoxels > 0 || !sl.history.empty()) {
     json history = json::array();
@@ -115,7 +131,16 @@ json seedlingJson(const Seedling& sl) {
 }
 
 void readSeedling(Reader& r, const json& sj, const std::string& pi, Seedling& s) {
-  if (!r.object(sj, pi, {"growth", "matte", "timeline"})) return;
+  if (!r.object(sj, pi, {"growth", "matte", "timeline", "fromMask"})) return;
+  if (const json* fj = Reader::find(sj, "fromMask")) {
+    const std::string pf = pi + "/fromMask";
+    if (!r.object(*fj, pf, {"file", "label"})) return;
+    SeedlingImport in;
+    r.string(*fj, pf, "file", in.file);
+    if (r.ok() && in.file.empty()) return r.fail(pf + "/file", "names the label map (NIfTI or NRRD)");
+    r.integer(*fj, pf, "label", in.label, closed(0, 1 << 30));
+    s.fromMask = in;
+  }
   if (const json* gj = Reader::find(sj, "growth")) readGrowth(r, *gj, pi + "/growth", s.growth);
   if (const json* mj = Reader::find(sj, "matte")) {
     const std::string pm = pi + "/matte";

@@ -10,6 +10,8 @@
 #include "engine/scene/json_limits.h"
 #include "engine/scene/json_reader.h"
 #include "engine/scene/session.h"
+
+#include "engine/io/world_frame.h"
 #include "engine/scene/session_json.h"
 #include "engine/scene/session_schema.h"
 
@@ -142,6 +144,33 @@ Status applyOverride(nlohmann::json& sessionJson, const std::string& assignment)
     sessionJson[json::json_pointer(pointer)] = std::move(value);
   } catch (const json::exception& e) {
     return Error{"--set", pointer, jsonReason(e)};
+  }
+  return okStatus();
+}
+
+Status resolveRasPositions(Session& session, const VolumeGeometry& geometry, const std::string& file) {
+  for (Seed& seed : session.seeds)
+    if (seed.positionRas) {
+      seed.positionVoxel = glm::vec3(voxelFromRas(geometry, glm::dvec3(*seed.positionRas)));
+      seed.positionRas.reset();
+    }
+  auto growthSeed = [&](GrowthSettings& g, const std::string& field) -> Status {
+    if (!g.seedRas) return okStatus();
+    Result<glm::ivec3> voxel = voxelOfRas(geometry, glm::dvec3(*g.seedRas));
+    if (!voxel) return Error{file, field, voxel.error().reason};
+    g.seedVoxel = *voxel;
+    g.seedRas.reset();
+    return okStatus();
+  };
+  for (size_t i = 0; i < session.seedlings.size(); ++i) {
+    Seedling& sl = session.seedlings[i];
+    const std::string p = "/seedlings/" + std::to_string(i);
+    if (Status st = growthSeed(sl.growth, p + "/growth/seedRas"); !st) return st;
+    for (size_t k = 0; k < sl.history.size(); ++k)
+      if (Status st =
+              growthSeed(sl.history[k].growth, p + "/timeline/history/" + std::to_string(k) + "/growth/seedRas");
+          !st)
+        return st;
   }
   return okStatus();
 }

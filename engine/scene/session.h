@@ -62,6 +62,12 @@ Result<Session> loadSession(const std::filesystem::path& file);
 Status saveSession(const Session& session, const std::filesystem::path& file);
 std::string sessionText(const Session& session);  // what saveSession writes
 
+// Turns the session's RAS positions ("positionRas" of seeds, "seedRas" of seedlings' growth and
+// their history) into voxel indices of `geometry` and clears them: a matte seed keeps its
+// continuous position, a growth seed is rounded to the nearest voxel and must lie inside the grid
+// (an Error naming `file` and the field otherwise). openSessionOrVolume calls it after loading.
+Status resolveRasPositions(Session& session, const VolumeGeometry& geometry, const std::string& file);
+
 // A loaded session with its volume.
 struct LoadedSession {
   Session session;

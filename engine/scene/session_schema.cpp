@@ -67,7 +67,7 @@ void readCamera(Reader& r, const json& j, const std::string& p, CameraPose& c) {
                 {"azimuthDeg", "elevationDeg", "zoom", "width", "height", "projection", "fovDeg", "distanceScale"}))
     return;
   r.number(j, p, "azimuthDeg", c.azimuthDeg);
-  r.number(j, p, "elevationDeg", c.elevationDeg, closed(-89, 89));
+  r.number(j, p, "elevationDeg", c.elevationDeg, closed(-90, 90));
   r.number(j, p, "zoom", c.zoom, greaterThan(0));
   r.integer(j, p, "width", c.width, closed(1, kMaxImageSide));
   r.integer(j, p, "height", c.height, closed(1, kMaxImageSide));
@@ -182,7 +182,7 @@ void readTransferFunction(Reader& r, const json& j, const std::string& p, Transf
 json seedsJson(const std::vector<Seed>& seeds) {
   json out = json::array();
   for (const Seed& sd : seeds)
-    out.push_back({{"positionVoxel", vec(sd.positionVoxel)},
+    out.push_back({{sd.positionRas ? "positionRas" : "positionVoxel", vec(sd.positionRas.value_or(sd.positionVoxel))},
                    {"mn", num(sd.mn)},
                    {"mx", num(sd.mx)},
                    {"radiusMm", num(sd.radiusMm)},
@@ -197,8 +197,16 @@ void readSeeds(Reader& r, const json& j, const std::string& p, std::vector<Seed>
     const std::string pi = p + "/" + std::to_string(i);
     const json& sj = j[i];
     Seed s;
-    if (!r.object(sj, pi, {"positionVoxel", "mn", "mx", "radiusMm", "enabled", "cut"})) return;
+    if (!r.object(sj, pi, {"positionVoxel", "positionRas", "mn", "mx", "radiusMm", "enabled", "cut"})) return;
     r.numbers(sj, pi, "positionVoxel", s.positionVoxel);
+    if (Reader::find(sj, "positionRas")) {
+      if (Reader::find(sj, "positionVoxel"))
+        return r.fail(pi + "/positionRas",
+                      "give the position once: positionVoxel (0-based voxel index) or positionRas (RAS mm), not both");
+      glm::vec3 ras(0.0f);
+      r.numbers(sj, pi, "positionRas", ras);
+      s.positionRas = ras;
+    }
     r.number(sj, pi, "mn", s.mn, closed(0, 1));
     r.number(sj, pi, "mx", s.mx, closed(0, 1));
     r.number(sj, pi, "radiusMm", s.radiusMm, atLeast(0));

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "engine/studies/tuning.h"
 
+#include "engine/io/mask_io.h"
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -70,15 +72,6 @@ struct SpecReader {
     return out;
   }
 };
-
-Result<std::vector<uint8_t>> readMask(const std::filesystem::path& path, const Volume& volume) {
-  Result<Volume> m = readVolume(path);
-  if (!m) return m.error();
-  if (m->dims() != volume.dims()) return Error{path.string(), "dims", "mask grid differs from the volume's"};
-  std::vector<uint8_t> out(size_t(m->geometry().voxelCount()));
-  for (size_t i = 0; i < out.size(); ++i) out[i] = m->at(int64_t(i)) > 0.5 ? 1 : 0;
-  return out;
-}
 
 const char* csvHeader() {
   return "config,dataset,role,w_class,w_grad,w_pos,w_vessel,material_lo,material_hi,softness,eligibility,"
@@ -279,7 +272,7 @@ Result<TuneData> loadTuneData(const TuneSpec& spec, size_t datasetIndex, bool ne
       d.volume = *v;
       std::filesystem::path mask = d.spec.maskPath;
       if (mask.is_relative()) mask = spec.baseDir / mask;
-      auto m = readMask(mask, *d.volume);
+      auto m = readMaskInGrid(mask, d.volume->geometry());
       if (!m) return m.error();
       d.truth = std::move(m).value();
       d.seedVoxel = d.spec.seedVoxel;
