@@ -194,7 +194,8 @@ void addMaskSeedlings(LoadedSession& ls, const std::string& fromMask, const std:
     const glm::dvec3 sp = ls.volume->spacingMm();
     cut.matte.mn = 1;
     cut.matte.mx = 0;
-    cut.matte.radiusMm = float(2 * std::max({sp.x, sp.y, sp.z}));
+    cut.matte.coreMm = float(0.5 * glm::length(sp) + 1e-3);    // every point inside the set
+    cut.matte.radiusMm = float(std::max({sp.x, sp.y, sp.z}));  // a one-voxel soft edge
     cut.matte.tintStrength = 0;
     cut.growth.maxVoxels = 1;  // the imported set only: it is already past the budget
     cut.fromMask = spec(cutMask);

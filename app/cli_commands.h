@@ -31,8 +31,9 @@ int runInfo(const CommonOptions& options);
 
 // Label maps from the command line become seedlings (Seedling::fromMask, paths made absolute):
 // `fromMask` the first seedling's grown set (a default seedling when there is none), `cutMask` a
-// new seedling that removes what it covers (matte mn 1, mx 0, radius 2 voxels, maxVoxels 1 so it
-// never grows). `label` >= 0 selects one label of each. Empty paths: nothing changes.
+// new seedling that removes what it covers (matte mn 1, mx 0, coreMm half a voxel diagonal,
+// radius one voxel, maxVoxels 1 so it never grows). `label` >= 0 selects one label of each. Empty paths: nothing
+// changes.
 void addMaskSeedlings(LoadedSession& loaded, const std::string& fromMask, const std::string& cutMask, int label);
 
 // Sets the session camera to a named view (engine/render/camera.h namedView); `flag` names the

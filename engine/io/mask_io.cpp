@@ -70,8 +70,9 @@ Result<std::vector<uint8_t>> maskInGrid(const Volume& mask, const VolumeGeometry
     return Error{name, "", buf};
   }
   if (kept == 0)
-    return Error{name, "", "overlaps the volume, but none of its " + std::to_string(inMask) +
-                               " selected voxels falls inside the volume's grid"};
+    return Error{name, "",
+                 "overlaps the volume, but none of its " + std::to_string(inMask) +
+                     " selected voxels falls inside the volume's grid"};
   return out;
 }
 

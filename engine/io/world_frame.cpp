@@ -74,7 +74,8 @@ std::string axisCodes(const VolumeGeometry& g) {
     double best = -1;
     for (int in = 0; in < 3; ++in)
       for (int out = 0; out < 3; ++out)
-        if (!usedIn[in] && !usedOut[out] && std::fabs(r[in][out]) > best) best = std::fabs(r[in][out]), bi = in, bo = out;
+        if (!usedIn[in] && !usedOut[out] && std::fabs(r[in][out]) > best)
+          best = std::fabs(r[in][out]), bi = in, bo = out;
     usedIn[bi] = usedOut[bo] = true;
     codes[size_t(bi)] = r[bi][bo] < 0 ? kMinus[bo] : kPlus[bo];
   }

@@ -36,9 +36,11 @@ Compositor::Compositor(const SampleCache& cache, const Shading& shading, const M
     if (!sm.enabled) continue;
     SeedlingLut lut;
     lut.channel = i;
-    const float r = std::min(sm.radiusMm, cache.channels().maxDistanceMm);
+    const float core = std::clamp(sm.coreMm, 0.0f, cache.channels().maxDistanceMm);
+    const float r = std::min(sm.radiusMm, cache.channels().maxDistanceMm - core);
     for (int c = 0; c < 256; ++c) {
-      const float beta = c == 255 ? 0.0f : matteBeta(c * cache.distanceScale(), r);
+      const float d = c * cache.distanceScale();
+      const float beta = c == 255 ? 0.0f : d <= core ? 1.0f : matteBeta(d - core, r);
       lut.matte[c] = std::clamp(sm.mn + (sm.mx - sm.mn) * beta, 0.0f, 1.0f);
       lut.tint[c] = std::clamp(sm.tintStrength, 0.0f, 1.0f) * beta;
     }

@@ -37,6 +37,9 @@ struct SeedlingMatte {
   glm::vec3 tint{1.0f, 0.85f, 0.3f};
   float tintStrength = 0.0f;  // [0, 1]
   bool enabled = true;
+  // beta is 1 up to coreMm from the nearest voxel and falls off over radiusMm beyond it: a
+  // core of half a voxel diagonal covers every point inside the set (a hard mask cut-away).
+  float coreMm = 0.0f;  // >= 0
   bool operator==(const SeedlingMatte&) const = default;
 };
 

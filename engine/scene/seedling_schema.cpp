@@ -116,6 +116,7 @@ json seedlingJson(const Seedling& sl) {
             {"tint", vec(mt.tint)},
             {"tintStrength", num(mt.tintStrength)},
             {"enabled", mt.enabled}}}});
+  if (mt.coreMm > 0) j["matte"]["coreMm"] = num(mt.coreMm);  // absent: 0, files stay as they were
   if (sl.fromMask) {
     j["fromMask"] = {{"file", sl.fromMask->file}};
     if (sl.fromMask->label >= 0) j["fromMask"]["label"] = sl.fromMask->label;
@@ -145,7 +146,8 @@ void readSeedling(Reader& r, const json& sj, const std::string& pi, Seedling& s)
   if (const json* mj = Reader::find(sj, "matte")) {
     const std::string pm = pi + "/matte";
     SeedlingMatte& m = s.matte;
-    if (!r.object(*mj, pm, {"mn", "mx", "radiusMm", "tint", "tintStrength", "enabled"})) return;
+    if (!r.object(*mj, pm, {"mn", "mx", "radiusMm", "tint", "tintStrength", "enabled", "coreMm"})) return;
+    r.number(*mj, pm, "coreMm", m.coreMm, atLeast(0));
     r.number(*mj, pm, "mn", m.mn, closed(0, 1));
     r.number(*mj, pm, "mx", m.mx, closed(0, 1));
     r.number(*mj, pm, "radiusMm", m.radiusMm, atLeast(0));

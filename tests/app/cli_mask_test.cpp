@@ -96,28 +96,44 @@ TEST(CliMask, LabelMapBecomesTheGrownSetOrACutAway) {
   ASSERT_GT(n, 100);
   // Imported with the budget at its size: the seedling's set is the map, written back unchanged.
   const fs::path again = dir / "again.nii.gz";
-  const testing::CliRun r = runCli(dir, "grow phantom --from-mask " + q(mask) + " --mask " + q(again) +
-                                            testing::smallPhantomFlags(48, 48, 64) + " --max-voxels " +
-                                            std::to_string(n) + " --json");
+  const testing::CliRun r =
+      runCli(dir, "grow phantom --from-mask " + q(mask) + " --mask " + q(again) +
+                      testing::smallPhantomFlags(48, 48, 64) + " --max-voxels " + std::to_string(n) + " --json");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(json::parse(r.out)["voxels"], n);
   auto back = readVolume(again);
   ASSERT_TRUE(back.ok());
   EXPECT_EQ(back->bytes(), v->bytes());
-  // A cut-away removes what the map covers: the vessel tree's pixels go dark.
-  const std::string view = testing::smallPhantomFlags(64, 64, 64) + " --set /seedlings=[]";
+  // A cut-away removes what the map covers. Label 4: the superior half of the phantom's grid
+  // (label 1 elsewhere, not selected). Seen from anterior, the image's upper half goes dark and
+  // its lower half stays as it was.
+  std::vector<uint8_t> halves(v->bytes().size());
+  const glm::ivec3 d = v->dims();
+  for (int k = 0; k < d.z; ++k)
+    for (int j = 0; j < d.y; ++j)
+      for (int i = 0; i < d.x; ++i) halves[size_t(v->index(i, j, k))] = k >= d.z / 2 ? 4 : 1;
+  const fs::path map = dir / "halves.nii.gz";
+  ASSERT_TRUE(writeVolume(Volume(v->geometry(), ScalarType::U8, halves, "halves"), map).ok());
+  const std::string view = testing::smallPhantomFlags(64, 64, 64) + " --set /seedlings=[] --view anterior";
   ASSERT_EQ(runCli(dir, "render phantom -o " + q(dir / "plain.png") + view).code, 0);
-  const testing::CliRun cut = runCli(dir, "render phantom -o " + q(dir / "cut.png") + " --cut-mask " + q(mask) + view);
+  const testing::CliRun cut =
+      runCli(dir, "render phantom -o " + q(dir / "cut.png") + " --cut-mask " + q(map) + " --label 4" + view);
   ASSERT_EQ(cut.code, 0) << cut.err;
   auto plain = readPng(dir / "plain.png"), cutImg = readPng(dir / "cut.png");
   ASSERT_TRUE(plain.ok() && cutImg.ok());
-  double sumPlain = 0, sumCut = 0;
-  for (size_t i = 0; i < plain->pixels.size(); ++i) {
-    sumPlain += plain->pixels[i].r + plain->pixels[i].g + plain->pixels[i].b;
-    sumCut += cutImg->pixels[i].r + cutImg->pixels[i].g + cutImg->pixels[i].b;
-  }
-  std::printf("cut-away: image sum %.1f -> %.1f\n", sumPlain, sumCut);
-  EXPECT_LT(sumCut, 0.9 * sumPlain);
+  auto rows = [](const Image& img, int y0, int y1) {
+    double sum = 0;
+    for (int y = y0; y < y1; ++y)
+      for (int x = 0; x < img.width; ++x) sum += img.at(x, y).r + img.at(x, y).g + img.at(x, y).b;
+    return sum;
+  };
+  // Rows 0-27 see only voxels above the centre (k >= 32 + 4 at 1 mm), rows 36-63 only below it.
+  const double topPlain = rows(*plain, 0, 28), topCut = rows(*cutImg, 0, 28);
+  const double lowPlain = rows(*plain, 36, 64), lowCut = rows(*cutImg, 36, 64);
+  std::printf("cut-away: upper rows %.2f -> %.2f, lower rows %.2f -> %.2f\n", topPlain, topCut, lowPlain, lowCut);
+  EXPECT_GT(topPlain, 1.0);
+  EXPECT_LT(topCut, 0.01 * topPlain);
+  EXPECT_NEAR(lowCut, lowPlain, 0.01 * lowPlain);
 }
 
 }  // namespace

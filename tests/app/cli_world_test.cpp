@@ -31,11 +31,12 @@ bool haveNibabel() { return std::system((python() + " -c 'import nibabel' 2>/dev
 // nibabel's view of `file`: {"affine": 4x4 rows, "axcodes": "RAS"}.
 json nibabelView(const fs::path& dir, const fs::path& file) {
   const fs::path out = dir / "nibabel.json";
-  const std::string cmd = python() +
-                          " -c 'import sys, json, nibabel as nib; im = nib.load(sys.argv[1]); "
-                          "json.dump({\"affine\": im.affine.tolist(), \"axcodes\": \"\".join(nib.aff2axcodes(im.affine))}, "
-                          "open(sys.argv[2], \"w\"))' \"" +
-                          file.string() + "\" \"" + out.string() + "\"";
+  const std::string cmd =
+      python() +
+      " -c 'import sys, json, nibabel as nib; im = nib.load(sys.argv[1]); "
+      "json.dump({\"affine\": im.affine.tolist(), \"axcodes\": \"\".join(nib.aff2axcodes(im.affine))}, "
+      "open(sys.argv[2], \"w\"))' \"" +
+      file.string() + "\" \"" + out.string() + "\"";
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
   return json::parse(testing::slurp(out));
 }
@@ -69,9 +70,9 @@ TEST(CliWorld, InfoJsonMatchesNibabelOnCh2AndReorientedCopies) {
     const char* codes;
     const char* ext;
   };
-  for (const Copy& c : {Copy{{0, 1, 2}, {true, false, false}, "LAS", ".nii.gz"},
-                        Copy{{2, 0, 1}, {false, true, true}, "SLP", ".nii"},
-                        Copy{{1, 0, 2}, {false, false, true}, "ARI", ".nrrd"}}) {
+  for (const Copy& c :
+       {Copy{{0, 1, 2}, {true, false, false}, "LAS", ".nii.gz"}, Copy{{2, 0, 1}, {false, true, true}, "SLP", ".nii"},
+        Copy{{1, 0, 2}, {false, false, true}, "ARI", ".nrrd"}}) {
     const fs::path file = dir / (std::string(c.codes) + c.ext);
     ASSERT_TRUE(writeVolume(reorderedVolume(*vol, c.order, c.flip), file).ok());
     if (std::string(c.ext) == ".nrrd") {
@@ -155,12 +156,11 @@ TEST(CliWorld, SeedRasGrowsTheSameSetAsTheMatchingSeed) {
   std::snprintf(rasText, sizeof rasText, "%.4f,%.4f,%.4f", ras.x + 0.3, ras.y - 0.2, ras.z + 0.1);
   const std::string common =
       " --max-voxels 3000 --weights 1,0,1 --eligibility 0.2 --set /camera/width=48 --set /camera/height=48";
-  const testing::CliRun a =
-      runCli(dir, "grow \"" + file.string() + "\" --seed " + voxelText + " --mask \"" +
-                      (dir / "byvoxel.nii.gz").string() + "\"" + common);
+  const testing::CliRun a = runCli(dir, "grow \"" + file.string() + "\" --seed " + voxelText + " --mask \"" +
+                                            (dir / "byvoxel.nii.gz").string() + "\"" + common);
   ASSERT_EQ(a.code, 0) << a.err;
-  const testing::CliRun b = runCli(dir, "grow \"" + file.string() + "\" --seed-ras=" + rasText +
-                                            " --mask \"" + (dir / "byras.nii.gz").string() + "\"" + common);
+  const testing::CliRun b = runCli(dir, "grow \"" + file.string() + "\" --seed-ras=" + rasText + " --mask \"" +
+                                            (dir / "byras.nii.gz").string() + "\"" + common);
   ASSERT_EQ(b.code, 0) << b.err;
   auto ma = readVolume(dir / "byvoxel.nii.gz"), mb = readVolume(dir / "byras.nii.gz");
   ASSERT_TRUE(ma.ok() && mb.ok());
@@ -221,7 +221,7 @@ TEST(CliWorld, NamedViewsAndLabels) {
   ASSERT_EQ(lab.code, 0) << lab.err;
   auto plain = readPng(dir / "plain.png"), az = readPng(dir / "az.png"), labels = readPng(dir / "labels.png");
   ASSERT_TRUE(plain.ok() && az.ok() && labels.ok());
-  EXPECT_EQ(compareImages(*plain, *az).maxAbs, 0.0);     // --view left is azimuth -90
+  EXPECT_EQ(compareImages(*plain, *az).maxAbs, 0.0);      // --view left is azimuth -90
   EXPECT_GT(compareImages(*plain, *labels).maxAbs, 0.5);  // letters drawn
   const testing::CliRun bad = runCli(dir, "render phantom --view front" + out("x.png") + flags);
   EXPECT_EQ(bad.code, 2);
@@ -237,10 +237,12 @@ TEST(CliWorld, FlippedCopyRendersLikeTheOriginal) {
   ASSERT_TRUE(vol.ok());
   const fs::path copy = dir / "PSR.nii.gz";
   ASSERT_TRUE(writeVolume(reorderedVolume(*vol, {1, 2, 0}, {true, false, false}), copy).ok());
-  const std::string view = " --set /camera/width=96 --set /camera/height=96 --set /camera/azimuthDeg=40 "
-                           "--set /camera/elevationDeg=20";
+  const std::string view =
+      " --set /camera/width=96 --set /camera/height=96 --set /camera/azimuthDeg=40 "
+      "--set /camera/elevationDeg=20";
   ASSERT_EQ(runCli(dir, "render ch2 -o \"" + (dir / "a.png").string() + "\"" + view).code, 0);
-  const testing::CliRun r = runCli(dir, "render \"" + copy.string() + "\" -o \"" + (dir / "b.png").string() + "\"" + view);
+  const testing::CliRun r =
+      runCli(dir, "render \"" + copy.string() + "\" -o \"" + (dir / "b.png").string() + "\"" + view);
   ASSERT_EQ(r.code, 0) << r.err;
   auto a = readPng(dir / "a.png"), b = readPng(dir / "b.png");
   ASSERT_TRUE(a.ok() && b.ok());

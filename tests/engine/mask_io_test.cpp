@@ -3,8 +3,8 @@
 // no overlap refused; an imported label map as a seedling's first timeline steps.
 #include "engine/io/mask_io.h"
 
-#include <filesystem>
 #include <unistd.h>
+#include <filesystem>
 
 #include <gtest/gtest.h>
 

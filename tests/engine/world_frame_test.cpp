@@ -3,10 +3,10 @@
 // rendering in patient space (flipped, permuted and rotated grids give the same image).
 #include "engine/io/world_frame.h"
 
+#include <unistd.h>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <unistd.h>
 
 #include <gtest/gtest.h>
 

@@ -7,6 +7,7 @@
 #include <imgui.h>
 
 #include "tests/ui/headless.h"
+#include "ui/camera_panel.h"
 #include "ui/matte_panel.h"
 #include "ui/playback_panel.h"
 #include "ui/priority_panel.h"
@@ -355,6 +356,40 @@ TEST_F(Headless, PriorityWeightsNeverAllZero) {
   EXPECT_TRUE(frame([&] { return editGrowthSettings("p", g, 0, 100, true); }));
   EXPECT_GT(g.weights.sum(), 0.0f);
   EXPECT_EQ(g.weights.classification, 1.0f);
+}
+
+}  // namespace
+}  // namespace seed::ui
+
+namespace seed::ui {
+namespace {
+
+// The camera panel's named views: clicking S puts the eye superior (elevation 90, azimuth 180,
+// anterior up), then A anterior; the elevation slider reaches the poles.
+TEST_F(Headless, CameraPanelNamedViewButtons) {
+  CameraPose pose;
+  pose.azimuthDeg = 33;
+  pose.elevationDeg = 12;
+  auto draw = [&] { return editCamera("cam", pose); };
+  mouse(ImVec2(-100, -100), false);
+  frame(draw);
+  auto click = [&](const char* label) {
+    const ImVec2 at = centre(item(label));
+    mouse(at, false);
+    frame(draw);
+    mouse(at, true);
+    frame(draw);
+    mouse(at, false);
+    return frame(draw);
+  };
+  EXPECT_TRUE(click("S"));
+  EXPECT_FLOAT_EQ(pose.elevationDeg, 90.0f);
+  EXPECT_FLOAT_EQ(pose.azimuthDeg, 180.0f);
+  EXPECT_TRUE(click("L"));
+  EXPECT_FLOAT_EQ(pose.elevationDeg, 0.0f);
+  EXPECT_FLOAT_EQ(pose.azimuthDeg, -90.0f);
+  EXPECT_TRUE(click("A"));
+  EXPECT_FLOAT_EQ(pose.azimuthDeg, 0.0f);
 }
 
 }  // namespace
