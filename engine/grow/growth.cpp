@@ -274,6 +274,16 @@ void Growth::leakStep(int64_t step, float priority) {
   if (step + 1 - leak_.lowSince >= settings_.leakPatience) leak_.stopped = true;
 }
 
+void Growth::adopt(const std::vector<uint32_t>& indices) {
+  SEED_CHECK(timeline_.empty());
+  timeline_.reserve(indices.size());
+  for (uint32_t i : indices) {
+    SEED_CHECK(int64_t(i) < sampler_->volume().geometry().voxelCount());
+    timeline_.push_back({i, 1.0f});
+  }
+  rebuildQueue();
+}
+
 void Growth::truncate(int64_t step) {
   SEED_CHECK(step >= 0 && step <= size());
   timeline_.resize(size_t(step));
