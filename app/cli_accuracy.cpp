@@ -12,7 +12,7 @@
 namespace seed::cli {
 
 int runAccuracy(const CommonOptions& o, const AccuracyCliOptions& a) {
-  Result<LoadedSession> ls = openSessionOrVolume(o.input, o.sets);
+  Result<LoadedSession> ls = openInput(o);
   if (!ls.ok()) return failWith(ls.error());
   if (a.apply && ls->sessionFile.empty())
     return failWith(Error{o.input, "--apply", "needs a session .json to write the choices into"});

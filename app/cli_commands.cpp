@@ -54,6 +54,15 @@ Image reference(const Sampler& sampler, const ViewGeometry& view, const Session&
 
 }  // namespace
 
+Result<LoadedSession> openInput(const CommonOptions& o) {
+  std::vector<std::string> sets = o.sets;
+  if (!o.series.empty()) sets.push_back("/dataset/series=" + json(o.series).dump());
+  Result<LoadedSession> ls = openSessionOrVolume(o.input, sets);
+  if (ls)
+    for (const std::string& notice : ls->notices) std::fprintf(stderr, "%s\n", notice.c_str());
+  return ls;
+}
+
 Result<std::unique_ptr<Scene>> openScene(LoadedSession loaded, const SceneOptions& options) {
   Result<std::unique_ptr<Scene>> scene = Scene::create(std::move(loaded), options);
   if (!scene) return scene;
@@ -118,7 +127,7 @@ TransferFunction nudged(const TransferFunction& tf, int repeat) {
 }  // namespace
 
 int runInfo(const CommonOptions& o) {
-  Result<LoadedSession> ls = openSessionOrVolume(o.input, o.sets);
+  Result<LoadedSession> ls = openInput(o);
   if (!ls) return fail(ls.error());
   const Volume& v = *ls->volume;
   const VolumeGeometry& g = v.geometry();
@@ -128,6 +137,19 @@ int runInfo(const CommonOptions& o) {
   const double binWidth = h.counts.empty() ? 0 : (h.maxValue - h.minValue) / double(h.counts.size());
   const double peakValue = h.counts.empty() ? 0 : h.minValue + (double(peak - h.counts.begin()) + 0.5) * binWidth;
   const double voxels = double(g.voxelCount());
+  // A DICOM folder: every series in it, and which one was read.
+  std::vector<DicomSeries> series;
+  std::filesystem::path source = ls->session.dataset.source;
+  if (source.is_relative() && !ls->sessionFile.empty()) source = ls->sessionFile.parent_path() / source;
+  std::error_code ec;
+  if (std::filesystem::is_directory(source, ec)) {
+    Result<std::vector<DicomSeries>> listed = listDicomSeries(source);
+    if (!listed) return fail(listed.error());
+    series = std::move(listed).value();
+  }
+  const std::string readSeries = !ls->session.dataset.series.empty() ? ls->session.dataset.series
+                                 : series.empty()                    ? std::string()
+                                                                     : series.front().uid;
   if (o.json) {
     json j = {{"name", v.name()},
               {"source", ls->session.dataset.source},
@@ -144,6 +166,17 @@ int runInfo(const CommonOptions& o) {
                {{"bins", h.counts.size()},
                 {"peak_value", peakValue},
                 {"peak_fraction", h.counts.empty() ? 0.0 : double(*peak) / voxels}}}};
+    if (!series.empty()) {
+      json list = json::array();
+      for (const DicomSeries& d : series)
+        list.push_back({{"uid", d.uid},
+                        {"description", d.description},
+                        {"modality", d.modality},
+                        {"slices", d.slices},
+                        {"dims", {d.dims.x, d.dims.y, d.dims.z}}});
+      j["series"] = list;
+      j["series_read"] = readSeries;
+    }
     printJson(j);
     return kExitOk;
   }
@@ -161,12 +194,24 @@ int runInfo(const CommonOptions& o) {
     std::printf("histogram  %zu bins, peak at %s holds %s%% of voxels\n", h.counts.size(),
                 numberText(peakValue).c_str(), fixedText(100.0 * double(*peak) / voxels, 1).c_str());
   std::printf("nonfinite  %lld\n", static_cast<long long>(v.nonFiniteCount()));
+  if (!series.empty()) {
+    std::printf("series     %zu in this folder (* = read; --series UID picks one)\n", series.size());
+    for (const DicomSeries& d : series)
+      std::printf("  %s %s  \"%s\"  %s  %d slices  %d x %d x %d\n", d.uid == readSeries ? "*" : " ", d.uid.c_str(),
+                  d.description.c_str(), d.modality.empty() ? "?" : d.modality.c_str(), d.slices, d.dims.x, d.dims.y,
+                  d.dims.z);
+  }
   return kExitOk;
 }
 
 int runRender(const CommonOptions& o, const RenderOptions& r) {
-  Result<LoadedSession> ls = openSessionOrVolume(o.input, o.sets);
+  // The output's format before any work: a bad extension costs no load and leaves no file.
+  if (Result<ImageFormat> format = imageFormatFor(r.output); !format) return fail(format.error());
+  Result<std::vector<NamedTransferFunction>> presets = readTfFlag(r.tf);
+  if (!presets) return fail(presets.error());
+  Result<LoadedSession> ls = openInput(o);
   if (!ls) return fail(ls.error());
+  usePresets(ls->session, *presets);
   const MemoryStage stage("session", ls->session.memoryBudgetBytes);  // the budget an out-of-memory report names
   if (r.mip) ls->session.renderMode = RenderMode::Mip;
   const std::string source = ls->session.dataset.source;
@@ -187,7 +232,7 @@ int runRender(const CommonOptions& o, const RenderOptions& r) {
     image = (*scene)->image();
   }
   const double ms = msSince(start);
-  Status written = writePng(image, r.output);
+  Status written = writeImage(image, r.output);
   if (!written) return fail(written.error());
   if (o.json) {
     printJson({{"output", r.output},
@@ -204,8 +249,35 @@ int runRender(const CommonOptions& o, const RenderOptions& r) {
   return kExitOk;
 }
 
+Result<std::vector<NamedTransferFunction>> readTfFlag(const std::string& file) {
+  if (file.empty()) return std::vector<NamedTransferFunction>{};
+  return readParaViewPresets(file);
+}
+
+int runTfExport(const CommonOptions& o, const std::string& name, const std::string& output) {
+  if (std::filesystem::path(output).extension() != ".json")
+    return fail(Error{output, "", "a ParaView preset is a .json file; accepted: .json"});
+  Result<LoadedSession> ls = openInput(o);
+  if (!ls) return fail(ls.error());
+  const Session& s = ls->session;
+  auto tf = s.transferFunctions.find(name);
+  if (tf == s.transferFunctions.end()) {
+    std::string known;
+    for (const auto& [key, _] : s.transferFunctions) known += (known.empty() ? "" : ", ") + key;
+    return fail(Error{o.input, "/transferFunctions/" + name, "no such transfer function (known: " + known + ")"});
+  }
+  if (Status st = writeParaViewPreset(name, tf->second, output); !st) return fail(st.error());
+  if (o.json) {
+    printJson({{"output", output}, {"name", name}, {"points", tf->second.opacity.size()}});
+    return kExitOk;
+  }
+  std::printf("%s: preset \"%s\" (%zu opacity, %zu colour points)\n", output.c_str(), name.c_str(),
+              tf->second.opacity.size(), tf->second.color.size());
+  return kExitOk;
+}
+
 int runCacheStats(const CommonOptions& o) {
-  Result<LoadedSession> ls = openSessionOrVolume(o.input, o.sets);
+  Result<LoadedSession> ls = openInput(o);
   if (!ls) return fail(ls.error());
   const MemoryStage stage("session", ls->session.memoryBudgetBytes);  // the budget an out-of-memory report names
   Result<std::unique_ptr<Scene>> scene = openScene(std::move(*ls), SceneOptions{.growable = false});
@@ -241,7 +313,7 @@ int runCacheStats(const CommonOptions& o) {
 }
 
 int runSession(const CommonOptions& o, const std::string& output) {
-  Result<LoadedSession> ls = openSessionOrVolume(o.input, o.sets);
+  Result<LoadedSession> ls = openInput(o);
   if (!ls) return fail(ls.error());
   if (output.empty()) {
     printJson(toJson(ls->session));
@@ -254,7 +326,7 @@ int runSession(const CommonOptions& o, const std::string& output) {
 
 int runBench(const CommonOptions& o, int repeats) {
   repeats = std::max(1, repeats);
-  Result<LoadedSession> ls = openSessionOrVolume(o.input, o.sets);
+  Result<LoadedSession> ls = openInput(o);
   if (!ls) return fail(ls.error());
   const MemoryStage stage("session", ls->session.memoryBudgetBytes);  // the budget an out-of-memory report names
   // What is timed is what a user waits for: the Scene the GUI and `render` open (its sampler,

@@ -8,6 +8,7 @@
 
 #include "engine/base/result.h"
 #include "engine/scene/scene.h"
+#include "engine/scene/tf_preset.h"
 
 namespace seed::cli {
 
@@ -22,7 +23,12 @@ struct CommonOptions {
   std::string input;              // SESSION.json, a volume path, an alias or "phantom"
   std::vector<std::string> sets;  // "--set /json/pointer=VALUE", applied in order
   bool json = false;              // machine-readable report on stdout
+  std::string series;             // --series UID: a DICOM folder's series (= --set /dataset/series=UID)
 };
+
+// openSessionOrVolume of the command's input with --set and --series applied; its notices (the
+// DICOM series it chose, ...) are printed to stderr.
+Result<LoadedSession> openInput(const CommonOptions& options);
 
 // A scene brought up to date with a progress bar (cache build, seedling timelines replayed).
 Result<std::unique_ptr<Scene>> openScene(LoadedSession loaded, const SceneOptions& options = {});
@@ -31,13 +37,19 @@ int runInfo(const CommonOptions& options);
 
 // With options.json, render prints {"output", "width", "height", "renderer", "ms", ...}.
 struct RenderOptions {
-  std::string output;  // PNG path
+  std::string output;  // image path; its extension picks the format (engine/io/image.h)
   bool mip = false;
   bool reference = false;  // the oracle (no cache) instead of cache + compositor
+  std::string tf;          // a ParaView preset .json: its first preset becomes the active TF
 };
 int runRender(const CommonOptions& options, const RenderOptions& render);
 
 int runCacheStats(const CommonOptions& options);
+
+// `tf export`: the session's transfer function `name` as a ParaView preset file (`output`, .json).
+int runTfExport(const CommonOptions& options, const std::string& name, const std::string& output);
+// `--tf FILE` of render and grow: reads the presets (empty `file`: nothing to do).
+Result<std::vector<NamedTransferFunction>> readTfFlag(const std::string& file);
 
 // The resolved session (defaults filled in, --set applied) as JSON: to stdout, or saved to
 // `output` when it is not empty. The way to start a session file from a volume.
@@ -54,6 +66,7 @@ struct GrowOptions {
   int64_t every = 0;  // voxels between recorded steps; 0 = max(50, grown/40): follows the growth
   std::string mask, video, frames, csv, truth;
   std::string save;  // the session after growing (SESSION.json)
+  std::string tf;    // a ParaView preset .json: its first preset becomes the active TF
   bool mip = false;
 };
 int runGrow(const CommonOptions& options, const GrowOptions& grow);

@@ -142,8 +142,14 @@ DatasetSpec datasetFor(const LoadedSession& ls, const std::string& savedTo) {
 }  // namespace
 
 int runGrow(const CommonOptions& o, const GrowOptions& g) {
-  Result<LoadedSession> ls = openSessionOrVolume(o.input, o.sets);
+  // Output formats before any work: a bad extension costs no load and leaves no file.
+  if (!g.video.empty())
+    if (Result<VideoFormat> format = videoFormatFor(g.video); !format) return fail(format.error());
+  Result<std::vector<NamedTransferFunction>> presets = readTfFlag(g.tf);
+  if (!presets) return fail(presets.error());
+  Result<LoadedSession> ls = openInput(o);
   if (!ls) return fail(ls.error());
+  usePresets(ls->session, *presets);
   const MemoryStage stage("session", ls->session.memoryBudgetBytes);  // the budget an out-of-memory report names
   if (ls->session.seedlings.empty()) ls->session.seedlings.push_back(defaultSeedling(ls->session, *ls->volume));
   if (g.mip && ls->session.renderMode == RenderMode::Composite) ls->session.renderMode = RenderMode::SideBySide;
@@ -189,9 +195,8 @@ int runGrow(const CommonOptions& o, const GrowOptions& g) {
     auto v = VideoWriter::open(g.video, first.width, first.height, 30.0);
     if (!v) return fail(v.error());
     video.emplace(std::move(v).value());
-    if (video->codec() != "h264")
-      std::fprintf(stderr, "grow: no H.264 encoder in OpenCV's FFmpeg backend; writing %s (mp4v)\n",
-                   video->codec().c_str());
+    if (video->codec() == "mpeg4")
+      std::fprintf(stderr, "grow: no H.264 encoder in OpenCV's FFmpeg backend; writing MPEG-4 part 2 (mp4v)\n");
   }
   if (!g.frames.empty()) {
     std::error_code ec;
@@ -343,7 +348,7 @@ int runGrow(const CommonOptions& o, const GrowOptions& g) {
 }
 
 int runBenchGrow(const CommonOptions& o, int frameCount, int jumpCount) {
-  Result<LoadedSession> ls = openSessionOrVolume(o.input, o.sets);
+  Result<LoadedSession> ls = openInput(o);
   if (!ls) return fail(ls.error());
   const MemoryStage stage("session", ls->session.memoryBudgetBytes);  // the budget an out-of-memory report names
   std::vector<Seedling>& sls = ls->session.seedlings;

@@ -38,6 +38,9 @@ void addCommon(CLI::App* cmd, seed::cli::CommonOptions& o, const char* inputName
       ->default_str("")  // an empty list is no default worth showing
       ->allow_extra_args(false);
   if (json) cmd->add_flag("--json", o.json, "print a JSON object instead of text");
+  cmd->add_option("--series", o.series,
+                  "a DICOM folder's series to read, by UID as `info DIR` lists them (default: the largest)")
+      ->type_name("UID");
   std::string footer = kSessionFooter;
   if (std::string(inputName) != "SESSION") footer.replace(0, 7, std::string(inputName));
   cmd->footer(footer + kExitFooter);
@@ -81,11 +84,16 @@ int runCli(int argc, char** argv) {
   addCommon(info, infoOpts, "VOLUME", true);
 
   RenderOptions render;
-  CLI::App* renderCmd = app.add_subcommand("render", "render a session to a PNG");
+  CLI::App* renderCmd = app.add_subcommand("render", "render a session to an image (PNG, JPEG, TIFF or BMP)");
   addCommon(renderCmd, renderOpts, "SESSION", true);
-  renderCmd->add_option("-o,--output", render.output, "output PNG")->required();
+  renderCmd
+      ->add_option("-o,--output", render.output,
+                   "output image; the extension picks the format: .png, .jpg/.jpeg, .tif/.tiff, .bmp")
+      ->required();
   renderCmd->add_flag("--mip", render.mip, "maximum intensity projection");
   renderCmd->add_flag("--reference", render.reference, "use the reference renderer (no cache)");
+  renderCmd->add_option("--tf", render.tf,
+                        "ParaView preset .json: its first preset becomes the active transfer function");
 
   CLI::App* stats = app.add_subcommand("cache-stats", "build the sample cache and report its size");
   addCommon(stats, statsOpts, "SESSION", true);
@@ -96,6 +104,18 @@ int runCli(int argc, char** argv) {
       app.add_subcommand("session", "print the resolved session JSON (defaults filled in, --set applied)");
   addCommon(sessionCmd, sessionOpts, "SESSION", false);
   sessionCmd->add_option("-o,--output", sessionOut, "save to this .json instead of printing");
+
+  CommonOptions tfOpts;
+  std::string tfName, tfOut;
+  CLI::App* tfCmd = app.add_subcommand("tf", "transfer functions as ParaView presets (JSON)");
+  tfCmd->require_subcommand(1);
+  tfCmd->footer(kExitFooter);
+  CLI::App* tfExport =
+      tfCmd->add_subcommand("export", "write the session's transfer function NAME as a ParaView preset");
+  addCommon(tfExport, tfOpts, "SESSION", true);
+  tfExport->add_option("NAME", tfName, "a key of the session's transferFunctions (opaque, translucent, ...)")
+      ->required();
+  tfExport->add_option("-o,--output", tfOut, "the preset file (.json)")->required();
 
   int repeats = 5;
   CLI::App* bench =
@@ -128,11 +148,13 @@ int runCli(int argc, char** argv) {
   growCmd->add_option("--every", grow.every, "voxels between recorded steps; 0 = follow the growth: max(50, grown/40)")
       ->type_name("K");
   growCmd->add_option("--mask", grow.mask, "write the grown set as a uint8 volume (.nii.gz, ...)");
-  growCmd->add_option("--video", grow.video, "write an MP4 (H.264) of the recorded steps");
+  growCmd->add_option("--video", grow.video,
+                      "write a video of the recorded steps: .mp4 (H.264), .mkv (H.264) or .avi (Motion JPEG)");
   growCmd->add_option("--frames", grow.frames, "write each recorded step as DIR/frame_NNNNNN.png");
   growCmd->add_option("--csv", grow.csv, "a row per recorded step: timings, rays touched, Dice/precision/recall");
   growCmd->add_option("--truth", grow.truth, "ground-truth mask (default: the phantom's own mask)");
   growCmd->add_flag("--mip", grow.mip, "frames side by side with a MIP of the same view");
+  growCmd->add_option("--tf", grow.tf, "ParaView preset .json: its first preset becomes the active transfer function");
   growCmd->add_option("--save", grow.save,
                       "write the session as it stands after growing (timelines included): render of it equals the "
                       "last frame");
@@ -208,6 +230,7 @@ int runCli(int argc, char** argv) {
     if (info->parsed()) return runInfo(infoOpts);
     if (renderCmd->parsed()) return runRender(renderOpts, render);
     if (stats->parsed()) return runCacheStats(statsOpts);
+    if (tfExport->parsed()) return runTfExport(tfOpts, tfName, tfOut);
     if (bench->parsed()) return runBench(benchOpts, repeats);
     if (sessionCmd->parsed()) return runSession(sessionOpts, sessionOut);
     if (growCmd->parsed()) return runGrow(growOpts, grow);
@@ -220,8 +243,8 @@ int runCli(int argc, char** argv) {
     // The machine or ulimit -v gave less than a stage needed: an Error naming the stage and the
     // budget (engine/base/memory_stage.h), exit 2, not an internal error.
     std::string input = "seedlings-cli";
-    for (const CommonOptions* c :
-         {&infoOpts, &renderOpts, &statsOpts, &benchOpts, &sessionOpts, &growOpts, &benchGrowOpts, &accuracyOpts})
+    for (const CommonOptions* c : {&infoOpts, &renderOpts, &statsOpts, &benchOpts, &sessionOpts, &growOpts,
+                                   &benchGrowOpts, &accuracyOpts, &tfOpts})
       if (!c->input.empty()) input = c->input;
     return failWith(seed::outOfMemoryError(input));
   } catch (const std::exception& e) {

@@ -322,6 +322,7 @@ void GuiApp::drawPanel(Panel p) {
       TransferFunction& tf = edit_.transferFunctions[edit_.activeTransferFunction];
       ui::chooseTfPreset("presets", tf, lo, hi);
       ui::editTransferFunction("tf", tf, vol.histogram(), tfState_);
+      tfPreset(ui::editTfPresetFile("preset file", tfPresetFile_));
       if (ui::editTransparentRange("transparent", edit_.sampling.transparent, lo, hi) || wb_->needsRebuild(request()))
         ImGui::TextColored(ImVec4(1, 0.7f, 0.2f, 1), "the cache is rebuilt when you stop editing");
       break;
@@ -504,7 +505,7 @@ void GuiApp::writeDumps() {
 void GuiApp::afterRender(int width, int height) {
   writeDumps();
   if (pendingScreenshot_.empty()) return;
-  Status s = writeFramebufferPng(width, height, pendingScreenshot_);
+  Status s = writeFramebufferImage(width, height, pendingScreenshot_);
   if (!s) fail(s.error().message());
   pendingScreenshot_.clear();
 }

@@ -83,6 +83,9 @@ class GuiApp {
   void growSelected(GrowCommand command, int64_t target);
   void startRecording(const std::filesystem::path& file);
   bool save(const std::string& file);
+  // The TF panel's preset file: Import adds its presets to the session (the first active), Export
+  // writes the active TF (app/gui_tf_preset.cpp). False (and a status line) on an error.
+  bool tfPreset(ui::TfPresetAction action);
   bool dirty() const;
   void autoRebuild();
   void drawPanels(Panel first, Panel last);
@@ -103,6 +106,7 @@ class GuiApp {
   Session edit_;
   Layout layout_;
   ui::TfEditorState tfState_;
+  ui::TfPresetFileState tfPresetFile_;
   RenderMode mode_ = RenderMode::Composite;
   LiveFilter liveFilter_ = LiveFilter::Linear;
   std::vector<std::optional<GrowthSettings>> grownWith_;  // per seedling: settings of its last grow

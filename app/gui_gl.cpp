@@ -136,7 +136,7 @@ GLuint buildProgram(const char* vs, const char* fs) {
   return p;
 }
 
-Status writeFramebufferPng(int width, int height, const std::filesystem::path& file) {
+Status writeFramebufferImage(int width, int height, const std::filesystem::path& file) {
   std::vector<uint8_t> rgba(size_t(width) * height * 4);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
@@ -148,7 +148,7 @@ Status writeFramebufferPng(int width, int height, const std::filesystem::path& f
       const uint8_t* p = &rgba[(size_t(height - 1 - y) * width + x) * 4];
       img.at(x, y) = glm::vec4(p[0] / 255.0f, p[1] / 255.0f, p[2] / 255.0f, 1.0f);
     }
-  return writePng(img, file);
+  return writeImage(img, file);
 }
 
 }  // namespace seed::gui

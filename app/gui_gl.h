@@ -56,7 +56,8 @@ class Framebuffer {
 // Compiles and links; aborts with the info log on failure (a bug: the sources are ours).
 GLuint buildProgram(const char* vertexSource, const char* fragmentSource);
 
-// The default framebuffer's pixels (bottom-up flipped to top-down) as a PNG.
-Status writeFramebufferPng(int width, int height, const std::filesystem::path& file);
+// The default framebuffer's pixels (bottom-up flipped to top-down) as an image file in the
+// format of its extension (engine/io/image.h).
+Status writeFramebufferImage(int width, int height, const std::filesystem::path& file);
 
 }  // namespace seed::gui

@@ -35,7 +35,7 @@ void reportGlfwError(int code, const char* text) {
 
 int main(int argc, char** argv) {
   CLI::App cli{"seedlings: volume seedlings workbench"};
-  std::string input = "phantom", script, bench, dumpWidgets, frameLog;
+  std::string input = "phantom", script, bench, dumpWidgets, frameLog, tf;
   std::vector<std::string> sets;
   int width = 1600, height = 1000;
   cli.add_option("input", input, "SESSION.json, a volume file, an alias or \"phantom\" (default)");
@@ -44,6 +44,9 @@ int main(int argc, char** argv) {
                  "run a fixed TF drag, grow, scrub (jumps over the timeline) and scrub_sweep (a slider drag end -> 0 "
                  "-> end) on SESSION, print frame and image-update times as JSON, exit");
   cli.add_option("--set", sets, "session override /json/pointer=VALUE");
+  std::string series;
+  cli.add_option("--series", series, "a DICOM folder's series by UID (seedlings-cli info DIR lists them)");
+  cli.add_option("--tf", tf, "ParaView preset .json: its first preset becomes the active transfer function");
   cli.add_option("--window-width", width, "window width in pixels");
   cli.add_option("--window-height", height, "window height in pixels");
   cli.add_option("--dump-widgets", dumpWidgets,
@@ -53,7 +56,17 @@ int main(int argc, char** argv) {
   CLI11_PARSE(cli, argc, argv);
   if (!bench.empty()) input = bench;
 
-  auto wb = seed::gui::Workbench::open(input, sets);
+  if (!series.empty()) sets.push_back("/dataset/series=\"" + series + "\"");
+  std::vector<seed::NamedTransferFunction> presets;
+  if (!tf.empty()) {
+    auto read = seed::readParaViewPresets(tf);
+    if (!read) {
+      std::fprintf(stderr, "%s\n", read.error().message().c_str());
+      return 2;
+    }
+    presets = std::move(*read);
+  }
+  auto wb = seed::gui::Workbench::open(input, sets, presets);
   if (!wb) {
     std::fprintf(stderr, "%s\n", wb.error().message().c_str());
     return 2;

@@ -229,9 +229,14 @@ void GuiApp::runScript() {
       waitFrames_ = 1;
       return;
     } else if (cmd == "save-live-image") {
-      Status s = writePng(live_.read(), arg(1));
+      Status s = writeImage(live_.read(), arg(1));
       if (!s) return fail(where + ": " + s.error().message());
+    } else if (cmd == "tf-import" || cmd == "tf-export") {
+      tfPresetFile_.path = arg(1);  // as if typed into the TF panel's preset field, then its button
+      if (!tfPreset(cmd == "tf-import" ? ui::TfPresetAction::Import : ui::TfPresetAction::Export))
+        return fail(where + ": " + tfPresetFile_.status);
     } else if (cmd == "screenshot") {
+      if (Result<ImageFormat> f = imageFormatFor(arg(1)); !f) return fail(where + ": " + f.error().message());
       pendingScreenshot_ = arg(1);
       return;
     } else if (cmd == "press-save") {  // as File > Save: a failure shows in the status line, the script goes on

@@ -18,9 +18,12 @@ std::string describe(const Error& e) { return e.message(); }
 
 }  // namespace
 
-Result<std::unique_ptr<Workbench>> Workbench::open(const std::string& arg, const std::vector<std::string>& overrides) {
+Result<std::unique_ptr<Workbench>> Workbench::open(const std::string& arg, const std::vector<std::string>& overrides,
+                                                   const std::vector<NamedTransferFunction>& presets) {
   Result<LoadedSession> ls = openSessionOrVolume(arg, overrides);
   if (!ls) return ls.error();
+  usePresets(ls->session, presets);
+  for (const std::string& notice : ls->notices) std::fprintf(stderr, "seedlings: %s\n", notice.c_str());
   std::unique_ptr<Workbench> wb(new Workbench());
   wb->loaded_ = *ls;
   Result<std::unique_ptr<Scene>> scene = Scene::create(std::move(*ls));

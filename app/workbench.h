@@ -20,6 +20,7 @@
 #include "engine/render/sampler.h"
 #include "engine/scene/scene.h"
 #include "engine/scene/session.h"
+#include "engine/scene/tf_preset.h"
 
 namespace seed::gui {
 
@@ -85,8 +86,9 @@ class Workbench {
  public:
   // Opens SESSION.json, a volume or an alias ("phantom") and starts the worker (which shows a
   // preview, then builds the first cache). Blocks while the volume loads: call it off the GUI thread.
-  static Result<std::unique_ptr<Workbench>> open(const std::string& arg,
-                                                 const std::vector<std::string>& overrides = {});
+  // `presets` (ParaView presets, engine/scene/tf_preset.h) are added to the session, the first active.
+  static Result<std::unique_ptr<Workbench>> open(const std::string& arg, const std::vector<std::string>& overrides = {},
+                                                 const std::vector<NamedTransferFunction>& presets = {});
   ~Workbench();
   Workbench(const Workbench&) = delete;
 

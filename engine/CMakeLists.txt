@@ -1,22 +1,22 @@
 # SPDX-License-Identifier: MIT
-# ITK stays behind the IO boundary: only io/volume_io_itk{,_write}.cpp see its headers.
+# ITK stays behind the IO boundary: only io/volume_io_itk{,_write,_dicom}.cpp see its headers.
 # Folders are the stages of the data flow (docs/design.md): base -> io -> render -> grow -> scene
 # -> studies; each uses only the folders before it.
 find_package(ITK 5.2 REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIONIFTI ITKIONRRD ITKIOMeta
-             ITKIOGDCM)
-add_library(seedlings_itk_io OBJECT io/volume_io_itk.cpp io/volume_io_itk_write.cpp)
+             ITKIOGDCM ITKGDCM)
+add_library(seedlings_itk_io OBJECT io/volume_io_itk.cpp io/volume_io_itk_write.cpp io/volume_io_itk_dicom.cpp)
 target_include_directories(seedlings_itk_io PRIVATE ${ITK_INCLUDE_DIRS} ${PROJECT_SOURCE_DIR})
 target_link_libraries(seedlings_itk_io PRIVATE glm::glm)
 set_target_properties(seedlings_itk_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 file(GLOB_RECURSE engine_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(REMOVE_ITEM engine_sources ${CMAKE_CURRENT_SOURCE_DIR}/io/volume_io_itk.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/io/volume_io_itk_write.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/io/volume_io_itk_write.cpp ${CMAKE_CURRENT_SOURCE_DIR}/io/volume_io_itk_dicom.cpp)
 add_library(seedlings_engine STATIC ${engine_sources} $<TARGET_OBJECTS:seedlings_itk_io>)
 target_include_directories(seedlings_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(seedlings_engine
   PUBLIC glm::glm nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE ${OpenCV_LIBS} ${ITK_LIBRARIES})
+  PRIVATE ${OpenCV_LIBS} ${ITK_LIBRARIES} gdcmCommon)  # gdcmCommon: gdcm::Trace (io/volume_io_itk_dicom.cpp)
 
 # The alias "phantom" is the shipped phantom session, compiled in (engine/scene/dataset.cpp).
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/assets/sessions/phantom.json)

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <string>
 
+#include <imgui_stdlib.h>
+
 #include "ui/widgets.h"
 
 namespace seed::ui {
@@ -234,6 +236,24 @@ bool chooseTfPreset(const char* id, TransferFunction& tf, float lo, float hi) {
     ImGui::EndCombo();
   }
   return changed;
+}
+
+TfPresetAction editTfPresetFile(const char* id, TfPresetFileState& state) {
+  TfPresetAction action = TfPresetAction::None;
+  ImGui::PushID(id);
+  const ImGuiStyle& style = ImGui::GetStyle();
+  const float buttons = ImGui::CalcTextSize("import").x + ImGui::CalcTextSize("export").x + 4 * style.FramePadding.x +
+                        2 * style.ItemSpacing.x;
+  ImGui::SetNextItemWidth(std::max(60.0f, ImGui::GetContentRegionAvail().x - buttons));
+  ImGui::InputText("##path", &state.path);
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("ParaView preset .json (transfer function)");
+  ImGui::SameLine();
+  if (ImGui::Button("import")) action = TfPresetAction::Import;
+  ImGui::SameLine();
+  if (ImGui::Button("export")) action = TfPresetAction::Export;
+  if (!state.status.empty()) ImGui::TextWrapped("%s", state.status.c_str());
+  ImGui::PopID();
+  return action;
 }
 
 bool editTransparentRange(const char* id, TransparentRange& r, float lo, float hi) {

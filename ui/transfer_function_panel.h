@@ -3,6 +3,8 @@
 // Transfer-function editor: opacity curve (coloured by the colour map) over the data histogram,
 // add (click), drag, delete (right click or Delete) control points, numeric entry, presets, and
 // the a-priori transparent range. Edits the engine's TransferFunction in place.
+#include <string>
+
 #include <imgui.h>
 
 #include "engine/io/volume.h"
@@ -34,6 +36,15 @@ bool editTransferFunction(const char* id, TransferFunction& tf, const Histogram&
 
 // Preset combo; on choice replaces `tf` by the preset spanning [lo, hi]. True if replaced.
 bool chooseTfPreset(const char* id, TransferFunction& tf, float lo, float hi);
+
+// ParaView preset files (engine/scene/tf_preset.h): a path field with import and export buttons.
+// The panel only reports the request; the app reads or writes the file and sets `status`.
+struct TfPresetFileState {
+  std::string path = "preset.json";
+  std::string status;  // the last import/export result, shown under the buttons
+};
+enum class TfPresetAction { None, Import, Export };
+TfPresetAction editTfPresetFile(const char* id, TfPresetFileState& state);
 
 // Transparent range (values never stored in the cache): editing it invalidates the cache.
 bool editTransparentRange(const char* id, TransparentRange& range, float lo, float hi);

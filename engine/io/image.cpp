@@ -2,6 +2,7 @@
 #include "engine/io/image.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <exception>
 #include <limits>
@@ -29,6 +30,52 @@ uint8_t toByte(float v) {
 }
 
 std::string fileName(const std::filesystem::path& file) { return file.string(); }
+
+std::string lowerExtension(const std::filesystem::path& file) {
+  std::string ext = file.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return ext;
+}
+
+Status writeEncoded(const Image& image, const std::filesystem::path& file, ImageFormat format, bool withAlpha) {
+  const std::string shown = fileName(file);
+  SEED_CHECK_EQ(image.pixels.size(), size_t(image.width) * size_t(image.height));
+  if (image.width <= 0 || image.height <= 0) return Error{shown, "", "image is empty"};
+  std::error_code ec;
+  const std::filesystem::path folder = file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path();
+  if (!std::filesystem::is_directory(folder, ec)) return Error{shown, "", "folder does not exist: " + folder.string()};
+  if (format == ImageFormat::Jpeg) withAlpha = false;  // JPEG has no alpha channel
+
+  std::vector<uchar> encoded;
+  try {
+    const int channels = withAlpha ? 4 : 3;
+    cv::Mat mat(image.height, image.width, withAlpha ? CV_8UC4 : CV_8UC3);
+    for (int y = 0; y < image.height; ++y) {
+      uchar* row = mat.ptr<uchar>(y);
+      for (int x = 0; x < image.width; ++x) {
+        const glm::vec4& p = image.at(x, y);
+        uchar* out = row + size_t(x) * channels;
+        out[0] = toByte(p.b);  // OpenCV stores BGR(A)
+        out[1] = toByte(p.g);
+        out[2] = toByte(p.r);
+        if (withAlpha) out[3] = toByte(p.a);
+      }
+    }
+    std::vector<int> params;
+    if (format == ImageFormat::Jpeg) params = {cv::IMWRITE_JPEG_QUALITY, 95};
+    const std::string ext = std::string(".") + imageFormatName(format);
+    if (!cv::imencode(ext, mat, encoded, params))
+      return Error{shown, "", std::string(imageFormatName(format)) + " encoding failed"};
+  } catch (const cv::Exception& e) {
+    return Error{shown, "", std::string("OpenCV: ") + e.what()};
+  } catch (const std::exception& e) {
+    return Error{shown, "", e.what()};
+  }
+
+  // Encoded in memory, then written atomically: readers never see a half-written file and a
+  // failed write leaves the old one intact.
+  return writeFileAtomic(file, std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
+}
 
 }  // namespace
 
@@ -69,42 +116,43 @@ ImageDifference compareImages(const Image& a, const Image& b, double threshold) 
   return d;
 }
 
-Status writePng(const Image& image, const std::filesystem::path& file, bool withAlpha) {
-  const std::string shown = fileName(file);
-  SEED_CHECK_EQ(image.pixels.size(), size_t(image.width) * size_t(image.height));
-  if (image.width <= 0 || image.height <= 0) return Error{shown, "", "image is empty"};
-  std::error_code ec;
-  const std::filesystem::path folder = file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path();
-  if (!std::filesystem::is_directory(folder, ec)) return Error{shown, "", "folder does not exist: " + folder.string()};
-
-  std::vector<uchar> encoded;
-  try {
-    const int channels = withAlpha ? 4 : 3;
-    cv::Mat mat(image.height, image.width, withAlpha ? CV_8UC4 : CV_8UC3);
-    for (int y = 0; y < image.height; ++y) {
-      uchar* row = mat.ptr<uchar>(y);
-      for (int x = 0; x < image.width; ++x) {
-        const glm::vec4& p = image.at(x, y);
-        uchar* out = row + size_t(x) * channels;
-        out[0] = toByte(p.b);  // OpenCV stores BGR(A)
-        out[1] = toByte(p.g);
-        out[2] = toByte(p.r);
-        if (withAlpha) out[3] = toByte(p.a);
-      }
-    }
-    if (!cv::imencode(".png", mat, encoded)) return Error{shown, "", "PNG encoding failed"};
-  } catch (const cv::Exception& e) {
-    return Error{shown, "", std::string("OpenCV: ") + e.what()};
-  } catch (const std::exception& e) {
-    return Error{shown, "", e.what()};
-  }
-
-  // Encoded in memory, then written atomically: readers never see a half-written file and a
-  // failed write leaves the old one intact.
-  return writeFileAtomic(file, std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
+Result<ImageFormat> imageFormatFor(const std::filesystem::path& file) {
+  const std::string ext = lowerExtension(file);
+  if (ext == ".png") return ImageFormat::Png;
+  if (ext == ".jpg" || ext == ".jpeg") return ImageFormat::Jpeg;
+  if (ext == ".tif" || ext == ".tiff") return ImageFormat::Tiff;
+  if (ext == ".bmp") return ImageFormat::Bmp;
+  return Error{fileName(file), "",
+               (ext.empty() ? std::string("no image extension") : "unknown image extension \"" + ext + "\"") +
+                   "; accepted: " + kImageExtensions};
 }
 
-Result<Image> readPng(const std::filesystem::path& file) {
+const char* imageFormatName(ImageFormat format) {
+  switch (format) {
+    case ImageFormat::Png:
+      return "png";
+    case ImageFormat::Jpeg:
+      return "jpeg";
+    case ImageFormat::Tiff:
+      return "tiff";
+    case ImageFormat::Bmp:
+      return "bmp";
+  }
+  SEED_CHECK(false);
+  return "";
+}
+
+Status writeImage(const Image& image, const std::filesystem::path& file, bool withAlpha) {
+  Result<ImageFormat> format = imageFormatFor(file);
+  if (!format) return format.error();
+  return writeEncoded(image, file, *format, withAlpha);
+}
+
+Status writePng(const Image& image, const std::filesystem::path& file, bool withAlpha) {
+  return writeEncoded(image, file, ImageFormat::Png, withAlpha);
+}
+
+Result<Image> readImage(const std::filesystem::path& file) {
   const std::string shown = fileName(file);
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec)) return Error{shown, "", "file does not exist"};

@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// Linear RGBA float images, their comparison metrics and PNG output.
+// Linear RGBA float images, their comparison metrics and image files (the format follows the
+// file's extension).
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -29,10 +31,24 @@ struct ImageDifference {
 // SEED_CHECKs equal sizes.
 ImageDifference compareImages(const Image& a, const Image& b, double threshold = 2.0 / 255.0);
 
-// 8-bit sRGB-free (linear values clamped to [0,1]) PNG; RGB or with alpha. Written to a
-// temporary name and renamed, so a failure leaves an older file intact.
+// Image file formats, picked by the extension (case-insensitive): .png, .jpg/.jpeg (quality 95,
+// no alpha), .tif/.tiff, .bmp.
+enum class ImageFormat { Png, Jpeg, Tiff, Bmp };
+inline constexpr const char* kImageExtensions = ".png, .jpg, .jpeg, .tif, .tiff, .bmp";
+// The format `file`'s extension names, else Error{file, "", "unknown image extension ...;
+// accepted: <kImageExtensions>"}. Cheap: callers check output paths before any work.
+Result<ImageFormat> imageFormatFor(const std::filesystem::path& file);
+const char* imageFormatName(ImageFormat format);  // "png", "jpeg", "tiff", "bmp"
+
+// 8-bit sRGB-free (linear values clamped to [0,1]) file in the format of its extension; RGB or
+// with alpha (dropped for JPEG). Written to a temporary name and renamed, so a failure leaves an
+// older file intact.
+Status writeImage(const Image& image, const std::filesystem::path& file, bool withAlpha = false);
+// PNG data whatever the extension (frame sequences, plots).
 Status writePng(const Image& image, const std::filesystem::path& file, bool withAlpha = false);
-Result<Image> readPng(const std::filesystem::path& file);
+// Any of the formats above (by content, not by name); gray, RGB or RGBA, 8 or 16 bit.
+Result<Image> readImage(const std::filesystem::path& file);
+inline Result<Image> readPng(const std::filesystem::path& file) { return readImage(file); }
 // Side by side, for comparisons (heights must match).
 Image hconcat(const Image& a, const Image& b);
 

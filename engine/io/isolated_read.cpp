@@ -13,6 +13,7 @@
 #include <limits>
 #include <mutex>
 #include <new>
+#include <optional>
 #include <vector>
 
 namespace seed {
@@ -88,7 +89,45 @@ uint64_t currentAddressSpace() {
   return pages * uint64_t(::sysconf(_SC_PAGESIZE));
 }
 
-[[noreturn]] void runChild(int fd, const std::function<Result<Volume>()>& read, uint64_t addressSpaceBytes,
+void writeError(Writer& w, const Error& e) {
+  w.pod(uint8_t(0));
+  w.text(e.file);
+  w.text(e.field);
+  w.text(e.reason);
+}
+
+// The child's reply: kind 0 (an Error), 1 (a Volume) or 2 (text), then its fields.
+std::string volumeReply(const Result<Volume>& r) {
+  Writer w;
+  if (!r.ok()) {
+    writeError(w, r.error());
+    return w.out;
+  }
+  const VolumeGeometry& g = r->geometry();
+  w.pod(uint8_t(1));
+  w.pod(g.dims);
+  w.pod(g.spacingMm);
+  w.pod(g.originMm);
+  w.pod(g.direction);
+  w.pod(int32_t(r->type()));
+  w.text(r->name());
+  w.pod(uint64_t(r->bytes().size()));
+  w.out.append(reinterpret_cast<const char*>(r->bytes().data()), r->bytes().size());
+  return w.out;
+}
+
+std::string textReply(const Result<std::string>& r) {
+  Writer w;
+  if (!r.ok()) {
+    writeError(w, r.error());
+    return w.out;
+  }
+  w.pod(uint8_t(2));
+  w.text(*r);
+  return w.out;
+}
+
+[[noreturn]] void runChild(int fd, const std::function<std::string()>& reply, uint64_t addressSpaceBytes,
                            unsigned timeoutSeconds) {
   // Die plainly: no inherited crash handlers (a fuzzer's, a GUI's) in the child.
   for (int sig : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGALRM}) std::signal(sig, SIG_DFL);
@@ -107,42 +146,22 @@ uint64_t currentAddressSpace() {
                                           : rlim_t(now + addressSpaceBytes);
     ::setrlimit(RLIMIT_AS, &limit);
   }
-  Writer w;
+  std::string out;
   try {
-    Result<Volume> r = read();
-    if (r.ok()) {
-      const VolumeGeometry& g = r->geometry();
-      w.pod(uint8_t(1));
-      w.pod(g.dims);
-      w.pod(g.spacingMm);
-      w.pod(g.originMm);
-      w.pod(g.direction);
-      w.pod(int32_t(r->type()));
-      w.text(r->name());
-      w.pod(uint64_t(r->bytes().size()));
-      w.out.append(reinterpret_cast<const char*>(r->bytes().data()), r->bytes().size());
-    } else {
-      w.pod(uint8_t(0));
-      w.text(r.error().file);
-      w.text(r.error().field);
-      w.text(r.error().reason);
-    }
+    out = reply();
   } catch (const std::bad_alloc&) {
-    w = Writer{};
-    w.pod(uint8_t(0));
-    w.text("");
-    w.text("");
-    w.text("out of memory while reading (the reader asked for more than the file can hold)");
+    Writer w;
+    writeError(w, Error{"", "", "out of memory while reading (the reader asked for more than the file can hold)"});
+    out = std::move(w.out);
   }
-  const bool sent = writeAll(fd, w.out.data(), w.out.size());
+  const bool sent = writeAll(fd, out.data(), out.size());
   ::close(fd);
   ::_exit(sent ? 0 : 3);  // no atexit handlers or static destructors of the parent's state
 }
 
-}  // namespace
-
-Result<Volume> readInChildProcess(const std::string& name, const std::function<Result<Volume>()>& read,
-                                  uint64_t addressSpaceBytes, unsigned timeoutSeconds) {
+// Forks, runs `reply` in the child, returns its reply bytes or an Error (crash, bad exit).
+Result<std::string> runIsolated(const std::string& name, const std::function<std::string()>& reply,
+                                uint64_t addressSpaceBytes, unsigned timeoutSeconds) {
   // One child at a time: a child forked while another thread is inside this function would
   // inherit that thread's pipe and half-done state (concurrent reads deadlocked and threw).
   static std::mutex oneAtATime;
@@ -159,7 +178,7 @@ Result<Volume> readInChildProcess(const std::string& name, const std::function<R
   }
   if (pid == 0) {
     ::close(fds[0]);
-    runChild(fds[1], read, addressSpaceBytes, timeoutSeconds);
+    runChild(fds[1], reply, addressSpaceBytes, timeoutSeconds);
   }
   ::close(fds[1]);
   std::string message;
@@ -178,21 +197,36 @@ Result<Volume> readInChildProcess(const std::string& name, const std::function<R
     return Error{name, "",
                  std::string("the reader crashed on this input (signal ") + std::to_string(WTERMSIG(status)) + ", " +
                      ::strsignal(WTERMSIG(status)) + "); nothing was loaded"};
-  Reader r{message};
-  const uint8_t kind = r.pod<uint8_t>();
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || !r.ok)
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || message.empty())
     return Error{name, "",
                  "the reader process failed (exit " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) +
                      "); nothing was loaded"};
-  if (kind == 0) {
-    Error e;
-    e.file = r.text();
-    e.field = r.text();
-    e.reason = r.text();
-    if (e.file.empty()) e.file = name;
-    if (!r.ok) return Error{name, "", "the reader process sent a broken reply"};
-    return e;
-  }
+  return message;
+}
+
+// The Error of a kind-0 reply; nullopt for another kind.
+std::optional<Error> replyError(Reader& r, const std::string& name) {
+  const uint8_t kind = r.pod<uint8_t>();
+  if (kind != 0) return std::nullopt;
+  Error e;
+  e.file = r.text();
+  e.field = r.text();
+  e.reason = r.text();
+  if (e.file.empty()) e.file = name;
+  if (!r.ok) return Error{name, "", "the reader process sent a broken reply"};
+  return e;
+}
+
+}  // namespace
+
+Result<Volume> readInChildProcess(const std::string& name, const std::function<Result<Volume>()>& read,
+                                  uint64_t addressSpaceBytes, unsigned timeoutSeconds) {
+  Result<std::string> message = runIsolated(
+      name, [&] { return volumeReply(read()); }, addressSpaceBytes, timeoutSeconds);
+  if (!message) return message.error();
+  Reader r{*message};
+  if (auto e = replyError(r, name)) return *e;
+  if (!r.ok || (*message)[0] != 1) return Error{name, "", "the reader process sent a broken reply"};
   VolumeGeometry g;
   g.dims = r.pod<glm::ivec3>();
   g.spacingMm = r.pod<glm::dvec3>();
@@ -201,10 +235,23 @@ Result<Volume> readInChildProcess(const std::string& name, const std::function<R
   const auto type = ScalarType(r.pod<int32_t>());
   std::string volumeName = r.text();
   const uint64_t n = r.pod<uint64_t>();
-  if (!r.ok || n != message.size() - r.at || n != g.byteCount(scalarTypeBytes(type)))
+  if (!r.ok || n != message->size() - r.at || n != g.byteCount(scalarTypeBytes(type)))
     return Error{name, "", "the reader process sent a broken reply"};
-  std::vector<uint8_t> bytes(message.begin() + std::ptrdiff_t(r.at), message.end());
+  std::vector<uint8_t> bytes(message->begin() + std::ptrdiff_t(r.at), message->end());
   return Volume(g, type, std::move(bytes), std::move(volumeName));
+}
+
+Result<std::string> textInChildProcess(const std::string& name, const std::function<Result<std::string>()>& work,
+                                       uint64_t addressSpaceBytes, unsigned timeoutSeconds) {
+  Result<std::string> message = runIsolated(
+      name, [&] { return textReply(work()); }, addressSpaceBytes, timeoutSeconds);
+  if (!message) return message.error();
+  Reader r{*message};
+  if (auto e = replyError(r, name)) return *e;
+  std::string text = r.text();
+  if (!r.ok || (*message)[0] != 2 || r.at != message->size())
+    return Error{name, "", "the reader process sent a broken reply"};
+  return text;
 }
 
 }  // namespace seed

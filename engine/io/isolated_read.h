@@ -19,5 +19,9 @@ namespace seed {
 // kills a child that takes longer (SIGALRM), for fuzzing; 0 waits as long as the read takes.
 Result<Volume> readInChildProcess(const std::string& name, const std::function<Result<Volume>()>& read,
                                   uint64_t addressSpaceBytes, unsigned timeoutSeconds = 0);
+// The same for a reader whose answer is text (a DICOM folder's series list): `work` runs in the
+// child and its string or Error comes back.
+Result<std::string> textInChildProcess(const std::string& name, const std::function<Result<std::string>()>& work,
+                                       uint64_t addressSpaceBytes, unsigned timeoutSeconds = 0);
 
 }  // namespace seed

@@ -5,15 +5,28 @@
 #include "engine/base/memory_stage.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <exception>
 #include <optional>
+#include <vector>
 
 #include <opencv2/core.hpp>
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/videoio.hpp>
 
 namespace seed {
+
+Result<VideoFormat> videoFormatFor(const std::filesystem::path& file) {
+  std::string ext = file.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  if (ext == ".mp4") return VideoFormat::Mp4;
+  if (ext == ".avi") return VideoFormat::Avi;
+  if (ext == ".mkv") return VideoFormat::Mkv;
+  return Error{file.string(), "",
+               (ext.empty() ? std::string("no video extension") : "unknown video extension \"" + ext + "\"") +
+                   "; accepted: " + kVideoExtensions};
+}
 
 struct VideoWriter::Impl {
   cv::VideoWriter writer;
@@ -33,6 +46,8 @@ VideoWriter::~VideoWriter() {
 
 Result<VideoWriter> VideoWriter::open(const std::filesystem::path& file, int width, int height,
                                       double framesPerSecond) {
+  Result<VideoFormat> format = videoFormatFor(file);
+  if (!format) return format.error();
   if (width < 1 || height < 1) return Error{file.string(), "size", "frames must be at least 1x1"};
   MemoryStage stage("video");
   VideoWriter v;
@@ -54,7 +69,9 @@ Result<VideoWriter> VideoWriter::open(const std::filesystem::path& file, int wid
       const char* fourcc;
       const char* codec;
     };
-    for (Candidate c : {Candidate{"avc1", "h264"}, Candidate{"mp4v", "mpeg4"}}) {
+    std::vector<Candidate> candidates = {{"avc1", "h264"}, {"mp4v", "mpeg4"}};
+    if (*format == VideoFormat::Avi) candidates = {{"MJPG", "mjpeg"}};
+    for (Candidate c : candidates) {
       m.writer.open(tmp, cv::CAP_FFMPEG, cv::VideoWriter::fourcc(c.fourcc[0], c.fourcc[1], c.fourcc[2], c.fourcc[3]),
                     framesPerSecond, size, true);
       if (m.writer.isOpened()) {
@@ -69,7 +86,10 @@ Result<VideoWriter> VideoWriter::open(const std::filesystem::path& file, int wid
   // A full or read-only disk also shows up here, as no encoder opening: say which it was.
   if (!m.writer.isOpened())
     return Error{file.string(), "",
-                 m.out->failureReason("no MP4 encoder (avc1 or mp4v) available in OpenCV's FFmpeg backend")};
+                 m.out->failureReason(*format == VideoFormat::Avi
+                                          ? "no Motion JPEG encoder (MJPG) available in OpenCV's FFmpeg backend"
+                                          : "no H.264 or MPEG-4 encoder (avc1, mp4v) available in OpenCV's FFmpeg "
+                                            "backend")};
   m.bgr = cv::Mat(size, CV_8UC3, cv::Scalar(0, 0, 0));
   return v;
 }

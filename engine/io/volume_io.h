@@ -23,7 +23,25 @@ struct ReadOptions {
   // fuzzer), where ITK's own crashes then show up as crashes.
   bool isolateItk = true;
   unsigned itkTimeoutSeconds = 0;  // > 0: an isolated ITK read taking longer is an Error (fuzzing)
+  // A DICOM folder's series to read, as listDicomSeries names it (its uid); empty = the largest.
+  std::string dicomSeries{};
 };
+
+// One series of a DICOM folder. `uid` is its SeriesInstanceUID (0020,000E), or GDCM's finer
+// series identifier when one UID holds series of several geometries; dims are columns, rows and
+// slices (files).
+struct DicomSeries {
+  std::string uid, description, modality;  // description: (0008,103E); modality: (0008,0060)
+  int slices = 0;
+  glm::ivec3 dims{0};
+  bool operator==(const DicomSeries&) const = default;
+};
+// The series of DICOM folder `dir`, most slices first (GDCM's order on ties): element [0] is what
+// readVolume(dir) reads by default. Runs isolated like the ITK readers; Error if there are none.
+Result<std::vector<DicomSeries>> listDicomSeries(const std::filesystem::path& dir, const ReadOptions& options = {});
+// Where GDCM's warnings and errors go instead of the terminal: $SEEDLINGS_GDCM_LOG, else
+// $XDG_STATE_HOME/seedlings/gdcm.log, else ~/.local/state/seedlings/gdcm.log (appended).
+std::filesystem::path gdcmLogFile();
 
 // Headerless raw voxels.
 struct RawSpec {
@@ -46,6 +64,14 @@ Result<Volume> readDenVolume(const std::filesystem::path& file, const ReadOption
 // "x.dcmdir" makes a new directory with one MR DICOM file per k slice (u8/i16/u16 only).
 Status writeVolume(const Volume& volume, const std::filesystem::path& file);
 Status writeDenVolume(const Volume& volume, const std::filesystem::path& file);  // u8 only
+// The series-level tags of a DICOM folder written by writeDicomFolder: SeriesDescription
+// (0008,103E) and Modality (0008,0060: "MR" or "CT", with that storage class).
+struct DicomSeriesTags {
+  std::string description;
+  std::string modality = "MR";
+};
+// writeVolume's ".dcmdir" output into `dir` (any name), with `tags`; a new series UID each call.
+Status writeDicomFolder(const Volume& volume, const std::filesystem::path& dir, const DicomSeriesTags& tags = {});
 
 // Known data set aliases: "ch2" (mricron-data's templates/ch2.nii.gz) and "brainsmall"
 // (libvolpack1-dev's examples/brainsmall.den). Empty path if `alias` is not one of them.

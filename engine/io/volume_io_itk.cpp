@@ -34,6 +34,7 @@
 #include "engine/io/header_checks.h"
 #include "engine/io/isolated_read.h"
 #include "engine/io/volume_io.h"
+#include "engine/io/volume_io_itk_dicom.h"
 
 namespace seed::detail {
 namespace {
@@ -50,6 +51,7 @@ void registerItkFactories() {
     // ITK's warnings (e.g. "no DICOM series in this folder") would reach the terminal ahead of
     // our own `file: field: reason`; every failure we care about comes back as an Error instead.
     itk::Object::GlobalWarningDisplayOff();
+    routeGdcmMessages();  // GDCM's own trace: to a log file (engine/io/volume_io_itk_dicom.cpp)
     itk::NiftiImageIOFactory::RegisterOneFactory();
     itk::NrrdImageIOFactory::RegisterOneFactory();
     itk::MetaImageIOFactory::RegisterOneFactory();
@@ -507,23 +509,10 @@ Result<Volume> readSeriesAs(const fs::path& dir, const std::vector<std::string>&
 
 Result<Volume> readDicomSeries(const fs::path& dir, const ReadOptions& options) {
   const std::string name = dir.string();
-  // GDCM reads every file of the folder and allocates what each element claims: check first.
-  std::error_code ec;
-  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
-    if (it->is_regular_file(ec))
-      if (auto e = checkDicomElementLengths(it->path())) return *e;
-  auto names = itk::GDCMSeriesFileNames::New();
-  names->SetUseSeriesDetails(true);
-  names->SetDirectory(name);
-  const std::vector<std::string> uids = names->GetSeriesUIDs();
-  if (uids.empty()) return Error{name, "", "directory holds no DICOM series"};
-  // Several series: take the one with the most slices (deterministic: first on ties).
-  std::vector<std::string> files;
-  for (const std::string& uid : uids) {
-    std::vector<std::string> f = names->GetFileNames(uid);
-    if (f.size() > files.size()) files = std::move(f);
-  }
-  if (files.empty()) return Error{name, "", "DICOM series has no readable slices"};
+  // The requested series, else the one with the most slices (deterministic: first on ties).
+  Result<std::vector<std::string>> chosen = dicomSeriesFiles(dir, options.dicomSeries);
+  if (!chosen) return chosen.error();
+  const std::vector<std::string> files = std::move(chosen).value();
   auto io = itk::GDCMImageIO::New();
   io->SetFileName(files.front());
   try {

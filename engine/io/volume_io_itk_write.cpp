@@ -62,7 +62,7 @@ void writeFileAs(const Volume& v, const std::string& path) {
 // One DICOM file per k slice, sharing study and series UIDs. Each slice is written as a 3-D
 // image one voxel thick, so GDCM takes position, orientation and spacing from its geometry.
 template <typename T>
-void writeDicomAs(const Volume& v, const fs::path& dir) {
+void writeDicomAs(const Volume& v, const fs::path& dir, const DicomSeriesTags& tags) {
   using SliceT = itk::Image<T, 3>;
   const VolumeGeometry& g = v.geometry();
   const std::string uidRoot = "1.2.826.0.1.3680043.10.1." + std::to_string(::getpid()) + "." +
@@ -92,8 +92,11 @@ void writeDicomAs(const Volume& v, const fs::path& dir) {
     std::memcpy(slice->GetBufferPointer(), v.bytes().data() + k * sliceVoxels * sizeof(T), sliceVoxels * sizeof(T));
     itk::MetaDataDictionary& dict = slice->GetMetaDataDictionary();
     // MR Image Storage: unlike Secondary Capture it carries position, orientation and spacing.
-    itk::EncapsulateMetaData<std::string>(dict, "0008|0060", "MR");
-    itk::EncapsulateMetaData<std::string>(dict, "0008|0016", "1.2.840.10008.5.1.4.1.1.4");
+    const bool ct = tags.modality == "CT";
+    itk::EncapsulateMetaData<std::string>(dict, "0008|0060", ct ? "CT" : "MR");
+    itk::EncapsulateMetaData<std::string>(dict, "0008|0016",
+                                          ct ? "1.2.840.10008.5.1.4.1.1.2" : "1.2.840.10008.5.1.4.1.1.4");
+    if (!tags.description.empty()) itk::EncapsulateMetaData<std::string>(dict, "0008|103e", tags.description);
     itk::EncapsulateMetaData<std::string>(dict, "0020|000d", studyUid);
     itk::EncapsulateMetaData<std::string>(dict, "0020|000e", seriesUid);
     itk::EncapsulateMetaData<std::string>(dict, "0008|0018", seriesUid + "." + std::to_string(k + 1));
@@ -126,7 +129,7 @@ std::string causeOf(const fs::path& folder, const std::string& itkText) {
   return writeFailureCause(folder, "cannot write: " + itkText);
 }
 
-Status writeDicomSeries(const Volume& v, const fs::path& dir) {
+Status writeDicomSeries(const Volume& v, const fs::path& dir, const DicomSeriesTags& tags) {
   const std::string name = dir.string();
   if (v.type() == ScalarType::F32)
     return Error{name, "type", "DICOM output supports uint8, int16 and uint16 voxels, not float32"};
@@ -144,13 +147,13 @@ Status writeDicomSeries(const Volume& v, const fs::path& dir) {
         try {
           switch (v.type()) {
             case ScalarType::U8:
-              writeDicomAs<uint8_t>(v, *temp);
+              writeDicomAs<uint8_t>(v, *temp, tags);
               break;
             case ScalarType::I16:
-              writeDicomAs<int16_t>(v, *temp);
+              writeDicomAs<int16_t>(v, *temp, tags);
               break;
             case ScalarType::U16:
-              writeDicomAs<uint16_t>(v, *temp);
+              writeDicomAs<uint16_t>(v, *temp, tags);
               break;
             case ScalarType::F32:
               break;
@@ -182,7 +185,7 @@ Status writeWithItk(const Volume& volume, const fs::path& file) {
   const std::string name = file.string();
   try {
     registerItkFactories();
-    if (detail::lowerExtension(file) == ".dcmdir") return writeDicomSeries(volume, file);
+    if (detail::lowerExtension(file) == ".dcmdir") return writeDicomSeries(volume, file, {});
     const std::string ext = detail::lowerExtension(file);
     if (ext != ".nii" && ext != ".nii.gz" && ext != ".nrrd" && ext != ".mha")
       return Error{name, "", "cannot write '" + ext + "' files; use .nii, .nii.gz, .nrrd, .mha, .den or .dcmdir"};
@@ -220,3 +223,18 @@ Status writeWithItk(const Volume& volume, const fs::path& file) {
 }
 
 }  // namespace seed::detail
+
+namespace seed {
+
+Status writeDicomFolder(const Volume& volume, const std::filesystem::path& dir, const DicomSeriesTags& tags) {
+  try {
+    detail::registerItkFactories();
+    return detail::writeDicomSeries(volume, dir, tags);
+  } catch (const itk::ExceptionObject& e) {
+    return Error{dir.string(), "", std::string("cannot write: ") + e.GetDescription()};
+  } catch (const std::exception& e) {
+    return Error{dir.string(), "", e.what()};
+  }
+}
+
+}  // namespace seed

@@ -88,8 +88,35 @@ const std::string& builtinPhantomSessionText() {
   return text;
 }
 
+namespace {
+
+// The ReadOptions for a DICOM folder: the series asked for, else the largest, named in `notices`
+// when there are several to choose from.
+Result<ReadOptions> seriesOptions(const DatasetSpec& spec, const std::filesystem::path& dir, ReadOptions options,
+                                  std::vector<std::string>* notices) {
+  if (!spec.series.empty()) {
+    options.dicomSeries = spec.series;
+    return options;
+  }
+  Result<std::vector<DicomSeries>> all = listDicomSeries(dir, options);
+  if (!all) return all.error();
+  if (all->size() < 2) return options;
+  const DicomSeries& d = all->front();
+  options.dicomSeries = d.uid;
+  if (notices)
+    notices->push_back(dir.string() + ": " + std::to_string(all->size()) + " DICOM series; reading the largest, " +
+                       d.uid + " (\"" + d.description + "\", " + (d.modality.empty() ? "?" : d.modality) + ", " +
+                       std::to_string(d.slices) +
+                       " slices); --series UID or /dataset/series picks another "
+                       "(seedlings-cli info " +
+                       dir.string() + " lists them)");
+  return options;
+}
+
+}  // namespace
+
 Result<std::shared_ptr<const Volume>> loadDataset(const DatasetSpec& spec, const std::filesystem::path& baseDir,
-                                                  const ReadOptions& options) {
+                                                  const ReadOptions& options, std::vector<std::string>* notices) {
   try {
     if (spec.source == "phantom")
       return std::shared_ptr<const Volume>(std::make_shared<Volume>(makeVesselPhantom(spec.phantom).volume));
@@ -104,6 +131,15 @@ Result<std::shared_ptr<const Volume>> loadDataset(const DatasetSpec& spec, const
       file = spec.source;
       if (file.is_relative()) file = baseDir / file;
     }
+    std::error_code ec;
+    if (!spec.raw && std::filesystem::is_directory(file, ec)) {
+      Result<ReadOptions> dicom = seriesOptions(spec, file, options, notices);
+      if (!dicom) return dicom.error();
+      Result<Volume> v = readVolume(file, *dicom);
+      if (!v) return v.error();
+      return std::shared_ptr<const Volume>(std::make_shared<Volume>(std::move(v).value()));
+    }
+    if (!spec.series.empty()) return Error{spec.source, "series", "only a DICOM folder has series; this is a file"};
     Result<Volume> v = spec.raw ? readRawVolume(file, *spec.raw, options) : readVolume(file, options);
     if (!v) return v.error();
     return std::shared_ptr<const Volume>(std::make_shared<Volume>(std::move(v).value()));
@@ -126,8 +162,8 @@ Result<LoadedSession> openSessionOrVolume(const std::string& arg, const std::vec
     if (!s) return s.error();
     out.session = std::move(s).value();
     out.sessionFile = arg;
-    auto volume =
-        loadDataset(out.session.dataset, fs::path(arg).parent_path(), ReadOptions{out.session.memoryBudgetBytes});
+    auto volume = loadDataset(out.session.dataset, fs::path(arg).parent_path(),
+                              ReadOptions{out.session.memoryBudgetBytes}, &out.notices);
     if (!volume) return volume.error();
     out.volume = std::move(volume).value();
     if (out.session.transferFunctions.empty()) {
@@ -161,10 +197,17 @@ Result<LoadedSession> openSessionOrVolume(const std::string& arg, const std::vec
     fs::path abs = fs::absolute(arg, ec);
     spec.source = (ec ? fs::path(arg) : abs.lexically_normal()).string();
   }
-  auto volume = loadDataset(spec, fs::current_path(), ReadOptions{});
+  // A series chosen by override is read at once (not the default first, then again).
+  for (const std::string& o : overrides)
+    if (o.rfind("/dataset/series=", 0) == 0) {
+      json value = json::parse(o.substr(16), nullptr, false);
+      spec.series = value.is_string() ? value.get<std::string>() : o.substr(16);
+    }
+  auto volume = loadDataset(spec, fs::current_path(), ReadOptions{}, &out.notices);
   if (!volume) return volume.error();
   out.volume = std::move(volume).value();
   out.session = defaultSessionFor(*out.volume, spec.source);
+  out.session.dataset.series = spec.series;
   if (!overrides.empty()) {
     json j = toJson(out.session);
     for (const std::string& o : overrides) {
@@ -175,7 +218,9 @@ Result<LoadedSession> openSessionOrVolume(const std::string& arg, const std::vec
     if (!s) return s.error();
     out.session = std::move(s).value();
     if (!(out.session.dataset == spec) || out.session.memoryBudgetBytes != Session{}.memoryBudgetBytes) {
-      auto again = loadDataset(out.session.dataset, fs::current_path(), ReadOptions{out.session.memoryBudgetBytes});
+      out.notices.clear();
+      auto again = loadDataset(out.session.dataset, fs::current_path(), ReadOptions{out.session.memoryBudgetBytes},
+                               &out.notices);
       if (!again) return again.error();
       out.volume = std::move(again).value();
     }

@@ -21,9 +21,11 @@ Session defaultSessionFor(const Volume& volume, const std::string& source);
 // 0-based), classified by the active opacity map, eligibility 0.5, tinted.
 Seedling defaultSeedling(const Session& session, const Volume& volume);
 
-// `baseDir` resolves relative dataset paths.
+// `baseDir` resolves relative dataset paths. A DICOM folder reads spec.series, else its largest
+// series; when it holds several, `notices` (if given) gets a line naming the one read.
 Result<std::shared_ptr<const Volume>> loadDataset(const DatasetSpec& spec, const std::filesystem::path& baseDir,
-                                                  const ReadOptions& options = {});
+                                                  const ReadOptions& options = {},
+                                                  std::vector<std::string>* notices = nullptr);
 // SESSION.json, a volume path, or an alias/built-in name: what every CLI command and the GUI
 // accept. `overrides` ("/json/pointer=VALUE") are applied to the session JSON first.
 Result<LoadedSession> openSessionOrVolume(const std::string& arg, const std::vector<std::string>& overrides = {});

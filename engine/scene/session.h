@@ -29,6 +29,8 @@ struct DatasetSpec {
   std::string source = "phantom";
   VesselPhantomParams phantom;  // for "phantom"
   std::optional<RawSpec> raw;   // for headerless raw files
+  // A DICOM folder's series (its UID as `seedlings-cli info DIR` lists it); empty = the largest.
+  std::string series;
   bool operator==(const DatasetSpec&) const = default;
 };
 
@@ -67,6 +69,9 @@ struct LoadedSession {
   Session session;
   std::shared_ptr<const Volume> volume;
   std::filesystem::path sessionFile;  // empty when opened from a volume path or alias
+  // What the user should be told while it opened, one line each ("DIR: 3 DICOM series; reading
+  // the largest: ..."): the CLI prints them to stderr, the GUI in its status line.
+  std::vector<std::string> notices;
 };
 
 }  // namespace seed

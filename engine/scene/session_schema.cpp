@@ -233,13 +233,15 @@ json datasetJson(const DatasetSpec& d) {
                 {"bigEndian", r.bigEndian},
                 {"headerBytes", r.headerBytes}};
   }
+  if (!d.series.empty()) j["series"] = d.series;
   return j;
 }
 
 void readDataset(Reader& r, const json& j, const std::string& p, DatasetSpec& d) {
-  if (!r.object(j, p, {"source", "phantom", "raw"})) return;
+  if (!r.object(j, p, {"source", "phantom", "raw", "series"})) return;
   r.string(j, p, "source", d.source);
   if (r.ok() && d.source.empty()) r.fail(p + "/source", "must not be empty");
+  r.string(j, p, "series", d.series);
   if (const json* ph = Reader::find(j, "phantom")) {
     const std::string pp = p + "/phantom";
     if (!r.object(*ph, pp, {"size", "seed", "noiseSigma", "dropouts", "branchLevels"})) return;

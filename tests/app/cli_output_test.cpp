@@ -83,11 +83,12 @@ TEST(CliOutput, VersionIsTheProjectVersion) {
 // when OPTION's value must be a number, says so naming OPTION.
 TEST(CliOutput, EachSubcommandHelpListsOnlyOptionsItTakes) {
   const std::vector<std::string> subs = subcommands();
-  ASSERT_EQ(subs.size(), 11u);
+  ASSERT_EQ(subs.size(), 12u);
   const std::regex optionToken(R"((^|[\s,\[(])(--?[a-z][a-z-]*))");
   const std::regex requiredPositional(R"(^  ([A-Z][A-Z_]*) \S+ REQUIRED)");
   const std::regex requiredOption(R"(^  (?:-[a-z],)?(--[a-z-]+) \S+ REQUIRED)");
-  for (const std::string& sub : subs) {
+  for (std::string sub : subs) {
+    if (sub == "tf") sub = "tf export";  // a group: its one subcommand takes the options
     SCOPED_TRACE(sub);
     const CliRun help = cli(sub + " --help");
     ASSERT_EQ(help.code, 0) << help.err;

@@ -137,6 +137,7 @@ const std::map<std::string, Substitutions> kSmaller = {
     {"accuracy", {{"--size", "16"}, {"--repeats", "1"}}},
     {"scaling", {{"--quick", ""}}},
     {"tune", {}},
+    {"tf", {}},
 };
 
 std::string smaller(std::string command, const Substitutions& subs) {

@@ -12,6 +12,15 @@ if(TARGET seedlings)
   set_tests_properties(gui_workbench PROPERTIES LABELS gui TIMEOUT 300 SKIP_RETURN_CODE 77)
 endif()
 
+# ParaView presets in the workbench: --tf, the TF panel's import and export (scripts/gui_tf_test.sh).
+if(TARGET seedlings)
+  add_test(NAME gui_tf_presets
+           COMMAND ${CMAKE_COMMAND} -E env SEEDLINGS=$<TARGET_FILE:seedlings>
+                   SEEDLINGS_CLI=$<TARGET_FILE:seedlings-cli>
+                   bash ${PROJECT_SOURCE_DIR}/scripts/gui_tf_test.sh)
+  set_tests_properties(gui_tf_presets PROPERTIES LABELS gui TIMEOUT 90 SKIP_RETURN_CODE 77)
+endif()
+
 # Without a display the workbench says so in one sentence (not a raw "glfw error 65544").
 if(TARGET seedlings)
   add_test(NAME gui_without_display

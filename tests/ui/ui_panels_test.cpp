@@ -357,5 +357,36 @@ TEST_F(Headless, PriorityWeightsNeverAllZero) {
   EXPECT_EQ(g.weights.classification, 1.0f);
 }
 
+// The TF panel's preset file row: the path is edited in place, each button reports its action
+// (the app does the file work), and the last status is shown.
+TEST_F(Headless, TfPresetFileButtonsReportImportAndExport) {
+  TfPresetFileState state;
+  state.path = "in.json";
+  TfPresetAction action = TfPresetAction::None;
+  auto draw = [&] {
+    action = editTfPresetFile("preset file", state);
+    return action != TfPresetAction::None;
+  };
+  mouse(ImVec2(-100, -100), false);
+  EXPECT_FALSE(frame(draw));
+  for (auto [label, want] :
+       {std::pair{"import", TfPresetAction::Import}, std::pair{"export", TfPresetAction::Export}}) {
+    SCOPED_TRACE(label);
+    const ImVec2 at = centre(item(label));
+    mouse(at, false);
+    frame(draw);
+    mouse(at, true);
+    EXPECT_FALSE(frame(draw));
+    mouse(at, false);
+    EXPECT_TRUE(frame(draw));  // a button fires on release
+    EXPECT_EQ(action, want);
+  }
+  EXPECT_EQ(state.path, "in.json");
+  state.status = "imported \"x\"";
+  mouse(ImVec2(-100, -100), false);
+  frame(draw);
+  EXPECT_GT(item("##path").x1, item("##path").x0 + 50) << "the path field has room";
+}
+
 }  // namespace
 }  // namespace seed::ui

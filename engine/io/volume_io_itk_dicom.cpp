@@ -1,0 +1,186 @@
+// SPDX-License-Identifier: MIT
+// DICOM folders with several series: list them, pick one by UID (or the largest), and keep
+// GDCM's own messages off the terminal. ITK (and GDCM) headers stay in the ITK files.
+#include "engine/io/volume_io_itk_dicom.h"
+
+#include <gdcmTrace.h>
+#include <itkGDCMImageIO.h>
+#include <itkGDCMSeriesFileNames.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <new>
+
+#include "engine/io/isolated_read.h"
+
+namespace seed {
+namespace fs = std::filesystem;
+
+fs::path gdcmLogFile() {
+  if (const char* p = std::getenv("SEEDLINGS_GDCM_LOG"); p && *p) return p;
+  if (const char* state = std::getenv("XDG_STATE_HOME"); state && *state)
+    return fs::path(state) / "seedlings" / "gdcm.log";
+  if (const char* home = std::getenv("HOME"); home && *home)
+    return fs::path(home) / ".local" / "state" / "seedlings" / "gdcm.log";
+  return fs::temp_directory_path() / "seedlings-gdcm.log";
+}
+
+namespace detail {
+namespace {
+
+// DICOM strings are padded with spaces or NULs; control characters never belong in a listing.
+std::string cleaned(std::string s) {
+  for (char& c : s)
+    if (static_cast<unsigned char>(c) < 0x20) c = ' ';
+  const size_t a = s.find_first_not_of(' ');
+  if (a == std::string::npos) return {};
+  return s.substr(a, s.find_last_not_of(' ') - a + 1);
+}
+
+std::string tag(itk::GDCMImageIO& io, const char* key) {
+  std::string v;
+  return io.GetValueFromTag(key, v) ? cleaned(v) : std::string();
+}
+
+// Fields of the series list as the child process sends it: unit and record separators.
+constexpr char kField = '\x1f', kRecord = '\x1e';
+
+std::string encode(const std::vector<ScannedSeries>& all) {
+  std::string out;
+  for (const ScannedSeries& s : all) {
+    const DicomSeries& d = s.info;
+    for (const std::string& f : {d.uid, d.description, d.modality, std::to_string(d.slices), std::to_string(d.dims.x),
+                                 std::to_string(d.dims.y), std::to_string(d.dims.z)})
+      out += f + kField;
+    out += kRecord;
+  }
+  return out;
+}
+
+std::vector<std::string> split(const std::string& s, char by) {
+  std::vector<std::string> out;
+  size_t at = 0;
+  for (size_t next; (next = s.find(by, at)) != std::string::npos; at = next + 1) out.push_back(s.substr(at, next - at));
+  return out;
+}
+
+std::optional<std::vector<DicomSeries>> decode(const std::string& text) {
+  std::vector<DicomSeries> out;
+  for (const std::string& record : split(text, kRecord)) {
+    const std::vector<std::string> f = split(record, kField);
+    if (f.size() != 7) return std::nullopt;
+    DicomSeries d{f[0], f[1], f[2], std::atoi(f[3].c_str()), {}};
+    d.dims = glm::ivec3(std::atoi(f[4].c_str()), std::atoi(f[5].c_str()), std::atoi(f[6].c_str()));
+    out.push_back(std::move(d));
+  }
+  return out;
+}
+
+}  // namespace
+
+void routeGdcmMessages() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    static std::ofstream log;
+    std::error_code ec;
+    const fs::path file = gdcmLogFile();
+    fs::create_directories(file.parent_path(), ec);
+    log.open(file, std::ios::app);
+    // Unbuffered: an isolated reader leaves by _exit, which flushes nothing. Without a log file,
+    // GDCM is silenced rather than allowed onto the terminal.
+    log << std::unitbuf;
+    gdcm::Trace::SetStream(log);
+    if (!log) {
+      gdcm::Trace::SetWarning(false);
+      gdcm::Trace::SetError(false);
+    }
+    gdcm::Trace::SetDebug(false);
+  });
+}
+
+Result<std::vector<ScannedSeries>> scanDicomSeries(const fs::path& dir) {
+  const std::string name = dir.string();
+  // GDCM reads every file of the folder and allocates what each element claims: check first.
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec))
+    if (it->is_regular_file(ec))
+      if (auto e = checkDicomElementLengths(it->path())) return *e;
+  auto names = itk::GDCMSeriesFileNames::New();
+  names->SetUseSeriesDetails(true);
+  names->SetDirectory(name);
+  const std::vector<std::string> ids = names->GetSeriesUIDs();
+  if (ids.empty()) return Error{name, "", "directory holds no DICOM series"};
+  std::vector<ScannedSeries> all;
+  std::map<std::string, int> uidCount;
+  std::vector<std::string> gdcmIds;
+  for (const std::string& id : ids) {
+    ScannedSeries s;
+    s.files = names->GetFileNames(id);
+    if (s.files.empty()) continue;
+    auto io = itk::GDCMImageIO::New();
+    io->SetFileName(s.files.front());
+    try {
+      io->ReadImageInformation();
+    } catch (const itk::ExceptionObject& e) {
+      return Error{s.files.front(), "header", std::string("cannot read DICOM header: ") + e.GetDescription()};
+    }
+    s.info.uid = tag(*io, "0020|000e");
+    s.info.description = tag(*io, "0008|103e");
+    s.info.modality = tag(*io, "0008|0060");
+    s.info.slices = int(s.files.size());
+    s.info.dims = glm::ivec3(int(io->GetDimensions(0)), int(io->GetDimensions(1)), int(s.files.size()));
+    ++uidCount[s.info.uid];
+    gdcmIds.push_back(cleaned(id));
+    all.push_back(std::move(s));
+  }
+  if (all.empty()) return Error{name, "", "DICOM series has no readable slices"};
+  // A UID shared by series of several geometries (or none): GDCM's identifier tells them apart.
+  for (size_t i = 0; i < all.size(); ++i)
+    if (all[i].info.uid.empty() || uidCount[all[i].info.uid] > 1) all[i].info.uid = gdcmIds[i];
+  std::stable_sort(all.begin(), all.end(),
+                   [](const ScannedSeries& a, const ScannedSeries& b) { return a.info.slices > b.info.slices; });
+  return all;
+}
+
+Result<std::vector<std::string>> dicomSeriesFiles(const fs::path& dir, const std::string& uid) {
+  Result<std::vector<ScannedSeries>> all = scanDicomSeries(dir);
+  if (!all) return all.error();
+  if (uid.empty()) return all->front().files;
+  std::string known;
+  for (const ScannedSeries& s : *all) {
+    if (s.info.uid == uid) return s.files;
+    known += (known.empty() ? "" : ", ") + s.info.uid;
+  }
+  return Error{dir.string(), "series", "no series \"" + uid + "\" in this folder (have: " + known + ")"};
+}
+
+}  // namespace detail
+
+Result<std::vector<DicomSeries>> listDicomSeries(const fs::path& dir, const ReadOptions& options) {
+  auto here = [&]() -> Result<std::string> {
+    try {
+      detail::registerItkFactories();
+      Result<std::vector<detail::ScannedSeries>> all = detail::scanDicomSeries(dir);
+      if (!all) return all.error();
+      return detail::encode(*all);
+    } catch (const itk::ExceptionObject& e) {
+      return Error{dir.string(), "", std::string("ITK: ") + e.GetDescription()};
+    } catch (const std::bad_alloc&) {
+      return Error{dir.string(), "", "out of memory while reading"};
+    } catch (const std::exception& e) {
+      return Error{dir.string(), "", e.what()};
+    }
+  };
+  Result<std::string> text = options.isolateItk
+                                 ? textInChildProcess(dir.string(), here, uint64_t(1) << 31, options.itkTimeoutSeconds)
+                                 : here();
+  if (!text) return text.error();
+  std::optional<std::vector<DicomSeries>> out = detail::decode(*text);
+  if (!out || out->empty()) return Error{dir.string(), "", "the series list came back broken"};
+  return *out;
+}
+
+}  // namespace seed

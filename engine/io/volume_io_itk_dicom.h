@@ -1,0 +1,25 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// DICOM folders with several series (internal to the ITK files engine/io/volume_io_itk*.cpp).
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "engine/base/result.h"
+#include "engine/io/volume_io.h"
+
+namespace seed::detail {
+
+struct ScannedSeries {
+  DicomSeries info;
+  std::vector<std::string> files;  // in GDCM's slice order
+};
+// Every series of `dir` (each file's element lengths checked first), most slices first. In this
+// process: callers run it isolated.
+Result<std::vector<ScannedSeries>> scanDicomSeries(const std::filesystem::path& dir);
+// The files of series `uid` (a DicomSeries::uid; empty = the largest), else an Error listing them.
+Result<std::vector<std::string>> dicomSeriesFiles(const std::filesystem::path& dir, const std::string& uid);
+// Sends GDCM's trace (warnings, errors) to gdcmLogFile(), appended; once per process.
+void routeGdcmMessages();
+
+}  // namespace seed::detail
