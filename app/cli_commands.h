@@ -8,6 +8,7 @@
 
 #include "engine/base/result.h"
 #include "engine/scene/scene.h"
+#include "engine/scene/tf_preset.h"
 
 namespace seed::cli {
 
@@ -22,7 +23,12 @@ struct CommonOptions {
   std::string input;              // SESSION.json, a volume path, an alias or "phantom"
   std::vector<std::string> sets;  // "--set /json/pointer=VALUE", applied in order
   bool json = false;              // machine-readable report on stdout
+  std::string series;             // --series UID: a DICOM folder's series (= --set /dataset/series=UID)
 };
+
+// openSessionOrVolume of the command's input with --set and --series applied; its notices (the
+// DICOM series it chose, ...) are printed to stderr.
+Result<LoadedSession> openInput(const CommonOptions& options);
 
 // A scene brought up to date with a progress bar (cache build, seedling timelines replayed).
 Result<std::unique_ptr<Scene>> openScene(LoadedSession loaded, const SceneOptions& options = {});
@@ -42,17 +48,23 @@ Status applyNamedView(Session& session, const std::string& name, const char* fla
 
 // With options.json, render prints {"output", "width", "height", "renderer", "ms", ...}.
 struct RenderOptions {
-  std::string output;  // PNG path
+  std::string output;  // image path; its extension picks the format (engine/io/image.h)
   bool mip = false;
   bool reference = false;  // the oracle (no cache) instead of cache + compositor
   std::string view;        // a named view (camera/namedView): anterior, ..., inferior; empty = the session's
   bool labels = false;     // orientation letters at the image edges
   std::string cutMask;     // a label map cut away (addMaskSeedlings)
   int label = -1;          // >= 0: the one label of cutMask that counts
+  std::string tf;          // a ParaView preset .json: its first preset becomes the active TF
 };
 int runRender(const CommonOptions& options, const RenderOptions& render);
 
 int runCacheStats(const CommonOptions& options);
+
+// `tf export`: the session's transfer function `name` as a ParaView preset file (`output`, .json).
+int runTfExport(const CommonOptions& options, const std::string& name, const std::string& output);
+// `--tf FILE` of render and grow: reads the presets (empty `file`: nothing to do).
+Result<std::vector<NamedTransferFunction>> readTfFlag(const std::string& file);
 
 // The resolved session (defaults filled in, --set applied) as JSON: to stdout, or saved to
 // `output` when it is not empty. The way to start a session file from a volume.
@@ -66,10 +78,11 @@ int runBench(const CommonOptions& options, int repeats);
 struct GrowOptions {
   std::string seed, seedRas, weights, material, eligibility, range, maxVoxels;
   std::string preset;  // "vessel": engine/grow/growth_presets.h, applied before the other flags
-  int64_t steps = 0;  // voxels per seedling to grow; 0 = until every seedling stops
-  int64_t every = 0;  // voxels between recorded steps; 0 = max(50, grown/40): follows the growth
+  int64_t steps = 0;   // voxels per seedling to grow; 0 = until every seedling stops
+  int64_t every = 0;   // voxels between recorded steps; 0 = max(50, grown/40): follows the growth
   std::string mask, video, frames, csv, truth;
   std::string save;  // the session after growing (SESSION.json)
+  std::string tf;    // a ParaView preset .json: its first preset becomes the active TF
   bool mip = false;
   std::string view;      // as RenderOptions::view
   bool labels = false;   // orientation letters on every frame

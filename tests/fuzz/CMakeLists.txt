@@ -12,7 +12,7 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "SEEDLINGS_FUZZ needs clang: CC=clang CXX=clang++ cmake -DSEEDLINGS_FUZZ=ON")
 endif()
 find_package(ITK 5.2 REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIONIFTI ITKIONRRD ITKIOMeta
-             ITKIOGDCM)
+             ITKIOGDCM ITKGDCM)
 
 set(seed_san -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 # The engine again, with coverage for libFuzzer and ASan+UBSan.
@@ -20,8 +20,9 @@ file(GLOB_RECURSE fuzz_engine_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/en
 # ITK_INCLUDE_DIRS holds /usr/include too; as an -I it would break libstdc++'s #include_next.
 set(itk_includes ${ITK_INCLUDE_DIRS})
 list(REMOVE_ITEM itk_includes /usr/include)
-set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/io/volume_io_itk.cpp
-  ${PROJECT_SOURCE_DIR}/engine/io/volume_io_itk_write.cpp PROPERTIES
+# Every file of the ITK glue (engine/io/volume_io_itk*.cpp: reader, NIfTI header, writer, DICOM).
+file(GLOB itk_glue CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/engine/io/volume_io_itk*.cpp)
+set_source_files_properties(${itk_glue} PROPERTIES
   COMPILE_OPTIONS "-U__clang__;-fgnuc-version=10.2.0;-Wno-unknown-warning-option;-Wno-builtin-macro-redefined"
   INCLUDE_DIRECTORIES "${itk_includes}")
 add_library(seedlings_fuzz_engine STATIC ${fuzz_engine_sources})
