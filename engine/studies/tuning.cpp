@@ -445,7 +445,8 @@ Result<std::vector<TuneRow>> readTuneResults(const std::filesystem::path& dir, c
     r.test = f[2] == "test";
     r.seedling = configs[size_t(r.config)];
     r.scores = overlapScores(std::atoll(f[14].c_str()), std::atoll(f[15].c_str()), std::atoll(f[16].c_str()));
-    for (GrowthStop s : {GrowthStop::None, GrowthStop::Exhausted, GrowthStop::Budget, GrowthStop::BelowFloor})
+    for (GrowthStop s :
+         {GrowthStop::None, GrowthStop::Exhausted, GrowthStop::Budget, GrowthStop::BelowFloor, GrowthStop::Leak})
       if (f[17] == growthStopName(s)) r.stop = s;
     byKey[{r.config, r.dataset}] = rows.size();
     rows.push_back(r);
