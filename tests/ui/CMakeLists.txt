@@ -38,7 +38,7 @@ endif()
 
 # The monkey (scripts/gui_monkey.py): every widget it sees clicked (at least 85% of them, popups
 # reopened for their other items), the wide ones dragged, ctrl+clicked and typed into
-# with real X input; the slow one has a longer every-widget pass and 90 s of random input (fixed seed).
+# with real X input; the slow one has a longer every-widget pass and three minutes of random input (fixed seed).
 if(TARGET seedlings)
   find_package(Python3 COMPONENTS Interpreter)
   if(Python3_Interpreter_FOUND)
@@ -50,7 +50,7 @@ if(TARGET seedlings)
     add_test(NAME gui_monkey_random
              COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/gui_monkey.py
                      --seedlings $<TARGET_FILE:seedlings> --cli $<TARGET_FILE:seedlings-cli> --budget 170
-                     --random 90 --seed 1 --min-coverage 0.85)
-    set_tests_properties(gui_monkey_random PROPERTIES LABELS "gui;slow" TIMEOUT 420 SKIP_RETURN_CODE 77)
+                     --random 180 --seed 1 --min-coverage 0.85)
+    set_tests_properties(gui_monkey_random PROPERTIES LABELS "gui;slow" TIMEOUT 540 SKIP_RETURN_CODE 77)
   endif()
 endif()
