@@ -13,23 +13,8 @@
 # why and keeps the earlier file and the scene. Exit 77 (skipped) without Xvfb.
 # Env: SEEDLINGS, SEEDLINGS_CLI.
 set -euo pipefail
-command -v Xvfb >/dev/null || { echo "Xvfb missing: skipped"; exit 77; }
-command -v compare >/dev/null || { echo "ImageMagick compare missing: skipped"; exit 77; }
-: "${SEEDLINGS:?path of seedlings}" "${SEEDLINGS_CLI:?path of seedlings-cli}"
-SRC="$(cd "$(dirname "$0")/.." && pwd)"
-tmp="$(mktemp -d)"
-xvfb_pid=""
-cleanup() {
-  [ -n "$xvfb_pid" ] && kill "$xvfb_pid" 2>/dev/null || true
-  mountpoint -q "$tmp/full" 2>/dev/null && umount -l "$tmp/full"
-  rm -rf "$tmp"
-}
-trap cleanup EXIT
-display=":$(( 100 + RANDOM % 400 ))"
-Xvfb "$display" -screen 0 1600x1000x24 >/dev/null 2>&1 &
-xvfb_pid=$!
-sleep 1
-export DISPLAY="$display" SEEDLINGS_CONFIG_DIR="$tmp/config"
+gui_cleanup_extra() { mountpoint -q "$tmp/full" 2>/dev/null && umount -l "$tmp/full" || true; }
+. "$(dirname "$0")/gui_xvfb.sh" compare
 
 "$SEEDLINGS_CLI" session "$SRC/assets/sessions/phantom.json" --set /camera/width=256 --set /camera/height=256 \
   -o "$tmp/s.json" >/dev/null

@@ -6,19 +6,7 @@
 # the live image to the imported TF, and a bad --tf preset exits 2 naming the file and pointer.
 # Exit 77 (skipped) without Xvfb or ImageMagick. Env: SEEDLINGS, SEEDLINGS_CLI.
 set -euo pipefail
-command -v Xvfb >/dev/null || { echo "Xvfb missing: skipped"; exit 77; }
-command -v compare >/dev/null || { echo "ImageMagick compare missing: skipped"; exit 77; }
-: "${SEEDLINGS:?path of seedlings}" "${SEEDLINGS_CLI:?path of seedlings-cli}"
-SRC="$(cd "$(dirname "$0")/.." && pwd)"
-tmp="$(mktemp -d)"
-xvfb_pid=""
-cleanup() { [ -n "$xvfb_pid" ] && kill "$xvfb_pid" 2>/dev/null || true; rm -rf "$tmp"; }
-trap cleanup EXIT
-display=":$(( 100 + RANDOM % 400 ))"
-Xvfb "$display" -screen 0 1600x1000x24 >/dev/null 2>&1 &
-xvfb_pid=$!
-sleep 1
-export DISPLAY="$display" SEEDLINGS_CONFIG_DIR="$tmp/config"
+. "$(dirname "$0")/gui_xvfb.sh" compare
 
 cli() { "$SEEDLINGS_CLI" "$@" >/dev/null; }
 cli session "$SRC/assets/sessions/phantom.json" --set /camera/width=160 --set /camera/height=160 \

@@ -6,24 +6,9 @@
 # undos must equal `seedlings-cli render` of the first session. Exit 77 (skipped) without Xvfb.
 # Env: SEEDLINGS, SEEDLINGS_CLI.
 set -euo pipefail
-command -v Xvfb >/dev/null || { echo "Xvfb missing: skipped"; exit 77; }
-command -v xdotool >/dev/null || { echo "xdotool missing: skipped"; exit 77; }
-command -v compare >/dev/null || { echo "ImageMagick compare missing: skipped"; exit 77; }
-: "${SEEDLINGS:?path of seedlings}" "${SEEDLINGS_CLI:?path of seedlings-cli}"
-SRC="$(cd "$(dirname "$0")/.." && pwd)"
-tmp="$(mktemp -d)"
-xvfb_pid="" gui_pid=""
-cleanup() {
-  [ -n "$gui_pid" ] && kill "$gui_pid" 2>/dev/null || true
-  [ -n "$xvfb_pid" ] && kill "$xvfb_pid" 2>/dev/null || true
-  rm -rf "$tmp"
-}
-trap cleanup EXIT
-display=":$(( 100 + RANDOM % 400 ))"
-Xvfb "$display" -screen 0 1600x1000x24 >/dev/null 2>&1 &
-xvfb_pid=$!
-sleep 1
-export DISPLAY="$display" SEEDLINGS_CONFIG_DIR="$tmp/config"
+gui_pid=""
+gui_cleanup_extra() { [ -n "$gui_pid" ] && kill "$gui_pid" 2>/dev/null || true; }
+. "$(dirname "$0")/gui_xvfb.sh" xdotool compare
 "$SEEDLINGS_CLI" session "$SRC/assets/sessions/phantom.json" --set /camera/width=192 --set /camera/height=192 \
   -o "$tmp/s.json" >/dev/null
 

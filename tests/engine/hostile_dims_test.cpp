@@ -175,44 +175,35 @@ TEST_F(HostileDims, Dicom) {
     uint16_t element;  // (0028,0010) Rows, (0028,0011) Columns
     uint16_t value;
   };
-  // Zero: GDCM's series scan skips such a slice, so the folder holds no series.
-  for (const Case c : {Case{0x0010, 0}, Case{0x0011, 0}}) {
-    SCOPED_TRACE(std::to_string(c.element) + " = " + std::to_string(c.value));
-    const fs::path dir = path("bad" + std::to_string(c.element) + "_" + std::to_string(c.value) + ".dcmdir");
+  // The good folder with one US element of every slice set to `c.value`, read back.
+  auto readPatched = [&](const std::string& name, const Case c) {
+    const fs::path dir = path(name + std::to_string(c.element) + "_" + std::to_string(c.value) + ".dcmdir");
     fs::create_directories(dir);
     for (const auto& e : fs::directory_iterator(path("good.dcmdir"))) {
       std::ifstream in(e.path(), std::ios::binary);
       std::string bytes(std::istreambuf_iterator<char>(in), {});
       const size_t at = findUs(bytes, 0x0028, c.element);
-      ASSERT_NE(at, std::string::npos);
-      std::memcpy(&bytes[at + 8], &c.value, 2);
+      EXPECT_NE(at, std::string::npos);
+      if (at != std::string::npos) std::memcpy(&bytes[at + 8], &c.value, 2);
       std::ofstream(dir / e.path().filename(), std::ios::binary) << bytes;
     }
     Result<Volume> v = readVolume(dir);
-    ASSERT_FALSE(v.ok()) << "read as " << v->dims().x << "x" << v->dims().y << "x" << v->dims().z;
-    EXPECT_EQ(v.error().file.rfind(dir.string(), 0), 0u) << v.error().message();
-    EXPECT_EQ(v.error().reason, "directory holds no DICOM series");
+    EXPECT_FALSE(v.ok()) << "read as " << v->dims().x << "x" << v->dims().y << "x" << v->dims().z;
+    if (!v.ok()) EXPECT_EQ(v.error().file.rfind(dir.string(), 0), 0u) << v.error().message();
+    return v.ok() ? Error{"", "", ""} : v.error();
+  };
+  // Zero: GDCM's series scan skips such a slice, so the folder holds no series.
+  for (const Case c : {Case{0x0010, 0}, Case{0x0011, 0}}) {
+    SCOPED_TRACE(std::to_string(c.element) + " = " + std::to_string(c.value));
+    EXPECT_EQ(readPatched("bad", c).reason, "directory holds no DICOM series");
   }
   // Rows or Columns beyond the pixel data (GDCM zero-padded 60000 rows of a 4x3 slice): refused,
   // naming the slice, the field and both sizes.
   for (const Case c : {Case{0x0010, 60000}, Case{0x0011, 9}}) {
     SCOPED_TRACE(std::to_string(c.element) + " = " + std::to_string(c.value));
-    const fs::path dir = path("past" + std::to_string(c.element) + "_" + std::to_string(c.value) + ".dcmdir");
-    fs::create_directories(dir);
-    for (const auto& e : fs::directory_iterator(path("good.dcmdir"))) {
-      std::ifstream in(e.path(), std::ios::binary);
-      std::string bytes(std::istreambuf_iterator<char>(in), {});
-      const size_t at = findUs(bytes, 0x0028, c.element);
-      ASSERT_NE(at, std::string::npos);
-      std::memcpy(&bytes[at + 8], &c.value, 2);
-      std::ofstream(dir / e.path().filename(), std::ios::binary) << bytes;
-    }
-    Result<Volume> v = readVolume(dir);
-    ASSERT_FALSE(v.ok()) << "read as " << v->dims().x << "x" << v->dims().y << "x" << v->dims().z;
-    EXPECT_EQ(v.error().file.rfind(dir.string(), 0), 0u) << v.error().message();
-    EXPECT_EQ(v.error().field, "Rows (0028,0010)") << v.error().message();
-    EXPECT_NE(v.error().reason.find("bytes of pixel data; (7fe0,0010) holds"), std::string::npos)
-        << v.error().message();
+    const Error e = readPatched("past", c);
+    EXPECT_EQ(e.field, "Rows (0028,0010)") << e.message();
+    EXPECT_NE(e.reason.find("bytes of pixel data; (7fe0,0010) holds"), std::string::npos) << e.message();
   }
 }
 
