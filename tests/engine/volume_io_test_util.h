@@ -37,27 +37,27 @@ class VolumeIo : public testing::Test {
   fs::path dir_;
 };
 
-void writeFile(const fs::path& file, const std::string& bytes) {
+inline void writeFile(const fs::path& file, const std::string& bytes) {
   std::ofstream out(file, std::ios::binary);
   out.write(bytes.data(), std::streamsize(bytes.size()));
 }
 
-std::string readFileBytes(const fs::path& file) {
+inline std::string readFileBytes(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
 template <typename T>
-std::string asBytes(const std::vector<T>& values) {
+inline std::string asBytes(const std::vector<T>& values) {
   return std::string(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T));
 }
 
-bool contains(const std::string& haystack, const std::string& needle) {
+inline bool contains(const std::string& haystack, const std::string& needle) {
   return haystack.find(needle) != std::string::npos;
 }
 
 // A rotation about an oblique axis, so a transposed or dropped direction matrix is caught.
-glm::dmat3 obliqueDirection() {
+inline glm::dmat3 obliqueDirection() {
   const double c = std::cos(0.3), s = std::sin(0.3);
   const glm::dmat3 aboutZ(glm::dvec3(c, s, 0), glm::dvec3(-s, c, 0), glm::dvec3(0, 0, 1));
   const double c2 = std::cos(0.2), s2 = std::sin(0.2);
@@ -65,7 +65,7 @@ glm::dmat3 obliqueDirection() {
   return aboutX * aboutZ;
 }
 
-VolumeGeometry testGeometry(glm::ivec3 dims) {
+inline VolumeGeometry testGeometry(glm::ivec3 dims) {
   VolumeGeometry g;
   g.dims = dims;
   g.spacingMm = {0.75, 1.25, 2.5};
@@ -75,7 +75,7 @@ VolumeGeometry testGeometry(glm::ivec3 dims) {
 }
 
 // Values that use the whole range of each type (sign bit, > 32767 for u16, NaN and tiny floats).
-Volume makeVolume(ScalarType type, glm::ivec3 dims, const VolumeGeometry* geometry = nullptr) {
+inline Volume makeVolume(ScalarType type, glm::ivec3 dims, const VolumeGeometry* geometry = nullptr) {
   const VolumeGeometry g = geometry ? *geometry : testGeometry(dims);
   const int64_t n = g.voxelCount();
   std::vector<uint8_t> bytes(size_t(n) * scalarTypeBytes(type));
@@ -105,7 +105,7 @@ Volume makeVolume(ScalarType type, glm::ivec3 dims, const VolumeGeometry* geomet
   return Volume(g, type, std::move(bytes), "test");
 }
 
-void expectGeometryNear(const VolumeGeometry& a, const VolumeGeometry& b, double tol) {
+inline void expectGeometryNear(const VolumeGeometry& a, const VolumeGeometry& b, double tol) {
   EXPECT_EQ(a.dims, b.dims);
   for (int d = 0; d < 3; ++d) {
     EXPECT_NEAR(a.spacingMm[d], b.spacingMm[d], tol) << "spacing " << d;
@@ -115,7 +115,7 @@ void expectGeometryNear(const VolumeGeometry& a, const VolumeGeometry& b, double
 }
 
 // Byte equality also proves NaN payloads and the sign of -0 survive.
-void expectSameVoxels(const Volume& a, const Volume& b) {
+inline void expectSameVoxels(const Volume& a, const Volume& b) {
   ASSERT_EQ(a.type(), b.type());
   ASSERT_EQ(a.bytes().size(), b.bytes().size());
   EXPECT_TRUE(a.bytes() == b.bytes());
@@ -128,7 +128,7 @@ void expectSameVoxels(const Volume& a, const Volume& b) {
 }
 
 // A MetaImage with the voxels inline: the header is text, so bad fields are easy to write.
-void writeMha(const fs::path& file, const std::string& headerLines, const std::string& voxels) {
+inline void writeMha(const fs::path& file, const std::string& headerLines, const std::string& voxels) {
   writeFile(file, "ObjectType = Image\n" + headerLines + "ElementByteOrderMSB = False\n" + "ElementDataFile = LOCAL\n" +
                       voxels);
 }
