@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: MIT
-// Writes the seed corpora under DIR/{volume,raw,session,gui_script}: tiny valid files from the engine's own
+// Writes the seed corpora under DIR/{volume,raw,session,gui_script,tf_preset}: tiny valid files from the engine's own
 // writers plus hand-broken variants (truncated, header bytes flipped, absurd sizes). Each < 8 KiB.
 // Usage: fuzz_make_seeds DIR [SESSION.json ...]   (sessions are copied in as extra seeds)
 #include <cstdint>
@@ -14,6 +14,7 @@
 #include "engine/scene/dataset.h"
 #include "engine/scene/session.h"
 #include "engine/scene/session_json.h"
+#include "engine/scene/tf_preset.h"
 #include "tests/fuzz/fuzz_input.h"
 
 namespace fs = std::filesystem;
@@ -217,6 +218,16 @@ int main(int argc, char** argv) {
            "record-stop\nsave-session s.json\nprint-status\nquit\n");
   writeAll(dir / "gui_script" / "bad_kinds.txt", "grow abc\nwait-idle nan\nmode volume\nbench-grow 60 -1\n");
   writeAll(dir / "gui_script" / "bad_counts.txt", "grow\nwait-idle 1 2\nfly 3\n\r\n# only a comment\n");
+  // tf_preset: the shipped sessions' TFs as ParaView presets, and broken variants.
+  fs::create_directories(dir / "tf_preset");
+  for (const auto& [name, tf] : s.transferFunctions)
+    if (Result<std::string> text = paraViewPresetText(name, tf)) writeAll(dir / "tf_preset" / (name + ".json"), *text);
+  writeAll(dir / "tf_preset" / "sharpness.json",
+           R"([{"Name": "s", "ColorSpace": "RGB", "RGBPoints": [0, 0, 0, 0, 1, 1, 1, 1],)"
+           R"( "Points": [0, 0, 0.5, 0, 0.5, 0.3, 0.2, 1.0, 1, 1, 0.5, 0.3]}])");
+  writeAll(dir / "tf_preset" / "unsorted_nan.json",
+           R"([{"Name": "u", "RGBPoints": [1, 0, 0, 0, 0, 1, 1, 1], "Points": [0, NaN, 0.5, 0]}])");
+  writeAll(dir / "tf_preset" / "diverging.json", R"([{"Name": "d", "ColorSpace": "Diverging", "RGBPoints": []}])");
   fs::remove_all(scratch);
   std::printf("seeds written to %s\n", dir.c_str());
   return 0;
