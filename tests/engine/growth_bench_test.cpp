@@ -11,34 +11,13 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/engine/flood_fill.h"
+
 #include "engine/grow/growth.h"
 #include "engine/io/volume_io.h"
 
 namespace seed {
 namespace {
-
-template <typename Inside>
-std::vector<uint8_t> floodFill(glm::ivec3 d, glm::ivec3 seed, Inside inside) {
-  std::vector<uint8_t> in(size_t(d.x) * d.y * d.z, 0);
-  auto idx = [&](glm::ivec3 p) { return (int64_t(p.z) * d.y + p.y) * d.x + p.x; };
-  if (!inside(idx(seed))) return in;
-  std::deque<glm::ivec3> q{seed};
-  in[idx(seed)] = 1;
-  while (!q.empty()) {
-    const glm::ivec3 p = q.front();
-    q.pop_front();
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const glm::ivec3 n = p + glm::ivec3(dx, dy, dz);
-          if (n.x < 0 || n.y < 0 || n.z < 0 || n.x >= d.x || n.y >= d.y || n.z >= d.z) continue;
-          if (in[idx(n)] || !inside(idx(n))) continue;
-          in[idx(n)] = 1;
-          q.push_back(n);
-        }
-  }
-  return in;
-}
 
 GrowthSettings rangeSettings(glm::ivec3 seedVoxel, float lo, float hi) {
   GrowthSettings gs;
@@ -95,10 +74,13 @@ TEST(GrowthBench, Ch2WhiteMatterFlood) {
     growMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     grown = g.size();
     t0 = std::chrono::steady_clock::now();
-    const auto m = floodFill(d, seedVoxel, [&](int64_t i) {
-      const double v = vol->at(i);
-      return v >= lo && v <= hi;
-    });
+    const auto m = testing::floodFill(
+        d, seedVoxel,
+        [&](int64_t i) {
+          const double v = vol->at(i);
+          return v >= lo && v <= hi;
+        },
+        false);
     bfsMs.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     ASSERT_EQ(std::count(m.begin(), m.end(), 1), grown);
   }

@@ -15,6 +15,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/engine/flood_fill.h"
+
 #include "tests/engine/test_scenes.h"
 
 #include "engine/io/phantom.h"
@@ -35,27 +37,6 @@ std::shared_ptr<const Volume> randomVolume(glm::ivec3 d, uint32_t seed) {
 
 // The oracle: plain 26-connected BFS flood fill from seed over voxels where inside(index). The
 // seed itself is always in (the paper's queue starts with it).
-template <typename Inside>
-std::vector<uint8_t> floodFill(glm::ivec3 d, glm::ivec3 seed, Inside inside) {
-  std::vector<uint8_t> in(size_t(d.x) * d.y * d.z, 0);
-  auto idx = [&](glm::ivec3 p) { return (int64_t(p.z) * d.y + p.y) * d.x + p.x; };
-  std::deque<glm::ivec3> q{seed};
-  in[idx(seed)] = 1;
-  while (!q.empty()) {
-    const glm::ivec3 p = q.front();
-    q.pop_front();
-    for (int dz = -1; dz <= 1; ++dz)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-          const glm::ivec3 n = p + glm::ivec3(dx, dy, dz);
-          if (n.x < 0 || n.y < 0 || n.z < 0 || n.x >= d.x || n.y >= d.y || n.z >= d.z) continue;
-          if (in[idx(n)] || !inside(idx(n))) continue;
-          in[idx(n)] = 1;
-          q.push_back(n);
-        }
-  }
-  return in;
-}
 
 std::vector<uint8_t> grownMask(const Growth& g, int64_t voxels) {
   std::vector<uint8_t> m(size_t(voxels), 0);
@@ -90,7 +71,7 @@ TEST(Growth, FlatPriorityEqualsBfsFloodFillOnPhantom) {
   auto vol = std::make_shared<const Volume>(std::move(ph.volume));
   Sampler s(vol, 0);
   const float lo = 500, hi = 65535;
-  const auto expect = floodFill(vol->dims(), seedVoxel, [&](int64_t i) {
+  const auto expect = testing::floodFill(vol->dims(), seedVoxel, [&](int64_t i) {
     const double v = vol->at(i);
     return v >= lo && v <= hi;
   });
@@ -121,7 +102,8 @@ TEST(Growth, FlatPriorityEqualsBfsFloodFillOnRandomVolumes) {
          {glm::ivec3(0, 0, 0), glm::ivec3(22, 18, 16), glm::ivec3(11, 0, 8), glm::ivec3(11, 9, 8)}) {
       // 20% occupancy: above the 26-connected percolation threshold (~10%), with holes.
       const float lo = 0.8f, hi = 1.0f;
-      const auto expect = floodFill(d, seedVoxel, [&](int64_t i) { return vol->at(i) >= lo && vol->at(i) <= hi; });
+      const auto expect =
+          testing::floodFill(d, seedVoxel, [&](int64_t i) { return vol->at(i) >= lo && vol->at(i) <= hi; });
       Growth g = mustCreate(s, nullptr, rangeSettings(seedVoxel, lo, hi));
       g.advance(int64_t(1) << 40);
       EXPECT_EQ(grownMask(g, vol->geometry().voxelCount()), expect)
@@ -415,7 +397,7 @@ TEST(Growth, NaNVoxelsAreNeverGrown) {
   v[size_t(1) + 10 * 1 + 100 * 1] = 5.0f;
   auto vol = floatVolume(d, v);
   Sampler s(vol, 1);  // NaN reads back as the finite minimum (5): eligible by value alone
-  const auto expect = floodFill(d, {1, 1, 1}, [&](int64_t i) { return !std::isnan(v[i]); });
+  const auto expect = testing::floodFill(d, {1, 1, 1}, [&](int64_t i) { return !std::isnan(v[i]); });
   Growth g = mustCreate(s, nullptr, rangeSettings({1, 1, 1}, 0, 10));
   g.advance(100000);
   EXPECT_EQ(grownMask(g, 1000), expect);
