@@ -12,9 +12,10 @@ namespace seed::ui {
 
 bool editGrowthSettings(const char* id, GrowthSettings& g, float lo, float hi, bool hasVesselness) {
   ImGui::PushID(id);
-  pushLabelColumn({"classification", "position falloff (mm)", "max voxels (0: none)"});
+  pushLabelColumn({"classification", "position falloff (mm)", "max voxels (0: none)", "bridge gaps (voxels)"});
   bool changed = false;
-  // Presets set weights, eligibility and leak control; the seed, material range and budget stay.
+  // Presets set weights, eligibility, the wall, bridging and leak control; the seed, material
+  // range and budget stay.
   if (ImGui::Button("vessel preset")) {
     g = applyGrowthPreset(GrowthPreset::Vessel, g);
     changed = true;
@@ -48,7 +49,15 @@ bool editGrowthSettings(const char* id, GrowthSettings& g, float lo, float hi, b
   }
   changed |= ImGui::DragFloat("softness", &g.material.softness, (hi - lo) / 1000.0f, 0.0f, hi - lo, "%.4g",
                               ImGuiSliderFlags_AlwaysClamp);
+  changed |= ImGui::Checkbox("wall at half maximum", &g.material.halfMaximum);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("the range's lower edge becomes halfway between the background (median) and the material");
   changed |= ImGui::SliderFloat("eligibility", &g.eligibility, 0.0f, 1.0f, "%.3f", ImGuiSliderFlags_AlwaysClamp);
+  changed |= ImGui::SliderInt("bridge gaps (voxels)", &g.gapVoxels, 0, 4, "%d", ImGuiSliderFlags_AlwaysClamp);
+  if (ImGui::IsItemHovered())
+    ImGui::SetTooltip("cross up to this many ineligible voxels in a row (a signal dropout); 0 = off");
+  if (g.gapVoxels > 0)
+    changed |= ImGui::SliderInt("fill lines", &g.gapFillLines, 1, 13, "%d", ImGuiSliderFlags_AlwaysClamp);
   changed |= ImGui::Checkbox("also require value in range", &g.useValueRange);
   if (g.useValueRange) {
     g.rangeLo = g.material.lo;

@@ -11,8 +11,6 @@
 namespace seed {
 namespace {
 
-constexpr uint8_t kUnseen = 0, kQueued = 1, kGrown = 2, kRejected = 3;
-
 Status validate(const Sampler& sampler, const PriorityField* vesselness, const GrowthSettings& s) {
   const glm::ivec3 d = sampler.volume().dims();
   const std::string file = sampler.volume().name();
@@ -39,6 +37,8 @@ Status validate(const Sampler& sampler, const PriorityField* vesselness, const G
   if (s.leakWindow < 1) return Error{file, "leakControl/window", "must be >= 1"};
   if (!(s.leakCollapse > 0 && s.leakCollapse < 1)) return Error{file, "leakControl/collapse", "must be in (0, 1)"};
   if (s.leakPatience < 1) return Error{file, "leakControl/patience", "must be >= 1"};
+  if (s.gapVoxels < 0 || s.gapVoxels > 4) return Error{file, "bridge/gapVoxels", "must be in [0, 4] (0 = off)"};
+  if (s.gapFillLines < 1 || s.gapFillLines > 13) return Error{file, "bridge/fillLines", "must be in [1, 13]"};
   return okStatus();
 }
 
@@ -124,6 +124,7 @@ void Growth::rebuildQueue() {
     std::fill_n(s + (py - 1) * int64_t(px), px, kRejected);
     for (int j = 1; j < py - 1; ++j) s[int64_t(j) * px] = s[int64_t(j) * px + px - 1] = kRejected;
   }
+  resetBridges();
   heap_.clear();
   for (Shell& sh : lane_) {
     sh.items.clear();
@@ -204,10 +205,20 @@ Growth::Entry Growth::pop() {
 void Growth::visitNeighbours(uint32_t index) {
   const glm::ivec3 v = voxelOf(index);
   const int64_t p = (int64_t(v.z + 1) * paddedDims_.y + v.y + 1) * paddedDims_.x + v.x + 1;
+  if (settings_.gapVoxels == 0) {
+    for (int n = 0; n < 26; ++n) {
+      const int64_t q = p + paddedOffsets_[n];
+      if (state_[q] != kUnseen) continue;
+      consider(q, int64_t(index) + offsets_[n], v + steps_[n]);
+    }
+    return;
+  }
   for (int n = 0; n < 26; ++n) {
     const int64_t q = p + paddedOffsets_[n];
-    if (state_[q] != kUnseen) continue;
-    consider(q, int64_t(index) + offsets_[n], v + steps_[n]);
+    if (state_[q] == kUnseen) consider(q, int64_t(index) + offsets_[n], v + steps_[n]);
+    // An ineligible neighbour of a grown voxel is the first voxel of a possible bridge.
+    if (state_[q] == kRejected && (gapDepth_[q] == 0 || gapDepth_[q] > 1))
+      markGap(q, uint32_t(int64_t(index) + offsets_[n]), 1, index);
   }
 }
 
@@ -218,19 +229,33 @@ std::vector<GrownVoxel> Growth::advance(int64_t n) {
   const int64_t start = size();
   auto currentStop = [&] {
     if (leak_.stopped) return GrowthStop::Leak;
-    if (heap_.empty() && laneCount_ == 0) return GrowthStop::Exhausted;
+    const bool pending = pendingHead_ < pending_.size();
+    if (heap_.empty() && laneCount_ == 0 && !pending) return GrowthStop::Exhausted;
     if (settings_.maxVoxels > 0 && size() >= settings_.maxVoxels) return GrowthStop::Budget;
-    if (size() > 0 && topPriority() < settings_.priorityFloor) return GrowthStop::BelowFloor;
+    if (!pending && size() > 0 && topPriority() < settings_.priorityFloor) return GrowthStop::BelowFloor;
     return GrowthStop::None;
   };
   while (int64_t(out.size()) < n && (stop_ = currentStop()) == GrowthStop::None) {
-    const Entry e = pop();
+    Entry e;
+    if (pendingHead_ < pending_.size()) {
+      // Bridged and filled voxels (gap bridging) come before the queue's next.
+      e.index = pending_[pendingHead_].index;
+      e.priority = pending_[pendingHead_].priority;
+      if (++pendingHead_ == pending_.size()) {
+        pending_.clear();
+        pendingHead_ = 0;
+      }
+    } else {
+      e = pop();
+      if (settings_.gapVoxels > 0 && queueBridge(e.index, e.priority)) continue;
+    }
     const glm::ivec3 v = voxelOf(e.index);
-    state_[(int64_t(v.z + 1) * paddedDims_.y + v.y + 1) * paddedDims_.x + v.x + 1] = kGrown;
+    state_[paddedOf(v)] = kGrown;
     timeline_.push_back({e.index, e.priority});
     if (!stepOf_.empty()) stepOf_[e.index] = uint32_t(timeline_.size());
     out.push_back({e.index, e.priority});
     visitNeighbours(e.index);
+    if (settings_.gapVoxels > 0) fillAround(e.index, e.priority);
     if (settings_.leakAfterVoxels > 0) {
       leakStep(size() - 1, e.priority);
       if (leak_.stopped) {
@@ -304,7 +329,8 @@ size_t Growth::bytes() const {
   size_t lane = lane_.capacity() * sizeof(Shell);
   for (const Shell& sh : lane_) lane += sh.items.capacity() * sizeof(uint32_t);
   return state_.capacity() + heap_.capacity() * sizeof(Entry) + timeline_.capacity() * sizeof(GrownVoxel) +
-         stepOf_.capacity() * sizeof(uint32_t) + lane;
+         stepOf_.capacity() * sizeof(uint32_t) + lane + gapDepth_.capacity() + via_.size() * 32 +
+         pending_.capacity() * sizeof(GrownVoxel);
 }
 
 bool Growth::grownBefore(glm::ivec3 v, int64_t step) const {

@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -38,6 +40,13 @@ struct GrowthSettings {
   int64_t leakWindow = 256;     // >= 1
   float leakCollapse = 0.5f;    // (0, 1)
   int64_t leakPatience = 1000;  // >= 1
+  // Gap bridging (beyond the paper), on when gapVoxels > 0: growth crosses up to gapVoxels
+  // ineligible voxels in a row (a signal dropout across a vessel) when an eligible voxel lies
+  // beyond them; the crossed voxels are grown just before it. An ineligible voxel that has grown
+  // voxels on both sides, at most gapVoxels + 1 steps apart in all, along at least gapFillLines of
+  // the 13 lines through it is grown too (it fills the dropout's cross-section, and noise holes).
+  int gapVoxels = 0;     // [0, 4]; 0 = off (the paper)
+  int gapFillLines = 3;  // [1, 13]
   // A session's "seedRas" (RAS mm) until the volume is known: resolveRasPositions
   // (engine/scene/session.h) rounds it to seedVoxel and clears it.
   std::optional<glm::vec3> seedRas;
@@ -168,6 +177,15 @@ class Growth {
   void rebuildQueue();
   void visitNeighbours(uint32_t index);
   void consider(int64_t padded, int64_t index, glm::ivec3 voxel);
+  int64_t paddedOf(glm::ivec3 v) const {
+    return (int64_t(v.z + 1) * paddedDims_.y + v.y + 1) * paddedDims_.x + v.x + 1;
+  }
+  // Gap bridging (growth_bridge.cpp; GrowthSettings::gapVoxels > 0 only).
+  void markGap(int64_t padded, uint32_t index, int depth, uint32_t parent);
+  bool queueBridge(uint32_t index, float priority);  // true: the chain and index went to pending_
+  void fillAround(uint32_t index, float priority);
+  int enclosingLines(glm::ivec3 voxel) const;
+  void resetBridges();
 
   const Sampler* sampler_;
   const PriorityField* vesselness_;
@@ -180,6 +198,7 @@ class Growth {
   int64_t paddedOffsets_[26];
   int64_t offsets_[26];
   glm::ivec3 steps_[26];
+  static constexpr uint8_t kUnseen = 0, kQueued = 1, kGrown = 2, kRejected = 3;
   std::vector<uint8_t> state_;  // padded grid: kUnseen, kQueued, kGrown, kRejected
   struct Entry {
     float priority;
@@ -213,6 +232,14 @@ class Growth {
   LeakState leak_;
   void leakStep(int64_t step, float priority);  // step: the voxel's timeline index
   mutable std::vector<uint32_t> stepOf_;        // grownBefore's index: step + 1 per voxel, 0 = not grown
+  // Gap bridging state: per padded voxel the fewest ineligible voxels on a path from the grown
+  // set to it (0 = none known; the padding holds 1 so it is never explored), the voxel each gap
+  // voxel or bridged target was reached from, and the voxels to grow before the queue's next.
+  std::vector<uint8_t> gapDepth_;
+  std::unordered_map<uint32_t, uint32_t> via_;
+  std::vector<GrownVoxel> pending_;
+  size_t pendingHead_ = 0;
+  std::vector<std::pair<uint32_t, int>> explore_;  // scratch stack of gap voxels to expand
 };
 
 }  // namespace seed

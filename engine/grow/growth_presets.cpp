@@ -22,14 +22,18 @@ GrowthSettings applyGrowthPreset(GrowthPreset preset, GrowthSettings g) {
   switch (preset) {
     case GrowthPreset::Vessel:
       // Chosen on training phantoms (seeds 1-3, noise 0.04-0.08, 2-3 dropouts) by
-      // assets/tune/vessel_preset.json: classification 0.4 + vesselness 0.6, material [700, 2000]
-      // soft 150 (0.115 of the range), eligibility 0.08 (docs/growth.md).
-      g.weights = PriorityWeights{0.4f, 0.0f, 0.0f, 0.6f};
+      // assets/tune/vessel_preset.json (docs/growth.md): the vessel wall at half maximum between
+      // the background and the given material, a hard edge, dropouts of up to 2 voxels bridged
+      // and their cross-section filled (4 enclosing lines); leak control as a safety net.
+      g.weights = PriorityWeights{1.0f, 0.0f, 0.0f, 0.0f};
       g.material.source = MaterialSource::ValueRange;
-      g.material.softness = 0.115f * std::max(0.0f, g.material.hi - g.material.lo);
-      g.eligibility = 0.08f;
+      g.material.halfMaximum = true;
+      g.material.softness = 0.0f;
+      g.eligibility = 0.5f;
       g.useValueRange = false;
       g.priorityFloor = 0.0f;
+      g.gapVoxels = 2;
+      g.gapFillLines = 4;
       g.leakAfterVoxels = 2000;
       g.leakWindow = 256;
       g.leakCollapse = 0.5f;

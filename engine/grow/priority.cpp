@@ -25,8 +25,41 @@ PriorityFunction::PriorityFunction(const Sampler& sampler, const PriorityField* 
     SEED_CHECK(vessel_ != nullptr);
     SEED_CHECK(vessel_->dims == sampler.volume().dims());
   }
+  if (material_.halfMaximum && material_.source == MaterialSource::ValueRange)
+    material_.lo = std::min(material_.hi, halfMaximumLevel(sampler, material));
   invFalloff_ = positionFalloffMm > 0 ? 1.0f / positionFalloffMm : 1e30f;
   invMaxGradient_ = sampler.maxGradientMagnitude() > 0 ? 1.0f / sampler.maxGradientMagnitude() : 0;
+}
+
+float halfMaximumLevel(const Sampler& sampler, const TargetMaterial& m) {
+  const double lo = sampler.minValue(), hi = sampler.maxValue();
+  if (!(hi > lo)) return m.lo;
+  constexpr int kBins = 4096;
+  const double scale = kBins / (hi - lo);
+  std::vector<int64_t> all(kBins, 0), inside(kBins, 0);
+  const glm::ivec3 d = sampler.volume().dims();
+  for (int k = 0; k < d.z; ++k)
+    for (int j = 0; j < d.y; ++j)
+      for (int i = 0; i < d.x; ++i) {
+        const float v = sampler.voxelValue(i, j, k);
+        if (!std::isfinite(v)) continue;
+        const int bin = std::clamp(int((double(v) - lo) * scale), 0, kBins - 1);
+        ++all[size_t(bin)];
+        if (v >= m.lo && v <= m.hi) ++inside[size_t(bin)];
+      }
+  // The value at the middle of the bin holding the median.
+  auto median = [&](const std::vector<int64_t>& h) {
+    int64_t total = 0;
+    for (int64_t c : h) total += c;
+    if (total == 0) return std::nan("");
+    int64_t seen = 0;
+    for (int b = 0; b < kBins; ++b)
+      if ((seen += h[size_t(b)]) * 2 >= total) return lo + (b + 0.5) / scale;
+    return hi;
+  };
+  const double background = median(all), material = median(inside);
+  if (std::isnan(material) || std::isnan(background)) return m.lo;
+  return float(0.5 * (background + material));
 }
 
 namespace {

@@ -31,6 +31,10 @@ struct TargetMaterial {
   MaterialSource source = MaterialSource::ValueRange;
   float lo = 0, hi = 0, softness = 0;  // data value units
   TransferFunction opacityMap;
+  // ValueRange only: lo is replaced, for growth, by the level halfway between the background
+  // (the volume's median) and the material (the median of the voxels in [lo, hi]): the wall of a
+  // bright vessel at full width, half maximum, whatever lo the user gave (halfMaximumLevel).
+  bool halfMaximum = false;
   bool operator==(const TargetMaterial&) const = default;
 };
 
@@ -42,6 +46,11 @@ inline float materialMembership(const TargetMaterial& m, float value) {
   const float outside = value < m.lo ? m.lo - value : value - m.hi;  // NaN compares false: 0
   return outside < m.softness ? 1.0f - outside / m.softness : 0.0f;
 }
+
+// The level halfMaximum uses: (median of all finite voxels + median of those in [m.lo, m.hi]) / 2,
+// from a 4096-bin histogram over the sampler's value range (about (max - min) / 4096 off);
+// m.lo if no voxel lies in [lo, hi]. O(voxels), no copy of the volume.
+float halfMaximumLevel(const Sampler& sampler, const TargetMaterial& m);
 
 // A per-voxel float volume on the sampler's grid (x fastest), values in [0, 1].
 struct PriorityField {

@@ -22,6 +22,7 @@ json growthJson(const GrowthSettings& g) {
   json material = {
       {"source", materialSourceName(m.source)}, {"lo", num(m.lo)}, {"hi", num(m.hi)}, {"softness", num(m.softness)}};
   if (!(m.opacityMap == TransferFunction{})) material["opacityMap"] = tfJson(m.opacityMap);
+  if (m.halfMaximum) material["halfMaximum"] = true;
   json j({{"weights",
            {{"classification", num(g.weights.classification)},
             {"gradient", num(g.weights.gradient)},
@@ -39,6 +40,7 @@ json growthJson(const GrowthSettings& g) {
                         {"window", uint64_t(g.leakWindow)},
                         {"collapse", num(g.leakCollapse)},
                         {"patience", uint64_t(g.leakPatience)}};
+  if (g.gapVoxels > 0) j["bridge"] = {{"gapVoxels", g.gapVoxels}, {"fillLines", g.gapFillLines}};
   if (g.seedRas)
     j["seedRas"] = vec(*g.seedRas);
   else
@@ -51,7 +53,7 @@ void readGrowth(Reader& r, const json& gjRef, const std::string& pg, GrowthSetti
     const json* gj = &gjRef;
     if (!r.object(*gj, pg,
                   {"seedVoxel", "seedRas", "weights", "material", "positionFalloffMm", "eligibility", "valueRange",
-                   "maxVoxels", "priorityFloor", "leakControl"}))
+                   "maxVoxels", "priorityFloor", "leakControl", "bridge"}))
       return;
     r.numbers(*gj, pg, "seedVoxel", g.seedVoxel, atLeast(0));
     if (Reader::find(*gj, "seedRas")) {
@@ -74,7 +76,7 @@ void readGrowth(Reader& r, const json& gjRef, const std::string& pg, GrowthSetti
     if (const json* mj = Reader::find(*gj, "material")) {
       const std::string pm = pg + "/material";
       TargetMaterial& m = g.material;
-      if (!r.object(*mj, pm, {"source", "lo", "hi", "softness", "opacityMap"})) return;
+      if (!r.object(*mj, pm, {"source", "lo", "hi", "softness", "opacityMap", "halfMaximum"})) return;
       std::string source = materialSourceName(m.source);
       r.string(*mj, pm, "source", source);
       if (source == "valueRange")
@@ -87,6 +89,7 @@ void readGrowth(Reader& r, const json& gjRef, const std::string& pg, GrowthSetti
       r.number(*mj, pm, "hi", m.hi);
       if (r.ok() && m.hi < m.lo) r.fail(pm + "/hi", "must be >= lo (" + fmtNumber(m.lo) + "), got " + fmtNumber(m.hi));
       r.number(*mj, pm, "softness", m.softness, atLeast(0));
+      r.boolean(*mj, pm, "halfMaximum", m.halfMaximum);
       if (const json* oj = Reader::find(*mj, "opacityMap"))
         readTransferFunction(r, *oj, pm + "/opacityMap", m.opacityMap);
       if (r.ok() && m.source == MaterialSource::OpacityMap && m.opacityMap.opacity.empty())
@@ -124,6 +127,18 @@ void readGrowth(Reader& r, const json& gjRef, const std::string& pg, GrowthSetti
       g.leakAfterVoxels = int64_t(std::min<uint64_t>(after, uint64_t(1) << 32));
       g.leakWindow = int64_t(window);
       g.leakPatience = int64_t(patience);
+    }
+    if (const json* bj = Reader::find(*gj, "bridge")) {
+      const std::string pb = pg + "/bridge";
+      if (!r.object(*bj, pb, {"gapVoxels", "fillLines"})) return;
+      uint64_t gap = uint64_t(g.gapVoxels), lines = uint64_t(g.gapFillLines);
+      r.unsignedInt(*bj, pb, "gapVoxels", gap);
+      r.unsignedInt(*bj, pb, "fillLines", lines);
+      if (r.ok() && gap > 4) r.fail(pb + "/gapVoxels", "must be in [0, 4] (0 = off), got " + std::to_string(gap));
+      if (r.ok() && (lines < 1 || lines > 13))
+        r.fail(pb + "/fillLines", "must be in [1, 13], got " + std::to_string(lines));
+      g.gapVoxels = int(std::min<uint64_t>(gap, 4));
+      g.gapFillLines = int(std::clamp<uint64_t>(lines, 1, 13));
     }
   }
 }

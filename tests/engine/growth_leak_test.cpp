@@ -104,7 +104,8 @@ TEST(GrowthLeak, VesselPresetKeepsSeedRangeAndBudget) {
   EXPECT_EQ(v.material.lo, 600);
   EXPECT_EQ(v.material.hi, 2000);
   EXPECT_EQ(v.maxVoxels, 12345);
-  EXPECT_GT(v.weights.vesselness, 0);
+  EXPECT_TRUE(v.material.halfMaximum);  // the wall at half maximum, the given range picks the vessel
+  EXPECT_GT(v.gapVoxels, 0);            // dropouts are bridged
   EXPECT_GT(v.leakAfterVoxels, 0);
   EXPECT_EQ(parseGrowthPreset("vessel").value(), GrowthPreset::Vessel);
   EXPECT_FALSE(parseGrowthPreset("vesel").ok());
