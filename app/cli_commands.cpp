@@ -59,6 +59,12 @@ Image reference(const Sampler& sampler, const ViewGeometry& view, const Session&
 Result<LoadedSession> openInput(const CommonOptions& o) {
   std::vector<std::string> sets = o.sets;
   if (!o.series.empty()) sets.push_back("/dataset/series=" + json(o.series).dump());
+  if (!o.frame.empty()) {
+    const bool digits = o.frame.size() <= 9 && o.frame.find_first_not_of("0123456789") == std::string::npos;
+    if (o.frame != "mip" && !digits)
+      return Error{"--frame", "", "must be a frame index >= 0 (0-based) or mip, got '" + o.frame.substr(0, 40) + "'"};
+    sets.push_back("/dataset/frame=" + (digits ? o.frame : json(o.frame).dump()));
+  }
   Result<LoadedSession> ls = openSessionOrVolume(o.input, sets);
   if (ls)
     for (const std::string& notice : ls->notices) std::fprintf(stderr, "%s\n", notice.c_str());
@@ -156,6 +162,21 @@ int runInfo(const CommonOptions& o) {
   const std::string readSeries = !ls->session.dataset.series.empty() ? ls->session.dataset.series
                                  : series.empty()                    ? std::string()
                                                                      : series.front().uid;
+  // The fourth axis, and checksums of the values as read (after scaling), x fastest: "sum" and a
+  // position-weighted sum (voxel index i + nx*(j + ny*k), weight (index mod 251) + 1), so that a
+  // misordered axis or frame changes it. For comparing with other readers (tests/nibabel_corpus.py).
+  const FrameAxis& frames = v.frames();
+  double sum = 0, weighted = 0;
+  for (int64_t i = 0; i < g.voxelCount(); ++i) {
+    const double x = v.at(i);
+    if (!std::isfinite(x)) continue;
+    sum += x;
+    weighted += x * double(i % 251 + 1);
+  }
+  const json framesJson = {{"count", frames.count},
+                           {"spacing", frames.spacing},
+                           {"units", frames.units},
+                           {"read", frames.chosen == kFrameMip ? json("mip") : json(frames.chosen)}};
   if (o.json) {
     json j = {{"name", v.name()},
               {"source", ls->session.dataset.source},
@@ -171,6 +192,8 @@ int runInfo(const CommonOptions& o) {
               {"bytes", v.bytes().size()},
               {"range", {v.minValue(), v.maxValue()}},
               {"nonfinite", v.nonFiniteCount()},
+              {"frames", framesJson},
+              {"checksum", {{"sum", sum}, {"weighted_sum", weighted}}},
               {"percentiles", {{"p1", pct[0]}, {"p50", pct[1]}, {"p99", pct[2]}}},
               {"histogram",
                {{"bins", h.counts.size()},
@@ -201,6 +224,11 @@ int runInfo(const CommonOptions& o) {
               codes.c_str(), worldFrameName(g.frame), numberText(g.originMm.x).c_str(),
               numberText(g.originMm.y).c_str(), numberText(g.originMm.z).c_str(), g.dims.x - 1, g.dims.y - 1,
               g.dims.z - 1, numberText(last.x).c_str(), numberText(last.y).c_str(), numberText(last.z).c_str());
+  if (frames.count > 1)
+    std::printf(
+        "frames     %d (4th axis, every %s %s); read %s\n", frames.count, numberText(frames.spacing).c_str(),
+        frames.units.empty() ? "(units not given)" : frames.units.c_str(),
+        frames.chosen == kFrameMip ? "their maximum (mip)" : ("frame " + std::to_string(frames.chosen)).c_str());
   std::printf("type       %s (%zu bytes)\n", scalarTypeName(v.type()), v.bytes().size());
   std::printf("range      [%s, %s]\n", numberText(v.minValue()).c_str(), numberText(v.maxValue()).c_str());
   std::printf("percentile p1 %s, p50 %s, p99 %s\n", numberText(pct[0]).c_str(), numberText(pct[1]).c_str(),

@@ -24,6 +24,7 @@ struct CommonOptions {
   std::vector<std::string> sets;  // "--set /json/pointer=VALUE", applied in order
   bool json = false;              // machine-readable report on stdout
   std::string series;             // --series UID: a DICOM folder's series (= --set /dataset/series=UID)
+  std::string frame;              // --frame N|mip: a 4-D file's frame (= --set /dataset/frame=N)
 };
 
 // openSessionOrVolume of the command's input with --set and --series applied; its notices (the

@@ -41,6 +41,9 @@ void addCommon(CLI::App* cmd, seed::cli::CommonOptions& o, const char* inputName
   cmd->add_option("--series", o.series,
                   "a DICOM folder's series to read, by UID as `info DIR` lists them (default: the largest)")
       ->type_name("UID");
+  cmd->add_option("--frame", o.frame,
+                  "a 4-D file's frame, 0-based, or mip: the maximum over all frames (= --set /dataset/frame=N)")
+      ->type_name("N|mip");
   std::string footer = kSessionFooter;
   if (std::string(inputName) != "SESSION") footer.replace(0, 7, std::string(inputName));
   cmd->footer(footer + kExitFooter);

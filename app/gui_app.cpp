@@ -297,6 +297,16 @@ void GuiApp::drawPanel(Panel p) {
       view.building = st.building;
       view.buildFraction = float(st.buildFraction);
       view.status = st.building ? st.task : !st.error.empty() ? st.error : status_;
+      if (vol.frames().count > 1 && !opening_.valid()) {
+        int frame = edit_.dataset.frame;
+        if (ui::editFrame("frame", frame, vol.frames().count) && frame != wb_->loaded().session.dataset.frame) {
+          openingPath_ = "frame " + (frame < 0 ? std::string("mip") : std::to_string(frame));
+          status_ = "reading " + openingPath_ + "...";
+          opening_ = std::async(std::launch::async, [loaded = wb_->loaded(), session = edit_, frame] {
+            return Workbench::reopenFrame(loaded, session, frame);
+          });
+        }
+      }
       bool cameraChanged = false;
       switch (ui::editSession("session", sessionPanel_, edit_.camera, cameraChanged, view)) {
         case ui::SessionAction::Save:

@@ -59,6 +59,8 @@ int main(int argc, char** argv) {
   cli.add_option("--set", sets, "session override /json/pointer=VALUE");
   std::string series;
   cli.add_option("--series", series, "a DICOM folder's series by UID (seedlings-cli info DIR lists them)");
+  std::string frame;
+  cli.add_option("--frame", frame, "a 4-D file's frame, 0-based, or mip (the maximum over frames)");
   cli.add_option("--tf", tf, "ParaView preset .json: its first preset becomes the active transfer function");
   cli.add_option("--window-width", width, "window width in pixels");
   cli.add_option("--window-height", height, "window height in pixels");
@@ -70,6 +72,7 @@ int main(int argc, char** argv) {
   if (!bench.empty()) input = bench;
 
   if (!series.empty()) sets.push_back("/dataset/series=\"" + series + "\"");
+  if (!frame.empty()) sets.push_back("/dataset/frame=" + (frame == "mip" ? std::string("\"mip\"") : frame));
   std::vector<seed::NamedTransferFunction> presets;
   if (!tf.empty()) {
     auto read = seed::readParaViewPresets(tf);

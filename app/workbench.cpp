@@ -24,9 +24,27 @@ Result<std::unique_ptr<Workbench>> Workbench::open(const std::string& arg, const
   if (!ls) return ls.error();
   usePresets(ls->session, presets);
   for (const std::string& notice : ls->notices) std::fprintf(stderr, "seedlings: %s\n", notice.c_str());
+  return start(std::move(*ls));
+}
+
+Result<std::unique_ptr<Workbench>> Workbench::reopenFrame(const LoadedSession& current, const Session& session,
+                                                          int frame) {
+  LoadedSession ls;
+  ls.session = session;
+  ls.session.dataset.frame = frame;
+  ls.sessionFile = current.sessionFile;
+  const std::filesystem::path base =
+      current.sessionFile.empty() ? std::filesystem::current_path() : current.sessionFile.parent_path();
+  auto volume = loadDataset(ls.session.dataset, base, ReadOptions{ls.session.memoryBudgetBytes}, &ls.notices);
+  if (!volume) return volume.error();
+  ls.volume = std::move(volume).value();
+  return start(std::move(ls));
+}
+
+Result<std::unique_ptr<Workbench>> Workbench::start(LoadedSession loaded) {
   std::unique_ptr<Workbench> wb(new Workbench());
-  wb->loaded_ = *ls;
-  Result<std::unique_ptr<Scene>> scene = Scene::create(std::move(*ls));
+  wb->loaded_ = loaded;
+  Result<std::unique_ptr<Scene>> scene = Scene::create(std::move(loaded));
   if (!scene) return scene.error();
   wb->scene_ = std::move(*scene);
   const Session& s = wb->loaded_.session;

@@ -89,6 +89,10 @@ class Workbench {
   // `presets` (ParaView presets, engine/scene/tf_preset.h) are added to the session, the first active.
   static Result<std::unique_ptr<Workbench>> open(const std::string& arg, const std::vector<std::string>& overrides = {},
                                                  const std::vector<NamedTransferFunction>& presets = {});
+  // The same for `session` with another frame of its 4-D dataset (the frame slider): the volume
+  // is read again and a new Scene made from it, as for any dataset change. Blocks like open().
+  static Result<std::unique_ptr<Workbench>> reopenFrame(const LoadedSession& current, const Session& session,
+                                                        int frame);
   ~Workbench();
   Workbench(const Workbench&) = delete;
 
@@ -116,6 +120,7 @@ class Workbench {
   Probe probe(const ViewGeometry& view, const Sampling& sampling, const TransferFunction& tf, int x, int y) const;
 
  private:
+  static Result<std::unique_ptr<Workbench>> start(LoadedSession loaded);  // the worker on a loaded session
   Workbench() = default;
   void run();
   Session sessionFor(const RenderRequest& r) const;  // the scene's session with the GUI's values

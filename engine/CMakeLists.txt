@@ -3,7 +3,7 @@
 # Folders are the stages of the data flow (docs/design.md): base -> io -> render -> grow -> scene
 # -> studies; each uses only the folders before it.
 find_package(ITK 5.2 REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIONIFTI ITKIONRRD ITKIOMeta
-             ITKIOGDCM ITKGDCM)
+             ITKIOGDCM ITKGDCM ITKIOMINC)
 add_library(seedlings_itk_io OBJECT io/volume_io_itk.cpp io/volume_io_itk_nifti.cpp io/volume_io_itk_write.cpp
             io/volume_io_itk_dicom.cpp)
 target_include_directories(seedlings_itk_io PRIVATE ${ITK_INCLUDE_DIRS} ${PROJECT_SOURCE_DIR})
@@ -18,7 +18,7 @@ add_library(seedlings_engine STATIC ${engine_sources} $<TARGET_OBJECTS:seedlings
 target_include_directories(seedlings_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(seedlings_engine
   PUBLIC glm::glm nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE ${OpenCV_LIBS} ${ITK_LIBRARIES} gdcmCommon)  # gdcmCommon: gdcm::Trace (io/volume_io_itk_dicom.cpp)
+  PRIVATE ${OpenCV_LIBS} ${ITK_LIBRARIES} gdcmCommon gdcmMSFF)  # gdcm::Trace, Reader, IPPSorter (io/volume_io_itk_dicom.cpp)
 
 # The alias "phantom" is the shipped phantom session, compiled in (engine/scene/dataset.cpp).
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/assets/sessions/phantom.json)

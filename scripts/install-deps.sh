@@ -10,7 +10,7 @@
 # Flags combine. Each package is listed with what uses it.
 set -euo pipefail
 pkgs=(cmake ninja-build g++ pkg-config      # the build
-      libinsighttoolkit5-dev                # NIfTI, NRRD, MetaImage, DICOM reading (engine/io)
+      libinsighttoolkit5-dev                # NIfTI, NRRD, MetaImage, MINC, DICOM reading (engine/io)
       nlohmann-json3-dev libcli11-dev libglm-dev libopencv-dev  # sessions, flags, maths, PNG/MP4
       libgtest-dev                          # tests/ is part of the default build
       libglfw3-dev libimgui-dev libgl-dev   # the workbench (app/gui_*)
@@ -22,7 +22,11 @@ for arg in "$@"; do
                    imagemagick                   # `compare` of GUI read-backs (scripts/gui_test.sh)
                    ffmpeg                        # ffprobe counts video frames (tests/app, gui_test.sh)
                    python3                       # JSON checks in scripts/gui_test.sh
-                   python3-nibabel               # RAS affines the info test compares with (tests/app)
+                   python3-nibabel               # RAS affines the info test compares with (tests/app) and
+                                                 # the public corpus (tests/nibabel_corpus.py)
+                   python3-h5py                  # nibabel's MINC 2 (HDF5) reading, in that corpus
+                   python3-pydicom               # the DICOM oracle of that corpus
+                   libgdcm-tools                 # gdcmgendir writes the DICOMDIR of tests/engine
                    clang-format) ;;              # format_check (scripts/format.sh)
     --fuzz) pkgs+=(clang clang-14 libclang-rt-14-dev) ;;  # libFuzzer + sanitizer runtimes (scripts/fuzz.sh)
     --cluster) pkgs+=(slurm-wlm munge) ;;  # a single-node Slurm (tests/cluster/)

@@ -27,3 +27,16 @@ set_tests_properties(format_check PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
 add_test(NAME slurm_tune COMMAND bash ${PROJECT_SOURCE_DIR}/tests/cluster/slurm_tune_test.sh
          $<TARGET_FILE:seedlings-cli>)
 set_tests_properties(slurm_tune PROPERTIES LABELS "cluster;slow" SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL TRUE)
+
+# The public corpus: python3-nibabel's test data, read by seedlings-cli and compared with nibabel
+# (tests/nibabel_corpus.py). Debian's python3 first: a pyenv shim ahead on PATH lacks nibabel.
+find_program(SEEDLINGS_DEBIAN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT SEEDLINGS_DEBIAN_PYTHON3)
+  find_program(SEEDLINGS_DEBIAN_PYTHON3 python3)
+endif()
+if(SEEDLINGS_DEBIAN_PYTHON3)
+  add_test(NAME nibabel_corpus
+           COMMAND ${SEEDLINGS_DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/nibabel_corpus.py
+                   $<TARGET_FILE:seedlings-cli> ${CMAKE_CURRENT_BINARY_DIR}/nibabel_corpus)
+  set_tests_properties(nibabel_corpus PROPERTIES LABELS unit SKIP_RETURN_CODE 77 TIMEOUT 300)
+endif()

@@ -35,4 +35,22 @@ SessionAction editSession(const char* id, SessionPanelState& s, CameraPose& came
   return action;
 }
 
+bool editFrame(const char* id, int& frame, int count) {
+  ImGui::PushID(id);
+  bool done = false;
+  bool mip = frame < 0;
+  if (ImGui::Checkbox("time MIP", &mip)) {
+    frame = mip ? -1 : 0;
+    done = true;
+  }
+  if (!mip) {
+    ImGui::SameLine();
+    ImGui::SetNextItemWidth(-60);
+    ImGui::SliderInt("frame", &frame, 0, count - 1, "frame %d", ImGuiSliderFlags_AlwaysClamp);
+    done = done || ImGui::IsItemDeactivatedAfterEdit();
+  }
+  ImGui::PopID();
+  return done;
+}
+
 }  // namespace seed::ui

@@ -25,4 +25,9 @@ enum class SessionAction { None, Open, Save, Rebuild, CancelBuild };
 SessionAction editSession(const char* id, SessionPanelState& state, CameraPose& camera, bool& cameraChanged,
                           const SessionPanelView& view);
 
+// A 4-D dataset's frame: a slider over 0..count-1 and a "time MIP" box (frame = -1, the
+// engine's kFrameMip). True once an edit is done (the slider released, the box clicked): the
+// caller then re-reads the volume, so dragging does not re-read it at every step.
+bool editFrame(const char* id, int& frame, int count);
+
 }  // namespace seed::ui

@@ -45,7 +45,7 @@ std::optional<Error> checkSizes(const std::string& name, const std::string& fiel
 
 }  // namespace
 
-std::optional<Error> checkNiftiDims(const std::string& name, const int16_t dim[8]) {
+std::optional<Error> checkNiftiDims(const std::string& name, const int64_t dim[8]) {
   if (dim[0] < 1 || dim[0] > 7)
     return Error{name, "dim[0]", "the number of dimensions must be from 1 to 7, got " + std::to_string(dim[0])};
   for (int d = 1; d <= dim[0]; ++d)

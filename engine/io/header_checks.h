@@ -12,7 +12,7 @@
 namespace seed::detail {
 
 // NIfTI-1 dim[0..7]: dim[0] (the number of axes) from 1 to 7, each used dim[i] >= 1.
-std::optional<Error> checkNiftiDims(const std::string& name, const int16_t dim[8]);
+std::optional<Error> checkNiftiDims(const std::string& name, const int64_t dim[8]);
 // NRRD "dimension:" and "sizes:" (text header of .nrrd or .nhdr): whole numbers >= 1.
 std::optional<Error> checkNrrdSizes(const std::filesystem::path& file);
 // MetaImage "NDims" (1 to 16) and "DimSize" (NDims whole numbers from 1 to 2^31 - 1).

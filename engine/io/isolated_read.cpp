@@ -112,6 +112,10 @@ std::string volumeReply(const Result<Volume>& r) {
   w.pod(g.frame);
   w.pod(int32_t(r->type()));
   w.text(r->name());
+  w.pod(int32_t(r->frames().count));
+  w.pod(r->frames().spacing);
+  w.text(r->frames().units);
+  w.pod(int32_t(r->frames().chosen));
   w.pod(uint64_t(r->bytes().size()));
   w.out.append(reinterpret_cast<const char*>(r->bytes().data()), r->bytes().size());
   return w.out;
@@ -236,11 +240,18 @@ Result<Volume> readInChildProcess(const std::string& name, const std::function<R
   g.frame = r.pod<WorldFrame>();
   const auto type = ScalarType(r.pod<int32_t>());
   std::string volumeName = r.text();
+  FrameAxis frames;
+  frames.count = r.pod<int32_t>();
+  frames.spacing = r.pod<double>();
+  frames.units = r.text();
+  frames.chosen = r.pod<int32_t>();
   const uint64_t n = r.pod<uint64_t>();
   if (!r.ok || n != message->size() - r.at || n != g.byteCount(scalarTypeBytes(type)))
     return Error{name, "", "the reader process sent a broken reply"};
   std::vector<uint8_t> bytes(message->begin() + std::ptrdiff_t(r.at), message->end());
-  return Volume(g, type, std::move(bytes), std::move(volumeName));
+  Volume volume(g, type, std::move(bytes), std::move(volumeName));
+  volume.setFrames(std::move(frames));
+  return volume;
 }
 
 Result<std::string> textInChildProcess(const std::string& name, const std::function<Result<std::string>()>& work,

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <glm/glm.hpp>
@@ -36,6 +37,17 @@ struct VolumeGeometry {
   int64_t voxelCount() const;
   // voxelCount() * bytesPerVoxel, saturating at UINT64_MAX: what a reader checks against a budget.
   uint64_t byteCount(uint64_t bytesPerVoxel) const;
+};
+
+// The fourth axis of a 4-D file (time points of fMRI or time-resolved MRA, echoes, ...) and
+// which of its frames a Volume holds. A 3-D file has one frame.
+inline constexpr int kFrameMip = -1;  // FrameAxis::chosen: the maximum over all frames, per voxel
+struct FrameAxis {
+  int count = 1;         // frames in the file, >= 1
+  double spacing = 0.0;  // between frames, in `units` (NIfTI pixdim[4], MINC's time step); 0 = not given
+  std::string units;     // "s", "ms", "us", "Hz", "ppm", "rad/s", or "" when the file does not say
+  int chosen = 0;        // the frame read, 0-based, or kFrameMip
+  bool operator==(const FrameAxis&) const = default;
 };
 
 struct Histogram {
@@ -76,6 +88,10 @@ class Volume {
   // All voxels as float, NaN/Inf replaced by minValue() (defined samples everywhere).
   std::vector<float> toFloats() const;
 
+  // The file's fourth axis and the frame this volume holds (readers set it before sharing).
+  const FrameAxis& frames() const { return frames_; }
+  void setFrames(FrameAxis frames) { frames_ = std::move(frames); }
+
  private:
   void computeStatistics();
   VolumeGeometry geometry_;
@@ -85,6 +101,7 @@ class Volume {
   double min_ = 0, max_ = 0;
   int64_t nonFinite_ = 0;
   Histogram histogram_;
+  FrameAxis frames_;
 };
 
 }  // namespace seed

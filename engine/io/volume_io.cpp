@@ -2,6 +2,7 @@
 #include "engine/io/volume_io.h"
 
 #include "engine/base/atomic_file.h"
+#include "engine/io/nifti_family.h"
 
 #include <unistd.h>
 
@@ -57,6 +58,24 @@ std::string packageFor(const fs::path& file) {
   return {};
 }
 
+// Formats users have that we do not read, by extension: named in the refusal.
+const char* refusedFormat(const fs::path& file) {
+  std::string name = file.filename().string();
+  for (char& c : name) c = char(std::tolower(static_cast<unsigned char>(c)));
+  auto endsWith = [&](const char* tail) {
+    const size_t n = std::strlen(tail);
+    return name.size() >= n && name.compare(name.size() - n, n, tail) == 0;
+  };
+  if (endsWith(".head") || endsWith(".brik") || endsWith(".brik.gz")) return "AFNI BRIK/HEAD";
+  if (endsWith(".par") || endsWith(".rec")) return "Philips PAR/REC";
+  if (endsWith(".mgh") || endsWith(".mgz")) return "FreeSurfer MGH/MGZ";
+  if (endsWith(".v")) return "ECAT 7";
+  if (endsWith(".gii") || endsWith(".gii.gz") || endsWith(".gii.bz2")) return "GIfTI (a surface, not a volume)";
+  if (endsWith(".trk") || endsWith(".tck")) return "a tractography streamline file (TrackVis/MRtrix), not a volume";
+  if (endsWith(".dcm.gz")) return "gzip-compressed DICOM (gunzip it first)";
+  return nullptr;
+}
+
 }  // namespace
 
 Result<Volume> readVolume(const fs::path& file, const ReadOptions& options) {
@@ -70,12 +89,16 @@ Result<Volume> readVolume(const fs::path& file, const ReadOptions& options) {
   if (fs::is_directory(status)) return detail::readWithItk(file, options);
   const std::string ext = detail::lowerExtension(file);
   if (ext == ".den") return readDenVolume(file, options);
-  if (ext == ".nii" || ext == ".nii.gz" || ext == ".nrrd" || ext == ".nhdr" || ext == ".mha" || ext == ".mhd")
+  if (detail::isOwnNiftiFile(file)) return detail::readOwnNifti(file, options);
+  if (ext == ".nii" || ext == ".nii.gz" || ext == ".nrrd" || ext == ".nhdr" || ext == ".mha" || ext == ".mhd" ||
+      ext == ".mnc" || ext == ".dcm" || detail::isDicomDir(file))
     return detail::readWithItk(file, options);
+  if (const char* format = refusedFormat(file))
+    return Error{file.string(), "", std::string(format) + " is not supported (docs/user-guide.md lists the formats)"};
   return Error{file.string(), "",
                "unknown volume format '" + ext +
-                   "'; expected .nii, .nii.gz, .nrrd, .nhdr, .mha, .mhd, .den or a DICOM directory "
-                   "(headerless data: use a raw spec)"};
+                   "'; expected .nii, .nii.gz, .hdr/.img, .nrrd, .nhdr, .mha, .mhd, .mnc, .dcm, DICOMDIR, .den or a "
+                   "DICOM directory (headerless data: use a raw spec)"};
 }
 
 Result<Volume> readRawVolume(const fs::path& file, const RawSpec& spec, const ReadOptions& options) {
@@ -246,6 +269,13 @@ std::string lowerExtension(const fs::path& file) {
   if (name.size() > 7 && name.compare(name.size() - 7, 7, ".nii.gz") == 0) return ".nii.gz";
   const size_t dot = name.find_last_of('.');
   return dot == std::string::npos || dot == 0 ? std::string() : name.substr(dot);
+}
+
+bool isDicomDir(const fs::path& file) {
+  std::string name = file.filename().string();
+  for (char& c : name) c = char(std::toupper(static_cast<unsigned char>(c)));
+  std::error_code ec;
+  return name == "DICOMDIR" && fs::is_regular_file(file, ec);
 }
 
 std::optional<Error> checkBudget(const std::string& name, const glm::ivec3& dims, ScalarType type, uint64_t bytes,

@@ -25,6 +25,9 @@ struct ReadOptions {
   unsigned itkTimeoutSeconds = 0;  // > 0: an isolated ITK read taking longer is an Error (fuzzing)
   // A DICOM folder's series to read, as listDicomSeries names it (its uid); empty = the largest.
   std::string dicomSeries{};
+  // The frame of a 4-D file to read (0-based), or kFrameMip for the maximum over all frames (a
+  // time MIP of an angiography series). Past the last frame is an Error on "frame".
+  int frame = 0;
 };
 
 // One series of a DICOM folder. `uid` is its SeriesInstanceUID (0020,000E), or GDCM's finer
@@ -53,9 +56,12 @@ struct RawSpec {
   bool operator==(const RawSpec&) const = default;
 };
 
-// By extension: .nii .nii.gz .nrrd .nhdr .mha .mhd (ITK), .den (VolPack), or a directory of a
-// DICOM series (ITK/GDCM). Other scalar types are converted: i8 -> i16, u32/i32/f64 -> f32.
-// Multi-component pixels are refused.
+// By extension: .nii .nii.gz (NIfTI-1 through ITK; NIfTI-2 our own), .hdr/.img pairs (NIfTI-1,
+// NIfTI-2, ANALYZE 7.5; engine/io/nifti_family.h), .nrrd .nhdr .mha .mhd .mnc (MINC 1 and 2)
+// (ITK), .den (VolPack), a DICOM folder, a .dcm file (the series holding it, from its folder) or
+// a DICOMDIR (ITK/GDCM). Other scalar types are converted: i8 -> i16, u32/i32/f64 -> f32; scaled
+// NIfTI -> f32. 4-D files give options.frame. Multi-component pixels and the formats of
+// docs/user-guide.md's list (AFNI, PAR/REC, MGH, ...) are refused by name.
 Result<Volume> readVolume(const std::filesystem::path& file, const ReadOptions& options = {});
 Result<Volume> readRawVolume(const std::filesystem::path& file, const RawSpec& spec, const ReadOptions& options = {});
 Result<Volume> readDenVolume(const std::filesystem::path& file, const ReadOptions& options = {});
@@ -89,6 +95,8 @@ Result<Volume> readWithItk(const std::filesystem::path& file, const ReadOptions&
 // Run before GDCM, which allocates a declared length before it reads (engine/io/dicom_lengths.cpp).
 std::optional<Error> checkDicomElementLengths(const std::filesystem::path& file);
 Status writeWithItk(const Volume& volume, const std::filesystem::path& file);
+// A regular file named DICOMDIR (any case): the index of a DICOM medium.
+bool isDicomDir(const std::filesystem::path& file);
 void registerItkFactories();  // once, thread-safe; for the two ITK files only
 }  // namespace detail
 

@@ -8,6 +8,9 @@
 #include <itkImageIOFactory.h>
 #include <itkImageRegionConstIterator.h>
 #include <itkImageSeriesReader.h>
+#include <itkMINCImageIO.h>
+#include <itkMINCImageIOFactory.h>
+#include <itkMetaDataObject.h>
 #include <itkMetaImageIO.h>
 #include <itkMetaImageIOFactory.h>
 #include <itkMultiThreaderBase.h>
@@ -33,6 +36,7 @@
 
 #include "engine/io/header_checks.h"
 #include "engine/io/isolated_read.h"
+#include "engine/io/volume_frames.h"
 #include "engine/io/volume_io.h"
 #include "engine/io/volume_io_itk_dicom.h"
 #include "engine/io/volume_io_itk_nifti.h"
@@ -57,6 +61,7 @@ void registerItkFactories() {
     itk::NrrdImageIOFactory::RegisterOneFactory();
     itk::MetaImageIOFactory::RegisterOneFactory();
     itk::GDCMImageIOFactory::RegisterOneFactory();
+    itk::MINCImageIOFactory::RegisterOneFactory();
     // No ITK thread pool: the engine runs its own threads, and ITK's pool, created on the first
     // writer, calls std::terminate when it cannot start its threads (under ulimit -v).
     itk::MultiThreaderBase::SetGlobalDefaultThreader(itk::MultiThreaderBase::ThreaderEnum::Platform);
@@ -209,26 +214,41 @@ std::optional<Error> checkMetaImageData(const fs::path& file, uint64_t needBytes
                    std::to_string(available)};
 }
 
+uint64_t saturatingTimes(uint64_t a, uint64_t b) {
+  uint64_t out;
+  return __builtin_mul_overflow(a, b, &out) ? std::numeric_limits<uint64_t>::max() : out;
+}
+
 // Geometry and type of an opened ImageIO, validated; `voxelFiles` > 1 stacks 2-D slices (DICOM).
 struct Header {
   VolumeGeometry geometry;
+  int frames = 1;  // the fourth axis (time, echoes); 1 for a 3-D file
   IOComponentEnum component = IOComponentEnum::UNKNOWNCOMPONENTTYPE;
   ScalarType type = ScalarType::U8;
 };
 
-Result<Header> validateHeader(const fs::path& file, itk::ImageIOBase& io, size_t sliceFiles,
-                              const ReadOptions& options) {
+// `componentsAreFrames`: ITK's MINC reader gives a MINC time axis as vector components.
+Result<Header> validateHeader(const fs::path& file, itk::ImageIOBase& io, size_t sliceFiles, const ReadOptions& options,
+                              bool componentsAreFrames = false) {
   const std::string name = file.string();
   Header h;
   const unsigned nd = io.GetNumberOfDimensions();
   if (nd < 2) return Error{name, "dimensions", "need a 2-D or 3-D image, got " + std::to_string(nd) + "-D"};
-  for (unsigned d = 3; d < nd; ++d) {
+  for (unsigned d = 4; d < nd; ++d) {
     if (io.GetDimensions(d) != 1)
       return Error{name, "dim[" + std::to_string(d + 1) + "]",
-                   "only 3-D scalar volumes are supported, but axis " + std::to_string(d) + " has " +
+                   "only 3-D and 4-D scalar volumes are supported, but axis " + std::to_string(d) + " has " +
                        std::to_string(io.GetDimensions(d)) + " samples"};
   }
-  if (io.GetPixelType() != itk::IOPixelEnum::SCALAR || io.GetNumberOfComponents() != 1) {
+  if (nd >= 4) {
+    if (io.GetDimensions(3) < 1 || io.GetDimensions(3) > uint64_t(std::numeric_limits<int>::max()))
+      return Error{name, "dim[4]", "the number of frames must be from 1 to 2^31 - 1"};
+    h.frames = int(io.GetDimensions(3));
+  }
+  if (componentsAreFrames)
+    h.frames = int(std::min<size_t>(io.GetNumberOfComponents(), size_t(std::numeric_limits<int>::max())));
+  if (auto e = checkFrameChoice(name, options.frame, h.frames)) return *e;
+  if (!componentsAreFrames && (io.GetPixelType() != itk::IOPixelEnum::SCALAR || io.GetNumberOfComponents() != 1)) {
     return Error{name, "pixel type",
                  "only single-component scalar voxels are supported, got " +
                      itk::ImageIOBase::GetPixelTypeAsString(io.GetPixelType()) + " with " +
@@ -278,8 +298,9 @@ Result<Header> validateHeader(const fs::path& file, itk::ImageIOBase& io, size_t
   h.geometry.frame = WorldFrame::Scanner;
   // Peak memory: native buffer plus the converted one when the type changes (saturating).
   constexpr uint64_t kMax = std::numeric_limits<uint64_t>::max();
-  const uint64_t nativeBytes = h.geometry.byteCount(io.GetComponentSize());
-  const uint64_t outBytes = h.geometry.byteCount(scalarTypeBytes(h.type));
+  // Every frame is read (then one kept, or their maximum).
+  const uint64_t nativeBytes = saturatingTimes(h.geometry.byteCount(io.GetComponentSize()), uint64_t(h.frames));
+  const uint64_t outBytes = saturatingTimes(h.geometry.byteCount(scalarTypeBytes(h.type)), uint64_t(h.frames));
   const bool converts = h.component != IOComponentEnum::UCHAR && h.component != IOComponentEnum::SHORT &&
                         h.component != IOComponentEnum::USHORT && h.component != IOComponentEnum::FLOAT;
   const uint64_t peak = !converts ? outBytes : nativeBytes > kMax - outBytes ? kMax : nativeBytes + outBytes;
@@ -301,9 +322,11 @@ Result<Volume> readSingleFile(const fs::path& file, const ReadOptions& options) 
     io = itk::NrrdImageIO::New(), format = "NRRD";
   else if (ext == ".mha" || ext == ".mhd")
     io = itk::MetaImageIO::New(), format = "MetaImage";
+  else if (ext == ".mnc")
+    io = itk::MINCImageIO::New(), format = "MINC";
   if (!io || !io->CanReadFile(name.c_str()))
     return Error{name, "",
-                 "not a readable " + (format.empty() ? std::string("NIfTI, NRRD or MetaImage") : format) +
+                 "not a readable " + (format.empty() ? std::string("NIfTI, NRRD, MetaImage or MINC") : format) +
                      " file (ITK's reader refuses it)"};
   io->SetFileName(name);
   if (format == "MetaImage") {
@@ -315,6 +338,7 @@ Result<Volume> readSingleFile(const fs::path& file, const ReadOptions& options) 
   // the process on them (found by fuzzing); pixdim <= 0 silently becomes 1.
   std::optional<NiftiHeader> nifti;
   if (isNifti(file)) nifti = readNiftiHeader(name);
+  if (nifti && nifti->version == NiftiVersion::Analyze) nifti->version = NiftiVersion::Nifti1;  // as nifticlib
   if (nifti) {
     if (auto e = checkNiftiDims(name, nifti->dim)) return *e;
     static const char* const kOrientation[18] = {"quatern_b", "quatern_c", "quatern_d", "qoffset_x", "qoffset_y",
@@ -346,9 +370,15 @@ Result<Volume> readSingleFile(const fs::path& file, const ReadOptions& options) 
   } catch (const itk::ExceptionObject& e) {
     return Error{name, "header", std::string("cannot read header: ") + e.GetDescription()};
   }
-  Result<Header> header = validateHeader(file, *io, 1, options);
+  // MINC: a time axis comes as vector components, its step as "tstep"; the world is MINC's own
+  // RAS already (ITK 5.2's MINC reader does not convert it to LPS), so no LPS -> RAS here.
+  double minc[1] = {0.0};
+  const bool mincTime = format == "MINC" && io->GetNumberOfComponents() > 1 &&
+                        itk::ExposeMetaData<double>(io->GetMetaDataDictionary(), "tstep", minc[0]);
+  Result<Header> header = validateHeader(file, *io, 1, options, mincTime);
   if (!header) return header.error();
   Header& h = header.value();
+  if (format == "MINC") h.geometry = rasFromLps(h.geometry);  // undoes validateHeader's conversion
   if (nifti) {
     // A degenerate sform (a zero column, as some writers leave it) falls back to the qform.
     auto usable = [](const VolumeGeometry& g) {
@@ -367,8 +397,29 @@ Result<Volume> readSingleFile(const fs::path& file, const ReadOptions& options) 
     if (!usable(g)) return Error{name, "srow_x", "the affine is singular (a voxel axis has no length)"};
     h.geometry = g;
   }
-  const size_t n = size_t(h.geometry.voxelCount());
+  const size_t frameVoxels = size_t(h.geometry.voxelCount());
+  const size_t n = frameVoxels * size_t(h.frames);  // every frame
   std::vector<uint8_t> native(n * io->GetComponentSize());
+  FrameAxis axis;
+  axis.count = h.frames;
+  axis.chosen = h.frames > 1 ? options.frame : 0;
+  if (h.frames > 1 && io->GetNumberOfDimensions() >= 4) axis.spacing = io->GetSpacing(3);
+  if (nifti && h.frames > 1) {
+    axis.spacing = std::isfinite(nifti->pixdim[4]) ? nifti->pixdim[4] : 0.0;
+    axis.units = niftiTimeUnits(nifti->xyztUnits);
+  }
+  if (mincTime) {
+    axis.spacing = std::isfinite(minc[0]) ? std::fabs(minc[0]) : 0.0;
+    std::string units;
+    if (itk::ExposeMetaData<std::string>(io->GetMetaDataDictionary(), "time:units", units))
+      axis.units = units == "sec" || units == "seconds" ? "s" : units.substr(0, 16);
+  }
+  auto finish = [&](std::vector<uint8_t> all) {
+    Volume v(h.geometry, h.type, pickFrame(std::move(all), h.type, int64_t(frameVoxels), h.frames, options.frame),
+             file.filename().string());
+    v.setFrames(axis);
+    return v;
+  };
   if (nifti) {
     // All of the voxel block must be present, whatever the type.
     const uint64_t offset = uint64_t(nifti->voxOffset);
@@ -390,7 +441,7 @@ Result<Volume> readSingleFile(const fs::path& file, const ReadOptions& options) 
           std::memcpy(&native[4 * i], &v, 4);
         }
       }
-      return Volume(h.geometry, h.type, std::move(native), file.filename().string());
+      return finish(std::move(native));
     }
   }
   if (format == "MetaImage") {
@@ -408,8 +459,9 @@ Result<Volume> readSingleFile(const fs::path& file, const ReadOptions& options) 
     return Error{name, "voxels",
                  std::string("cannot read voxel data (truncated or corrupt file?): ") + e.GetDescription()};
   }
-  std::vector<uint8_t> bytes = convertVoxels(std::move(native), h.component, h.type, n);
-  return Volume(h.geometry, h.type, std::move(bytes), file.filename().string());
+  std::vector<uint8_t> all = convertVoxels(std::move(native), h.component, h.type, n);
+  if (mincTime) all = framesFromInterleaved(all, h.type, int64_t(frameVoxels), h.frames);
+  return finish(std::move(all));
 }
 
 template <typename T>
@@ -442,12 +494,9 @@ Result<Volume> readSeriesAs(const fs::path& dir, const std::vector<std::string>&
                 dir.filename().empty() ? dir.parent_path().filename().string() : dir.filename().string());
 }
 
-Result<Volume> readDicomSeries(const fs::path& dir, const ReadOptions& options) {
+// `dir` names the volume and its errors: the folder, the .dcm file or the DICOMDIR given.
+Result<Volume> readDicomFiles(const fs::path& dir, const std::vector<std::string>& files, const ReadOptions& options) {
   const std::string name = dir.string();
-  // The requested series, else the one with the most slices (deterministic: first on ties).
-  Result<std::vector<std::string>> chosen = dicomSeriesFiles(dir, options.dicomSeries);
-  if (!chosen) return chosen.error();
-  const std::vector<std::string> files = std::move(chosen).value();
   auto io = itk::GDCMImageIO::New();
   io->SetFileName(files.front());
   try {
@@ -476,6 +525,24 @@ Result<Volume> readDicomSeries(const fs::path& dir, const ReadOptions& options) 
   return Error{name, "", "unreachable"};
 }
 
+Result<Volume> readDicom(const fs::path& file, const ReadOptions& options) {
+  std::error_code ec;
+  Result<std::vector<std::string>> files = std::vector<std::string>{};
+  if (fs::is_directory(file, ec)) {
+    // The requested series, else the one with the most slices (deterministic: first on ties).
+    files = dicomSeriesFiles(file, options.dicomSeries);
+  } else if (isDicomDir(file)) {
+    files = dicomDirFiles(file, options.dicomSeries);
+  } else {
+    if (!options.dicomSeries.empty())
+      return Error{file.string(), "series",
+                   "a single DICOM file reads the series that holds it; --series is for folders"};
+    files = dicomSeriesOfFile(file);
+  }
+  if (!files) return files.error();
+  return readDicomFiles(file, *files, options);
+}
+
 }  // namespace
 
 namespace {
@@ -484,7 +551,8 @@ Result<Volume> readWithItkHere(const fs::path& file, const ReadOptions& options)
   try {
     registerItkFactories();
     std::error_code ec;
-    if (fs::is_directory(file, ec)) return readDicomSeries(file, options);
+    if (fs::is_directory(file, ec) || isDicomDir(file) || detail::lowerExtension(file) == ".dcm")
+      return readDicom(file, options);
     return readSingleFile(file, options);
   } catch (const itk::ExceptionObject& e) {
     return Error{file.string(), "", std::string("ITK: ") + e.GetDescription()};

@@ -3,6 +3,9 @@
 // GDCM's own messages off the terminal. ITK (and GDCM) headers stay in the ITK files.
 #include "engine/io/volume_io_itk_dicom.h"
 
+#include <gdcmIPPSorter.h>
+#include <gdcmReader.h>
+#include <gdcmSequenceOfItems.h>
 #include <gdcmTrace.h>
 #include <itkGDCMImageIO.h>
 #include <itkGDCMSeriesFileNames.h>
@@ -155,6 +158,95 @@ Result<std::vector<std::string>> dicomSeriesFiles(const fs::path& dir, const std
     known += (known.empty() ? "" : ", ") + s.info.uid;
   }
   return Error{dir.string(), "series", "no series \"" + uid + "\" in this folder (have: " + known + ")"};
+}
+
+Result<std::vector<std::string>> dicomSeriesOfFile(const fs::path& file) {
+  if (auto e = checkDicomElementLengths(file)) return *e;
+  std::error_code ec;
+  const fs::path self = fs::weakly_canonical(file, ec);
+  Result<std::vector<ScannedSeries>> all = scanDicomSeries(file.parent_path().empty() ? "." : file.parent_path());
+  if (all)
+    for (const ScannedSeries& s : *all)
+      for (const std::string& f : s.files)
+        if (fs::weakly_canonical(f, ec) == self) return s.files;
+  return std::vector<std::string>{file.string()};
+}
+
+namespace {
+
+std::string elementText(const gdcm::DataSet& ds, uint16_t group, uint16_t element) {
+  const gdcm::Tag t(group, element);
+  if (!ds.FindDataElement(t)) return {};
+  const gdcm::ByteValue* bv = ds.GetDataElement(t).GetByteValue();
+  return bv ? cleaned(std::string(bv->GetPointer(), bv->GetLength())) : std::string();
+}
+
+}  // namespace
+
+Result<std::vector<std::string>> dicomDirFiles(const fs::path& dicomdir, const std::string& uid) {
+  const std::string name = dicomdir.string();
+  if (auto e = checkDicomElementLengths(dicomdir)) return *e;
+  gdcm::Reader reader;
+  reader.SetFileName(name.c_str());
+  if (!reader.Read()) return Error{name, "", "not a readable DICOMDIR (GDCM cannot parse it)"};
+  const gdcm::DataSet& ds = reader.GetFile().GetDataSet();
+  const gdcm::Tag recordsTag(0x0004, 0x1220);  // DirectoryRecordSequence
+  if (!ds.FindDataElement(recordsTag))
+    return Error{name, "(0004,1220)", "a DICOMDIR needs a directory record sequence; this file has none"};
+  gdcm::SmartPointer<gdcm::SequenceOfItems> records = ds.GetDataElement(recordsTag).GetValueAsSQ();
+  if (!records) return Error{name, "(0004,1220)", "the directory record sequence cannot be read"};
+  // Records come in tree order (PATIENT, STUDY, SERIES, IMAGE, IMAGE, ..., SERIES, ...).
+  std::map<std::string, std::vector<std::string>> bySeries;
+  std::vector<std::string> order;
+  std::string series;
+  for (size_t i = 1; i <= records->GetNumberOfItems(); ++i) {
+    const gdcm::DataSet& item = records->GetItem(i).GetNestedDataSet();
+    const std::string type = elementText(item, 0x0004, 0x1430);
+    if (type == "SERIES") {
+      series = elementText(item, 0x0020, 0x000e);
+      if (!bySeries.count(series)) order.push_back(series);
+      bySeries[series];
+    }
+    if (type != "IMAGE") continue;
+    std::string id = elementText(item, 0x0004, 0x1500);  // ReferencedFileID, components split by '\'
+    if (id.empty()) continue;
+    fs::path path = dicomdir.parent_path();
+    for (size_t at = 0, next; at <= id.size(); at = next + 1) {
+      next = id.find('\\', at);
+      if (next == std::string::npos) next = id.size();
+      const std::string part = id.substr(at, next - at);
+      if (part == ".." || part == "." || part.empty())
+        return Error{name, "(0004,1500)", "a referenced file ID must name files below the DICOMDIR, got " + id};
+      path /= part;
+    }
+    if (!bySeries.count(series)) order.push_back(series);
+    bySeries[series].push_back(path.string());
+  }
+  std::string chosen;
+  size_t most = 0;
+  std::string known;
+  for (const std::string& s : order) {
+    known += (known.empty() ? "" : ", ") + s;
+    if (bySeries[s].size() > most) most = bySeries[s].size(), chosen = s;
+  }
+  if (!uid.empty()) {
+    if (!bySeries.count(uid))
+      return Error{name, "series", "no series \"" + uid + "\" in this DICOMDIR (have: " + known + ")"};
+    chosen = uid;
+  }
+  std::vector<std::string> files = bySeries[chosen];
+  if (files.empty()) return Error{name, "", "the DICOMDIR references no image files"};
+  std::error_code ec;
+  for (const std::string& f : files) {
+    if (!fs::is_regular_file(f, ec)) return Error{f, "", "no such file (referenced by the DICOMDIR " + name + ")"};
+    if (auto e = checkDicomElementLengths(f)) return *e;
+  }
+  if (files.size() > 1) {
+    gdcm::IPPSorter sorter;
+    sorter.SetComputeZSpacing(false);
+    if (sorter.Sort(files)) files = sorter.GetFilenames();
+  }
+  return files;
 }
 
 }  // namespace detail

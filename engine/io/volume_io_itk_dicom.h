@@ -19,6 +19,12 @@ struct ScannedSeries {
 Result<std::vector<ScannedSeries>> scanDicomSeries(const std::filesystem::path& dir);
 // The files of series `uid` (a DicomSeries::uid; empty = the largest), else an Error listing them.
 Result<std::vector<std::string>> dicomSeriesFiles(const std::filesystem::path& dir, const std::string& uid);
+// The files of the series in `file`'s folder that holds `file` (a single .dcm given); just
+// {file} when no series of the folder holds it. Its element lengths are checked first.
+Result<std::vector<std::string>> dicomSeriesOfFile(const std::filesystem::path& file);
+// The image files a DICOMDIR references (0004,1500), of series `uid` (empty = the one with the
+// most), sorted along the slice normal by their ImagePositionPatient (GDCM's IPPSorter).
+Result<std::vector<std::string>> dicomDirFiles(const std::filesystem::path& dicomdir, const std::string& uid);
 // Sends GDCM's trace (warnings, errors) to gdcmLogFile(), appended; once per process.
 void routeGdcmMessages();
 

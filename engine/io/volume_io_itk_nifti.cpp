@@ -52,31 +52,69 @@ int64_t readGzAt(const std::string& name, uint64_t offset, uint8_t* dst, uint64_
 std::optional<NiftiHeader> readNiftiHeader(const std::string& name) {
   GzFile f(name);
   if (!f.ok()) return std::nullopt;
-  uint8_t raw[348];
-  if (f.readAt(0, raw, sizeof raw) != int64_t(sizeof raw)) return std::nullopt;
+  uint8_t raw[540] = {};
+  const int64_t got = f.readAt(0, raw, sizeof raw);
+  if (got < 348) return std::nullopt;
   // Any 348-byte header: nifticlib also reads a wrong magic ("n+2" here, found by fuzzing) or
   // none (ANALYZE 7.5) as NIfTI-1, so these checks must not depend on it.
   int32_t sizeofHdr;
   std::memcpy(&sizeofHdr, raw, 4);
   NiftiHeader h;
-  if (sizeofHdr != 348) {
-    if (swapped(sizeofHdr) != 348) return std::nullopt;
+  if (sizeofHdr != 348 && sizeofHdr != 540) {
+    sizeofHdr = swapped(sizeofHdr);
+    if (sizeofHdr != 348 && sizeofHdr != 540) return std::nullopt;
     h.swapped = true;
   }
+  if (sizeofHdr == 540 && got < 540) return std::nullopt;
   auto get = [&](auto& out, size_t offset) {
     std::memcpy(&out, raw + offset, sizeof out);
     if (h.swapped) out = swapped(out);
   };
-  for (int i = 0; i < 8; ++i) get(h.dim[i], 40 + 2 * i);
+  // Each field read at its width, then widened.
+  auto wide = [&](auto narrow, size_t offset) {
+    get(narrow, offset);
+    return narrow;
+  };
+  if (sizeofHdr == 540) {
+    h.version = NiftiVersion::Nifti2;
+    h.pair = std::memcmp(raw + 4, "ni2", 4) == 0;
+    get(h.datatype, 12);
+    get(h.bitpix, 14);
+    for (int i = 0; i < 8; ++i) get(h.dim[i], 16 + 8 * i);
+    for (int i = 0; i < 8; ++i) get(h.pixdim[i], 104 + 8 * i);
+    h.voxOffset = double(wide(int64_t(), 168));
+    get(h.sclSlope, 176);
+    get(h.sclInter, 184);
+    get(h.qformCode, 344);
+    get(h.sformCode, 348);
+    for (int i = 0; i < 18; ++i) get(h.orientation[i], 352 + 8 * i);
+    get(h.xyztUnits, 500);
+    get(h.intentCode, 504);
+    return h;
+  }
+  const bool single = std::memcmp(raw + 344, "n+1", 4) == 0;
+  h.pair = std::memcmp(raw + 344, "ni1", 4) == 0;
+  h.version = single || h.pair ? NiftiVersion::Nifti1 : NiftiVersion::Analyze;
+  if (h.version == NiftiVersion::Analyze) h.pair = true;
+  for (int i = 0; i < 8; ++i) h.dim[i] = wide(int16_t(), 40 + 2 * i);
+  h.intentCode = wide(int16_t(), 68);
   get(h.datatype, 70);
   get(h.bitpix, 72);
-  for (int i = 0; i < 8; ++i) get(h.pixdim[i], 76 + 4 * i);
-  get(h.voxOffset, 108);
-  get(h.sclSlope, 112);
-  get(h.sclInter, 116);
-  get(h.qformCode, 252);
-  get(h.sformCode, 254);
-  for (int i = 0; i < 18; ++i) get(h.orientation[i], 256 + 4 * i);
+  for (int i = 0; i < 8; ++i) h.pixdim[i] = wide(float(), 76 + 4 * i);
+  h.voxOffset = wide(float(), 108);
+  h.sclSlope = wide(float(), 112);
+  h.sclInter = wide(float(), 116);
+  h.xyztUnits = wide(uint8_t(), 123);
+  h.calMax = wide(float(), 124);
+  h.calMin = wide(float(), 128);
+  get(h.glmax, 140);
+  get(h.glmin, 144);
+  // ANALYZE has no qform or sform: bytes 252.. are orient and originator. Both are read;
+  // niftiGeometry uses what the version has (nifticlib reads any 348 bytes as NIfTI-1).
+  for (int i = 0; i < 3; ++i) get(h.spmOrigin[i], 253 + 2 * i);
+  h.qformCode = wide(int16_t(), 252);
+  h.sformCode = wide(int16_t(), 254);
+  for (int i = 0; i < 18; ++i) h.orientation[i] = wide(float(), 256 + 4 * i);
   return h;
 }
 
@@ -91,11 +129,20 @@ VolumeGeometry rasFromLps(VolumeGeometry g) {
 VolumeGeometry niftiGeometry(const NiftiHeader& n, const glm::ivec3& dims) {
   VolumeGeometry g;
   g.dims = dims;
-  const float* o = n.orientation;
+  const double* o = n.orientation;
   glm::dmat3 m(1.0);
   glm::dvec3 t(0.0);
   const glm::dvec3 zooms(n.pixdim[1], n.pixdim[2], n.pixdim[3]);
-  if (n.sformCode > 0) {
+  if (n.version == NiftiVersion::Analyze) {
+    // nibabel's SPM Analyze affine: x flipped (radiological storage, LAS), the origin voxel from
+    // hist.originator when it lies in a sane range, else the grid centre.
+    glm::dvec3 origin = (glm::dvec3(dims) - 1.0) * 0.5;
+    bool useSpm = n.spmOrigin[0] != 0 || n.spmOrigin[1] != 0 || n.spmOrigin[2] != 0;
+    for (int a = 0; a < 3; ++a) useSpm = useSpm && n.spmOrigin[a] > -dims[a] && n.spmOrigin[a] < 2 * dims[a];
+    if (useSpm) origin = glm::dvec3(n.spmOrigin[0], n.spmOrigin[1], n.spmOrigin[2]) - 1.0;
+    for (int col = 0; col < 3; ++col) m[col][col] = zooms[col] * (col == 0 ? -1.0 : 1.0);
+    t = -(m * origin);
+  } else if (n.sformCode > 0) {
     for (int r = 0; r < 3; ++r) {
       for (int c = 0; c < 3; ++c) m[c][r] = o[6 + 4 * r + c];
       t[r] = o[6 + 4 * r + 3];
@@ -127,7 +174,7 @@ VolumeGeometry niftiGeometry(const NiftiHeader& n, const glm::ivec3& dims) {
   g.originMm = t;
   static const WorldFrame kFrames[6] = {WorldFrame::Unknown,   WorldFrame::Scanner, WorldFrame::Aligned,
                                         WorldFrame::Talairach, WorldFrame::Mni152,  WorldFrame::Template};
-  const int code = n.sformCode > 0 ? n.sformCode : n.qformCode;
+  const int code = n.version == NiftiVersion::Analyze ? 0 : n.sformCode > 0 ? n.sformCode : n.qformCode;
   g.frame = code >= 0 && code <= 5 ? kFrames[code] : WorldFrame::Scanner;
   return g;
 }

@@ -13,19 +13,31 @@
 namespace seed::detail {
 
 // nifti1_io, under ITK, silently turns pixdim <= 0 into 1, NaN/Inf float voxels into 0, and a
-// short .nii.gz into a zero-padded volume. So for single-file NIfTI-1 we read the header
-// ourselves, check pixdim, read float32 voxels ourselves and check that the data is all there.
+// short .nii.gz into a zero-padded volume. So we read the header ourselves, check pixdim, read
+// float32 voxels ourselves and check that the data is all there. NIfTI-2 (540 bytes, 64-bit
+// fields) and ANALYZE 7.5 (348 bytes, no magic) are read into the same struct, widened.
+enum class NiftiVersion : uint8_t { Analyze, Nifti1, Nifti2 };
 struct NiftiHeader {
+  NiftiVersion version = NiftiVersion::Nifti1;
   bool swapped = false;
-  int16_t dim[8] = {};
+  bool pair = false;  // magic "ni1"/"ni2" or ANALYZE: the voxels are in a separate .img
+  int64_t dim[8] = {};
   int16_t datatype = 0, bitpix = 0;
-  float pixdim[8] = {};
-  float voxOffset = 0, sclSlope = 0, sclInter = 0;
-  int16_t qformCode = 0, sformCode = 0;
-  float orientation[18] = {};  // quatern_b/c/d, qoffset_x/y/z, srow_x/y/z (bytes 256..323)
+  double pixdim[8] = {};
+  double voxOffset = 0, sclSlope = 0, sclInter = 0;
+  int32_t qformCode = 0, sformCode = 0;
+  double orientation[18] = {};  // quatern_b/c/d, qoffset_x/y/z, srow_x/y/z
+  int32_t xyztUnits = 0;        // NIfTI xyzt_units: time units in bits 3..5
+  int32_t intentCode = 0;       // 3000..3099: CIFTI-2 (a matrix over brain models, not a volume)
+  // ANALYZE 7.5 as SPM writes it (nibabel reads a .hdr without magic as SPM2 Analyze): the
+  // 1-based origin voxel (hist.originator), and glmax/glmin with cal_max/cal_min for scaling.
+  int16_t spmOrigin[3] = {};
+  int32_t glmax = 0, glmin = 0;
+  double calMax = 0, calMin = 0;
 };
 
-// Empty optional when the file is not a single-file NIfTI-1 (left entirely to ITK).
+// Empty optional when the file is not a NIfTI-1, NIfTI-2 or ANALYZE header (NIfTI-1 and ANALYZE
+// are told apart by the magic; any 348-byte header is one of them, as nifticlib takes it).
 std::optional<NiftiHeader> readNiftiHeader(const std::string& name);
 constexpr int16_t kNiftiFloat32 = 16;
 

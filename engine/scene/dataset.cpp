@@ -132,16 +132,32 @@ Result<std::shared_ptr<const Volume>> loadDataset(const DatasetSpec& spec, const
       if (file.is_relative()) file = baseDir / file;
     }
     std::error_code ec;
+    ReadOptions framed = options;
+    framed.frame = spec.frame;
     if (!spec.raw && std::filesystem::is_directory(file, ec)) {
-      Result<ReadOptions> dicom = seriesOptions(spec, file, options, notices);
+      Result<ReadOptions> dicom = seriesOptions(spec, file, framed, notices);
       if (!dicom) return dicom.error();
       Result<Volume> v = readVolume(file, *dicom);
       if (!v) return v.error();
       return std::shared_ptr<const Volume>(std::make_shared<Volume>(std::move(v).value()));
     }
-    if (!spec.series.empty()) return Error{spec.source, "series", "only a DICOM folder has series; this is a file"};
-    Result<Volume> v = spec.raw ? readRawVolume(file, *spec.raw, options) : readVolume(file, options);
+    const bool dicomDir = detail::isDicomDir(file);
+    if (!spec.series.empty() && !dicomDir)
+      return Error{spec.source, "series", "only a DICOM folder or DICOMDIR has series; this is a file"};
+    if (dicomDir) framed.dicomSeries = spec.series;
+    if (spec.raw && spec.frame != 0) return Error{spec.source, "frame", "a raw volume has one frame"};
+    Result<Volume> v = spec.raw ? readRawVolume(file, *spec.raw, framed) : readVolume(file, framed);
     if (!v) return v.error();
+    if (notices && !spec.raw && detail::lowerExtension(file) == ".dcm")
+      notices->push_back(file.string() + ": one DICOM file; " +
+                         (v->dims().z > 1 ? "read the series that holds it from its folder (" +
+                                                std::to_string(v->dims().z) + " slices)"
+                                          : std::string("no other slice of its series in its folder: read it alone")));
+    if (notices && v->frames().count > 1)
+      notices->push_back(file.string() + ": " + std::to_string(v->frames().count) + " frames; read " +
+                         (v->frames().chosen == kFrameMip ? std::string("their maximum (time MIP)")
+                                                          : "frame " + std::to_string(v->frames().chosen)) +
+                         "; --frame N|mip or /dataset/frame picks another");
     return std::shared_ptr<const Volume>(std::make_shared<Volume>(std::move(v).value()));
   } catch (const std::bad_alloc&) {
     return Error{spec.source, "", "out of memory while loading the volume"};
@@ -205,11 +221,20 @@ Result<LoadedSession> openSessionOrVolume(const std::string& arg, const std::vec
       json value = json::parse(o.substr(16), nullptr, false);
       spec.series = value.is_string() ? value.get<std::string>() : o.substr(16);
     }
+  // So is a frame (a bad one is reported when the overrides are read as a session).
+  for (const std::string& o : overrides)
+    if (o.rfind("/dataset/frame=", 0) == 0) {
+      json value = json::parse(o.substr(15), nullptr, false);
+      if (value.is_string() && value.get<std::string>() == "mip") spec.frame = kFrameMip;
+      if (value.is_number_integer() && value.get<int64_t>() >= 0 && value.get<int64_t>() <= (int64_t(1) << 30))
+        spec.frame = int(value.get<int64_t>());
+    }
   auto volume = loadDataset(spec, fs::current_path(), ReadOptions{}, &out.notices);
   if (!volume) return volume.error();
   out.volume = std::move(volume).value();
   out.session = defaultSessionFor(*out.volume, spec.source);
   out.session.dataset.series = spec.series;
+  out.session.dataset.frame = spec.frame;
   if (!overrides.empty()) {
     json j = toJson(out.session);
     for (const std::string& o : overrides) {

@@ -31,6 +31,8 @@ struct DatasetSpec {
   std::optional<RawSpec> raw;   // for headerless raw files
   // A DICOM folder's series (its UID as `seedlings-cli info DIR` lists it); empty = the largest.
   std::string series;
+  // A 4-D file's frame (0-based), or kFrameMip (JSON "mip"): the maximum over all frames.
+  int frame = 0;
   bool operator==(const DatasetSpec&) const = default;
 };
 

@@ -242,14 +242,24 @@ json datasetJson(const DatasetSpec& d) {
                 {"headerBytes", r.headerBytes}};
   }
   if (!d.series.empty()) j["series"] = d.series;
+  if (d.frame == kFrameMip) j["frame"] = "mip";
+  if (d.frame > 0) j["frame"] = d.frame;
   return j;
 }
 
 void readDataset(Reader& r, const json& j, const std::string& p, DatasetSpec& d) {
-  if (!r.object(j, p, {"source", "phantom", "raw", "series"})) return;
+  if (!r.object(j, p, {"source", "phantom", "raw", "series", "frame"})) return;
   r.string(j, p, "source", d.source);
   if (r.ok() && d.source.empty()) r.fail(p + "/source", "must not be empty");
   r.string(j, p, "series", d.series);
+  if (const json* f = Reader::find(j, "frame"); f && r.ok()) {
+    if (f->is_string() && f->get<std::string>() == "mip")
+      d.frame = kFrameMip;
+    else if (f->is_number_integer() && f->get<int64_t>() >= 0 && f->get<int64_t>() <= (int64_t(1) << 30))
+      d.frame = int(f->get<int64_t>());
+    else
+      r.fail(p + "/frame", "must be a frame index >= 0 (0-based) or \"mip\", got " + f->dump().substr(0, 40));
+  }
   if (const json* ph = Reader::find(j, "phantom")) {
     const std::string pp = p + "/phantom";
     if (!r.object(*ph, pp, {"size", "seed", "noiseSigma", "dropouts", "branchLevels"})) return;

@@ -316,10 +316,19 @@ TEST_F(VolumeIo, TwoDimensionalImageBecomesOneSlice) {
   EXPECT_EQ(v->spacingMm(), glm::dvec3(0.5, 0.25, 1.0));
   EXPECT_EQ(v->at(2, 1, 0), 60000.0);
 
-  writeMha(path("4d.mha"), "NDims = 4\nDimSize = 2 2 1 2\nElementType = MET_UCHAR\n", std::string(8, '\0'));
-  Result<Volume> fourD = readVolume(path("4d.mha"));
-  ASSERT_FALSE(fourD.ok());
-  EXPECT_EQ(fourD.error().field, "dim[4]");
+  // A fourth axis is frames (engine/io/volume_frames.h); a fifth is refused.
+  writeMha(path("4d.mha"), "NDims = 4\nDimSize = 2 2 1 2\nElementType = MET_UCHAR\n",
+           std::string("\1\2\3\4\5\6\7\10", 8));
+  ReadOptions second;
+  second.frame = 1;
+  Result<Volume> fourD = readVolume(path("4d.mha"), second);
+  ASSERT_TRUE(fourD.ok()) << fourD.error().message();
+  EXPECT_EQ(fourD->frames().count, 2);
+  EXPECT_EQ(fourD->at(0, 0, 0), 5.0);
+  writeMha(path("5d.mha"), "NDims = 5\nDimSize = 2 2 1 1 2\nElementType = MET_UCHAR\n", std::string(8, '\0'));
+  Result<Volume> fiveD = readVolume(path("5d.mha"));
+  ASSERT_FALSE(fiveD.ok());
+  EXPECT_EQ(fiveD.error().field, "dim[5]");
 }
 
 TEST_F(VolumeIo, TruncatedNrrdAndMetaImageAreErrors) {

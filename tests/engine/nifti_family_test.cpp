@@ -1,0 +1,319 @@
+// SPDX-License-Identifier: MIT
+// NIfTI-2 (single and pair), NIfTI-1 pairs, ANALYZE 7.5 and 4-D NIfTI-1, written byte by byte
+// here: analytic voxel values (v = i + 10 j + 100 k + 1000 frame), affines as nibabel gives
+// them, frames, the time MIP, scaling, and hostile headers refused naming the field.
+#include <unistd.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "engine/io/volume_io.h"
+#include "engine/io/world_frame.h"
+
+namespace seed {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The fields the tests set; the rest of each header is zero.
+struct Fields {
+  int64_t dim[8] = {3, 4, 3, 2, 1, 1, 1, 1};
+  int16_t datatype = 4, bitpix = 16;  // int16
+  double pixdim[8] = {1, 1.5, 2, 2.5, 0, 0, 0, 0};
+  double voxOffset = 544, slope = 0, inter = 0;
+  int qform = 0, sform = 1;
+  double srow[12] = {1.5, 0, 0, -10, 0, 2, 0, 20, 0, 0, 2.5, 30};
+  int xyzt = 2 + 8;  // mm and seconds
+  std::string magic = "n+2";
+  int16_t spmOrigin[3] = {0, 0, 0};
+};
+
+template <typename T>
+void put(std::string& b, size_t at, T v) {
+  std::memcpy(&b[at], &v, sizeof v);
+}
+
+std::string nifti2Header(const Fields& f) {
+  std::string b(540, '\0');
+  put<int32_t>(b, 0, 540);
+  std::memcpy(&b[4], f.magic.c_str(), 3);
+  std::memcpy(&b[8], "\r\n\032\n", 4);
+  put<int16_t>(b, 12, f.datatype);
+  put<int16_t>(b, 14, f.bitpix);
+  for (int i = 0; i < 8; ++i) put<int64_t>(b, 16 + 8 * i, f.dim[i]);
+  for (int i = 0; i < 8; ++i) put<double>(b, 104 + 8 * i, f.pixdim[i]);
+  put<int64_t>(b, 168, int64_t(f.voxOffset));
+  put<double>(b, 176, f.slope);
+  put<double>(b, 184, f.inter);
+  put<int32_t>(b, 344, f.qform);
+  put<int32_t>(b, 348, f.sform);
+  for (int i = 0; i < 12; ++i) put<double>(b, 400 + 8 * i, f.srow[i]);
+  put<int32_t>(b, 500, f.xyzt);
+  return b;
+}
+
+// NIfTI-1 (magic "n+1"/"ni1") or, with an empty magic, ANALYZE 7.5.
+std::string nifti1Header(const Fields& f) {
+  std::string b(348, '\0');
+  put<int32_t>(b, 0, 348);
+  for (int i = 0; i < 8; ++i) put<int16_t>(b, 40 + 2 * i, int16_t(f.dim[i]));
+  put<int16_t>(b, 70, f.datatype);
+  put<int16_t>(b, 72, f.bitpix);
+  for (int i = 0; i < 8; ++i) put<float>(b, 76 + 4 * i, float(f.pixdim[i]));
+  put<float>(b, 108, float(f.voxOffset));
+  put<float>(b, 112, float(f.slope));
+  put<float>(b, 116, float(f.inter));
+  b[123] = char(f.xyzt);
+  if (f.magic.empty()) {
+    for (int i = 0; i < 3; ++i) put<int16_t>(b, 253 + 2 * i, f.spmOrigin[i]);
+    return b;
+  }
+  put<int16_t>(b, 252, int16_t(f.qform));
+  put<int16_t>(b, 254, int16_t(f.sform));
+  for (int i = 0; i < 12; ++i) put<float>(b, 280 + 4 * i, float(f.srow[i]));
+  std::memcpy(&b[344], f.magic.c_str(), 3);
+  return b;
+}
+
+// int16 voxels i + 10 j + 100 k + 1000 frame, x fastest, frame after frame.
+std::string voxels(const Fields& f) {
+  const int64_t frames = f.dim[0] >= 4 ? f.dim[4] : 1;
+  std::string b;
+  for (int64_t t = 0; t < frames; ++t)
+    for (int64_t k = 0; k < f.dim[3]; ++k)
+      for (int64_t j = 0; j < f.dim[2]; ++j)
+        for (int64_t i = 0; i < f.dim[1]; ++i) {
+          const int16_t v = int16_t(i + 10 * j + 100 * k + 1000 * t);
+          b.append(reinterpret_cast<const char*>(&v), 2);
+        }
+  return b;
+}
+
+class NiftiFamily : public testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() / ("seed_nifti_family_" + std::to_string(::getpid()) + "_" + info->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+  fs::path write(const std::string& name, const std::string& bytes) const {
+    std::ofstream(dir_ / name, std::ios::binary).write(bytes.data(), std::streamsize(bytes.size()));
+    return dir_ / name;
+  }
+  fs::path single2(const Fields& f, const std::string& name = "v.nii") const {
+    std::string b = nifti2Header(f);
+    b.resize(size_t(f.voxOffset), '\0');
+    return write(name, b + voxels(f));
+  }
+  void expectRefused(const fs::path& file, const std::string& field, const std::string& words,
+                     const ReadOptions& options = {}) const {
+    SCOPED_TRACE(file.filename().string());
+    Result<Volume> v = readVolume(file, options);
+    ASSERT_FALSE(v.ok()) << "read as " << v->dims().x << "x" << v->dims().y << "x" << v->dims().z;
+    EXPECT_EQ(v.error().field, field) << v.error().message();
+    EXPECT_NE(v.error().reason.find(words), std::string::npos) << v.error().message();
+  }
+  fs::path dir_;
+};
+
+void expectValues(const Volume& v, int frame) {
+  for (int k = 0; k < v.dims().z; ++k)
+    for (int j = 0; j < v.dims().y; ++j)
+      for (int i = 0; i < v.dims().x; ++i)
+        ASSERT_EQ(v.at(i, j, k), i + 10 * j + 100 * k + 1000 * frame) << i << "," << j << "," << k;
+}
+
+TEST_F(NiftiFamily, Nifti2SingleFileKeepsValuesAndTheSformAffine) {
+  Fields f;
+  Result<Volume> v = readVolume(single2(f));
+  ASSERT_TRUE(v.ok()) << v.error().message();
+  EXPECT_EQ(v->dims(), glm::ivec3(4, 3, 2));
+  EXPECT_EQ(v->type(), ScalarType::I16);
+  expectValues(*v, 0);
+  const glm::dmat4 a = rasFromVoxelAffine(v->geometry());
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) EXPECT_DOUBLE_EQ(a[c][r], f.srow[4 * r + c]) << r << "," << c;
+  EXPECT_EQ(v->geometry().frame, WorldFrame::Scanner);
+  EXPECT_EQ(v->frames().count, 1);
+}
+
+TEST_F(NiftiFamily, FourDFramesTheTimeMipAndTheFourthAxis) {
+  Fields f;
+  f.dim[0] = 4, f.dim[4] = 3, f.pixdim[4] = 2.5;
+  const fs::path file = single2(f, "bold.nii");
+  for (int frame : {0, 2}) {
+    ReadOptions o;
+    o.frame = frame;
+    Result<Volume> v = readVolume(file, o);
+    ASSERT_TRUE(v.ok()) << v.error().message();
+    expectValues(*v, frame);
+    EXPECT_EQ(v->frames(), (FrameAxis{3, 2.5, "s", frame}));
+  }
+  ReadOptions mip;
+  mip.frame = kFrameMip;
+  Result<Volume> m = readVolume(file, mip);
+  ASSERT_TRUE(m.ok()) << m.error().message();
+  expectValues(*m, 2);  // values grow with the frame: the maximum is the last frame
+  EXPECT_EQ(m->frames().chosen, kFrameMip);
+  ReadOptions past;
+  past.frame = 3;
+  expectRefused(file, "frame", "the file has 3 frames (0 to 2, or mip)", past);
+}
+
+TEST_F(NiftiFamily, TimeMipIsTheMaximumOfEachVoxelOverFrames) {
+  // Frame 1 holds the larger value on even voxels, frame 0 on odd ones.
+  Fields f;
+  f.dim[0] = 4, f.dim[4] = 2, f.datatype = 16, f.bitpix = 32;
+  std::string b = nifti2Header(f);
+  b.resize(544, '\0');
+  std::vector<float> values(48);
+  for (int i = 0; i < 24; ++i) values[size_t(i)] = float(i % 2 ? 50 + i : -i), values[size_t(24 + i)] = float(i);
+  b.append(reinterpret_cast<const char*>(values.data()), values.size() * 4);
+  ReadOptions mip;
+  mip.frame = kFrameMip;
+  Result<Volume> v = readVolume(write("mra.nii", b), mip);
+  ASSERT_TRUE(v.ok()) << v.error().message();
+  for (int i = 0; i < 24; ++i) EXPECT_EQ(v->at(i), std::max(values[size_t(i)], values[size_t(24 + i)])) << i;
+}
+
+TEST_F(NiftiFamily, ScaledVoxelsBecomeFloat) {
+  Fields f;
+  f.slope = 0.5, f.inter = 3;
+  Result<Volume> v = readVolume(single2(f));
+  ASSERT_TRUE(v.ok()) << v.error().message();
+  EXPECT_EQ(v->type(), ScalarType::F32);
+  EXPECT_EQ(v->at(3, 2, 1), (3 + 20 + 100) * 0.5 + 3);
+}
+
+TEST_F(NiftiFamily, PairsReadFromEitherFile) {
+  for (const std::string magic : {"ni1", "ni2"}) {
+    Fields f;
+    f.magic = magic, f.voxOffset = 0;
+    const std::string header = magic == "ni1" ? nifti1Header(f) : nifti2Header(f);
+    write(magic + ".hdr", header);
+    write(magic + ".img", voxels(f));
+    for (const std::string ext : {".hdr", ".img"}) {
+      Result<Volume> v = readVolume(dir_ / (magic + ext));
+      ASSERT_TRUE(v.ok()) << v.error().message();
+      expectValues(*v, 0);
+      EXPECT_DOUBLE_EQ(rasFromVoxelAffine(v->geometry())[3][1], 20.0);
+    }
+  }
+}
+
+TEST_F(NiftiFamily, AnalyzeUsesNibabelsDefaultOrientation) {
+  // No orientation in ANALYZE: x flipped (LAS), centred on the grid, or at the SPM origin voxel.
+  Fields f;
+  f.magic = "", f.voxOffset = 0;
+  write("a.hdr", nifti1Header(f));
+  write("a.img", voxels(f));
+  Result<Volume> v = readVolume(dir_ / "a.hdr");
+  ASSERT_TRUE(v.ok()) << v.error().message();
+  expectValues(*v, 0);
+  EXPECT_EQ(axisCodes(v->geometry()), "LAS");
+  const glm::dvec3 centre = rasFromVoxel(v->geometry(), glm::dvec3(1.5, 1.0, 0.5));
+  EXPECT_NEAR(glm::length(centre), 0.0, 1e-9);
+  EXPECT_EQ(v->geometry().frame, WorldFrame::Unknown);
+  f.spmOrigin[0] = 2, f.spmOrigin[1] = 3, f.spmOrigin[2] = 1;  // 1-based voxel (1, 2, 0) at RAS 0
+  write("a.hdr", nifti1Header(f));
+  Result<Volume> spm = readVolume(dir_ / "a.hdr");
+  ASSERT_TRUE(spm.ok()) << spm.error().message();
+  EXPECT_NEAR(glm::length(rasFromVoxel(spm->geometry(), glm::dvec3(1, 2, 0))), 0.0, 1e-9);
+}
+
+TEST_F(NiftiFamily, FourDNifti1ThroughItkGivesFramesToo) {
+  Fields f;
+  f.magic = "n+1", f.voxOffset = 352, f.dim[0] = 4, f.dim[4] = 2, f.pixdim[4] = 0.5;
+  f.xyzt = 2 + 16;  // ms
+  std::string b = nifti1Header(f);
+  b.resize(352, '\0');
+  const fs::path file = write("bold1.nii", b + voxels(f));
+  ReadOptions o;
+  o.frame = 1;
+  Result<Volume> v = readVolume(file, o);
+  ASSERT_TRUE(v.ok()) << v.error().message();
+  expectValues(*v, 1);
+  EXPECT_EQ(v->frames(), (FrameAxis{2, 0.5, "ms", 1}));
+  o.frame = 2;
+  expectRefused(file, "frame", "out of range", o);
+}
+
+TEST_F(NiftiFamily, HostileNifti2HeadersAreRefusedNamingTheField) {
+  auto with = [&](auto change) {
+    Fields f;
+    change(f);
+    return single2(f, "hostile.nii");
+  };
+  expectRefused(with([](Fields& f) { f.dim[0] = 0; }), "dim[0]", "from 1 to 7");
+  expectRefused(with([](Fields& f) { f.dim[0] = 9; }), "dim[0]", "from 1 to 7");
+  expectRefused(with([](Fields& f) { f.dim[2] = -3; }), "dim[2]", ">= 1, got -3");
+  expectRefused(with([](Fields& f) { f.dim[2] = 0; }), "dim[2]", ">= 1, got 0");
+  {
+    Fields f;
+    f.dim[1] = int64_t(1) << 40;
+    std::string b = nifti2Header(f);
+    b.resize(544, '\0');
+    expectRefused(write("huge.nii", b), "dim[1]", "dimension too large");
+  }
+  {
+    Fields f;
+    f.dim[3] = 50;  // the header claims more slices than the file holds
+    std::string b = nifti2Header(f);
+    b.resize(544, '\0');
+    Fields small;
+    expectRefused(write("short.nii", b + voxels(small)), "voxels", "file truncated");
+  }
+  expectRefused(with([](Fields& f) { f.dim[0] = 5, f.dim[5] = 3; }), "dim[5]", "at most 4 dimensions");
+  expectRefused(with([](Fields& f) { f.pixdim[2] = 0; }), "pixdim[2]", "> 0 and finite");
+  expectRefused(with([](Fields& f) { f.pixdim[1] = std::nan(""); }), "pixdim[1]", "> 0 and finite");
+  expectRefused(with([](Fields& f) { f.srow[5] = INFINITY; }), "srow_y[1]", "must be finite");
+  expectRefused(with([](Fields& f) { f.datatype = 32, f.bitpix = 64; }), "datatype", "complex64");
+  expectRefused(with([](Fields& f) { f.datatype = 4, f.bitpix = 8; }), "bitpix", "must be 16");
+  expectRefused(with([](Fields& f) { f.magic = "ni2"; }), "magic", "pair header");
+}
+
+TEST_F(NiftiFamily, PairsWithoutTheirImgOrWithHostileHeadersAreRefused) {
+  Fields f;
+  f.magic = "", f.voxOffset = 0;
+  write("lone.hdr", nifti1Header(f));
+  const Result<Volume> lone = readVolume(dir_ / "lone.hdr");
+  ASSERT_FALSE(lone.ok());
+  EXPECT_NE(lone.error().file.find("lone.img"), std::string::npos) << lone.error().message();
+  EXPECT_NE(lone.error().reason.find("ANALYZE 7.5"), std::string::npos) << lone.error().message();
+  f.dim[1] = -4;
+  write("neg.hdr", nifti1Header(f));
+  write("neg.img", std::string(48, '\0'));
+  expectRefused(dir_ / "neg.hdr", "dim[1]", ">= 1, got -4");
+  Fields big;
+  big.magic = "", big.voxOffset = 0, big.dim[3] = 200;
+  write("big.hdr", nifti1Header(big));
+  write("big.img", voxels(Fields{}));
+  expectRefused(dir_ / "big.hdr", "voxels", "file truncated");
+  write("junk.hdr", std::string(348, 'x'));
+  expectRefused(dir_ / "junk.hdr", "sizeof_hdr", "348 or 540");
+}
+
+TEST_F(NiftiFamily, FormatsWeDoNotReadAreNamed) {
+  for (const auto& [name, format] : std::vector<std::pair<std::string, std::string>>{{"x+orig.HEAD", "AFNI"},
+                                                                                     {"scan.PAR", "PAR/REC"},
+                                                                                     {"brain.mgz", "MGH"},
+                                                                                     {"pet.v", "ECAT"}}) {
+    const fs::path file = write(name, "not really");
+    const Result<Volume> v = readVolume(file);
+    ASSERT_FALSE(v.ok());
+    EXPECT_NE(v.error().reason.find(format), std::string::npos) << v.error().message();
+  }
+}
+
+}  // namespace
+}  // namespace seed
