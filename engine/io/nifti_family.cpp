@@ -24,8 +24,8 @@ struct DataType {
   const char* name;
 };
 // NIfTI datatype codes we read; the others (binary, complex, RGB, float128) are refused by name.
-constexpr DataType kTypes[] = {{2, 1, "uint8"},    {4, 2, "int16"},   {8, 4, "int32"},   {16, 4, "float32"},
-                               {64, 8, "float64"}, {256, 1, "int8"},  {512, 2, "uint16"}, {768, 4, "uint32"},
+constexpr DataType kTypes[] = {{2, 1, "uint8"},    {4, 2, "int16"},    {8, 4, "int32"},    {16, 4, "float32"},
+                               {64, 8, "float64"}, {256, 1, "int8"},   {512, 2, "uint16"}, {768, 4, "uint32"},
                                {1024, 8, "int64"}, {1280, 8, "uint64"}};
 
 const char* refusedTypeName(int16_t code) {
@@ -107,8 +107,8 @@ void store(uint8_t* dst, size_t i, Out v) {
 
 // Native voxels of datatype `code` to `target` (scaled to float32 when `scaled`).
 template <typename T>
-void convertFrom(const uint8_t* src, uint8_t* dst, size_t n, bool swap, ScalarType target, bool scaled,
-                 double slope, double inter) {
+void convertFrom(const uint8_t* src, uint8_t* dst, size_t n, bool swap, ScalarType target, bool scaled, double slope,
+                 double inter) {
   for (size_t i = 0; i < n; ++i) {
     const T v = load<T>(src + i * sizeof(T), swap);
     if (scaled) {
@@ -253,8 +253,9 @@ Result<Volume> readOwnNifti(const fs::path& file, const ReadOptions& options) {
   if (auto e = checkHeader(name, h, type)) return *e;
   const fs::path dataFile = pairFile ? partner(headerFile, ".img") : headerFile;
   if (!fs::exists(dataFile, ec))
-    return Error{dataFile.string(), "", std::string("no such file: the voxels of the ") + versionName(h) +
-                                            " header " + name + " belong in it"};
+    return Error{
+        dataFile.string(), "",
+        std::string("no such file: the voxels of the ") + versionName(h) + " header " + name + " belong in it"};
   glm::ivec3 dims(1);
   for (int d = 0; d < std::min<int>(3, int(h.dim[0])); ++d) dims[d] = int(h.dim[d + 1]);
   const int frames = h.dim[0] >= 4 ? int(h.dim[4]) : 1;
@@ -296,8 +297,8 @@ Result<Volume> readOwnNifti(const fs::path& file, const ReadOptions& options) {
     return Error{dataFile.string(), "voxels",
                  "file truncated: " + std::to_string(need) + " voxel bytes (" + std::to_string(frames) +
                      (frames == 1 ? " frame" : " frames") + " of " + std::to_string(dims.x) + "x" +
-                     std::to_string(dims.y) + "x" + std::to_string(dims.z) + " " + type->name + ") expected after byte " +
-                     std::to_string(offset) + ", file holds " + std::to_string(got)};
+                     std::to_string(dims.y) + "x" + std::to_string(dims.z) + " " + type->name +
+                     ") expected after byte " + std::to_string(offset) + ", file holds " + std::to_string(got)};
   try {
     std::vector<uint8_t> native(nativeBytes), out(outBytes), frame;
     const int first = options.frame == kFrameMip ? 0 : options.frame;

@@ -37,8 +37,7 @@ std::optional<Error> checkFrameChoice(const std::string& name, int chosen, int64
                    " frames (0 to " + std::to_string(count - 1) + ", or mip)"};
 }
 
-std::vector<uint8_t> pickFrame(std::vector<uint8_t> all, ScalarType type, int64_t frameVoxels, int count,
-                               int chosen) {
+std::vector<uint8_t> pickFrame(std::vector<uint8_t> all, ScalarType type, int64_t frameVoxels, int count, int chosen) {
   const size_t frameBytes = size_t(frameVoxels) * scalarTypeBytes(type);
   SEED_CHECK_EQ(all.size(), frameBytes * size_t(count));
   if (count == 1) return all;

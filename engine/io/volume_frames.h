@@ -16,8 +16,7 @@ namespace seed::detail {
 std::optional<Error> checkFrameChoice(const std::string& name, int chosen, int64_t count);
 // `all` holds `count` frames of `frameVoxels` voxels of `type`, frame after frame; returns
 // frame `chosen`, or the per-voxel maximum (NaN ignored unless every frame is NaN) for kFrameMip.
-std::vector<uint8_t> pickFrame(std::vector<uint8_t> all, ScalarType type, int64_t frameVoxels, int count,
-                               int chosen);
+std::vector<uint8_t> pickFrame(std::vector<uint8_t> all, ScalarType type, int64_t frameVoxels, int count, int chosen);
 // `count` frames stored interleaved (voxel after voxel, each with its frames: MINC's time axis as
 // ITK gives it, as vector components) reordered frame after frame.
 std::vector<uint8_t> framesFromInterleaved(const std::vector<uint8_t>& interleaved, ScalarType type,

@@ -15,6 +15,8 @@
 
 #include "engine/io/volume_io.h"
 #include "engine/io/world_frame.h"
+#include "engine/scene/dataset.h"
+#include "engine/scene/session_json.h"
 
 namespace seed {
 namespace {
@@ -304,15 +306,47 @@ TEST_F(NiftiFamily, PairsWithoutTheirImgOrWithHostileHeadersAreRefused) {
 }
 
 TEST_F(NiftiFamily, FormatsWeDoNotReadAreNamed) {
-  for (const auto& [name, format] : std::vector<std::pair<std::string, std::string>>{{"x+orig.HEAD", "AFNI"},
-                                                                                     {"scan.PAR", "PAR/REC"},
-                                                                                     {"brain.mgz", "MGH"},
-                                                                                     {"pet.v", "ECAT"}}) {
+  for (const auto& [name, format] : std::vector<std::pair<std::string, std::string>>{
+           {"x+orig.HEAD", "AFNI"}, {"scan.PAR", "PAR/REC"}, {"brain.mgz", "MGH"}, {"pet.v", "ECAT"}}) {
     const fs::path file = write(name, "not really");
     const Result<Volume> v = readVolume(file);
     ASSERT_FALSE(v.ok());
     EXPECT_NE(v.error().reason.find(format), std::string::npos) << v.error().message();
   }
+}
+
+// The session field: "frame" is N >= 0 or "mip", round-trips, and reaches the reader.
+TEST_F(NiftiFamily, SessionFrameFieldIsValidatedAndRead) {
+  Fields f;
+  f.dim[0] = 4, f.dim[4] = 3;
+  const fs::path file = single2(f, "bold.nii");
+  Session s;
+  s.dataset.source = file.string();
+  for (int frame : {0, 2, kFrameMip}) {
+    s.dataset.frame = frame;
+    Result<Session> back = sessionFromJson(toJson(s), "s.json", false);
+    ASSERT_TRUE(back.ok()) << back.error().message();
+    EXPECT_EQ(back->dataset.frame, frame);
+  }
+  EXPECT_EQ(toJson(s)["dataset"]["frame"], "mip");
+  for (const char* bad : {"-1", "1.5", "\"max\"", "true"}) {
+    nlohmann::json j = toJson(s);
+    j["dataset"]["frame"] = nlohmann::json::parse(bad);
+    Result<Session> r = sessionFromJson(j, "s.json", false);
+    ASSERT_FALSE(r.ok()) << bad;
+    EXPECT_EQ(r.error().field, "/dataset/frame") << r.error().message();
+  }
+  s.dataset.frame = 1;
+  std::vector<std::string> notices;
+  Result<std::shared_ptr<const Volume>> v = loadDataset(s.dataset, dir_, {}, &notices);
+  ASSERT_TRUE(v.ok()) << v.error().message();
+  expectValues(**v, 1);
+  ASSERT_EQ(notices.size(), 1u);
+  EXPECT_NE(notices[0].find("3 frames; read frame 1"), std::string::npos) << notices[0];
+  Result<LoadedSession> opened = openSessionOrVolume(file.string(), {"/dataset/frame=\"mip\""});
+  ASSERT_TRUE(opened.ok()) << opened.error().message();
+  expectValues(*opened->volume, 2);
+  EXPECT_EQ(opened->session.dataset.frame, kFrameMip);
 }
 
 }  // namespace
