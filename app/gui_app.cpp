@@ -82,6 +82,7 @@ void GuiApp::adopt(std::unique_ptr<Workbench> wb) {
   iso_.resolution = 64;
   isoWorker_->request(iso_);
   sessionPanel_.openPath = wb_->loaded().sessionFile.string();
+  frameEdit_ = edit_.dataset.frame;
   selectedSeed_ = edit_.seeds.empty() ? -1 : 0;
   selectedSeedling_ = edit_.seedlings.empty() ? -1 : 0;
 }
@@ -96,12 +97,22 @@ void GuiApp::open(const std::string& path) {
   opening_ = std::async(std::launch::async, [path] { return Workbench::open(path); });
 }
 
+void GuiApp::openFrame(int frame) {
+  if (opening_.valid() || frame == wb_->loaded().session.dataset.frame) return;
+  openingPath_ = "frame " + (frame == kFrameMip ? std::string("mip") : std::to_string(frame));
+  status_ = "reading " + openingPath_ + "...";
+  opening_ = std::async(std::launch::async, [loaded = wb_->loaded(), session = edit_, frame] {
+    return Workbench::reopenFrame(loaded, session, frame);
+  });
+}
+
 void GuiApp::pollOpen() {
   if (!opening_.valid() || opening_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
   Result<std::unique_ptr<Workbench>> r = opening_.get();
   if (!r) {
     const Error& e = r.error();
     status_ = "open failed: " + e.message();
+    frameEdit_ = edit_.dataset.frame;  // the slider returns to the frame shown
     return;
   }
   adopt(std::move(*r));
@@ -298,14 +309,7 @@ void GuiApp::drawPanel(Panel p) {
       view.buildFraction = float(st.buildFraction);
       view.status = st.building ? st.task : !st.error.empty() ? st.error : status_;
       if (vol.frames().count > 1 && !opening_.valid()) {
-        int frame = edit_.dataset.frame;
-        if (ui::editFrame("frame", frame, vol.frames().count) && frame != wb_->loaded().session.dataset.frame) {
-          openingPath_ = "frame " + (frame < 0 ? std::string("mip") : std::to_string(frame));
-          status_ = "reading " + openingPath_ + "...";
-          opening_ = std::async(std::launch::async, [loaded = wb_->loaded(), session = edit_, frame] {
-            return Workbench::reopenFrame(loaded, session, frame);
-          });
-        }
+        if (ui::editFrame("frame", frameEdit_, vol.frames().count)) openFrame(frameEdit_);
       }
       bool cameraChanged = false;
       switch (ui::editSession("session", sessionPanel_, edit_.camera, cameraChanged, view)) {

@@ -54,6 +54,8 @@ class GuiApp {
   // Opens a session or volume on a loader thread; on success the workbench is replaced, on
   // error the status line says why and the current session stays.
   void open(const std::string& path);
+  // Another frame of the 4-D dataset (the frame slider, script "frame"): re-read off the GUI thread.
+  void openFrame(int frame);
   ~GuiApp();
   GuiApp(const GuiApp&) = delete;
   void setScript(std::vector<ScriptLine> script, bool bench);
@@ -132,6 +134,7 @@ class GuiApp {
   int selectedSeedling_ = -1;
   std::future<Result<std::unique_ptr<Workbench>>> opening_;
   std::string openingPath_;
+  int frameEdit_ = 0;  // the frame slider's value while it is dragged (read on release)
   ui::PlaybackControls playback_;
   ui::SessionPanelState sessionPanel_;
   std::string status_;

@@ -206,6 +206,10 @@ void GuiApp::runScript() {
       return;
     } else if (cmd == "open") {
       open(arg(1));
+    } else if (cmd == "frame") {  // N or mip: as the frame slider does
+      if (arg(1) != "mip" && arg(1).find_first_not_of("0123456789") != std::string::npos)
+        return fail(where + ": frame must be N or mip, got " + arg(1));
+      openFrame(arg(1) == "mip" ? kFrameMip : std::atoi(arg(1).c_str()));
     } else if (cmd == "wait-open") {
       if (opening_.valid()) {
         --pc_;  // poll again next frame
@@ -255,6 +259,7 @@ void GuiApp::runScript() {
                           {"framesRecorded", st.framesRecorded},
                           {"recordStatus", st.recordStatus},
                           {"volume", wb_->loaded().volume->name()},
+                          {"frame", wb_->loaded().volume->frames().chosen},
                           {"mode", mode_ == RenderMode::Mip ? "mip" : "composite"},
                           {"dirty", dirty()},
                           {"status", status_},

@@ -101,7 +101,8 @@ TEST_F(DicomFile, DicomdirIsFollowedToItsSeries) {
     const fs::path to = medium / ("IM" + std::to_string(100000 + n++));
     const std::string fix = "gdcmconv --explicit '" + e.path().string() + "' '" + to.string() +
                             "' && gdcmanon --dumb --replace 0010,0020=P1 --replace 0020,0010=S1 --replace "
-                            "0008,0050=A1 '" + to.string() + "' '" + to.string() + "' >/dev/null 2>&1";
+                            "0008,0050=A1 '" +
+                            to.string() + "' '" + to.string() + "' >/dev/null 2>&1";
     ASSERT_EQ(std::system(fix.c_str()), 0) << fix;
   }
   const std::string gen = "cd '" + medium.string() + "' && gdcmgendir -i . -o DICOMDIR >/dev/null 2>&1";

@@ -18,6 +18,15 @@ if(TARGET seedlings)
   set_tests_properties(gui_undo PROPERTIES LABELS gui TIMEOUT 300 SKIP_RETURN_CODE 77)
 endif()
 
+# The frame slider of a 4-D dataset, pressed with xdotool (scripts/gui_frame_test.sh).
+if(TARGET seedlings)
+  add_test(NAME gui_frames
+           COMMAND ${CMAKE_COMMAND} -E env SEEDLINGS=$<TARGET_FILE:seedlings>
+                   SEEDLINGS_CLI=$<TARGET_FILE:seedlings-cli>
+                   bash ${PROJECT_SOURCE_DIR}/scripts/gui_frame_test.sh)
+  set_tests_properties(gui_frames PROPERTIES LABELS gui TIMEOUT 240 SKIP_RETURN_CODE 77)
+endif()
+
 # ParaView presets in the workbench: --tf, the TF panel's import and export (scripts/gui_tf_test.sh).
 if(TARGET seedlings)
   add_test(NAME gui_tf_presets
