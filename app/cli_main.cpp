@@ -19,7 +19,8 @@ int failWith(const Error& error) {
 namespace {
 
 constexpr const char* kSessionFooter =
-    "SESSION is a session .json, a volume file (.nii, .nii.gz, .nrrd, .mha, .mhd, .den), an alias\n"
+    "SESSION is a session .json, a volume (.nii, .nii.gz, .hdr/.img, .nrrd, .mha, .mhd, .mnc, .den,\n"
+    ".dcm, DICOMDIR, a DICOM folder; 4-D: --frame N|mip), an alias\n"
     "(ch2, brainsmall) or a built-in scene (phantom, slab, sphere); volumes get a default session.\n"
     "--set /json/pointer=VALUE edits the session before use (VALUE is JSON, else a string), e.g.\n"
     "  seedlings-cli render phantom -o out.png --set /camera/width=256 --set /camera/azimuthDeg=30\n"

@@ -229,6 +229,9 @@ def pairs(work):
     scaled = nib.Nifti2Image((data[..., 0] * 0.5 + 3).astype(np.float32), base.affine)
     scaled.set_data_dtype(np.int16)  # nibabel picks scl_slope/scl_inter
     made["nifti2_scaled.nii"] = scaled
+    scaled1 = nib.Nifti1Image((data * 0.25 - 7).astype(np.float32), base.affine)
+    scaled1.set_data_dtype(np.int16)  # NIfTI-1 through ITK, 4-D and scaled
+    made["nifti1_scaled_4d.nii.gz"] = scaled1
     for name, img in made.items():
         out = os.path.join(work, name)
         nib.save(img, out)
