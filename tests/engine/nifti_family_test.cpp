@@ -315,6 +315,38 @@ TEST_F(NiftiFamily, FormatsWeDoNotReadAreNamed) {
   }
 }
 
+// MINC through ITK, on the files python3-nibabel ships (MINC 1 and 2 of one 4-D grid): the
+// fourth axis as frames, MINC's RAS world, and the time MIP as the per-voxel maximum.
+TEST_F(NiftiFamily, Minc4dFramesAndTheirMip) {
+  const fs::path data = "/usr/lib/python3/dist-packages/nibabel/tests/data";
+  if (!fs::exists(data / "minc1_4d.mnc")) GTEST_SKIP() << "python3-nibabel's test data missing";
+  for (const char* name : {"minc1_4d.mnc", "minc2_4d.mnc"}) {
+    SCOPED_TRACE(name);
+    std::vector<Volume> frames;
+    for (int f : {0, 1, kFrameMip}) {
+      ReadOptions o;
+      o.frame = f;
+      Result<Volume> v = readVolume(data / name, o);
+      ASSERT_TRUE(v.ok()) << v.error().message();
+      frames.push_back(std::move(v).value());
+    }
+    const Volume& mip = frames[2];
+    EXPECT_EQ(mip.dims(), glm::ivec3(20, 20, 10));
+    EXPECT_EQ(mip.frames().count, 2);
+    EXPECT_EQ(mip.frames().spacing, 1.0);  // the file's time step
+    EXPECT_EQ(mip.spacingMm(), glm::dvec3(2.0));
+    // x increases to the right from -20 mm, as MINC's xspace says (RAS, not LPS).
+    EXPECT_NEAR(rasFromVoxel(mip.geometry(), glm::dvec3(0)).x, -20.0, 1e-9);
+    EXPECT_EQ(axisCodes(mip.geometry()), "RAS");
+    bool differ = false;
+    for (int64_t i = 0; i < mip.geometry().voxelCount(); ++i) {
+      ASSERT_EQ(mip.at(i), std::max(frames[0].at(i), frames[1].at(i))) << i;
+      differ = differ || frames[0].at(i) != frames[1].at(i);
+    }
+    EXPECT_TRUE(differ) << "the two frames are the same: frame 1 was not read";
+  }
+}
+
 // The session field: "frame" is N >= 0 or "mip", round-trips, and reaches the reader.
 TEST_F(NiftiFamily, SessionFrameFieldIsValidatedAndRead) {
   Fields f;
