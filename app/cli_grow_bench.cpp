@@ -28,6 +28,7 @@ struct Sustained {
   int64_t frames = 0, voxels = 0, seedlingVoxels = 0;
   double voxelsPerS = 0, medianFrameVoxelsPerS = 0, growNsPerVoxel = 0, distanceNsPerVoxel = 0;
   double recompositeMs = 0, fullMs = 0;
+  double samplesVisitedPerVoxel = 0, samplesChangedPerVoxel = 0, dirtyRays = 0;
   bool imageMatches = false;
   std::string stop;
 };
@@ -43,7 +44,7 @@ Result<Sustained> sustain(Scene& scene, const GrowthSettings& settings, int fram
   int64_t batch = 64;
   struct Frame {
     double growMs, distMs, compMs, fullMs;
-    int64_t voxels;
+    int64_t voxels, visited, changed, rays;
   };
   std::vector<Frame> timed;
   Image full;
@@ -55,17 +56,20 @@ Result<Sustained> sustain(Scene& scene, const GrowthSettings& settings, int fram
     auto t0 = Clock::now();
     if (Result<SceneWork> u = scene.update(); !u) return u.error();
     const double cMs = msSince(t0);
+    const int64_t rays = scene.timings().raysTouched;
     t0 = Clock::now();
     // The same frame without the dirty list, not in the budget.
     Compositor(*scene.cache(), s.shading, scene.mapSettings()).compositeAll(full, s.threads);
-    timed.push_back({r->growMs, r->distanceMs, cMs, msSince(t0), grown() - before});
+    timed.push_back(
+        {r->growMs, r->distanceMs, cMs, msSince(t0), grown() - before, r->samplesVisited, r->samplesChanged, rays});
     const double frame = r->growMs + r->distanceMs + cMs;
     const double factor = std::clamp(kFrameMs / std::max(frame, 1e-3), 0.5, 2.0);
     batch = std::max<int64_t>(1, int64_t(double(batch) * factor));
   }
   const size_t skip = timed.size() >= 10 ? 5 : 0;
-  std::vector<double> compMs, fullMs, frameVoxelsPerS;
+  std::vector<double> compMs, fullMs, frameVoxelsPerS, rays;
   double growSum = 0, distSum = 0, frameSum = 0;
+  int64_t visited = 0, changed = 0;
   Sustained out;
   for (size_t f = skip; f < timed.size(); ++f) {
     const Frame& t = timed[f];
@@ -75,6 +79,9 @@ Result<Sustained> sustain(Scene& scene, const GrowthSettings& settings, int fram
     frameSum += frame;
     out.voxels += t.voxels;
     compMs.push_back(t.compMs);
+    rays.push_back(double(t.rays));
+    visited += t.visited;
+    changed += t.changed;
     fullMs.push_back(t.fullMs);
     frameVoxelsPerS.push_back(frame > 0 ? 1000.0 * double(t.voxels) / frame : 0.0);
     ++out.frames;
@@ -83,6 +90,9 @@ Result<Sustained> sustain(Scene& scene, const GrowthSettings& settings, int fram
   out.medianFrameVoxelsPerS = median(frameVoxelsPerS);
   out.growNsPerVoxel = out.voxels > 0 ? 1e6 * growSum / double(out.voxels) : 0.0;
   out.distanceNsPerVoxel = out.voxels > 0 ? 1e6 * distSum / double(out.voxels) : 0.0;
+  out.samplesVisitedPerVoxel = out.voxels > 0 ? double(visited) / double(out.voxels) : 0.0;
+  out.samplesChangedPerVoxel = out.voxels > 0 ? double(changed) / double(out.voxels) : 0.0;
+  out.dirtyRays = median(rays);
   out.recompositeMs = median(compMs);
   out.fullMs = median(fullMs);
   // Compositor(mode composite) vs the scene's image: compare in composite mode only.
@@ -101,6 +111,9 @@ json toJson(const Sustained& t) {
           {"distance_ns_per_voxel", t.distanceNsPerVoxel},
           {"recomposite_ms_per_frame", t.recompositeMs},
           {"full_recomposite_ms", t.fullMs},
+          {"samples_visited_per_voxel", t.samplesVisitedPerVoxel},
+          {"samples_changed_per_voxel", t.samplesChangedPerVoxel},
+          {"dirty_rays_per_frame", t.dirtyRays},
           {"speedup_vs_full", t.recompositeMs > 0 ? t.fullMs / t.recompositeMs : 0.0},
           {"dirty_equals_full_image", t.imageMatches},
           {"seedling_voxels", t.seedlingVoxels},

@@ -334,6 +334,8 @@ Result<GrowReport> Scene::grow(int i, int64_t voxels, Progress* progress) {
   const DirtyRays d = t.player.seek(*cache_, t.growth->timeline(), *t.growth, t.growth->size(), session_.threads);
   report.distanceMs = msSince(start);
   report.raysChanged = int64_t(d.rays.size());
+  report.samplesVisited = d.samplesVisited;
+  report.samplesChanged = d.samplesChanged;
   mergeRays(dirty_, d.rays);
   const bool wasEmpty = session_.seedlings[size_t(i)].shownVoxels == 0;
   session_.seedlings[size_t(i)].shownVoxels = t.player.step();
@@ -352,6 +354,8 @@ Result<GrowReport> Scene::show(int i, int64_t voxels) {
   const DirtyRays d = t.player.seek(*cache_, t.growth->timeline(), *t.growth, voxels, session_.threads);
   report.distanceMs = msSince(start);
   report.raysChanged = int64_t(d.rays.size());
+  report.samplesVisited = d.samplesVisited;
+  report.samplesChanged = d.samplesChanged;
   mergeRays(dirty_, d.rays);
   session_.seedlings[size_t(i)].shownVoxels = t.player.step();
   const bool toggled = (before == 0) != (t.player.step() == 0);
@@ -422,7 +426,10 @@ void Scene::composite(bool all) {
     else
       c.compositeRays(dirty_, mip_, threads);
   }
-  image_ = mode == RenderMode::Composite ? composite_ : mode == RenderMode::Mip ? mip_ : hconcat(composite_, mip_);
+  // Composite and MIP are shown from their buffers: copying a 512x512 image (4 MiB, a fresh
+  // allocation each frame through the conditional's temporary) cost more than a dirty update.
+  shown_ = mode;
+  if (mode == RenderMode::SideBySide) image_ = hconcat(composite_, mip_);
   timings_.compositeMs = msSince(start);
   timings_.raysTouched = all ? cache_->view().rayCount() : int64_t(dirty_.size());
   dirty_.clear();

@@ -51,6 +51,7 @@ struct GrowReport {
   int64_t added = 0;  // voxels grown by this call (0 for a seek)
   double growMs = 0, distanceMs = 0;
   int64_t raysChanged = 0;
+  int64_t samplesVisited = 0, samplesChanged = 0;  // distance samples tested / lowered (DirtyRays)
 };
 
 struct SceneOptions {
@@ -87,7 +88,10 @@ class Scene {
   // The map settings the image is composited with (ungrown seedlings' mattes off).
   MapSettings mapSettings() const { return maps(); }
   // The session's image in its render mode, current after update(). SideBySide is twice as wide.
-  const Image& image() const { return image_; }
+  // Composite and MIP return the composited buffer itself (no per-frame copy of the image).
+  const Image& image() const {
+    return shown_ == RenderMode::Composite ? composite_ : shown_ == RenderMode::Mip ? mip_ : image_;
+  }
   // A quarter-size oracle render upscaled to the view (the live view while a cache builds).
   Image preview(Progress* progress = nullptr) const;
 
@@ -143,8 +147,9 @@ class Scene {
   std::optional<SampleCache> cache_;
   std::vector<Track> tracks_;
   SceneWork pending_ = SceneWork::Rebuild;
-  std::vector<uint32_t> dirty_;  // rays to re-composite (sorted, unique)
-  Image image_, composite_, mip_;
+  std::vector<uint32_t> dirty_;               // rays to re-composite (sorted, unique)
+  Image image_, composite_, mip_;             // image_: side by side only
+  RenderMode shown_ = RenderMode::Composite;  // the buffer image() returns, from the last update
   SceneTimings timings_;
 };
 
