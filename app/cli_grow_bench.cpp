@@ -4,6 +4,7 @@
 // for the session's seedling and for a position-only ball from the same seed; then timeline jumps.
 #include <algorithm>
 #include <cstdio>
+#include <ctime>
 #include <random>
 
 #include <nlohmann/json.hpp>
@@ -28,6 +29,7 @@ struct Sustained {
   int64_t frames = 0, voxels = 0, seedlingVoxels = 0;
   double voxelsPerS = 0, medianFrameVoxelsPerS = 0, growNsPerVoxel = 0, distanceNsPerVoxel = 0;
   double recompositeMs = 0, fullMs = 0;
+  double cpuNsPerVoxel = 0;  // process CPU time (all threads) of grow + distances + dirty composite
   double samplesVisitedPerVoxel = 0, samplesChangedPerVoxel = 0, dirtyRays = 0;
   bool imageMatches = false;
   std::string stop;
@@ -43,7 +45,7 @@ Result<Sustained> sustain(Scene& scene, const GrowthSettings& settings, int fram
   constexpr double kFrameMs = 1000.0 / 30.0;
   int64_t batch = 64;
   struct Frame {
-    double growMs, distMs, compMs, fullMs;
+    double growMs, distMs, compMs, fullMs, cpuMs;
     int64_t voxels, visited, changed, rays;
   };
   std::vector<Frame> timed;
@@ -51,30 +53,33 @@ Result<Sustained> sustain(Scene& scene, const GrowthSettings& settings, int fram
   auto grown = [&] { return scene.growth(0) ? scene.growth(0)->size() : 0; };
   for (int f = 0; f < frameCount + 5 && !(scene.growth(0) && scene.growth(0)->finished()); ++f) {
     const int64_t before = grown();
+    const std::clock_t cpu0 = std::clock();
     Result<GrowReport> r = scene.grow(0, before + batch);
     if (!r) return r.error();
     auto t0 = Clock::now();
     if (Result<SceneWork> u = scene.update(); !u) return u.error();
     const double cMs = msSince(t0);
+    const double cpuMs = 1000.0 * double(std::clock() - cpu0) / CLOCKS_PER_SEC;
     const int64_t rays = scene.timings().raysTouched;
     t0 = Clock::now();
     // The same frame without the dirty list, not in the budget.
     Compositor(*scene.cache(), s.shading, scene.mapSettings()).compositeAll(full, s.threads);
-    timed.push_back(
-        {r->growMs, r->distanceMs, cMs, msSince(t0), grown() - before, r->samplesVisited, r->samplesChanged, rays});
+    timed.push_back({r->growMs, r->distanceMs, cMs, msSince(t0), cpuMs, grown() - before, r->samplesVisited,
+                     r->samplesChanged, rays});
     const double frame = r->growMs + r->distanceMs + cMs;
     const double factor = std::clamp(kFrameMs / std::max(frame, 1e-3), 0.5, 2.0);
     batch = std::max<int64_t>(1, int64_t(double(batch) * factor));
   }
   const size_t skip = timed.size() >= 10 ? 5 : 0;
   std::vector<double> compMs, fullMs, frameVoxelsPerS, rays;
-  double growSum = 0, distSum = 0, frameSum = 0;
+  double growSum = 0, distSum = 0, frameSum = 0, cpuSum = 0;
   int64_t visited = 0, changed = 0;
   Sustained out;
   for (size_t f = skip; f < timed.size(); ++f) {
     const Frame& t = timed[f];
     const double frame = t.growMs + t.distMs + t.compMs;
     growSum += t.growMs;
+    cpuSum += t.cpuMs;
     distSum += t.distMs;
     frameSum += frame;
     out.voxels += t.voxels;
@@ -90,6 +95,7 @@ Result<Sustained> sustain(Scene& scene, const GrowthSettings& settings, int fram
   out.medianFrameVoxelsPerS = median(frameVoxelsPerS);
   out.growNsPerVoxel = out.voxels > 0 ? 1e6 * growSum / double(out.voxels) : 0.0;
   out.distanceNsPerVoxel = out.voxels > 0 ? 1e6 * distSum / double(out.voxels) : 0.0;
+  out.cpuNsPerVoxel = out.voxels > 0 ? 1e6 * cpuSum / double(out.voxels) : 0.0;
   out.samplesVisitedPerVoxel = out.voxels > 0 ? double(visited) / double(out.voxels) : 0.0;
   out.samplesChangedPerVoxel = out.voxels > 0 ? double(changed) / double(out.voxels) : 0.0;
   out.dirtyRays = median(rays);
@@ -111,6 +117,8 @@ json toJson(const Sustained& t) {
           {"distance_ns_per_voxel", t.distanceNsPerVoxel},
           {"recomposite_ms_per_frame", t.recompositeMs},
           {"full_recomposite_ms", t.fullMs},
+          {"cpu_ns_per_voxel", t.cpuNsPerVoxel},
+          {"voxels_per_cpu_s", t.cpuNsPerVoxel > 0 ? 1e9 / t.cpuNsPerVoxel : 0.0},
           {"samples_visited_per_voxel", t.samplesVisitedPerVoxel},
           {"samples_changed_per_voxel", t.samplesChangedPerVoxel},
           {"dirty_rays_per_frame", t.dirtyRays},

@@ -48,56 +48,58 @@ struct Plane {
   float c, rn, un, dn;
 };
 
-// Clips the convex polygon in[0, n) by a u + b s <= c into out (Sutherland-Hodgman); returns
-// the new count. Plain arrays, no copies: this runs per row and item.
-int clipPolygon(const float* inU, const float* inS, int n, float a, float b, float c, float* outU, float* outS) {
-  int m = 0;
-  for (int i = 0; i < n && m < 62; ++i) {
-    const int j = i + 1 == n ? 0 : i + 1;
-    const float fx = a * inU[i] + b * inS[i] - c, fy = a * inU[j] + b * inS[j] - c;
-    if (fx <= 0.0f) {
-      outU[m] = inU[i];
-      outS[m++] = inS[i];
-    }
-    if ((fx < 0.0f && fy > 0.0f) || (fx > 0.0f && fy < 0.0f)) {
-      const float t = fx / (fx - fy);
-      outU[m] = inU[i] + (inU[j] - inU[i]) * t;
-      outS[m++] = inS[i] + (inS[j] - inS[i]) * t;
-    }
-  }
-  return m;
+// The neighbour bit (neighbourOffset order) of the face neighbour along axis a (sign -1 or 1).
+constexpr uint32_t faceBit(int a, int sign) {
+  const int m = 13 + sign * (a == 0 ? 1 : a == 1 ? 3 : 9);
+  return uint32_t(1) << (m < 13 ? m : m - 1);
 }
 
-// Orthographic: the rays of one image row at image-plane offset dv (mm, down) are
-// rel = u right - dv up, point = rel + s dir. The u-extent of those inside the box [lo, hi] and
-// the planes, within |u|, |s| <= reach; false when none is.
-bool rowExtent(glm::vec3 lo, glm::vec3 hi, glm::vec3 right, glm::vec3 up, glm::vec3 dir, float dv, float reach,
-               const Plane* planes, uint32_t count, float& umin, float& umax) {
-  float bufU[2][64], bufS[2][64];
-  int cur = 0, n = 4;
-  const float su[4] = {-reach, reach, reach, -reach}, ss[4] = {-reach, -reach, reach, reach};
-  for (int i = 0; i < 4; ++i) {
-    bufU[0][i] = su[i];
-    bufS[0][i] = ss[i];
+// A row's clip of one item (orthographic): every ray of the row, at image-plane offset du
+// from the voxel (mm), keeps s in [max(lo + loSlope du), min(hi + hiSlope du)], and only if
+// every flat constraint (a face or plane parallel to the rays) has flatA du + flatB <= 0.
+// Coefficients come once per row, so a ray costs one multiply-add per constraint.
+struct RowClip {
+  float hiA[32], hiB[32], loA[32], loB[32], flatA[32], flatB[32];
+  int hiN = 0, loN = 0, flatN = 0;
+  // s dn + (du rn - dv un) <= c: one constraint from a normal n against right, up and the ray.
+  void add(float rn, float un, float dn, float c, float dv) {
+    const float rhs = c + dv * un;  // s dn + du rn <= rhs
+    if (std::fabs(dn) < 1e-12f) {
+      flatA[flatN] = rn;
+      flatB[flatN++] = -rhs;
+    } else if (dn > 0.0f) {
+      hiA[hiN] = rhs / dn;
+      hiB[hiN++] = -rn / dn;
+    } else {
+      loA[loN] = rhs / dn;
+      loB[loN++] = -rn / dn;
+    }
   }
-  auto clip = [&](float a, float b, float c) {
-    n = clipPolygon(bufU[cur], bufS[cur], n, a, b, c, bufU[1 - cur], bufS[1 - cur]);
-    cur = 1 - cur;
-  };
-  for (int a = 0; a < 3 && n > 0; ++a) {
-    clip(right[a], dir[a], hi[a] + dv * up[a]);
-    if (n > 0) clip(-right[a], -dir[a], -lo[a] - dv * up[a]);
+  // The du-range of rays with some s in [-reach, reach] meeting every constraint (a superset of
+  // the rays that pass: the sphere is its bounding square). Fourier-Motzkin on s: each lower
+  // and upper bound pair gives one linear bound on du. False when no ray of the row passes.
+  bool extent(float reach, float& umin, float& umax) const {
+    umin = -reach;
+    umax = reach;
+    auto bound = [&](float slope, float rhs) {  // slope du <= rhs
+      if (slope > 0.0f)
+        umax = std::min(umax, rhs / slope);
+      else if (slope < 0.0f)
+        umin = std::max(umin, rhs / slope);
+      else if (rhs < 0.0f)
+        umax = -1e30f;
+    };
+    for (int j = 0; j < flatN; ++j) bound(flatA[j], -flatB[j]);
+    for (int l = -1; l < loN; ++l) {
+      const float la = l < 0 ? -reach : loA[l], lb = l < 0 ? 0.0f : loB[l];
+      for (int h = -1; h < hiN; ++h) {
+        const float ha = h < 0 ? reach : hiA[h], hb = h < 0 ? 0.0f : hiB[h];
+        bound(lb - hb, ha - la);  // la + lb du <= ha + hb du
+      }
+    }
+    return umin <= umax;
   }
-  for (uint32_t k = 0; k < count && n > 0; ++k) clip(planes[k].rn, planes[k].dn, planes[k].c + dv * planes[k].un);
-  if (n == 0) return false;
-  umin = 1e30f;
-  umax = -1e30f;
-  for (int i = 0; i < n; ++i) {
-    umin = std::min(umin, bufU[cur][i]);
-    umax = std::max(umax, bufU[cur][i]);
-  }
-  return true;
-}
+};
 
 }  // namespace
 
@@ -156,6 +158,13 @@ DirtyRays SampleCache::applyDistances(const DistanceUpdates& updates, int thread
           it.hi[a] = halfVoxel[a];
         continue;
       }
+      // An edge or corner whose every axis is closed by a present face neighbour: the box
+      // already bounds its bisector but for the hair the box is widened by, so the plane is
+      // left out (the bound stays a superset of the Voronoi cell: exact, fewer planes).
+      bool covered = true;
+      for (int a = 0; a < 3; ++a)
+        if (o[a] != 0 && !(present & faceBit(a, o[a]))) covered = false;
+      if (covered) continue;
       // The bisector with an edge or corner neighbour, pushed out by a hair like the box.
       const glm::vec3 nm = glm::vec3(o) * spacing_;
       const float len = glm::length(nm);
@@ -209,6 +218,7 @@ DirtyRays SampleCache::applyDistances(const DistanceUpdates& updates, int thread
   std::vector<int64_t> visitedPerRow(rows, 0), changedPerRow(rows, 0);
   parallelFor(rows, threads, 1, [&](int64_t r0, int64_t r1) {
     std::vector<uint8_t> rowTouched(width);
+    RowClip clip;
     for (int row = int(r0); row < r1; ++row) {
       const int y = minY + row;
       if (rowStart[size_t(row)] == rowStart[size_t(row) + 1]) continue;
@@ -226,12 +236,17 @@ DirtyRays SampleCache::applyDistances(const DistanceUpdates& updates, int thread
           const float half = std::sqrt(rem) / pixelMm + 1.0f;
           x0 = std::max(x0, int(std::floor(it.q.x - half)));
           x1 = std::min(x1, int(std::ceil(it.q.x + half)));
-          float umin, umax;
           if (it.boxed) {
-            // The row's rays inside the box and planes: its pixels, from the polygon's extent.
-            if (!rowExtent(it.lo, it.hi, right, up, dirOrtho, dy, std::sqrt(rem) + 1e-3f, pl, it.planeCount, umin,
-                           umax))
-              continue;
+            // The box's faces and the planes as constraints linear in du along this row; the
+            // row's pixels from their extent.
+            clip.hiN = clip.loN = clip.flatN = 0;
+            for (int a = 0; a < 3; ++a) {
+              clip.add(right[a], up[a], dirOrtho[a], it.hi[a], dy);
+              clip.add(-right[a], -up[a], -dirOrtho[a], -it.lo[a], dy);
+            }
+            for (uint32_t p = 0; p < it.planeCount; ++p) clip.add(pl[p].rn, pl[p].un, pl[p].dn, pl[p].c, dy);
+            float umin, umax;
+            if (!clip.extent(std::sqrt(rem) + 1e-3f, umin, umax)) continue;
             x0 = std::max(x0, int(std::floor(it.q.x - 0.5f + umin / pixelMm)) - 1);
             x1 = std::min(x1, int(std::ceil(it.q.x - 0.5f + umax / pixelMm)) + 1);
             if (x0 > x1) continue;
@@ -260,7 +275,14 @@ DirtyRays SampleCache::applyDistances(const DistanceUpdates& updates, int thread
           if (b2 >= maxD2) return;
           const float h = std::sqrt(maxD2 - b2);
           float sLo = -h, sHi = h;
-          if (it.boxed) {
+          if (it.boxed && ortho) {
+            const float du = (float(x) + 0.5f - it.q.x) * pixelMm;
+            for (int j = 0; j < clip.flatN; ++j)
+              if (clip.flatA[j] * du + clip.flatB[j] > 0.0f) return;
+            for (int j = 0; j < clip.hiN; ++j) sHi = std::min(sHi, clip.hiA[j] + clip.hiB[j] * du);
+            for (int j = 0; j < clip.loN; ++j) sLo = std::max(sLo, clip.loA[j] + clip.loB[j] * du);
+            if (sLo > sHi) return;
+          } else if (it.boxed) {
             for (int a = 0; a < 3; ++a) {
               if (std::fabs(dir[a]) < 1e-12f) {
                 if (rel[a] < it.lo[a] || rel[a] > it.hi[a]) return;

@@ -168,9 +168,9 @@ TEST(CliGrow, BenchGrowReportsEveryKey) {
                                 "\"weights\": {\"classification\": 0, \"position\": 1}}}'");
   ASSERT_EQ(r.code, 0) << r.err;
   const json j = json::parse(r.out);
-  for (const char* key :
-       {"voxels_per_s", "grow_ns_per_voxel", "distance_ns_per_voxel", "recomposite_ms_per_frame", "full_recomposite_ms",
-        "speedup_vs_full", "jump_ms", "samples_visited_per_voxel", "samples_changed_per_voxel", "dirty_rays_per_frame"})
+  for (const char* key : {"voxels_per_s", "grow_ns_per_voxel", "distance_ns_per_voxel", "recomposite_ms_per_frame",
+                          "full_recomposite_ms", "speedup_vs_full", "jump_ms", "samples_visited_per_voxel",
+                          "samples_changed_per_voxel", "dirty_rays_per_frame", "cpu_ns_per_voxel"})
     EXPECT_TRUE(j.contains(key) && j[key].get<double>() > 0) << key << ": " << r.out;
   EXPECT_EQ(j["jump_voxels"], 20000);
   EXPECT_EQ(j["frames"], 6);
