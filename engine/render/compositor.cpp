@@ -55,6 +55,21 @@ Compositor::Compositor(const SampleCache& cache, const Shading& shading, const M
   }
 }
 
+// Inlined into the hot loop (a call per sample cost 10-20% of a seedling composite).
+inline float Compositor::seedlingMatte(uint64_t s, float& tintWeight, const SeedlingLut*& tintLut) const noexcept {
+  float best = 0.0f;
+  for (const SeedlingLut& lut : seedlingLuts_) {
+    const uint8_t code = cache_.distances(lut.channel)[s];
+    const float m = lut.matte[code];
+    if (m > best || tintLut == nullptr) {
+      best = std::max(best, m);
+      tintWeight = lut.tint[code];
+      tintLut = &lut;
+    }
+  }
+  return best;
+}
+
 // The hot loop: one specialisation per (matte, seedlings, gradient factor) so the common case
 // carries no branches for features it does not use. Front to back in transmittance form: the
 // loop-carried chain is one multiply (T *= 1 - alpha), so loads and LUT lookups overlap.
@@ -141,20 +156,6 @@ glm::vec4 Compositor::shadeRay(int64_t r, int64_t& visited) const noexcept {
   }
   SEED_DISPATCH(false, false)
 #undef SEED_DISPATCH
-}
-
-float Compositor::seedlingMatte(uint64_t s, float& tintWeight, const SeedlingLut*& tintLut) const noexcept {
-  float best = 0.0f;
-  for (const SeedlingLut& lut : seedlingLuts_) {
-    const uint8_t code = cache_.distances(lut.channel)[s];
-    const float m = lut.matte[code];
-    if (m > best || tintLut == nullptr) {
-      best = std::max(best, m);
-      tintWeight = lut.tint[code];
-      tintLut = &lut;
-    }
-  }
-  return best;
 }
 
 glm::vec4 Compositor::mipRay(int64_t r) const noexcept {
