@@ -54,47 +54,90 @@ constexpr uint32_t faceBit(int a, int sign) {
   return uint32_t(1) << (m < 13 ? m : m - 1);
 }
 
+// One clip constraint of an item (orthographic), linear in the row offset dv and the ray's
+// offset du (mm): an upper or lower bound on s, a0 + dv a1 + b du; or, flat (a face or plane
+// parallel to the rays), b du + a0 + dv a1 <= 0.
+struct Coef {
+  float a0, a1, b;
+};
+
+// An item's constraints, upper then lower then flat, from s dn + (du rn - dv un) <= c for the
+// box's faces and the planes; and for RowClip::extent the reciprocal slope of every (lower or
+// -reach, upper or +reach) pair. Once per item, so a row costs no divisions.
+struct ItemClip {
+  uint32_t firstCoef = 0, firstInv = 0;
+  uint8_t hiN = 0, loN = 0, flatN = 0;
+};
+
+ItemClip buildItemClip(glm::vec3 lo, glm::vec3 hi, const Plane* pl, uint32_t count, glm::vec3 right, glm::vec3 up,
+                       glm::vec3 dir, std::vector<Coef>& coefs, std::vector<float>& inv) {
+  Coef h[32], l[32], f[32];
+  int hn = 0, ln = 0, fn = 0;
+  auto add = [&](float rn, float un, float dn, float c) {
+    if (std::fabs(dn) < 1e-12f)
+      f[fn++] = {-c, -un, rn};
+    else if (dn > 0.0f)
+      h[hn++] = {c / dn, un / dn, -rn / dn};
+    else
+      l[ln++] = {c / dn, un / dn, -rn / dn};
+  };
+  for (int a = 0; a < 3; ++a) {
+    add(right[a], up[a], dir[a], hi[a]);
+    add(-right[a], -up[a], -dir[a], -lo[a]);
+  }
+  for (uint32_t p = 0; p < count; ++p) add(pl[p].rn, pl[p].un, pl[p].dn, pl[p].c);
+  ItemClip ic{uint32_t(coefs.size()), uint32_t(inv.size()), uint8_t(hn), uint8_t(ln), uint8_t(fn)};
+  coefs.insert(coefs.end(), h, h + hn);
+  coefs.insert(coefs.end(), l, l + ln);
+  coefs.insert(coefs.end(), f, f + fn);
+  for (int j = -1; j < ln; ++j)
+    for (int k = -1; k < hn; ++k) {
+      const float slope = (j < 0 ? 0.0f : l[j].b) - (k < 0 ? 0.0f : h[k].b);
+      inv.push_back(slope != 0.0f ? 1.0f / slope : 0.0f);
+    }
+  return ic;
+}
+
 // A row's clip of one item (orthographic): every ray of the row, at image-plane offset du
 // from the voxel (mm), keeps s in [max(lo + loSlope du), min(hi + hiSlope du)], and only if
-// every flat constraint (a face or plane parallel to the rays) has flatA du + flatB <= 0.
-// Coefficients come once per row, so a ray costs one multiply-add per constraint.
+// every flat constraint has flatA du + flatB <= 0. A ray costs one multiply-add per constraint.
 struct RowClip {
   float hiA[32], hiB[32], loA[32], loB[32], flatA[32], flatB[32];
   int hiN = 0, loN = 0, flatN = 0;
-  // s dn + (du rn - dv un) <= c: one constraint from a normal n against right, up and the ray.
-  void add(float rn, float un, float dn, float c, float dv) {
-    const float rhs = c + dv * un;  // s dn + du rn <= rhs
-    if (std::fabs(dn) < 1e-12f) {
-      flatA[flatN] = rn;
-      flatB[flatN++] = -rhs;
-    } else if (dn > 0.0f) {
-      hiA[hiN] = rhs / dn;
-      hiB[hiN++] = -rn / dn;
-    } else {
-      loA[loN] = rhs / dn;
-      loB[loN++] = -rn / dn;
-    }
+  void set(const ItemClip& ic, const Coef* c, float dv) {
+    hiN = ic.hiN;
+    loN = ic.loN;
+    flatN = ic.flatN;
+    for (int j = 0; j < hiN; ++j, ++c) hiA[j] = c->a0 + dv * c->a1, hiB[j] = c->b;
+    for (int j = 0; j < loN; ++j, ++c) loA[j] = c->a0 + dv * c->a1, loB[j] = c->b;
+    for (int j = 0; j < flatN; ++j, ++c) flatB[j] = c->a0 + dv * c->a1, flatA[j] = c->b;
   }
   // The du-range of rays with some s in [-reach, reach] meeting every constraint (a superset of
   // the rays that pass: the sphere is its bounding square). Fourier-Motzkin on s: each lower
-  // and upper bound pair gives one linear bound on du. False when no ray of the row passes.
-  bool extent(float reach, float& umin, float& umax) const {
+  // and upper bound pair gives one linear bound on du (inv: the pairs' reciprocal slopes).
+  // False when no ray of the row passes.
+  bool extent(float reach, const float* inv, float& umin, float& umax) const {
     umin = -reach;
     umax = reach;
-    auto bound = [&](float slope, float rhs) {  // slope du <= rhs
-      if (slope > 0.0f)
-        umax = std::min(umax, rhs / slope);
-      else if (slope < 0.0f)
-        umin = std::max(umin, rhs / slope);
-      else if (rhs < 0.0f)
-        umax = -1e30f;
-    };
-    for (int j = 0; j < flatN; ++j) bound(flatA[j], -flatB[j]);
+    for (int j = 0; j < flatN; ++j) {  // flatA du <= -flatB
+      if (flatA[j] > 0.0f)
+        umax = std::min(umax, -flatB[j] / flatA[j]);
+      else if (flatA[j] < 0.0f)
+        umin = std::max(umin, -flatB[j] / flatA[j]);
+      else if (flatB[j] > 0.0f)
+        return false;
+    }
     for (int l = -1; l < loN; ++l) {
       const float la = l < 0 ? -reach : loA[l], lb = l < 0 ? 0.0f : loB[l];
-      for (int h = -1; h < hiN; ++h) {
+      for (int h = -1; h < hiN; ++h, ++inv) {
         const float ha = h < 0 ? reach : hiA[h], hb = h < 0 ? 0.0f : hiB[h];
-        bound(lb - hb, ha - la);  // la + lb du <= ha + hb du
+        const float slope = lb - hb, rhs = ha - la;  // la + lb du <= ha + hb du
+        if (slope > 0.0f)
+          umax = std::min(umax, rhs * *inv);
+        else if (slope < 0.0f)
+          umin = std::max(umin, rhs * *inv);
+        else if (rhs < 0.0f)
+          return false;
       }
     }
     return umin <= umax;
@@ -127,7 +170,10 @@ DirtyRays SampleCache::applyDistances(const DistanceUpdates& updates, int thread
     glm::vec3 lo, hi;                 // the update's box relative to the centre (mm): faces of its Voronoi bound
     bool boxed;                       // some neighbour is present: rays are clipped to the box and the planes
     uint32_t firstPlane, planeCount;  // bisector planes of present edge and corner neighbours
+    ItemClip clip;                    // orthographic and boxed: the constraints per row
   };
+  std::vector<Coef> coefs;
+  std::vector<float> invSlopes;
   std::vector<Plane> planes;
   const bool ortho = view_.pose().projection == Projection::Orthographic;
   const float invStep = 1.0f / stepMm_;
@@ -146,7 +192,7 @@ DirtyRays SampleCache::applyDistances(const DistanceUpdates& updates, int thread
     const glm::vec3 c = glm::vec3(v) * spacing_;
     Footprint fp = footprint(view_, c, maxD);
     if (fp.x0 > fp.x1 || fp.y0 > fp.y1) continue;
-    Item it{c, fp, view_.project(c), glm::vec3(-maxD), glm::vec3(maxD), present != 0, uint32_t(planes.size()), 0};
+    Item it{c, fp, view_.project(c), glm::vec3(-maxD), glm::vec3(maxD), present != 0, uint32_t(planes.size()), 0u, {}};
     for (int n = 0; n < 26; ++n) {
       if (!(present & (uint32_t(1) << n))) continue;
       const glm::ivec3 o = neighbourOffset(n);
@@ -193,6 +239,9 @@ DirtyRays SampleCache::applyDistances(const DistanceUpdates& updates, int thread
         if (it.fp.x0 > it.fp.x1 || it.fp.y0 > it.fp.y1) continue;
       }
     }
+    if (it.boxed && ortho)
+      it.clip = buildItemClip(it.lo, it.hi, planes.data() + it.firstPlane, it.planeCount, right, up, dirOrtho, coefs,
+                              invSlopes);
     items.push_back(it);
     minY = std::min(minY, it.fp.y0);
     maxY = std::max(maxY, it.fp.y1);
@@ -239,14 +288,9 @@ DirtyRays SampleCache::applyDistances(const DistanceUpdates& updates, int thread
           if (it.boxed) {
             // The box's faces and the planes as constraints linear in du along this row; the
             // row's pixels from their extent.
-            clip.hiN = clip.loN = clip.flatN = 0;
-            for (int a = 0; a < 3; ++a) {
-              clip.add(right[a], up[a], dirOrtho[a], it.hi[a], dy);
-              clip.add(-right[a], -up[a], -dirOrtho[a], -it.lo[a], dy);
-            }
-            for (uint32_t p = 0; p < it.planeCount; ++p) clip.add(pl[p].rn, pl[p].un, pl[p].dn, pl[p].c, dy);
+            clip.set(it.clip, coefs.data() + it.clip.firstCoef, dy);
             float umin, umax;
-            if (!clip.extent(std::sqrt(rem) + 1e-3f, umin, umax)) continue;
+            if (!clip.extent(std::sqrt(rem) + 1e-3f, invSlopes.data() + it.clip.firstInv, umin, umax)) continue;
             x0 = std::max(x0, int(std::floor(it.q.x - 0.5f + umin / pixelMm)) - 1);
             x1 = std::min(x1, int(std::ceil(it.q.x - 0.5f + umax / pixelMm)) + 1);
             if (x0 > x1) continue;
