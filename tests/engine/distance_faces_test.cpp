@@ -45,9 +45,12 @@ std::vector<glm::ivec3> seedlingVoxels(uint32_t rngSeed) {
   return v;
 }
 
-void checkFacesEqualFullBalls(Projection projection, float distanceScale) {
+void checkFacesEqualFullBalls(Projection projection, float distanceScale, float azimuthDeg = 30,
+                              float elevationDeg = 20) {
   auto vol = testing::blobVolume({32, 30, 28}, {1.0, 0.9, 1.2});
   CameraPose pose = testing::smallPose(48, 44);
+  pose.azimuthDeg = azimuthDeg;
+  pose.elevationDeg = elevationDeg;
   pose.projection = projection;
   pose.distanceScale = distanceScale;
   pose.fovDeg = 60;
@@ -108,6 +111,13 @@ void checkFacesEqualFullBalls(Projection projection, float distanceScale) {
 TEST(DistanceFaces, ClippedEqualsFullBallsOrthographic) { checkFacesEqualFullBalls(Projection::Orthographic, 2.5f); }
 TEST(DistanceFaces, ClippedEqualsFullBallsPerspective) { checkFacesEqualFullBalls(Projection::Perspective, 2.0f); }
 TEST(DistanceFaces, ClippedEqualsFullBallsEyeInside) { checkFacesEqualFullBalls(Projection::Perspective, 0.3f); }
+// Rays along a volume axis: faces and planes parallel to the rays bound the row's pixels only
+// (the flat constraints of the orthographic row clip), in both views straight along x and y.
+TEST(DistanceFaces, ClippedEqualsFullBallsAxisAligned) {
+  checkFacesEqualFullBalls(Projection::Orthographic, 2.5f, 0, 0);
+  checkFacesEqualFullBalls(Projection::Orthographic, 2.5f, 90, 0);
+  checkFacesEqualFullBalls(Projection::Orthographic, 2.5f, 45, 0);
+}
 
 // Neighbours really clip: a voxel with all 26 neighbours present changes only samples within
 // half a voxel diagonal; the same voxel alone changes samples out to maxDistanceMm.
