@@ -30,60 +30,62 @@ if mount -t tmpfs -o size=64k tmpfs "$tmp/full" 2>/dev/null; then
   while printf x >> "$tmp/full/filler" 2>/dev/null; do :; done
 fi
 
-cat > "$tmp/script.txt" <<'SCRIPT'
-wait-idle 60
+# GUI_TIME_SCALE stretches every wait (scripts/tsan.sh: the instrumented workbench is 5-15x slower).
+w=$((60 * ${GUI_TIME_SCALE:-1}))
+cat > "$tmp/script.txt" <<SCRIPT
+wait-idle $w
 save-live-image live.png
 set /camera/azimuthDeg 35
-wait-idle 60
+wait-idle $w
 save-session camera.json
 save-live-image camera.png
 set /camera/azimuthDeg 20
-wait-idle 60
+wait-idle $w
 save-live-image before_grow.png
 grow 1500
-wait-idle 60
+wait-idle $w
 save-live-image grown.png
 save-session grown.json
 grow 4000
-wait-idle 60
+wait-idle $w
 save-live-image grown_more.png
 scrub 1500
-wait-idle 60
+wait-idle $w
 save-live-image scrubbed_back.png
 save-session scrubbed_back.json
 record-start rec.mp4
-wait-idle
+wait-idle $w
 grow 4500
-wait-idle
+wait-idle $w
 grow 5000
-wait-idle
+wait-idle $w
 scrub 3000
-wait-idle
+wait-idle $w
 scrub 1000
-wait-idle
+wait-idle $w
 grow 2000
-wait-idle
+wait-idle $w
 record-stop
-wait-idle
+wait-idle $w
 save-live-image post_playback.png
 save-session post_playback.json
 click-slice 0.5 0.5
 wait-frames 3
 save-session after.json
 seedling-add
-wait-idle 60
+wait-idle $w
 priority eligibility 0
 grow 300
-wait-idle 60
+wait-idle $w
 screenshot screen.png
 wait-frames 1
 print-status
 priority max-voxels 400
 grow 600
-wait-idle 60
+wait-idle $w
 priority max-voxels 0
 grow 600
-wait-idle 60
+wait-idle $w
 print-status
 save-session final.json
 print-status
@@ -93,14 +95,14 @@ wait-frames 1
 print-status
 open brainsmall
 wait-open
-wait-idle 60
+wait-idle $w
 print-status
 press-save full/s.json
 wait-frames 1
 print-status
 quit
 SCRIPT
-(cd "$tmp" && timeout 200 "$SEEDLINGS" s.json --script script.txt > status.json)
+(cd "$tmp" && timeout $((200 * ${GUI_TIME_SCALE:-1})) "$SEEDLINGS" s.json --script script.txt > status.json)
 cat "$tmp/status.json"
 
 fail=0
