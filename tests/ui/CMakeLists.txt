@@ -55,11 +55,15 @@ if(TARGET seedlings)
              COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/gui_monkey.py
                      --seedlings $<TARGET_FILE:seedlings> --cli $<TARGET_FILE:seedlings-cli> --budget 120
                      --min-coverage 0.85)
-    set_tests_properties(gui_monkey PROPERTIES LABELS gui TIMEOUT 300 SKIP_RETURN_CODE 77)
+    # Both assert frame times (no frame over 1 s), so they run alone: beside another test on
+    # 2 cores, llvmpipe and the worker starve (a 1.4 s frame after a distance-range drag, with
+    # a fuzz run and a ctest job beside it).
+    set_tests_properties(gui_monkey PROPERTIES LABELS gui TIMEOUT 300 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
     add_test(NAME gui_monkey_random
              COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/gui_monkey.py
                      --seedlings $<TARGET_FILE:seedlings> --cli $<TARGET_FILE:seedlings-cli> --budget 170
                      --random 180 --seed 1 --min-coverage 0.85)
-    set_tests_properties(gui_monkey_random PROPERTIES LABELS "gui;slow" TIMEOUT 540 SKIP_RETURN_CODE 77)
+    set_tests_properties(gui_monkey_random PROPERTIES LABELS "gui;slow" TIMEOUT 540 SKIP_RETURN_CODE 77
+                         RUN_SERIAL TRUE)
   endif()
 endif()
