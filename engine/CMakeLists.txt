@@ -2,8 +2,7 @@
 # ITK stays behind the IO boundary: only io/volume_io_itk{,_nifti,_write,_dicom}.cpp see its headers.
 # Folders are the stages of the data flow (docs/design.md): base -> io -> render -> grow -> scene
 # -> studies; each uses only the folders before it.
-find_package(ITK 5.2 REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIONIFTI ITKIONRRD ITKIOMeta
-             ITKIOGDCM ITKGDCM ITKIOMINC)
+find_package(ITK 5.2 REQUIRED COMPONENTS ${SEEDLINGS_ITK_COMPONENTS})
 add_library(seedlings_itk_io OBJECT io/volume_io_itk.cpp io/volume_io_itk_nifti.cpp io/volume_io_itk_write.cpp
             io/volume_io_itk_dicom.cpp)
 target_include_directories(seedlings_itk_io PRIVATE ${ITK_INCLUDE_DIRS} ${PROJECT_SOURCE_DIR})

@@ -11,8 +11,7 @@
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "SEEDLINGS_FUZZ needs clang: CC=clang CXX=clang++ cmake -DSEEDLINGS_FUZZ=ON")
 endif()
-find_package(ITK 5.2 REQUIRED COMPONENTS ITKCommon ITKIOImageBase ITKIONIFTI ITKIONRRD ITKIOMeta
-             ITKIOGDCM ITKGDCM)
+find_package(ITK 5.2 REQUIRED COMPONENTS ${SEEDLINGS_ITK_COMPONENTS})
 
 set(seed_san -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 # The engine again, with coverage for libFuzzer and ASan+UBSan.
