@@ -37,14 +37,6 @@ int fail(const Error& e) { return failWith(e); }
 
 int effectiveThreads(const Session& s) { return s.threads > 0 ? s.threads : defaultThreadCount(); }
 
-CacheBuildOptions buildOptions(const Session& s, Progress* progress) {
-  CacheBuildOptions o;
-  o.memoryBudgetBytes = s.memoryBudgetBytes;
-  o.threads = s.threads;
-  o.progress = progress;
-  return o;
-}
-
 Image reference(const Sampler& sampler, const ViewGeometry& view, const Session& s, const MapSettings& maps,
                 RenderMode mode) {
   Image image;

@@ -355,6 +355,16 @@ int runGrow(const CommonOptions& o, const GrowOptions& g) {
                   rangeMm, s.seedlingMaxDistanceMm);
     rangeNote = buf;
   }
+  // Dropout slabs the first seedling's gap bridging found (0-based slice indices).
+  json slabs = json::array();
+  std::string slabNote;
+  if (first)
+    for (const Growth::DropoutSlab& d : first->dropoutSlabs()) {
+      const char axis = "ijk"[d.axis];
+      slabs.push_back({{"axis", std::string(1, axis)}, {"first", d.first}, {"last", d.last}});
+      slabNote += (slabNote.empty() ? "" : ", ") + std::string(1, axis) + " " + std::to_string(d.first) +
+                  (d.last > d.first ? "-" + std::to_string(d.last) : "");
+    }
   if (o.json) {
     json j = {{"source", s.dataset.source},
               {"seedlings", count},
@@ -363,7 +373,8 @@ int runGrow(const CommonOptions& o, const GrowOptions& g) {
               {"first_seedling_stop", firstStop},
               {"first_seedling_why", why},
               {"distance_range_mm", rangeMm},
-              {"distance_range_follows_radius", rangeMm > s.seedlingMaxDistanceMm}};
+              {"distance_range_follows_radius", rangeMm > s.seedlingMaxDistanceMm},
+              {"dropout_slabs", slabs}};
     if (overlap) {
       const OverlapScores sc = overlap->scores();
       j["vs_truth"] = {
@@ -380,6 +391,8 @@ int runGrow(const CommonOptions& o, const GrowOptions& g) {
               firstStop);
   if (!why.empty() && first && first->stop() == GrowthStop::Exhausted) std::printf("why: %s\n", why.c_str());
   if (!rangeNote.empty()) std::printf("%s\n", rangeNote.c_str());
+  if (!slabNote.empty())
+    std::printf("dropout slabs found (0-based slices along the voxel axis): %s\n", slabNote.c_str());
   if (overlap) {
     const OverlapScores sc = overlap->scores();
     std::printf("vs truth: dice %.4f, precision %.4f, recall %.4f (%lld truth voxels)\n", sc.dice, sc.precision,

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <string>
 
 #include "engine/base/memory_stage.h"
@@ -108,6 +109,7 @@ Growth::Growth(const Sampler& sampler, const PriorityField* vesselness, const Gr
       }
   state_.resize(size_t(paddedDims_.x) * paddedDims_.y * paddedDims_.z);
   invShellMm_ = 4.0f / std::min({spacingMm_.x, spacingMm_.y, spacingMm_.z});
+  detectSlabs();
   rebuildQueue();
 }
 
@@ -153,12 +155,16 @@ void Growth::rebuildQueue() {
   leak_.stopped = false;
 }
 
-void Growth::consider(int64_t padded, int64_t index, glm::ivec3 voxel) {
+float Growth::priorityOf(int64_t index, glm::ivec3 voxel) const {
   const float value = sampler_->voxelValue(voxel.x, voxel.y, voxel.z);
   bool ok = !checkFinite_ || std::isfinite(sampler_->volume().at(index));
   if (settings_.useValueRange) ok = ok && value >= settings_.rangeLo && value <= settings_.rangeHi;
-  const float p = ok ? priority_(index, voxel, value) : 0.0f;
-  if (!ok || !(p >= settings_.eligibility)) {
+  return ok ? priority_(index, voxel, value) : std::numeric_limits<float>::quiet_NaN();
+}
+
+void Growth::consider(int64_t padded, int64_t index, glm::ivec3 voxel) {
+  const float p = priorityOf(index, voxel);
+  if (!(p >= settings_.eligibility)) {
     state_[padded] = kRejected;
     return;
   }
@@ -321,6 +327,7 @@ Status Growth::setSettings(const GrowthSettings& settings) {
   settings_ = settings;
   priority_ = PriorityFunction(*sampler_, vesselness_, settings.weights, settings.material, settings.seedVoxel,
                                settings.positionFalloffMm);
+  detectSlabs();
   rebuildQueue();
   return okStatus();
 }

@@ -148,6 +148,17 @@ class Growth {
   // "no voxel next to the seed qualifies: the best, (3, 4, 5) value 80, has priority 0.1 <
   // eligibility 0.5 (classification 0 x 1: value outside material [105, 135])".
   std::string whyStopped() const;
+  // Signal dropout slabs found for gap bridging (gapVoxels > 0; else none): runs of at most
+  // gapVoxels slices along a volume axis that hold almost no eligible voxels (at most a tenth of
+  // the fewer of the two slices beside the run, which hold at least 8), as the slab-boundary
+  // dropouts of multi-slab MRA. Inside one, a voxel enclosed on one line crossing the slab is
+  // filled (growth_bridge.cpp).
+  struct DropoutSlab {
+    int axis = 0;              // 0: i, 1: j, 2: k
+    int first = 0, last = 0;   // 0-based slice indices along the axis, inclusive
+    bool operator==(const DropoutSlab&) const = default;
+  };
+  const std::vector<DropoutSlab>& dropoutSlabs() const { return slabs_; }
   // The terms of one voxel under the current settings (for whyStopped and the GUI).
   struct VoxelTerms {
     glm::ivec3 voxel{0};
@@ -184,8 +195,11 @@ class Growth {
   void markGap(int64_t padded, uint32_t index, int depth, uint32_t parent);
   bool queueBridge(uint32_t index, float priority);  // true: the chain and index went to pending_
   void fillAround(uint32_t index, float priority);
-  int enclosingLines(glm::ivec3 voxel) const;
+  bool fillable(glm::ivec3 voxel) const;  // enclosed on gapFillLines lines, or across a slab
   void resetBridges();
+  void detectSlabs();  // slabs_ and inSlab_ from the priority and eligibility
+  // The voxel's priority, or NaN where it never grows (NaN/Inf, outside useValueRange's range).
+  float priorityOf(int64_t index, glm::ivec3 voxel) const;
 
   const Sampler* sampler_;
   const PriorityField* vesselness_;
@@ -238,6 +252,8 @@ class Growth {
   std::vector<uint8_t> gapDepth_;
   std::unordered_map<uint32_t, uint32_t> via_;
   std::vector<GrownVoxel> pending_;
+  std::vector<DropoutSlab> slabs_;
+  std::vector<uint8_t> inSlab_[3];  // per axis, per slice: 1 inside a dropout slab
   size_t pendingHead_ = 0;
   std::vector<std::pair<uint32_t, int>> explore_;  // scratch stack of gap voxels to expand
 };

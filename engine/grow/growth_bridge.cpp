@@ -2,6 +2,8 @@
 // Gap bridging (GrowthSettings::gapVoxels > 0): crossing short runs of ineligible voxels, such as
 // a signal dropout across a vessel, and filling the voxels the crossing encloses. Beyond the
 // paper; off by default. Deterministic: every step visits neighbours in a fixed order.
+// Dropout slabs (whole slices without signal, as at the slab boundaries of multi-slab MRA) are
+// found once per settings; inside one the fill needs a single enclosing line across the slab.
 #include <algorithm>
 #include <cmath>
 
@@ -21,6 +23,43 @@ void Growth::resetBridges() {
   // The padding (kRejected) holds depth 1, the least a gap voxel can have: never explored.
   gapDepth_.resize(state_.size());
   for (size_t i = 0; i < state_.size(); ++i) gapDepth_[i] = state_[i] == kRejected ? 1 : 0;
+}
+
+void Growth::detectSlabs() {
+  slabs_.clear();
+  for (auto& a : inSlab_) a.clear();
+  if (settings_.gapVoxels == 0) return;
+  // Eligible voxels per slice along each axis: one pass over the volume.
+  std::vector<int64_t> count[3] = {std::vector<int64_t>(size_t(dims_.x)), std::vector<int64_t>(size_t(dims_.y)),
+                                   std::vector<int64_t>(size_t(dims_.z))};
+  int64_t index = 0;
+  for (int z = 0; z < dims_.z; ++z)
+    for (int y = 0; y < dims_.y; ++y)
+      for (int x = 0; x < dims_.x; ++x, ++index)
+        if (priorityOf(index, {x, y, z}) >= settings_.eligibility) {
+          ++count[0][size_t(x)];
+          ++count[1][size_t(y)];
+          ++count[2][size_t(z)];
+        }
+  constexpr int64_t kBeside = 8;    // the fewer of the two slices beside a run holds at least this
+  constexpr int64_t kDipRatio = 10; // ... and at least this many times the run's fullest slice
+  for (int a = 0; a < 3; ++a) {
+    const std::vector<int64_t>& c = count[a];
+    const int n = int(c.size());
+    inSlab_[a].assign(size_t(n), 0);
+    for (int first = 1; first < n - 1; ++first) {
+      if (inSlab_[a][size_t(first)]) continue;
+      int64_t fullest = 0;
+      for (int last = first; last < n - 1 && last - first < settings_.gapVoxels; ++last) {
+        fullest = std::max(fullest, c[size_t(last)]);
+        const int64_t beside = std::min(c[size_t(first - 1)], c[size_t(last + 1)]);
+        if (beside < kBeside || fullest * kDipRatio > beside) continue;
+        slabs_.push_back({a, first, last});
+        for (int q = first; q <= last; ++q) inSlab_[a][size_t(q)] = 1;
+        break;
+      }
+    }
+  }
 }
 
 // `index` (padded position `padded`) is ineligible and `depth` ineligible voxels from the grown
@@ -89,9 +128,10 @@ bool Growth::queueBridge(uint32_t index, float priority) {
   return true;
 }
 
-// The 13 lines through `voxel` (one per pair of opposite neighbour steps) on which grown voxels
-// lie on both sides, at most gapVoxels + 1 steps apart in all.
-int Growth::enclosingLines(glm::ivec3 voxel) const {
+// Whether the ineligible `voxel` is filled: grown voxels lie on both sides of it, at most
+// gapVoxels + 1 steps apart in all, along at least gapFillLines of the 13 lines through it (one
+// per pair of opposite neighbour steps), or along one line that crosses a dropout slab holding it.
+bool Growth::fillable(glm::ivec3 voxel) const {
   const int reach = settings_.gapVoxels + 1;
   auto inside = [&](glm::ivec3 q) {
     return q.x >= 0 && q.y >= 0 && q.z >= 0 && q.x < dims_.x && q.y < dims_.y && q.z < dims_.z;
@@ -105,19 +145,23 @@ int Growth::enclosingLines(glm::ivec3 voxel) const {
     }
     return 0;
   };
+  bool slab[3] = {false, false, false};
+  for (int a = 0; a < 3; ++a) slab[a] = !inSlab_[a].empty() && inSlab_[a][size_t(voxel[a])];
   int lines = 0;
   for (int n = 0; n < 13; ++n) {  // steps_[n] and steps_[25 - n] are opposite
     const int forward = firstGrown(steps_[n]);
     if (forward == 0) continue;
     const int back = firstGrown(steps_[25 - n]);
-    if (back != 0 && forward + back <= reach + 1) ++lines;
+    if (back == 0 || forward + back > reach + 1) continue;
+    const glm::ivec3 d = steps_[n];
+    if ((slab[0] && d.x != 0) || (slab[1] && d.y != 0) || (slab[2] && d.z != 0)) return true;
+    if (++lines >= settings_.gapFillLines) return true;
   }
-  return lines;
+  return false;
 }
 
 // After `index` grew: the ineligible voxels between it and another grown voxel (at most
-// gapVoxels in a row, along any of the 26 directions) are grown next if enclosed on at least
-// gapFillLines lines.
+// gapVoxels in a row, along any of the 26 directions) are grown next if fillable.
 void Growth::fillAround(uint32_t index, float priority) {
   const glm::ivec3 v = voxelOf(index);
   const int reach = settings_.gapVoxels + 1;
@@ -133,7 +177,7 @@ void Growth::fillAround(uint32_t index, float priority) {
     for (int s = 1; s < grownAt; ++s) {
       const glm::ivec3 c = v + steps_[n] * s;
       const int64_t pc = paddedOf(c);
-      if (state_[pc] != kRejected || enclosingLines(c) < settings_.gapFillLines) continue;
+      if (state_[pc] != kRejected || !fillable(c)) continue;
       if (checkFinite_ && !std::isfinite(sampler_->volume().at((int64_t(c.z) * dims_.y + c.y) * dims_.x + c.x)))
         continue;  // NaN/Inf voxels are never grown
       state_[pc] = kQueued;

@@ -147,6 +147,27 @@ TEST(CliGrow, VideoHasTheRecordedFrameCount) {
   EXPECT_EQ(std::stoul(p["streams"][0]["nb_read_frames"].get<std::string>()), frames);
 }
 
+TEST(CliGrow, VesselPresetNamesTheDropoutSlabsItFound) {
+  // The phantom's dropouts are 2-slice slabs across k; without dropouts none is named.
+  const fs::path dir = testDir();
+  for (int dropouts : {2, 0}) {
+    const CliRun r = run(dir, "grow phantom --preset vessel --material 700,2000 --json" + kSmall +
+                                  " --set /dataset/phantom/dropouts=" + std::to_string(dropouts));
+    ASSERT_EQ(r.code, 0) << r.err;
+    const json slabs = json::parse(r.out).at("dropout_slabs");
+    ASSERT_EQ(slabs.size(), size_t(dropouts)) << r.out;
+    for (const json& s : slabs) {
+      EXPECT_EQ(s.at("axis"), "k");
+      EXPECT_EQ(s.at("last").get<int>() - s.at("first").get<int>(), 1) << s;
+    }
+    if (dropouts > 0) {
+      const CliRun text = run(dir, "grow phantom --preset vessel --material 700,2000" + kSmall);
+      EXPECT_NE(text.out.find("dropout slabs found (0-based slices along the voxel axis): k "), std::string::npos)
+          << text.out;
+    }
+  }
+}
+
 TEST(CliGrow, BadFlagsNameTheFlagOrField) {
   const fs::path dir = testDir();
   CliRun r = run(dir, std::string("grow phantom") + kSmall + " --seed 1,2");

@@ -26,10 +26,15 @@ constexpr float kBright = 1000.0f, kDark = 100.0f;
 
 // A rod of square cross-section (i, j in [7, 12]) along k through a 20 x 20 x 40 volume, bright
 // except in the dropout slices [gapLo, gapLo + gapSlices); `value` overrides single voxels.
+// With `twin`, a thin second rod (i, j in [1, 3]), bright in every slice and beyond gapVoxels
+// of the first, keeps the dropout slices from being a dropout slab (they still hold 9 eligible
+// voxels against 45 beside them).
 struct Rod {
   glm::ivec3 dims{20, 20, 40};
   int gapLo = 18, gapSlices = 2;
+  bool twin = false;
   bool inRod(int i, int j) const { return i >= 7 && i <= 12 && j >= 7 && j <= 12; }
+  bool inTwin(int i, int j) const { return twin && i >= 1 && i <= 3 && j >= 1 && j <= 3; }
   bool bright(int i, int j, int k) const { return inRod(i, j) && (k < gapLo || k >= gapLo + gapSlices); }
   std::shared_ptr<const Volume> volume(float gapValue = kDark) const {
     std::vector<float> v(size_t(dims.x) * dims.y * dims.z, kDark);
@@ -37,7 +42,7 @@ struct Rod {
       for (int j = 0; j < dims.y; ++j)
         for (int i = 0; i < dims.x; ++i) {
           float& x = v[(size_t(k) * dims.y + j) * dims.x + i];
-          if (bright(i, j, k)) x = kBright;
+          if (bright(i, j, k) || inTwin(i, j)) x = kBright;
           if (inRod(i, j) && k >= gapLo && k < gapLo + gapSlices) x = gapValue;
         }
     return floatVolume(dims, v);
@@ -102,8 +107,10 @@ TEST(GrowthBridge, CrossesAGapOfGapVoxelsAndFillsItsCrossSectionExactly) {
 
 TEST(GrowthBridge, FillLinesLeaveTheGapsRimWhereFewerLinesEncloseIt) {
   // With 4 lines: the dropout's interior (i, j in [8, 11]: 9 lines) fills, its faces (3 lines)
-  // and edges (1 line) do not, and nothing outside the rod grows.
-  const Rod rod;
+  // and edges (1 line) do not, and nothing outside the rod grows. The twin rod keeps the gap
+  // from being a dropout slab (whose rule fills the rim: the next test).
+  Rod rod;
+  rod.twin = true;
   auto vol = rod.volume();
   Sampler s(vol, 1);
   Result<Growth> g = Growth::create(s, nullptr, flat({9, 9, 5}, 2, 4));
@@ -124,6 +131,104 @@ TEST(GrowthBridge, FillLinesLeaveTheGapsRimWhereFewerLinesEncloseIt) {
       }
   EXPECT_LE(stray, 2);
   EXPECT_EQ(g->size(), int64_t(got.size()));
+}
+
+// The rod with its long axis along volume axis `axis` (0: i, 1: j, 2: k): the same voxels with
+// their indices rotated, so the dropout slab lies across that axis.
+std::shared_ptr<const Volume> rodAlong(const Rod& rod, int axis, glm::ivec3& dims) {
+  const Volume& along = *rod.volume();
+  dims = rod.dims;
+  for (int r = 0; r < 2 - axis; ++r) dims = {dims.y, dims.z, dims.x};
+  std::vector<float> v(size_t(dims.x) * dims.y * dims.z);
+  for (int k = 0; k < rod.dims.z; ++k)
+    for (int j = 0; j < rod.dims.y; ++j)
+      for (int i = 0; i < rod.dims.x; ++i) {
+        glm::ivec3 q{i, j, k};
+        for (int r = 0; r < 2 - axis; ++r) q = {q.y, q.z, q.x};
+        v[(size_t(q.z) * dims.y + q.y) * dims.x + q.x] = float(along.at(rod.index(i, j, k)));
+      }
+  return floatVolume(dims, v);
+}
+
+TEST(GrowthBridge, ADropoutSlabIsFoundAlongEachAxisAndItsWholeCrossSectionFills) {
+  // The rod's 2-slice dropout holds no eligible voxel: a dropout slab. One line across it fills
+  // even the rim that 4 lines leave (the test above). Fill lines 13: only the slab rule fills.
+  const Rod rod;
+  for (int axis = 0; axis < 3; ++axis) {
+    glm::ivec3 dims;
+    auto vol = rodAlong(rod, axis, dims);
+    Sampler s(vol, 1);
+    glm::ivec3 seed{9, 9, 5};
+    for (int r = 0; r < 2 - axis; ++r) seed = {seed.y, seed.z, seed.x};
+    Result<Growth> g = Growth::create(s, nullptr, flat(seed, 2, 13));
+    ASSERT_TRUE(g.ok());
+    ASSERT_EQ(g->dropoutSlabs().size(), 1u) << "axis " << axis;
+    EXPECT_EQ(g->dropoutSlabs()[0], (Growth::DropoutSlab{axis, rod.gapLo, rod.gapLo + 1})) << "axis " << axis;
+    g->advance(1 << 20);
+    const std::set<int64_t> got = grownSet(*g);
+    int inRod = 0;
+    for (int64_t index : got) {
+      glm::ivec3 v = g->voxelOf(uint32_t(index));
+      for (int r = 0; r < (1 + axis) % 3; ++r) v = {v.y, v.z, v.x};  // back to the rod's frame
+      inRod += rod.inRod(v.x, v.y);
+    }
+    EXPECT_EQ(inRod, 36 * rod.dims.z) << "axis " << axis << ": the whole rod, its dropout included";
+    EXPECT_LE(int(got.size()) - inRod, 2) << "axis " << axis << ": outside it only the bridge's gap voxels";
+  }
+}
+
+TEST(GrowthBridge, NoSlabWithoutADropoutNorWhenBridgingIsOff) {
+  Rod whole;
+  whole.gapSlices = 0;  // bright in every slice
+  auto vol = whole.volume();
+  Sampler s(vol, 1);
+  EXPECT_TRUE(Growth::create(s, nullptr, flat({9, 9, 5}, 2))->dropoutSlabs().empty());
+  Rod twin;
+  twin.twin = true;  // the dropout slices keep a fifth of the eligible voxels beside them
+  auto tv = twin.volume();
+  Sampler ts(tv, 1);
+  EXPECT_TRUE(Growth::create(ts, nullptr, flat({9, 9, 5}, 2))->dropoutSlabs().empty());
+  Rod rod;
+  auto rv = rod.volume();
+  Sampler rs(rv, 1);
+  EXPECT_TRUE(Growth::create(rs, nullptr, flat({9, 9, 5}, 0))->dropoutSlabs().empty());
+  // A slab thicker than gapVoxels is not one.
+  EXPECT_TRUE(Growth::create(rs, nullptr, flat({9, 9, 5}, 1))->dropoutSlabs().empty());
+}
+
+// A 6 x 6 rod slanting 2 voxels in i per slice (27 degrees from the slices) through a 2-slice
+// dropout: its cross-sections beside the slab are 6 voxels apart, so only the diagonals across
+// the slab enclose its voxels, where the two overlap: half of them. Fill lines 13 (no 13-line
+// hole here): without the slab rule none would fill.
+TEST(GrowthBridge, AShallowRodAcrossADropoutSlabFillsBetweenItsOffsetCrossSections) {
+  const glm::ivec3 dims{96, 12, 40};
+  const int gapLo = 20;
+  auto inRod = [&](int i, int j, int k) { return j >= 3 && j <= 8 && i >= 2 * k + 4 && i <= 2 * k + 9; };
+  std::vector<float> v(size_t(dims.x) * dims.y * dims.z, kDark);
+  int64_t slabTruth = 0;
+  for (int k = 0; k < dims.z; ++k)
+    for (int j = 0; j < dims.y; ++j)
+      for (int i = 0; i < dims.x; ++i)
+        if (inRod(i, j, k)) {
+          const bool dropped = k == gapLo || k == gapLo + 1;
+          v[(size_t(k) * dims.y + j) * dims.x + i] = dropped ? kDark : kBright;
+          slabTruth += dropped;
+        }
+  auto vol = floatVolume(dims, v);
+  Sampler s(vol, 1);
+  Result<Growth> g = Growth::create(s, nullptr, flat({10, 5, 2}, 2, 13));
+  ASSERT_TRUE(g.ok());
+  ASSERT_EQ(g->dropoutSlabs().size(), 1u);
+  g->advance(1 << 20);
+  int64_t above = 0, slabGrown = 0, slabOutside = 0;
+  for (const GrownVoxel& gv : g->timeline()) {
+    const glm::ivec3 q = g->voxelOf(gv.index);
+    if (q.z > gapLo + 1) above += inRod(q.x, q.y, q.z);
+    if (q.z == gapLo || q.z == gapLo + 1) (inRod(q.x, q.y, q.z) ? slabGrown : slabOutside) += 1;
+  }
+  EXPECT_EQ(above, 36 * (dims.z - gapLo - 2)) << "the rod beyond the dropout";
+  EXPECT_GE(slabGrown, slabTruth / 2) << "of " << slabTruth << " rod voxels in the slab";
+  EXPECT_LE(slabOutside, slabTruth / 6) << "grown in the slab outside the rod";
 }
 
 TEST(GrowthBridge, AGapWiderThanGapVoxelsIsNotCrossed) {
