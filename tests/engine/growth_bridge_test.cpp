@@ -393,7 +393,7 @@ TEST(GrowthBridge, VesselPresetOnAHeldOutPhantomCrossesDropouts) {
   Result<Growth> h = Growth::create(s, nullptr, plain);
   ASSERT_TRUE(h.ok());
   h->advance(1 << 22);
-  EXPECT_GT(score.dice, 0.93) << "precision " << score.precision << " recall " << score.recall;
+  EXPECT_GT(score.dice, 0.95) << "precision " << score.precision << " recall " << score.recall;
   std::vector<uint8_t> plainGrown(ph.mask.size(), 0);
   for (const GrownVoxel& v : h->timeline()) plainGrown[v.index] = 1;
   const OverlapScores plainScore = scoreMasks(plainGrown, ph.mask);
