@@ -360,25 +360,9 @@ void GuiApp::drawPanel(Panel p) {
     case kPlaybackPanel:
       drawPlayback(st);
       break;
-    case kStatsPanel: {
-      ui::StageTimings t;
-      t.castMs = st.castMs;
-      t.distanceMs = st.distanceMs;
-      t.compositeMs = st.compositeMs;
-      t.raysTouched = st.raysTouched;
-      std::vector<double> recent(frameMs_.begin(), frameMs_.end());
-      t.frameMs = recent.empty() ? 0 : recent.back();
-      std::sort(recent.begin(), recent.end());
-      t.frameMedianMs = recent.empty() ? 0 : recent[recent.size() / 2];
-      t.frameP95Ms = recent.empty() ? 0 : recent[std::min(recent.size() - 1, size_t(0.95 * double(recent.size())))];
-      ui::showCacheStats(st.stats ? &*st.stats : nullptr, t);
-      uint64_t mv = 0;
-      double ms = 0;
-      auto mesh = isoWorker_->mesh(&mv, &ms);
-      ImGui::Text("isosurface %zu triangles, %.1f ms%s", mesh ? mesh->triangleCount() : size_t(0), ms,
-                  isoWorker_->busy() ? " (extracting)" : "");
+    case kStatsPanel:
+      drawStats(st);
       break;
-    }
     case kPanelCount:
       break;
   }

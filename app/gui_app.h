@@ -97,6 +97,7 @@ class GuiApp {
   void drawPanels(Panel first, Panel last);
   void drawPanel(Panel p);
   void drawPlayback(const WorkerStatus& st);
+  void drawStats(const WorkerStatus& st);  // cache statistics, timings, memory by stage
   void drawPicker(ImVec2 size);
   void drawLive(ImVec2 size);
   void drawCenter(float width, float height);

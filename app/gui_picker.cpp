@@ -143,7 +143,7 @@ void PickerView::render(const ViewGeometry& pv, const PickerInput& in, const Mes
   ensureGl();
   const SliceGeometry sg = sliceGeometry(*in.renderView, slice);
   if (!(slice == sampledSlice_) || !(in.renderView->pose() == sampledPose_)) {
-    constexpr int kTex = 256;
+    constexpr int kTex = kSliceTexels;
     const std::vector<glm::vec2> data = sampleSlice(*in.sampler, sg, kTex, kTex);
     std::vector<uint8_t> rgba(size_t(kTex) * kTex * 4);
     for (size_t i = 0; i < data.size(); ++i) {
@@ -169,6 +169,7 @@ void PickerView::render(const ViewGeometry& pv, const PickerInput& in, const Mes
     glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(interleaved.size() * sizeof(float)), interleaved.data(), GL_STATIC_DRAW);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, meshIbo_);
     glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(mesh->indices.size() * 4), mesh->indices.data(), GL_STATIC_DRAW);
+    meshBytes_ = interleaved.size() * sizeof(float) + mesh->indices.size() * 4;
     glEnableVertexAttribArray(0);
     glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 24, nullptr);
     glEnableVertexAttribArray(1);

@@ -71,6 +71,12 @@ class PickerView {
     uploadedMesh_ = 0;
     sampledSlice_ = SlicePlane{-1.0f};
   }
+  // GPU memory it holds: the offscreen target (RGBA8 + 24-bit depth), the slice texture and the
+  // uploaded mesh.
+  size_t gpuBytes() const {
+    return size_t(fbo_.width()) * size_t(fbo_.height()) * 8 + (sliceTex_ ? size_t(kSliceTexels) * kSliceTexels * 4 : 0) +
+           meshBytes_;
+  }
   ImVec2 lastMin() const { return lastMin_; }
   ImVec2 lastSize() const { return lastSize_; }
 
@@ -81,7 +87,9 @@ class PickerView {
   Framebuffer fbo_;
   GLuint meshProgram_ = 0, sliceProgram_ = 0;
   GLuint meshVao_ = 0, meshVbo_ = 0, meshIbo_ = 0, sliceVao_ = 0, sliceVbo_ = 0;
+  static constexpr int kSliceTexels = 256;  // the slice texture's edge
   GLuint sliceTex_ = 0;
+  size_t meshBytes_ = 0;
   uint64_t uploadedMesh_ = 0;
   GLsizei meshIndices_ = 0;
   SlicePlane sampledSlice_{-1.0f};

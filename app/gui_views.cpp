@@ -197,4 +197,31 @@ void GuiApp::drawModals() {
   }
 }
 
+void GuiApp::drawStats(const WorkerStatus& st) {
+  ui::StageTimings t;
+  t.castMs = st.castMs;
+  t.distanceMs = st.distanceMs;
+  t.compositeMs = st.compositeMs;
+  t.raysTouched = st.raysTouched;
+  std::vector<double> recent(frameMs_.begin(), frameMs_.end());
+  t.frameMs = recent.empty() ? 0 : recent.back();
+  std::sort(recent.begin(), recent.end());
+  t.frameMedianMs = recent.empty() ? 0 : recent[recent.size() / 2];
+  t.frameP95Ms = recent.empty() ? 0 : recent[std::min(recent.size() - 1, size_t(0.95 * double(recent.size())))];
+  ui::showCacheStats(st.stats ? &*st.stats : nullptr, t);
+  uint64_t mv = 0;
+  double ms = 0;
+  auto mesh = isoWorker_->mesh(&mv, &ms);
+  ImGui::Text("isosurface %zu triangles, %.1f ms%s", mesh ? mesh->triangleCount() : size_t(0), ms,
+              isoWorker_->busy() ? " (extracting)" : "");
+  // The engine's stages, then what the workbench holds itself: the picker's mesh (on the CPU; the
+  // GPU holds the same again) and the GL textures and targets.
+  std::vector<NamedBytes> rows = st.memory;
+  if (mesh)
+    rows.push_back({"isosurface", mesh->positionsMm.size() * sizeof(glm::vec3) +
+                                      mesh->normals.size() * sizeof(glm::vec3) + mesh->indices.size() * 4});
+  rows.push_back({"textures (GPU)", uint64_t(live_.width()) * uint64_t(live_.height()) * 4 + picker_.gpuBytes()});
+  ui::showMemory(rows);
+}
+
 }  // namespace seed::gui

@@ -234,8 +234,10 @@ void Workbench::rebuildScene(const Session& next, uint64_t version) {
 
 void Workbench::afterGrowth() {
   std::vector<glm::ivec3> markers = scene_->shownVoxels(50000);
+  std::vector<NamedBytes> memory = scene_->memory();
   std::lock_guard lk(m_);
   markers_.swap(markers);
+  status_.memory.swap(memory);
   timelines_ = scene_->session().seedlings;
   status_.hasVesselness = scene_->vesselness() != nullptr;
   status_.seedlings.resize(size_t(scene_->seedlingCount()));

@@ -73,6 +73,7 @@ struct WorkerStatus {
   std::optional<ViewGeometry> view;  // of the current cache
   float maxDistanceMm = 0;
   bool hasVesselness = false;
+  std::vector<NamedBytes> memory;  // Scene::memory() after the last update
 };
 
 struct PublishedImage {

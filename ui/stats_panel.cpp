@@ -33,4 +33,37 @@ void showCacheStats(const CacheStats* st, const StageTimings& t) {
   ImGui::Text("frame %.1f ms (median %.1f, p95 %.1f)", t.frameMs, t.frameMedianMs, t.frameP95Ms);
 }
 
+MemoryTable memoryTable(const std::vector<NamedBytes>& rows) {
+  MemoryTable t;
+  for (const NamedBytes& r : rows) {
+    t.total += r.bytes;
+    if (r.name.rfind("cache ", 0) == 0) {
+      if (t.cacheAt < 0) {
+        t.cacheAt = int(t.rows.size());
+        t.rows.push_back({"sample cache", 0});
+      }
+      t.rows[size_t(t.cacheAt)].bytes += r.bytes;
+      t.cache.push_back({r.name.substr(6), r.bytes});
+    } else {
+      t.rows.push_back(r);
+    }
+  }
+  return t;
+}
+
+void showMemory(const std::vector<NamedBytes>& rows) {
+  const MemoryTable t = memoryTable(rows);
+  ImGui::Separator();
+  ImGui::Text("memory %.2f MiB", double(t.total) / (1024.0 * 1024.0));
+  for (int i = 0; i < int(t.rows.size()); ++i) {
+    const NamedBytes& r = t.rows[size_t(i)];
+    if (i != t.cacheAt) {
+      bytesText(r.name.c_str(), r.bytes);
+    } else if (ImGui::TreeNode("memory-cache", "%-14s %10.2f MiB", r.name.c_str(), double(r.bytes) / (1024.0 * 1024.0))) {
+      for (const NamedBytes& c : t.cache) bytesText(c.name.c_str(), c.bytes);
+      ImGui::TreePop();
+    }
+  }
+}
+
 }  // namespace seed::ui

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 // Cache statistics and per-stage timings, display only.
+#include <vector>
+
 #include "engine/render/sample_cache.h"
 
 namespace seed::ui {
@@ -16,5 +18,16 @@ struct StageTimings {
 
 // `stats` may be null (no cache yet).
 void showCacheStats(const CacheStats* stats, const StageTimings& timings);
+// The memory table of rows by stage (Scene::memory() and the workbench's own): rows named
+// "cache <part>" fold into one "sample cache" row, where the first of them was, holding their sum;
+// `cache` lists the parts (names without "cache ").
+struct MemoryTable {
+  uint64_t total = 0;
+  std::vector<NamedBytes> rows, cache;
+  int cacheAt = -1;  // index of the "sample cache" row, -1 if none
+};
+MemoryTable memoryTable(const std::vector<NamedBytes>& rows);
+// Draws it: the total, each row in MiB, the sample cache as a tree node (open: its parts).
+void showMemory(const std::vector<NamedBytes>& rows);
 
 }  // namespace seed::ui

@@ -32,4 +32,11 @@ class MemoryStage {
 // stage was running. Clears the record.
 Error outOfMemoryError(const std::string& file);
 
+// A named amount of heap memory: a row of a memory table (the workbench's stats panel).
+struct NamedBytes {
+  std::string name;
+  uint64_t bytes = 0;
+  bool operator==(const NamedBytes&) const = default;
+};
+
 }  // namespace seed

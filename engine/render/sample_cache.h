@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/base/memory_stage.h"
 #include "engine/base/progress.h"
 #include "engine/base/result.h"
 #include "engine/render/camera.h"
@@ -84,6 +85,9 @@ struct CacheStats {
   int minKeptPerRay = 0, maxKeptPerRay = 0;  // over rays that hit the box
   double meanKeptPerRay = 0;
   std::vector<std::string> channels;
+  // encodedBytes by part: "value", "normal", "gradient" (when stored), "distance N" (1-based
+  // seedling), "runs and rays" (run lengths, per-ray records, the ray bitmap); they sum to it.
+  std::vector<NamedBytes> parts;
 };
 
 class SampleCache {

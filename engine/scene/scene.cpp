@@ -386,6 +386,25 @@ int64_t Scene::recordedVoxels(int i) const {
   return g ? g->size() : 0;
 }
 
+std::vector<NamedBytes> Scene::memory() const {
+  std::vector<NamedBytes> rows;
+  rows.push_back({"volume", loaded_.volume ? uint64_t(loaded_.volume->bytes().size()) : 0});
+  rows.push_back({"sampler", sampler_ ? uint64_t(sampler_->bytes()) : 0});
+  if (vesselness_) rows.push_back({"vesselness", uint64_t(vesselness_->bytes())});
+  if (cache_)
+    for (const NamedBytes& part : cache_->stats().parts) rows.push_back({"cache " + part.name, part.bytes});
+  for (size_t i = 0; i < tracks_.size(); ++i) {
+    if (!tracks_[i].growth) continue;
+    const std::string n = std::to_string(i + 1);
+    rows.push_back({"growth " + n, uint64_t(tracks_[i].growth->bytes()) + tracks_[i].imported.capacity() * 4});
+    rows.push_back({"checkpoints " + n, uint64_t(tracks_[i].player.checkpointBytes())});
+  }
+  uint64_t images = 0;
+  for (const Image* im : {&image_, &composite_, &mip_}) images += im->pixels.size() * sizeof(glm::vec4);
+  rows.push_back({"images", images});
+  return rows;
+}
+
 std::vector<glm::ivec3> Scene::shownVoxels(int64_t maxCount) const {
   int64_t total = 0;
   for (const Track& t : tracks_) total += t.growth ? t.player.step() : 0;

@@ -73,6 +73,11 @@ class Scene {
   const SampleCache* cache() const { return cache_ ? &*cache_ : nullptr; }
   const PriorityField* vesselness() const { return vesselness_.get(); }
   const SceneTimings& timings() const { return timings_; }
+  // Heap memory by stage, in data-flow order: "volume", "sampler", "vesselness" (once computed),
+  // "cache <part>" (CacheStats::parts), "growth N" (seedling N's flags, queue and timeline),
+  // "checkpoints N" (its timeline player's channel snapshots), "images" (composite, MIP and
+  // side-by-side buffers). Sums of sizes: cheap, any time.
+  std::vector<NamedBytes> memory() const;
 
   // What taking `next` as the session would cost. The dataset, threads and memory budget are
   // fixed for a scene's life (a new dataset is a new Scene): a change there is SEED_CHECKed.

@@ -202,6 +202,35 @@ TEST(Scene, SideBySideFollowsGrowth) {
   expectSameImage(live->image(), reopened(*live)->image());
 }
 
+TEST(Scene, MemoryRowsAddUpToWhatEachStageHolds) {
+  std::unique_ptr<Scene> live = scene(smallPhantom());
+  auto bytesOf = [](const std::vector<NamedBytes>& rows, const std::string& name) -> int64_t {
+    for (const NamedBytes& r : rows)
+      if (r.name == name) return int64_t(r.bytes);
+    return -1;  // no such row
+  };
+  std::vector<NamedBytes> rows = live->memory();
+  EXPECT_EQ(bytesOf(rows, "volume"), int64_t(live->loaded().volume->bytes().size()));
+  EXPECT_EQ(bytesOf(rows, "sampler"), int64_t(live->sampler().bytes()));
+  EXPECT_EQ(bytesOf(rows, "vesselness"), -1) << "not computed for a classification-only seedling";
+  EXPECT_EQ(bytesOf(rows, "growth 1"), -1) << "nothing grown yet";
+  // The cache's parts are its encoded bytes, split: value 1 B, normal 2 B, one distance byte per
+  // seedling, per kept sample.
+  const CacheStats st = live->cache()->stats();
+  uint64_t cache = 0;
+  for (const NamedBytes& r : rows)
+    if (r.name.rfind("cache ", 0) == 0) cache += r.bytes;
+  EXPECT_EQ(cache, st.encodedBytes);
+  EXPECT_EQ(bytesOf(rows, "cache normal"), 2 * st.samplesKept);
+  EXPECT_EQ(bytesOf(rows, "cache distance 1"), st.samplesKept);
+  EXPECT_EQ(bytesOf(rows, "images"), int64_t(live->image().pixels.size() * sizeof(glm::vec4)));
+  ASSERT_TRUE(live->grow(0, 600).ok());
+  rows = live->memory();
+  EXPECT_GE(bytesOf(rows, "growth 1"), int64_t(600 * sizeof(GrownVoxel) + live->growth(0)->size()))
+      << "at least the timeline";
+  EXPECT_GE(bytesOf(rows, "checkpoints 1"), 0);
+}
+
 TEST(Scene, ShowOnlyScenesRefuseToGrow) {
   std::unique_ptr<Scene> s = scene(smallPhantom(), SceneOptions{.growable = false});
   EXPECT_EQ(s->cache()->channels().seedlings, 0) << "no channel for an ungrown seedling";
