@@ -404,6 +404,16 @@ std::vector<glm::ivec3> Scene::shownVoxels(int64_t maxCount) const {
   return out;
 }
 
+std::vector<uint32_t> Scene::shownVoxelIndices(int i) const {
+  std::vector<uint32_t> out;
+  const Growth* g = growth(i);
+  if (!g) return out;
+  const int64_t shown = std::min(tracks_[size_t(i)].player.step(), g->size());
+  out.reserve(size_t(shown));
+  for (int64_t s = 0; s < shown; ++s) out.push_back(g->timeline()[size_t(s)].index);
+  return out;
+}
+
 void Scene::composite(bool all) {
   const auto start = Clock::now();
   const MapSettings m = maps();

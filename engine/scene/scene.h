@@ -107,6 +107,9 @@ class Scene {
   int seedlingCount() const { return int(session_.seedlings.size()); }
   // Shown voxels of every seedling, at most maxCount evenly sampled (markers for views).
   std::vector<glm::ivec3> shownVoxels(int64_t maxCount) const;
+  // Seedling i's shown voxels, all of them (linear indices, x fastest, in timeline order; empty
+  // before its first growth): the slice views' overlays. O(shown voxels).
+  std::vector<uint32_t> shownVoxelIndices(int i) const;
 
   // Seedlings added at the end or removed by index: one distance channel each, so a rebuild.
   void addSeedling(const Seedling& seedling);

@@ -202,6 +202,23 @@ TEST(Scene, SideBySideFollowsGrowth) {
   expectSameImage(live->image(), reopened(*live)->image());
 }
 
+// The slice views' overlay: exactly the shown voxels, as the timeline orders them, after a scrub back too.
+TEST(Scene, ShownVoxelIndicesAreTheShownPartOfTheTimeline) {
+  std::unique_ptr<Scene> live = scene(smallPhantom());
+  EXPECT_TRUE(live->shownVoxelIndices(0).empty());
+  ASSERT_TRUE(live->grow(0, 150).ok());
+  const auto first = [&](int64_t n) {
+    std::vector<uint32_t> out;
+    for (int64_t s = 0; s < n; ++s) out.push_back(live->growth(0)->voxelAt(s).index);
+    return out;
+  };
+  EXPECT_EQ(live->shownVoxelIndices(0), first(150));
+  ASSERT_TRUE(live->show(0, 40).ok());
+  EXPECT_EQ(live->shownVoxelIndices(0), first(40));
+  EXPECT_EQ(live->growth(0)->size(), 150) << "a scrub back keeps the timeline";
+  EXPECT_TRUE(live->shownVoxelIndices(5).empty()) << "no such seedling";
+}
+
 TEST(Scene, ShowOnlyScenesRefuseToGrow) {
   std::unique_ptr<Scene> s = scene(smallPhantom(), SceneOptions{.growable = false});
   EXPECT_EQ(s->cache()->channels().seedlings, 0) << "no channel for an ungrown seedling";
