@@ -18,8 +18,8 @@
 namespace seed::gui {
 namespace {
 
-const char* kPanelNames[kPanelCount] = {"Session",  "Transfer function", "Matte",
-                                        "Priority", "Seedling playback", "Cache statistics"};
+const char* kPanelNames[kPanelCount] = {"Session",           "Transfer function", "Matte",      "Priority",
+                                        "Seedling playback", "Cache statistics",  "Slice views"};
 
 }  // namespace
 
@@ -39,6 +39,7 @@ Layout loadLayout(const std::filesystem::path& file) {
     l.leftWidth = j.value("leftWidth", l.leftWidth);
     l.rightWidth = j.value("rightWidth", l.rightWidth);
     l.pickerFraction = std::clamp(j.value("pickerFraction", l.pickerFraction), 0.1f, 0.9f);
+    l.slicesFraction = std::clamp(j.value("slicesFraction", l.slicesFraction), 0.1f, 0.9f);
     if (j.contains("show"))
       for (int p = 0; p < kPanelCount; ++p) l.show[p] = j["show"].value(kPanelNames[p], true);
   } catch (const std::exception&) {
@@ -49,6 +50,7 @@ Layout loadLayout(const std::filesystem::path& file) {
 
 void saveLayout(const Layout& l, const std::filesystem::path& file) {
   nlohmann::json j = {{"leftWidth", l.leftWidth}, {"rightWidth", l.rightWidth}, {"pickerFraction", l.pickerFraction}};
+  j["slicesFraction"] = l.slicesFraction;
   for (int p = 0; p < kPanelCount; ++p) j["show"][kPanelNames[p]] = l.show[p];
   std::error_code ec;
   std::filesystem::create_directories(file.parent_path(), ec);
@@ -64,6 +66,7 @@ void GuiApp::adopt(std::unique_ptr<Workbench> wb) {
   edit_ = wb_->loaded().session;
   isoWorker_ = std::make_unique<IsosurfaceWorker>(wb_->loaded().volume);
   picker_.invalidate();
+  slices_.reset(*wb_->loaded().volume);
   uploadedVersion_ = uploadedRequest_ = postedVersion_ = 0;
   seedlingMarkers_.clear();
   grownWith_.assign(edit_.seedlings.size(), std::nullopt);
@@ -379,6 +382,7 @@ void GuiApp::drawPanel(Panel p) {
                   isoWorker_->busy() ? " (extracting)" : "");
       break;
     }
+    case kSlicesPanel:  // not a column panel: the centre strip (drawCenter)
     case kPanelCount:
       break;
   }

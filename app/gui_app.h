@@ -22,6 +22,7 @@
 #include "app/gui_gl.h"
 #include "app/gui_picker.h"
 #include "app/gui_script.h"
+#include "app/gui_slices.h"
 #include "app/workbench.h"
 #include "engine/scene/edit_history.h"
 #include "ui/matte_panel.h"
@@ -34,12 +35,23 @@
 
 namespace seed::gui {
 
-enum Panel { kSessionPanel, kTfPanel, kMattePanel, kPriorityPanel, kPlaybackPanel, kStatsPanel, kPanelCount };
+// Panels in the left and right columns, then the slice views (a strip beside or below the
+// picker and the live image, app/gui_views.cpp); the View menu shows and hides each.
+enum Panel {
+  kSessionPanel,
+  kTfPanel,
+  kMattePanel,
+  kPriorityPanel,
+  kPlaybackPanel,
+  kStatsPanel,
+  kSlicesPanel,
+  kPanelCount
+};
 
-// Kept between runs in <config>/layout.json.
+// Kept between runs in <config>/layout.json. slicesFraction: the slice strip's share of the centre.
 struct Layout {
-  float leftWidth = 400, rightWidth = 360, pickerFraction = 0.5f;
-  std::array<bool, kPanelCount> show{true, true, true, true, true, true};
+  float leftWidth = 400, rightWidth = 360, pickerFraction = 0.5f, slicesFraction = 0.4f;
+  std::array<bool, kPanelCount> show{true, true, true, true, true, true, true};
 };
 std::filesystem::path configDir();  // $SEEDLINGS_CONFIG_DIR, else $XDG_CONFIG_HOME or ~/.config /seedlings
 Layout loadLayout(const std::filesystem::path& file);  // defaults when missing or unreadable
@@ -99,10 +111,15 @@ class GuiApp {
   void drawPlayback(const WorkerStatus& st);
   void drawPicker(ImVec2 size);
   void drawLive(ImVec2 size);
-  void drawCenter(float width, float height);
+  void drawCenter(float width, float height);  // the 3-D views and the slice strip
+  void drawViews(float width, float height);   // the picker and the live image
+  void drawSlices(ImVec2 size);                // app/gui_slices.cpp
   void drawModals();
   void writeDumps();
   void plantSeed(glm::vec3 voxel);
+  // A slice view's click: moves the selected seed there (plants one when none is selected or
+  // `newSeed`), and the selected seedling's seed with it.
+  void placeSeed(glm::ivec3 voxel, bool newSeed);
   void runScript();
   bool runBenchFrame();
   bool scriptIdle() const;
@@ -141,6 +158,7 @@ class GuiApp {
   IsosurfaceSettings iso_;
   std::unique_ptr<IsosurfaceWorker> isoWorker_;
   PickerView picker_;
+  SliceViews slices_;  // the crosshair and window/level, shared with the picker and live image
   Texture live_;
   uint64_t uploadedVersion_ = 0, uploadedRequest_ = 0, postedVersion_ = 0;
   ImVec2 liveMin_{0, 0}, liveSize_{0, 0};

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "app/gui_picker.h"
+#include "app/gui_slices.h"
 
 #include <algorithm>
 #include <chrono>
@@ -142,20 +143,27 @@ void PickerView::ensureGl() {
 void PickerView::render(const ViewGeometry& pv, const PickerInput& in, const Mesh* mesh, uint64_t meshVersion) {
   ensureGl();
   const SliceGeometry sg = sliceGeometry(*in.renderView, slice);
-  if (!(slice == sampledSlice_) || !(in.renderView->pose() == sampledPose_)) {
-    constexpr int kTex = 256;
-    const std::vector<glm::vec2> data = sampleSlice(*in.sampler, sg, kTex, kTex);
+  constexpr int kTex = 256;
+  const bool resample = !(slice == sampledSlice_) || !(in.renderView->pose() == sampledPose_);
+  if (resample) {
+    sampled_ = sampleSlice(*in.sampler, sg, kTex, kTex);
+    sampledSlice_ = slice;
+    sampledPose_ = in.renderView->pose();
+  }
+  // The slice views' window/level (the full range without one); re-coloured, not re-sampled.
+  const float lo = in.sampler->minValue(), range = in.sampler->maxValue() - lo;
+  const WindowLevel wl = in.window ? *in.window : WindowLevel{std::max(double(range), 1e-6), lo + 0.5 * range};
+  if (resample || shownWindow_ != wl) {
     std::vector<uint8_t> rgba(size_t(kTex) * kTex * 4);
-    for (size_t i = 0; i < data.size(); ++i) {
-      const uint8_t g = uint8_t(std::lround(std::clamp(data[i].x, 0.0f, 1.0f) * 255.0f));
+    for (size_t i = 0; i < sampled_.size(); ++i) {
+      const uint8_t g = windowedGrey(double(lo) + double(sampled_[i].x) * range, wl);
       rgba[4 * i] = rgba[4 * i + 1] = rgba[4 * i + 2] = g;
-      rgba[4 * i + 3] = data[i].y > 0.5f ? 255 : 0;
+      rgba[4 * i + 3] = sampled_[i].y > 0.5f ? 255 : 0;
     }
     glBindTexture(GL_TEXTURE_2D, sliceTex_);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
     glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, kTex, kTex, 0, GL_RGBA, GL_UNSIGNED_BYTE, rgba.data());
-    sampledSlice_ = slice;
-    sampledPose_ = in.renderView->pose();
+    shownWindow_ = wl;
   }
   if (mesh && meshVersion != uploadedMesh_) {
     std::vector<float> interleaved(mesh->positionsMm.size() * 6);
@@ -325,6 +333,7 @@ std::optional<SlicePick> PickerView::draw(const char* id, ImVec2 size, const Pic
       dl->AddCircle(c, 7.0f, IM_COL32(60, 255, 120, 255), 16, 2.0f);
       dl->AddCircleFilled(c, 2.0f, IM_COL32(60, 255, 120, 255));
     }
+  if (in.crosshair) crosshairMarker(dl, screen(glm::vec3(*in.crosshair) * spacing));
   return result;
 }
 

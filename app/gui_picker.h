@@ -19,6 +19,7 @@
 #include "engine/render/matte.h"
 #include "engine/render/sampler.h"
 #include "engine/render/slice.h"
+#include "engine/render/window_level.h"
 
 namespace seed::gui {
 
@@ -52,6 +53,8 @@ struct PickerInput {
   const ViewGeometry* renderView = nullptr;  // the cache's view: fixes the slice orientation
   const std::vector<Seed>* seeds = nullptr;
   const std::vector<glm::ivec3>* seedlingVoxels = nullptr;
+  const WindowLevel* window = nullptr;  // the slice's grey mapping (null: the full value range)
+  std::optional<glm::ivec3> crosshair;  // the slice views' crosshair voxel, marked
 };
 
 class PickerView {
@@ -86,6 +89,8 @@ class PickerView {
   GLsizei meshIndices_ = 0;
   SlicePlane sampledSlice_{-1.0f};
   CameraPose sampledPose_;
+  std::vector<glm::vec2> sampled_;          // the slice's samples (value over the range, inside)
+  std::optional<WindowLevel> shownWindow_;  // what the texture was coloured with
   ImVec2 lastMin_{0, 0}, lastSize_{0, 0};
   ImVec2 pressPos_{0, 0};
   bool pressed_ = false, dragged_ = false;

@@ -264,6 +264,15 @@ void GuiApp::runScript() {
                           {"dirty", dirty()},
                           {"status", status_},
                           {"error", st.error}};
+      const glm::ivec3 c = slices_.crosshair;  // the slice views (0-based voxel; -1: not drawn yet)
+      const Volume& vol = *wb_->loaded().volume;
+      j["slices"] = {{"window", slices_.wl.window},
+                     {"valueRange", vol.maxValue() - vol.minValue()},
+                     {"level", slices_.wl.level},
+                     {"crosshair", {c.x, c.y, c.z}},
+                     {"axial", slices_.sliceOf(SliceAxis::Axial)},
+                     {"coronal", slices_.sliceOf(SliceAxis::Coronal)},
+                     {"sagittal", slices_.sliceOf(SliceAxis::Sagittal)}};
       std::printf("%s\n", j.dump().c_str());
       std::fflush(stdout);
     } else if (cmd == "bench-phase") {

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
-// The workbench's two views: the seed picker and the live image, laid out side by side or
-// stacked (whichever shows a square image larger), each scaled to fill its panel.
+// The workbench's views: the seed picker and the live image, laid out side by side or stacked
+// (whichever shows a square image larger), each scaled to fill its panel; the slice strip
+// (app/gui_slices.cpp) below or beside them, whichever shows its three views larger.
 #include <algorithm>
 #include <cmath>
 
@@ -26,6 +27,39 @@ const char* modeName(RenderMode m) {
 }  // namespace
 
 void GuiApp::drawCenter(float w, float h) {
+  if (!layout_.show[kSlicesPanel]) return drawViews(w, h);
+  const ImGuiWindowFlags flags = ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse;
+  const float f = layout_.slicesFraction;
+  // Below: each slice view gets min((w - 12) / 3, f h); beside: min(f w, (h - 12) / 3).
+  if (std::min((w - 12) / 3, f * h) >= std::min(f * w, (h - 12) / 3)) {
+    const float viewsH = std::max(50.0f, (h - 6) * (1 - f));
+    ImGui::BeginGroup();
+    drawViews(w, viewsH);
+    ImGui::EndGroup();
+    float vh = viewsH;
+    ImGui::SetCursorPosY(ImGui::GetCursorPosY() - ImGui::GetStyle().ItemSpacing.y);
+    ui::splitterRow("##split-slices", w, vh, 50, h - 50);
+    layout_.slicesFraction = std::clamp(1 - vh / std::max(1.0f, h - 6), 0.1f, 0.9f);
+    ImGui::SetCursorPosY(ImGui::GetCursorPosY() - ImGui::GetStyle().ItemSpacing.y);
+    const float slicesH = std::max(50.0f, h - viewsH - 6);
+    ImGui::BeginChild("slices", ImVec2(w, slicesH), true, flags);
+    drawSlices(ImVec2(w, slicesH));
+    ImGui::EndChild();
+    return;
+  }
+  const float viewsW = std::max(50.0f, (w - 6) * (1 - f));
+  ImGui::BeginGroup();
+  drawViews(viewsW, h);
+  ImGui::EndGroup();
+  float vw = viewsW;
+  ui::splitter("##split-slices", h, vw, +1, 50, w - 50);
+  layout_.slicesFraction = std::clamp(1 - vw / std::max(1.0f, w - 6), 0.1f, 0.9f);
+  ImGui::BeginChild("slices", ImVec2(std::max(50.0f, w - 6 - viewsW), h), true, flags);
+  drawSlices(ImVec2(w - 6 - viewsW, h));
+  ImGui::EndChild();
+}
+
+void GuiApp::drawViews(float w, float h) {
   // Side by side gives each view min((w - 6) / 2, h); stacked gives min(w, (h - 6) / 2).
   const bool stacked = std::min(w, 0.5f * (h - 6)) > std::min(0.5f * (w - 6), h);
   const ImGuiWindowFlags flags = ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse;
@@ -52,7 +86,7 @@ void GuiApp::drawCenter(float w, float h) {
   ui::splitterRow("##split-center-row", w, ph, 50, h - 50);
   layout_.pickerFraction = std::clamp(ph / std::max(1.0f, h - 6), 0.1f, 0.9f);
   ImGui::SetCursorPosY(ImGui::GetCursorPosY() - ImGui::GetStyle().ItemSpacing.y);
-  const float liveH = std::max(50.0f, ImGui::GetContentRegionAvail().y);
+  const float liveH = std::max(50.0f, h - pickerH - 6);
   ImGui::BeginChild("live", ImVec2(w, liveH), true, flags);
   drawLive(ImVec2(w, liveH));
   ImGui::EndChild();
@@ -73,10 +107,15 @@ void GuiApp::drawPicker(ImVec2 size) {
   in.renderView = st.view ? &*st.view : nullptr;
   in.seeds = &edit_.seeds;
   in.seedlingVoxels = &seedlingMarkers_;
+  in.window = &slices_.wl;
+  in.crosshair = slices_.crosshair;
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   const std::optional<SlicePick> pick =
       picker_.draw("picker", ImVec2(avail.x, avail.y - 4), in, mesh.get(), meshVersion);
-  if (pick) plantSeed(pick->voxel);
+  if (pick) {
+    plantSeed(pick->voxel);
+    slices_.crosshair = glm::clamp(glm::ivec3(glm::round(pick->voxel)), glm::ivec3(0), vol.dims() - 1);
+  }
 }
 
 void GuiApp::drawLive(ImVec2 size) {
@@ -129,6 +168,7 @@ void GuiApp::drawLive(ImVec2 size) {
   };
   for (const Seed& seed : edit_.seeds)
     dl->AddCircle(screen(seed.positionVoxel), 7.0f, IM_COL32(60, 255, 120, 255), 16, 2.0f);
+  crosshairMarker(dl, screen(glm::vec3(slices_.crosshair)));  // the slice views' crosshair
   if (orientationLetters_) {
     const EdgeLabels l = orientationLabels(*st.view);
     const float pad = 4.0f, th = ImGui::GetTextLineHeight();

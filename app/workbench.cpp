@@ -232,9 +232,26 @@ void Workbench::rebuildScene(const Session& next, uint64_t version) {
   status_.maxDistanceMm = scene_->cache()->channels().maxDistanceMm;
 }
 
+SeedlingMembers Workbench::seedlingMembers() const {
+  std::lock_guard lk(m_);
+  return members_;
+}
+
 void Workbench::afterGrowth() {
   std::vector<glm::ivec3> markers = scene_->shownVoxels(50000);
+  std::vector<std::pair<int64_t, GrowthSettings>> key;
+  for (const Seedling& s : scene_->session().seedlings) key.emplace_back(s.shownVoxels, s.growth);
+  std::shared_ptr<std::vector<std::vector<uint32_t>>> members;
+  if (key != membersKey_) {
+    membersKey_ = key;
+    members = std::make_shared<std::vector<std::vector<uint32_t>>>();
+    for (int i = 0; i < scene_->seedlingCount(); ++i) members->push_back(scene_->shownVoxelIndices(i));
+  }
   std::lock_guard lk(m_);
+  if (members) {
+    members_.voxels = std::move(members);
+    ++members_.version;
+  }
   markers_.swap(markers);
   timelines_ = scene_->session().seedlings;
   status_.hasVesselness = scene_->vesselness() != nullptr;

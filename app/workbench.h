@@ -12,6 +12,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "engine/base/progress.h"
@@ -75,6 +76,12 @@ struct WorkerStatus {
   bool hasVesselness = false;
 };
 
+// Every seedling's shown voxels (Scene::shownVoxelIndices): the slice views' overlays.
+struct SeedlingMembers {
+  uint64_t version = 0;                                              // grows with every change
+  std::shared_ptr<const std::vector<std::vector<uint32_t>>> voxels;  // per seedling; may be null
+};
+
 struct PublishedImage {
   std::shared_ptr<const Image> image;
   uint64_t version = 0;         // increases with every publish
@@ -114,6 +121,9 @@ class Workbench {
   WorkerStatus status() const;
   // Shown growth voxels of all seedlings (GUI markers), at most maxCount, evenly sampled.
   std::vector<glm::ivec3> seedlingVoxels(int64_t maxCount) const;
+  // Republished (a new version) when a seedling's shown count, settings or the seedling count
+  // changed; O(shown voxels) on the worker then, O(1) here.
+  SeedlingMembers seedlingMembers() const;
 
   // Value and depth along the pixel's ray (engine probeRay; reads only the sampler).
   using Probe = Scene::Probe;
@@ -148,9 +158,11 @@ class Workbench {
   // Guarded by m_: what the GUI thread reads of the scene.
   std::vector<glm::ivec3> markers_;  // shown seedling voxels, evenly sampled
   std::vector<Seedling> timelines_;  // the scene's seedlings (shownVoxels, history, growth)
+  SeedlingMembers members_;
 
   // Worker-owned.
   Image work_;
+  std::vector<std::pair<int64_t, GrowthSettings>> membersKey_;  // what members_ was made from
   bool growing_ = false;
   GrowRequest growSettings_;
   std::optional<VideoWriter> video_;

@@ -18,6 +18,15 @@ if(TARGET seedlings)
   set_tests_properties(gui_undo PROPERTIES LABELS gui TIMEOUT 300 SKIP_RETURN_CODE 77)
 endif()
 
+# The slice views: right-drag window/level, click to place the seed, wheel (scripts/gui_slices_test.sh).
+if(TARGET seedlings)
+  add_test(NAME gui_slices
+           COMMAND ${CMAKE_COMMAND} -E env SEEDLINGS=$<TARGET_FILE:seedlings>
+                   SEEDLINGS_CLI=$<TARGET_FILE:seedlings-cli>
+                   bash ${PROJECT_SOURCE_DIR}/scripts/gui_slices_test.sh)
+  set_tests_properties(gui_slices PROPERTIES LABELS gui TIMEOUT 120 SKIP_RETURN_CODE 77)
+endif()
+
 # The frame slider of a 4-D dataset, pressed with xdotool (scripts/gui_frame_test.sh).
 if(TARGET seedlings)
   add_test(NAME gui_frames

@@ -1,0 +1,82 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// The three orthogonal slice views (axial, coronal, sagittal; engine/render/ortho_slice.h): one
+// texture per view, re-made only when its slice, the window/level, the overlays or the volume
+// change. They share the crosshair (a voxel) with the picker and the live image, and the
+// window/level with the picker's slice. Input: left click or drag moves the crosshair (release:
+// the seed goes there), the wheel moves the slice, right-drag sets the window/level, hover shows
+// voxel, RAS mm and value. GUI thread only.
+#include <array>
+#include <optional>
+#include <vector>
+
+#include <imgui.h>
+
+#include "app/gui_gl.h"
+#include "app/workbench.h"
+#include "engine/render/ortho_slice.h"
+
+namespace seed::gui {
+
+struct SliceViewInput {
+  const Volume* volume = nullptr;
+  const std::vector<Seed>* seeds = nullptr;
+  int selectedSeed = -1;
+  const std::vector<Seedling>* seedlings = nullptr;  // overlay tints (matte.tint), in order
+  SeedlingMembers members;                           // their shown voxels
+};
+
+// A left click (or the end of a left drag) on a view: the seed goes to `voxel`; `newSeed` when
+// Shift was held (plant another seed rather than move the current one).
+struct SliceClick {
+  glm::ivec3 voxel{0};
+  bool newSeed = false;
+};
+
+// The crosshair's mark in the 3-D views (picker, live image): a small cross at `at`.
+void crosshairMarker(ImDrawList* drawList, ImVec2 at);
+
+class SliceViews {
+ public:
+  glm::ivec3 crosshair{0};  // 0-based voxel index, inside the volume
+  WindowLevel wl;
+  bool showSeedlings = true;  // the seedling overlay
+  static constexpr float kOverlayStrength = 0.45f;
+
+  // A new volume: the crosshair at its centre voxel, the window from its 1-99% percentiles.
+  void reset(const Volume& volume);
+  // Draws the W/L row and the three views in `size` (side by side when wider than tall, else
+  // stacked) at the cursor. Returns a click to act on.
+  std::optional<SliceClick> draw(ImVec2 size, const SliceViewInput& in);
+  // The last drawn image rectangle of a view (screen pixels), for scripts and tests.
+  ImVec2 imageMin(SliceAxis axis) const { return views_[int(axis)].min; }
+  ImVec2 imageSize(SliceAxis axis) const { return views_[int(axis)].size; }
+  int sliceOf(SliceAxis axis) const { return views_[int(axis)].key.slice; }
+
+ private:
+  struct Key {
+    const Volume* volume = nullptr;
+    int slice = -1;
+    WindowLevel wl;
+    uint64_t membersVersion = 0;
+    std::vector<float> tints;  // r, g, b per seedling, or empty when the overlay is off
+    bool operator==(const Key&) const = default;
+  };
+  struct View {
+    SliceFrame frame;
+    Texture texture;
+    Key key;
+    ImVec2 min{0, 0}, size{0, 0};
+  };
+  void update(View& v, const SliceViewInput& in);
+  std::optional<SliceClick> drawView(SliceAxis axis, ImVec2 cell, const SliceViewInput& in);
+
+  std::array<View, 3> views_;
+  const Volume* volume_ = nullptr;  // the frames are of this volume
+  glm::ivec3 dims_{0};
+  bool leftDrag_ = false;  // the active view was pressed with the left button
+  int followedSeed_ = -1;  // the selected seed and where it was, as last seen
+  glm::vec3 followedPosition_{0.0f};
+};
+
+}  // namespace seed::gui
