@@ -7,7 +7,9 @@ the open windows, rewritten every third frame) and --frame-log (each frame's tim
 clicks every widget of every panel and view it can see (popups and menus included, as they
 open), types into each text field it finds (an item still active after its click), then drags
 and ctrl+clicks the wide ones (sliders, fields, combos); it reports how many of the widgets it
-saw it clicked, and with --require-all fails unless that is all of them. --random SECONDS adds random clicks, drags, wheel and keys with a fixed RNG seed.
+saw it clicked, and with --require-all fails unless that is all of them. The views (picker, live
+image, slice views) get clicks, drags, wheel and, on the slice views, right-drags. --random SECONDS
+adds random clicks, drags, right-drags, wheel and keys with a fixed RNG seed.
 Then it signals the workbench's script, which rebuilds, resets growth (seedlings are not in
 `seedlings-cli render` yet), saves the session and the live image, and quits.
 
@@ -30,7 +32,10 @@ EXCLUDED_LABELS = {"Quit", "save and quit", "quit without saving"}
 # Items that hide others (collapsing headers, the menus that toggle panels): clicked last.
 # Removing a seedling hides its widgets, so it goes last too.
 LAST_LABELS = {"File", "View", "Session", "Transfer function", "Matte", "Priority", "Seedling playback",
-               "Cache statistics", "Reset layout", "remove"}
+               "Cache statistics", "Slice views", "Reset layout", "remove"}
+# The views the monkey clicks, drags and wheels in (window name prefixes); the slice views also
+# get right-drags (window/level).
+VIEW_WINDOWS = ("Seedlings/picker", "Seedlings/live", "Seedlings/slices")
 # A frame over this fails the run (a hang or a blocking stall). It was 1 s; the random run on
 # 2026-12-15 met 1.3-1.4 s frames after "<< back" and a distance-range drag on a large seedling,
 # alone on the machine: a stall of the UI thread to find and fix (the issue-14 responsiveness
@@ -98,11 +103,11 @@ class Monkey:
         words += ["keyup", "ctrl"] if ctrl else []
         self.xdo(*words)
 
-    def drag(self, x, y, dx, dy):
-        words = ["mousemove", *self.screen(x, y), "sleep", "0.03", "mousedown", 1]
+    def drag(self, x, y, dx, dy, button=1):
+        words = ["mousemove", *self.screen(x, y), "sleep", "0.03", "mousedown", button]
         for k in range(1, 4):
             words += ["sleep", "0.04", "mousemove", *self.screen(x + dx * k / 3, y + dy * k / 3)]
-        self.xdo(*words, "sleep", "0.04", "mouseup", 1)
+        self.xdo(*words, "sleep", "0.04", "mouseup", button)
 
     # ---- the session ----
     def start(self):
@@ -245,10 +250,11 @@ class Monkey:
         return len(visited), len(seen), missed
 
     def views(self):
-        # The views: clicks and drags over the picker and the live image.
+        # The views: clicks and drags over the picker, the live image and the slice views (and
+        # right-drags there: window/level), and the wheel in each.
         d = self.settle(1)
         for w in d["windows"]:
-            if not (w["name"].startswith("Seedlings/picker") or w["name"].startswith("Seedlings/live")):
+            if not w["name"].startswith(VIEW_WINDOWS):
                 continue
             r = w["rect"]
             for fx, fy in ((0.5, 0.55), (0.3, 0.7), (0.7, 0.4)):
@@ -256,6 +262,8 @@ class Monkey:
                 self.act(f"click in {w['name']} at ({fx}, {fy})", lambda: self.click(x, y))
                 self.act(f"drag in {w['name']}", lambda: self.drag(x, y, 30, -20))
                 self.act(f"wheel in {w['name']}", lambda: (self.move(x, y), self.xdo("click", 4), self.xdo("click", 5)))
+                if w["name"].startswith("Seedlings/slices"):
+                    self.act(f"right-drag in {w['name']}", lambda: self.drag(x, y, 25, -15, button=3))
 
     def random_session(self, seconds, seed):
         rng = random.Random(seed)
@@ -265,7 +273,7 @@ class Monkey:
         while time.time() - start < seconds:
             items = [it for it in d["items"] if it["label"] not in EXCLUDED_LABELS]
             windows = [w for w in d["windows"] if not w["popup"]]
-            kind = rng.choice(["click", "click", "click", "drag", "ctrl", "wheel", "key", "view"])
+            kind = rng.choice(["click", "click", "click", "drag", "ctrl", "wheel", "key", "view", "rdrag"])
             if kind in ("click", "drag", "ctrl") and items:
                 it = rng.choice(items)
                 x, y = self.centre(it["rect"])
@@ -276,13 +284,16 @@ class Monkey:
                 else:
                     d = self.act(what, lambda: self.click(x, y, ctrl=kind == "ctrl"))
                 d = self.type_if_editing(d, it)
-            elif kind in ("wheel", "view") and windows:
+            elif kind in ("wheel", "view", "rdrag") and windows:
                 w = rng.choice([w for w in windows if w["name"] != "Seedlings"] or windows)
                 r = w["rect"]
                 x, y = rng.uniform(r[0] + 2, r[2] - 2), rng.uniform(r[1] + 2, r[3] - 2)
                 if kind == "wheel":
                     b = rng.choice([4, 5])
                     d = self.act(f"wheel {b} in {w['name']}", lambda: (self.move(x, y), self.xdo("click", b)))
+                elif kind == "rdrag":  # window/level on a slice view; elsewhere a right-drag
+                    dx, dy = rng.uniform(-60, 60), rng.uniform(-40, 40)
+                    d = self.act(f"right-drag in {w['name']}", lambda: self.drag(x, y, dx, dy, button=3))
                 else:
                     d = self.act(f"click in {w['name']}", lambda: self.click(x, y))
             else:
