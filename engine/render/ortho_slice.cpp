@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <string>
 
 #include "engine/base/check.h"
@@ -115,12 +116,14 @@ glm::vec2 pixelOfVoxel(const SliceFrame& f, glm::vec3 v) {
 std::vector<uint8_t> sliceMask(const SliceFrame& f, const glm::ivec3& dims, int slice,
                                const std::vector<uint32_t>& voxels) {
   std::vector<uint8_t> mask(size_t(f.width) * size_t(f.height), 0);
-  const int64_t plane = int64_t(dims.x) * dims.y, total = plane * dims.z;
+  const int64_t row = dims.x, plane = int64_t(dims.x) * dims.y, total = plane * dims.z;
   for (const uint32_t index : voxels) {
     if (int64_t(index) >= total) continue;  // not of this grid
-    const int64_t z = index / plane, rest = index % plane;
-    const glm::ivec3 v(int(rest % dims.x), int(rest / dims.x), int(z));
-    if (v[f.normalAxis] != slice) continue;
+    // The coordinate across the plane first: one division rejects most voxels.
+    const int64_t across = f.normalAxis == 2 ? index / plane : f.normalAxis == 1 ? (index / row) % dims.y : index % row;
+    if (across != slice) continue;
+    const int64_t rest = index % plane;
+    const glm::ivec3 v(int(rest % row), int(rest / row), int(index / plane));
     const int x = f.columnFlip ? f.width - 1 - v[f.columnAxis] : v[f.columnAxis];
     const int y = f.rowFlip ? f.height - 1 - v[f.rowAxis] : v[f.rowAxis];
     mask[size_t(y) * size_t(f.width) + size_t(x)] = 1;
@@ -128,20 +131,55 @@ std::vector<uint8_t> sliceMask(const SliceFrame& f, const glm::ivec3& dims, int 
   return mask;
 }
 
+namespace {
+
+// The plane's grey values: pixel (x, y) reads voxel origin + x * dx + y * dy (linear indices).
+template <class T>
+void greyPlane(const uint8_t* bytes, int64_t origin, int64_t dx, int64_t dy, int width, int height,
+               const WindowLevel& wl, uint8_t* rgba) {
+  for (int y = 0; y < height; ++y) {
+    int64_t at = origin + int64_t(y) * dy;
+    uint8_t* p = rgba + 4 * size_t(y) * size_t(width);
+    for (int x = 0; x < width; ++x, at += dx, p += 4) {
+      T value;
+      std::memcpy(&value, bytes + size_t(at) * sizeof(T), sizeof(T));
+      p[0] = p[1] = p[2] = windowedGrey(double(value), wl);
+      p[3] = 255;
+    }
+  }
+}
+
+}  // namespace
+
 std::vector<uint8_t> renderSlice(const Volume& volume, const SliceFrame& f, int slice, const WindowLevel& wl,
                                  const std::vector<SliceOverlay>& overlays) {
   SEED_CHECK(f.width == volume.dims()[f.columnAxis] && f.height == volume.dims()[f.rowAxis]);
   slice = std::clamp(slice, 0, f.slices - 1);
   const size_t n = size_t(f.width) * size_t(f.height);
   std::vector<uint8_t> rgba(4 * n);
-  for (int y = 0; y < f.height; ++y)
-    for (int x = 0; x < f.width; ++x) {
-      const glm::ivec3 v = voxelAtPixel(f, slice, {x, y});
-      const uint8_t g = windowedGrey(volume.at(v.x, v.y, v.z), wl);
-      uint8_t* p = &rgba[4 * (size_t(y) * size_t(f.width) + size_t(x))];
-      p[0] = p[1] = p[2] = g;
-      p[3] = 255;
-    }
+  const glm::ivec3 first = voxelAtPixel(f, slice, {0, 0});
+  const int64_t origin = volume.index(first.x, first.y, first.z);
+  const auto step = [&](glm::ivec2 pixel) {
+    const glm::ivec3 v = voxelAtPixel(f, slice, pixel);
+    return volume.index(v.x, v.y, v.z) - origin;
+  };
+  // Steps of one pixel right and down (a one-pixel-wide image never takes the first).
+  const int64_t dx = f.width > 1 ? step({1, 0}) : 0, dy = f.height > 1 ? step({0, 1}) : 0;
+  const uint8_t* bytes = volume.bytes().data();
+  switch (volume.type()) {
+    case ScalarType::U8:
+      greyPlane<uint8_t>(bytes, origin, dx, dy, f.width, f.height, wl, rgba.data());
+      break;
+    case ScalarType::I16:
+      greyPlane<int16_t>(bytes, origin, dx, dy, f.width, f.height, wl, rgba.data());
+      break;
+    case ScalarType::U16:
+      greyPlane<uint16_t>(bytes, origin, dx, dy, f.width, f.height, wl, rgba.data());
+      break;
+    case ScalarType::F32:
+      greyPlane<float>(bytes, origin, dx, dy, f.width, f.height, wl, rgba.data());
+      break;
+  }
   for (const SliceOverlay& o : overlays) {
     if (!o.voxels || o.voxels->empty()) continue;
     const std::vector<uint8_t> mask = sliceMask(f, volume.dims(), slice, *o.voxels);

@@ -5,6 +5,7 @@
 #include "engine/render/ortho_slice.h"
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include <gtest/gtest.h>
@@ -171,6 +172,58 @@ TEST(OrthoSlice, SeedlingVoxelsAreTintedOnTheirPlaneOnly) {
                   {SliceOverlay{&voxels, glm::vec3(1, 0, 0), 1.0f}, SliceOverlay{&voxels, glm::vec3(0, 0, 1), 1.0f}});
   EXPECT_EQ(both[at], 0);
   EXPECT_EQ(both[at + 2], 255);
+}
+
+// Each stored type reads the same plane (the renderer walks raw bytes with strides per type);
+// int16 holds value - 100, so negative values are read as such.
+TEST(OrthoSlice, EveryScalarTypeShowsTheSameImage) {
+  const Volume f32 = analytic();
+  const int64_t n = f32.geometry().voxelCount();
+  std::vector<float> shifted;
+  for (int64_t i = 0; i < n; ++i) shifted.push_back(float(f32.at(i) - 100.0));
+  const Volume f32Shifted = Volume::fromFloats(f32.geometry(), shifted, "shifted");
+  const auto as = [&](ScalarType t) {
+    std::vector<uint8_t> bytes(size_t(n) * scalarTypeBytes(t));
+    for (int64_t i = 0; i < n; ++i) {
+      const double v = f32.at(i);
+      const int16_t s16 = int16_t(v - 100.0);
+      const uint16_t u16 = uint16_t(v);
+      if (t == ScalarType::U8) bytes[size_t(i)] = uint8_t(v);
+      if (t == ScalarType::I16) std::memcpy(&bytes[2 * size_t(i)], &s16, 2);
+      if (t == ScalarType::U16) std::memcpy(&bytes[2 * size_t(i)], &u16, 2);
+    }
+    return Volume(f32.geometry(), t, std::move(bytes), "typed");
+  };
+  for (const ScalarType t : {ScalarType::U8, ScalarType::I16, ScalarType::U16}) {
+    const Volume typed = as(t);
+    const Volume& reference = t == ScalarType::I16 ? f32Shifted : f32;
+    const WindowLevel wl = t == ScalarType::I16 ? WindowLevel{255.0, 27.5} : kIdentity;
+    for (const SliceAxis axis : kSliceAxes) {
+      const SliceFrame f = sliceFrame(f32.geometry(), axis);
+      for (int slice = 0; slice < f.slices; ++slice)
+        EXPECT_EQ(renderSlice(typed, f, slice, wl), renderSlice(reference, f, slice, wl))
+            << scalarTypeName(t) << " " << sliceAxisName(axis) << " " << slice;
+    }
+  }
+}
+
+// The mask of every third voxel, on every plane of every axis, against the pixel-to-voxel map.
+TEST(OrthoSlice, MasksMatchThePixelMapOnEveryAxis) {
+  const Volume v = analytic();
+  std::vector<uint32_t> thirds;
+  for (int64_t i = 0; i < v.geometry().voxelCount(); i += 3) thirds.push_back(uint32_t(i));
+  for (const SliceAxis axis : kSliceAxes) {
+    const SliceFrame f = sliceFrame(v.geometry(), axis);
+    for (int slice = 0; slice < f.slices; ++slice) {
+      const std::vector<uint8_t> mask = sliceMask(f, v.dims(), slice, thirds);
+      for (int y = 0; y < f.height; ++y)
+        for (int x = 0; x < f.width; ++x) {
+          const glm::ivec3 vox = voxelAtPixel(f, slice, {x, y});
+          EXPECT_EQ(mask[size_t(y * f.width + x)], v.index(vox.x, vox.y, vox.z) % 3 == 0 ? 1 : 0)
+              << sliceAxisName(axis) << " slice " << slice << " pixel " << x << ", " << y;
+        }
+    }
+  }
 }
 
 TEST(OrthoSlice, NonFiniteVoxelsAreBlack) {
