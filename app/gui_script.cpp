@@ -138,6 +138,12 @@ void GuiApp::runScript() {
       return;
     } else if (cmd == "slice-depth") {
       picker_.slice.depth = float(num(1));
+    } else if (cmd == "slice-crosshair") {  // I J K: the slice views' crosshair voxel (clamped)
+      slices_.crosshair = glm::clamp(glm::ivec3(int(num(1)), int(num(2)), int(num(3))), glm::ivec3(0),
+                                     wb_->loaded().volume->dims() - 1);
+    } else if (cmd == "slice-window") {  // WINDOW LEVEL in value units (the window > 0)
+      if (!(num(1) > 0)) return fail(where + ": the window must be > 0");
+      slices_.wl = WindowLevel{num(1), num(2)};
     } else if (cmd == "picker-rotate") {
       picker_.azimuthDeg = float(num(1));
       picker_.elevationDeg = float(num(2));

@@ -34,6 +34,8 @@ const std::map<std::string, Signature>& commands() {
                                                              {"click-slice", {"nn", 0}},
                                                              {"slice-depth", {"n", 0}},
                                                              {"picker-rotate", {"nn", 0}},
+                                                             {"slice-crosshair", {"iii", 0}},
+                                                             {"slice-window", {"nn", 0}},
                                                              {"mode", {"m", 0}},
                                                              {"seedling-matte", {"wn", 0}},
                                                              {"priority", {"wn", 0}},

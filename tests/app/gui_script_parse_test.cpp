@@ -45,6 +45,8 @@ TEST(GuiScriptParse, ArgumentsAreCheckedByKindBeforeAnythingRuns) {
       {"slice-depth 0.5x", "not a finite number"},
       {"mode volume", "'volume' is not a render mode (composite, mip, side-by-side)"},
       {"bench-grow 60 -1", "argument 2"},
+      {"slice-crosshair 1 2 -3", "argument 3"},
+      {"slice-window 100", "2 arguments"},
   };
   for (const auto& [text, why] : bad) {
     const auto r = parseScript(std::string("wait-frames 1\n") + text + "\n", "s.txt");
@@ -53,7 +55,9 @@ TEST(GuiScriptParse, ArgumentsAreCheckedByKindBeforeAnythingRuns) {
     EXPECT_NE(r.error().reason.find(why), std::string::npos) << text << ": " << r.error().reason;
   }
   const auto good = parseScript(
-      "grow 0\ngrow 2147483647\nwait-idle 0.25\nclick-slice -0.1 1e-3\nmode side-by-side\nset /a 1e999\n", "s.txt");
+      "grow 0\ngrow 2147483647\nwait-idle 0.25\nclick-slice -0.1 1e-3\nmode side-by-side\nset /a 1e999\n"
+      "slice-crosshair 1 2 3\nslice-window 80 -20.5\n",
+      "s.txt");
   EXPECT_TRUE(good.ok()) << good.error().message();  // a `set` value is JSON text, checked when it runs
 }
 
