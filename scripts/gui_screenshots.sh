@@ -2,7 +2,8 @@
 # SPDX-License-Identifier: MIT
 # Regenerates the workbench screenshots of docs/img/ under Xvfb with the app's own `screenshot`
 # script command (issue 10: the seed model and playback, the render-mode combo, the quit and
-# overwrite confirmations, the preview that follows the camera). Env: SEEDLINGS, SEEDLINGS_CLI.
+# overwrite confirmations, the preview that follows the camera) and the slice views on ch2 (when
+# mricron-data is installed). Env: SEEDLINGS, SEEDLINGS_CLI.
 set -euo pipefail
 : "${SEEDLINGS:?path of seedlings}" "${SEEDLINGS_CLI:?path of seedlings-cli}"
 SRC="$(cd "$(dirname "$0")/.." && pwd)"
@@ -50,4 +51,22 @@ done
 for f in workbench_record workbench_quit; do
   convert "$work/$f.png" -gravity center -crop 900x300+0+0 +repage "$out/$f.png"
 done
+# The slice views on ch2 (mricron-data): white matter at window 40, level 115 with the ch2_wm
+# seedling grown 60,000 voxels, the crosshair on its seed; the picker, live image and slices only.
+if "$SEEDLINGS_CLI" info ch2 >/dev/null 2>&1; then
+  cp "$SRC/assets/sessions/ch2_wm.json" "$work/ch2_wm.json"
+  cat > "$work/slices.txt" <<'SCRIPT'
+wait-idle 300
+grow 60000
+wait-idle 300
+slice-crosshair 65 116 107
+slice-window 40 115
+wait-frames 5
+screenshot workbench_slices.png
+wait-frames 2
+quit
+SCRIPT
+  (cd "$work" && timeout 400 "$SEEDLINGS" ch2_wm.json --script slices.txt)
+  convert "$work/workbench_slices.png" -crop 815x1000+410+0 +repage -resize 800x "$out/workbench_slices.png"
+fi
 ls -la "$out"/workbench*.png
