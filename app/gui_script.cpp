@@ -138,6 +138,12 @@ void GuiApp::runScript() {
       return;
     } else if (cmd == "slice-depth") {
       picker_.slice.depth = float(num(1));
+    } else if (cmd == "slice-crosshair") {  // I J K: the slice views' crosshair voxel (clamped)
+      slices_.crosshair = glm::clamp(glm::ivec3(int(num(1)), int(num(2)), int(num(3))), glm::ivec3(0),
+                                     wb_->loaded().volume->dims() - 1);
+    } else if (cmd == "slice-window") {  // WINDOW LEVEL in value units (the window > 0)
+      if (!(num(1) > 0)) return fail(where + ": the window must be > 0");
+      slices_.wl = WindowLevel{num(1), num(2)};
     } else if (cmd == "picker-rotate") {
       picker_.azimuthDeg = float(num(1));
       picker_.elevationDeg = float(num(2));
@@ -264,6 +270,15 @@ void GuiApp::runScript() {
                           {"dirty", dirty()},
                           {"status", status_},
                           {"error", st.error}};
+      const glm::ivec3 c = slices_.crosshair;  // the slice views (0-based voxel; -1: not drawn yet)
+      const Volume& vol = *wb_->loaded().volume;
+      j["slices"] = {{"window", slices_.wl.window},
+                     {"valueRange", vol.maxValue() - vol.minValue()},
+                     {"level", slices_.wl.level},
+                     {"crosshair", {c.x, c.y, c.z}},
+                     {"axial", slices_.sliceOf(SliceAxis::Axial)},
+                     {"coronal", slices_.sliceOf(SliceAxis::Coronal)},
+                     {"sagittal", slices_.sliceOf(SliceAxis::Sagittal)}};
       std::printf("%s\n", j.dump().c_str());
       std::fflush(stdout);
     } else if (cmd == "bench-phase") {

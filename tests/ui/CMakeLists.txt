@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 # Headless panel tests (label unit) and the Xvfb workbench test (label gui).
-add_executable(ui_tests ui_panels_test.cpp ui_item_check_test.cpp)
+add_executable(ui_tests ui_panels_test.cpp ui_item_check_test.cpp window_level_panel_test.cpp)
 target_link_libraries(ui_tests PRIVATE seedlings_ui GTest::gtest_main)
 gtest_discover_tests(ui_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
@@ -16,6 +16,15 @@ if(TARGET seedlings)
                    SEEDLINGS_CLI=$<TARGET_FILE:seedlings-cli>
                    bash ${PROJECT_SOURCE_DIR}/scripts/gui_undo_test.sh)
   set_tests_properties(gui_undo PROPERTIES LABELS gui TIMEOUT 300 SKIP_RETURN_CODE 77)
+endif()
+
+# The slice views: right-drag window/level, click to place the seed, wheel (scripts/gui_slices_test.sh).
+if(TARGET seedlings)
+  add_test(NAME gui_slices
+           COMMAND ${CMAKE_COMMAND} -E env SEEDLINGS=$<TARGET_FILE:seedlings>
+                   SEEDLINGS_CLI=$<TARGET_FILE:seedlings-cli>
+                   bash ${PROJECT_SOURCE_DIR}/scripts/gui_slices_test.sh)
+  set_tests_properties(gui_slices PROPERTIES LABELS gui TIMEOUT 120 SKIP_RETURN_CODE 77)
 endif()
 
 # The frame slider of a 4-D dataset, pressed with xdotool (scripts/gui_frame_test.sh).
