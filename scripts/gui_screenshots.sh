@@ -9,11 +9,11 @@ set -euo pipefail
 SRC="$(cd "$(dirname "$0")/.." && pwd)"
 out="$SRC/docs/img"
 work="$(mktemp -d /tmp/seedlings-demo.XXXX)"
-display=":$(( 100 + RANDOM % 400 ))"
-Xvfb "$display" -screen 0 1600x1000x24 >/dev/null 2>&1 &
+Xvfb -displayfd 3 -screen 0 1600x1000x24 3>"$work/xvfb-display" >/dev/null 2>&1 &  # a free display
 xvfb_pid=$!
 trap 'kill $xvfb_pid 2>/dev/null || true; rm -rf "$work"' EXIT
-sleep 1
+for _ in $(seq 1 100); do [ -s "$work/xvfb-display" ] && break; sleep 0.1; done
+display=":$(head -n1 "$work/xvfb-display")"
 export DISPLAY="$display" SEEDLINGS_CONFIG_DIR="$work/config"
 cp "$SRC/assets/sessions/phantom.json" "$work/phantom.json"
 touch "$work/growth.mp4"
