@@ -163,6 +163,7 @@ Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometr
     cache.normal_.resize(kept);
     if (channels.gradientMagnitude) cache.grad_.resize(kept);
     cache.dist_.assign(channels.seedlings, std::vector<uint8_t>(kept, 255));
+    cache.reach_.assign(size_t(channels.seedlings), channels.maxDistanceMm);
   } catch (const std::bad_alloc&) {
     return Error{"", "memoryBudgetBytes", "out of memory allocating " + mib(need) + " of cache"};
   }

@@ -152,6 +152,15 @@ class SampleCache {
   std::shared_ptr<const ShadingLut> shadingLut(const Shading& shading, int threads = 0) const;
   const uint8_t* gradients() const { return grad_.data(); }
   const uint8_t* distances(int seedling) const { return dist_[seedling].data(); }
+  // How far distance updates of a channel reach (mm). Every stored code is exact for the samples
+  // within the reach of the seedling's voxels applied so far; farther samples hold the code of a
+  // distance at least the reach, or 255. The range after build and setDistanceRange; a matte
+  // whose r + core (plus one code step) lies inside it reads the same image from a channel
+  // reached only that far (beta is 0 beyond r + core), so the scene lowers the reach to what the
+  // matte needs and updates skip the rays and samples beyond it. Lowering is free; raising makes
+  // the channel's farther codes stale: clear and replay it (the scene re-encodes, Redistance).
+  float distanceReach(int seedling) const { return reach_[size_t(seedling)]; }
+  void setDistanceReach(int seedling, float reachMm);  // (0, maxDistanceMm]
   // Snapshot and restore of one distance channel (timeline checkpoints).
   const std::vector<uint8_t>& distanceChannel(int seedling) const { return dist_[seedling]; }
   DirtyRays restoreDistances(int seedling, const std::vector<uint8_t>& channel);
@@ -179,6 +188,7 @@ class SampleCache {
   std::vector<CacheRun> runs_;
   std::vector<uint8_t> value_, grad_;
   std::vector<std::vector<uint8_t>> dist_;
+  std::vector<float> reach_;  // per distance channel (distanceReach)
   std::vector<uint16_t> normal_;
   mutable std::unique_ptr<std::mutex> lutMutex_ = std::make_unique<std::mutex>();
   mutable std::shared_ptr<const ShadingLut> lut_;

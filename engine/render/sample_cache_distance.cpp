@@ -153,7 +153,8 @@ DirtyRays SampleCache::applyDistances(const DistanceUpdates& updates, int thread
   SEED_CHECK(updates.neighbours.empty() || updates.neighbours.size() == updates.voxels.size());
   if (updates.voxels.empty()) return dirty;
   uint8_t* dist = dist_[updates.seedling].data();
-  const float maxD = channels_.maxDistanceMm, maxD2 = maxD * maxD;
+  // Updates reach as far as the channel's reach (distanceReach), not always the whole range.
+  const float maxD = reach_[size_t(updates.seedling)], maxD2 = maxD * maxD;
   const float invScale = 1.0f / distScale_;
   // code c covers distances in [(c - 0.5), (c + 0.5)) * scale: a new distance improves the code
   // only if d < (old - 0.5) * scale, i.e. d^2 < improve2[old].
@@ -275,7 +276,7 @@ DirtyRays SampleCache::applyDistances(const DistanceUpdates& updates, int thread
       int64_t visited = 0, changed = 0;
       for (uint32_t e = rowStart[size_t(row)]; e < rowStart[size_t(row) + 1]; ++e) {
         const Item& it = items[rowItems[e]];
-        // Only pixels whose centre can lie within maxD of the voxel: a disc, row by row.
+        // Only pixels whose centre can lie within the reach of the voxel: a disc, row by row.
         int x0 = it.fp.x0, x1 = it.fp.x1;
         const Plane* pl = planes.data() + it.firstPlane;
         if (ortho) {
@@ -425,11 +426,18 @@ DirtyRays raysWhere(const SampleCache& cache, const std::vector<uint8_t>& before
 }
 }  // namespace
 
+void SampleCache::setDistanceReach(int seedling, float reachMm) {
+  SEED_CHECK(seedling >= 0 && seedling < channels_.seedlings);
+  SEED_CHECK(reachMm > 0.0f && reachMm <= channels_.maxDistanceMm);
+  reach_[size_t(seedling)] = reachMm;
+}
+
 Status SampleCache::setDistanceRange(float maxDistanceMm) {
   if (!(maxDistanceMm > 0.0f && std::isfinite(maxDistanceMm)))
     return Error{"", "maxDistanceMm", "must be a finite number > 0"};
   channels_.maxDistanceMm = maxDistanceMm;
   distScale_ = maxDistanceMm / 254.0f;
+  reach_.assign(size_t(channels_.seedlings), maxDistanceMm);
   for (std::vector<uint8_t>& c : dist_) std::fill(c.begin(), c.end(), uint8_t(255));
   return okStatus();
 }

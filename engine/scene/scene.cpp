@@ -82,6 +82,16 @@ std::optional<std::vector<uint32_t>> seedEditRays(const std::vector<Seed>& befor
   return rays;
 }
 
+// How far a seedling's distance updates must reach for its matte (SampleCache::distanceReach):
+// r + core as the compositor clamps them, and one code step more, so that every sample the matte
+// does not read as beta 0 holds its exact code.
+float matteReach(const SeedlingMatte& m, const SampleCache& cache) {
+  const float maxD = cache.channels().maxDistanceMm;
+  const float core = std::clamp(m.coreMm, 0.0f, maxD);
+  const float r = std::clamp(m.radiusMm, 0.0f, maxD - core);
+  return std::min(maxD, core + r + cache.distanceScale());
+}
+
 }  // namespace
 
 const char* sceneWorkName(SceneWork work) {
@@ -207,6 +217,9 @@ SceneWork Scene::classify(const Session& next) const {
     return SceneWork::Rebuild;
   if (cache_->channels().seedlings > 0 && distanceRangeMm(next) != cache_->channels().maxDistanceMm)
     return SceneWork::Redistance;
+  // A matte reaching past what its channel was updated to: the channel's farther codes are stale.
+  for (int i = 0; i < int(next.seedlings.size()) && i < cache_->channels().seedlings; ++i)
+    if (matteReach(next.seedlings[size_t(i)].matte, *cache_) > cache_->distanceReach(i)) return SceneWork::Redistance;
   SceneWork work = SceneWork::None;
   for (size_t i = 0; i < next.seedlings.size(); ++i)
     if (next.seedlings[i].shownVoxels != s.seedlings[i].shownVoxels ||
@@ -482,12 +495,18 @@ Result<SceneWork> Scene::update(Progress* progress, bool allowRebuild) {
     }
     cache_.emplace(std::move(*built));
     timings_.castMs = msSince(start);
+    // Empty channels: updates need reach only as far as each matte reads. A later matte reaching
+    // farther re-encodes the channels at the full range (Redistance), so that dragging r up
+    // replays the timelines once.
+    for (int i = 0; i < cache_->channels().seedlings && i < int(session_.seedlings.size()); ++i)
+      cache_->setDistanceReach(i, matteReach(session_.seedlings[size_t(i)].matte, *cache_));
     // A new cache has empty distance channels: each seedling's shown steps are played into its own.
     for (int i = 0; i < int(tracks_.size()); ++i) tracks_[size_t(i)].player = GrowthPlayer(i, checkpointEvery());
     dirty_.clear();
   } else if (work == SceneWork::Redistance) {
-    // Only the distance channels change: cleared at the new scale, then replayed below (the
-    // replay costs what the seedlings' surfaces cost, DistanceUpdates::openFaces).
+    // Only the distance channels change: cleared at the new scale and the full reach, then
+    // replayed below (the replay costs what the seedlings' surfaces cost,
+    // DistanceUpdates::openFaces).
     const auto start = Clock::now();
     if (Status st = cache_->setDistanceRange(distanceRangeMm(session_)); !st) return st.error();
     for (int i = 0; i < int(tracks_.size()); ++i) tracks_[size_t(i)].player = GrowthPlayer(i, checkpointEvery());

@@ -31,7 +31,8 @@ enum class SceneWork : uint8_t {
   None,         // nothing shown changed
   DirtyRays,    // distance channels moved, or a seed changed inside its spheres: only those rays
   Recomposite,  // maps changed (TF, mattes, seeds, lights' colours, render mode): every ray, no cast
-  Redistance,   // the distance range changed (distanceRangeMm): only the distance channels are
+  Redistance,   // the distance range changed (distanceRangeMm), or a matte reaches past its
+                // channel's reach (SampleCache::distanceReach): only the distance channels are
                 // re-encoded, by replaying the timelines; every ray re-composited, no cast
   Rebuild,      // the cache no longer fits (camera, step, transparent range, baked shading,
                 // gradient channel or seedling count): re-cast, replay timelines

@@ -248,6 +248,43 @@ TEST(Scene, ShownVoxelIndicesAreTheShownPartOfTheTimeline) {
   EXPECT_TRUE(live->shownVoxelIndices(5).empty()) << "no such seedling";
 }
 
+// Distance updates reach only as far as the matte reads (r + core + a code step): the image is
+// bit-identical to channels updated over the whole range, at a fraction of the samples; a matte
+// reaching farther re-encodes the channel first, and then matches again.
+TEST(Scene, DistanceReachFollowsTheMatteAndLeavesTheImageAsItWas) {
+  LoadedSession tight = smallPhantom();
+  tight.session.seedlings[0].matte.radiusMm = 2.0f;
+  tight.session.seedlings[0].matte.tintStrength = 0.6f;
+  LoadedSession full = tight;
+  full.session.seedlings[0].matte.radiusMm = 12.0f;  // the whole default range
+  std::unique_ptr<Scene> a = scene(tight), b = scene(full);
+  ASSERT_LT(a->cache()->distanceReach(0), 0.25f * b->cache()->distanceReach(0));
+  Result<GrowReport> ga = a->grow(0, 500), gb = b->grow(0, 500);
+  ASSERT_TRUE(ga.ok() && gb.ok());
+  EXPECT_LT(ga->samplesVisited * 3, gb->samplesVisited * 2) << "the tight reach visits fewer samples (268 vs 520 seen)";
+  ASSERT_TRUE(a->update().ok());
+  Session narrowed = b->session();
+  narrowed.seedlings[0].matte.radiusMm = 2.0f;
+  EXPECT_EQ(b->edit(narrowed), SceneWork::Recomposite) << "a smaller r needs no re-encoding";
+  ASSERT_TRUE(b->update().ok());
+  expectSameImage(a->image(), b->image());
+  // r 2 -> 6 mm in the tight scene: re-encoded at the full reach, then the same image again.
+  Session wider = a->session();
+  wider.seedlings[0].matte.radiusMm = 6.0f;
+  EXPECT_EQ(a->edit(wider), SceneWork::Redistance);
+  ASSERT_TRUE(a->update().ok());
+  EXPECT_EQ(a->cache()->distanceReach(0), a->cache()->channels().maxDistanceMm);
+  Session bWider = b->session();
+  bWider.seedlings[0].matte.radiusMm = 6.0f;
+  EXPECT_EQ(b->edit(bWider), SceneWork::Recomposite);
+  ASSERT_TRUE(b->update().ok());
+  expectSameImage(a->image(), b->image());
+  // Growing on after the re-encoding: still the same.
+  ASSERT_TRUE(a->grow(0, 900).ok() && b->grow(0, 900).ok());
+  ASSERT_TRUE(a->update().ok() && b->update().ok());
+  expectSameImage(a->image(), b->image());
+}
+
 TEST(Scene, ShowOnlyScenesRefuseToGrow) {
   std::unique_ptr<Scene> s = scene(smallPhantom(), SceneOptions{.growable = false});
   EXPECT_EQ(s->cache()->channels().seedlings, 0) << "no channel for an ungrown seedling";
