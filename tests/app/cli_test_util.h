@@ -12,17 +12,12 @@
 #include <gtest/gtest.h>
 
 #include "engine/io/phantom.h"
+#include "tests/test_temp_dir.h"
 
 namespace seed::testing {
 
-// A folder for the current test (so ctest may run tests in parallel); `fresh` empties it first.
-inline std::filesystem::path cliTestDir(const std::string& prefix, bool fresh) {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const std::filesystem::path dir = std::filesystem::temp_directory_path() / (prefix + info->name());
-  if (fresh) std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
+// A folder for the current test and process (tests/test_temp_dir.h); `fresh` empties it first.
+inline std::filesystem::path cliTestDir(const std::string& prefix, bool fresh) { return testTempDir(prefix, fresh); }
 
 inline std::string slurp(const std::filesystem::path& file) {
   std::ifstream in(file);

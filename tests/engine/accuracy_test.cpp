@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "engine/studies/accuracy.h"
 #include "engine/scene/dataset.h"
+#include "tests/test_temp_dir.h"
 
 #include <filesystem>
 #include <map>
@@ -43,8 +44,7 @@ TEST(Accuracy, ReportsEveryKnobWithSaneErrors) {
   EXPECT_TRUE(rmse["step (cache)"].count(report->paretoStep)) << report->paretoStep;
   EXPECT_TRUE(rmse["early termination"].count(report->paretoEarlyTermination));
 
-  const auto dir = std::filesystem::temp_directory_path() / "seedlings_accuracy_test";
-  std::filesystem::remove_all(dir);
+  const auto dir = seed::testing::testTempDir("seedlings_accuracy_");
   ASSERT_TRUE(writeAccuracyReport(*report, dir).ok());
   for (const char* f : {"accuracy.md", "accuracy.csv", "error_vs_time.png", "error_vs_bits.png"})
     EXPECT_GT(std::filesystem::file_size(dir / f), 100u) << f;

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/io/image.h"
+#include "tests/test_temp_dir.h"
 
 namespace seed {
 namespace {
@@ -52,7 +53,7 @@ TEST(Plot, LegendIsOutsideTheFrame) {
 
   // And in the PNG: a curve along the frame's right edge keeps its colour where the old in-frame
   // legend (lower right) was drawn.
-  const std::filesystem::path file = std::filesystem::temp_directory_path() / "seedlings_plot_test.png";
+  const std::filesystem::path file = seed::testing::testTempDir("seedlings_plot_") / "edge.png";
   plot.series = {{"edge", {{1, 0}, {1, 1}}}, {"other", {{0, 0.5}, {0.5, 0.5}}}};
   plot.xLo = 0, plot.xHi = 1, plot.yLo = 0, plot.yHi = 1;
   ASSERT_TRUE(writeLinePlot(plot, file).ok());

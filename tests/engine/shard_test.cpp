@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "engine/studies/shard.h"
+#include "tests/test_temp_dir.h"
 
 #include <fstream>
 #include <map>
@@ -81,10 +82,7 @@ TEST(Shard, FolderNamesRoundTripAndSortByIndex) {
 }
 
 fs::path freshDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("seedlings_shard_test_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
+  return seed::testing::testTempDir("seedlings_shard_" + name + "_");
 }
 
 TEST(Shard, PublishedFoldersAreCompleteAndMissingOnesAreNamed) {

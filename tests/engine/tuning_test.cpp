@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: MIT
 #include "engine/studies/tuning.h"
+#include "tests/test_temp_dir.h"
 
 #include <filesystem>
 #include <fstream>
@@ -52,8 +53,7 @@ TEST(Tuning, GridOrderAndResultsRoundTrip) {
   rows[0].curve = {{50, 0.5}, {100, 0.777778}};
   rows[0].stop = GrowthStop::Budget;
   rows[1].seedling = configs[11];
-  const fs::path dir = fs::temp_directory_path() / "seedlings_tuning_test";
-  fs::remove_all(dir);
+  const fs::path dir = seed::testing::testTempDir("seedlings_tuning_");
   ASSERT_TRUE(writeTuneResults(rows, dir).ok());
   auto back = readTuneResults(dir, configs);
   ASSERT_TRUE(back.ok()) << back.error().message();
@@ -114,8 +114,7 @@ TEST(Tuning, EvaluationMatchesAFloodFillOracle) {
 }
 
 TEST(Tuning, SpecErrorsNameTheirPointer) {
-  const fs::path dir = fs::temp_directory_path() / "seedlings_tuning_spec_test";
-  fs::create_directories(dir);
+  const fs::path dir = seed::testing::testTempDir("seedlings_tuning_");
   struct Case {
     const char* text;
     const char* field;
