@@ -82,6 +82,7 @@ void GuiApp::adopt(std::unique_ptr<Workbench> wb) {
   iso_.resolution = 64;
   isoWorker_->request(iso_);
   sessionPanel_.openPath = wb_->loaded().sessionFile.string();
+  if (!sessionPanel_.openPath.empty()) sessionPanel_.savePath = sessionPanel_.openPath;  // Save writes it back
   frameEdit_ = edit_.dataset.frame;
   selectedSeed_ = edit_.seeds.empty() ? -1 : 0;
   selectedSeedling_ = edit_.seedlings.empty() ? -1 : 0;
@@ -117,6 +118,7 @@ void GuiApp::pollOpen() {
   }
   adopt(std::move(*r));
   status_ = "opened " + openingPath_;
+  noteRecent(openingPath_);
 }
 
 Seedling GuiApp::prototypeSeedling() const {
@@ -206,6 +208,7 @@ bool GuiApp::save(const std::string& file) {
   savedJson_ = toJson(edit_).dump();
   std::error_code ec;
   status_ = "saved " + std::filesystem::absolute(file, ec).string();
+  noteRecent(file);
   return true;
 }
 
@@ -498,6 +501,7 @@ void GuiApp::draw() {
     if (frameLog_ && frameIndex_ % 30 == 0) std::fflush(frameLog_);
   }
   pollOpen();
+  pollFiles();
   runScript();
 
   postedVersion_ = wb_->post(request());
@@ -521,11 +525,7 @@ void GuiApp::draw() {
                    ImGuiWindowFlags_NoBringToFrontOnFocus | ImGuiWindowFlags_NoSavedSettings);
   ImGui::PopStyleVar();
   if (ImGui::BeginMenuBar()) {
-    if (ImGui::BeginMenu("File")) {
-      if (ImGui::MenuItem("Save session")) save(sessionPanel_.savePath);
-      if (ImGui::MenuItem("Quit")) requestQuit();
-      ImGui::EndMenu();
-    }
+    drawFileMenu();
     if (ImGui::BeginMenu("Edit")) {
       if (ImGui::MenuItem("Undo", "Ctrl+Z", false, history_.canUndo())) undoRedo(false);
       if (ImGui::MenuItem("Redo", "Ctrl+Shift+Z", false, history_.canRedo())) undoRedo(true);
@@ -560,6 +560,7 @@ void GuiApp::draw() {
     ImGui::EndChild();
   }
   drawModals();
+  drawFileDialogs();
   ImGui::End();
   // Edits rest when no widget is held: a drag becomes one undo step when it ends.
   if (!ImGui::IsAnyItemActive()) history_.commit(edit_);

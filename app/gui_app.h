@@ -24,9 +24,11 @@
 #include "app/gui_script.h"
 #include "app/workbench.h"
 #include "engine/scene/edit_history.h"
+#include "ui/file_browser.h"
 #include "ui/matte_panel.h"
 #include "ui/playback_panel.h"
 #include "ui/priority_panel.h"
+#include "ui/recent_files.h"
 #include "ui/seedling_list_panel.h"
 #include "ui/session_panel.h"
 #include "ui/stats_panel.h"
@@ -72,6 +74,11 @@ class GuiApp {
   // Test hooks: every few frames the item record (ui/item_record.h) is written to `dumpFile`;
   // each frame's time in ms is appended to `frameLog`, one line per frame.
   void setDumpFiles(const std::filesystem::path& dumpFile, const std::filesystem::path& frameLog);
+  // Paths dropped on the window (GLFW's drop callback in app/gui_main.cpp; the script's "drop"):
+  // the first opens as open() does (a session, a volume, a folder as a DICOM series).
+  void dropFiles(const std::vector<std::string>& paths);
+  // "Seedlings - NAME" (the session's save file), with " *" while there are unsaved changes.
+  const std::string& windowTitle() const { return title_; }
   bool quit() const { return quit_; }
   int exitCode() const { return exitCode_; }
   const Layout& layout() const { return layout_; }
@@ -109,6 +116,15 @@ class GuiApp {
   void fail(const std::string& message);
   // Edit > Undo/Redo and the shortcuts: the session one edit back or forward.
   void undoRedo(bool redo);
+  // The File menu, its dialogs and jobs (app/gui_files.cpp).
+  void drawFileMenu();
+  void drawFileDialogs();
+  void pollFiles();  // mask export and screenshot answers -> status line; the title
+  void exportMask(const std::filesystem::path& file);
+  void screenshotLive(const std::filesystem::path& file);
+  void noteRecent(const std::string& path);                          // existing files and folders only
+  enum class ScriptStep { NotMine, Done, Again };                    // Again: run the line again next frame
+  ScriptStep runFileCommand(const std::vector<std::string>& words);  // drop, export-mask, ...
 
   std::unique_ptr<Workbench> wb_;
   Session edit_;
@@ -138,6 +154,17 @@ class GuiApp {
   ui::PlaybackControls playback_;
   ui::SessionPanelState sessionPanel_;
   std::string status_;
+  // Files (app/gui_files.cpp).
+  enum class FileDialog { None, Open, SaveAs, ExportMask, Screenshot } fileDialog_ = FileDialog::None;
+  ui::FileBrowserState browser_;
+  std::filesystem::path recentFile_ = configDir() / "recent.json";
+  ui::RecentFiles recent_ = ui::loadRecentFiles(recentFile_);
+  std::future<Status> screenshotJob_;
+  std::string screenshotFile_;
+  uint64_t maskExportsSeen_ = 0;              // the worker's count when the pending export was asked for
+  const Workbench* maskWorkbench_ = nullptr;  // the worker asked (identity only)
+  bool maskPending_ = false;
+  std::string title_ = "Seedlings";
   IsosurfaceSettings iso_;
   std::unique_ptr<IsosurfaceWorker> isoWorker_;
   PickerView picker_;

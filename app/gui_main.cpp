@@ -32,6 +32,14 @@ void keyCallback(GLFWwindow* window, int key, int scancode, int action, int mods
   if (key == GLFW_KEY_Y) pendingUndo.push_back(true);
 }
 
+// Paths dropped on the window, handed to the app after the poll (GLFW copies them only for the
+// callback's duration). Main thread only.
+std::vector<std::string> droppedPaths;
+
+void dropCallback(GLFWwindow*, int count, const char** paths) {
+  for (int i = 0; i < count; ++i) droppedPaths.emplace_back(paths[i]);
+}
+
 std::string& lastGlfwError() {
   static std::string text;
   return text;
@@ -132,6 +140,7 @@ int main(int argc, char** argv) {
   ImGui::StyleColorsDark();
   ImGui_ImplGlfw_InitForOpenGL(window, true);
   imguiKeyCallback = glfwSetKeyCallback(window, keyCallback);
+  glfwSetDropCallback(window, dropCallback);
   ImGui_ImplOpenGL3_Init("#version 330 core");
 #ifdef NDEBUG
   const bool checkIds = !dumpWidgets.empty() || std::getenv("SEEDLINGS_CHECK_IDS") != nullptr;
@@ -147,10 +156,13 @@ int main(int argc, char** argv) {
     if (scripted) app.setScript(std::move(lines), !bench.empty());
     app.setDumpFiles(dumpWidgets, frameLog);
     auto frameStart = std::chrono::steady_clock::now();
+    std::string title = "Seedlings";
     while (!app.quit()) {
       glfwPollEvents();
       for (bool redo : pendingUndo) app.shortcutUndo(redo);
       pendingUndo.clear();
+      if (!droppedPaths.empty()) app.dropFiles(droppedPaths);
+      droppedPaths.clear();
       if (glfwWindowShouldClose(window)) {  // the window's close button: asks about unsaved changes
         glfwSetWindowShouldClose(window, GLFW_FALSE);
         app.requestQuit();
@@ -172,6 +184,7 @@ int main(int argc, char** argv) {
       glClear(GL_COLOR_BUFFER_BIT);
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
       app.afterRender(w, h);
+      if (app.windowTitle() != title) glfwSetWindowTitle(window, (title = app.windowTitle()).c_str());
       glfwSwapBuffers(window);
       // At most ~60 frames/s (Xvfb has no vsync), so a test's GUI does not starve the worker.
       if (bench.empty()) std::this_thread::sleep_until(frameStart + std::chrono::milliseconds(16));

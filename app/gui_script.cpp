@@ -330,7 +330,10 @@ void GuiApp::runScript() {
     } else if (cmd == "quit") {
       quit_ = true;
       return;
-    } else {
+    } else if (const ScriptStep f = runFileCommand(w); f == ScriptStep::Again) {
+      --pc_;
+      return;
+    } else if (f == ScriptStep::NotMine) {
       return fail(where + ": unknown command");
     }
   }

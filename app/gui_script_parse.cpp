@@ -70,6 +70,15 @@ const std::map<std::string, Signature>& commands() {
   return kCommands;
 }
 
+// The File menu's commands (run by GuiApp::runFileCommand, app/gui_files.cpp).
+const std::map<std::string, Signature>& fileCommands() {
+  static const std::map<std::string, Signature> kFileCommands = {
+      {"drop", {"w", 0}},    {"export-mask", {"w", 0}}, {"screenshot-live", {"w", 0}},
+      {"save-as", {"w", 0}}, {"wait-files", {"", 0}},
+  };
+  return kFileCommands;
+}
+
 // Why `word` is not of `kind`, or empty when it is.
 std::string kindError(char kind, const std::string& word) {
   if (kind == 'w') return "";
@@ -105,9 +114,10 @@ Result<std::vector<ScriptLine>> parseScript(std::string_view text, const std::st
       s.words.push_back(w);
     }
     if (s.words.empty()) continue;
-    const auto it = commands().find(s.words[0]);
+    const auto& table = fileCommands().count(s.words[0]) ? fileCommands() : commands();
+    const auto it = table.find(s.words[0]);
     const std::string where = "line " + std::to_string(n);
-    if (it == commands().end()) return Error{file, where, "unknown command '" + s.words[0] + "'"};
+    if (it == table.end()) return Error{file, where, "unknown command '" + s.words[0] + "'"};
     const int args = int(s.words.size()) - 1;
     const int most = int(std::strlen(it->second.kinds)), fewest = most - it->second.optional;
     if (args < fewest || args > most)

@@ -7,6 +7,7 @@
 
 #include "engine/render/reference_renderer.h"
 #include "engine/scene/dataset.h"
+#include "engine/scene/seedling_mask.h"
 
 namespace seed::gui {
 namespace {
@@ -184,6 +185,19 @@ void Workbench::record(bool start, const std::string& file) {
       st ? "wrote " + std::to_string(frames) + " frames to " + videoFile_ : "record: " + describe(st.error());
 }
 
+void Workbench::exportMask(const std::string& file) {
+  Result<SeedlingMaskSummary> r = writeSeedlingMask(*scene_, file);
+  std::string text;
+  if (r)
+    text = "exported " + file + ": " + std::to_string(r->labelledVoxels) + " voxels, " + std::to_string(r->labels) +
+           " seedling label" + (r->labels == 1 ? "" : "s") + " (uint8, the volume's grid)";
+  else
+    text = "export failed: " + describe(r.error());
+  std::lock_guard lk(m_);
+  status_.maskStatus = text;
+  ++status_.maskExports;
+}
+
 Session Workbench::sessionFor(const RenderRequest& r) const {
   Session next = scene_->session();
   next.camera = r.camera;
@@ -255,6 +269,7 @@ void Workbench::apply(const GrowRequest& g, const RenderRequest& r, bool& growth
     growing_ = false;
     return;
   }
+  if (g.command == GrowCommand::ExportMask) return exportMask(g.maskFile);
   if (g.seedling < 0 || g.seedling >= scene_->seedlingCount()) {
     setError("growth: no seedling " + std::to_string(g.seedling));
     return;
@@ -366,6 +381,8 @@ void Workbench::run() {
       scene_->edit(next);  // otherwise held until rebuild(): the image keeps the last good view
     }
     if (!scene_->cache()) {
+      for (const GrowRequest& g : commands)  // a mask needs no cache: answered even without one
+        if (g.command == GrowCommand::ExportMask) exportMask(g.maskFile);
       std::lock_guard lk(m_);
       doneVersion_ = version;
       continue;

@@ -36,7 +36,9 @@ struct RenderRequest {
 
 // Add/Remove change the number of distance channels: the cache is rebuilt with one channel per
 // seedling and every timeline is replayed into it.
-enum class GrowCommand { None, Grow, Pause, Step, Reset, Scrub, Add, Remove, RecordStart, RecordStop };
+// ExportMask writes the seedlings' label map (engine/scene/seedling_mask.h) on the worker, which
+// owns the scene; WorkerStatus::maskExports counts the answers.
+enum class GrowCommand { None, Grow, Pause, Step, Reset, Scrub, Add, Remove, RecordStart, RecordStop, ExportMask };
 
 struct GrowRequest {
   GrowCommand command = GrowCommand::None;
@@ -45,6 +47,7 @@ struct GrowRequest {
   int voxelsPerStep = 200;  // Grow: voxels per image; Step: one batch of this many
   int64_t scrubStep = 0;    // Scrub: voxels to show; Step: grow until this many (0: one batch)
   std::string videoFile;    // RecordStart
+  std::string maskFile;     // ExportMask
 };
 
 struct SeedlingStatus {
@@ -73,6 +76,8 @@ struct WorkerStatus {
   std::optional<ViewGeometry> view;  // of the current cache
   float maxDistanceMm = 0;
   bool hasVesselness = false;
+  uint64_t maskExports = 0;  // ExportMask requests answered; maskStatus says how the last went
+  std::string maskStatus;
 };
 
 struct PublishedImage {
@@ -128,6 +133,7 @@ class Workbench {
   void apply(const GrowRequest& g, const RenderRequest& r, bool& growthImage);
   void afterGrowth();  // markers and timelines for the GUI thread
   void record(bool start, const std::string& file);
+  void exportMask(const std::string& file);
   void publish(uint64_t requestVersion, bool preview = false);
   void setError(const std::string& e);
 

@@ -61,7 +61,7 @@ PY
 done
 [ -n "$pos" ] || { echo "FAIL: no frame slider in the widget dump"; exit 1; }
 read -r x y x_end <<< "$pos"
-window=$(xdotool search --sync --name '^Seedlings$' | head -1)
+window=$(xdotool search --sync --name '^Seedlings' | head -1)
 eval "$(xdotool getwindowgeometry --shell "$window")"  # X, Y: the window's origin on the screen
 # A drag from the slider's left end to past its right end: the last frame, read on release.
 xdotool windowfocus "$window" mousemove $((X + x)) $((Y + y)) sleep 0.1 mousedown 1 sleep 0.1 \

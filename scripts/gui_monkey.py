@@ -125,7 +125,7 @@ class Monkey:
             if not self.alive() or time.time() - start > 60:
                 raise RuntimeError("the workbench did not start")
             time.sleep(0.1)
-        wid = subprocess.run(["xdotool", "search", "--sync", "--name", "^Seedlings$"], env=self.env,
+        wid = subprocess.run(["xdotool", "search", "--sync", "--name", "^Seedlings"], env=self.env,
                              capture_output=True, text=True, timeout=30).stdout.split()
         if wid:
             geo = subprocess.run(["xdotool", "getwindowgeometry", "--shell", wid[0]], env=self.env,

@@ -47,7 +47,7 @@ wait_for() {  # FILE: until the workbench wrote it (or died)
 }
 key() {  # real key presses into the workbench's window
   local wid
-  wid=$(xdotool search --name '^Seedlings$' | head -1)
+  wid=$(xdotool search --name '^Seedlings' | head -1)
   xdotool windowfocus --sync "$wid" 2>/dev/null || true
   xdotool key --window "$wid" --clearmodifiers "$1"
 }

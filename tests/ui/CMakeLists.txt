@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 # Headless panel tests (label unit) and the Xvfb workbench test (label gui).
-add_executable(ui_tests ui_panels_test.cpp ui_item_check_test.cpp)
+add_executable(ui_tests ui_panels_test.cpp ui_item_check_test.cpp file_browser_test.cpp recent_files_test.cpp)
 target_link_libraries(ui_tests PRIVATE seedlings_ui GTest::gtest_main)
 gtest_discover_tests(ui_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
@@ -34,6 +34,18 @@ if(TARGET seedlings)
                    SEEDLINGS_CLI=$<TARGET_FILE:seedlings-cli>
                    bash ${PROJECT_SOURCE_DIR}/scripts/gui_tf_test.sh)
   set_tests_properties(gui_tf_presets PROPERTIES LABELS gui TIMEOUT 90 SKIP_RETURN_CODE 77)
+endif()
+
+# The File menu with real X input: the open dialog, mask export (read back by nibabel), the
+# screenshot against seedlings-cli render, Save as onto a read-only folder, drops (a script hook).
+if(TARGET seedlings)
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME gui_files
+             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/gui_files_test.py
+                     --seedlings $<TARGET_FILE:seedlings> --cli $<TARGET_FILE:seedlings-cli>)
+    set_tests_properties(gui_files PROPERTIES LABELS gui TIMEOUT 240 SKIP_RETURN_CODE 77)
+  endif()
 endif()
 
 # Without a display the workbench says so in one sentence (not a raw "glfw error 65544").
