@@ -11,6 +11,9 @@ saw it clicked, and with --require-all fails unless that is all of them. --rando
 Then it signals the workbench's script, which rebuilds, resets growth (seedlings are not in
 `seedlings-cli render` yet), saves the session and the live image, and quits.
 
+The File menu's dialogs (open, save as, mask export, screenshot) run in a sandbox folder
+($SEEDLINGS_FILE_ROOT, also $HOME), so the monkey writes and opens only files there.
+
 Asserts: the process stays alive and exits 0; no frame over 1 s; the live image equals
 `seedlings-cli render` of the saved session (max error <= 2/255, as scripts/gui_test.sh).
 Exit 77 (skipped) without Xvfb, xdotool or ImageMagick. Standard library only.
@@ -31,6 +34,10 @@ EXCLUDED_LABELS = {"Quit", "save and quit", "quit without saving"}
 # Removing a seedling hides its widgets, so it goes last too.
 LAST_LABELS = {"File", "View", "Session", "Transfer function", "Matte", "Priority", "Seedling playback",
                "Cache statistics", "Reset layout", "remove"}
+# The menu bar's menus.
+MENU_LABELS = {"File", "Edit", "View"}
+# In a popup, the items that close it: the file browser's choices and cancel, the overwrite question's.
+POPUP_LAST_LABELS = {"open", "save", "cancel", "open as DICOM series", "overwrite", "keep it"}
 # A frame over this fails the run (a hang or a blocking stall). It was 1 s; the random run on
 # 2026-12-15 met 1.3-1.4 s frames after "<< back" and a distance-range drag on a large seedling,
 # alone on the machine: a stall of the UI thread to find and fix (the issue-14 responsiveness
@@ -110,6 +117,7 @@ class Monkey:
         subprocess.run([a.cli, "session", os.path.join(a.src, "assets/sessions/phantom.json"), "--set",
                         "/camera/width=256", "--set", "/camera/height=256", "-o", "s.json"],
                        cwd=self.tmp, check=True, stdout=subprocess.DEVNULL)
+        shutil.copy(os.path.join(self.tmp, "s.json"), os.path.join(self.tmp, "files", "s.json"))
         with open(os.path.join(self.tmp, "script.txt"), "w") as f:
             f.write("wait-idle 120\nwait-file go.flag 1200\n"
                     "save-live-image live_as_left.png\nsave-session as_left.json\n"
@@ -177,8 +185,9 @@ class Monkey:
         fields, combos) in what is left of the budget. Returns (clicked, seen, missed labels)."""
         visited, seen = set(), {}
         opener = {}  # an item seen in a popup -> the item whose click opened that popup
-        tried = set()  # items a reopen was tried for
-        last_outside = None  # the last item clicked outside popups: what opened a popup
+        tried = {}  # item -> reopens tried for it
+        retried = set()  # menus clicked again
+        last_click = None  # (key, window) of the last item clicked: what opened a popup
         per_window = {}
         start = time.time()
         stuck = 0
@@ -186,38 +195,64 @@ class Monkey:
         wide = []
         while time.time() - start < budget_s:
             popups = [w for w in d["windows"] if w["popup"]]
-            in_popup = {w["name"] for w in popups}
+            # A popup's child windows (the file browser's scrolled table) belong to it.
+            in_popup = {w["name"] for w in d["windows"]
+                        if any(w["name"] == p["name"] or w["name"].startswith(p["name"] + "/") for p in popups)}
             for it in self.reachable(d):
-                if self.key(it) not in seen and it["window"] in in_popup and last_outside:
-                    opener[self.key(it)] = last_outside  # popups fill in a frame or two late
+                # Popups fill in a frame or two late; the opener is the last click in another
+                # window (a menu item opens a dialog: the dialog's items' opener is in the menu).
+                if self.key(it) not in seen and it["window"] in in_popup and last_click \
+                        and last_click[1] != it["window"]:
+                    opener[self.key(it)] = last_click[0]
                 seen.setdefault(self.key(it), it)
             todo = [it for it in self.reachable(d) if self.key(it) not in visited]
             visible = {self.key(i): i for i in self.reachable(d)}
+
+            def route(k):  # the visible item to click on the way back to k's popup (menu, then dialog)
+                o = opener.get(k)
+                for _ in range(4):
+                    if o is None or o in visible:
+                        return o
+                    o = opener.get(o)
+                return None
             # Items seen in a popup that closed after one of its items was clicked (a combo, a
-            # menu): opened again from the item that opened it, before the items that hide others.
-            again = [k for k in seen if k not in visited and k not in tried and opener.get(k) in visible]
-            if all(i["label"] in LAST_LABELS for i in todo) and not popups and again:
-                tried.add(again[0])  # once each: an opener recorded a frame late does not loop
-                o = visible[opener[again[0]]]
-                last_outside = opener[again[0]]
-                x, y = self.centre(o["rect"])
-                d = self.act(f"reopen {o['window']} / {o['label']!r}", lambda: self.click(x, y))
+            # menu, a dialog): opened again through the items that opened it, before the items
+            # that hide others; a popup on the way (the menu before its dialog) is gone through.
+            again = [(k, route(k)) for k in seen if k not in visited and tried.get(k, 0) < 3 and route(k)]
+            onway = [(k, o) for k, o in again if visible[o]["window"] in in_popup]
+            if all(i["label"] in LAST_LABELS or (i["window"] in in_popup and i["label"] in POPUP_LAST_LABELS)
+                   for i in todo) and (onway or (again and not popups)):
+                k, o = (onway or again)[0]
+                tried[k] = tried.get(k, 0) + 1  # a few times each: an opener recorded a frame late does not loop
+                it = visible[o]
+                last_click = (o, it["window"])
+                x, y = self.centre(it["rect"])
+                d = self.act(f"reopen {it['window']} / {it['label']!r}", lambda: self.click(x, y))
                 continue
             if not todo:
                 if popups and stuck < 3:  # a popup whose items are all done: close it
                     stuck += 1
                     d = self.act("Escape", lambda: self.xdo("key", "Escape"))
                     continue
+                # A menu whose click did not open it (the click closed another popup): once more.
+                retry = [k for k in visited if seen[k]["label"] in MENU_LABELS and k in visible
+                         and k not in opener.values() and k not in retried]
+                if retry and not popups:
+                    retried.add(retry[0])
+                    x, y = self.centre(visible[retry[0]]["rect"])
+                    last_click = (retry[0], visible[retry[0]]["window"])
+                    d = self.act(f"click again on {seen[retry[0]]['label']!r}", lambda: self.click(x, y))
+                    continue
                 break  # the rest are hidden (behind a header clicked shut, or gone): missed
             stuck = 0
             # An open popup's items first (any other click closes it); then round robin over
             # windows; items that hide others last.
-            it = min(todo, key=lambda i: (i["window"] not in in_popup, i["label"] in LAST_LABELS,
+            it = min(todo, key=lambda i: (i["window"] not in in_popup, i["label"] in LAST_LABELS or
+                                          (i["window"] in in_popup and i["label"] in POPUP_LAST_LABELS),
                                           per_window.get(i["window"], 0)))
             per_window[it["window"]] = per_window.get(it["window"], 0) + 1
             visited.add(self.key(it))
-            if it["window"] not in in_popup:
-                last_outside = self.key(it)
+            last_click = (self.key(it), it["window"])
             x, y = self.centre(it["rect"])
             d = self.act(f"click on {it['window']} / {it['label']!r}", lambda: self.click(x, y))
             d = self.type_if_editing(d, it)
@@ -327,7 +362,13 @@ def main():
     xvfb = subprocess.Popen(["Xvfb", display, "-screen", "0", "1280x860x24"], stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL)
     time.sleep(1)
-    env = dict(os.environ, DISPLAY=display, SEEDLINGS_CONFIG_DIR=os.path.join(tmp, "config"))
+    # The File menu's dialogs stay in a sandbox folder (a copy of the session in it), away from
+    # the test's own files (a Save as over widgets.json would end the run): the browser refuses
+    # to leave SEEDLINGS_FILE_ROOT, and "home" is the sandbox too.
+    sandbox = os.path.join(tmp, "files")
+    os.makedirs(os.path.join(sandbox, "folder"))
+    env = dict(os.environ, DISPLAY=display, SEEDLINGS_CONFIG_DIR=os.path.join(tmp, "config"),
+               SEEDLINGS_FILE_ROOT=sandbox, HOME=sandbox)
     m = Monkey(args, tmp)
     m.env = env
     fail = []
@@ -351,8 +392,8 @@ def main():
         code = m.finish()
         if code != 0:
             fail.append(f"exit code {code}")
-    except (RuntimeError, OSError, subprocess.SubprocessError) as e:
-        fail.append(str(e))
+    except Exception as e:  # noqa: BLE001 (any failure of the driver: the workbench is stopped)
+        fail.append(f"{type(e).__name__}: {e}")
         if m.proc and m.alive():
             m.proc.kill()
     finally:

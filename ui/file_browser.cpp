@@ -341,8 +341,8 @@ void openFileBrowser(FileBrowserState& s, BrowserMode mode, const std::string& t
   s.confirmOverwrite = false;
   s.openRequested = true;
   std::error_code ec;
-  if (startDir.empty() || !browseTo(s, startDir))
-    if (s.dir.empty() || !browseTo(s, s.dir)) browseTo(s, fs::current_path(ec));
+  for (const fs::path& d : {startDir, s.dir, fs::current_path(ec), s.root})
+    if (!d.empty() && browseTo(s, d)) break;
 }
 
 }  // namespace seed::ui
