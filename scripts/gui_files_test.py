@@ -6,7 +6,8 @@ The workbench starts on the analytic `slab` scene. Through File > Open... (the p
 a row clicked, Return) it opens a 192x192 phantom session; its script grows the session's
 seedling and a second one planted on the slice, and saves the session. Then, through the dialogs:
 File > Export seedling mask... (mask.nii.gz), File > Screenshot of the live image... (live.png),
-File > Save as... onto a read-only folder, then into a writable one. A drop is the one test hook
+File > Save as... onto a read-only folder, then into a writable one, then onto that file again
+(the overwrite question answered "keep it", then "overwrite"). A drop is the one test hook
 (xdotool sends no XDND drops): the script's `drop` calls what GLFW's drop callback calls.
 
 Checks: the phantom opened through the dialog; the mask reads back in nibabel on the phantom's
@@ -98,9 +99,8 @@ class Driver:
         return self.settle()
 
     def type_into(self, label, text):
-        """Clicks a text field, replaces its text with `text` and presses Return."""
+        """Clicks a text field (the click selects all of it), types `text` over it, presses Return."""
         self.click(label)
-        self.key("ctrl+a")
         self.xdo("type", "--delay", "15", text)
         self.settle(2)
         return self.key("Return")
@@ -169,6 +169,7 @@ print-status
 wait-file saved.flag 300
 wait-frames 12
 print-status
+wait-file overwrite.flag 300
 drop data/mask.nii.gz
 wait-open
 wait-idle 120
@@ -305,6 +306,21 @@ def run(args, tmp, env):
             fails.append("Save as did not write saved.json (the .json added) or left the session unsaved")
         if not (dirty_title.endswith("*") and clean_title == "Seedlings - saved.json"):
             fails.append(f"the title does not mark unsaved changes: {dirty_title!r}, then {clean_title!r}")
+        # Save as onto the file just saved: the browser asks; "keep it" keeps it, "overwrite" writes.
+        path = os.path.join(data, "saved.json")
+        os.utime(path, (1, 1))
+        d.menu("Save as...")
+        d.type_into("##name", "saved.json")
+        d.click("keep it")
+        kept = os.stat(path).st_mtime == 1
+        d.type_into("##name", "saved.json")
+        d.click("overwrite")
+        d.settle(6)
+        written = os.stat(path).st_mtime > 1
+        d.flag("overwrite.flag")
+        log(f"overwrite question: kept on 'keep it' {kept}, written on 'overwrite' {written}")
+        if not (kept and written):
+            fails.append("Save as onto an existing file did not ask, or did not follow the answer")
         lines = d.wait_lines(9)
         dropped, missing = lines[7], lines[8]
         log(f"dropped the mask: {dropped['volume']!r}; dropped a missing file: {missing['status']!r}")

@@ -102,8 +102,9 @@ BrowserAction drawFileBrowser(const char* id, FileBrowserState& s) {
     if (ImGui::Button("refresh")) refresh(s);
     ImGui::SameLine();
     ImGui::SetNextItemWidth(-1);
-    if (ImGui::InputTextWithHint("##folder", "folder or file path, Enter", &s.pathField,
-                                 ImGuiInputTextFlags_EnterReturnsTrue))
+    // A click selects the whole field, so what is typed replaces it.
+    const ImGuiInputTextFlags fieldFlags = ImGuiInputTextFlags_EnterReturnsTrue | ImGuiInputTextFlags_AutoSelectAll;
+    if (ImGui::InputTextWithHint("##folder", "folder or file path, Enter", &s.pathField, fieldFlags))
       action = submitPath(s, s.pathField);
     ImGui::SetNextItemWidth(300);
     if (ImGui::BeginCombo("##filter", fileFilterName(s.filter))) {
@@ -124,8 +125,7 @@ BrowserAction drawFileBrowser(const char* id, FileBrowserState& s) {
       ImGui::TextUnformatted("file name");
       ImGui::SameLine();
       ImGui::SetNextItemWidth(-1);
-      if (ImGui::InputText("##name", &s.nameField, ImGuiInputTextFlags_EnterReturnsTrue))
-        action = submitPath(s, s.nameField);
+      if (ImGui::InputText("##name", &s.nameField, fieldFlags)) action = submitPath(s, s.nameField);
     }
     if (!s.error.empty()) ImGui::TextColored(ImVec4(1, 0.45f, 0.35f, 1), "%s", s.error.c_str());
     if (s.mode == BrowserMode::Open) {
