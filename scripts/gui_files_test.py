@@ -7,8 +7,9 @@ a row clicked, Return) it opens a 192x192 phantom session; its script grows the 
 seedling and a second one planted on the slice, and saves the session. Then, through the dialogs:
 File > Export seedling mask... (mask.nii.gz), File > Screenshot of the live image... (live.png),
 File > Save as... onto a read-only folder, then into a writable one, then onto that file again
-(the overwrite question answered "keep it", then "overwrite"). A drop is the one test hook
-(xdotool sends no XDND drops): the script's `drop` calls what GLFW's drop callback calls.
+(the overwrite question answered "keep it", then "overwrite"). Drops are real XDND drops
+from tests/tools/xdnd_drop.cpp (xdotool sends none) when it is built (--xdnd), else the script's
+`drop` hook, which calls what GLFW's drop callback calls.
 
 Checks: the phantom opened through the dialog; the mask reads back in nibabel on the phantom's
 grid and affine (as `seedlings-cli info` gives them), label n on exactly seedling n's shown voxels
@@ -21,7 +22,6 @@ file says why and keeps the scene. Exit 77 (skipped) without Xvfb, xdotool, Imag
 import argparse
 import json
 import os
-import random
 import shutil
 import subprocess
 import sys
@@ -56,6 +56,7 @@ class Driver:
         self.dump = os.path.join(tmp, "widgets.json")
         self.proc = None
         self.origin = (0, 0)
+        self.window = 0
 
     def xdo(self, *words):
         subprocess.run(["xdotool", *map(str, words)], check=False, env=self.env,
@@ -170,11 +171,11 @@ wait-file saved.flag 300
 wait-frames 12
 print-status
 wait-file overwrite.flag 300
-drop data/mask.nii.gz
+DROP data/mask.nii.gz
 wait-open
 wait-idle 120
 print-status
-drop data/no-such-file.nii.gz
+DROP data/no-such-file.nii.gz
 wait-open
 wait-frames 2
 print-status
@@ -240,8 +241,13 @@ def run(args, tmp, env):
                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL).returncode == 0
     if not mounted:
         os.chmod(ro, 0o555)
+    # Drops: real XDND drops by the xdnd_drop helper when built, else the script's `drop` hook.
+    script = SCRIPT
+    for n, name in enumerate(("mask.nii.gz", "no-such-file.nii.gz")):
+        script = script.replace(f"DROP data/{name}", f"wait-file drop{n}.flag 300\nwait-frames 3" if args.xdnd
+                                else f"drop data/{name}")
     with open(os.path.join(tmp, "script.txt"), "w") as f:
-        f.write(SCRIPT)
+        f.write(script)
     d = Driver(tmp, env)
     fails = []
     try:
@@ -252,6 +258,7 @@ def run(args, tmp, env):
         wid = subprocess.run(["xdotool", "search", "--sync", "--name", "^Seedlings"], env=env, capture_output=True,
                              text=True, timeout=60).stdout.split()
         if wid:
+            d.window = int(wid[0])
             geo = subprocess.run(["xdotool", "getwindowgeometry", "--shell", wid[0]], env=env, capture_output=True,
                                  text=True).stdout
             kv = dict(l.split("=", 1) for l in geo.split() if "=" in l)
@@ -321,6 +328,16 @@ def run(args, tmp, env):
         log(f"overwrite question: kept on 'keep it' {kept}, written on 'overwrite' {written}")
         if not (kept and written):
             fails.append("Save as onto an existing file did not ask, or did not follow the answer")
+        if args.xdnd:
+            for n, name in enumerate(("mask.nii.gz", "no-such-file.nii.gz")):
+                if n == 1:
+                    d.wait_lines(8)  # the first drop opened (or failed) before the second
+                r = subprocess.run([args.xdnd, str(d.window), str(d.origin[0] + 640), str(d.origin[1] + 430),
+                                    os.path.join(data, name)], env=env, capture_output=True, text=True, timeout=30)
+                log(f"xdnd_drop {name}: {(r.stdout + r.stderr).strip()}")
+                if r.returncode != 0:
+                    fails.append(f"the XDND drop of {name} was not finished by the workbench")
+                d.flag(f"drop{n}.flag")
         lines = d.wait_lines(9)
         dropped, missing = lines[7], lines[8]
         log(f"dropped the mask: {dropped['volume']!r}; dropped a missing file: {missing['status']!r}")
@@ -396,6 +413,7 @@ def main():
     p.add_argument("--python", default="/usr/bin/python3", help="a python3 with nibabel (Debian's)")
     p.add_argument("--src", default=os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
     p.add_argument("--keep", help="copy the work folder here")
+    p.add_argument("--xdnd", help="the xdnd_drop helper (tests/tools/xdnd_drop.cpp): real drops, else a script hook")
     args = p.parse_args()
     for tool in ("Xvfb", "xdotool", "compare"):
         if not shutil.which(tool):
@@ -406,10 +424,16 @@ def main():
         return 77
     args.seedlings, args.cli = os.path.abspath(args.seedlings), os.path.abspath(args.cli)
     tmp = tempfile.mkdtemp(prefix="seedlings-files-")
-    display = f":{random.Random(os.getpid()).randint(500, 900)}"
-    xvfb = subprocess.Popen(["Xvfb", display, "-screen", "0", "1280x860x24"], stdout=subprocess.DEVNULL,
-                            stderr=subprocess.DEVNULL)
-    time.sleep(1)
+    # Xvfb picks a free display itself (-displayfd): a fixed or random one may be another test's.
+    rfd, wfd = os.pipe()
+    xvfb = subprocess.Popen(["Xvfb", "-displayfd", str(wfd), "-screen", "0", "1280x860x24"], pass_fds=(wfd,),
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    os.close(wfd)
+    with os.fdopen(rfd) as f:
+        display = ":" + f.readline().strip()
+    if display == ":":
+        print("Xvfb did not start: skipped")
+        return 77
     env = dict(os.environ, DISPLAY=display, SEEDLINGS_CONFIG_DIR=os.path.join(tmp, "config"))
     try:
         fails = run(args, tmp, env)

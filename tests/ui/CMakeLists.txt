@@ -41,9 +41,17 @@ endif()
 if(TARGET seedlings)
   find_package(Python3 COMPONENTS Interpreter)
   if(Python3_Interpreter_FOUND)
+    # Real drops through the XDND protocol (xdotool sends none): a small Xlib drag source.
+    find_package(X11)
+    set(seedlings_xdnd)
+    if(X11_FOUND)
+      add_executable(xdnd_drop ${PROJECT_SOURCE_DIR}/tests/tools/xdnd_drop.cpp)
+      target_link_libraries(xdnd_drop PRIVATE X11::X11)
+      set(seedlings_xdnd --xdnd $<TARGET_FILE:xdnd_drop>)
+    endif()
     add_test(NAME gui_files
              COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/gui_files_test.py
-                     --seedlings $<TARGET_FILE:seedlings> --cli $<TARGET_FILE:seedlings-cli>)
+                     --seedlings $<TARGET_FILE:seedlings> --cli $<TARGET_FILE:seedlings-cli> ${seedlings_xdnd})
     set_tests_properties(gui_files PROPERTIES LABELS gui TIMEOUT 240 SKIP_RETURN_CODE 77)
   endif()
 endif()
