@@ -188,8 +188,9 @@ TEST(FileBrowser, AnUnreadableFolderSaysWhyAndKeepsTheListing) {
   f.folder("locked");
   f.file("keep.nii");
   FileBrowserState s;
+  s.filter = FileFilter::All;  // "loop" has no extension
   ASSERT_TRUE(browseTo(s, f.path()));
-  const std::vector<std::string> before = names(s);
+  std::vector<std::string> before = names(s);
   std::string error;
   EXPECT_TRUE(listFolder(f.path() / "missing", FileFilter::All, false, error).empty());
   EXPECT_NE(error.find("missing"), std::string::npos);
@@ -197,9 +198,24 @@ TEST(FileBrowser, AnUnreadableFolderSaysWhyAndKeepsTheListing) {
   EXPECT_EQ(s.dir, f.path());
   EXPECT_EQ(names(s), before);
   EXPECT_NE(s.error.find("cannot list"), std::string::npos) << s.error;
+  // A link loop and a dangling link: listed as unreadable, and the loop cannot be entered (root too).
+  fs::create_symlink("loop", f.path() / "loop");
+  fs::create_symlink("nowhere.nii", f.path() / "dangling.nii");
+  ASSERT_TRUE(browseTo(s, f.path()));
+  int unreadable = 0;
+  for (const FileEntry& e : s.entries) unreadable += e.unreadable;
+  EXPECT_EQ(unreadable, 2) << "loop and dangling.nii";
+  for (int i = 0; i < int(s.entries.size()); ++i)
+    if (s.entries[size_t(i)].name == "dangling.nii") {
+      EXPECT_EQ(activate(s, i), BrowserAction::None) << "an unreadable file is not chosen";
+      EXPECT_NE(s.error.find("cannot be read"), std::string::npos) << s.error;
+    }
+  EXPECT_FALSE(browseTo(s, f.path() / "loop"));
+  EXPECT_NE(s.error.find("symbolic links"), std::string::npos) << s.error;
+  EXPECT_EQ(s.dir, f.path());
   EXPECT_FALSE(browseTo(s, f.path() / "keep.nii")) << "a file is not a folder";
   EXPECT_NE(s.error.find("Not a directory"), std::string::npos) << s.error;
-  EXPECT_EQ(names(s), before);
+  EXPECT_EQ(names(s).size(), before.size() + 2);
   fs::permissions(f.path() / "locked", fs::perms::none);
   if (::geteuid() == 0) GTEST_SKIP() << "root reads any folder: the permission case needs a normal user";
   EXPECT_FALSE(browseTo(s, f.path() / "locked"));
