@@ -358,10 +358,16 @@ def main():
         return 2
     args.seedlings, args.cli = os.path.abspath(args.seedlings), os.path.abspath(args.cli)
     tmp = tempfile.mkdtemp(prefix="seedlings-monkey-")
-    display = f":{random.Random(os.getpid()).randint(500, 900)}"
-    xvfb = subprocess.Popen(["Xvfb", display, "-screen", "0", "1280x860x24"], stdout=subprocess.DEVNULL,
-                            stderr=subprocess.DEVNULL)
-    time.sleep(1)
+    # Xvfb picks a free display itself (-displayfd): a random one may be another test's server.
+    rfd, wfd = os.pipe()
+    xvfb = subprocess.Popen(["Xvfb", "-displayfd", str(wfd), "-screen", "0", "1280x860x24"], pass_fds=(wfd,),
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    os.close(wfd)
+    with os.fdopen(rfd) as f:
+        display = ":" + f.readline().strip()
+    if display == ":":
+        print("Xvfb did not start: skipped")
+        return 77
     # The File menu's dialogs stay in a sandbox folder (a copy of the session in it), away from
     # the test's own files (a Save as over widgets.json would end the run): the browser refuses
     # to leave SEEDLINGS_FILE_ROOT, and "home" is the sandbox too.

@@ -32,25 +32,30 @@ void drawEntries(FileBrowserState& s, BrowserAction& action, float footer) {
     sort->SpecsDirty = false;
   }
   for (int i = 0; i < int(s.entries.size()); ++i) {
-    const FileEntry& e = s.entries[i];
+    const FileEntry e = s.entries[i];  // a copy: activate() may replace the listing
     ImGui::TableNextRow();
     ImGui::TableNextColumn();
     ImGui::PushID(i);
     // The label is the name as shown (tests find rows by it); the ID is the row index.
     const std::string label = displayName(e.name) + (e.folder ? "/" : "") + "##row";
     if (e.unreadable) ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(0.6f, 0.6f, 0.6f, 1));
+    bool entered = false;
     if (ImGui::Selectable(label.c_str(), s.selected == i,
                           ImGuiSelectableFlags_SpanAllColumns | ImGuiSelectableFlags_AllowDoubleClick)) {
       select(s, i);
-      if (ImGui::IsMouseDoubleClicked(0)) action = activate(s, i);
+      if (ImGui::IsMouseDoubleClicked(0)) {
+        const std::filesystem::path before = s.dir;
+        action = activate(s, i);
+        entered = s.dir != before;
+      }
     }
     if (e.unreadable) ImGui::PopStyleColor();
     ImGui::PopID();
-    if (i >= int(s.entries.size())) break;  // activate() entered a folder: the rows changed
+    if (entered) break;  // a folder was entered: its rows come next frame
     ImGui::TableNextColumn();
-    if (!s.entries[i].folder) ImGui::TextUnformatted(sizeText(s.entries[i].sizeBytes).c_str());
+    if (!e.folder) ImGui::TextUnformatted(sizeText(e.sizeBytes).c_str());
     ImGui::TableNextColumn();
-    ImGui::TextUnformatted(modifiedText(s.entries[i].modifiedS).c_str());
+    ImGui::TextUnformatted(modifiedText(e.modifiedS).c_str());
   }
   if (s.scrollToSelected && s.selected >= 0) {
     // Keyboard moves keep the selection in view (row height times index, minus half the view).
