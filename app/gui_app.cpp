@@ -56,7 +56,10 @@ void saveLayout(const Layout& l, const std::filesystem::path& file) {
   [[maybe_unused]] const Status saved = writeFileAtomic(file, j.dump(2) + "\n");
 }
 
-GuiApp::GuiApp(std::unique_ptr<Workbench> wb, Layout layout) : layout_(layout) { adopt(std::move(wb)); }
+GuiApp::GuiApp(std::unique_ptr<Workbench> wb, Layout layout) : layout_(layout) {
+  adopt(std::move(wb));
+  sceneOpened("", false);
+}
 
 void GuiApp::adopt(std::unique_ptr<Workbench> wb) {
   isoWorker_.reset();  // its thread reads the old volume
@@ -82,7 +85,6 @@ void GuiApp::adopt(std::unique_ptr<Workbench> wb) {
   iso_.resolution = 64;
   isoWorker_->request(iso_);
   sessionPanel_.openPath = wb_->loaded().sessionFile.string();
-  if (!sessionPanel_.openPath.empty()) sessionPanel_.savePath = sessionPanel_.openPath;  // Save writes it back
   frameEdit_ = edit_.dataset.frame;
   selectedSeed_ = edit_.seeds.empty() ? -1 : 0;
   selectedSeedling_ = edit_.seedlings.empty() ? -1 : 0;
@@ -94,6 +96,7 @@ void GuiApp::open(const std::string& path) {
     return;
   }
   openingPath_ = path;
+  openingFrame_ = false;
   status_ = "opening " + path + "...";
   opening_ = std::async(std::launch::async, [path] { return Workbench::open(path); });
 }
@@ -101,6 +104,7 @@ void GuiApp::open(const std::string& path) {
 void GuiApp::openFrame(int frame) {
   if (opening_.valid() || frame == wb_->loaded().session.dataset.frame) return;
   openingPath_ = "frame " + (frame == kFrameMip ? std::string("mip") : std::to_string(frame));
+  openingFrame_ = true;
   status_ = "reading " + openingPath_ + "...";
   opening_ = std::async(std::launch::async, [loaded = wb_->loaded(), session = edit_, frame] {
     return Workbench::reopenFrame(loaded, session, frame);
@@ -118,7 +122,7 @@ void GuiApp::pollOpen() {
   }
   adopt(std::move(*r));
   status_ = "opened " + openingPath_;
-  noteRecent(openingPath_);
+  sceneOpened(openingPath_, openingFrame_);
 }
 
 Seedling GuiApp::prototypeSeedling() const {

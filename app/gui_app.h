@@ -122,7 +122,10 @@ class GuiApp {
   void pollFiles();  // mask export and screenshot answers -> status line; the title
   void exportMask(const std::filesystem::path& file);
   void screenshotLive(const std::filesystem::path& file);
-  void noteRecent(const std::string& path);                          // existing files and folders only
+  void noteRecent(const std::string& path);  // existing files and folders only
+  // After a scene was adopted: Save's file becomes the session file it came from ("session.json"
+  // for a volume), kept for another frame of the same scene; `path` goes to the recent list.
+  void sceneOpened(const std::string& path, bool frame);
   enum class ScriptStep { NotMine, Done, Again };                    // Again: run the line again next frame
   ScriptStep runFileCommand(const std::vector<std::string>& words);  // drop, export-mask, ...
 
@@ -150,7 +153,8 @@ class GuiApp {
   int selectedSeedling_ = -1;
   std::future<Result<std::unique_ptr<Workbench>>> opening_;
   std::string openingPath_;
-  int frameEdit_ = 0;  // the frame slider's value while it is dragged (read on release)
+  bool openingFrame_ = false;  // opening_ reads another frame of the current scene
+  int frameEdit_ = 0;          // the frame slider's value while it is dragged (read on release)
   ui::PlaybackControls playback_;
   ui::SessionPanelState sessionPanel_;
   std::string status_;

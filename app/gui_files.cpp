@@ -46,6 +46,13 @@ void GuiApp::noteRecent(const std::string& path) {
   ui::saveRecentFiles(recent_, recentFile_);  // a preference: a failed write is not worth a message
 }
 
+void GuiApp::sceneOpened(const std::string& path, bool frame) {
+  noteRecent(path);
+  if (frame) return;  // a Save as's choice stays for the same scene
+  const fs::path& file = wb_->loaded().sessionFile;
+  sessionPanel_.savePath = file.empty() ? "session.json" : file.string();
+}
+
 void GuiApp::exportMask(const fs::path& file) {
   if (maskPending_) {
     status_ = "still exporting the last mask";

@@ -343,6 +343,10 @@ def run(args, tmp, env):
         log(f"dropped the mask: {dropped['volume']!r}; dropped a missing file: {missing['status']!r}")
         if not dropped["status"].startswith("opened") or "mask.nii.gz" not in dropped["status"]:
             fails.append("dropping the mask did not open it")
+        volume_title = d.title()
+        log(f"title with a volume open: {volume_title!r}")
+        if volume_title != "Seedlings - session.json":
+            fails.append("after opening a volume, Save still points at the earlier session file")
         if not (missing["status"].startswith("open failed") and missing["volume"] == dropped["volume"]):
             fails.append("dropping a missing file did not say why or lost the scene")
         oblique = d.wait_lines(10)[9]
