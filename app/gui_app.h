@@ -68,6 +68,9 @@ class GuiApp {
   void afterRender(int framebufferWidth, int framebufferHeight);
   // The window's close button or File > Quit: asks first when the session has unsaved changes.
   void requestQuit();
+  // Ctrl+O (key 'o'), Ctrl+S ('s'), Ctrl+Shift+S ('S'), as pressed (app/gui_main.cpp's key
+  // callback): open, save, save as; ignored while typing or while a dialog is up.
+  void shortcutFile(char key);
   // Ctrl+Z (redo false), Ctrl+Shift+Z or Ctrl+Y (redo true), as pressed (app/gui_main.cpp
   // catches them in GLFW's key callback); ignored while a text field has the keyboard.
   void shortcutUndo(bool redo);
@@ -117,7 +120,9 @@ class GuiApp {
   // Edit > Undo/Redo and the shortcuts: the session one edit back or forward.
   void undoRedo(bool redo);
   // The File menu, its dialogs and jobs (app/gui_files.cpp).
+  enum class FileDialog { None, Open, SaveAs, ExportMask, Screenshot };
   void drawFileMenu();
+  void startFileDialog(FileDialog dialog);
   void drawFileDialogs();
   void pollFiles();  // mask export and screenshot answers -> status line; the title
   void exportMask(const std::filesystem::path& file);
@@ -159,7 +164,7 @@ class GuiApp {
   ui::SessionPanelState sessionPanel_;
   std::string status_;
   // Files (app/gui_files.cpp).
-  enum class FileDialog { None, Open, SaveAs, ExportMask, Screenshot } fileDialog_ = FileDialog::None;
+  FileDialog fileDialog_ = FileDialog::None;
   ui::FileBrowserState browser_;
   std::filesystem::path recentFile_ = configDir() / "recent.json";
   ui::RecentFiles recent_ = ui::loadRecentFiles(recentFile_);

@@ -7,6 +7,7 @@
 #include <system_error>
 
 #include <imgui.h>
+#include <imgui_internal.h>  // GetTopMostPopupModal
 
 #include "app/gui_app.h"
 #include "engine/io/file_kinds.h"
@@ -114,17 +115,48 @@ void GuiApp::pollFiles() {
   }
 }
 
-void GuiApp::drawFileMenu() {
-  if (!ImGui::BeginMenu("File")) return;
+void GuiApp::startFileDialog(FileDialog d) {
   const char* root = std::getenv("SEEDLINGS_FILE_ROOT");
   browser_.root = root ? fs::path(root) : fs::path();
+  fileDialog_ = d;
+  using ui::BrowserMode;
   using ui::FileFilter;
-  if (ImGui::MenuItem("Open...")) {
-    fileDialog_ = FileDialog::Open;
-    ui::openFileBrowser(browser_, ui::BrowserMode::Open, "Open a volume, DICOM folder or session",
-                        {FileFilter::Openable, FileFilter::Volumes, FileFilter::Sessions, FileFilter::All},
-                        browser_.dir.empty() ? folderOf(sessionPanel_.savePath) : fs::path());
+  switch (d) {
+    case FileDialog::Open:
+      ui::openFileBrowser(browser_, BrowserMode::Open, "Open a volume, DICOM folder or session",
+                          {FileFilter::Openable, FileFilter::Volumes, FileFilter::Sessions, FileFilter::All},
+                          browser_.dir.empty() ? folderOf(sessionPanel_.savePath) : fs::path());
+      break;
+    case FileDialog::SaveAs:
+      ui::openFileBrowser(browser_, BrowserMode::Save, "Save the session as", {FileFilter::Sessions, FileFilter::All},
+                          folderOf(sessionPanel_.savePath), fs::path(sessionPanel_.savePath).filename().string(),
+                          ".json");
+      break;
+    case FileDialog::ExportMask:
+      ui::openFileBrowser(browser_, BrowserMode::Save, "Export the seedlings as a label map (one label each)",
+                          {FileFilter::Masks, FileFilter::All}, {}, "seedlings.nii.gz", ".nii.gz");
+      break;
+    case FileDialog::Screenshot:
+      ui::openFileBrowser(browser_, BrowserMode::Save, "Save the live image (at its resolution)",
+                          {FileFilter::Images, FileFilter::All}, {}, "live.png", ".png");
+      break;
+    case FileDialog::None:
+      break;
   }
+}
+
+void GuiApp::shortcutFile(char key) {
+  // Not while typing (Ctrl+S is no text edit, but the field's text would be saved half typed)
+  // or while a dialog or a modal question is up.
+  if (ImGui::GetIO().WantTextInput || fileDialog_ != FileDialog::None || ImGui::GetTopMostPopupModal()) return;
+  if (key == 'o') startFileDialog(FileDialog::Open);
+  if (key == 's') save(sessionPanel_.savePath);
+  if (key == 'S') startFileDialog(FileDialog::SaveAs);
+}
+
+void GuiApp::drawFileMenu() {
+  if (!ImGui::BeginMenu("File")) return;
+  if (ImGui::MenuItem("Open...", "Ctrl+O")) startFileDialog(FileDialog::Open);
   if (ImGui::BeginMenu("Open recent")) {
     const ui::RecentAction a = ui::drawRecentFilesMenu(recent_);
     if (a.kind == ui::RecentAction::Open) open(recent_.paths[size_t(a.index)]);
@@ -137,24 +169,11 @@ void GuiApp::drawFileMenu() {
   }
   ImGui::Separator();
   const std::string saveLabel = "Save (" + ui::displayName(sessionPanel_.savePath) + ")";
-  if (ImGui::MenuItem(saveLabel.c_str())) save(sessionPanel_.savePath);
-  if (ImGui::MenuItem("Save as...")) {
-    fileDialog_ = FileDialog::SaveAs;
-    ui::openFileBrowser(browser_, ui::BrowserMode::Save, "Save the session as", {FileFilter::Sessions, FileFilter::All},
-                        folderOf(sessionPanel_.savePath), fs::path(sessionPanel_.savePath).filename().string(),
-                        ".json");
-  }
+  if (ImGui::MenuItem(saveLabel.c_str(), "Ctrl+S")) save(sessionPanel_.savePath);
+  if (ImGui::MenuItem("Save as...", "Ctrl+Shift+S")) startFileDialog(FileDialog::SaveAs);
   ImGui::Separator();
-  if (ImGui::MenuItem("Export seedling mask...")) {
-    fileDialog_ = FileDialog::ExportMask;
-    ui::openFileBrowser(browser_, ui::BrowserMode::Save, "Export the seedlings as a label map (one label each)",
-                        {FileFilter::Masks, FileFilter::All}, {}, "seedlings.nii.gz", ".nii.gz");
-  }
-  if (ImGui::MenuItem("Screenshot of the live image...")) {
-    fileDialog_ = FileDialog::Screenshot;
-    ui::openFileBrowser(browser_, ui::BrowserMode::Save, "Save the live image (at its resolution)",
-                        {FileFilter::Images, FileFilter::All}, {}, "live.png", ".png");
-  }
+  if (ImGui::MenuItem("Export seedling mask...")) startFileDialog(FileDialog::ExportMask);
+  if (ImGui::MenuItem("Screenshot of the live image...")) startFileDialog(FileDialog::Screenshot);
   ImGui::Separator();
   if (ImGui::MenuItem("Quit")) requestQuit();
   ImGui::EndMenu();

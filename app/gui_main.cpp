@@ -23,13 +23,16 @@ namespace {
 // reads key state once a frame, so a tap shorter than a frame (llvmpipe frames take 40-80 ms)
 // would be lost. Main thread only.
 GLFWkeyfun imguiKeyCallback = nullptr;
-std::vector<bool> pendingUndo;  // true: redo
+std::vector<bool> pendingUndo;      // true: redo
+std::vector<char> pendingFileKeys;  // Ctrl+O 'o', Ctrl+S 's', Ctrl+Shift+S 'S'
 
 void keyCallback(GLFWwindow* window, int key, int scancode, int action, int mods) {
   if (imguiKeyCallback) imguiKeyCallback(window, key, scancode, action, mods);
   if (action != GLFW_PRESS || !(mods & GLFW_MOD_CONTROL)) return;
   if (key == GLFW_KEY_Z) pendingUndo.push_back((mods & GLFW_MOD_SHIFT) != 0);
   if (key == GLFW_KEY_Y) pendingUndo.push_back(true);
+  if (key == GLFW_KEY_O) pendingFileKeys.push_back('o');
+  if (key == GLFW_KEY_S) pendingFileKeys.push_back((mods & GLFW_MOD_SHIFT) ? 'S' : 's');
 }
 
 // Paths dropped on the window, handed to the app after the poll (GLFW copies them only for the
@@ -161,6 +164,8 @@ int main(int argc, char** argv) {
       glfwPollEvents();
       for (bool redo : pendingUndo) app.shortcutUndo(redo);
       pendingUndo.clear();
+      for (char k : pendingFileKeys) app.shortcutFile(k);
+      pendingFileKeys.clear();
       if (!droppedPaths.empty()) app.dropFiles(droppedPaths);
       droppedPaths.clear();
       if (glfwWindowShouldClose(window)) {  // the window's close button: asks about unsaved changes

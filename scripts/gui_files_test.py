@@ -6,7 +6,7 @@ The workbench starts on the analytic `slab` scene. Through File > Open... (the p
 a row clicked, Return) it opens a 192x192 phantom session; its script grows the session's
 seedling and a second one planted on the slice, and saves the session. Then, through the dialogs:
 File > Export seedling mask... (mask.nii.gz), File > Screenshot of the live image... (live.png),
-File > Save as... onto a read-only folder, then into a writable one, then onto that file again
+File > Save as... onto a read-only folder, then (Ctrl+Shift+S) into a writable one, then onto that file again
 (the overwrite question answered "keep it", then "overwrite"). Drops are real XDND drops
 from tests/tools/xdnd_drop.cpp (xdotool sends none) when it is built (--xdnd), else the script's
 `drop` hook, which calls what GLFW's drop callback calls.
@@ -302,7 +302,7 @@ def run(args, tmp, env):
             fails.append(f"the read-only folder holds {os.listdir(ro)}")
         d.key("Escape")  # the dialog stayed open? (it closes on a choice; Escape is harmless then)
         dirty_title = d.title()
-        d.menu("Save as...")
+        d.key("ctrl+shift+s")  # the shortcut opens the same dialog as File > Save as...
         d.type_into("##folder", data)
         d.type_into("##name", "saved")
         d.flag("saved.flag")
