@@ -58,7 +58,10 @@ void saveLayout(const Layout& l, const std::filesystem::path& file) {
   [[maybe_unused]] const Status saved = writeFileAtomic(file, j.dump(2) + "\n");
 }
 
-GuiApp::GuiApp(std::unique_ptr<Workbench> wb, Layout layout) : layout_(layout) { adopt(std::move(wb)); }
+GuiApp::GuiApp(std::unique_ptr<Workbench> wb, Layout layout) : layout_(layout) {
+  adopt(std::move(wb));
+  sceneOpened("", false);
+}
 
 void GuiApp::adopt(std::unique_ptr<Workbench> wb) {
   isoWorker_.reset();  // its thread reads the old volume
@@ -96,6 +99,7 @@ void GuiApp::open(const std::string& path) {
     return;
   }
   openingPath_ = path;
+  openingFrame_ = false;
   status_ = "opening " + path + "...";
   opening_ = std::async(std::launch::async, [path] { return Workbench::open(path); });
 }
@@ -103,6 +107,7 @@ void GuiApp::open(const std::string& path) {
 void GuiApp::openFrame(int frame) {
   if (opening_.valid() || frame == wb_->loaded().session.dataset.frame) return;
   openingPath_ = "frame " + (frame == kFrameMip ? std::string("mip") : std::to_string(frame));
+  openingFrame_ = true;
   status_ = "reading " + openingPath_ + "...";
   opening_ = std::async(std::launch::async, [loaded = wb_->loaded(), session = edit_, frame] {
     return Workbench::reopenFrame(loaded, session, frame);
@@ -120,6 +125,7 @@ void GuiApp::pollOpen() {
   }
   adopt(std::move(*r));
   status_ = "opened " + openingPath_;
+  sceneOpened(openingPath_, openingFrame_);
 }
 
 Seedling GuiApp::prototypeSeedling() const {
@@ -209,6 +215,7 @@ bool GuiApp::save(const std::string& file) {
   savedJson_ = toJson(edit_).dump();
   std::error_code ec;
   status_ = "saved " + std::filesystem::absolute(file, ec).string();
+  noteRecent(file);
   return true;
 }
 
@@ -486,6 +493,7 @@ void GuiApp::draw() {
     if (frameLog_ && frameIndex_ % 30 == 0) std::fflush(frameLog_);
   }
   pollOpen();
+  pollFiles();
   runScript();
 
   postedVersion_ = wb_->post(request());
@@ -509,11 +517,7 @@ void GuiApp::draw() {
                    ImGuiWindowFlags_NoBringToFrontOnFocus | ImGuiWindowFlags_NoSavedSettings);
   ImGui::PopStyleVar();
   if (ImGui::BeginMenuBar()) {
-    if (ImGui::BeginMenu("File")) {
-      if (ImGui::MenuItem("Save session")) save(sessionPanel_.savePath);
-      if (ImGui::MenuItem("Quit")) requestQuit();
-      ImGui::EndMenu();
-    }
+    drawFileMenu();
     if (ImGui::BeginMenu("Edit")) {
       if (ImGui::MenuItem("Undo", "Ctrl+Z", false, history_.canUndo())) undoRedo(false);
       if (ImGui::MenuItem("Redo", "Ctrl+Shift+Z", false, history_.canRedo())) undoRedo(true);
@@ -548,6 +552,7 @@ void GuiApp::draw() {
     ImGui::EndChild();
   }
   drawModals();
+  drawFileDialogs();
   ImGui::End();
   // Edits rest when no widget is held: a drag becomes one undo step when it ends.
   if (!ImGui::IsAnyItemActive()) history_.commit(edit_);

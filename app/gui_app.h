@@ -25,9 +25,11 @@
 #include "app/gui_slices.h"
 #include "app/workbench.h"
 #include "engine/scene/edit_history.h"
+#include "ui/file_browser.h"
 #include "ui/matte_panel.h"
 #include "ui/playback_panel.h"
 #include "ui/priority_panel.h"
+#include "ui/recent_files.h"
 #include "ui/seedling_list_panel.h"
 #include "ui/session_panel.h"
 #include "ui/stats_panel.h"
@@ -78,12 +80,20 @@ class GuiApp {
   void afterRender(int framebufferWidth, int framebufferHeight);
   // The window's close button or File > Quit: asks first when the session has unsaved changes.
   void requestQuit();
+  // Ctrl+O (key 'o'), Ctrl+S ('s'), Ctrl+Shift+S ('S'), as pressed (app/gui_main.cpp's key
+  // callback): open, save, save as; ignored while typing or while a dialog is up.
+  void shortcutFile(char key);
   // Ctrl+Z (redo false), Ctrl+Shift+Z or Ctrl+Y (redo true), as pressed (app/gui_main.cpp
   // catches them in GLFW's key callback); ignored while a text field has the keyboard.
   void shortcutUndo(bool redo);
   // Test hooks: every few frames the item record (ui/item_record.h) is written to `dumpFile`;
   // each frame's time in ms is appended to `frameLog`, one line per frame.
   void setDumpFiles(const std::filesystem::path& dumpFile, const std::filesystem::path& frameLog);
+  // Paths dropped on the window (GLFW's drop callback in app/gui_main.cpp; the script's "drop"):
+  // the first opens as open() does (a session, a volume, a folder as a DICOM series).
+  void dropFiles(const std::vector<std::string>& paths);
+  // "Seedlings - NAME" (the session's save file), with " *" while there are unsaved changes.
+  const std::string& windowTitle() const { return title_; }
   bool quit() const { return quit_; }
   int exitCode() const { return exitCode_; }
   const Layout& layout() const { return layout_; }
@@ -127,6 +137,20 @@ class GuiApp {
   void fail(const std::string& message);
   // Edit > Undo/Redo and the shortcuts: the session one edit back or forward.
   void undoRedo(bool redo);
+  // The File menu, its dialogs and jobs (app/gui_files.cpp).
+  enum class FileDialog { None, Open, SaveAs, ExportMask, Screenshot };
+  void drawFileMenu();
+  void startFileDialog(FileDialog dialog);
+  void drawFileDialogs();
+  void pollFiles();  // mask export and screenshot answers -> status line; the title
+  void exportMask(const std::filesystem::path& file);
+  void screenshotLive(const std::filesystem::path& file);
+  void noteRecent(const std::string& path);  // existing files and folders only
+  // After a scene was adopted: Save's file becomes the session file it came from ("session.json"
+  // for a volume), kept for another frame of the same scene; `path` goes to the recent list.
+  void sceneOpened(const std::string& path, bool frame);
+  enum class ScriptStep { NotMine, Done, Again };                    // Again: run the line again next frame
+  ScriptStep runFileCommand(const std::vector<std::string>& words);  // drop, export-mask, ...
 
   std::unique_ptr<Workbench> wb_;
   Session edit_;
@@ -152,10 +176,22 @@ class GuiApp {
   int selectedSeedling_ = -1;
   std::future<Result<std::unique_ptr<Workbench>>> opening_;
   std::string openingPath_;
-  int frameEdit_ = 0;  // the frame slider's value while it is dragged (read on release)
+  bool openingFrame_ = false;  // opening_ reads another frame of the current scene
+  int frameEdit_ = 0;          // the frame slider's value while it is dragged (read on release)
   ui::PlaybackControls playback_;
   ui::SessionPanelState sessionPanel_;
   std::string status_;
+  // Files (app/gui_files.cpp).
+  FileDialog fileDialog_ = FileDialog::None;
+  ui::FileBrowserState browser_;
+  std::filesystem::path recentFile_ = configDir() / "recent.json";
+  ui::RecentFiles recent_ = ui::loadRecentFiles(recentFile_);
+  std::future<Status> screenshotJob_;
+  std::string screenshotFile_;
+  uint64_t maskExportsSeen_ = 0;              // the worker's count when the pending export was asked for
+  const Workbench* maskWorkbench_ = nullptr;  // the worker asked (identity only)
+  bool maskPending_ = false;
+  std::string title_ = "Seedlings";
   IsosurfaceSettings iso_;
   std::unique_ptr<IsosurfaceWorker> isoWorker_;
   PickerView picker_;

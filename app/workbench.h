@@ -37,7 +37,9 @@ struct RenderRequest {
 
 // Add/Remove change the number of distance channels: the cache is rebuilt with one channel per
 // seedling and every timeline is replayed into it.
-enum class GrowCommand { None, Grow, Pause, Step, Reset, Scrub, Add, Remove, RecordStart, RecordStop };
+// ExportMask writes the seedlings' label map (engine/scene/seedling_mask.h) on the worker, which
+// owns the scene; WorkerStatus::maskExports counts the answers.
+enum class GrowCommand { None, Grow, Pause, Step, Reset, Scrub, Add, Remove, RecordStart, RecordStop, ExportMask };
 
 struct GrowRequest {
   GrowCommand command = GrowCommand::None;
@@ -46,6 +48,7 @@ struct GrowRequest {
   int voxelsPerStep = 200;  // Grow: voxels per image; Step: one batch of this many
   int64_t scrubStep = 0;    // Scrub: voxels to show; Step: grow until this many (0: one batch)
   std::string videoFile;    // RecordStart
+  std::string maskFile;     // ExportMask
 };
 
 struct SeedlingStatus {
@@ -75,6 +78,8 @@ struct WorkerStatus {
   float maxDistanceMm = 0;
   bool hasVesselness = false;
   std::vector<NamedBytes> memory;  // Scene::memory() after the last update
+  uint64_t maskExports = 0;  // ExportMask requests answered; maskStatus says how the last went
+  std::string maskStatus;
 };
 
 // Every seedling's shown voxels (Scene::shownVoxelIndices): the slice views' overlays.
@@ -139,6 +144,7 @@ class Workbench {
   void apply(const GrowRequest& g, const RenderRequest& r, bool& growthImage);
   void afterGrowth();  // markers and timelines for the GUI thread
   void record(bool start, const std::string& file);
+  void exportMask(const std::string& file);
   void publish(uint64_t requestVersion, bool preview = false);
   void setError(const std::string& e);
 

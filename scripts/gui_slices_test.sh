@@ -72,7 +72,7 @@ at() {  # X0 Y0 X1 Y1 W H PX PY: screen position of pixel (PX, PY)'s centre of a
     'BEGIN { printf "%d %d\n", X + x0 + (px + 0.5) / w * (x1 - x0), Y + y0 + (py + 0.5) / h * (y1 - y0) }'
 }
 wait_lines 1
-window=$(xdotool search --sync --name '^Seedlings$' | head -1)
+window=$(xdotool search --sync --name '^Seedlings' | head -1)
 eval "$(xdotool getwindowgeometry --shell "$window")"  # X, Y: the window's origin on the screen
 xdotool windowfocus "$window" 2>/dev/null || true
 read -r ax0 ay0 ax1 ay1 <<< "$(rect "axial view")"
