@@ -37,6 +37,7 @@
 #include "engine/render/sampler.h"
 #include "engine/scene/dataset.h"
 #include "engine/scene/scene.h"
+#include "engine/scene/seedling_mask.h"
 #include "engine/scene/session.h"
 
 namespace seed::cli {
@@ -226,7 +227,8 @@ int runGrow(const CommonOptions& o, const GrowOptions& g) {
     csv << "step,voxels,queue_size,priority,grow_ms,distance_ms,composite_ms,rays_touched,dice,precision,recall\n";
   }
 
-  // The union of all seedlings (label = first seedling that grew the voxel, 1-based).
+  // The union of all seedlings, for the counts and the truth scores (label = first seedling that
+  // grew the voxel, 1-based).
   const int64_t voxelCount = opened.volume->geometry().voxelCount();
   std::vector<uint8_t> labels(size_t(voxelCount), 0);
   std::optional<IncrementalOverlap> overlap;
@@ -336,10 +338,8 @@ int runGrow(const CommonOptions& o, const GrowOptions& g) {
     saved.dataset = datasetFor(opened, g.save);
     if (Status st = saveSession(saved, g.save); !st) return fail(st.error());
   }
-  if (!g.mask.empty()) {
-    VolumeGeometry geom = opened.volume->geometry();
-    Volume maskVolume(geom, ScalarType::U8, labels, "seedling-mask");
-    if (Status st = writeVolume(maskVolume, g.mask); !st) return fail(st.error());
+  if (!g.mask.empty()) {  // the workbench's export too: where seedlings overlap, the lowest wins
+    if (Result<SeedlingMaskSummary> m = writeSeedlingMask(scene, g.mask); !m) return fail(m.error());
   }
   const Growth* first = scene.growth(0);
   const char* firstStop = first ? growthStopName(first->stop()) : "not grown";
