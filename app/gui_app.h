@@ -120,6 +120,8 @@ class GuiApp {
   void drawPanel(Panel p);
   void drawPlayback(const WorkerStatus& st);
   void drawStats(const WorkerStatus& st);  // cache statistics, timings, memory by stage
+  // The hover readout's membership: "in seedling 0, 2" (list indices), "in no seedling".
+  std::string seedlingsHolding(glm::ivec3 voxel) const;
   void drawPicker(ImVec2 size);
   void drawLive(ImVec2 size);
   void drawCenter(float width, float height);  // the 3-D views and the slice strip

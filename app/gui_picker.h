@@ -77,8 +77,8 @@ class PickerView {
   // GPU memory it holds: the offscreen target (RGBA8 + 24-bit depth), the slice texture and the
   // uploaded mesh.
   size_t gpuBytes() const {
-    return size_t(fbo_.width()) * size_t(fbo_.height()) * 8 + (sliceTex_ ? size_t(kSliceTexels) * kSliceTexels * 4 : 0) +
-           meshBytes_;
+    return size_t(fbo_.width()) * size_t(fbo_.height()) * 8 +
+           (sliceTex_ ? size_t(kSliceTexels) * kSliceTexels * 4 : 0) + meshBytes_;
   }
   ImVec2 lastMin() const { return lastMin_; }
   ImVec2 lastSize() const { return lastSize_; }

@@ -189,10 +189,11 @@ void GuiApp::drawLive(ImVec2 size) {
     const Workbench::Probe p = wb_->probe(*st.view, edit_.sampling, edit_.activeTf(), x, y);
     if (p.hit) {
       const glm::dvec3 ras = rasFromVoxel(wb_->loaded().volume->geometry(), glm::dvec3(p.voxel));
+      const std::string in = seedlingsHolding(glm::ivec3(glm::round(p.voxel)));
       ImGui::SetTooltip(
           "pixel (%d, %d)\nvoxel (%.1f, %.1f, %.1f) (0-based index)\nRAS (%.1f, %.1f, %.1f) mm\nvalue %.4g\n"
-          "depth %.1f mm",
-          x, y, p.voxel.x, p.voxel.y, p.voxel.z, ras.x, ras.y, ras.z, p.value, p.depthMm);
+          "depth %.1f mm\naccumulated opacity %.3f (the ray's, without mattes)\n%s",
+          x, y, p.voxel.x, p.voxel.y, p.voxel.z, ras.x, ras.y, ras.z, p.value, p.depthMm, p.opacity, in.c_str());
     }
   }
   ImGui::Text("%dx%d shown at %.0f%%  %s", live_.width(), live_.height(), 100.0 * scale,
@@ -260,9 +261,23 @@ void GuiApp::drawStats(const WorkerStatus& st) {
   if (mesh)
     rows.push_back({"isosurface", mesh->positionsMm.size() * sizeof(glm::vec3) +
                                       mesh->normals.size() * sizeof(glm::vec3) + mesh->indices.size() * 4});
-  rows.push_back({"textures (GPU)", uint64_t(live_.width()) * uint64_t(live_.height()) * 4 + picker_.gpuBytes() +
-                                             slices_.gpuBytes()});
-  ui::showMemory(rows);
+  rows.push_back({"textures (GPU)",
+                  uint64_t(live_.width()) * uint64_t(live_.height()) * 4 + picker_.gpuBytes() + slices_.gpuBytes()});
+  ui::showMemory(rows, edit_.memoryBudgetBytes);
+}
+
+std::string GuiApp::seedlingsHolding(glm::ivec3 voxel) const {
+  const glm::ivec3 d = wb_->loaded().volume->dims();
+  if (glm::any(glm::lessThan(voxel, glm::ivec3(0))) || glm::any(glm::greaterThanEqual(voxel, d)))
+    return "outside the volume";
+  const uint32_t index = uint32_t((int64_t(voxel.z) * d.y + voxel.y) * d.x + voxel.x);
+  const SeedlingMembers m = wb_->seedlingMembers();
+  std::string out;
+  for (size_t i = 0; m.voxels && i < m.voxels->size(); ++i) {
+    const std::vector<uint32_t>& v = (*m.voxels)[i];
+    if (std::find(v.begin(), v.end(), index) != v.end()) out += (out.empty() ? "" : ", ") + std::to_string(i);
+  }
+  return out.empty() ? "in no seedling" : "in seedling " + out;
 }
 
 }  // namespace seed::gui

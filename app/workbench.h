@@ -78,7 +78,7 @@ struct WorkerStatus {
   float maxDistanceMm = 0;
   bool hasVesselness = false;
   std::vector<NamedBytes> memory;  // Scene::memory() after the last update
-  uint64_t maskExports = 0;  // ExportMask requests answered; maskStatus says how the last went
+  uint64_t maskExports = 0;        // ExportMask requests answered; maskStatus says how the last went
   std::string maskStatus;
 };
 

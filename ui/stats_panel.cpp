@@ -51,15 +51,21 @@ MemoryTable memoryTable(const std::vector<NamedBytes>& rows) {
   return t;
 }
 
-void showMemory(const std::vector<NamedBytes>& rows) {
+void showMemory(const std::vector<NamedBytes>& rows, uint64_t budgetBytes) {
   const MemoryTable t = memoryTable(rows);
+  constexpr double kMiB = 1024.0 * 1024.0;
   ImGui::Separator();
-  ImGui::Text("memory %.2f MiB", double(t.total) / (1024.0 * 1024.0));
+  if (budgetBytes > 0)
+    ImGui::Text("memory %.2f MiB of the %.0f MiB budget (%.0f%%)", double(t.total) / kMiB, double(budgetBytes) / kMiB,
+                100.0 * double(t.total) / double(budgetBytes));
+  else
+    ImGui::Text("memory %.2f MiB (no budget set: memoryBudgetBytes)", double(t.total) / kMiB);
   for (int i = 0; i < int(t.rows.size()); ++i) {
     const NamedBytes& r = t.rows[size_t(i)];
     if (i != t.cacheAt) {
       bytesText(r.name.c_str(), r.bytes);
-    } else if (ImGui::TreeNode("memory-cache", "%-14s %10.2f MiB", r.name.c_str(), double(r.bytes) / (1024.0 * 1024.0))) {
+    } else if (ImGui::TreeNode("memory-cache", "%-14s %10.2f MiB", r.name.c_str(),
+                               double(r.bytes) / (1024.0 * 1024.0))) {
       for (const NamedBytes& c : t.cache) bytesText(c.name.c_str(), c.bytes);
       ImGui::TreePop();
     }

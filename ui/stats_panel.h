@@ -27,7 +27,8 @@ struct MemoryTable {
   int cacheAt = -1;  // index of the "sample cache" row, -1 if none
 };
 MemoryTable memoryTable(const std::vector<NamedBytes>& rows);
-// Draws it: the total, each row in MiB, the sample cache as a tree node (open: its parts).
-void showMemory(const std::vector<NamedBytes>& rows);
+// Draws it: the total against the session's memory budget (0: none set), each row in MiB, the
+// sample cache as a tree node (open: its parts).
+void showMemory(const std::vector<NamedBytes>& rows, uint64_t budgetBytes);
 
 }  // namespace seed::ui

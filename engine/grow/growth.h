@@ -154,8 +154,8 @@ class Growth {
   // dropouts of multi-slab MRA. Inside one, a voxel enclosed on one line crossing the slab is
   // filled (growth_bridge.cpp).
   struct DropoutSlab {
-    int axis = 0;              // 0: i, 1: j, 2: k
-    int first = 0, last = 0;   // 0-based slice indices along the axis, inclusive
+    int axis = 0;             // 0: i, 1: j, 2: k
+    int first = 0, last = 0;  // 0-based slice indices along the axis, inclusive
     bool operator==(const DropoutSlab&) const = default;
   };
   const std::vector<DropoutSlab>& dropoutSlabs() const { return slabs_; }

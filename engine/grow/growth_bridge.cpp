@@ -41,8 +41,8 @@ void Growth::detectSlabs() {
           ++count[1][size_t(y)];
           ++count[2][size_t(z)];
         }
-  constexpr int64_t kBeside = 8;    // the fewer of the two slices beside a run holds at least this
-  constexpr int64_t kDipRatio = 10; // ... and at least this many times the run's fullest slice
+  constexpr int64_t kBeside = 8;     // the fewer of the two slices beside a run holds at least this
+  constexpr int64_t kDipRatio = 10;  // ... and at least this many times the run's fullest slice
   for (int a = 0; a < 3; ++a) {
     const std::vector<int64_t>& c = count[a];
     const int n = int(c.size());

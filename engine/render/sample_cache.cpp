@@ -247,7 +247,7 @@ CacheStats SampleCache::stats() const {
   const uint64_t kept = uint64_t(st.samplesKept);
   st.parts = {{"value", kept}, {"normal", 2 * kept}};
   if (channels_.gradientMagnitude) st.parts.push_back({"gradient", kept});
-  for (int i = 0; i < channels_.seedlings; ++i) st.parts.push_back({"distance " + std::to_string(i + 1), kept});
+  for (int i = 0; i < channels_.seedlings; ++i) st.parts.push_back({"distance, seedling " + std::to_string(i), kept});
   st.parts.push_back({"runs and rays", runs_.size() * sizeof(CacheRun) + records_.size() * sizeof(RayRecord) +
                                            rayBits_.size() * sizeof(uint64_t) + rayRank_.size() * sizeof(uint32_t)});
   st.raw3Bytes = uint64_t(samplesTotal_) * 3;

@@ -85,8 +85,9 @@ struct CacheStats {
   int minKeptPerRay = 0, maxKeptPerRay = 0;  // over rays that hit the box
   double meanKeptPerRay = 0;
   std::vector<std::string> channels;
-  // encodedBytes by part: "value", "normal", "gradient" (when stored), "distance N" (1-based
-  // seedling), "runs and rays" (run lengths, per-ray records, the ray bitmap); they sum to it.
+  // encodedBytes by part: "value", "normal", "gradient" (when stored), "distance, seedling N"
+  // (N: the seedling's 0-based index, as the workbench lists them), "runs and rays" (run lengths, per-ray records, the
+  // ray bitmap); they sum to it.
   std::vector<NamedBytes> parts;
 };
 

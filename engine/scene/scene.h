@@ -75,8 +75,8 @@ class Scene {
   const PriorityField* vesselness() const { return vesselness_.get(); }
   const SceneTimings& timings() const { return timings_; }
   // Heap memory by stage, in data-flow order: "volume", "sampler", "vesselness" (once computed),
-  // "cache <part>" (CacheStats::parts), "growth N" (seedling N's flags, queue and timeline),
-  // "checkpoints N" (its timeline player's channel snapshots), "images" (composite, MIP and
+  // "cache <part>" (CacheStats::parts), "growth, seedling N" (its flags, queue and timeline;
+  // N 0-based), "checkpoints, seedling N" (its timeline player's channel snapshots), "images" (composite, MIP and
   // side-by-side buffers). Sums of sizes: cheap, any time.
   std::vector<NamedBytes> memory() const;
 
@@ -125,6 +125,7 @@ class Scene {
   struct Probe {
     bool hit = false;
     float value = 0, depthMm = 0;
+    float opacity = 0;      // the ray's accumulated TF opacity, front to back to its end (no mattes)
     glm::vec3 voxel{0.0f};  // continuous voxel index, 0-based
   };
   Probe probe(int x, int y) const;
@@ -175,7 +176,8 @@ MapSettings seedMaps(const Session& session);
 float distanceRangeMm(const Session& session);
 
 // Value and depth along pixel (x, y)'s ray: the first sample where the accumulated opacity of
-// `tf` passes 0.5 (the visible surface), else the ray's maximum. Reads only the sampler, so any
+// `tf` passes 0.5 (the visible surface), else the ray's maximum; and the ray's whole accumulated
+// opacity (to its end, or 0.999). Reads only the sampler, so any
 // thread may call it while a Scene works.
 Scene::Probe probeRay(const Sampler& sampler, const ViewGeometry& view, const Sampling& sampling,
                       const TransferFunction& tf, int x, int y);

@@ -2,6 +2,7 @@
 #include "engine/scene/seedling_mask.h"
 
 #include <algorithm>
+#include <cctype>
 #include <vector>
 
 #include "engine/io/file_kinds.h"
@@ -31,8 +32,11 @@ Volume seedlingLabelVolume(const Scene& scene, SeedlingMaskSummary* summary) {
 }
 
 Result<SeedlingMaskSummary> writeSeedlingMask(const Scene& scene, const std::filesystem::path& file) {
-  if (!isMaskFileName(file))
-    return Error{file.string(), "", "a seedling mask is written as .nii, .nii.gz, .nrrd or .mha"};
+  // The label-map formats, and DICOM (a .dcmdir folder) and .den as the CLI has always written.
+  std::string ext = file.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  if (!isMaskFileName(file) && ext != ".dcmdir" && ext != ".den")
+    return Error{file.string(), "", "a seedling mask is written as .nii, .nii.gz, .nrrd, .mha, .den or .dcmdir"};
   SeedlingMaskSummary s;
   const Volume mask = seedlingLabelVolume(scene, &s);
   if (Status st = writeVolume(mask, file); !st) return st.error();

@@ -21,8 +21,9 @@ struct SeedlingMaskSummary {
 // seedlings overlap the lowest n wins; n is capped at 255. Shown voxels: each seedling's
 // timeline up to its shownVoxels (what the image shows). O(voxels); call on the scene's thread.
 Volume seedlingLabelVolume(const Scene& scene, SeedlingMaskSummary* summary = nullptr);
-// seedlingLabelVolume written by writeVolume (atomic; .nii, .nii.gz, .nrrd, .mha). A name of
-// another kind is an Error before any work.
+// seedlingLabelVolume written by writeVolume (atomic; .nii, .nii.gz, .nrrd, .mha, and .den or a
+// .dcmdir DICOM folder as `grow --mask` writes them). A name of another kind is an Error before
+// any work.
 Result<SeedlingMaskSummary> writeSeedlingMask(const Scene& scene, const std::filesystem::path& file);
 
 }  // namespace seed

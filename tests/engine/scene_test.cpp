@@ -213,7 +213,7 @@ TEST(Scene, MemoryRowsAddUpToWhatEachStageHolds) {
   EXPECT_EQ(bytesOf(rows, "volume"), int64_t(live->loaded().volume->bytes().size()));
   EXPECT_EQ(bytesOf(rows, "sampler"), int64_t(live->sampler().bytes()));
   EXPECT_EQ(bytesOf(rows, "vesselness"), -1) << "not computed for a classification-only seedling";
-  EXPECT_EQ(bytesOf(rows, "growth 1"), -1) << "nothing grown yet";
+  EXPECT_EQ(bytesOf(rows, "growth, seedling 0"), -1) << "nothing grown yet";
   // The cache's parts are its encoded bytes, split: value 1 B, normal 2 B, one distance byte per
   // seedling, per kept sample.
   const CacheStats st = live->cache()->stats();
@@ -222,13 +222,13 @@ TEST(Scene, MemoryRowsAddUpToWhatEachStageHolds) {
     if (r.name.rfind("cache ", 0) == 0) cache += r.bytes;
   EXPECT_EQ(cache, st.encodedBytes);
   EXPECT_EQ(bytesOf(rows, "cache normal"), 2 * st.samplesKept);
-  EXPECT_EQ(bytesOf(rows, "cache distance 1"), st.samplesKept);
+  EXPECT_EQ(bytesOf(rows, "cache distance, seedling 0"), st.samplesKept);
   EXPECT_EQ(bytesOf(rows, "images"), int64_t(live->image().pixels.size() * sizeof(glm::vec4)));
   ASSERT_TRUE(live->grow(0, 600).ok());
   rows = live->memory();
-  EXPECT_GE(bytesOf(rows, "growth 1"), int64_t(600 * sizeof(GrownVoxel) + live->growth(0)->size()))
+  EXPECT_GE(bytesOf(rows, "growth, seedling 0"), int64_t(600 * sizeof(GrownVoxel) + live->growth(0)->size()))
       << "at least the timeline";
-  EXPECT_GE(bytesOf(rows, "checkpoints 1"), 0);
+  EXPECT_GE(bytesOf(rows, "checkpoints, seedling 0"), 0);
 }
 
 // The slice views' overlay: exactly the shown voxels, as the timeline orders them, after a scrub back too.

@@ -81,9 +81,7 @@ TEST(Shard, FolderNamesRoundTripAndSortByIndex) {
     EXPECT_FALSE(parseShardFolderName(bad).has_value()) << bad;
 }
 
-fs::path freshDir(const std::string& name) {
-  return seed::testing::testTempDir("seedlings_shard_" + name + "_");
-}
+fs::path freshDir(const std::string& name) { return seed::testing::testTempDir("seedlings_shard_" + name + "_"); }
 
 TEST(Shard, PublishedFoldersAreCompleteAndMissingOnesAreNamed) {
   const fs::path dir = freshDir("publish");

@@ -34,15 +34,15 @@ Histogram hist() {
 }
 
 TEST(MemoryTable, CacheRowsFoldIntoOneWhereTheFirstWasAndEverythingSums) {
-  const std::vector<NamedBytes> rows = {{"volume", 100},       {"sampler", 400},  {"cache value", 10},
-                                        {"cache normal", 20},  {"growth 1", 7},   {"cache runs and rays", 5},
+  const std::vector<NamedBytes> rows = {{"volume", 100},       {"sampler", 400},          {"cache value", 10},
+                                        {"cache normal", 20},  {"growth, seedling 0", 7}, {"cache runs and rays", 5},
                                         {"textures (GPU)", 64}};
   const MemoryTable t = memoryTable(rows);
   EXPECT_EQ(t.total, 606u);
   ASSERT_EQ(t.rows.size(), 5u);
   EXPECT_EQ(t.cacheAt, 2);
   EXPECT_EQ(t.rows[2], (NamedBytes{"sample cache", 35}));
-  EXPECT_EQ(t.rows[3], (NamedBytes{"growth 1", 7}));
+  EXPECT_EQ(t.rows[3], (NamedBytes{"growth, seedling 0", 7}));
   ASSERT_EQ(t.cache.size(), 3u);
   EXPECT_EQ(t.cache[2], (NamedBytes{"runs and rays", 5}));
   EXPECT_EQ(memoryTable({{"volume", 1}}).cacheAt, -1);
@@ -51,11 +51,12 @@ TEST(MemoryTable, CacheRowsFoldIntoOneWhereTheFirstWasAndEverythingSums) {
 TEST_F(Headless, MemoryPanelShowsTheCacheAsATreeNode) {
   const std::vector<NamedBytes> rows = {{"volume", 1 << 20}, {"cache value", 1 << 10}};
   frame([&] {
-    showMemory(rows);
+    showMemory(rows, 1 << 30);
     return true;
   });
   bool node = false;
-  for (const auto& it : lastFrameItems()) node = node || it.label.find("sample cache") != std::string::npos || it.label == "memory-cache";
+  for (const auto& it : lastFrameItems())
+    node = node || it.label.find("sample cache") != std::string::npos || it.label == "memory-cache";
   EXPECT_TRUE(node);
 }
 
