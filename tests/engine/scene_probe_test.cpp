@@ -85,6 +85,26 @@ TEST(ProbeRay, TransparentTfGivesTheRayMaximum) {
   if (corner.hit) EXPECT_FLOAT_EQ(corner.value, 0.0f);
 }
 
+TEST(ProbeRay, AccumulatedOpacityIsTheRaysAsTheTransferFunctionGivesIt) {
+  // A ball of radius 6 voxels with opacity 0.05 per voxel inside: through the centre the ray
+  // crosses 12 voxels of it, so 1 - 0.95^12 = 0.460 (the rim's interpolated samples within a
+  // voxel either way); opaque: at least the 0.999 the probe stops at; no opacity: 0.
+  auto volume = ballVolume({32, 32, 32}, {1, 1, 1}, 6);
+  const Sampler sampler(volume, 1);
+  CameraPose pose;
+  pose.width = pose.height = 33;
+  const ViewGeometry view(pose, volume->geometry());
+  Sampling sampling;
+  sampling.stepVoxels = 0.25f;
+  TransferFunction haze;
+  haze.opacity = {{0, 0}, {99, 0}, {100, 0.05f}, {1000, 0.05f}};
+  const Scene::Probe p = probeRay(sampler, view, sampling, haze, 16, 16);
+  ASSERT_TRUE(p.hit);
+  EXPECT_NEAR(p.opacity, 1.0 - std::pow(0.95, 12.0), 0.03);
+  EXPECT_GE(probeRay(sampler, view, sampling, opaqueAbove(100), 16, 16).opacity, 0.999f);
+  EXPECT_EQ(probeRay(sampler, view, sampling, TransferFunction{}, 16, 16).opacity, 0.0f);
+}
+
 TEST(ProbeRay, TransparentRangeIsSkipped) {
   // The ball's own value lies in the transparent range: an opaque TF never stops on it.
   auto volume = ballVolume({32, 32, 32}, {1, 1, 1}, 6);
