@@ -19,6 +19,7 @@ for arg in "$@"; do
   case "$arg" in
     --test) pkgs+=(xvfb xauth                    # the GUI test runs under Xvfb (scripts/gui_test.sh)
                    xdotool                       # real clicks in the GUI monkey test
+                   libx11-dev                    # tests/tools/xdnd_drop: real drag-and-drop in gui_files
                    imagemagick                   # `compare` of GUI read-backs (scripts/gui_test.sh)
                    ffmpeg                        # ffprobe counts video frames (tests/app, gui_test.sh)
                    python3                       # JSON checks in scripts/gui_test.sh
