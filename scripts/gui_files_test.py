@@ -28,6 +28,8 @@ import sys
 import tempfile
 import time
 
+from gui_xvfb import start_xvfb
+
 NIBABEL_CHECK = r"""
 import json, sys
 import nibabel as nib, numpy as np
@@ -428,14 +430,8 @@ def main():
         return 77
     args.seedlings, args.cli = os.path.abspath(args.seedlings), os.path.abspath(args.cli)
     tmp = tempfile.mkdtemp(prefix="seedlings-files-")
-    # Xvfb picks a free display itself (-displayfd): a fixed or random one may be another test's.
-    rfd, wfd = os.pipe()
-    xvfb = subprocess.Popen(["Xvfb", "-displayfd", str(wfd), "-screen", "0", "1280x860x24"], pass_fds=(wfd,),
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    os.close(wfd)
-    with os.fdopen(rfd) as f:
-        display = ":" + f.readline().strip()
-    if display == ":":
+    xvfb, display = start_xvfb()  # a free display (scripts/gui_xvfb.py)
+    if display is None:
         print("Xvfb did not start: skipped")
         return 77
     env = dict(os.environ, DISPLAY=display, SEEDLINGS_CONFIG_DIR=os.path.join(tmp, "config"))

@@ -30,6 +30,8 @@ import sys
 import tempfile
 import time
 
+from gui_xvfb import start_xvfb
+
 # Items the monkey never clicks: they end the session it is testing.
 EXCLUDED_LABELS = {"Quit", "save and quit", "quit without saving"}
 # Items that hide others (collapsing headers, the menus that toggle panels): clicked last.
@@ -369,14 +371,8 @@ def main():
         return 2
     args.seedlings, args.cli = os.path.abspath(args.seedlings), os.path.abspath(args.cli)
     tmp = tempfile.mkdtemp(prefix="seedlings-monkey-")
-    # Xvfb picks a free display itself (-displayfd): a random one may be another test's server.
-    rfd, wfd = os.pipe()
-    xvfb = subprocess.Popen(["Xvfb", "-displayfd", str(wfd), "-screen", "0", "1280x860x24"], pass_fds=(wfd,),
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    os.close(wfd)
-    with os.fdopen(rfd) as f:
-        display = ":" + f.readline().strip()
-    if display == ":":
+    xvfb, display = start_xvfb()  # a free display (scripts/gui_xvfb.py)
+    if display is None:
         print("Xvfb did not start: skipped")
         return 77
     # The File menu's dialogs stay in a sandbox folder (a copy of the session in it), away from
