@@ -147,6 +147,7 @@ std::vector<ScriptLine> benchScript() {
   const char* text =
       "wait-idle 120\n"
       "bench-phase drag\nbench-drag 90\nwait-idle\nbench-end\n"
+      "bench-phase cache_build\nset /camera/azimuthDeg 40\nrebuild\nwait-idle 120\nbench-end\n"
       "click-slice 0.5 0.5\nwait-frames 2\nseedling-add\nwait-frames 2\n"
       "priority eligibility 0\npriority max-voxels 40000\nwait-idle\n"
       "bench-phase grow\nbench-grow 60 100\nwait-idle\nbench-end\n"
