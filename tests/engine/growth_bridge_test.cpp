@@ -136,7 +136,7 @@ TEST(GrowthBridge, FillLinesLeaveTheGapsRimWhereFewerLinesEncloseIt) {
 // The rod with its long axis along volume axis `axis` (0: i, 1: j, 2: k): the same voxels with
 // their indices rotated, so the dropout slab lies across that axis.
 std::shared_ptr<const Volume> rodAlong(const Rod& rod, int axis, glm::ivec3& dims) {
-  const Volume& along = *rod.volume();
+  const std::shared_ptr<const Volume> along = rod.volume();
   dims = rod.dims;
   for (int r = 0; r < 2 - axis; ++r) dims = {dims.y, dims.z, dims.x};
   std::vector<float> v(size_t(dims.x) * dims.y * dims.z);
@@ -145,7 +145,7 @@ std::shared_ptr<const Volume> rodAlong(const Rod& rod, int axis, glm::ivec3& dim
       for (int i = 0; i < rod.dims.x; ++i) {
         glm::ivec3 q{i, j, k};
         for (int r = 0; r < 2 - axis; ++r) q = {q.y, q.z, q.x};
-        v[(size_t(q.z) * dims.y + q.y) * dims.x + q.x] = float(along.at(rod.index(i, j, k)));
+        v[(size_t(q.z) * dims.y + q.y) * dims.x + q.x] = float(along->at(rod.index(i, j, k)));
       }
   return floatVolume(dims, v);
 }
