@@ -65,7 +65,8 @@ int main(int argc, char** argv) {
   cli.add_option("input", input, "SESSION.json, a volume file, an alias or \"phantom\" (default)");
   cli.add_option("--script", script, "run scripted actions from FILE (tests)");
   cli.add_option("--bench-ui", bench,
-                 "run a fixed TF drag, cache rebuild, grow, scrub (jumps over the timeline) and scrub_sweep (a slider drag end -> 0 "
+                 "run a fixed TF drag, cache rebuild, grow, scrub (jumps over the timeline) and scrub_sweep (a slider "
+                 "drag end -> 0 "
                  "-> end) on SESSION, print frame and image-update times as JSON, exit");
   cli.add_option("--set", sets, "session override /json/pointer=VALUE");
   std::string series;
