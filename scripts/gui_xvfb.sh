@@ -9,6 +9,8 @@ for tool in Xvfb "$@"; do
   command -v "$tool" >/dev/null || { echo "$tool missing: skipped"; exit 77; }
 done
 : "${SEEDLINGS:?path of seedlings}" "${SEEDLINGS_CLI:?path of seedlings-cli}"
+# Absolute: the tests run the binaries from $tmp (scripts/tsan.sh passes build-tsan/app/...).
+SEEDLINGS="$(realpath "$SEEDLINGS")" SEEDLINGS_CLI="$(realpath "$SEEDLINGS_CLI")"
 SRC="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 tmp="$(mktemp -d)"
 xvfb_pid=""

@@ -37,7 +37,8 @@ status=0
 # The workbench test itself (not through ctest, whose 300 s timeout is for Release), its waits
 # stretched 8x; exit 77 means no Xvfb here.
 gui=0
-SEEDLINGS="$build/app/seedlings" SEEDLINGS_CLI="$build/app/seedlings-cli" GUI_TIME_SCALE=8 \
+# Absolute paths: the test runs them from its own temporary folder.
+SEEDLINGS="$(realpath "$build/app/seedlings")" SEEDLINGS_CLI="$(realpath "$build/app/seedlings-cli")" GUI_TIME_SCALE=8 \
   bash scripts/gui_test.sh || gui=$?
 if [ "$gui" = 77 ]; then
   echo "tsan: gui_workbench skipped (no Xvfb)"
