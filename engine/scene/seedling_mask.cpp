@@ -2,7 +2,6 @@
 #include "engine/scene/seedling_mask.h"
 
 #include <algorithm>
-#include <cctype>
 #include <vector>
 
 #include "engine/io/file_kinds.h"
@@ -33,8 +32,7 @@ Volume seedlingLabelVolume(const Scene& scene, SeedlingMaskSummary* summary) {
 
 Result<SeedlingMaskSummary> writeSeedlingMask(const Scene& scene, const std::filesystem::path& file) {
   // The label-map formats, and DICOM (a .dcmdir folder) and .den as the CLI has always written.
-  std::string ext = file.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  const std::string ext = detail::lowerExtension(file);
   if (!isMaskFileName(file) && ext != ".dcmdir" && ext != ".den")
     return Error{file.string(), "", "a seedling mask is written as .nii, .nii.gz, .nrrd, .mha, .den or .dcmdir"};
   SeedlingMaskSummary s;
