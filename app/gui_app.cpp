@@ -354,8 +354,11 @@ void GuiApp::drawPanel(Panel p) {
     }
     case kMattePanel: {
       Seedling* sl = selectedSeedling();
+      const ui::CutPlaneFrame frame{&wb_->loaded().volume->geometry(),
+                                    st.view ? st.view->towardEyeMm() : glm::vec3(0, 0, 1)};
       ui::editMattes(edit_.seeds, selectedSeed_, 0.5f * float(st.view ? st.view->boundingRadiusMm() * 2 : 100),
-                     sl ? &sl->matte : nullptr, selectedSeedling_, edit_.seedlingMaxDistanceMm, st.maxDistanceMm);
+                     sl ? &sl->matte : nullptr, selectedSeedling_, edit_.seedlingMaxDistanceMm, st.maxDistanceMm,
+                     frame);
       break;
     }
     case kPriorityPanel:

@@ -288,7 +288,10 @@ std::optional<SlicePick> PickerView::draw(const char* id, ImVec2 size, const Pic
   const bool hovered = ImGui::IsItemHovered();
   ImGuiIO& io = ImGui::GetIO();
   if (hovered && io.MouseWheel != 0) slice.depth = std::clamp(slice.depth - 0.02f * io.MouseWheel, 0.0f, 1.0f);
-  if (hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
+  // The cut-plane handle takes a press on it before the view does (drawn below, with the markers).
+  const bool pressedNow = hovered && ImGui::IsMouseClicked(ImGuiMouseButton_Left);
+  if (!ImGui::IsMouseDown(ImGuiMouseButton_Left)) normalDrag_ = false;
+  if (pressedNow && !normalDrag_) {
     pressed_ = true;
     dragged_ = false;
     pressPos_ = io.MousePos;
@@ -335,7 +338,61 @@ std::optional<SlicePick> PickerView::draw(const char* id, ImVec2 size, const Pic
       dl->AddCircleFilled(c, 2.0f, IM_COL32(60, 255, 120, 255));
     }
   if (in.crosshair) crosshairMarker(dl, screen(glm::vec3(*in.crosshair) * spacing));
+  drawCutPlane(dl, pv, in, pressedNow);
   return result;
+}
+
+void PickerView::drawCutPlane(ImDrawList* dl, const ViewGeometry& pv, const PickerInput& in, bool pressedNow) {
+  if (!in.seeds || in.cutSeed < 0 || in.cutSeed >= int(in.seeds->size())) return;
+  const Seed& seed = (*in.seeds)[in.cutSeed];
+  if (seed.cut == CutSide::None) return;
+  const ViewGeometry& rv = *in.renderView;
+  const glm::vec3 c = seed.positionVoxel * in.sampler->spacingMm();
+  const glm::vec3 n = cutPlaneNormal(seed, rv.towardEyeMm());
+  const float len = 0.35f * pv.boundingRadiusMm();
+  auto screen = [&](glm::vec3 mm) {
+    const glm::vec3 q = pv.project(mm);
+    return ImVec2(lastMin_.x + q.x, lastMin_.y + q.y);
+  };
+  // The plane as a square about the seed, and its normal toward the side KeepBehind removes.
+  const glm::vec3 a =
+      glm::normalize(glm::abs(n.x) < 0.9f ? glm::cross(n, glm::vec3(1, 0, 0)) : glm::cross(n, glm::vec3(0, 1, 0)));
+  const glm::vec3 b = glm::cross(n, a);
+  const ImVec2 q[4] = {screen(c + len * (a + b)), screen(c + len * (a - b)), screen(c - len * (a + b)),
+                       screen(c - len * (a - b))};
+  const ImU32 colour = IM_COL32(255, 220, 60, 255);
+  dl->AddQuad(q[0], q[1], q[2], q[3], IM_COL32(255, 220, 60, 150), 1.5f);
+  const ImVec2 c2 = screen(c), tip = screen(c + len * n);
+  dl->AddLine(c2, tip, colour, 2.0f);
+  // A widget at the tip, so the handle is found like any control (widget dump, monkey).
+  const ImVec2 cursor = ImGui::GetCursorScreenPos();
+  ImGui::SetCursorScreenPos(ImVec2(tip.x - 8, tip.y - 8));
+  ImGui::InvisibleButton("cut plane normal", ImVec2(16, 16));
+  const bool onHandle = ImGui::IsItemHovered() || ImGui::IsItemActive();
+  ImGui::SetCursorScreenPos(cursor);
+  if (pressedNow && onHandle) {
+    normalDrag_ = true;
+    pressed_ = false;  // not a pick, not a view turn
+  }
+  dl->AddCircleFilled(tip, normalDrag_ || onHandle ? 7.0f : 5.0f, colour);
+  if (!normalDrag_) return;
+  // The tip follows the mouse on the sphere of radius len about the seed: the screen offset
+  // gives the right and up parts (the picker's projection is affine), the depth part keeps its
+  // sign (at the rim the normal lies in the screen plane).
+  const glm::vec3 o = pv.project(c), pr = pv.project(c + pv.rightMm()) - o, pu = pv.project(c + pv.upMm()) - o;
+  const ImVec2 m = ImGui::GetIO().MousePos;
+  const glm::vec2 rhs(m.x - lastMin_.x - o.x, m.y - lastMin_.y - o.y);
+  const float det = pr.x * pu.y - pr.y * pu.x;
+  if (std::abs(det) < 1e-9f) return;
+  float x = (rhs.x * pu.y - rhs.y * pu.x) / det / len, y = (pr.x * rhs.y - pr.y * rhs.x) / det / len;
+  const float r2 = x * x + y * y;
+  if (r2 > 1.0f) {
+    x /= std::sqrt(r2);
+    y /= std::sqrt(r2);
+  }
+  const float z = std::copysign(std::sqrt(std::max(0.0f, 1.0f - x * x - y * y)), glm::dot(n, pv.towardEyeMm()));
+  const glm::vec3 next = glm::normalize(x * pv.rightMm() + y * pv.upMm() + z * pv.towardEyeMm());
+  if (std::isfinite(next.x) && std::isfinite(next.y) && std::isfinite(next.z)) cutNormal_ = next;
 }
 
 }  // namespace seed::gui

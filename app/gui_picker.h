@@ -10,6 +10,7 @@
 #include <mutex>
 #include <optional>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <imgui.h>
@@ -55,6 +56,7 @@ struct PickerInput {
   const std::vector<glm::ivec3>* seedlingVoxels = nullptr;
   const WindowLevel* window = nullptr;  // the slice's grey mapping (null: the full value range)
   std::optional<glm::ivec3> crosshair;  // the slice views' crosshair voxel, marked
+  int cutSeed = -1;  // index into seeds of the selected seed with a cut-away: its plane gets a handle
 };
 
 class PickerView {
@@ -80,6 +82,9 @@ class PickerView {
     return size_t(fbo_.width()) * size_t(fbo_.height()) * 8 +
            (sliceTex_ ? size_t(kSliceTexels) * kSliceTexels * 4 : 0) + meshBytes_;
   }
+  // A new cut-plane normal (volume frame, unit) for seeds[in.cutSeed], set while its handle is
+  // dragged: the tip follows the mouse on a sphere about the seed. Read once.
+  std::optional<glm::vec3> takeCutNormal() { return std::exchange(cutNormal_, std::nullopt); }
   ImVec2 lastMin() const { return lastMin_; }
   ImVec2 lastSize() const { return lastSize_; }
 
@@ -102,6 +107,9 @@ class PickerView {
   ImVec2 lastMin_{0, 0}, lastSize_{0, 0};
   ImVec2 pressPos_{0, 0};
   bool pressed_ = false, dragged_ = false;
+  bool normalDrag_ = false;  // the cut-plane handle is held: the drag tilts the plane, not the view
+  std::optional<glm::vec3> cutNormal_;
+  void drawCutPlane(ImDrawList* dl, const ViewGeometry& pv, const PickerInput& in, bool pressedNow);
 };
 
 }  // namespace seed::gui

@@ -109,9 +109,12 @@ void GuiApp::drawPicker(ImVec2 size) {
   in.seedlingVoxels = &seedlingMarkers_;
   in.window = &slices_.wl;
   in.crosshair = slices_.crosshair;
+  if (selectedSeed_ >= 0 && selectedSeed_ < int(edit_.seeds.size())) in.cutSeed = selectedSeed_;
   const ImVec2 avail = ImGui::GetContentRegionAvail();
   const std::optional<SlicePick> pick =
       picker_.draw("picker", ImVec2(avail.x, avail.y - 4), in, mesh.get(), meshVersion);
+  if (const std::optional<glm::vec3> n = picker_.takeCutNormal(); n && in.cutSeed >= 0)
+    edit_.seeds[in.cutSeed].cutNormalMm = *n;  // a fixed plane from now on, kept as the camera turns
   if (pick) {
     plantSeed(pick->voxel);
     slices_.crosshair = glm::clamp(glm::ivec3(glm::round(pick->voxel)), glm::ivec3(0), vol.dims() - 1);

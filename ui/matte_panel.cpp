@@ -6,11 +6,60 @@
 
 #include <imgui.h>
 
+#include "engine/io/world_frame.h"
 #include "ui/widgets.h"
 
 namespace seed::ui {
 
-bool editSeed(const char* id, Seed& seed, float maxRadiusMm) {
+namespace {
+
+// The plane of a cut-away: facing the viewer (no normal) or fixed in the patient.
+bool editCutPlane(Seed& seed, const CutPlaneFrame& frame) {
+  bool changed = false;
+  int fixed = seed.cutNormalMm != glm::vec3(0.0f) ? 1 : 0;
+  const char* kinds[] = {"faces the viewer", "fixed in the patient"};
+  if (ImGui::Combo("plane", &fixed, kinds, 2)) {
+    // Fixing starts from the plane as it is now: the image does not jump.
+    seed.cutNormalMm = fixed ? frame.towardEyeMm : glm::vec3(0.0f);
+    changed = true;
+  }
+  if (!fixed) {
+    ImGui::TextDisabled("drag the yellow handle in the picker to tilt it");
+    return changed;
+  }
+  const VolumeGeometry* g = frame.geometry;
+  glm::vec3 shown = g ? rasFromVolumeMmDirection(*g, seed.cutNormalMm) : seed.cutNormalMm;
+  const float len = glm::length(shown);
+  if (len > 0) shown /= len;
+  if (ImGui::DragFloat3(g ? "normal (RAS)" : "normal (i, j, k)", &shown.x, 0.01f, -1.0f, 1.0f, "%.3f")) {
+    if (glm::length(shown) > 1e-3f) {
+      shown = glm::normalize(shown);
+      seed.cutNormalMm = g ? volumeMmFromRasDirection(*g, shown) : shown;
+      changed = true;
+    }
+  }
+  // Axial cuts along S, coronal along A, sagittal along R (patient axes when the world is known).
+  const struct {
+    const char* label;
+    glm::vec3 ras;
+  } presets[] = {{"axial", {0, 0, 1}}, {"coronal", {0, 1, 0}}, {"sagittal", {1, 0, 0}}};
+  for (const auto& p : presets) {
+    if (ImGui::SmallButton(p.label)) {
+      seed.cutNormalMm = g ? volumeMmFromRasDirection(*g, p.ras) : p.ras;
+      changed = true;
+    }
+    ImGui::SameLine();
+  }
+  if (ImGui::SmallButton("to view")) {
+    seed.cutNormalMm = frame.towardEyeMm;
+    changed = true;
+  }
+  return changed;
+}
+
+}  // namespace
+
+bool editSeed(const char* id, Seed& seed, float maxRadiusMm, const CutPlaneFrame& frame) {
   ImGui::PushID(id);
   pushLabelColumn({"cut-away", "r (mm)"});
   bool changed = ImGui::Checkbox("enabled", &seed.enabled);
@@ -23,6 +72,7 @@ bool editSeed(const char* id, Seed& seed, float maxRadiusMm) {
     seed.cut = CutSide(cut);
     changed = true;
   }
+  if (seed.cut != CutSide::None) changed |= editCutPlane(seed, frame);
   ImGui::Text("at voxel (%.1f, %.1f, %.1f)", seed.positionVoxel.x, seed.positionVoxel.y, seed.positionVoxel.z);
   ImGui::PopItemWidth();
   ImGui::PopID();
@@ -48,7 +98,7 @@ bool editSeedlingMatte(const char* id, SeedlingMatte& m, float maxRadiusMm) {
 }
 
 bool editMattes(std::vector<Seed>& seeds, int& selected, float maxSeedRadiusMm, SeedlingMatte* seedling,
-                int seedlingIndex, float& distanceRangeMm, float cacheRangeMm) {
+                int seedlingIndex, float& distanceRangeMm, float cacheRangeMm, const CutPlaneFrame& frame) {
   bool changed = false;
   ImGui::Text("seeds (sphere mattes)");
   if (seeds.empty()) ImGui::TextDisabled("no seeds: click the slice in the picker to plant one");
@@ -67,7 +117,8 @@ bool editMattes(std::vector<Seed>& seeds, int& selected, float maxSeedRadiusMm, 
     }
     ImGui::PopID();
   }
-  if (selected >= 0 && selected < int(seeds.size())) changed |= editSeed("seed", seeds[selected], maxSeedRadiusMm);
+  if (selected >= 0 && selected < int(seeds.size()))
+    changed |= editSeed("seed", seeds[selected], maxSeedRadiusMm, frame);
   ImGui::Separator();
   if (seedling) {
     ImGui::Text("seedling %d matte (shown once it has grown)", seedlingIndex);

@@ -139,4 +139,12 @@ Volume reorderedVolume(const Volume& v, glm::ivec3 order, glm::bvec3 flip) {
   return Volume(out, v.type(), std::move(bytes), v.name());
 }
 
+glm::vec3 volumeMmFromRasDirection(const VolumeGeometry& g, glm::vec3 ras) {
+  return glm::vec3(glm::transpose(orthonormalDirection(g.direction)) * glm::dvec3(ras));
+}
+
+glm::vec3 rasFromVolumeMmDirection(const VolumeGeometry& g, glm::vec3 volumeMm) {
+  return glm::vec3(orthonormalDirection(g.direction) * glm::dvec3(volumeMm));
+}
+
 }  // namespace seed

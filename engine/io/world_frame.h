@@ -32,6 +32,11 @@ char directionLetter(glm::dvec3 ras);
 // as this orthogonal grid). Equals `direction` when it is orthonormal.
 glm::dmat3 orthonormalDirection(const glm::dmat3& direction);
 
+// A direction (not a point) between RAS and the volume frame the renderer works in (voxel axes
+// i, j, k in mm, turned by orthonormalDirection, as the camera is). Lengths are kept.
+glm::vec3 volumeMmFromRasDirection(const VolumeGeometry& g, glm::vec3 ras);
+glm::vec3 rasFromVolumeMmDirection(const VolumeGeometry& g, glm::vec3 volumeMm);
+
 // Same dims and every voxel centre within `toleranceMm` of the other grid's.
 bool sameGrid(const VolumeGeometry& a, const VolumeGeometry& b, double toleranceMm = 1e-3);
 

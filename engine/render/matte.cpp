@@ -16,6 +16,12 @@ bool anySeedActive(const std::vector<Seed>& seeds) {
   return std::any_of(seeds.begin(), seeds.end(), [](const Seed& s) { return s.enabled; });
 }
 
+glm::vec3 cutPlaneNormal(const Seed& s, glm::vec3 towardEye) {
+  const float len = glm::length(s.cutNormalMm);
+  if (!(len > 1e-20f) || !std::isfinite(len)) return towardEye;
+  return s.cutNormalMm / len;
+}
+
 float evalMatte(const std::vector<Seed>& seeds, glm::vec3 spacingMm, glm::vec3 p, glm::vec3 towardEye, float otherMatte,
                 float quantum) {
   float best = otherMatte;
@@ -23,7 +29,7 @@ float evalMatte(const std::vector<Seed>& seeds, glm::vec3 spacingMm, glm::vec3 p
     if (!s.enabled) continue;
     const glm::vec3 rel = p - s.positionVoxel * spacingMm;
     if (s.cut != CutSide::None) {
-      const float side = glm::dot(rel, towardEye);  // > 0: between the plane and the eye
+      const float side = glm::dot(rel, cutPlaneNormal(s, towardEye));  // > 0: the side the normal points to
       if ((s.cut == CutSide::KeepBehind && side > 0.0f) || (s.cut == CutSide::KeepFront && side < 0.0f)) return 0.0f;
     }
     float d = glm::length(rel);

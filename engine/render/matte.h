@@ -18,9 +18,16 @@ struct Seed {
   float mx = 1.0f;                // matte at the seed, [0, 1]
   float radiusMm = 20.0f;         // r >= 0; r == 0 gives mn everywhere
   bool enabled = true;
-  // Cut-away: a plane through the seed facing the viewer; KeepBehind removes what lies between
-  // the plane and the eye, KeepFront removes what lies behind it.
+  // Cut-away: a plane through the seed. KeepBehind removes the side cutNormalMm points to,
+  // KeepFront the other side. With cutNormalMm zero the plane faces the viewer (its normal is
+  // the view's toward-eye axis): KeepBehind removes what lies between the plane and the eye.
   CutSide cut = CutSide::None;
+  // A fixed plane's normal in the volume frame (voxel axes i, j, k in mm; any length > 0, or 0
+  // for the plane facing the viewer). Fixed planes stay put in patient space when the camera turns.
+  glm::vec3 cutNormalMm{0.0f};
+  // A session's "cutNormalRas" (a RAS direction) until the volume is known: resolveRasPositions
+  // turns it into cutNormalMm and clears it. Never read when rendering.
+  std::optional<glm::vec3> cutNormalRas;
   // A session's "positionRas" (RAS mm) until the volume is known: resolveRasPositions
   // (engine/scene/session.h) turns it into positionVoxel and clears it. Never read when rendering.
   std::optional<glm::vec3> positionRas;
@@ -49,11 +56,14 @@ float matteBeta(float distanceMm, float radiusMm);
 // Combined matte of all enabled seeds at a volume-frame point: max over seeds of
 // mn + (mx - mn) * beta (and over `otherMatte`, e.g. seedling mattes, when >= 0), 0 where any
 // enabled cut-away removes the point; 1 with no seeds and no other matte.
-// towardEyeMm is the unit view-frame z axis (for cut-aways).
+// towardEyeMm is the unit view-frame z axis (for cut-aways facing the viewer).
 // distanceQuantumMm > 0 rounds each seed distance to that quantum first (accuracy studies of
 // the cache's quantized distance channel).
 float evalMatte(const std::vector<Seed>& seeds, glm::vec3 spacingMm, glm::vec3 pointMm, glm::vec3 towardEyeMm,
                 float otherMatte = -1.0f, float distanceQuantumMm = 0.0f);
 bool anySeedActive(const std::vector<Seed>& seeds);
+// The unit normal of a seed's cut plane in the volume frame: cutNormalMm normalised, or
+// towardEyeMm when it is zero (or not finite).
+glm::vec3 cutPlaneNormal(const Seed& seed, glm::vec3 towardEyeMm);
 
 }  // namespace seed

@@ -149,11 +149,16 @@ Status applyOverride(nlohmann::json& sessionJson, const std::string& assignment)
 }
 
 Status resolveRasPositions(Session& session, const VolumeGeometry& geometry, const std::string& file) {
-  for (Seed& seed : session.seeds)
+  for (Seed& seed : session.seeds) {
     if (seed.positionRas) {
       seed.positionVoxel = glm::vec3(voxelFromRas(geometry, glm::dvec3(*seed.positionRas)));
       seed.positionRas.reset();
     }
+    if (seed.cutNormalRas) {
+      seed.cutNormalMm = volumeMmFromRasDirection(geometry, *seed.cutNormalRas);
+      seed.cutNormalRas.reset();
+    }
+  }
   auto growthSeed = [&](GrowthSettings& g, const std::string& field) -> Status {
     if (!g.seedRas) return okStatus();
     Result<glm::ivec3> voxel = voxelOfRas(geometry, glm::dvec3(*g.seedRas));

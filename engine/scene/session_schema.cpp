@@ -181,13 +181,20 @@ void readTransferFunction(Reader& r, const json& j, const std::string& p, Transf
 
 json seedsJson(const std::vector<Seed>& seeds) {
   json out = json::array();
-  for (const Seed& sd : seeds)
-    out.push_back({{sd.positionRas ? "positionRas" : "positionVoxel", vec(sd.positionRas.value_or(sd.positionVoxel))},
-                   {"mn", num(sd.mn)},
-                   {"mx", num(sd.mx)},
-                   {"radiusMm", num(sd.radiusMm)},
-                   {"enabled", sd.enabled},
-                   {"cut", cutName(sd.cut)}});
+  for (const Seed& sd : seeds) {
+    json j = {{sd.positionRas ? "positionRas" : "positionVoxel", vec(sd.positionRas.value_or(sd.positionVoxel))},
+              {"mn", num(sd.mn)},
+              {"mx", num(sd.mx)},
+              {"radiusMm", num(sd.radiusMm)},
+              {"enabled", sd.enabled},
+              {"cut", cutName(sd.cut)}};
+    // A plane facing the viewer (zero normal) writes no normal: files stay as they were.
+    if (sd.cutNormalRas)
+      j["cutNormalRas"] = vec(*sd.cutNormalRas);
+    else if (sd.cutNormalMm != glm::vec3(0.0f))
+      j["cutNormalMm"] = vec(sd.cutNormalMm);
+    out.push_back(std::move(j));
+  }
   return out;
 }
 
@@ -197,7 +204,10 @@ void readSeeds(Reader& r, const json& j, const std::string& p, std::vector<Seed>
     const std::string pi = p + "/" + std::to_string(i);
     const json& sj = j[i];
     Seed s;
-    if (!r.object(sj, pi, {"positionVoxel", "positionRas", "mn", "mx", "radiusMm", "enabled", "cut"})) return;
+    if (!r.object(
+            sj, pi,
+            {"positionVoxel", "positionRas", "mn", "mx", "radiusMm", "enabled", "cut", "cutNormalMm", "cutNormalRas"}))
+      return;
     r.numbers(sj, pi, "positionVoxel", s.positionVoxel);
     if (Reader::find(sj, "positionRas")) {
       if (Reader::find(sj, "positionVoxel"))
@@ -221,6 +231,24 @@ void readSeeds(Reader& r, const json& j, const std::string& p, std::vector<Seed>
       s.cut = CutSide::KeepFront;
     else
       r.fail(pi + "/cut", "must be \"none\", \"keepBehind\" or \"keepFront\", got \"" + cut + "\"");
+    if (Reader::find(sj, "cutNormalRas") && Reader::find(sj, "cutNormalMm"))
+      return r.fail(pi + "/cutNormalRas",
+                    "give the cut plane's normal once: cutNormalMm (volume axes, mm) or cutNormalRas (RAS), not both");
+    for (const char* field : {"cutNormalMm", "cutNormalRas"}) {
+      if (!Reader::find(sj, field) || !r.ok()) continue;
+      glm::vec3 n(0.0f);
+      r.numbers(sj, pi, field, n);
+      if (!r.ok()) return;
+      const float len = glm::length(n);
+      if (!(len > 1e-6f) || !std::isfinite(len))
+        return r.fail(
+            pi + "/" + field,
+            "a plane normal needs a finite, non-zero length (leave the field out for a plane facing the viewer)");
+      if (std::string(field) == "cutNormalRas")
+        s.cutNormalRas = n / len;
+      else
+        s.cutNormalMm = n / len;
+    }
     seeds.push_back(s);
   }
 }

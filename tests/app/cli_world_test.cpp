@@ -228,6 +228,56 @@ TEST(CliWorld, NamedViewsAndLabels) {
   EXPECT_NE(bad.err.find("anterior"), std::string::npos) << bad.err;
 }
 
+// A fixed cut plane given in RAS (cutNormalRas, with the seed at positionRas) cuts the same
+// anatomy whatever the voxel order: the phantom and its oblique, flipped copy give one image;
+// the cut removes something; and the normal is resolved into the volume frame when written.
+TEST(CliWorld, CutPlaneInRasCutsTheSameAnatomyInAReorderedCopy) {
+  const fs::path dir = cliTestDir("seed_world_", true);
+  VolumeGeometry g;
+  const fs::path oblique = obliquePhantom(dir, &g);
+  VesselPhantomParams p;
+  p.size = 40;
+  const VesselPhantom ph = makeVesselPhantom(p);
+  ASSERT_TRUE(writeVolume(ph.volume, dir / "straight.nii.gz").ok());
+  const glm::dvec3 shift(12.5, -30.0, 7.0);  // obliquePhantom's origin shift
+  const glm::dvec3 centre = rasFromVoxel(ph.volume.geometry(), glm::dvec3(19.5));
+  auto seeds = [&](glm::dvec3 ras, const char* cut) {
+    char text[256];
+    std::snprintf(text, sizeof text,
+                  "--set '/seeds=[{\"positionRas\":[%.4f,%.4f,%.4f],\"mn\":1,\"mx\":1,\"radiusMm\":5,"
+                  "\"cut\":\"%s\",\"cutNormalRas\":[0.6,-0.3,0.74]}]'",
+                  ras.x, ras.y, ras.z, cut);
+    return std::string(text);
+  };
+  const std::string view =
+      " --set /camera/width=96 --set /camera/height=96 --set /camera/azimuthDeg=30 --set /camera/elevationDeg=15 ";
+  auto render = [&](const fs::path& file, const std::string& extra, const char* png) {
+    const testing::CliRun r =
+        runCli(dir, "render \"" + file.string() + "\" -o \"" + (dir / png).string() + "\"" + view + extra);
+    EXPECT_EQ(r.code, 0) << r.err;
+    return readPng(dir / png);
+  };
+  auto a = render(dir / "straight.nii.gz", seeds(centre, "keepBehind"), "a.png");
+  auto b = render(oblique, seeds(centre + shift, "keepBehind"), "b.png");
+  auto whole = render(dir / "straight.nii.gz", seeds(centre, "none"), "whole.png");
+  ASSERT_TRUE(a.ok() && b.ok() && whole.ok());
+  const ImageDifference same = compareImages(*a, *b), cut = compareImages(*a, *whole);
+  std::printf("fixed RAS cut, straight vs oblique copy: psnr %.1f dB; cut vs uncut max %.3f\n", same.psnrDb,
+              cut.maxAbs);
+  EXPECT_GT(same.psnrDb, 40.0);
+  EXPECT_GT(cut.maxAbs, 0.2);
+  // `session` resolves the RAS normal into the oblique copy's volume frame: its RAS image is the same direction.
+  const testing::CliRun s = runCli(dir, "session \"" + oblique.string() + "\" " + seeds(centre + shift, "keepFront"));
+  ASSERT_EQ(s.code, 0) << s.err;
+  const json sd = json::parse(s.out)["seeds"][0];
+  ASSERT_TRUE(sd.contains("cutNormalMm")) << sd.dump();
+  EXPECT_FALSE(sd.contains("cutNormalRas"));
+  const glm::vec3 mm(sd["cutNormalMm"][0].get<float>(), sd["cutNormalMm"][1].get<float>(),
+                     sd["cutNormalMm"][2].get<float>());
+  const glm::vec3 ras = rasFromVolumeMmDirection(g, mm), want = glm::normalize(glm::vec3(0.6f, -0.3f, 0.74f));
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(ras[i], want[i], 1e-4) << i;
+}
+
 // The cache + compositor path: ch2 and a flipped, permuted copy on disk give the same PNG.
 TEST(CliWorld, FlippedCopyRendersLikeTheOriginal) {
   const fs::path ch2 = resolveAlias("ch2");

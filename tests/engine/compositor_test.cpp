@@ -138,7 +138,10 @@ TEST(Compositor, MattesAndCutAwaysMatchTheReference) {
   Seed hole = a;
   hole.mn = 1.0f;
   hole.mx = 0.0f;
-  for (const std::vector<Seed>& seeds : {std::vector<Seed>{a}, std::vector<Seed>{a, b}, std::vector<Seed>{hole}}) {
+  Seed oblique = b;  // a fixed plane, tilted against every axis of the view
+  oblique.cutNormalMm = {0.3f, -0.8f, 0.5f};
+  for (const std::vector<Seed>& seeds :
+       {std::vector<Seed>{a}, std::vector<Seed>{a, b}, std::vector<Seed>{hole}, std::vector<Seed>{a, oblique}}) {
     expectMatchesReference(s, MapSettings{blobTf(false), seeds}, *cache);
   }
 }

@@ -68,5 +68,33 @@ TEST(Matte, CutAwayRemovesTheSideTowardTheEye) {
   EXPECT_EQ(evalMatte({s}, glm::vec3(1), {0, 0, -2}, eye), 0.0f);
 }
 
+TEST(Matte, FixedCutPlaneIgnoresTheViewAndRemovesTheSideItsNormalPointsTo) {
+  Seed s;
+  s.mn = s.mx = 1;
+  s.positionVoxel = {1, 1, 1};
+  s.cut = CutSide::KeepBehind;
+  s.cutNormalMm = {2, 0, 0};  // any length: normalised
+  const glm::vec3 sp(1, 1, 1);
+  for (const glm::vec3 eye : {glm::vec3(0, 0, 1), glm::vec3(0, -1, 0), glm::vec3(-1, 0, 0)}) {
+    EXPECT_EQ(evalMatte({s}, sp, {3, 1, 1}, eye), 0.0f);  // +x of the seed: removed
+    EXPECT_EQ(evalMatte({s}, sp, {-1, 1, 1}, eye), 1.0f);
+    EXPECT_EQ(cutPlaneNormal(s, eye), glm::vec3(1, 0, 0));
+  }
+  s.cut = CutSide::KeepFront;
+  EXPECT_EQ(evalMatte({s}, sp, {3, 1, 1}, {0, 0, 1}), 1.0f);
+  EXPECT_EQ(evalMatte({s}, sp, {-1, 1, 1}, {0, 0, 1}), 0.0f);
+  // An oblique plane through the seed: the sign of (p - seed) . n decides, in millimetres.
+  s.cut = CutSide::KeepBehind;
+  s.cutNormalMm = {1, 1, 0};
+  const glm::vec3 aniso(2, 1, 1);                                      // the seed sits at (2, 1, 1) mm
+  EXPECT_EQ(evalMatte({s}, aniso, {2.6f, 0.5f, 1}, {0, 0, 1}), 0.0f);  // (0.6, -0.5) . (1, 1) > 0
+  EXPECT_EQ(evalMatte({s}, aniso, {2.4f, 0.5f, 1}, {0, 0, 1}), 1.0f);  // (0.4, -0.5) . (1, 1) < 0
+  // A zero or non-finite normal falls back to the plane facing the viewer.
+  s.cutNormalMm = {0, 0, 0};
+  EXPECT_EQ(cutPlaneNormal(s, {0, 1, 0}), glm::vec3(0, 1, 0));
+  s.cutNormalMm = {NAN, 0, 0};
+  EXPECT_EQ(cutPlaneNormal(s, {0, 1, 0}), glm::vec3(0, 1, 0));
+}
+
 }  // namespace
 }  // namespace seed

@@ -45,7 +45,7 @@ Session everyFieldSession() {
   s.transferFunctions = {{"bones/skin~x", a}, {"glass", b}};
   s.activeTransferFunction = "glass";
   s.seeds = {Seed{{1.5f, 2.25f, 3.1f}, 0.05f, 0.9f, 12.3f, false, CutSide::KeepBehind},
-             Seed{{0, 0, 0}, 0.9f, 0.2f, 0, true, CutSide::KeepFront}};
+             Seed{{0, 0, 0}, 0.9f, 0.2f, 0, true, CutSide::KeepFront, {0.6f, 0.0f, -0.8f}}};
   s.memoryBudgetBytes = 123456789;
   s.threads = 3;
   return s;
@@ -140,6 +140,9 @@ TEST(Session, BadFieldsNameTheirJsonPointer) {
       {"/seeds/0/radiusMm=-1", "/seeds/0/radiusMm", "must be >= 0, got -1"},
       {"/seeds/0/mn=2", "/seeds/0/mn", "must be in [0, 1], got 2"},
       {"/seeds/0/cut=sideways", "/seeds/0/cut", "must be \"none\", \"keepBehind\" or \"keepFront\""},
+      {"/seeds/0/cutNormalMm=[0,0,0]", "/seeds/0/cutNormalMm", "non-zero length"},
+      {"/seeds/0/cutNormalRas=[1,0]", "/seeds/0/cutNormalRas", "array of 3 numbers"},
+      {"/seeds/0/cutNormalRas=[1e39,0,0]", "/seeds/0/cutNormalRas/0", "finite"},
       {"/activeTransferFunction=nope", "/activeTransferFunction", "no transfer function named \"nope\""},
       {"/shading/lights/0/directionView=[0,0,0]", "/shading/lights/0/directionView", "nonzero"},
       {"/shading/lights/0/color=[1,1]", "/shading/lights/0/color", "array of 3 numbers"},
@@ -163,6 +166,33 @@ TEST(Session, BadFieldsNameTheirJsonPointer) {
     EXPECT_EQ(s.error().field, c.field) << c.set << " -> " << s.error().message();
     EXPECT_NE(s.error().reason.find(c.reason), std::string::npos) << c.set << " -> " << s.error().message();
   }
+}
+
+TEST(Session, CutPlaneNormalGivenOnceAndResolvedFromRas) {
+  json j = validJson();
+  j["seeds"][0]["cut"] = "keepBehind";
+  j["seeds"][0]["cutNormalMm"] = {1, 0, 0};
+  j["seeds"][0]["cutNormalRas"] = {0, 0, 1};
+  Result<Session> both = sessionFromJson(j, "s.json");
+  ASSERT_FALSE(both.ok());
+  EXPECT_EQ(both.error().field, "/seeds/0/cutNormalRas");
+  EXPECT_NE(both.error().reason.find("not both"), std::string::npos) << both.error().message();
+  j["seeds"][0].erase("cutNormalMm");
+  j["seeds"][0]["cutNormalRas"] = {0, 0, 2};
+  Result<Session> s = sessionFromJson(j, "s.json");
+  ASSERT_TRUE(s.ok()) << s.error().message();
+  EXPECT_EQ(s->seeds[0].cutNormalRas, glm::vec3(0, 0, 1));             // unit
+  EXPECT_EQ(toJson(*s)["seeds"][0]["cutNormalRas"], json({0, 0, 1}));  // written back as given until resolved
+  // A volume stored L-P-I (every axis flipped): RAS S is -k in the volume frame.
+  VolumeGeometry g;
+  g.dims = {4, 4, 4};
+  g.direction = glm::dmat3(-1.0);
+  ASSERT_TRUE(resolveRasPositions(*s, g, "s.json").ok());
+  EXPECT_FALSE(s->seeds[0].cutNormalRas);
+  EXPECT_EQ(s->seeds[0].cutNormalMm, glm::vec3(0, 0, -1));
+  EXPECT_EQ(toJson(*s)["seeds"][0]["cutNormalMm"], json({0, 0, -1}));
+  // A plane facing the viewer writes no normal: older files stay byte-identical.
+  EXPECT_FALSE(toJson(*sessionFromJson(validJson(), "s.json"))["seeds"][0].contains("cutNormalMm"));
 }
 
 TEST(Session, ErrorMessageHasFileFieldReason) {

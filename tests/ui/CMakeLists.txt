@@ -28,6 +28,16 @@ if(TARGET seedlings)
   set_tests_properties(gui_slices PROPERTIES LABELS gui TIMEOUT 120 SKIP_RETURN_CODE 77)
 endif()
 
+# A cut plane of any orientation: the Matte panel's plane controls and the picker's handle
+# dragged with xdotool (scripts/gui_cut_plane_test.sh).
+if(TARGET seedlings)
+  add_test(NAME gui_cut_plane
+           COMMAND ${CMAKE_COMMAND} -E env SEEDLINGS=$<TARGET_FILE:seedlings>
+                   SEEDLINGS_CLI=$<TARGET_FILE:seedlings-cli>
+                   bash ${PROJECT_SOURCE_DIR}/scripts/gui_cut_plane_test.sh)
+  set_tests_properties(gui_cut_plane PROPERTIES LABELS gui TIMEOUT 150 SKIP_RETURN_CODE 77)
+endif()
+
 # The frame slider of a 4-D dataset, pressed with xdotool (scripts/gui_frame_test.sh).
 if(TARGET seedlings)
   add_test(NAME gui_frames
