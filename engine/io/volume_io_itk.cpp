@@ -508,6 +508,7 @@ Result<Volume> readDicomFiles(const fs::path& dir, const std::vector<std::string
     return Error{name, "", "series of multi-frame DICOM files is not supported"};
   Result<Header> header = validateHeader(dir, *io, files.size(), options);
   if (!header) return header.error();
+  if (auto e = checkSliceSpacing(name, files)) return *e;
   try {
     switch (header->type) {
       case ScalarType::U8:

@@ -5,17 +5,22 @@
 
 #include <gdcmIPPSorter.h>
 #include <gdcmReader.h>
+#include <gdcmScanner.h>
 #include <gdcmSequenceOfItems.h>
 #include <gdcmTrace.h>
 #include <itkGDCMImageIO.h>
 #include <itkGDCMSeriesFileNames.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
 #include <mutex>
 #include <new>
+#include <set>
+#include <sstream>
 
 #include "engine/io/isolated_read.h"
 
@@ -140,6 +145,45 @@ Result<std::vector<ScannedSeries>> scanDicomSeries(const fs::path& dir) {
     all.push_back(std::move(s));
   }
   if (all.empty()) return Error{name, "", "DICOM series has no readable slices"};
+  // GDCM's scan leaves out a file it cannot parse (a slice cut short in a copy): the series would
+  // load without it, an end slice silently. A DICOM file (DICM preamble) in no series that GDCM
+  // cannot read is refused by name; readable ones (reports, DICOMDIR) are fine to leave out.
+  std::set<fs::path> placed;
+  for (const ScannedSeries& s : all)
+    for (const std::string& f : s.files) placed.insert(fs::weakly_canonical(f, ec));
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    if (!it->is_regular_file(ec) || placed.count(fs::weakly_canonical(it->path(), ec))) continue;
+    char magic[4] = {};
+    std::ifstream in(it->path(), std::ios::binary);
+    if (!in.seekg(128) || !in.read(magic, 4) || std::string(magic, 4) != "DICM") continue;
+    in.close();
+    gdcm::Reader reader;
+    reader.SetFileName(it->path().c_str());
+    const std::string hint = ": the series would load without it; remove it from " + name + " to read the rest";
+    if (!reader.Read())
+      return Error{it->path().string(), "", "a DICOM file that cannot be parsed (truncated or corrupt?)" + hint};
+    // Parsed, yet of a series it is not a slice of: cut short between two elements (no pixel data).
+    // A DICOMDIR (Media Storage SOP Class 1.2.840.10008.1.3.10) belongs to no series.
+    const gdcm::DataSet& meta = reader.GetFile().GetHeader();
+    const gdcm::Tag storageClass(0x0002, 0x0002);
+    if (meta.FindDataElement(storageClass) && meta.GetDataElement(storageClass).GetByteValue()) {
+      const gdcm::ByteValue* c = meta.GetDataElement(storageClass).GetByteValue();
+      if (cleaned(std::string(c->GetPointer(), c->GetLength())) == "1.2.840.10008.1.3.10") continue;
+    }
+    const gdcm::DataSet& ds = reader.GetFile().GetDataSet();
+    const gdcm::Tag seriesUid(0x0020, 0x000e);
+    // Every DICOM information object has a Series Instance UID (type 1): a file cut before it.
+    if (!ds.FindDataElement(seriesUid) || ds.GetDataElement(seriesUid).IsEmpty())
+      return Error{it->path().string(), "Series Instance UID (0020,000E)",
+                   "missing: a DICOM file cut short or corrupt?" + hint};
+    const gdcm::ByteValue* bv = ds.GetDataElement(seriesUid).GetByteValue();
+    const std::string uid = bv ? cleaned(std::string(bv->GetPointer(), bv->GetLength())) : "";
+    for (const ScannedSeries& s : all)
+      if (!uid.empty() && s.info.uid == uid)
+        return Error{
+            it->path().string(), "",
+            "a file of series " + uid + " that cannot be read as one of its slices (truncated or corrupt?)" + hint};
+  }
   // A UID shared by series of several geometries (or none): GDCM's identifier tells them apart.
   for (size_t i = 0; i < all.size(); ++i)
     if (all[i].info.uid.empty() || uidCount[all[i].info.uid] > 1) all[i].info.uid = gdcmIds[i];
@@ -247,6 +291,69 @@ Result<std::vector<std::string>> dicomDirFiles(const fs::path& dicomdir, const s
     if (sorter.Sort(files)) files = sorter.GetFilenames();
   }
   return files;
+}
+
+}  // namespace detail
+
+namespace detail {
+
+std::optional<Error> checkSliceSpacing(const std::string& name, const std::vector<std::string>& files) {
+  if (files.size() < 3) return std::nullopt;
+  const gdcm::Tag ipp(0x0020, 0x0032), iop(0x0020, 0x0037);
+  gdcm::Scanner scanner;
+  scanner.AddTag(ipp);
+  scanner.AddTag(iop);
+  if (!scanner.Scan(files)) return std::nullopt;  // ITK reports unreadable files itself
+  auto numbers = [](const char* text, int count, double* out) {
+    if (!text) return false;
+    std::string t(text);
+    std::replace(t.begin(), t.end(), '\\', ' ');
+    std::istringstream in(t);
+    for (int i = 0; i < count; ++i)
+      if (!(in >> out[i]) || !std::isfinite(out[i])) return false;
+    return true;
+  };
+  double o0[6];
+  if (!numbers(scanner.GetValue(files.front().c_str(), iop), 6, o0)) return std::nullopt;
+  const glm::dvec3 row(o0[0], o0[1], o0[2]), col(o0[3], o0[4], o0[5]);
+  const glm::dvec3 normal = glm::cross(row, col);
+  if (!(glm::length(normal) > 0.5)) return std::nullopt;  // ITK refuses such orientations
+  struct Slice {
+    double at;
+    const std::string* file;
+  };
+  std::vector<Slice> slices;
+  for (const std::string& f : files) {
+    double p[3], o[6];
+    if (!numbers(scanner.GetValue(f.c_str(), ipp), 3, p) || !numbers(scanner.GetValue(f.c_str(), iop), 6, o))
+      return std::nullopt;
+    for (int i = 0; i < 6; ++i)
+      if (std::abs(o[i] - o0[i]) > 1e-3)
+        return Error{f, "Image Orientation (Patient) (0020,0037)",
+                     "differs from the series' first slice " + files.front() + ": the slices are not one volume"};
+    slices.push_back({glm::dot(glm::dvec3(p[0], p[1], p[2]), normal), &f});
+  }
+  std::sort(slices.begin(), slices.end(), [](const Slice& a, const Slice& b) { return a.at < b.at; });
+  std::vector<double> steps;
+  for (size_t i = 1; i < slices.size(); ++i) steps.push_back(slices[i].at - slices[i - 1].at);
+  std::vector<double> sorted = steps;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double usual = sorted[sorted.size() / 2];
+  // DICOM positions carry about 16 characters of decimals: 1% of the spacing (at least 0.01 mm)
+  // is far above their rounding and far below a missing slice.
+  const double tolerance = std::max(0.01, 0.01 * usual);
+  for (size_t i = 0; i < steps.size(); ++i) {
+    if (std::abs(steps[i] - usual) <= tolerance) continue;
+    char text[400];
+    std::snprintf(text, sizeof text,
+                  "slices %zu and %zu of %zu (%s and %s) lie %.4g mm apart along the slice normal, the others "
+                  "%.4g mm: %s",
+                  i, i + 1, slices.size(), slices[i].file->c_str(), slices[i + 1].file->c_str(), steps[i], usual,
+                  steps[i] < tolerance ? "two slices at one position (a duplicate or a second series?)"
+                                       : "a slice is missing or the series is not evenly spaced");
+    return Error{name, "Image Position (Patient) (0020,0032)", text};
+  }
+  return std::nullopt;
 }
 
 }  // namespace detail

@@ -3,11 +3,14 @@
 // (each its own series UID, description and modality) merged into one folder.
 #include <unistd.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -100,6 +103,63 @@ TEST_F(DicomSeriesTest, ReadsTheLargestByDefaultAndAnyByUid) {
   EXPECT_NE(none.error().reason.find("no series \"1.2.3.4\""), std::string::npos) << none.error().reason;
   EXPECT_NE(none.error().reason.find((*all)[0].uid), std::string::npos) << "lists the ones there";
   EXPECT_NE(none.error().reason.find((*all)[1].uid), std::string::npos);
+}
+
+// The slices of "big" sorted by name (the writer numbers them along k).
+std::vector<fs::path> slicesOf(const fs::path& dir) {
+  std::vector<fs::path> files;
+  for (const auto& f : fs::directory_iterator(dir)) files.push_back(f.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+TEST_F(DicomSeriesTest, AMissingMiddleSliceOrADuplicateIsRefusedNamingThePosition) {
+  const fs::path dir = root_ / "gap";
+  fs::remove_all(dir);
+  fs::copy(root_ / "big", dir);
+  std::vector<fs::path> files = slicesOf(dir);
+  ASSERT_EQ(files.size(), 6u);
+  fs::remove(files[3]);  // slices 2 and 4 now lie 4 mm apart, the others 2 mm
+  Result<Volume> gap = readVolume(dir);
+  ASSERT_FALSE(gap.ok()) << "loaded as " << gap->dims().z << " slices";
+  EXPECT_EQ(gap.error().file, dir.string());
+  EXPECT_EQ(gap.error().field, "Image Position (Patient) (0020,0032)");
+  EXPECT_NE(gap.error().reason.find("lie 4 mm apart along the slice normal, the others 2 mm"), std::string::npos)
+      << gap.error().reason;
+  EXPECT_NE(gap.error().reason.find("a slice is missing"), std::string::npos) << gap.error().reason;
+  // The end slices missing keep an even series: it reads, with 4 slices.
+  fs::remove_all(dir);
+  fs::copy(root_ / "big", dir);
+  files = slicesOf(dir);
+  fs::remove(files.front());
+  fs::remove(files.back());
+  Result<Volume> ends = readVolume(dir);
+  ASSERT_TRUE(ends.ok()) << ends.error().message();
+  EXPECT_EQ(ends->dims(), glm::ivec3(10, 8, 4));
+  EXPECT_NEAR(ends->spacingMm().z, 2.0, 1e-6);
+  fs::remove_all(dir);
+}
+
+TEST_F(DicomSeriesTest, AHalfTruncatedSliceIsRefused) {
+  const fs::path dir = root_ / "truncated";
+  fs::remove_all(dir);
+  fs::copy(root_ / "big", dir);
+  // A middle slice and an end slice: GDCM's scan drops the file either way; an end slice left no gap.
+  for (const size_t at : {size_t(2), size_t(5)})
+    for (const double kept : {0.2, 0.5, 0.8, 0.97}) {
+      fs::remove_all(dir);
+      fs::copy(root_ / "big", dir);
+      const fs::path victim = slicesOf(dir)[at];
+      fs::resize_file(victim, uintmax_t(double(fs::file_size(victim)) * kept));
+      Result<Volume> v = readVolume(dir);
+      ASSERT_FALSE(v.ok()) << "slice " << at << " cut to " << kept << ": loaded without it, " << v->dims().z
+                           << " slices";
+      EXPECT_EQ(v.error().file, victim.string()) << v.error().message();
+      // Where the cut falls decides the reason: an element past the end (the length walk), no
+      // parse, no series UID, or a file of the series that is no slice of it. Each names the file.
+      EXPECT_FALSE(v.error().reason.empty());
+    }
+  fs::remove_all(dir);
 }
 
 TEST_F(DicomSeriesTest, DatasetNamesTheDefaultSeriesAndTakesTheSessionField) {
