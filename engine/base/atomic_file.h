@@ -52,6 +52,7 @@ class AtomicPath {
   ~AtomicPath();
 
   const std::filesystem::path& temporary() const { return temporary_; }
+  const std::filesystem::path& target() const { return file_; }
   // `verify` returns an empty string when the temporary is a good copy, else what is wrong.
   Status commit(const std::function<std::string(const std::filesystem::path&)>& verify = {});
   // The cause of a failed library write, from the folder's state: "no space left on device",

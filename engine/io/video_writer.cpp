@@ -124,6 +124,9 @@ Status VideoWriter::finish() {
   MemoryStage stage("video");
   Impl& m = *impl_;
   m.writer.release();
+  // No frame: there is nothing to keep (the temporary goes with the writer), and "does not read
+  // back" would blame the disk.
+  if (frames_ == 0) return Error{m.out->target().string(), "", "nothing recorded: no frame was written, no file kept"};
   // FFmpeg reports no write errors through OpenCV: the file must decode to as many frames.
   const int64_t expected = frames_;
   Status st = m.out->commit([expected](const std::filesystem::path& written) -> std::string {

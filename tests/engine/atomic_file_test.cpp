@@ -9,6 +9,7 @@
 
 #include <cerrno>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <memory>
 #include <random>
@@ -27,6 +28,7 @@
 #include "engine/studies/scaling.h"
 #include "engine/studies/tuning.h"
 #include "tests/engine/small_disk.h"
+#include "tests/test_temp_dir.h"
 
 namespace seed {
 namespace {
@@ -248,6 +250,28 @@ TEST(AtomicFile, WritersStillWriteWhenThereIsRoom) {
     EXPECT_GT(fs::file_size(dir / w.target), 0u);
   }
   EXPECT_EQ(namesIn(dir).size(), everyWriter().size());
+}
+
+// A recording stopped before its first frame says so and keeps the earlier file and no temporary.
+TEST(AtomicFile, AVideoWithNoFrameSaysNothingWasRecorded) {
+  const fs::path dir = testing::testTempDir("video_no_frame");
+  const fs::path file = dir / "g.mp4";
+  { std::ofstream(file) << "earlier"; }
+  Result<VideoWriter> v = VideoWriter::open(file, 32, 32, 30.0);
+  ASSERT_TRUE(v.ok()) << v.error().message();
+  const Status st = v->finish();
+  ASSERT_FALSE(st.ok());
+  EXPECT_EQ(st.error().file, file.string());
+  EXPECT_NE(st.error().reason.find("nothing recorded"), std::string::npos) << st.error().message();
+  v = Result<VideoWriter>(Error{"", "", "closed"});  // the writer goes, with its temporary
+  std::ifstream in(file);
+  std::string kept;
+  std::getline(in, kept);
+  EXPECT_EQ(kept, "earlier");
+  int entries = 0;
+  for (const auto& e : fs::directory_iterator(dir)) entries += e.path() != file;
+  EXPECT_EQ(entries, 0) << "a temporary was left";
+  fs::remove_all(dir);
 }
 
 TEST(AtomicFile, DicomSeriesOnAFullDiskLeavesNothing) {
