@@ -278,7 +278,9 @@ void GuiApp::runScript() {
                      {"crosshair", {c.x, c.y, c.z}},
                      {"axial", slices_.sliceOf(SliceAxis::Axial)},
                      {"coronal", slices_.sliceOf(SliceAxis::Coronal)},
-                     {"sagittal", slices_.sliceOf(SliceAxis::Sagittal)}};
+                     {"sagittal", slices_.sliceOf(SliceAxis::Sagittal)},
+                     {"axialZoom", slices_.zoomOf(SliceAxis::Axial)},
+                     {"axialCentre", {slices_.centreOf(SliceAxis::Axial).x, slices_.centreOf(SliceAxis::Axial).y}}};
       std::printf("%s\n", j.dump().c_str());
       std::fflush(stdout);
     } else if (cmd == "bench-phase") {

@@ -47,8 +47,18 @@ void SliceViews::reset(const Volume& volume) {
   crosshair = glm::clamp(crosshair, glm::ivec3(0), dims - 1);
   volume_ = &volume;
   dims_ = dims;
-  wl = autoWindow(volume.histogram());
+  wl = automatic_ = lastSynced_ = autoWindow(volume.histogram());
   followedSeed_ = -1;
+  for (View& v : views_) v.zoom = 1.0f, v.centre = glm::vec2(0.5f);
+}
+
+void SliceViews::syncWindow(std::optional<WindowLevel>& session) {
+  const WindowLevel sessionSide = session.value_or(automatic_);
+  if (sessionSide != lastSynced_)
+    wl = sessionSide;
+  else if (wl != lastSynced_)
+    session = wl;
+  lastSynced_ = wl;
 }
 
 void SliceViews::update(View& v, const SliceViewInput& in) {
@@ -80,6 +90,12 @@ std::optional<SliceClick> SliceViews::drawView(SliceAxis axis, ImVec2 cell, cons
   ImGui::PushID(int(axis));
   const int n = f.normalAxis;
   ImGui::Text("%s  %c %d of 0..%d", sliceAxisName(axis), "ijk"[n], crosshair[n], f.slices - 1);
+  if (v.zoom > 1.0f) {
+    ImGui::SameLine();
+    ImGui::TextDisabled("x%.2g", v.zoom);
+    ImGui::SameLine();
+    if (ImGui::SmallButton("fit")) v.zoom = 1.0f, v.centre = glm::vec2(0.5f);
+  }
   // Fit the cell, aspect in mm kept, centred across.
   const float captionH = ImGui::GetTextLineHeightWithSpacing();
   const ImVec2 avail(std::max(8.0f, cell.x), std::max(8.0f, cell.y - captionH));
@@ -91,31 +107,60 @@ std::optional<SliceClick> SliceViews::drawView(SliceAxis axis, ImVec2 cell, cons
   v.min = ImGui::GetCursorScreenPos();
   v.size = s;
   const std::string label = std::string(sliceAxisName(axis)) + " view";
-  ImGui::InvisibleButton(label.c_str(), s, ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight);
+  ImGui::InvisibleButton(
+      label.c_str(), s,
+      ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight | ImGuiButtonFlags_MouseButtonMiddle);
   const bool hovered = ImGui::IsItemHovered(), active = ImGui::IsItemActive();
   ImGuiIO& io = ImGui::GetIO();
+  // Screen <-> texture coordinates through the zoom: the view shows [uvMin, uvMin + 1/zoom].
+  const auto uvAt = [&](ImVec2 m) {
+    return v.uvMin() + glm::vec2((m.x - v.min.x) / s.x, (m.y - v.min.y) / s.y) / v.zoom;
+  };
   const auto pixelUnder = [&](ImVec2 m) {
-    return glm::clamp(glm::ivec2(int(std::floor((m.x - v.min.x) / s.x * float(f.width))),
-                                 int(std::floor((m.y - v.min.y) / s.y * float(f.height)))),
+    const glm::vec2 uv = uvAt(m);
+    return glm::clamp(glm::ivec2(int(std::floor(uv.x * float(f.width))), int(std::floor(uv.y * float(f.height)))),
                       glm::ivec2(0), glm::ivec2(f.width - 1, f.height - 1));
   };
+  const auto keepCovered = [&] {
+    v.zoom = std::clamp(v.zoom, 1.0f, kMaxZoom);
+    v.centre = glm::clamp(v.centre, glm::vec2(0.5f / v.zoom), glm::vec2(1.0f - 0.5f / v.zoom));
+  };
   std::optional<SliceClick> click;
-  if (ImGui::IsItemActivated()) leftDrag_ = io.MouseDown[ImGuiMouseButton_Left];
-  if (active && leftDrag_) crosshair = voxelAtPixel(f, crosshair[n], pixelUnder(io.MousePos));
-  if (active && !leftDrag_ && (io.MouseDelta.x != 0 || io.MouseDelta.y != 0))
+  if (ImGui::IsItemActivated())
+    dragButton_ = io.MouseDown[ImGuiMouseButton_Left]     ? ImGuiMouseButton_Left
+                  : io.MouseDown[ImGuiMouseButton_Middle] ? ImGuiMouseButton_Middle
+                                                          : ImGuiMouseButton_Right;
+  const bool moved = io.MouseDelta.x != 0 || io.MouseDelta.y != 0;
+  if (active && dragButton_ == ImGuiMouseButton_Left)
+    crosshair = voxelAtPixel(f, crosshair[n], pixelUnder(io.MousePos));
+  if (active && dragButton_ == ImGuiMouseButton_Right && moved)
     wl = dragWindowLevel(wl, io.MouseDelta.x, io.MouseDelta.y, vol.maxValue() - vol.minValue());
-  if (ImGui::IsItemDeactivated() && leftDrag_) click = SliceClick{crosshair, io.KeyShift};
-  if (hovered && io.MouseWheel != 0)
+  if (active && dragButton_ == ImGuiMouseButton_Middle && moved) {  // the image follows the mouse
+    v.centre -= glm::vec2(io.MouseDelta.x / s.x, io.MouseDelta.y / s.y) / v.zoom;
+    keepCovered();
+  }
+  if (ImGui::IsItemDeactivated() && dragButton_ == ImGuiMouseButton_Left) click = SliceClick{crosshair, io.KeyShift};
+  if (hovered && io.MouseWheel != 0 && io.KeyCtrl) {  // zoom about the point under the mouse
+    const glm::vec2 fixed = uvAt(io.MousePos);
+    v.zoom = std::clamp(v.zoom * std::pow(1.25f, io.MouseWheel), 1.0f, kMaxZoom);
+    v.centre =
+        fixed + 0.5f / v.zoom - glm::vec2((io.MousePos.x - v.min.x) / s.x, (io.MousePos.y - v.min.y) / s.y) / v.zoom;
+    keepCovered();
+  } else if (hovered && io.MouseWheel != 0) {
     crosshair[n] = std::clamp(crosshair[n] + f.normalSign * int(std::lround(io.MouseWheel)), 0, f.slices - 1);
+  }
 
   update(v, in);
   const int slice = crosshair[n];
   ImDrawList* dl = ImGui::GetWindowDrawList();
   const ImVec2 max(v.min.x + s.x, v.min.y + s.y);
-  dl->AddImage(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(v.texture.id())), v.min, max);
+  const glm::vec2 uv0 = v.uvMin(), uv1 = uv0 + 1.0f / v.zoom;
+  dl->AddImage(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(v.texture.id())), v.min, max, ImVec2(uv0.x, uv0.y),
+               ImVec2(uv1.x, uv1.y));
   dl->PushClipRect(v.min, max, true);
-  const auto screen = [&](glm::vec2 p) {
-    return ImVec2(v.min.x + p.x / float(f.width) * s.x, v.min.y + p.y / float(f.height) * s.y);
+  const auto screen = [&](glm::vec2 p) {  // slice image pixel -> screen
+    const glm::vec2 uv = p / glm::vec2(float(f.width), float(f.height));
+    return ImVec2(v.min.x + (uv.x - uv0.x) * v.zoom * s.x, v.min.y + (uv.y - uv0.y) * v.zoom * s.y);
   };
   const ImVec2 c = screen(pixelOfVoxel(f, glm::vec3(crosshair)));
   dl->AddLine(ImVec2(v.min.x, c.y), ImVec2(max.x, c.y), kCrosshair);
@@ -126,7 +171,8 @@ std::optional<SliceClick> SliceViews::drawView(SliceAxis axis, ImVec2 cell, cons
       if (!cut) continue;
       const bool selected = int(i) == in.selectedSeed;
       const ImVec2 at = screen(cut->centerPixel);
-      const ImVec2 r(cut->radiusPixels.x / float(f.width) * s.x, cut->radiusPixels.y / float(f.height) * s.y);
+      const ImVec2 r(cut->radiusPixels.x / float(f.width) * s.x * v.zoom,
+                     cut->radiusPixels.y / float(f.height) * s.y * v.zoom);
       ImVec2 ring[48];
       for (int k = 0; k < 48; ++k) {
         const float t = float(k) * 6.2831853f / 48.0f;
@@ -146,7 +192,8 @@ std::optional<SliceClick> SliceViews::drawView(SliceAxis axis, ImVec2 cell, cons
     const glm::dvec3 ras = rasFromVoxel(vol.geometry(), glm::dvec3(voxel));
     ImGui::SetTooltip(
         "%s (0-based index)\nRAS (%.1f, %.1f, %.1f) mm\nvalue %.5g\n"
-        "left: crosshair and seed (shift: a new seed)\nwheel: slice, right-drag: window/level",
+        "left: crosshair and seed (shift: a new seed)\nwheel: slice, right-drag: window/level\n"
+        "ctrl+wheel: zoom, middle-drag: pan",
         voxelText(voxel).c_str(), ras.x, ras.y, ras.z, vol.at(voxel.x, voxel.y, voxel.z));
   }
   ImGui::PopID();
@@ -189,7 +236,10 @@ std::optional<SliceClick> SliceViews::draw(ImVec2 size, const SliceViewInput& in
 void GuiApp::drawSlices(ImVec2 size) {
   const SliceViewInput in{wb_->loaded().volume.get(), &edit_.seeds, selectedSeed_, &edit_.seedlings,
                           wb_->seedlingMembers()};
-  if (const std::optional<SliceClick> click = slices_.draw(size, in)) placeSeed(click->voxel, click->newSeed);
+  slices_.syncWindow(edit_.sliceWindow);
+  const std::optional<SliceClick> click = slices_.draw(size, in);
+  slices_.syncWindow(edit_.sliceWindow);  // a drag or preset of this frame reaches the session (and undo)
+  if (click) placeSeed(click->voxel, click->newSeed);
 }
 
 void GuiApp::placeSeed(glm::ivec3 voxel, bool newSeed) {

@@ -4,8 +4,8 @@
 // texture per view, re-made only when its slice, the window/level, the overlays or the volume
 // change. They share the crosshair (a voxel) with the picker and the live image, and the
 // window/level with the picker's slice. Input: left click or drag moves the crosshair (release:
-// the seed goes there), the wheel moves the slice, right-drag sets the window/level, hover shows
-// voxel, RAS mm and value. GUI thread only.
+// the seed goes there), the wheel moves the slice, right-drag sets the window/level, Ctrl+wheel
+// zooms about the mouse, middle-drag pans, hover shows voxel, RAS mm and value. GUI thread only.
 #include <array>
 #include <optional>
 #include <vector>
@@ -52,6 +52,15 @@ class SliceViews {
   ImVec2 imageMin(SliceAxis axis) const { return views_[int(axis)].min; }
   ImVec2 imageSize(SliceAxis axis) const { return views_[int(axis)].size; }
   int sliceOf(SliceAxis axis) const { return views_[int(axis)].key.slice; }
+  float zoomOf(SliceAxis axis) const { return views_[int(axis)].zoom; }
+  glm::vec2 centreOf(SliceAxis axis) const { return views_[int(axis)].centre; }
+  static constexpr float kMaxZoom = 16.0f;
+  // Keeps `wl` and the session's field in step, once or more a frame: the side edited since the
+  // last call wins (a drag, a preset or a script sets the view; loading or undo the session);
+  // the field stays absent while the view shows the volume's automatic window.
+  void syncWindow(std::optional<WindowLevel>& session);
+  // The volume's own window at load (autoWindow): what a session without "sliceWindow" shows.
+  const WindowLevel& automaticWindow() const { return automatic_; }
   // GPU memory of the three views' RGBA8 textures.
   size_t gpuBytes() const {
     size_t b = 0;
@@ -73,6 +82,11 @@ class SliceViews {
     Texture texture;
     Key key;
     ImVec2 min{0, 0}, size{0, 0};
+    // Zoom (1 = the whole slice fits; up to kMaxZoom) about `centre`, the shown centre in texture
+    // coordinates (0..1 across the slice image), kept so the image covers the view.
+    float zoom = 1.0f;
+    glm::vec2 centre{0.5f};
+    glm::vec2 uvMin() const { return centre - 0.5f / zoom; }
   };
   void update(View& v, const SliceViewInput& in);
   std::optional<SliceClick> drawView(SliceAxis axis, ImVec2 cell, const SliceViewInput& in);
@@ -80,7 +94,8 @@ class SliceViews {
   std::array<View, 3> views_;
   const Volume* volume_ = nullptr;  // the frames are of this volume
   glm::ivec3 dims_{0};
-  bool leftDrag_ = false;  // the active view was pressed with the left button
+  int dragButton_ = -1;  // the button the active view was pressed with (ImGuiMouseButton)
+  WindowLevel automatic_, lastSynced_;
   int followedSeed_ = -1;  // the selected seed and where it was, as last seen
   glm::vec3 followedPosition_{0.0f};
 };

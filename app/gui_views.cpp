@@ -107,6 +107,7 @@ void GuiApp::drawPicker(ImVec2 size) {
   in.renderView = st.view ? &*st.view : nullptr;
   in.seeds = &edit_.seeds;
   in.seedlingVoxels = &seedlingMarkers_;
+  slices_.syncWindow(edit_.sliceWindow);  // also when the slice views are hidden
   in.window = &slices_.wl;
   in.crosshair = slices_.crosshair;
   if (selectedSeed_ >= 0 && selectedSeed_ < int(edit_.seeds.size())) in.cutSeed = selectedSeed_;

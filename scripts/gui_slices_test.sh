@@ -38,6 +38,18 @@ wait-file moved.flag $w
 wait-frames 5
 print-status
 save-session moved.json
+wait-file zoomed.flag $w
+wait-frames 5
+print-status
+save-session zoomed.json
+wait-file panned.flag $w
+wait-frames 5
+print-status
+save-session panned.json
+wait-file undone.flag $w
+wait-frames 5
+print-status
+save-session undone.json
 quit
 SCRIPT
 (cd "$tmp" && exec timeout $((150 * ${GUI_TIME_SCALE:-1})) "$SEEDLINGS" s.json --script script.txt \
@@ -101,6 +113,27 @@ read -r kx0 ky0 kx1 ky1 <<< "$(rect "coronal view")"
 read -r mx my <<< "$(at "$kx0" "$ky0" "$kx1" "$ky1" 128 128 50 40)"
 xdotool mousemove "$mx" "$my" sleep 0.2 mousedown 1 sleep 0.15 mouseup 1 sleep 0.1
 touch "$tmp/moved.flag"
+wait_lines 5
+# (5) Ctrl+wheel: three notches up at the axial view's centre zoom 1.25^3 about it; then a click
+# at the screen point of (2)'s pixel (30, 90) lands where the zoom put it.
+xdotool mousemove "$cx" "$cy" sleep 0.2 keydown ctrl sleep 0.15 click 4 sleep 0.15 click 4 sleep 0.15 click 4 \
+  sleep 0.2 keyup ctrl sleep 0.3
+read -r mx my <<< "$(at "$ax0" "$ay0" "$ax1" "$ay1" 128 128 30 90)"
+xdotool mousemove "$mx" "$my" sleep 0.2 mousedown 1 sleep 0.15 mouseup 1 sleep 0.1
+echo "$((mx - X)) $((my - Y)) $ax0 $ay0 $ax1 $ay1" > "$tmp/zoom_click.txt"
+touch "$tmp/zoomed.flag"
+wait_lines 6
+# (6) A middle-drag by (-40, +24) px pans: the image follows the mouse.
+xdotool mousemove "$cx" "$cy" sleep 0.2 mousedown 2 sleep 0.2 mousemove $((cx - 20)) $((cy + 12)) sleep 0.12 \
+  mousemove $((cx - 40)) $((cy + 24)) sleep 0.2 mouseup 2 sleep 0.2
+touch "$tmp/panned.flag"
+wait_lines 7
+# (7) Another window/level drag on the sagittal view, then Ctrl+Z: one undo step brings back the
+# window saved in (6) (the session's sliceWindow), on the views too.
+xdotool mousemove "$qx" "$qy" sleep 0.2 mousedown 3 sleep 0.2 mousemove $((qx + 30)) $((qy + 30)) sleep 0.12 \
+  mousemove $((qx + 60)) $((qy + 50)) sleep 0.2 mouseup 3 sleep 0.4 mousemove $((X + 5)) $((Y + 5)) sleep 0.2 \
+  key ctrl+z sleep 0.4
+touch "$tmp/undone.flag"
 wait "$gui_pid" || { echo "FAIL: the workbench exited with $?"; cat "$tmp/status.json"; exit 1; }
 gui_pid=""
 cat "$tmp/status.json"
@@ -131,6 +164,32 @@ checks = [
     ("two notches down moved the sagittal view to i 95", st[3]["sagittal"] == 95 and st[3]["crosshair"][0] == 95),
     ("the coronal click moved the same seed to (77, 37, 87)", len(moved["seeds"]) == 1 and seed(moved) == [77, 37, 87]),
     ("and the seedling's seed with it", moved["seedlings"][0]["growth"]["seedVoxel"] == [77, 37, 87]),
+]
+# (5) The zoomed click: texture coordinate u = centre - 0.5/zoom + fraction/zoom, voxel i = 127 - px
+# (radiological), j = 127 - py, k the axial slice (87 after (4)).
+zoomed, panned, undone = load("zoomed.json"), load("panned.json"), load("undone.json")
+mx, my, x0, y0, x1, y1 = (float(v) for v in open(os.path.join(d, "zoom_click.txt")).read().split())
+z, (ux, uy) = st[5]["axialZoom"], st[5]["axialCentre"]
+px = int((ux - 0.5 / z + (mx - x0) / (x1 - x0) / z) * 128)
+py = int((uy - 0.5 / z + (my - y0) / (y1 - y0) / z) * 128)
+want = [127 - px, 127 - py, 87]
+got = seed(zoomed)
+print(f"zoom {z:.4f} centre ({ux:.4f}, {uy:.4f}): click -> voxel {got}, expected {want} (+-1)")
+pan = st[6]["axialCentre"]
+dux, duy = pan[0] - ux, pan[1] - uy
+print(f"pan: centre moved by ({dux:.4f}, {duy:.4f}), expected ({40 / (x1 - x0) / z:.4f}, {-24 / (y1 - y0) / z:.4f})")
+sw = lambda s: s.get("sliceWindow")
+checks += [
+    ("the right-drag put the window/level into the session (sliceWindow)",
+     sw(clicked) is not None and abs(sw(clicked)["window"] - b["window"]) < 1e-6),
+    ("three ctrl+wheel notches zoom 1.25^3", abs(z - 1.953125) < 1e-4),
+    ("the zoomed click lands on the voxel under the mouse", all(abs(a - b) <= 1 for a, b in zip(got, want))),
+    ("the middle-drag pans the image with the mouse",
+     abs(dux - 40 / (x1 - x0) / z) < 0.01 and abs(duy + 24 / (y1 - y0) / z) < 0.01),
+    ("the session holds the window/level shown",
+     abs(sw(panned)["window"] - st[6]["window"]) < 1e-6 and abs(sw(panned)["level"] - st[6]["level"]) < 1e-6),
+    ("one ctrl+z undoes the second window/level drag", sw(undone) == sw(panned)),
+    ("and the views show it again", abs(st[7]["window"] - sw(panned)["window"]) < 1e-6),
 ]
 for what, ok in checks:
     print(("ok   " if ok else "FAIL ") + what)

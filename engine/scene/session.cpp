@@ -30,9 +30,10 @@ const TransferFunction& Session::activeTf() const {
 Result<Session> sessionFromJson(const nlohmann::json& j, const std::string& file, bool requireTf) {
   Reader r(file);
   Session s;
-  if (!r.object(j, "",
-                {"dataset", "camera", "sampling", "shading", "transferFunctions", "activeTransferFunction", "seeds",
-                 "seedlings", "seedlingCache", "renderMode", "memoryBudgetBytes", "threads", "schemaVersion"}))
+  if (!r.object(
+          j, "",
+          {"dataset", "camera", "sampling", "shading", "transferFunctions", "activeTransferFunction", "seeds",
+           "seedlings", "seedlingCache", "renderMode", "sliceWindow", "memoryBudgetBytes", "threads", "schemaVersion"}))
     return r.error();
   int version = 1;
   r.integer(j, "", "schemaVersion", version, closed(1, 1e9));
@@ -70,6 +71,17 @@ Result<Session> sessionFromJson(const nlohmann::json& j, const std::string& file
     if (r.object(*sc, "/seedlingCache", {"maxDistanceMm"}))
       r.number(*sc, "/seedlingCache", "maxDistanceMm", s.seedlingMaxDistanceMm, Limits{0, 1e6, true, false});
   }
+  if (const json* w = Reader::find(j, "sliceWindow")) {
+    WindowLevel wl;
+    if (r.object(*w, "/sliceWindow", {"window", "level"})) {
+      for (const char* key : {"window", "level"})
+        if (r.ok() && !Reader::find(*w, key))
+          r.fail(std::string("/sliceWindow/") + key, "missing: a slice window needs both window and level");
+      r.number(*w, "/sliceWindow", "window", wl.window, greaterThan(0));
+      r.number(*w, "/sliceWindow", "level", wl.level);
+    }
+    s.sliceWindow = wl;
+  }
   r.unsignedInt(j, "", "memoryBudgetBytes", s.memoryBudgetBytes, 1);
   r.integer(j, "", "threads", s.threads, closed(0, 4096));
   if (!r.ok()) return r.error();
@@ -102,6 +114,7 @@ nlohmann::json toJson(const Session& s) {
   if (!seedlings.empty() || s.seedlingMaxDistanceMm != Session{}.seedlingMaxDistanceMm)
     j["seedlingCache"] = {{"maxDistanceMm", num(s.seedlingMaxDistanceMm)}};
   j["renderMode"] = renderModeName(s.renderMode);
+  if (s.sliceWindow) j["sliceWindow"] = {{"window", s.sliceWindow->window}, {"level", s.sliceWindow->level}};
   j["memoryBudgetBytes"] = s.memoryBudgetBytes;
   j["threads"] = s.threads;
   j["schemaVersion"] = kSessionSchemaVersion;

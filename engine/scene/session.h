@@ -20,6 +20,7 @@
 #include "engine/render/matte.h"
 #include "engine/render/render_settings.h"
 #include "engine/render/transfer_function.h"
+#include "engine/render/window_level.h"
 
 namespace seed {
 
@@ -54,8 +55,11 @@ struct Session {
   std::vector<Seedling> seedlings;
   float seedlingMaxDistanceMm = 12.0f;            // > 0
   RenderMode renderMode = RenderMode::Composite;  // JSON "renderMode": composite, mip, side-by-side
-  uint64_t memoryBudgetBytes = 4ull << 30;        // volume and cache budgets
-  int threads = 0;                                // 0 = all cores
+  // The slice views' and picker slice's grey mapping (value units); absent: the volume's 1-99%
+  // percentiles at load (autoWindow). Never changes the rendering.
+  std::optional<WindowLevel> sliceWindow;
+  uint64_t memoryBudgetBytes = 4ull << 30;  // volume and cache budgets
+  int threads = 0;                          // 0 = all cores
   bool operator==(const Session&) const = default;
 
   const TransferFunction& activeTf() const;  // SEED_CHECKs that the key exists

@@ -46,6 +46,7 @@ Session everyFieldSession() {
   s.activeTransferFunction = "glass";
   s.seeds = {Seed{{1.5f, 2.25f, 3.1f}, 0.05f, 0.9f, 12.3f, false, CutSide::KeepBehind},
              Seed{{0, 0, 0}, 0.9f, 0.2f, 0, true, CutSide::KeepFront, {0.6f, 0.0f, -0.8f}}};
+  s.sliceWindow = WindowLevel{412.5, -17.25};
   s.memoryBudgetBytes = 123456789;
   s.threads = 3;
   return s;
@@ -141,6 +142,9 @@ TEST(Session, BadFieldsNameTheirJsonPointer) {
       {"/seeds/0/mn=2", "/seeds/0/mn", "must be in [0, 1], got 2"},
       {"/seeds/0/cut=sideways", "/seeds/0/cut", "must be \"none\", \"keepBehind\" or \"keepFront\""},
       {"/seeds/0/cutNormalMm=[0,0,0]", "/seeds/0/cutNormalMm", "non-zero length"},
+      {"/sliceWindow={\"window\":0,\"level\":5}", "/sliceWindow/window", "must be > 0"},
+      {"/sliceWindow={\"window\":10}", "/sliceWindow/level", ""},
+      {"/sliceWindow={\"window\":10,\"level\":1,\"gamma\":2}", "/sliceWindow/gamma", "unknown field"},
       {"/seeds/0/cutNormalRas=[1,0]", "/seeds/0/cutNormalRas", "array of 3 numbers"},
       {"/seeds/0/cutNormalRas=[1e39,0,0]", "/seeds/0/cutNormalRas/0", "finite"},
       {"/activeTransferFunction=nope", "/activeTransferFunction", "no transfer function named \"nope\""},
