@@ -15,7 +15,7 @@ cd "$(dirname "$0")/.."
 scripts/install-deps.sh --fuzz
 root=$(pwd)
 build=${FUZZ_BUILD_DIR:-build-fuzz}
-targets=(${FUZZ_TARGETS:-volume raw session gui_script tf_preset})
+targets=(${FUZZ_TARGETS:-volume raw session gui_script tf_preset nifti_family})
 if [ ! -f "$build/CMakeCache.txt" ]; then
   CC=clang CXX=clang++ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DSEEDLINGS_FUZZ=ON >/dev/null

@@ -31,7 +31,7 @@ target_link_options(seedlings_fuzz_engine INTERFACE ${seed_san})
 target_link_libraries(seedlings_fuzz_engine
   PUBLIC glm::glm nlohmann_json::nlohmann_json Threads::Threads ${OpenCV_LIBS} ${ITK_LIBRARIES})
 
-foreach(name volume raw session tf_preset)
+foreach(name volume raw session tf_preset nifti_family)
   add_executable(fuzz_${name} ${name}_fuzz.cpp)
   target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer ${seed_san} -g -O1)
   target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
-// Writes the seed corpora under DIR/{volume,raw,session,gui_script,tf_preset}: tiny valid files from the engine's own
-// writers plus hand-broken variants (truncated, header bytes flipped, absurd sizes). Each < 8 KiB.
-// Usage: fuzz_make_seeds DIR [SESSION.json ...]   (sessions are copied in as extra seeds)
+// Writes the seed corpora under DIR/{volume,raw,session,gui_script,tf_preset,nifti_family}: tiny valid files from the
+// engine's own writers plus hand-broken variants (truncated, header bytes flipped, absurd sizes). Each < 8 KiB. Usage:
+// fuzz_make_seeds DIR [SESSION.json ...]   (sessions are copied in as extra seeds)
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -15,6 +15,7 @@
 #include "engine/scene/session.h"
 #include "engine/scene/session_json.h"
 #include "engine/scene/tf_preset.h"
+#include "tests/engine/nifti_bytes.h"
 #include "tests/fuzz/fuzz_input.h"
 
 namespace fs = std::filesystem;
@@ -169,6 +170,40 @@ int main(int argc, char** argv) {
     std::memcpy(&nii[108], &voxOffset, 4);
     std::memcpy(&nii[344], "n+1\0", 4);
     writeAll(dir / "volume" / "nii_negative_dim", std::string(1, char(0)) + nii);
+  }
+
+  // nifti_family: byte 0 even = one .nii, odd = a .hdr/.img pair; byte 1 the frame (0, 1, MIP).
+  {
+    namespace nb = seed::testing;
+    fs::create_directories(dir / "nifti_family");
+    nb::Fields f;  // NIfTI-2, int16, 4x3x2, sform
+    writeAll(dir / "nifti_family" / "nifti2_single",
+             std::string("\0\0", 2) + nb::nifti2Header(f) + std::string(4, '\0') + nb::voxels(f));
+    nb::Fields f4 = f;  // 4-D, two frames, asked for the time MIP
+    f4.dim[0] = 4;
+    f4.dim[4] = 2;
+    writeAll(dir / "nifti_family" / "nifti2_4d_mip",
+             std::string("\0\2", 2) + nb::nifti2Header(f4) + std::string(4, '\0') + nb::voxels(f4));
+    nb::Fields pair = f;  // NIfTI-2 pair: vox_offset 0 in the .img
+    pair.magic = "ni2";
+    pair.voxOffset = 0;
+    writeAll(dir / "nifti_family" / "nifti2_pair", std::string("\1\0", 2) + nb::nifti2Header(pair) + nb::voxels(pair));
+    nb::Fields one = f;  // NIfTI-1 pair, frame 1 of two
+    one.magic = "ni1";
+    one.voxOffset = 0;
+    one.dim[0] = 4;
+    one.dim[4] = 2;
+    writeAll(dir / "nifti_family" / "nifti1_pair_frame1",
+             std::string("\1\1", 2) + nb::nifti1Header(one) + nb::voxels(one));
+    nb::Fields analyze = one;  // ANALYZE 7.5: no magic, SPM origin
+    analyze.magic = "";
+    analyze.dim[0] = 3;
+    analyze.dim[4] = 1;
+    analyze.spmOrigin[0] = 2;
+    analyze.spmOrigin[1] = 2;
+    analyze.spmOrigin[2] = 1;
+    writeAll(dir / "nifti_family" / "analyze_pair",
+             std::string("\1\0", 2) + nb::nifti1Header(analyze) + nb::voxels(analyze));
   }
 
   // raw: spec (int32 dims x3, type, bigEndian, uint64 headerBytes, double spacing x3), then data.
