@@ -1,6 +1,11 @@
 // SPDX-License-Identifier: MIT
 #include "app/workbench.h"
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+#include <cstdlib>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -343,6 +348,13 @@ void Workbench::apply(const GrowRequest& g, const RenderRequest& r, bool& growth
 }
 
 void Workbench::run() {
+  // The worker and the threads its parallelFor starts (they inherit it) yield to the GUI thread:
+  // on 2 cores, llvmpipe's drawing competes with cache builds and growth for the same cores, and
+  // a frame that waits shows as a stall. SEEDLINGS_WORKER_NICE (0-19, default 5) sets it; 0 is
+  // the old behaviour, for same-run comparisons (bench-ui).
+  int nice = 5;
+  if (const char* e = std::getenv("SEEDLINGS_WORKER_NICE"); e && *e) nice = std::clamp(std::atoi(e), 0, 19);
+  if (nice > 0) ::setpriority(PRIO_PROCESS, pid_t(::syscall(SYS_gettid)), nice);
   for (;;) {
     RenderRequest r;
     uint64_t version = 0;
