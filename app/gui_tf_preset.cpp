@@ -4,13 +4,14 @@
 
 #include "app/gui_app.h"
 #include "engine/scene/tf_preset.h"
+#include "ui/widgets.h"
 
 namespace seed::gui {
 
 bool GuiApp::tfPreset(ui::TfPresetAction action) {
   ui::TfPresetFileState& f = tfPresetFile_;
   std::error_code ec;
-  const std::string shown = std::filesystem::absolute(f.path, ec).string();
+  const std::string shown = ui::displayPath(f.path);
   switch (action) {
     case ui::TfPresetAction::None:
       return true;

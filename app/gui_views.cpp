@@ -215,8 +215,7 @@ void GuiApp::drawModals() {
   }
   if (ImGui::BeginPopupModal("Unsaved changes", nullptr, ImGuiWindowFlags_AlwaysAutoResize)) {
     std::error_code ec;
-    ImGui::Text("The session has changes that are not saved to %s.",
-                std::filesystem::absolute(sessionPanel_.savePath, ec).string().c_str());
+    ImGui::Text("The session has changes that are not saved to %s.", ui::displayPath(sessionPanel_.savePath).c_str());
     if (ImGui::Button("save and quit")) {
       if (save(sessionPanel_.savePath)) quit_ = true;
       ImGui::CloseCurrentPopup();

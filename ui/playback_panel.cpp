@@ -72,7 +72,10 @@ PlaybackAction editPlayback(const char* id, PlaybackControls& c, const PlaybackV
   ImGui::InputText("##video", &c.videoFile);
   ImGui::SameLine();
   if (ImGui::Button(recordLabel)) action = v.recording ? PlaybackAction::RecordStop : PlaybackAction::RecordStart;
-  if (!v.videoPath.empty()) ImGui::TextWrapped("writes %s", v.videoPath.c_str());
+  if (!v.videoPath.empty()) {
+    ImGui::TextWrapped("writes %s", displayPath(v.videoPath).c_str());
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", v.videoPath.c_str());
+  }
   if (!v.recordStatus.empty()) ImGui::TextWrapped("%s", v.recordStatus.c_str());
   ImGui::PopID();
   return action;

@@ -2,6 +2,9 @@
 #include "ui/widgets.h"
 
 #include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <optional>
 
 namespace seed::ui {
 
@@ -71,5 +74,22 @@ float labelColumnWidth(std::initializer_list<const char*> labels) {
 }
 
 void pushLabelColumn(std::initializer_list<const char*> labels) { ImGui::PushItemWidth(labelColumnWidth(labels)); }
+
+std::string displayPath(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path abs = fs::absolute(path, ec).lexically_normal();
+  if (ec) return path;
+  auto under = [&](const fs::path& root) -> std::optional<fs::path> {
+    if (root.empty()) return std::nullopt;
+    const fs::path rel = abs.lexically_relative(root.lexically_normal());
+    if (rel.empty() || *rel.begin() == "..") return std::nullopt;
+    return rel;
+  };
+  if (auto rel = under(fs::current_path(ec))) return (fs::path(".") / *rel).string();
+  if (const char* home = std::getenv("HOME"); home && *home)
+    if (auto rel = under(fs::path(home))) return (fs::path("~") / *rel).string();
+  return abs.string();
+}
 
 }  // namespace seed::ui

@@ -35,4 +35,9 @@ void pushLabelColumn(std::initializer_list<const char*> labels);
 // The same width (negative: room kept right of the widget) for ImGui::SetNextItemWidth.
 float labelColumnWidth(std::initializer_list<const char*> labels);
 
+// A path as the workbench shows it: relative ("./growth.mp4") when it lies in the folder the
+// workbench runs in, "~/..." under $HOME, else absolute; made absolute first. Text only: files
+// are always opened by their full path.
+std::string displayPath(const std::string& path);
+
 }  // namespace seed::ui

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 // Panels in a headless ImGui frame loop (no backend): mouse input is written to ImGuiIO and the
 // tests assert how the engine value structs change.
+#include <cstdlib>
+#include <filesystem>
 #include <functional>
 
 #include <gtest/gtest.h>
@@ -14,6 +16,7 @@
 #include "ui/seedling_list_panel.h"
 #include "ui/stats_panel.h"
 #include "ui/transfer_function_panel.h"
+#include "ui/widgets.h"
 
 namespace seed::ui {
 namespace {
@@ -31,6 +34,21 @@ Histogram hist() {
   h.maxValue = 100;
   h.counts.assign(64, 10);
   return h;
+}
+
+TEST(DisplayPath, RelativeInTheWorkingFolderTildeUnderHomeElseAbsolute) {
+  namespace fs = std::filesystem;
+  const fs::path cwd = fs::current_path();
+  EXPECT_EQ(displayPath("growth.mp4"), "./growth.mp4");
+  EXPECT_EQ(displayPath((cwd / "out" / ".." / "g.mp4").string()), "./g.mp4");  // normalised
+  const char* home = std::getenv("HOME");
+  const std::string saved = home ? home : "";
+  setenv("HOME", "/nonexistent-home-for-test", 1);
+  EXPECT_EQ(displayPath("/nonexistent-home-for-test/v/g.mp4"), "~/v/g.mp4");
+  EXPECT_EQ(displayPath("/nonexistent-home-for-testX/g.mp4"),
+            "/nonexistent-home-for-testX/g.mp4");  // not a prefix match
+  EXPECT_EQ(displayPath("/"), "/");
+  if (home) setenv("HOME", saved.c_str(), 1);
 }
 
 TEST(MemoryTable, CacheRowsFoldIntoOneWhereTheFirstWasAndEverythingSums) {
