@@ -198,7 +198,7 @@ GuiApp::~GuiApp() {
 RenderRequest GuiApp::request() const {
   // Seeds and seedling mattes at once. A seedling with no shown voxel has no matte yet: its
   // distance channel is empty, and its mn would dim the whole image.
-  RenderRequest r{edit_.camera, edit_.sampling, edit_.shading, seedMaps(edit_), mode_};
+  RenderRequest r{edit_.camera, edit_.sampling, edit_.shading, seedMaps(edit_), edit_.renderMode};
   // An ungrown seedling's matte stays out of the image: the engine's Scene decides that.
   for (const Seedling& sl : edit_.seedlings) r.maps.seedlings.push_back(sl.matte);
   return r;
@@ -365,7 +365,7 @@ void GuiApp::drawPanel(Panel p) {
       if (Seedling* sl = selectedSeedling()) {
         ImGui::Text("seedling %d%s", selectedSeedling_,
                     st.hasVesselness ? "" : "  (vesselness computed when weighted)");
-        ui::editGrowthSettings("priority", sl->growth, lo, hi, true);
+        ui::editGrowthSettings("priority", sl->growth, lo, hi, true, wb_->loaded().volume.get());
       } else {
         ImGui::TextDisabled("no seedling selected (Seedling playback > add seedling)");
       }

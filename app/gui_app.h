@@ -160,7 +160,6 @@ class GuiApp {
   Layout layout_;
   ui::TfEditorState tfState_;
   ui::TfPresetFileState tfPresetFile_;
-  RenderMode mode_ = RenderMode::Composite;
   LiveFilter liveFilter_ = LiveFilter::Linear;
   bool orientationLetters_ = true;                        // R/L/A/P/S/I at the live image's edges
   std::vector<std::optional<GrowthSettings>> grownWith_;  // per seedling: settings of its last grow

@@ -148,9 +148,9 @@ void GuiApp::runScript() {
       picker_.azimuthDeg = float(num(1));
       picker_.elevationDeg = float(num(2));
     } else if (cmd == "mode") {
-      mode_ = arg(1) == "mip"            ? RenderMode::Mip
-              : arg(1) == "side-by-side" ? RenderMode::SideBySide
-                                         : RenderMode::Composite;
+      edit_.renderMode = arg(1) == "mip"            ? RenderMode::Mip
+                         : arg(1) == "side-by-side" ? RenderMode::SideBySide
+                                                    : RenderMode::Composite;
     } else if (cmd == "reset-growth") {
       for (int i = 0; i < int(edit_.seedlings.size()); ++i) wb_->grow(GrowRequest{GrowCommand::Reset, i});
       grownWith_.assign(edit_.seedlings.size(), std::nullopt);
@@ -266,7 +266,7 @@ void GuiApp::runScript() {
                           {"recordStatus", st.recordStatus},
                           {"volume", wb_->loaded().volume->name()},
                           {"frame", wb_->loaded().volume->frames().chosen},
-                          {"mode", mode_ == RenderMode::Mip ? "mip" : "composite"},
+                          {"mode", renderModeName(edit_.renderMode)},
                           {"dirty", dirty()},
                           {"status", status_},
                           {"error", st.error}};

@@ -13,13 +13,15 @@
 namespace seed::gui {
 namespace {
 
-constexpr RenderMode kModes[] = {RenderMode::Composite, RenderMode::Mip};
+constexpr RenderMode kModes[] = {RenderMode::Composite, RenderMode::Mip, RenderMode::SideBySide};
 const char* modeName(RenderMode m) {
   switch (m) {
     case RenderMode::Composite:
       return "composite";
     case RenderMode::Mip:
       return "mip (maximum intensity)";
+    case RenderMode::SideBySide:
+      return "side-by-side (composite | mip)";
   }
   return "?";
 }
@@ -127,11 +129,11 @@ void GuiApp::drawLive(ImVec2 size) {
   // The render mode is the live view's, apart from the matte editor.
   int mode = 0;
   for (int i = 0; i < int(std::size(kModes)); ++i)
-    if (kModes[i] == mode_) mode = i;
+    if (kModes[i] == edit_.renderMode) mode = i;
   ImGui::SetNextItemWidth(std::min(220.0f, 0.45f * size.x));
-  if (ImGui::BeginCombo("render mode", modeName(mode_))) {
+  if (ImGui::BeginCombo("render mode", modeName(edit_.renderMode))) {
     for (int i = 0; i < int(std::size(kModes)); ++i)
-      if (ImGui::Selectable(modeName(kModes[i]), i == mode)) mode_ = kModes[i];
+      if (ImGui::Selectable(modeName(kModes[i]), i == mode)) edit_.renderMode = kModes[i];
     ImGui::EndCombo();
   }
   ImGui::SameLine();

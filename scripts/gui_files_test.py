@@ -28,6 +28,7 @@ import sys
 import tempfile
 import time
 
+from gui_driver import Driver, log
 from gui_xvfb import start_xvfb
 
 NIBABEL_CHECK = r"""
@@ -46,99 +47,6 @@ out = {"dims": list(a.shape), "dtype": str(a.dtype),
        "shown": shown, "same_as_cli": bool((a == cli).all())}
 print(json.dumps(out))
 """
-
-
-def log(*a):
-    print(*a, flush=True)
-
-
-class Driver:
-    def __init__(self, tmp, env):
-        self.tmp, self.env = tmp, env
-        self.dump = os.path.join(tmp, "widgets.json")
-        self.proc = None
-        self.origin = (0, 0)
-        self.window = 0
-
-    def xdo(self, *words):
-        subprocess.run(["xdotool", *map(str, words)], check=False, env=self.env,
-                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-
-    def read(self):
-        try:
-            with open(self.dump) as f:
-                return json.load(f)
-        except (OSError, ValueError):
-            return None
-
-    def settle(self, frames=4, timeout=30):
-        start, first = time.time(), self.read()
-        base = first["frame"] if first else -1
-        while time.time() - start < timeout:
-            if self.proc.poll() is not None:
-                raise RuntimeError(f"the workbench exited ({self.proc.returncode})")
-            d = self.read()
-            if d and d["frame"] >= base + 2 + frames:
-                return d
-            time.sleep(0.03)
-        raise RuntimeError("the workbench drew no frames")
-
-    def find(self, label, timeout=20, window=None):
-        """The rectangle of the newest item labelled `label` (optionally in a window whose name has `window`)."""
-        start = time.time()
-        while time.time() - start < timeout:
-            d = self.settle(1)
-            hits = [i for i in d["items"] if i["label"] == label and (window is None or window in i["window"])]
-            if hits:
-                r = hits[-1]["rect"]
-                return (0.5 * (r[0] + r[2]), 0.5 * (r[1] + r[3]))
-        labels = sorted({i["label"] for i in (self.read() or {"items": []})["items"]})
-        raise RuntimeError(f"no item {label!r} on screen; labels seen: {labels[:80]}")
-
-    def click(self, label, window=None):
-        x, y = self.find(label, window=window)
-        sx, sy = int(self.origin[0] + x), int(self.origin[1] + y)
-        self.xdo("mousemove", sx, sy, "sleep", "0.05", "mousedown", 1, "sleep", "0.08", "mouseup", 1)
-        return self.settle()
-
-    def type_into(self, label, text):
-        """Clicks a text field (the click selects all of it), types `text` over it, presses Return."""
-        self.click(label)
-        self.xdo("type", "--delay", "15", text)
-        self.settle(2)
-        return self.key("Return")
-
-    def key(self, k):
-        # Held over a few frames: ImGui 1.86 reads key state once a frame, so a shorter tap is lost.
-        keys = k.split("+")
-        self.xdo(*[w for key in keys for w in ("keydown", key)], "sleep", "0.15",
-                 *[w for key in reversed(keys) for w in ("keyup", key)])
-        return self.settle()
-
-    def menu(self, item):
-        self.click("File", window="Seedlings")
-        return self.click(item)
-
-    def wait_lines(self, n, timeout=240):
-        """Until the script printed n status lines; returns them parsed."""
-        path = os.path.join(self.tmp, "status.json")
-        start = time.time()
-        while time.time() - start < timeout:
-            if self.proc.poll() is not None and self.proc.returncode != 0:
-                raise RuntimeError(f"the workbench exited ({self.proc.returncode})")
-            lines = [json.loads(l) for l in open(path) if l.startswith("{")] if os.path.exists(path) else []
-            if len(lines) >= n:
-                return lines
-            time.sleep(0.1)
-        raise RuntimeError(f"the script printed fewer than {n} status lines in {timeout} s")
-
-    def flag(self, name):
-        open(os.path.join(self.tmp, name), "w").close()
-
-    def title(self):
-        r = subprocess.run(["xdotool", "search", "--name", "^Seedlings", "getwindowname"], env=self.env,
-                           capture_output=True, text=True)
-        return r.stdout.strip()
 
 
 SCRIPT = """wait-idle 120
@@ -253,19 +161,7 @@ def run(args, tmp, env):
     d = Driver(tmp, env)
     fails = []
     try:
-        d.proc = subprocess.Popen([args.seedlings, "slab", "--script", "script.txt", "--dump-widgets", d.dump,
-                                   "--window-width", "1280", "--window-height", "860"], cwd=tmp, env=env,
-                                  stdout=open(os.path.join(tmp, "status.json"), "w"),
-                                  stderr=open(os.path.join(tmp, "stderr.txt"), "w"))
-        wid = subprocess.run(["xdotool", "search", "--sync", "--name", "^Seedlings"], env=env, capture_output=True,
-                             text=True, timeout=60).stdout.split()
-        if wid:
-            d.window = int(wid[0])
-            geo = subprocess.run(["xdotool", "getwindowgeometry", "--shell", wid[0]], env=env, capture_output=True,
-                                 text=True).stdout
-            kv = dict(l.split("=", 1) for l in geo.split() if "=" in l)
-            d.origin = (int(kv.get("X", 0)), int(kv.get("Y", 0)))
-            d.xdo("windowfocus", wid[0])
+        d.launch([args.seedlings, "slab", "--script", "script.txt", "--window-width", "1280", "--window-height", "860"])
         first = d.wait_lines(1)[0]
         # Open: the folder typed into the path field, the row clicked, Return (keyboard).
         d.menu("Open...")

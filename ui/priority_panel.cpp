@@ -10,7 +10,8 @@
 
 namespace seed::ui {
 
-bool editGrowthSettings(const char* id, GrowthSettings& g, float lo, float hi, bool hasVesselness) {
+bool editGrowthSettings(const char* id, GrowthSettings& g, float lo, float hi, bool hasVesselness,
+                        const Volume* volume) {
   ImGui::PushID(id);
   pushLabelColumn({"classification", "position falloff (mm)", "max voxels (0: none)", "bridge gaps (voxels)"});
   bool changed = false;
@@ -41,6 +42,20 @@ bool editGrowthSettings(const char* id, GrowthSettings& g, float lo, float hi, b
                                   ImGuiSliderFlags_AlwaysClamp);
   ImGui::Separator();
   ImGui::Text("target material");
+  if (volume) {
+    ImGui::SameLine();
+    const glm::ivec3 d = volume->dims();
+    const glm::ivec3 v = g.seedVoxel;
+    const bool inside = v.x >= 0 && v.y >= 0 && v.z >= 0 && v.x < d.x && v.y < d.y && v.z < d.z;
+    if (!inside) ImGui::BeginDisabled();
+    if (ImGui::SmallButton("from seed")) {
+      g.material = materialAroundVoxel(*volume, v, g.material);
+      changed = true;
+    }
+    if (!inside) ImGui::EndDisabled();
+    if (ImGui::IsItemHovered(ImGuiHoveredFlags_AllowWhenDisabled))
+      ImGui::SetTooltip("the value range of the voxels around the seed (5-95%% of a 5x5x5 block, a tenth wider)");
+  }
   float range[2] = {g.material.lo, g.material.hi};
   if (ImGui::DragFloat2("value range", range, (hi - lo) / 1000.0f, lo, hi, "%.4g", ImGuiSliderFlags_AlwaysClamp)) {
     g.material.lo = std::min(range[0], range[1]);

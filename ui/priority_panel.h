@@ -8,6 +8,9 @@ namespace seed::ui {
 
 // Values of the material range are in [valueLo, valueHi]. The vesselness weight is shown only
 // if `hasVesselness`. True if `settings` changed.
-bool editGrowthSettings(const char* id, GrowthSettings& settings, float valueLo, float valueHi, bool hasVesselness);
+// With `volume`, a "from seed" button sets the material's value range from the voxels around
+// the seed (materialAroundVoxel, engine/grow/growth_presets.h).
+bool editGrowthSettings(const char* id, GrowthSettings& settings, float valueLo, float valueHi, bool hasVesselness,
+                        const Volume* volume = nullptr);
 
 }  // namespace seed::ui

@@ -2,6 +2,10 @@
 #include "engine/grow/growth_presets.h"
 
 #include <algorithm>
+#include <cmath>
+#include <vector>
+
+#include "engine/base/check.h"
 
 namespace seed {
 
@@ -42,6 +46,34 @@ GrowthSettings applyGrowthPreset(GrowthPreset preset, GrowthSettings g) {
       break;
   }
   return g;
+}
+
+TargetMaterial materialAroundVoxel(const Volume& volume, glm::ivec3 voxel, TargetMaterial material, int radius) {
+  const glm::ivec3 d = volume.dims();
+  SEED_CHECK(voxel.x >= 0 && voxel.y >= 0 && voxel.z >= 0 && voxel.x < d.x && voxel.y < d.y && voxel.z < d.z);
+  radius = std::clamp(radius, 0, 16);
+  std::vector<double> values;
+  for (int k = std::max(0, voxel.z - radius); k <= std::min(d.z - 1, voxel.z + radius); ++k)
+    for (int j = std::max(0, voxel.y - radius); j <= std::min(d.y - 1, voxel.y + radius); ++j)
+      for (int i = std::max(0, voxel.x - radius); i <= std::min(d.x - 1, voxel.x + radius); ++i)
+        if (const double v = volume.at(i, j, k); std::isfinite(v)) values.push_back(v);
+  material.source = MaterialSource::ValueRange;
+  if (values.empty()) return material;  // a block of NaN: nothing to learn from, kept as it was
+  std::sort(values.begin(), values.end());
+  const auto at = [&](double f) { return values[size_t(std::lround(f * double(values.size() - 1)))]; };
+  double lo = at(0.05), hi = at(0.95);
+  const double spread = hi - lo;
+  lo -= 0.1 * spread;
+  hi += 0.1 * spread;
+  const double minWidth = 0.01 * std::max(1e-6, volume.maxValue() - volume.minValue());
+  if (hi - lo < minWidth) {
+    const double mid = 0.5 * (lo + hi);
+    lo = mid - 0.5 * minWidth;
+    hi = mid + 0.5 * minWidth;
+  }
+  material.lo = float(lo);
+  material.hi = float(hi);
+  return material;
 }
 
 }  // namespace seed

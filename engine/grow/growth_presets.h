@@ -19,4 +19,11 @@ Result<GrowthPreset> parseGrowthPreset(const std::string& name);
 // material range (lo, hi) and maxVoxels are kept.
 GrowthSettings applyGrowthPreset(GrowthPreset preset, GrowthSettings base);
 
+// A value range for the material a seed sits in, from the data around it: the 5th to 95th
+// percentile of the finite voxels in the (2 radius + 1)^3 block about `voxel` (clipped to the
+// volume), widened by a tenth of that spread on each side; at least 1% of the volume's value
+// range wide (a constant block). `material` keeps its other fields (softness, source is set to
+// ValueRange). Cost: the block, (2 radius + 1)^3 reads. `voxel` must lie inside the volume.
+TargetMaterial materialAroundVoxel(const Volume& volume, glm::ivec3 voxel, TargetMaterial material, int radius = 2);
+
 }  // namespace seed

@@ -76,6 +76,16 @@ if(TARGET seedlings)
   endif()
 endif()
 
+# A new user's first session on ch2 with real input: open by the dialog, window/level, plant in
+# white matter, material from the seed, grow, side by side, export the mask, undo a TF switch
+# (scripts/gui_first_session_test.py; skipped without mricron-data or nibabel).
+if(TARGET seedlings AND Python3_EXECUTABLE)
+  add_test(NAME gui_first_session
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/gui_first_session_test.py
+                   --seedlings $<TARGET_FILE:seedlings> --cli $<TARGET_FILE:seedlings-cli>)
+  set_tests_properties(gui_first_session PROPERTIES LABELS gui TIMEOUT 300 SKIP_RETURN_CODE 77)
+endif()
+
 # Without a display the workbench says so in one sentence (not a raw "glfw error 65544").
 if(TARGET seedlings)
   add_test(NAME gui_without_display

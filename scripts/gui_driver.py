@@ -1,0 +1,143 @@
+# SPDX-License-Identifier: MIT
+"""Drives the real workbench under Xvfb with X input (xdotool), for the Python GUI tests
+(gui_files_test.py, gui_first_session_test.py): finds widgets in the widget dump
+(--dump-widgets), clicks, types, presses keys held over frames, and waits for the script's
+print-status lines and frames."""
+import json
+import os
+import subprocess
+import time
+
+
+def log(*a):
+    print(*a, flush=True)
+
+
+class Driver:
+    def __init__(self, tmp, env):
+        self.tmp, self.env = tmp, env
+        self.dump = os.path.join(tmp, "widgets.json")
+        self.proc = None
+        self.origin = (0, 0)
+        self.window = 0
+
+    def xdo(self, *words):
+        subprocess.run(["xdotool", *map(str, words)], check=False, env=self.env,
+                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+
+    def read(self):
+        try:
+            with open(self.dump) as f:
+                return json.load(f)
+        except (OSError, ValueError):
+            return None
+
+    def settle(self, frames=4, timeout=30):
+        start, first = time.time(), self.read()
+        base = first["frame"] if first else -1
+        while time.time() - start < timeout:
+            if self.proc.poll() is not None:
+                raise RuntimeError(f"the workbench exited ({self.proc.returncode})")
+            d = self.read()
+            if d and d["frame"] >= base + 2 + frames:
+                return d
+            time.sleep(0.03)
+        raise RuntimeError("the workbench drew no frames")
+
+    def find(self, label, timeout=20, window=None):
+        """The rectangle of the newest item labelled `label` (optionally in a window whose name has `window`)."""
+        start = time.time()
+        while time.time() - start < timeout:
+            d = self.settle(1)
+            hits = [i for i in d["items"] if i["label"] == label and (window is None or window in i["window"])]
+            if hits:
+                r = hits[-1]["rect"]
+                return (0.5 * (r[0] + r[2]), 0.5 * (r[1] + r[3]))
+        labels = sorted({i["label"] for i in (self.read() or {"items": []})["items"]})
+        raise RuntimeError(f"no item {label!r} on screen; labels seen: {labels[:80]}")
+
+    def click(self, label, window=None):
+        x, y = self.find(label, window=window)
+        sx, sy = int(self.origin[0] + x), int(self.origin[1] + y)
+        self.xdo("mousemove", sx, sy, "sleep", "0.05", "mousedown", 1, "sleep", "0.08", "mouseup", 1)
+        return self.settle()
+
+    def type_into(self, label, text):
+        """Clicks a text field (the click selects all of it), types `text` over it, presses Return."""
+        self.click(label)
+        self.xdo("type", "--delay", "15", text)
+        self.settle(2)
+        return self.key("Return")
+
+    def key(self, k):
+        # Held over a few frames: ImGui 1.86 reads key state once a frame, so a shorter tap is lost.
+        keys = k.split("+")
+        self.xdo(*[w for key in keys for w in ("keydown", key)], "sleep", "0.15",
+                 *[w for key in reversed(keys) for w in ("keyup", key)])
+        return self.settle()
+
+    def menu(self, item):
+        self.click("File", window="Seedlings")
+        return self.click(item)
+
+    def wait_lines(self, n, timeout=240):
+        """Until the script printed n status lines; returns them parsed."""
+        path = os.path.join(self.tmp, "status.json")
+        start = time.time()
+        while time.time() - start < timeout:
+            if self.proc.poll() is not None and self.proc.returncode != 0:
+                raise RuntimeError(f"the workbench exited ({self.proc.returncode})")
+            lines = [json.loads(l) for l in open(path) if l.startswith("{")] if os.path.exists(path) else []
+            if len(lines) >= n:
+                return lines
+            time.sleep(0.1)
+        raise RuntimeError(f"the script printed fewer than {n} status lines in {timeout} s")
+
+    def flag(self, name):
+        open(os.path.join(self.tmp, name), "w").close()
+
+    def title(self):
+        r = subprocess.run(["xdotool", "search", "--name", "^Seedlings", "getwindowname"], env=self.env,
+                           capture_output=True, text=True)
+        return r.stdout.strip()
+
+    def launch(self, argv):
+        """Starts the workbench (argv: the binary and its arguments; --dump-widgets is added) in
+        the test folder, status lines to status.json, and finds and focuses its window."""
+        self.proc = subprocess.Popen(argv + ["--dump-widgets", self.dump], cwd=self.tmp, env=self.env,
+                                     stdout=open(os.path.join(self.tmp, "status.json"), "w"),
+                                     stderr=open(os.path.join(self.tmp, "stderr.txt"), "w"))
+        wid = subprocess.run(["xdotool", "search", "--sync", "--name", "^Seedlings"], env=self.env,
+                             capture_output=True, text=True, timeout=60).stdout.split()
+        if wid:
+            self.window = int(wid[0])
+            geo = subprocess.run(["xdotool", "getwindowgeometry", "--shell", wid[0]], env=self.env,
+                                 capture_output=True, text=True).stdout
+            kv = dict(l.split("=", 1) for l in geo.split() if "=" in l)
+            self.origin = (int(kv.get("X", 0)), int(kv.get("Y", 0)))
+            self.xdo("windowfocus", wid[0])
+
+    def rect(self, label, window=None, timeout=20):
+        """The newest item labelled `label`: (x0, y0, x1, y1) in window pixels."""
+        start = time.time()
+        while time.time() - start < timeout:
+            d = self.settle(1)
+            hits = [i for i in d["items"] if i["label"] == label and (window is None or window in i["window"])]
+            if hits:
+                return hits[-1]["rect"]
+        raise RuntimeError(f"no item {label!r} on screen")
+
+    def drag(self, start, end, button=1, steps=6):
+        """A press at `start`, moves in steps, a release at `end` (window pixels)."""
+        sx, sy = int(self.origin[0] + start[0]), int(self.origin[1] + start[1])
+        ex, ey = int(self.origin[0] + end[0]), int(self.origin[1] + end[1])
+        words = ["mousemove", sx, sy, "sleep", "0.2", "mousedown", button, "sleep", "0.15"]
+        for k in range(1, steps + 1):
+            words += ["mousemove", sx + (ex - sx) * k // steps, sy + (ey - sy) * k // steps, "sleep", "0.1"]
+        self.xdo(*words, "sleep", "0.15", "mouseup", button, "sleep", "0.1")
+        return self.settle()
+
+    def click_at(self, x, y, button=1):
+        self.xdo("mousemove", int(self.origin[0] + x), int(self.origin[1] + y), "sleep", "0.2", "mousedown", button,
+                 "sleep", "0.12", "mouseup", button, "sleep", "0.1")
+        return self.settle()
