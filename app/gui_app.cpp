@@ -214,7 +214,7 @@ bool GuiApp::save(const std::string& file) {
   }
   savedJson_ = toJson(edit_).dump();
   std::error_code ec;
-  status_ = "saved " + std::filesystem::absolute(file, ec).string();
+  status_ = "saved " + ui::displayPath(file);
   noteRecent(file);
   return true;
 }

@@ -12,6 +12,7 @@
 #include "app/gui_app.h"
 #include "engine/io/file_kinds.h"
 #include "engine/io/image.h"
+#include "ui/widgets.h"
 
 namespace seed::gui {
 namespace {
@@ -105,7 +106,8 @@ void GuiApp::pollFiles() {
   if (screenshotJob_.valid() && screenshotJob_.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
     const Status s = screenshotJob_.get();
     const PublishedImage img = wb_->latest();
-    status_ = s ? "wrote " + screenshotFile_ + " (" + std::to_string(img.image ? img.image->width : 0) + "x" +
+    status_ = s ? "wrote " + ui::displayPath(screenshotFile_) + " (" +
+                      std::to_string(img.image ? img.image->width : 0) + "x" +
                       std::to_string(img.image ? img.image->height : 0) + ", the live image)"
                 : "screenshot failed: " + s.error().message();
   }

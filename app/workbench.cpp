@@ -13,6 +13,7 @@
 #include "engine/render/reference_renderer.h"
 #include "engine/scene/dataset.h"
 #include "engine/scene/seedling_mask.h"
+#include "ui/widgets.h"
 
 namespace seed::gui {
 namespace {
@@ -186,16 +187,16 @@ void Workbench::record(bool start, const std::string& file) {
   video_.reset();
   std::lock_guard lk(m_);
   status_.recording = false;
-  status_.recordStatus =
-      st ? "wrote " + std::to_string(frames) + " frames to " + videoFile_ : "record: " + describe(st.error());
+  status_.recordStatus = st ? "wrote " + std::to_string(frames) + " frames to " + ui::displayPath(videoFile_)
+                            : "record: " + describe(st.error());
 }
 
 void Workbench::exportMask(const std::string& file) {
   Result<SeedlingMaskSummary> r = writeSeedlingMask(*scene_, file);
   std::string text;
   if (r)
-    text = "exported " + file + ": " + std::to_string(r->labelledVoxels) + " voxels, " + std::to_string(r->labels) +
-           " seedling label" + (r->labels == 1 ? "" : "s") + " (uint8, the volume's grid)";
+    text = "exported " + ui::displayPath(file) + ": " + std::to_string(r->labelledVoxels) + " voxels, " +
+           std::to_string(r->labels) + " seedling label" + (r->labels == 1 ? "" : "s") + " (uint8, the volume's grid)";
   else
     text = "export failed: " + describe(r.error());
   std::lock_guard lk(m_);

@@ -3,13 +3,15 @@
 """A new user's first session (issue 14's "done when"), as a user does it, with real X input.
 
 The workbench starts on its default scene (the phantom). Then, with xdotool only:
-1. File > Open..., ch2's path typed into the dialog's path field, Return: ch2 opens;
+1. Ctrl+O (File > Open...), ch2's folder typed into the dialog's path field, Return, a click on
+   ch2.nii.gz's row, Return: ch2 opens;
 2. a right-drag on the axial view sets the window/level (white matter brightens);
 3. a click on a white-matter voxel of the axial view (found with nibabel: a 5x5x5 block of
    values 108-130 on the centre slice) plants the seed there;
 4. the Priority panel's "from seed" takes the material's value range from the voxels about the
    seed; the Seedling playback panel's "grow" grows it, "pause" stops it;
-5. the render mode combo: "side-by-side" (composite and MIP from one cache);
+5. the render mode combo: "side-by-side" (composite and MIP from one cache); a recording (a
+   name typed by "record", record, back, play, stop recording) decodes to frames (ffprobe);
 6. File > Export seedling mask..., a name typed, Return: the mask is written;
 7. the Transfer function panel's "active" combo switches to another TF, Ctrl+Z undoes it.
 Checks: ch2 opened (its dims); the window changed and is in the saved session; the seed is the
@@ -80,8 +82,8 @@ print-status
 wait-file grown.flag 300
 wait-idle 300
 wait-frames 3
-print-status
 save-session grown.json
+print-status
 screenshot first_grown.png
 wait-file mode.flag 300
 wait-idle 300
@@ -116,9 +118,14 @@ def run(args, tmp, d):
     first = d.wait_lines(1)[0]
     # 1. Open: Ctrl+O, the path typed, Return.
     d.key("ctrl+o")
+    d.type_into("##folder", os.path.dirname(CH2))  # Return in the path field opens the folder
     d.flag("dialog.flag")
-    d.settle(8)
-    d.type_into("##folder", CH2)
+    for _ in range(300):  # the script's screenshot of the dialog, then the file's row and Return
+        if os.path.exists(os.path.join(tmp, "first_open.png")):
+            break
+        d.settle(1)
+    d.click(os.path.basename(CH2) + "##row")
+    d.key("Return")
     d.flag("opened.flag")
     opened = d.wait_lines(2)[1]
     log(f"started on {first['volume']!r}; opened {opened['volume']!r}: {opened['status']!r}")
@@ -170,16 +177,34 @@ def run(args, tmp, d):
     log(f"render mode {mode['mode']!r}")
     if mode["mode"] != "side-by-side":
         fails.append("the render mode combo did not switch to side-by-side")
+    # 5b. Record: a name by the record button, record, two steps, stop recording.
+    d.click("##video")  # a name replacing the field's text: select all, type, Return
+    d.key("ctrl+a")
+    d.xdo("type", "--delay", "15", "growth.mp4")
+    d.key("Return")
+    d.click("record")
+    d.settle(10)
+    d.click("<< back")
+    d.settle(10)
+    d.click("play >>")
+    d.settle(30)
+    d.click("stop recording")
+    d.settle(10)
+    video = os.path.join(tmp, "growth.mp4")
+    probe = subprocess.run(["ffprobe", "-v", "error", "-count_frames", "-select_streams", "v:0", "-show_entries",
+                            "stream=nb_read_frames", "-of", "csv=p=0", video], capture_output=True, text=True)
+    frames = int(probe.stdout.strip() or 0) if probe.returncode == 0 else 0
+    log(f"recorded growth.mp4: {frames} frames")
+    if frames < 2:
+        fails.append(f"the recording holds {frames} frames")
     # 6. Export the mask.
     d.menu("Export seedling mask...")
+    d.type_into("##folder", tmp)  # the dialog opens where it last was (ch2's folder): back to ours
     d.type_into("##name", "wm_mask.nii.gz")
     d.flag("exported.flag")
     exported = d.wait_lines(7)[6]
     log(f"export: {exported['status']!r}")
     mask = os.path.join(tmp, "wm_mask.nii.gz")
-    if not os.path.exists(mask):
-        found = [os.path.join(r, f) for r, _, fs in os.walk(tmp) for f in fs if f == "wm_mask.nii.gz"]
-        mask = found[0] if found else mask
     if os.path.exists(mask):
         m = json.loads(subprocess.run([args.python, "-c", MASK_CHECK, CH2, mask], check=True, capture_output=True,
                                       text=True).stdout)
@@ -230,7 +255,7 @@ def main():
     p.add_argument("--shots", help="copy the step screenshots here (docs/img)")
     p.add_argument("--keep", help="copy the work folder here")
     args = p.parse_args()
-    for tool in ("Xvfb", "xdotool", "compare", "convert"):
+    for tool in ("Xvfb", "xdotool", "compare", "convert", "ffprobe"):
         if not shutil.which(tool):
             print(f"{tool} missing: skipped")
             return 77
