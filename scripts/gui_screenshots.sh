@@ -2,8 +2,9 @@
 # SPDX-License-Identifier: MIT
 # Regenerates the workbench screenshots of docs/img/ under Xvfb with the app's own `screenshot`
 # script command (issue 10: the seed model and playback, the render-mode combo, the quit and
-# overwrite confirmations, the preview that follows the camera) and the slice views on ch2 (when
-# mricron-data is installed). Env: SEEDLINGS, SEEDLINGS_CLI.
+# overwrite confirmations, the preview that follows the camera), the slice views on ch2 and the
+# first session's steps (when mricron-data is installed). Paths show relative to the folder the
+# workbench runs in, so no machine path appears. Env: SEEDLINGS, SEEDLINGS_CLI.
 set -euo pipefail
 : "${SEEDLINGS:?path of seedlings}" "${SEEDLINGS_CLI:?path of seedlings-cli}"
 SRC="$(cd "$(dirname "$0")/.." && pwd)"
@@ -69,4 +70,10 @@ SCRIPT
   (cd "$work" && timeout 400 "$SEEDLINGS" ch2_wm.json --script slices.txt)
   convert "$work/workbench_slices.png" -crop 815x1000+410+0 +repage -resize 800x "$out/workbench_slices.png"
 fi
-ls -la "$out"/workbench*.png
+# The user guide's first session on ch2: the screenshots of its Xvfb test, which does each step
+# with real input (scripts/gui_first_session_test.py).
+if [ -f /usr/share/mricron/templates/ch2.nii.gz ]; then
+  /usr/bin/python3 "$SRC/scripts/gui_first_session_test.py" --seedlings "$SEEDLINGS" --cli "$SEEDLINGS_CLI" \
+    --shots "$out"
+fi
+ls -la "$out"/workbench*.png "$out"/first_*.png
