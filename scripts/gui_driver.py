@@ -8,6 +8,9 @@ import os
 import subprocess
 import time
 
+# Waits stretch by GUI_TIME_SCALE (sanitizer builds draw 5-15x slower), as in the shell tests.
+SCALE = max(1.0, float(os.environ.get("GUI_TIME_SCALE", "1") or 1))
+
 
 def log(*a):
     print(*a, flush=True)
@@ -35,6 +38,7 @@ class Driver:
     def settle(self, frames=4, timeout=30):
         start, first = time.time(), self.read()
         base = first["frame"] if first else -1
+        timeout *= SCALE
         while time.time() - start < timeout:
             if self.proc.poll() is not None:
                 raise RuntimeError(f"the workbench exited ({self.proc.returncode})")
@@ -84,6 +88,7 @@ class Driver:
         """Until the script printed n status lines; returns them parsed."""
         path = os.path.join(self.tmp, "status.json")
         start = time.time()
+        timeout *= SCALE
         while time.time() - start < timeout:
             if self.proc.poll() is not None and self.proc.returncode != 0:
                 raise RuntimeError(f"the workbench exited ({self.proc.returncode})")

@@ -30,7 +30,7 @@ import subprocess
 import sys
 import tempfile
 
-from gui_driver import Driver, log
+from gui_driver import SCALE, Driver, log
 from gui_xvfb import start_xvfb
 
 CH2 = "/usr/share/mricron/templates/ch2.nii.gz"
@@ -226,7 +226,7 @@ def run(args, tmp, d):
     d.key("ctrl+z")
     d.flag("undone.flag")
     d.wait_lines(9)
-    d.proc.wait(timeout=120)
+    d.proc.wait(timeout=120 * SCALE)
     undone = json.load(open(os.path.join(tmp, "undone.json")))
     log(f"active TF {before_tf!r} -> {others[:1]} -> after Ctrl+Z {undone['activeTransferFunction']!r}")
     if not others or undone["activeTransferFunction"] != before_tf:

@@ -29,7 +29,7 @@ status=0
 # suppression can name without also hiding ours. The monkey tests are left out: they assert
 # frame times (no frame over 1 s), which ASan's 3-5x slowdown makes meaningless; the Release
 # suite runs them.
-ASAN_OPTIONS=${ASAN_OPTIONS/detect_leaks=1/detect_leaks=0} \
+ASAN_OPTIONS=${ASAN_OPTIONS/detect_leaks=1/detect_leaks=0} GUI_TIME_SCALE=${GUI_TIME_SCALE:-4} \
   bash -c 'cd "$0" && ctest --output-on-failure -L gui -E gui_monkey "${@}"' "$build" "$@" || status=$?
 end=$(date +%s)
 echo "sanitize: build $((built - start)) s, tests $((end - built)) s, exit $status"

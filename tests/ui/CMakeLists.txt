@@ -83,7 +83,7 @@ if(TARGET seedlings AND Python3_EXECUTABLE)
   add_test(NAME gui_first_session
            COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/gui_first_session_test.py
                    --seedlings $<TARGET_FILE:seedlings> --cli $<TARGET_FILE:seedlings-cli>)
-  set_tests_properties(gui_first_session PROPERTIES LABELS gui TIMEOUT 300 SKIP_RETURN_CODE 77)
+  set_tests_properties(gui_first_session PROPERTIES LABELS gui TIMEOUT 900 SKIP_RETURN_CODE 77)
 endif()
 
 # Without a display the workbench says so in one sentence (not a raw "glfw error 65544").
