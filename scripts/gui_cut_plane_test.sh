@@ -39,24 +39,9 @@ SCRIPT
 (cd "$tmp" && exec timeout $((150 * ${GUI_TIME_SCALE:-1})) "$SEEDLINGS" s.json --script script.txt \
    --dump-widgets widgets.json > status.json) &
 gui_pid=$!
-rect() {  # LABEL: the item's rectangle "x0 y0 x1 y1" from the widget dump, once it is there
-  for _ in $(seq 1 600); do
-    r=$("$python" - "$tmp/widgets.json" "$1" 2>/dev/null <<'PY' || true
-import json, sys
-items = [i for i in json.load(open(sys.argv[1]))["items"] if i["label"] == sys.argv[2]]
-if items:
-    print(" ".join(f"{v:.0f}" for v in items[0]["rect"]))
-PY
-)
-    [ -n "$r" ] && { echo "$r"; return 0; }
-    kill -0 "$gui_pid" 2>/dev/null || break
-    sleep 0.2
-  done
-  echo "FAIL: no '$1' in the widget dump" >&2; exit 1
-}
-centre() { read -r a b c d <<< "$1"; echo "$((X + (a + c) / 2)) $((Y + (b + d) / 2))"; }
+centre() { echo "$1" | awk -v X="$X" -v Y="$Y" '{ printf "%d %d\n", X + ($1 + $3) / 2, Y + ($2 + $4) / 2 }'; }
 click() {  # LABEL: a left click on the item's centre
-  read -r cx cy <<< "$(centre "$(rect "$1")")"
+  read -r cx cy <<< "$(centre "$(gui_rect "$1")")"
   xdotool mousemove "$cx" "$cy" sleep 0.25 mousedown 1 sleep 0.15 mouseup 1 sleep 0.3
 }
 window=$(xdotool search --sync --name '^Seedlings' | head -1)
@@ -71,7 +56,7 @@ touch "$tmp/fixed.flag"
 for _ in $(seq 1 600); do [ -f "$tmp/axial.png" ] && break; sleep 0.1; done
 sleep 0.5
 # (2) Drag the handle by (+70, +45) px in steps (ImGui reads the mouse once a frame).
-read -r hx hy <<< "$(centre "$(rect "cut plane normal")")"
+read -r hx hy <<< "$(centre "$(gui_rect "cut plane normal")")"
 xdotool mousemove "$hx" "$hy" sleep 0.3 mousedown 1 sleep 0.2
 for k in 1 2 3 4 5 6 7; do xdotool mousemove $((hx + 10 * k)) $((hy + 45 * k / 7)) sleep 0.12; done
 xdotool sleep 0.2 mouseup 1 sleep 0.2 mousemove $((X + 5)) $((Y + 5))

@@ -5,7 +5,9 @@
 print-status lines and frames."""
 import json
 import os
+import shutil
 import subprocess
+import tempfile
 import time
 
 # Waits stretch by GUI_TIME_SCALE (sanitizer builds draw 5-15x slower), as in the shell tests.
@@ -146,3 +148,39 @@ class Driver:
         self.xdo("mousemove", int(self.origin[0] + x), int(self.origin[1] + y), "sleep", "0.2", "mousedown", button,
                  "sleep", "0.12", "mouseup", button, "sleep", "0.1")
         return self.settle()
+
+
+def run_with_xvfb(args, prefix, body, name, screen="1280x860x24"):
+    """The frame of a test: a fresh folder, an Xvfb on a free display, a Driver; `body(args, tmp,
+    driver)` returns the failures. The workbench is killed if still running; on failure its
+    stderr and status lines are printed; args.keep (if set) gets a copy of the folder. Returns
+    the exit code: 0 passed, 1 failed, 77 skipped (no Xvfb)."""
+    from gui_xvfb import start_xvfb
+    tmp = tempfile.mkdtemp(prefix=prefix)
+    xvfb, display = start_xvfb(screen)
+    if display is None:
+        print("Xvfb did not start: skipped")
+        return 77
+    env = dict(os.environ, DISPLAY=display, SEEDLINGS_CONFIG_DIR=os.path.join(tmp, "config"))
+    d = Driver(tmp, env)
+    try:
+        fails = body(args, tmp, d)
+    except (RuntimeError, OSError, subprocess.SubprocessError, ValueError, KeyError, IndexError) as e:
+        fails = [f"{type(e).__name__}: {e}"]
+    finally:
+        if d.proc and d.proc.poll() is None:
+            d.proc.kill()
+        xvfb.kill()
+    for log_name in ("stderr.txt", "status.json"):
+        path = os.path.join(tmp, log_name)
+        if fails and os.path.exists(path) and os.path.getsize(path):
+            log(f"--- {log_name}:\n" + open(path).read().strip()[-3000:])
+    if getattr(args, "keep", None):
+        shutil.copytree(tmp, args.keep, dirs_exist_ok=True)
+    shutil.rmtree(tmp, ignore_errors=True)
+    for f in fails:
+        log("FAIL: " + f)
+    if not fails:
+        log(f"{name} test passed")
+    return 1 if fails else 0
+

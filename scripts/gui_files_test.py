@@ -25,11 +25,9 @@ import os
 import shutil
 import subprocess
 import sys
-import tempfile
 import time
 
-from gui_driver import Driver, log
-from gui_xvfb import start_xvfb
+from gui_driver import log, run_with_xvfb
 
 NIBABEL_CHECK = r"""
 import json, sys
@@ -136,7 +134,8 @@ print(json.dumps({"affine_max_delta": float(np.abs(vol.affine - mask.affine).max
 """
 
 
-def run(args, tmp, env):
+def run(args, tmp, d):
+    env = d.env
     cli = args.cli
     data = os.path.join(tmp, "data")
     os.makedirs(data)
@@ -158,7 +157,6 @@ def run(args, tmp, env):
                                 else f"drop data/{name}")
     with open(os.path.join(tmp, "script.txt"), "w") as f:
         f.write(script)
-    d = Driver(tmp, env)
     fails = []
     try:
         d.launch([args.seedlings, "slab", "--script", "script.txt", "--window-width", "1280", "--window-height", "860"])
@@ -325,31 +323,7 @@ def main():
         print(f"{args.python} has no nibabel: skipped")
         return 77
     args.seedlings, args.cli = os.path.abspath(args.seedlings), os.path.abspath(args.cli)
-    tmp = tempfile.mkdtemp(prefix="seedlings-files-")
-    xvfb, display = start_xvfb()  # a free display (scripts/gui_xvfb.py)
-    if display is None:
-        print("Xvfb did not start: skipped")
-        return 77
-    env = dict(os.environ, DISPLAY=display, SEEDLINGS_CONFIG_DIR=os.path.join(tmp, "config"))
-    try:
-        fails = run(args, tmp, env)
-    except (RuntimeError, OSError, subprocess.SubprocessError, ValueError, KeyError) as e:
-        fails = [f"{type(e).__name__}: {e}"]
-    finally:
-        xvfb.kill()
-    for name in ("stderr.txt", "status.json"):
-        path = os.path.join(tmp, name)
-        if fails and os.path.exists(path) and os.path.getsize(path):
-            log(f"--- {name}:\n" + open(path).read().strip()[-3000:])
-    if args.keep:
-        shutil.copytree(tmp, args.keep, dirs_exist_ok=True)
-    shutil.rmtree(tmp, ignore_errors=True)
-    for f in fails:
-        log("FAIL: " + f)
-    if not fails:
-        log("files test passed")
-    return 1 if fails else 0
-
+    return run_with_xvfb(args, "seedlings-files-", run, "files")
 
 if __name__ == "__main__":
     sys.exit(main())

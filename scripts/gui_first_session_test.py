@@ -28,10 +28,8 @@ import os
 import shutil
 import subprocess
 import sys
-import tempfile
 
-from gui_driver import SCALE, Driver, log
-from gui_xvfb import start_xvfb
+from gui_driver import SCALE, log, run_with_xvfb
 
 CH2 = "/usr/share/mricron/templates/ch2.nii.gz"
 
@@ -266,34 +264,7 @@ def main():
         print(f"{args.python} has no nibabel: skipped")
         return 77
     args.seedlings, args.cli = os.path.abspath(args.seedlings), os.path.abspath(args.cli)
-    tmp = tempfile.mkdtemp(prefix="seedlings-first-")
-    xvfb, display = start_xvfb("1600x1000x24")
-    if display is None:
-        print("Xvfb did not start: skipped")
-        return 77
-    env = dict(os.environ, DISPLAY=display, SEEDLINGS_CONFIG_DIR=os.path.join(tmp, "config"))
-    d = Driver(tmp, env)
-    try:
-        fails = run(args, tmp, d)
-    except (RuntimeError, OSError, subprocess.SubprocessError, ValueError, KeyError, IndexError) as e:
-        fails = [f"{type(e).__name__}: {e}"]
-    finally:
-        if d.proc and d.proc.poll() is None:
-            d.proc.kill()
-        xvfb.kill()
-    for name in ("stderr.txt", "status.json"):
-        path = os.path.join(tmp, name)
-        if fails and os.path.exists(path) and os.path.getsize(path):
-            log(f"--- {name}:\n" + open(path).read().strip()[-3000:])
-    if args.keep:
-        shutil.copytree(tmp, args.keep, dirs_exist_ok=True)
-    shutil.rmtree(tmp, ignore_errors=True)
-    for f in fails:
-        log("FAIL: " + f)
-    if not fails:
-        log("first session test passed")
-    return 1 if fails else 0
-
+    return run_with_xvfb(args, "seedlings-first-", run, "first session", screen="1600x1000x24")
 
 if __name__ == "__main__":
     sys.exit(main())

@@ -55,21 +55,6 @@ SCRIPT
 (cd "$tmp" && exec timeout $((150 * ${GUI_TIME_SCALE:-1})) "$SEEDLINGS" s.json --script script.txt \
    --dump-widgets widgets.json > status.json) &
 gui_pid=$!
-rect() {  # LABEL: the item's rectangle "x0 y0 x1 y1" from the widget dump, once it is there
-  for _ in $(seq 1 600); do
-    r=$("$python" - "$tmp/widgets.json" "$1" 2>/dev/null <<'PY' || true
-import json, sys
-items = [i for i in json.load(open(sys.argv[1]))["items"] if i["label"] == sys.argv[2]]
-if items:
-    print(" ".join(f"{v:.1f}" for v in items[0]["rect"]))
-PY
-)
-    [ -n "$r" ] && { echo "$r"; return 0; }
-    kill -0 "$gui_pid" 2>/dev/null || break
-    sleep 0.2
-  done
-  echo "FAIL: no '$1' in the widget dump" >&2; exit 1
-}
 lines() { grep -c '^{' "$tmp/status.json" 2>/dev/null || true; }
 wait_lines() {  # N: until print-status wrote N lines
   for _ in $(seq 1 $((600 * ${GUI_TIME_SCALE:-1}))); do
@@ -87,7 +72,7 @@ wait_lines 1
 window=$(xdotool search --sync --name '^Seedlings' | head -1)
 eval "$(xdotool getwindowgeometry --shell "$window")"  # X, Y: the window's origin on the screen
 xdotool windowfocus "$window" 2>/dev/null || true
-read -r ax0 ay0 ax1 ay1 <<< "$(rect "axial view")"
+read -r ax0 ay0 ax1 ay1 <<< "$(gui_rect "axial view")"
 # (1) Right-drag from the axial view's centre by (+80, -40), in steps.
 read -r cx cy <<< "$(at "$ax0" "$ay0" "$ax1" "$ay1" 128 128 64 64)"
 xdotool mousemove "$cx" "$cy" sleep 0.2 mousedown 3 sleep 0.2 \
@@ -103,13 +88,13 @@ touch "$tmp/clicked.flag"
 wait_lines 3
 # (3) Wheel: three notches up on the axial view, two down on the sagittal view.
 xdotool mousemove "$cx" "$cy" sleep 0.2 click 4 sleep 0.15 click 4 sleep 0.15 click 4 sleep 0.15
-read -r sx0 sy0 sx1 sy1 <<< "$(rect "sagittal view")"
+read -r sx0 sy0 sx1 sy1 <<< "$(gui_rect "sagittal view")"
 read -r qx qy <<< "$(at "$sx0" "$sy0" "$sx1" "$sy1" 128 128 64 64)"
 xdotool mousemove "$qx" "$qy" sleep 0.2 click 5 sleep 0.15 click 5 sleep 0.15 mousemove $((X + 5)) $((Y + 5))
 touch "$tmp/wheeled.flag"
 wait_lines 4
 # (4) A left click on coronal pixel (50, 40): the same seed moves.
-read -r kx0 ky0 kx1 ky1 <<< "$(rect "coronal view")"
+read -r kx0 ky0 kx1 ky1 <<< "$(gui_rect "coronal view")"
 read -r mx my <<< "$(at "$kx0" "$ky0" "$kx1" "$ky1" 128 128 50 40)"
 xdotool mousemove "$mx" "$my" sleep 0.2 mousedown 1 sleep 0.15 mouseup 1 sleep 0.1
 touch "$tmp/moved.flag"

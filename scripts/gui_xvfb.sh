@@ -30,3 +30,23 @@ done
 [ -s "$tmp/xvfb-display" ] || { echo "FAIL: Xvfb named no display in 10 s"; exit 1; }
 display=":$(head -n1 "$tmp/xvfb-display")"
 export DISPLAY="$display" SEEDLINGS_CONFIG_DIR="$tmp/config"
+# LABEL: the first item of that label's rectangle "x0 y0 x1 y1" (window pixels) from the widget
+# dump $tmp/widgets.json (--dump-widgets), once it is there; fails the test if the workbench
+# ($gui_pid) exits or the item never shows.
+gui_rect() {
+  local py=/usr/bin/python3 r
+  [ -x "$py" ] || py=python3
+  for _ in $(seq 1 $((600 * ${GUI_TIME_SCALE:-1}))); do
+    r=$("$py" - "$tmp/widgets.json" "$1" 2>/dev/null <<'PY' || true
+import json, sys
+items = [i for i in json.load(open(sys.argv[1]))["items"] if i["label"] == sys.argv[2]]
+if items:
+    print(" ".join(f"{v:.1f}" for v in items[0]["rect"]))
+PY
+)
+    [ -n "$r" ] && { echo "$r"; return 0; }
+    kill -0 "${gui_pid:-0}" 2>/dev/null || break
+    sleep 0.2
+  done
+  echo "FAIL: no '$1' in the widget dump" >&2; exit 1
+}
