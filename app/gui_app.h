@@ -201,6 +201,16 @@ class GuiApp {
   uint64_t uploadedVersion_ = 0, uploadedRequest_ = 0, postedVersion_ = 0;
   ImVec2 liveMin_{0, 0}, liveSize_{0, 0};
   std::vector<glm::ivec3> seedlingMarkers_;
+  // The live image's hover readout of the last frame (none when the mouse is off the image or
+  // its ray meets nothing): what the tooltip shows, for print-status and the Xvfb test.
+  struct HoverReadout {
+    glm::ivec2 pixel{0};
+    glm::vec3 voxel{0.0f};  // continuous 0-based index
+    glm::dvec3 rasMm{0.0};
+    float value = 0, depthMm = 0, opacity = 0;
+    std::string seedlings;
+  };
+  std::optional<HoverReadout> hover_;
   int frameIndex_ = 0;
 
   // Frame timing.

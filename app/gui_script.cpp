@@ -281,6 +281,14 @@ void GuiApp::runScript() {
                      {"sagittal", slices_.sliceOf(SliceAxis::Sagittal)},
                      {"axialZoom", slices_.zoomOf(SliceAxis::Axial)},
                      {"axialCentre", {slices_.centreOf(SliceAxis::Axial).x, slices_.centreOf(SliceAxis::Axial).y}}};
+      if (hover_)
+        j["hover"] = {{"pixel", {hover_->pixel.x, hover_->pixel.y}},
+                      {"voxel", {hover_->voxel.x, hover_->voxel.y, hover_->voxel.z}},
+                      {"ras", {hover_->rasMm.x, hover_->rasMm.y, hover_->rasMm.z}},
+                      {"value", hover_->value},
+                      {"depthMm", hover_->depthMm},
+                      {"opacity", hover_->opacity},
+                      {"seedlings", hover_->seedlings}};
       std::printf("%s\n", j.dump().c_str());
       std::fflush(stdout);
     } else if (cmd == "bench-phase") {

@@ -157,9 +157,12 @@ void GuiApp::drawLive(ImVec2 size) {
   ImGui::SetCursorPos(ImVec2(cursor.x + 0.5f * (avail.x - s.x), cursor.y + 0.5f * (avail.y - textH - s.y)));
   liveMin_ = ImGui::GetCursorScreenPos();
   liveSize_ = s;
-  ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(live_.id())), s);
+  // A named item, so tests find the image in the widget dump (ImGui::Image takes no ID).
+  ImGui::InvisibleButton("live image", s);
   const bool hovered = ImGui::IsItemHovered();
   ImDrawList* dl = ImGui::GetWindowDrawList();
+  dl->AddImage(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(live_.id())), liveMin_,
+               ImVec2(liveMin_.x + s.x, liveMin_.y + s.y));
   const glm::vec3 spacing = wb_->sampler().spacingMm();
   const float scale = s.x / float(std::max(1, live_.width()));
   const bool preview = wb_->latest().preview;
@@ -189,6 +192,7 @@ void GuiApp::drawLive(ImVec2 size) {
     letter(l.top, ImVec2(midX, liveMin_.y + pad));
     letter(l.bottom, ImVec2(midX, liveMin_.y + s.y - pad - th));
   }
+  hover_.reset();
   if (hovered) {
     const ImVec2 m = ImGui::GetIO().MousePos;
     const int x = int((m.x - liveMin_.x) / scale), y = int((m.y - liveMin_.y) / scale);
@@ -200,6 +204,7 @@ void GuiApp::drawLive(ImVec2 size) {
           "pixel (%d, %d)\nvoxel (%.1f, %.1f, %.1f) (0-based index)\nRAS (%.1f, %.1f, %.1f) mm\nvalue %.4g\n"
           "depth %.1f mm\naccumulated opacity %.3f (the ray's, without mattes)\n%s",
           x, y, p.voxel.x, p.voxel.y, p.voxel.z, ras.x, ras.y, ras.z, p.value, p.depthMm, p.opacity, in.c_str());
+      hover_ = HoverReadout{glm::ivec2(x, y), p.voxel, ras, p.value, p.depthMm, p.opacity, in};
     }
   }
   ImGui::Text("%dx%d shown at %.0f%%  %s", live_.width(), live_.height(), 100.0 * scale,

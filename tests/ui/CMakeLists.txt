@@ -38,6 +38,16 @@ if(TARGET seedlings)
   set_tests_properties(gui_cut_plane PROPERTIES LABELS gui TIMEOUT 150 SKIP_RETURN_CODE 77)
 endif()
 
+# The live image's hover readout with the real mouse over the analytic sphere
+# (scripts/gui_hover_test.sh).
+if(TARGET seedlings)
+  add_test(NAME gui_hover
+           COMMAND ${CMAKE_COMMAND} -E env SEEDLINGS=$<TARGET_FILE:seedlings>
+                   SEEDLINGS_CLI=$<TARGET_FILE:seedlings-cli>
+                   bash ${PROJECT_SOURCE_DIR}/scripts/gui_hover_test.sh)
+  set_tests_properties(gui_hover PROPERTIES LABELS gui TIMEOUT 150 SKIP_RETURN_CODE 77)
+endif()
+
 # The frame slider of a 4-D dataset, pressed with xdotool (scripts/gui_frame_test.sh).
 if(TARGET seedlings)
   add_test(NAME gui_frames
