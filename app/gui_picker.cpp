@@ -280,8 +280,13 @@ std::optional<SlicePick> PickerView::draw(const char* id, ImVec2 size, const Pic
   p.width = int(size.x);
   p.height = int(size.y);
   const ViewGeometry pv(p, in.sampler->volume().geometry());
-  fbo_.resize(p.width, p.height);
-  render(pv, in, mesh, meshVersion);
+  const RenderKey key{p, in.renderView->pose(), slice, mesh ? meshVersion : 0,
+                      in.window ? std::optional<WindowLevel>(*in.window) : std::nullopt};
+  if (fbo_.width() != p.width || fbo_.height() != p.height || !rendered_ || !(*rendered_ == key)) {
+    fbo_.resize(p.width, p.height);
+    render(pv, in, mesh, meshVersion);
+    rendered_ = key;
+  }
   ImGui::Image(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(fbo_.colorTexture())), size, ImVec2(0, 1),
                ImVec2(1, 0));
   ImGui::SetItemAllowOverlap();

@@ -73,6 +73,7 @@ class PickerView {
   std::optional<SlicePick> pickAt(ImVec2 fractions, const PickerInput& in) const;
   // After the volume changed: re-upload the mesh and re-sample the slice on the next draw.
   void invalidate() {
+    rendered_.reset();
     uploadedMesh_ = 0;
     sampledSlice_ = SlicePlane{-1.0f};
   }
@@ -102,6 +103,17 @@ class PickerView {
   GLsizei meshIndices_ = 0;
   SlicePlane sampledSlice_{-1.0f};
   CameraPose sampledPose_;
+  // What the offscreen image shows: drawn again only when one of these changes (under llvmpipe
+  // a picker frame of ch2's 157k-triangle mesh costs several ms of the GUI thread). The markers
+  // are ImGui lines over it, drawn every frame.
+  struct RenderKey {
+    CameraPose picker, rendering;
+    SlicePlane slice;
+    uint64_t meshVersion = 0;
+    std::optional<WindowLevel> window;
+    bool operator==(const RenderKey&) const = default;
+  };
+  std::optional<RenderKey> rendered_;
   std::vector<glm::vec2> sampled_;          // the slice's samples (value over the range, inside)
   std::optional<WindowLevel> shownWindow_;  // what the texture was coloured with
   ImVec2 lastMin_{0, 0}, lastSize_{0, 0};
