@@ -16,46 +16,12 @@
 #include "ui/widgets.h"
 
 namespace seed::gui {
-namespace {
-
-const char* kPanelNames[kPanelCount] = {"Session",           "Transfer function", "Matte",      "Priority",
-                                        "Seedling playback", "Cache statistics",  "Slice views"};
-
-}  // namespace
 
 std::filesystem::path configDir() {
   if (const char* d = std::getenv("SEEDLINGS_CONFIG_DIR")) return d;
   if (const char* x = std::getenv("XDG_CONFIG_HOME")) return std::filesystem::path(x) / "seedlings";
   if (const char* h = std::getenv("HOME")) return std::filesystem::path(h) / ".config" / "seedlings";
   return ".seedlings";
-}
-
-Layout loadLayout(const std::filesystem::path& file) {
-  Layout l;
-  std::ifstream in(file);
-  if (!in) return l;
-  try {
-    const nlohmann::json j = nlohmann::json::parse(in);
-    l.leftWidth = j.value("leftWidth", l.leftWidth);
-    l.rightWidth = j.value("rightWidth", l.rightWidth);
-    l.pickerFraction = std::clamp(j.value("pickerFraction", l.pickerFraction), 0.1f, 0.9f);
-    l.slicesFraction = std::clamp(j.value("slicesFraction", l.slicesFraction), 0.1f, 0.9f);
-    if (j.contains("show"))
-      for (int p = 0; p < kPanelCount; ++p) l.show[p] = j["show"].value(kPanelNames[p], true);
-  } catch (const std::exception&) {
-    return Layout{};
-  }
-  return l;
-}
-
-void saveLayout(const Layout& l, const std::filesystem::path& file) {
-  nlohmann::json j = {{"leftWidth", l.leftWidth}, {"rightWidth", l.rightWidth}, {"pickerFraction", l.pickerFraction}};
-  j["slicesFraction"] = l.slicesFraction;
-  for (int p = 0; p < kPanelCount; ++p) j["show"][kPanelNames[p]] = l.show[p];
-  std::error_code ec;
-  std::filesystem::create_directories(file.parent_path(), ec);
-  // The layout is a preference, not user data: a failed save is not worth a message.
-  [[maybe_unused]] const Status saved = writeFileAtomic(file, j.dump(2) + "\n");
 }
 
 GuiApp::GuiApp(std::unique_ptr<Workbench> wb, Layout layout) : layout_(layout) {
@@ -447,15 +413,6 @@ void GuiApp::drawPlayback(const WorkerStatus& st) {
   seedlingAction(a);
 }
 
-void GuiApp::drawPanels(Panel first, Panel last) {
-  for (int p = first; p <= last; ++p) {
-    if (!layout_.show[p]) continue;
-    ImGui::PushID(p);
-    if (ImGui::CollapsingHeader(kPanelNames[p], ImGuiTreeNodeFlags_DefaultOpen)) drawPanel(Panel(p));
-    ImGui::PopID();
-  }
-}
-
 void GuiApp::setDumpFiles(const std::filesystem::path& dumpFile, const std::filesystem::path& frameLog) {
   dumpFile_ = dumpFile;
   if (!frameLog.empty()) frameLog_ = std::fopen(frameLog.c_str(), "w");
@@ -523,39 +480,19 @@ void GuiApp::draw() {
       if (ImGui::MenuItem("Redo", "Ctrl+Shift+Z", false, history_.canRedo())) undoRedo(true);
       ImGui::EndMenu();
     }
-    if (ImGui::BeginMenu("View")) {
-      for (int p = 0; p < kPanelCount; ++p) ImGui::MenuItem(kPanelNames[p], nullptr, &layout_.show[p]);
-      if (ImGui::MenuItem("Reset layout")) layout_ = Layout{};
-      ImGui::EndMenu();
-    }
+    drawViewMenu();
     ImGui::TextDisabled("  %s  %dx%dx%d", wb_->loaded().volume->name().c_str(), wb_->loaded().volume->dims().x,
                         wb_->loaded().volume->dims().y, wb_->loaded().volume->dims().z);
     ImGui::EndMenuBar();
   }
   const ImVec2 avail = ImGui::GetContentRegionAvail();
-  const float h = avail.y;
-  const bool anyLeft = layout_.show[kSessionPanel] || layout_.show[kTfPanel] || layout_.show[kMattePanel];
-  const bool anyRight = layout_.show[kPriorityPanel] || layout_.show[kPlaybackPanel] || layout_.show[kStatsPanel];
-  if (anyLeft) {
-    ImGui::BeginChild("left", ImVec2(layout_.leftWidth, h), true);
-    drawPanels(kSessionPanel, kMattePanel);
-    ImGui::EndChild();
-    ui::splitter("##split-left", h, layout_.leftWidth, +1, 200, avail.x * 0.5f);
-  }
-  const float rightW = anyRight ? layout_.rightWidth + 6 : 0;
-  const float centerW = std::max(100.0f, ImGui::GetContentRegionAvail().x - rightW);
-  drawCenter(centerW, h);
-  if (anyRight) {
-    ui::splitter("##split-right", h, layout_.rightWidth, -1, 200, avail.x * 0.5f);
-    ImGui::BeginChild("right", ImVec2(0, h), true);
-    drawPanels(kPriorityPanel, kStatsPanel);
-    ImGui::EndChild();
-  }
+  drawDocked(avail.x, avail.y);
   drawModals();
   drawFileDialogs();
   ImGui::End();
   // Edits rest when no widget is held: a drag becomes one undo step when it ends.
   if (!ImGui::IsAnyItemActive()) history_.commit(edit_);
+  saveLayoutIfChanged();
 }
 
 void GuiApp::shortcutUndo(bool redo) {

@@ -25,6 +25,7 @@
 #include "app/gui_slices.h"
 #include "app/workbench.h"
 #include "engine/scene/edit_history.h"
+#include "ui/dock_layout.h"
 #include "ui/file_browser.h"
 #include "ui/matte_panel.h"
 #include "ui/playback_panel.h"
@@ -50,14 +51,25 @@ enum Panel {
   kPanelCount
 };
 
-// Kept between runs in <config>/layout.json. slicesFraction: the slice strip's share of the centre.
+const char* panelName(Panel p);             // its title: "Session", "Transfer function", ...
+Panel panelNamed(const std::string& name);  // kPanelCount when no panel has that title
+ui::DockLayout defaultDock();               // Session, TF, Matte left; Priority, playback, statistics right
+
+// Kept between runs in <config>/layout.json (app/gui_dock.cpp). slicesFraction: the slice
+// strip's share of the centre. show: every panel's View menu tick; for the docked panels (all
+// but the slice views) a mirror of dock, which owns their place and visibility.
 struct Layout {
   float leftWidth = 400, rightWidth = 360, pickerFraction = 0.5f, slicesFraction = 0.4f;
   std::array<bool, kPanelCount> show{true, true, true, true, true, true, true};
+  ui::DockLayout dock = defaultDock();
 };
 std::filesystem::path configDir();  // $SEEDLINGS_CONFIG_DIR, else $XDG_CONFIG_HOME or ~/.config /seedlings
-Layout loadLayout(const std::filesystem::path& file);  // defaults when missing or unreadable
+// Defaults for what is missing or broken (the whole file when it is not JSON; a bad panel list
+// part by part, ui::dockFromJson); a file from before docking keeps its "show" ticks.
+Layout loadLayout(const std::filesystem::path& file);
 void saveLayout(const Layout& layout, const std::filesystem::path& file);
+// Whether `a` and `b` differ by more than rounding (sizes by half a pixel).
+bool layoutChanged(const Layout& a, const Layout& b);
 
 // How the live image is magnified to fit its panel.
 enum class LiveFilter { Linear, Nearest };
@@ -97,6 +109,8 @@ class GuiApp {
   bool quit() const { return quit_; }
   int exitCode() const { return exitCode_; }
   const Layout& layout() const { return layout_; }
+  // Where the layout is saved whenever it changes (and the drag that changes it has ended).
+  void setLayoutFile(const std::filesystem::path& file);
 
  private:
   void adopt(std::unique_ptr<Workbench> workbench);
@@ -116,8 +130,23 @@ class GuiApp {
   bool tfPreset(ui::TfPresetAction action);
   bool dirty() const;
   void autoRebuild();
-  void drawPanels(Panel first, Panel last);
   void drawPanel(Panel p);
+  // Docking (app/gui_dock.cpp): the columns around the centre, their drag sources and drop zones.
+  struct DockDrop {
+    enum Kind { Above, Below, Tab, Column } kind = Column;
+    std::string panel, target;  // panel: the one dragged (filled in from the payload)
+    int column = 0;             // Column: into that column's end
+  };
+  void drawDocked(float width, float height);
+  void drawColumn(int column);
+  void drawViewMenu();
+  void dragSource(const std::string& panel);
+  // A drop zone [min, max] (screen px) doing `drop`; while hovered with a panel, [markMin,
+  // markMax] is highlighted and labelled with `what`, unless the drop would change nothing.
+  void dropZone(const std::string& id, ImVec2 min, ImVec2 max, ImVec2 markMin, ImVec2 markMax, const DockDrop& drop,
+                const std::string& what);
+  static bool applyDrop(ui::DockLayout& dock, const DockDrop& drop);
+  void saveLayoutIfChanged();
   void drawPlayback(const WorkerStatus& st);
   void drawStats(const WorkerStatus& st);  // cache statistics, timings, memory by stage
   // The hover readout's membership: "in seedling 0, 2" (list indices), "in no seedling".
@@ -158,6 +187,10 @@ class GuiApp {
   Session edit_;
   EditHistory history_;  // committed each frame no widget is active, so a drag is one step
   Layout layout_;
+  std::filesystem::path layoutFile_;  // empty: not saved (scripted runs)
+  Layout savedLayout_;                // as last saved
+  std::optional<DockDrop> dockDrop_;  // this frame's drop, applied once every column is drawn
+  std::string tabClicked_;            // this frame's tab click
   ui::TfEditorState tfState_;
   ui::TfPresetFileState tfPresetFile_;
   RenderMode mode_ = RenderMode::Composite;

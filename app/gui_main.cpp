@@ -158,6 +158,7 @@ int main(int argc, char** argv) {
   {
     seed::gui::GuiApp app(std::move(*wb), seed::gui::loadLayout(layoutFile));
     if (scripted) app.setScript(std::move(lines), !bench.empty());
+    if (!scripted) app.setLayoutFile(layoutFile);  // a test's or benchmark's moves are not kept
     app.setDumpFiles(dumpWidgets, frameLog);
     auto frameStart = std::chrono::steady_clock::now();
     std::string title = "Seedlings";

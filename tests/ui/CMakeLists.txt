@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 # Headless panel tests (label unit) and the Xvfb workbench test (label gui).
 add_executable(ui_tests ui_panels_test.cpp ui_item_check_test.cpp window_level_panel_test.cpp file_browser_test.cpp
-               recent_files_test.cpp)
+               recent_files_test.cpp dock_layout_test.cpp)
 target_link_libraries(ui_tests PRIVATE seedlings_ui GTest::gtest_main)
 gtest_discover_tests(ui_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
@@ -95,5 +95,17 @@ if(TARGET seedlings)
                      --random 180 --seed 1 --min-coverage 0.85)
     set_tests_properties(gui_monkey_random PROPERTIES LABELS "gui;slow" TIMEOUT 540 SKIP_RETURN_CODE 77
                          RUN_SERIAL TRUE)
+  endif()
+endif()
+
+# Docking with real X input (scripts/gui_dock_test.py): panels dragged onto the other column,
+# above a panel and onto one as a tab, hidden from the View menu, the layout kept over restarts,
+# Reset layout; old and broken layout files.
+if(TARGET seedlings)
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME gui_dock COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/gui_dock_test.py --seedlings
+                                   $<TARGET_FILE:seedlings>)
+    set_tests_properties(gui_dock PROPERTIES LABELS gui TIMEOUT 240 SKIP_RETURN_CODE 77)
   endif()
 endif()
