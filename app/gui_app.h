@@ -191,6 +191,7 @@ class GuiApp {
   Layout savedLayout_;                // as last saved
   std::optional<DockDrop> dockDrop_;  // this frame's drop, applied once every column is drawn
   std::string tabClicked_;            // this frame's tab click
+  bool panelDragged_ = false;         // a panel's title is being dragged this frame
   ui::TfEditorState tfState_;
   ui::TfPresetFileState tfPresetFile_;
   RenderMode mode_ = RenderMode::Composite;

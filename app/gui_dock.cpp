@@ -15,6 +15,7 @@
 
 #include "app/gui_app.h"
 #include "engine/base/atomic_file.h"
+#include "engine/base/check.h"
 #include "ui/widgets.h"
 
 namespace seed::gui {
@@ -131,7 +132,7 @@ void GuiApp::dragSource(const std::string& panel) {
 
 void GuiApp::dropZone(const std::string& id, ImVec2 min, ImVec2 max, ImVec2 markMin, ImVec2 markMax,
                       const DockDrop& drop, const std::string& what) {
-  if (max.x - min.x < 2 || max.y - min.y < 2) return;
+  if (!panelDragged_ || max.x - min.x < 2 || max.y - min.y < 2) return;
   if (!ImGui::BeginDragDropTargetCustom(ImRect(min, max), ImGui::GetID(id.c_str()))) return;
   const ImGuiDragDropFlags flags = ImGuiDragDropFlags_AcceptBeforeDelivery | ImGuiDragDropFlags_AcceptNoDrawDefaultRect;
   if (const ImGuiPayload* p = ImGui::AcceptDragDropPayload(kPayload, flags)) {
@@ -201,6 +202,7 @@ void GuiApp::drawColumn(int column) {
       ImGui::EndTabBar();
     }
     bottom = ImGui::GetCursorScreenPos().y - spacing;
+    if (!panelDragged_) continue;
     // Zones: the top third (at most 28 px) above, the bottom one below, the middle as a tab of
     // the panel shown there. Adjacent stacks share the gap between them half and half.
     const float band = std::min((bottom - top) / 3, 28.0f);
@@ -213,6 +215,7 @@ void GuiApp::drawColumn(int column) {
     dropZone(id + " below", ImVec2(x0, bottom - band), ImVec2(x1, bottom + 0.5f * spacing), ImVec2(x0, bottom - 3),
              ImVec2(x1, bottom + 3), DockDrop{DockDrop::Below, "", target}, "below " + target);
   }
+  if (!panelDragged_) return;
   // The column's empty end, down to the window's bottom edge.
   const float end = ImGui::GetWindowPos().y + ImGui::GetWindowSize().y - ImGui::GetStyle().WindowPadding.y;
   const std::string name = ui::dockColumnName(column);
@@ -224,6 +227,8 @@ void GuiApp::drawColumn(int column) {
 void GuiApp::drawDocked(float width, float h) {
   tabClicked_.clear();
   dockDrop_.reset();
+  const ImGuiPayload* payload = ImGui::GetDragDropPayload();
+  panelDragged_ = payload && payload->IsDataType(kPayload);  // else no zone is set up (no IDs made)
   const bool anyLeft = ui::columnShown(layout_.dock, 0), anyRight = ui::columnShown(layout_.dock, 1);
   if (anyLeft) {
     ImGui::BeginChild("left", ImVec2(layout_.leftWidth, h), true);
@@ -243,12 +248,12 @@ void GuiApp::drawDocked(float width, float h) {
   }
   // The centre's edges: into that side's column (its end), which brings back an emptied column.
   const ImVec2 c1(c0.x + centerW, c0.y + h);
-  if (const ImGuiPayload* p = ImGui::GetDragDropPayload(); p && p->IsDataType(kPayload)) {
+  if (panelDragged_) {
     ImDrawList* dl = ImGui::GetForegroundDrawList();  // where the edges are, while a panel is dragged
     dl->AddRectFilled(c0, ImVec2(c0.x + kEdgeBand, c1.y), IM_COL32(70, 140, 255, 30));
     dl->AddRectFilled(ImVec2(c1.x - kEdgeBand, c0.y), c1, IM_COL32(70, 140, 255, 30));
   }
-  for (int c = 0; c < ui::kDockColumns; ++c) {
+  for (int c = 0; panelDragged_ && c < ui::kDockColumns; ++c) {
     const bool left = c == 0;
     const ImVec2 a = left ? c0 : ImVec2(c1.x - kEdgeBand, c0.y), b = left ? ImVec2(c0.x + kEdgeBand, c1.y) : c1;
     const std::string name = ui::dockColumnName(c);
@@ -256,7 +261,11 @@ void GuiApp::drawDocked(float width, float h) {
              (ui::columnShown(layout_.dock, c) ? "the end of the " : "a new ") + name + " column");
   }
   if (!tabClicked_.empty()) ui::setActiveTab(layout_.dock, tabClicked_);
-  if (dockDrop_) applyDrop(layout_.dock, *dockDrop_);
+  if (dockDrop_) {
+    applyDrop(layout_.dock, *dockDrop_);
+    // Every panel still placed once: a drop is never a user error, so this is a bug check.
+    SEED_CHECK_EQ(ui::dockProblem(layout_.dock, ui::dockPanels(defaultDock())), std::string());
+  }
   for (int p = 0; p < kColumnPanels; ++p) layout_.show[p] = ui::isShown(layout_.dock, kPanelNames[p]);
 }
 
