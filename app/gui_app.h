@@ -131,21 +131,9 @@ class GuiApp {
   bool dirty() const;
   void autoRebuild();
   void drawPanel(Panel p);
-  // Docking (app/gui_dock.cpp): the columns around the centre, their drag sources and drop zones.
-  struct DockDrop {
-    enum Kind { Above, Below, Tab, Column } kind = Column;
-    std::string panel, target;  // panel: the one dragged (filled in from the payload)
-    int column = 0;             // Column: into that column's end
-  };
+  // The columns around the centre and their docking (app/gui_dock.cpp, ui/dock_view.h).
   void drawDocked(float width, float height);
-  void drawColumn(int column);
   void drawViewMenu();
-  void dragSource(const std::string& panel);
-  // A drop zone [min, max] (screen px) doing `drop`; while hovered with a panel, [markMin,
-  // markMax] is highlighted and labelled with `what`, unless the drop would change nothing.
-  void dropZone(const std::string& id, ImVec2 min, ImVec2 max, ImVec2 markMin, ImVec2 markMax, const DockDrop& drop,
-                const std::string& what);
-  static bool applyDrop(ui::DockLayout& dock, const DockDrop& drop);
   void saveLayoutIfChanged();
   void drawPlayback(const WorkerStatus& st);
   void drawStats(const WorkerStatus& st);  // cache statistics, timings, memory by stage
@@ -189,9 +177,6 @@ class GuiApp {
   Layout layout_;
   std::filesystem::path layoutFile_;  // empty: not saved (scripted runs)
   Layout savedLayout_;                // as last saved
-  std::optional<DockDrop> dockDrop_;  // this frame's drop, applied once every column is drawn
-  std::string tabClicked_;            // this frame's tab click
-  bool panelDragged_ = false;         // a panel's title is being dragged this frame
   ui::TfEditorState tfState_;
   ui::TfPresetFileState tfPresetFile_;
   RenderMode mode_ = RenderMode::Composite;

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 # Headless panel tests (label unit) and the Xvfb workbench test (label gui).
 add_executable(ui_tests ui_panels_test.cpp ui_item_check_test.cpp window_level_panel_test.cpp file_browser_test.cpp
-               recent_files_test.cpp dock_layout_test.cpp)
+               recent_files_test.cpp dock_layout_test.cpp dock_view_test.cpp)
 target_link_libraries(ui_tests PRIVATE seedlings_ui GTest::gtest_main)
 gtest_discover_tests(ui_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
