@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 // The workbench window's contents: a tiled layout (left panels | picker and live image, side by
-// side or stacked, whichever shows them larger | right panels) with draggable splitters, the
-// View menu, confirmations (quit with unsaved changes, overwriting a recording), and the
-// scripted-actions runner used by tests and --bench-ui (app/gui_script.cpp). GUI thread only;
+// side or stacked, whichever shows them larger | right panels; the panels dock, app/gui_dock.cpp)
+// with draggable splitters, the View menu, confirmations (quit with unsaved changes, overwriting
+// a recording), and the scripted-actions runner used by tests and --bench-ui (app/gui_script.cpp). GUI thread only;
 // all engine work goes through the Workbench's worker.
 #include <array>
 #include <chrono>
@@ -51,7 +51,6 @@ enum Panel {
   kPanelCount
 };
 
-const char* panelName(Panel p);             // its title: "Session", "Transfer function", ...
 Panel panelNamed(const std::string& name);  // kPanelCount when no panel has that title
 ui::DockLayout defaultDock();               // Session, TF, Matte left; Priority, playback, statistics right
 

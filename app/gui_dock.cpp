@@ -30,8 +30,6 @@ bool moved(float a, float b, float tolerance) { return std::abs(a - b) > toleran
 
 }  // namespace
 
-const char* panelName(Panel p) { return p >= 0 && p < kPanelCount ? kPanelNames[p] : "?"; }
-
 Panel panelNamed(const std::string& name) {
   for (int p = 0; p < kPanelCount; ++p)
     if (name == kPanelNames[p]) return Panel(p);
