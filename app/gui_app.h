@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: MIT
 #pragma once
 // The workbench window's contents: a tiled layout (left panels | picker and live image, side by
-// side or stacked, whichever shows them larger | right panels) with draggable splitters, the
-// View menu, confirmations (quit with unsaved changes, overwriting a recording), and the
-// scripted-actions runner used by tests and --bench-ui (app/gui_script.cpp). GUI thread only;
+// side or stacked, whichever shows them larger | right panels; the panels dock, app/gui_dock.cpp)
+// with draggable splitters, the View menu, confirmations (quit with unsaved changes, overwriting
+// a recording), and the scripted-actions runner used by tests and --bench-ui (app/gui_script.cpp). GUI thread only;
 // all engine work goes through the Workbench's worker.
 #include <array>
 #include <chrono>
@@ -25,6 +25,7 @@
 #include "app/gui_slices.h"
 #include "app/workbench.h"
 #include "engine/scene/edit_history.h"
+#include "ui/dock_layout.h"
 #include "ui/file_browser.h"
 #include "ui/matte_panel.h"
 #include "ui/playback_panel.h"
@@ -50,14 +51,24 @@ enum Panel {
   kPanelCount
 };
 
-// Kept between runs in <config>/layout.json. slicesFraction: the slice strip's share of the centre.
+Panel panelNamed(const std::string& name);  // kPanelCount when no panel has that title
+ui::DockLayout defaultDock();               // Session, TF, Matte left; Priority, playback, statistics right
+
+// Kept between runs in <config>/layout.json (app/gui_dock.cpp). slicesFraction: the slice
+// strip's share of the centre. show: every panel's View menu tick; for the docked panels (all
+// but the slice views) a mirror of dock, which owns their place and visibility.
 struct Layout {
   float leftWidth = 400, rightWidth = 360, pickerFraction = 0.5f, slicesFraction = 0.4f;
   std::array<bool, kPanelCount> show{true, true, true, true, true, true, true};
+  ui::DockLayout dock = defaultDock();
 };
 std::filesystem::path configDir();  // $SEEDLINGS_CONFIG_DIR, else $XDG_CONFIG_HOME or ~/.config /seedlings
-Layout loadLayout(const std::filesystem::path& file);  // defaults when missing or unreadable
+// Defaults for what is missing or broken (the whole file when it is not JSON; a bad panel list
+// part by part, ui::dockFromJson); a file from before docking keeps its "show" ticks.
+Layout loadLayout(const std::filesystem::path& file);
 void saveLayout(const Layout& layout, const std::filesystem::path& file);
+// Whether `a` and `b` differ by more than rounding (sizes by half a pixel).
+bool layoutChanged(const Layout& a, const Layout& b);
 
 // How the live image is magnified to fit its panel.
 enum class LiveFilter { Linear, Nearest };
@@ -97,6 +108,8 @@ class GuiApp {
   bool quit() const { return quit_; }
   int exitCode() const { return exitCode_; }
   const Layout& layout() const { return layout_; }
+  // Where the layout is saved whenever it changes (and the drag that changes it has ended).
+  void setLayoutFile(const std::filesystem::path& file);
 
  private:
   void adopt(std::unique_ptr<Workbench> workbench);
@@ -116,8 +129,11 @@ class GuiApp {
   bool tfPreset(ui::TfPresetAction action);
   bool dirty() const;
   void autoRebuild();
-  void drawPanels(Panel first, Panel last);
   void drawPanel(Panel p);
+  // The columns around the centre and their docking (app/gui_dock.cpp, ui/dock_view.h).
+  void drawDocked(float width, float height);
+  void drawViewMenu();
+  void saveLayoutIfChanged();
   void drawPlayback(const WorkerStatus& st);
   void drawStats(const WorkerStatus& st);  // cache statistics, timings, memory by stage
   // The hover readout's membership: "in seedling 0, 2" (list indices), "in no seedling".
@@ -158,6 +174,8 @@ class GuiApp {
   Session edit_;
   EditHistory history_;  // committed each frame no widget is active, so a drag is one step
   Layout layout_;
+  std::filesystem::path layoutFile_;  // empty: not saved (scripted runs)
+  Layout savedLayout_;                // as last saved
   ui::TfEditorState tfState_;
   ui::TfPresetFileState tfPresetFile_;
   LiveFilter liveFilter_ = LiveFilter::Linear;
