@@ -7,6 +7,8 @@
 #   scripts/install-deps.sh --fuzz    also the libFuzzer toolchain (scripts/fuzz.sh, .ci/run)
 #   scripts/install-deps.sh --cluster also Slurm and munge for the cluster test and
 #                                     scripts/slurm-local.sh
+#   scripts/install-deps.sh --bench   also VTK's Python bindings for scripts/bench_vtk.py (the peer
+#                                     figures of docs/benchmarks.md; not needed by CI)
 # Flags combine. Each package is listed with what uses it.
 set -euo pipefail
 pkgs=(cmake ninja-build g++ pkg-config      # the build
@@ -31,7 +33,8 @@ for arg in "$@"; do
                    clang-format) ;;              # format_check (scripts/format.sh)
     --fuzz) pkgs+=(clang clang-14 libclang-rt-14-dev) ;;  # libFuzzer + sanitizer runtimes (scripts/fuzz.sh)
     --cluster) pkgs+=(slurm-wlm munge) ;;  # a single-node Slurm (tests/cluster/)
-    *) echo "install-deps: unknown flag $arg (expected --test, --fuzz, --cluster)" >&2; exit 2 ;;
+    --bench) pkgs+=(python3-vtk9 xvfb xauth) ;;  # VTK's ray caster, offscreen under Xvfb (scripts/bench_vtk.py)
+    *) echo "install-deps: unknown flag $arg (expected --test, --fuzz, --cluster, --bench)" >&2; exit 2 ;;
   esac
 done
 missing=()

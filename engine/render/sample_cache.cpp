@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "engine/base/memory_stage.h"
@@ -71,92 +72,125 @@ Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometr
   cache.valueMin_ = sampler.minValue();
   const float range = sampler.maxValue() - sampler.minValue();
   cache.valueScale_ = range > 0 ? range / 255.0f : 1.0f;
-  const float maxG = sampler.maxGradientMagnitude();
+  // The largest gradient is a whole-volume pass: only a cache with the gradient channel needs it.
+  const float maxG = channels.gradientMagnitude ? sampler.maxGradientMagnitude() : 0.0f;
   cache.gradScale_ = maxG > 0 ? maxG / 255.0f : 1.0f;
 
   const int64_t rayCount = view.rayCount();
-  const int width = view.width();
+  const int width = view.width(), height = view.height();
   const glm::vec3 invSpacing = 1.0f / cache.spacing_;
   const float step = cache.stepMm_;
   const TransparentRange transparent = sampling.transparent;
   auto samplePoint = [&](const Ray& r, int k) {
     return (r.originMm + r.dirMm * (r.tNear + (k + 0.5f) * step)) * invSpacing;
   };
-
-  // Pass 1: count stored samples and runs per ray (values only), so pass 2 writes in place.
-  std::vector<uint64_t> keptPerRay(rayCount + 1, 0);
-  std::vector<uint32_t> runsPerRay(rayCount + 1, 0);
-  std::vector<int64_t> totalPerRow(view.height(), 0);
-  std::atomic<int64_t> rowsDone{0};
-  const double rows2 = 2.0 * view.height();
-  parallelFor(view.height(), options.threads, 1, [&](int64_t y0, int64_t y1) {
-    for (int y = int(y0); y < y1; ++y) {
-      if (cancelled(options.progress)) return;
-      for (int x = 0; x < width; ++x) {
-        const int64_t r = int64_t(y) * width + x;
-        const Ray ray = view.ray(x, y);
-        const int n = sampleCount(ray, step);
-        RunWriter runs;
-        uint32_t runCount = 0;
-        uint64_t kept = 0;
-        auto count = [&](CacheRun) { ++runCount; };
-        for (int k = 0; k < n; ++k) {
-          if (transparent.contains(sampler.value(samplePoint(ray, k)))) {
-            runs.skipped();
-          } else {
-            runs.stored(count);
-            ++kept;
-          }
-        }
-        runs.finish(count);
-        keptPerRay[r] = kept;
-        runsPerRay[r] = runCount;
-        totalPerRow[y] += n;
-      }
-      reportProgress(options.progress, (rowsDone.fetch_add(1) + 1) / rows2);
-    }
-  });
-  if (cancelled(options.progress)) return Error{"", "", "cancelled"};
-
-  // Bitmap of non-empty rays, rank counts and dense records (with a sentinel at the end).
-  const size_t words = size_t((rayCount + 63) / 64);
-  cache.rayBits_.assign(words, 0);
-  cache.rayRank_.assign(words, 0);
-  int64_t nonEmpty = 0;
-  for (int64_t r = 0; r < rayCount; ++r) nonEmpty += keptPerRay[r] > 0;
-  cache.records_.reserve(nonEmpty + 1);
-  uint64_t sampleOffset = 0, runOffset = 0;
-  for (int64_t r = 0; r < rayCount; ++r) {
-    if ((r & 63) == 0) cache.rayRank_[r >> 6] = uint32_t(cache.records_.size());
-    if (keptPerRay[r] == 0) continue;
-    cache.rayBits_[r >> 6] |= uint64_t(1) << (r & 63);
-    cache.records_.push_back(
-        {uint32_t(sampleOffset), uint32_t(runOffset), view.ray(int(r % width), int(r / width)).tNear});
-    sampleOffset += keptPerRay[r];
-    runOffset += runsPerRay[r];
-  }
-  cache.records_.push_back({uint32_t(sampleOffset), uint32_t(runOffset), 0.0f});
-  for (int64_t t : totalPerRow) cache.samplesTotal_ += t;
-  if (runOffset > 0xffffffffull) return Error{"", "sampling.stepVoxels", "too many runs for one cache"};
-  if (sampleOffset > 0xffffffffull)
-    return Error{"", "sampling.stepVoxels", "more than 2^32 stored samples for one cache; use a larger step"};
-
-  const uint64_t kept = sampleOffset;
   if (channels.seedlings < 0 || channels.seedlings > 64)
     return Error{"", "seedlings", "between 0 and 64 seedlings per cache"};
   if (channels.seedlings > 0 && !(channels.maxDistanceMm > 0.0f && std::isfinite(channels.maxDistanceMm)))
     return Error{"", "maxDistanceMm", "must be a finite number > 0"};
   cache.distScale_ = channels.maxDistanceMm / 254.0f;
   const int bytesPerSample = 3 + (channels.gradientMagnitude ? 1 : 0) + channels.seedlings;
-  const uint64_t need =
-      kept * bytesPerSample + runOffset * sizeof(CacheRun) + cache.records_.size() * sizeof(RayRecord) + words * 12;
-  if (need > options.memoryBudgetBytes) {
+  auto overBudget = [&](uint64_t kept, uint64_t runs, uint64_t records, uint64_t words) -> std::optional<Error> {
+    const uint64_t need = kept * bytesPerSample + runs * sizeof(CacheRun) + records * sizeof(RayRecord) + words * 12;
+    if (need <= options.memoryBudgetBytes) return std::nullopt;
     std::ostringstream os;
     os << "the cache needs " << mib(need) << " (" << kept << " samples kept at a step of " << sampling.stepVoxels
        << " voxels), more than the budget of " << mib(options.memoryBudgetBytes)
        << "; use a larger step or a smaller image";
     return Error{"", "memoryBudgetBytes", os.str()};
+  };
+
+  // One pass over every in-box sample: classify by the value, and where the sample is stored,
+  // take the gradient from the same cell (the sampler computes it on demand). Rows write their
+  // own buffers (sizes are known only afterwards); they are then copied into place.
+  const glm::vec3 right = view.rightMm(), up = view.upMm(), back = view.towardEyeMm();
+  const uint32_t zeroCode = zeroGradientCode();
+  const float zeroGradient =
+      1e-6f * std::max(range, 1e-30f) / std::min({cache.spacing_.x, cache.spacing_.y, cache.spacing_.z});
+  const float invValue = 1.0f / cache.valueScale_, invGrad = 1.0f / cache.gradScale_;
+  struct RowOut {
+    std::vector<uint8_t> value, grad;
+    std::vector<uint16_t> normal;
+    std::vector<CacheRun> runs;
+    int64_t total = 0;
+  };
+  std::vector<RowOut> rows(static_cast<size_t>(height));
+  std::vector<uint64_t> keptPerRay(size_t(rayCount), 0);
+  std::vector<uint32_t> runsPerRay(size_t(rayCount), 0);
+  std::vector<float> tNear(size_t(rayCount), 0.0f);
+  std::atomic<int64_t> rowsDone{0};
+  std::atomic<uint64_t> keptSoFar{0};
+  std::atomic<bool> tooMany{false};
+  const uint64_t keptLimit = options.memoryBudgetBytes / uint64_t(bytesPerSample) + 1;
+  sampler.visit([&](const auto& kernel) {
+    parallelFor(height, options.threads, 1, [&](int64_t y0, int64_t y1) {
+      for (int y = int(y0); y < y1; ++y) {
+        if (cancelled(options.progress) || tooMany.load(std::memory_order_relaxed)) return;
+        RowOut& out = rows[size_t(y)];
+        auto emit = [&](CacheRun run) { out.runs.push_back(run); };
+        for (int x = 0; x < width; ++x) {
+          const int64_t r = int64_t(y) * width + x;
+          const Ray ray = view.ray(x, y);
+          const int n = sampleCount(ray, step);
+          tNear[size_t(r)] = ray.tNear;
+          const size_t runs0 = out.runs.size(), kept0 = out.value.size();
+          RunWriter runs;
+          for (int k = 0; k < n; ++k) {
+            const auto cell = kernel.cell(samplePoint(ray, k));
+            const float v = kernel.value(cell);
+            if (transparent.contains(v)) {
+              runs.skipped();
+              continue;
+            }
+            runs.stored(emit);
+            const glm::vec3 g = kernel.gradient(cell);
+            out.value.push_back(quantize((v - cache.valueMin_) * invValue / 255.0f));
+            // shadingNormal in the view frame, -g (any length; the codec normalises) turned toward
+            // the viewer as two-sided shading does; +z for a zero gradient.
+            const float len = glm::length(g);
+            glm::vec3 nv = -glm::vec3(glm::dot(g, right), glm::dot(g, up), glm::dot(g, back));
+            if (nv.z < 0.0f) nv = -nv;
+            out.normal.push_back(uint16_t(len > zeroGradient ? encodeNormal(nv) : zeroCode));
+            if (channels.gradientMagnitude) out.grad.push_back(quantize(len * invGrad / 255.0f));
+          }
+          runs.finish(emit);
+          keptPerRay[size_t(r)] = out.value.size() - kept0;
+          runsPerRay[size_t(r)] = uint32_t(out.runs.size() - runs0);
+          out.total += n;
+        }
+        // A cache over the budget stops early instead of filling memory first.
+        if (keptSoFar.fetch_add(out.value.size()) + out.value.size() > keptLimit) tooMany = true;
+        reportProgress(options.progress, 0.95 * double(rowsDone.fetch_add(1) + 1) / height);
+      }
+    });
+  });
+  if (cancelled(options.progress)) return Error{"", "", "cancelled"};
+  if (tooMany) return *overBudget(keptSoFar.load(), 0, 0, 0);
+
+  // Bitmap of non-empty rays, rank counts and dense records (with a sentinel at the end).
+  const size_t words = size_t((rayCount + 63) / 64);
+  cache.rayBits_.assign(words, 0);
+  cache.rayRank_.assign(words, 0);
+  int64_t nonEmpty = 0;
+  for (int64_t r = 0; r < rayCount; ++r) nonEmpty += keptPerRay[size_t(r)] > 0;
+  cache.records_.reserve(size_t(nonEmpty) + 1);
+  uint64_t sampleOffset = 0, runOffset = 0;
+  for (int64_t r = 0; r < rayCount; ++r) {
+    if ((r & 63) == 0) cache.rayRank_[size_t(r) >> 6] = uint32_t(cache.records_.size());
+    if (keptPerRay[size_t(r)] == 0) continue;
+    cache.rayBits_[size_t(r) >> 6] |= uint64_t(1) << (r & 63);
+    cache.records_.push_back({uint32_t(sampleOffset), uint32_t(runOffset), tNear[size_t(r)]});
+    sampleOffset += keptPerRay[size_t(r)];
+    runOffset += runsPerRay[size_t(r)];
   }
+  cache.records_.push_back({uint32_t(sampleOffset), uint32_t(runOffset), 0.0f});
+  for (const RowOut& row : rows) cache.samplesTotal_ += row.total;
+  if (runOffset > 0xffffffffull) return Error{"", "sampling.stepVoxels", "too many runs for one cache"};
+  if (sampleOffset > 0xffffffffull)
+    return Error{"", "sampling.stepVoxels", "more than 2^32 stored samples for one cache; use a larger step"};
+
+  const uint64_t kept = sampleOffset;
+  if (auto e = overBudget(kept, runOffset, cache.records_.size(), words)) return *e;
   try {
     cache.runs_.resize(runOffset);
     cache.value_.resize(kept);
@@ -165,56 +199,29 @@ Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometr
     cache.dist_.assign(channels.seedlings, std::vector<uint8_t>(kept, 255));
     cache.reach_.assign(size_t(channels.seedlings), channels.maxDistanceMm);
   } catch (const std::bad_alloc&) {
+    const uint64_t need = kept * bytesPerSample + runOffset * sizeof(CacheRun);
     return Error{"", "memoryBudgetBytes", "out of memory allocating " + mib(need) + " of cache"};
   }
-
-  // Pass 2: fill channels.
-  const glm::vec3 right = view.rightMm(), up = view.upMm(), back = view.towardEyeMm();
-  const uint32_t zeroCode = zeroGradientCode();
-  const float zeroGradient =
-      1e-6f * std::max(range, 1e-30f) / std::min({cache.spacing_.x, cache.spacing_.y, cache.spacing_.z});
-  const float invValue = 1.0f / cache.valueScale_, invGrad = 1.0f / cache.gradScale_;
-  parallelFor(view.height(), options.threads, 1, [&](int64_t y0, int64_t y1) {
-    for (int y = int(y0); y < y1; ++y) {
-      if (cancelled(options.progress)) return;
-      for (int x = 0; x < width; ++x) {
-        const int64_t r = int64_t(y) * width + x;
-        const RaySpan rec = cache.ray(r);
-        if (rec.runCount == 0) continue;
-        const Ray ray = view.ray(x, y);
-        const int n = sampleCount(ray, step);
-        RunWriter runs;
-        CacheRun* runOut = cache.runs_.data() + rec.firstRun;
-        auto emit = [&](CacheRun run) { *runOut++ = run; };
-        uint64_t s = rec.firstSample;
-        for (int k = 0; k < n; ++k) {
-          const glm::vec3 p = samplePoint(ray, k);
-          if (transparent.contains(sampler.value(p))) {
-            runs.skipped();
-            continue;
-          }
-          runs.stored(emit);
-          float v;
-          glm::vec3 g;
-          sampler.sample(p, v, g);
-          cache.value_[s] = quantize((v - cache.valueMin_) * invValue / 255.0f);
-          // shadingNormal in the view frame, -g (any length; the codec normalises) turned toward
-          // the viewer as two-sided shading does; +z for a zero gradient.
-          const float len = glm::length(g);
-          glm::vec3 nv = -glm::vec3(glm::dot(g, right), glm::dot(g, up), glm::dot(g, back));
-          if (nv.z < 0.0f) nv = -nv;
-          cache.normal_[s] = uint16_t(len > zeroGradient ? encodeNormal(nv) : zeroCode);
-          if (channels.gradientMagnitude) cache.grad_[s] = quantize(len * invGrad / 255.0f);
-          ++s;
-        }
-        runs.finish(emit);
-        SEED_CHECK_EQ(s, rec.endSample);
-        SEED_CHECK_EQ(runOut - cache.runs_.data(), int64_t(rec.firstRun) + rec.runCount);
-      }
-      reportProgress(options.progress, (rowsDone.fetch_add(1) + 1) / rows2);
+  // Rows in place: each row's samples and runs follow the previous row's.
+  std::vector<uint64_t> rowSample(size_t(height) + 1, 0), rowRun(size_t(height) + 1, 0);
+  for (int y = 0; y < height; ++y) {
+    rowSample[size_t(y) + 1] = rowSample[size_t(y)] + rows[size_t(y)].value.size();
+    rowRun[size_t(y) + 1] = rowRun[size_t(y)] + rows[size_t(y)].runs.size();
+  }
+  SEED_CHECK_EQ(rowSample.back(), kept);
+  SEED_CHECK_EQ(rowRun.back(), runOffset);
+  parallelFor(height, options.threads, 16, [&](int64_t y0, int64_t y1) {
+    for (int64_t y = y0; y < y1; ++y) {
+      RowOut& row = rows[size_t(y)];
+      std::copy(row.value.begin(), row.value.end(), cache.value_.begin() + std::ptrdiff_t(rowSample[size_t(y)]));
+      std::copy(row.normal.begin(), row.normal.end(), cache.normal_.begin() + std::ptrdiff_t(rowSample[size_t(y)]));
+      if (channels.gradientMagnitude)
+        std::copy(row.grad.begin(), row.grad.end(), cache.grad_.begin() + std::ptrdiff_t(rowSample[size_t(y)]));
+      std::copy(row.runs.begin(), row.runs.end(), cache.runs_.begin() + std::ptrdiff_t(rowRun[size_t(y)]));
+      row = RowOut{};
     }
   });
-  if (cancelled(options.progress)) return Error{"", "", "cancelled"};
+  reportProgress(options.progress, 1.0);
   return cache;
 }
 

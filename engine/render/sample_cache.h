@@ -111,7 +111,7 @@ class SampleCache {
   float stepMm() const { return stepMm_; }
   float valueMin() const { return valueMin_; }        // value code 0
   float valueScale() const { return valueScale_; }    // value = valueMin + code * valueScale
-  float gradientScale() const { return gradScale_; }  // |grad| = code * gradientScale
+  float gradientScale() const { return gradScale_; }  // |grad| = code * gradientScale (1 without that channel)
   glm::vec3 spacingMm() const { return spacing_; }
   CacheStats stats() const;
 
