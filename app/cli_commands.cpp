@@ -5,9 +5,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <functional>
 #include <map>
 #include <optional>
+#include <type_traits>
 
 #include <nlohmann/json.hpp>
 
@@ -74,25 +76,83 @@ Result<std::unique_ptr<Scene>> openScene(LoadedSession loaded, const SceneOption
 
 namespace {
 
-// Exact percentiles over the finite voxels (nth_element on a float copy).
-std::vector<double> percentiles(const Volume& v, const std::vector<double>& ps) {
-  std::vector<float> values;
-  values.reserve(size_t(v.geometry().voxelCount()));
-  for (int64_t i = 0; i < v.geometry().voxelCount(); ++i) {
-    const double x = v.at(i);
-    if (std::isfinite(x)) values.push_back(float(x));
+// A 32-bit key in the order of the values: the voxel's bits made monotonic (floats: sign flip).
+template <typename T>
+uint32_t orderKey(T v) {
+  if constexpr (std::is_same_v<T, float>) {
+    uint32_t b;
+    std::memcpy(&b, &v, 4);
+    return (b & 0x80000000u) ? ~b : b | 0x80000000u;
+  } else if constexpr (std::is_signed_v<T>) {
+    return uint32_t(int32_t(v) + 32768);
+  } else {
+    return uint32_t(v);
   }
-  std::vector<double> out;
-  for (double p : ps) {
-    if (values.empty()) {
-      out.push_back(0);
-      continue;
+}
+template <typename T>
+T fromOrderKey(uint32_t k) {
+  if constexpr (std::is_same_v<T, float>) {
+    const uint32_t b = (k & 0x80000000u) ? k & 0x7fffffffu : ~k;
+    float v;
+    std::memcpy(&v, &b, 4);
+    return v;
+  } else if constexpr (std::is_signed_v<T>) {
+    return T(int32_t(k) - 32768);
+  } else {
+    return T(k);
+  }
+}
+
+// The k-th smallest finite voxel (0-based) of each rank, exactly, without a copy of the volume:
+// a radix select on the order key, high 16 bits then low 16 bits (two passes per rank).
+template <typename T>
+std::vector<double> kthValues(const Volume& v, const std::vector<uint64_t>& ranks) {
+  const uint8_t* p = v.bytes().data();
+  const int64_t n = v.geometry().voxelCount();
+  auto key = [&](int64_t i, uint32_t& out) {
+    T x;
+    std::memcpy(&x, p + i * int64_t(sizeof(T)), sizeof(T));
+    if constexpr (std::is_same_v<T, float>) {
+      if (!std::isfinite(x)) return false;
     }
-    const size_t k = std::min(values.size() - 1, size_t(std::llround(p / 100.0 * double(values.size() - 1))));
-    std::nth_element(values.begin(), values.begin() + k, values.end());
-    out.push_back(values[k]);
+    out = orderKey(x);
+    return true;
+  };
+  std::vector<double> out;
+  std::vector<uint64_t> high(65536, 0), low(65536, 0);
+  for (int64_t i = 0; i < n; ++i)
+    if (uint32_t k; key(i, k)) ++high[k >> 16];
+  for (uint64_t rank : ranks) {
+    uint64_t below = 0;
+    uint32_t h = 0;
+    while (below + high[h] <= rank) below += high[h++];
+    std::fill(low.begin(), low.end(), 0);
+    for (int64_t i = 0; i < n; ++i)
+      if (uint32_t k; key(i, k) && (k >> 16) == h) ++low[k & 0xffff];
+    uint32_t l = 0;
+    while (below + low[l] <= rank) below += low[l++];
+    out.push_back(double(fromOrderKey<T>((h << 16) | l)));
   }
   return out;
+}
+
+// Exact percentiles over the finite voxels: the value of rank round(p/100 * (count - 1)).
+std::vector<double> percentiles(const Volume& v, const std::vector<double>& ps) {
+  const uint64_t finite = uint64_t(v.geometry().voxelCount() - v.nonFiniteCount());
+  if (finite == 0) return std::vector<double>(ps.size(), 0.0);
+  std::vector<uint64_t> ranks;
+  for (double p : ps) ranks.push_back(std::min(finite - 1, uint64_t(std::llround(p / 100.0 * double(finite - 1)))));
+  switch (v.type()) {
+    case ScalarType::U8:
+      return kthValues<uint8_t>(v, ranks);
+    case ScalarType::I16:
+      return kthValues<int16_t>(v, ranks);
+    case ScalarType::U16:
+      return kthValues<uint16_t>(v, ranks);
+    case ScalarType::F32:
+      break;
+  }
+  return kthValues<float>(v, ranks);
 }
 
 json cacheStatsJson(const CacheStats& st) {

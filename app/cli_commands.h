@@ -134,6 +134,7 @@ int runAccuracy(const CommonOptions& options, const AccuracyCliOptions& accuracy
 
 // `scaling`: cost against image, volume and seedling size (engine/studies/scaling.h) into `output`;
 // `quick` uses tiny sizes (a smoke run).
-int runScaling(const std::string& output, bool quick, int threads);
+// `large` adds a 1024^3 phantom to the volume sweep.
+int runScaling(const std::string& output, bool quick, bool large, int threads);
 
 }  // namespace seed::cli

@@ -238,12 +238,15 @@ int runCli(int argc, char** argv) {
   batchCmd->footer(kExitFooter);
 
   std::string scalingOut;
-  bool scalingQuick = false;
+  bool scalingQuick = false, scalingLarge = false;
   int scalingThreads = 0;
   CLI::App* scalingCmd = app.add_subcommand(
       "scaling", "cost against image, volume and seedling size on the phantom: table, fits, plots into DIR");
   scalingCmd->add_option("-o,--output", scalingOut, "output folder")->required();
   scalingCmd->add_flag("--quick", scalingQuick, "tiny sizes: a smoke run in seconds");
+  scalingCmd->add_flag(
+      "--large", scalingLarge,
+      "also a 1024^3 phantom in the volume sweep (2 GiB uint16; minutes, about 7 GiB while it is made)");
   scalingCmd->add_option("--threads", scalingThreads, "threads (0 = all cores)")->check(CLI::Range(0, 4096));
   scalingCmd->footer(kExitFooter);
 
@@ -267,7 +270,7 @@ int runCli(int argc, char** argv) {
     if (benchGrow->parsed()) return runBenchGrow(benchGrowOpts, benchFrames, benchJumps);
     if (tuneCmd->parsed()) return runTune(tune);
     if (accuracyCmd->parsed()) return runAccuracy(accuracyOpts, accuracy);
-    if (scalingCmd->parsed()) return runScaling(scalingOut, scalingQuick, scalingThreads);
+    if (scalingCmd->parsed()) return runScaling(scalingOut, scalingQuick, scalingLarge, scalingThreads);
     if (batchCmd->parsed()) return runBatch(batch);
   } catch (const std::bad_alloc&) {
     // The machine or ulimit -v gave less than a stage needed: an Error naming the stage and the

@@ -7,7 +7,7 @@
 
 namespace seed::cli {
 
-int runScaling(const std::string& output, bool quick, int threads) {
+int runScaling(const std::string& output, bool quick, bool large, int threads) {
   ScalingOptions o;
   o.threads = threads;
   if (quick) {  // seconds, for tests and smoke runs
@@ -18,6 +18,7 @@ int runScaling(const std::string& output, bool quick, int threads) {
     o.volumeSize = 32;
     o.repeats = 1;
   }
+  if (large) o.volumeSizes.push_back(1024);  // a 2 GiB uint16 phantom (about 7 GiB while it is made)
   Result<ScalingReport> report = Error{};
   runWithProgressBar("scaling", [&](Progress* progress) {
     o.progress = progress;

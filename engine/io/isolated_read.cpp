@@ -2,7 +2,9 @@
 #include "engine/io/isolated_read.h"
 
 #include <pthread.h>
+#include <sys/mman.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -96,8 +98,11 @@ void writeError(Writer& w, const Error& e) {
   w.text(e.reason);
 }
 
-// The child's reply: kind 0 (an Error), 1 (a Volume) or 2 (text), then its fields.
-std::string volumeReply(const Result<Volume>& r) {
+// The child's reply: kind 0 (an Error), 1 (a Volume) or 2 (text), then its fields. A volume's
+// voxels go to `dataFd` (shared memory the parent maps: the one copy of them on the way), not
+// into the reply; write(2) into it does not map the pages, so they count neither in the child's
+// resident set nor against its address-space limit.
+std::string volumeReply(const Result<Volume>& r, int dataFd) {
   Writer w;
   if (!r.ok()) {
     writeError(w, r.error());
@@ -117,7 +122,12 @@ std::string volumeReply(const Result<Volume>& r) {
   w.text(r->frames().units);
   w.pod(int32_t(r->frames().chosen));
   w.pod(uint64_t(r->bytes().size()));
-  w.out.append(reinterpret_cast<const char*>(r->bytes().data()), r->bytes().size());
+  if (!writeAll(dataFd, reinterpret_cast<const char*>(r->bytes().data()), r->bytes().size())) {
+    Writer failed;
+    writeError(failed,
+               Error{"", "", std::string("cannot hand the volume over (shared memory): ") + std::strerror(errno)});
+    return failed.out;
+  }
   return w.out;
 }
 
@@ -132,7 +142,7 @@ std::string textReply(const Result<std::string>& r) {
   return w.out;
 }
 
-[[noreturn]] void runChild(int fd, const std::function<std::string()>& reply, uint64_t addressSpaceBytes,
+[[noreturn]] void runChild(int fd, int dataFd, const std::function<std::string(int)>& reply, uint64_t addressSpaceBytes,
                            unsigned timeoutSeconds) {
   // Die plainly: no inherited crash handlers (a fuzzer's, a GUI's) in the child.
   for (int sig : {SIGABRT, SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGALRM}) std::signal(sig, SIG_DFL);
@@ -153,7 +163,7 @@ std::string textReply(const Result<std::string>& r) {
   }
   std::string out;
   try {
-    out = reply();
+    out = reply(dataFd);
   } catch (const std::bad_alloc&) {
     Writer w;
     writeError(w, Error{"", "", "out of memory while reading (the reader asked for more than the file can hold)"});
@@ -164,9 +174,21 @@ std::string textReply(const Result<std::string>& r) {
   ::_exit(sent ? 0 : 3);  // no atexit handlers or static destructors of the parent's state
 }
 
-// Forks, runs `reply` in the child, returns its reply bytes or an Error (crash, bad exit).
-Result<std::string> runIsolated(const std::string& name, const std::function<std::string()>& reply,
-                                uint64_t addressSpaceBytes, unsigned timeoutSeconds) {
+// An open memfd (closed with the last copy).
+struct SharedMemory {
+  int fd = -1;
+  SharedMemory() = default;
+  SharedMemory(const SharedMemory&) = delete;
+  SharedMemory& operator=(const SharedMemory&) = delete;
+  ~SharedMemory() {
+    if (fd >= 0) ::close(fd);
+  }
+};
+
+// Forks, runs `reply(dataFd)` in the child, returns its reply bytes or an Error (crash, bad exit).
+// `data` (may be null) is a memfd the child can write bulk data into.
+Result<std::string> runIsolated(const std::string& name, const std::function<std::string(int)>& reply,
+                                uint64_t addressSpaceBytes, unsigned timeoutSeconds, const SharedMemory* data) {
   // One child at a time: a child forked while another thread is inside this function would
   // inherit that thread's pipe and half-done state (concurrent reads deadlocked and threw).
   static std::mutex oneAtATime;
@@ -183,7 +205,7 @@ Result<std::string> runIsolated(const std::string& name, const std::function<std
   }
   if (pid == 0) {
     ::close(fds[0]);
-    runChild(fds[1], reply, addressSpaceBytes, timeoutSeconds);
+    runChild(fds[1], data ? data->fd : -1, reply, addressSpaceBytes, timeoutSeconds);
   }
   ::close(fds[1]);
   std::string message;
@@ -226,8 +248,12 @@ std::optional<Error> replyError(Reader& r, const std::string& name) {
 
 Result<Volume> readInChildProcess(const std::string& name, const std::function<Result<Volume>()>& read,
                                   uint64_t addressSpaceBytes, unsigned timeoutSeconds) {
+  SharedMemory data;
+  data.fd = ::memfd_create("seedlings-volume", MFD_CLOEXEC);
+  if (data.fd < 0)
+    return Error{name, "", std::string("cannot create shared memory for the reader: ") + std::strerror(errno)};
   Result<std::string> message = runIsolated(
-      name, [&] { return volumeReply(read()); }, addressSpaceBytes, timeoutSeconds);
+      name, [&](int fd) { return volumeReply(read(), fd); }, addressSpaceBytes, timeoutSeconds, &data);
   if (!message) return message.error();
   Reader r{*message};
   if (auto e = replyError(r, name)) return *e;
@@ -246,10 +272,16 @@ Result<Volume> readInChildProcess(const std::string& name, const std::function<R
   frames.units = r.text();
   frames.chosen = r.pod<int32_t>();
   const uint64_t n = r.pod<uint64_t>();
-  if (!r.ok || n != message->size() - r.at || n != g.byteCount(scalarTypeBytes(type)))
+  struct stat st {};
+  if (!r.ok || r.at != message->size() || n == 0 || n != g.byteCount(scalarTypeBytes(type)) ||
+      ::fstat(data.fd, &st) != 0 || uint64_t(st.st_size) != n)
     return Error{name, "", "the reader process sent a broken reply"};
-  std::vector<uint8_t> bytes(message->begin() + std::ptrdiff_t(r.at), message->end());
-  Volume volume(g, type, std::move(bytes), std::move(volumeName));
+  // The parent maps the child's copy: no second copy, and the pages are freed with the Volume.
+  void* p = ::mmap(nullptr, size_t(n), PROT_READ, MAP_SHARED, data.fd, 0);
+  if (p == MAP_FAILED)
+    return Error{name, "", std::string("cannot map the volume the reader sent: ") + std::strerror(errno)};
+  std::shared_ptr<const void> owner(p, [n](const void* q) { ::munmap(const_cast<void*>(q), size_t(n)); });
+  Volume volume(g, type, std::move(owner), static_cast<const uint8_t*>(p), size_t(n), std::move(volumeName));
   volume.setFrames(std::move(frames));
   return volume;
 }
@@ -257,7 +289,7 @@ Result<Volume> readInChildProcess(const std::string& name, const std::function<R
 Result<std::string> textInChildProcess(const std::string& name, const std::function<Result<std::string>()>& work,
                                        uint64_t addressSpaceBytes, unsigned timeoutSeconds) {
   Result<std::string> message = runIsolated(
-      name, [&] { return textReply(work()); }, addressSpaceBytes, timeoutSeconds);
+      name, [&](int) { return textReply(work()); }, addressSpaceBytes, timeoutSeconds, nullptr);
   if (!message) return message.error();
   Reader r{*message};
   if (auto e = replyError(r, name)) return *e;

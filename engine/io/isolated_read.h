@@ -2,8 +2,10 @@
 #pragma once
 // Runs a volume reader in a child process, so that a library that aborts on bad input (Debian's
 // GDCM is built with assert on) or allocates what a file claims cannot take the caller down.
-// The child sends the Volume or the Error back through a pipe; a child that dies gives an Error
-// naming the signal. Used for DICOM folders (engine/io/volume_io_itk.cpp).
+// The child sends the Error or the Volume's header back through a pipe and its voxels through
+// shared memory (a memfd the parent maps: the voxels are copied once, by the child, and the
+// returned Volume reads the mapping); a child that dies gives an Error naming the signal. Used for DICOM folders
+// (engine/io/volume_io_itk.cpp).
 #include <cstdint>
 #include <functional>
 #include <string>

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <type_traits>
 
 #include "engine/base/check.h"
 
@@ -52,10 +53,24 @@ size_t scalarTypeBytes(ScalarType t) {
   return 0;
 }
 
+bool VoxelBytes::operator==(const VoxelBytes& o) const {
+  return size_ == o.size_ && (size_ == 0 || std::memcmp(data_, o.data_, size_) == 0);
+}
+
 Volume::Volume(VolumeGeometry geometry, ScalarType type, std::vector<uint8_t> bytes, std::string name)
-    : geometry_(geometry), type_(type), bytes_(std::move(bytes)), name_(std::move(name)) {
+    : geometry_(geometry), type_(type), owned_(std::move(bytes)), name_(std::move(name)) {
+  data_ = owned_.data();
+  size_ = owned_.size();
   SEED_CHECK(geometry_.dims.x >= 1 && geometry_.dims.y >= 1 && geometry_.dims.z >= 1);
-  SEED_CHECK_EQ(bytes_.size(), size_t(geometry_.voxelCount()) * scalarTypeBytes(type_));
+  SEED_CHECK_EQ(size_, size_t(geometry_.voxelCount()) * scalarTypeBytes(type_));
+  computeStatistics();
+}
+
+Volume::Volume(VolumeGeometry geometry, ScalarType type, std::shared_ptr<const void> owner, const uint8_t* data,
+               size_t size, std::string name)
+    : geometry_(geometry), type_(type), shared_(std::move(owner)), data_(data), size_(size), name_(std::move(name)) {
+  SEED_CHECK(geometry_.dims.x >= 1 && geometry_.dims.y >= 1 && geometry_.dims.z >= 1);
+  SEED_CHECK_EQ(size_, size_t(geometry_.voxelCount()) * scalarTypeBytes(type_));
   computeStatistics();
 }
 
@@ -66,7 +81,7 @@ Volume Volume::fromFloats(VolumeGeometry geometry, const std::vector<float>& val
 }
 
 double Volume::at(int64_t i) const {
-  const uint8_t* p = bytes_.data();
+  const uint8_t* p = data_;
   switch (type_) {
     case ScalarType::U8:
       return p[i];
@@ -89,31 +104,66 @@ double Volume::at(int64_t i) const {
   return 0;
 }
 
-void Volume::computeStatistics() {
-  const int64_t n = geometry_.voxelCount();
-  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-  nonFinite_ = 0;
+namespace {
+
+template <typename T>
+T load(const uint8_t* p, int64_t i) {
+  T v;
+  std::memcpy(&v, p + i * int64_t(sizeof(T)), sizeof(T));
+  return v;
+}
+
+// Range over finite voxels and a 256-bin histogram, in the native type (one pass each).
+template <typename T>
+void statisticsOf(const uint8_t* p, int64_t n, double& lo, double& hi, int64_t& nonFinite, Histogram& h) {
+  lo = std::numeric_limits<double>::infinity();
+  hi = -lo;
+  nonFinite = 0;
+  T tlo = std::numeric_limits<T>::max(), thi = std::numeric_limits<T>::lowest();
   for (int64_t i = 0; i < n; ++i) {
-    const double v = at(i);
-    if (!std::isfinite(v)) {
-      ++nonFinite_;
-      continue;
+    const T v = load<T>(p, i);
+    if constexpr (std::is_floating_point_v<T>) {
+      if (!std::isfinite(v)) {
+        ++nonFinite;
+        continue;
+      }
     }
-    lo = std::min(lo, v);
-    hi = std::max(hi, v);
+    tlo = v < tlo ? v : tlo;
+    thi = v > thi ? v : thi;
   }
-  if (nonFinite_ == n) lo = hi = 0;
-  min_ = lo;
-  max_ = hi;
-  histogram_.minValue = lo;
-  histogram_.maxValue = hi;
-  histogram_.counts.assign(256, 0);
+  if (nonFinite < n) {
+    lo = double(tlo);
+    hi = double(thi);
+  } else {
+    lo = hi = 0;
+  }
+  h.minValue = lo;
+  h.maxValue = hi;
+  h.counts.assign(256, 0);
   const double scale = hi > lo ? 256.0 / (hi - lo) : 0.0;
   for (int64_t i = 0; i < n; ++i) {
-    const double v = at(i);
-    if (!std::isfinite(v)) continue;
+    const double v = double(load<T>(p, i));
+    if constexpr (std::is_floating_point_v<T>) {
+      if (!std::isfinite(v)) continue;
+    }
     const int b = std::min(255, int((v - lo) * scale));
-    ++histogram_.counts[b];
+    ++h.counts[size_t(b)];
+  }
+}
+
+}  // namespace
+
+void Volume::computeStatistics() {
+  const int64_t n = geometry_.voxelCount();
+  switch (type_) {
+    case ScalarType::U8:
+      return statisticsOf<uint8_t>(data_, n, min_, max_, nonFinite_, histogram_);
+    case ScalarType::I16:
+      return statisticsOf<int16_t>(data_, n, min_, max_, nonFinite_, histogram_);
+    case ScalarType::U16:
+      return statisticsOf<uint16_t>(data_, n, min_, max_, nonFinite_, histogram_);
+    case ScalarType::F32:
+      return statisticsOf<float>(data_, n, min_, max_, nonFinite_, histogram_);
   }
 }
 

@@ -4,6 +4,7 @@
 // Immutable after construction; shared as std::shared_ptr<const Volume>.
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -55,11 +56,38 @@ struct Histogram {
   std::vector<uint64_t> counts;       // equal-width bins over [minValue, maxValue]
 };
 
+// A read-only view of a volume's voxel bytes, read like a vector (data, size, iteration,
+// comparison) and convertible to one (a copy).
+class VoxelBytes {
+ public:
+  using value_type = uint8_t;
+  using const_iterator = const uint8_t*;
+  using iterator = const_iterator;
+  VoxelBytes() = default;
+  VoxelBytes(const uint8_t* data, size_t size) : data_(data), size_(size) {}
+  const uint8_t* data() const { return data_; }
+  size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+  const uint8_t* begin() const { return data_; }
+  const uint8_t* end() const { return data_ + size_; }
+  uint8_t operator[](size_t i) const { return data_[i]; }
+  operator std::vector<uint8_t>() const { return std::vector<uint8_t>(begin(), end()); }
+  bool operator==(const VoxelBytes& o) const;
+
+ private:
+  const uint8_t* data_ = nullptr;
+  size_t size_ = 0;
+};
+
 class Volume {
  public:
   // Takes ownership of `bytes` (x fastest, then y, then z), native-endian, of `type`.
   // SEED_CHECKs that bytes.size() == voxelCount * scalarTypeBytes(type) and dims >= 1.
   Volume(VolumeGeometry geometry, ScalarType type, std::vector<uint8_t> bytes, std::string name);
+  // Shares bytes held elsewhere (a mapping of the reader process's shared memory): `owner`
+  // keeps them alive and frees them with the last copy of it. Same checks as above.
+  Volume(VolumeGeometry geometry, ScalarType type, std::shared_ptr<const void> owner, const uint8_t* data, size_t size,
+         std::string name);
   static Volume fromFloats(VolumeGeometry geometry, const std::vector<float>& values, std::string name);
 
   Volume(Volume&&) = default;
@@ -72,7 +100,7 @@ class Volume {
   const glm::dvec3& spacingMm() const { return geometry_.spacingMm; }
   ScalarType type() const { return type_; }
   const std::string& name() const { return name_; }
-  const std::vector<uint8_t>& bytes() const { return bytes_; }
+  VoxelBytes bytes() const { return {data_, size_}; }
 
   int64_t index(int i, int j, int k) const { return (int64_t(k) * geometry_.dims.y + j) * geometry_.dims.x + i; }
   // Native value converted to double; NaN/Inf float voxels come back as they are.
@@ -96,7 +124,10 @@ class Volume {
   void computeStatistics();
   VolumeGeometry geometry_;
   ScalarType type_;
-  std::vector<uint8_t> bytes_;
+  std::vector<uint8_t> owned_;          // the bytes, unless they are shared
+  std::shared_ptr<const void> shared_;  // the owner of shared bytes
+  const uint8_t* data_ = nullptr;       // owned_.data() or the shared bytes
+  size_t size_ = 0;
   std::string name_;
   double min_ = 0, max_ = 0;
   int64_t nonFinite_ = 0;

@@ -247,7 +247,7 @@ Status writeDenVolume(const Volume& volume, const fs::path& file) {
   if (Status st = out->write(std::string_view(reinterpret_cast<const char*>(fields.data()), kDenShorts * 2)); !st)
     return st;
   if (Status st = out->write(std::string_view(reinterpret_cast<const char*>(&mapLength), 4)); !st) return st;
-  const std::vector<uint8_t>& voxels = volume.bytes();
+  const VoxelBytes voxels = volume.bytes();
   if (Status st = out->write(std::string_view(reinterpret_cast<const char*>(voxels.data()), voxels.size())); !st)
     return st;
   return out->commit();

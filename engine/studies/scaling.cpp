@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "engine/studies/scaling.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -78,13 +79,20 @@ Result<ScalingReport> measureScaling(const ScalingOptions& o) {
   size_t configurationsDone = 0;
   auto configurationDone = [&] { reportProgress(o.progress, double(++configurationsDone) / double(configurations)); };
   auto renderCosts = [&](const std::string& sweep, double x, int volumeSize, int image) -> Status {
-    auto ls = sessionFor(volumeSize, image);
-    if (!ls.ok()) return ls.error();
-    const Session& s = ls->session;
-    const bool peakOk = resetPeak();
     ScalingPoint p;
     p.sweep = sweep;
     p.x = x;
+    const bool peakOk = resetPeak();
+    Result<LoadedSession> ls = Error{};
+    p.loadMs = medianMs(1, [&] { ls = sessionFor(volumeSize, image); });
+    if (!ls.ok()) return ls.error();
+    const Session& s = ls->session;
+    auto stagePeak = [&] {  // the peak since the last call, then reset
+      const double m = peakOk ? peakMiB() : -1;
+      resetPeak();
+      return m;
+    };
+    p.peakLoadMiB = stagePeak();
     std::unique_ptr<SampleCache> cache;
     std::unique_ptr<Sampler> sampler;
     p.buildMs = medianMs(1, [&] {
@@ -94,12 +102,14 @@ Result<ScalingReport> measureScaling(const ScalingOptions& o) {
       if (c.ok()) cache = std::make_unique<SampleCache>(std::move(c.value()));
     });
     if (!cache) return Error{"", "scaling", "cache build failed at " + sweep + " " + fmt(x, 0)};
+    p.peakBuildMiB = stagePeak();
     Image img;
     const Compositor comp(*cache, s.shading, MapSettings{s.activeTf(), {}, {}});
     comp.compositeAll(img, o.threads);
     p.recomposeMs = medianMs(o.repeats, [&] { comp.compositeAll(img, o.threads); });
     p.samplesKept = cache->stats().samplesKept;
-    p.peakMiB = peakOk ? peakMiB() : -1;
+    p.peakCompositeMiB = stagePeak();
+    p.peakMiB = peakOk ? std::max(p.peakBuildMiB, p.peakCompositeMiB) : -1;
     r.points.push_back(p);
     configurationDone();
     return okStatus();
@@ -175,16 +185,21 @@ Status writeScalingReport(const ScalingReport& r, const std::filesystem::path& d
   std::filesystem::create_directories(dir, ec);
   if (ec) return Error{dir.string(), "", "cannot create folder: " + ec.message()};
   std::ostringstream csv, md;
-  csv << "sweep,x,samples_kept,build_ms,recompose_ms,grow_ms,distance_ms,peak_mib\n";
+  csv << "sweep,x,samples_kept,build_ms,recompose_ms,grow_ms,distance_ms,peak_mib,load_ms,peak_load_mib,peak_build_"
+         "mib,peak_composite_mib\n";
   md << "| sweep | size | samples kept | build (ms) | re-composite (ms) | grow (ms) | distances (ms) | peak RSS (MiB) "
-        "|\n"
-        "|---|---|---|---|---|---|---|---|\n";
+        "| phantom made (ms) | peak RSS: phantom / build / composite (MiB) |\n"
+        "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& p : r.points) {
+    const bool render = p.sweep != "seedling";
     csv << p.sweep << "," << p.x << "," << p.samplesKept << "," << p.buildMs << "," << p.recomposeMs << "," << p.growMs
-        << "," << p.distanceMs << "," << p.peakMiB << "\n";
+        << "," << p.distanceMs << "," << p.peakMiB << "," << p.loadMs << "," << p.peakLoadMiB << "," << p.peakBuildMiB
+        << "," << p.peakCompositeMiB << "\n";
     md << "| " << p.sweep << " | " << fmt(p.x, 0) << " | " << p.samplesKept << " | " << fmt(p.buildMs, 1) << " | "
        << fmt(p.recomposeMs, 2) << " | " << fmt(p.growMs, 1) << " | " << fmt(p.distanceMs, 1) << " | "
-       << fmt(p.peakMiB, 0) << " |\n";
+       << fmt(p.peakMiB, 0) << " | " << (render ? fmt(p.loadMs, 0) : "") << " | "
+       << (render ? fmt(p.peakLoadMiB, 0) + " / " + fmt(p.peakBuildMiB, 0) + " / " + fmt(p.peakCompositeMiB, 0) : "")
+       << " |\n";
   }
   md << "\n";
   for (const auto& f : r.fits) md << "- " << f << "\n";

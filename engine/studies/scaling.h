@@ -15,6 +15,7 @@ namespace seed {
 struct ScalingOptions {
   std::vector<int> imageSizes{128, 256, 512, 1024, 2048};      // at volumeSize
   std::vector<int> volumeSizes{64, 128, 256, 512};             // phantom edge, at imageSize
+                                                               // (`scaling --large` adds 1024)
   std::vector<int64_t> seedlingSizes{1000, 2000, 4000, 8000};  // voxels, phantom 128, imageSize
   int imageSize = 512;
   int volumeSize = 128;
@@ -32,6 +33,10 @@ struct ScalingPoint {
   double growMs = 0;       // seedling sweep: growth to x voxels
   double distanceMs = 0;   // seedling sweep: distance updates for x voxels
   double peakMiB = -1;     // peak resident memory during this configuration; -1 if unknown
+  // Image and volume sweeps, per stage (-1 if unknown): the peak while the phantom is made, while
+  // the sampler and cache are built (the volume already loaded), and while it re-composites.
+  double loadMs = 0;
+  double peakLoadMiB = -1, peakBuildMiB = -1, peakCompositeMiB = -1;
 };
 
 struct ScalingReport {

@@ -121,21 +121,22 @@ CliRun runLimited(const fs::path& dir, unsigned kib, const std::string& args) {
 TEST(CliMemory, RenderAndGrowUnderUlimitNameTheStageAndExitTwo) {
   if (kSanitized) GTEST_SKIP() << "ulimit -v cannot apply to a sanitizer build (shadow memory)";
   const fs::path dir = testDir();
-  // A 200^3 phantom loads in 400 MB, but its sampler (floats and gradients, 128 MB) does not fit
-  // beside it and the phantom's own buffers.
+  // A 200^3 phantom loads in 400 MB. Its sampler holds nothing per voxel (it read 128 MB of floats
+  // and gradients before), so it renders; growing also needs the vesselness field (4 B/voxel,
+  // 32 MB, and the filter's scratch), which does not fit beside the phantom's own buffers.
   const std::string big = "phantom --set /dataset/phantom/size=200 --set /camera/width=64 --set /camera/height=64";
-  for (const std::string& args : {"render " + big + " -o \"" + (dir / "x.png").string() + "\"",
-                                  "grow " + big + " --mask \"" + (dir / "m.nii.gz").string() + "\""}) {
-    SCOPED_TRACE(args);
-    const CliRun r = runLimited(dir, 400000, args);
-    EXPECT_EQ(r.code, 2) << r.err;
-    EXPECT_TRUE(contains(r.err, "out of memory")) << r.err;
-    EXPECT_TRUE(contains(r.err, "memory budget of 4096 MiB")) << r.err;
-    EXPECT_FALSE(contains(r.err, "terminate called")) << r.err;
-    EXPECT_FALSE(contains(r.err, "internal error")) << r.err;
-    // The stage is the field between the file and the reason.
-    EXPECT_TRUE(contains(r.err, "phantom: sampler: out of memory")) << r.err;
-  }
+  const CliRun rendered = runLimited(dir, 400000, "render " + big + " -o \"" + (dir / "x.png").string() + "\"");
+  EXPECT_EQ(rendered.code, 0) << rendered.err;
+  const std::string args = "grow " + big + " --mask \"" + (dir / "m.nii.gz").string() + "\"";
+  SCOPED_TRACE(args);
+  const CliRun r = runLimited(dir, 400000, args);
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_TRUE(contains(r.err, "out of memory")) << r.err;
+  EXPECT_TRUE(contains(r.err, "memory budget of 4096 MiB")) << r.err;
+  EXPECT_FALSE(contains(r.err, "terminate called")) << r.err;
+  EXPECT_FALSE(contains(r.err, "internal error")) << r.err;
+  // The stage is the field between the file and the reason.
+  EXPECT_TRUE(contains(r.err, "phantom: vesselness: out of memory")) << r.err;
 }
 
 TEST(CliMemory, ShippedSessionsUnderUlimit) {

@@ -7,6 +7,8 @@
 
 #include <csignal>
 #include <cstdlib>
+#include <fstream>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -90,6 +92,51 @@ TEST(IsolatedRead, AnAbsurdAllocationFailsInTheChild) {
   EXPECT_EQ(r.error().file, "dir");
   EXPECT_TRUE(contains(r.error().reason, "out of memory")) << r.error().reason;
 #endif
+}
+
+// Lines of /proc/self/maps naming the reader's shared memory.
+int sharedMappings() {
+  std::ifstream maps("/proc/self/maps");
+  int n = 0;
+  for (std::string line; std::getline(maps, line);) n += contains(line, "memfd:seedlings-volume");
+  return n;
+}
+
+double peakMiB() {
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
+  return -1;
+}
+
+TEST(IsolatedRead, TheVoxelsComeBackInSharedMemoryCopiedOnce) {
+  // 96 MiB of uint16 voxels. Through a pipe the parent held the message and then a vector copy of
+  // it (2-3x the volume at peak); mapped, it holds the child's one copy and nothing else.
+  VolumeGeometry g;
+  g.dims = {512, 384, 256};
+  const size_t n = size_t(g.voxelCount()) * 2;
+  auto make = [&] {
+    std::vector<uint8_t> bytes(n);
+    for (size_t i = 0; i < n; ++i) bytes[i] = uint8_t(i * 2654435761u >> 24);
+    return Volume(g, ScalarType::U16, std::move(bytes), "big");
+  };
+  const int before = sharedMappings();
+  { std::ofstream("/proc/self/clear_refs") << "5"; }  // reset VmHWM to the current RSS
+  const double base = peakMiB();
+  {
+    Result<Volume> v = readInChildProcess(
+        "big", [&] { return Result<Volume>(make()); }, 4ull << 30);
+    ASSERT_TRUE(v.ok()) << v.error().message();
+    const double grew = peakMiB() - base;
+    EXPECT_EQ(sharedMappings(), before + 1);  // the Volume reads the mapping
+    EXPECT_EQ(v->bytes().size(), n);
+    const Volume expected = make();
+    EXPECT_TRUE(v->bytes() == expected.bytes());
+    EXPECT_EQ(v->minValue(), expected.minValue());
+    EXPECT_EQ(v->histogram().counts, expected.histogram().counts);
+    if (base > 0) EXPECT_LT(grew, 1.3 * double(n) / (1 << 20)) << "peak grew " << grew << " MiB";
+  }
+  EXPECT_EQ(sharedMappings(), before);  // unmapped with the Volume
 }
 
 }  // namespace
