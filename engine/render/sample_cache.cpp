@@ -122,6 +122,20 @@ Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometr
   std::atomic<uint64_t> keptSoFar{0};
   std::atomic<bool> tooMany{false};
   const uint64_t keptLimit = options.memoryBudgetBytes / uint64_t(bytesPerSample) + 1;
+  // Empty-space skipping: a cell whose block's values all lie in the transparent range gives a
+  // transparent sample whatever its fractions (trilinear is a convex blend of the corners), so its
+  // sample is skipped unread. The margin covers the blend's rounding (a few ulps).
+  std::vector<uint8_t> skipBlock;
+  const Sampler::BlockRanges* blocks = nullptr;
+  if (transparent.enabled) {
+    blocks = &sampler.blockRanges();
+    skipBlock.resize(blocks->lo.size());
+    for (size_t b = 0; b < skipBlock.size(); ++b) {
+      const float lo = blocks->lo[b], hi = blocks->hi[b];
+      const float margin = 1e-5f * std::max({std::fabs(lo), std::fabs(hi), 1e-30f});
+      skipBlock[b] = lo - margin >= transparent.lo && hi + margin <= transparent.hi;
+    }
+  }
   sampler.visit([&](const auto& kernel) {
     parallelFor(height, options.threads, 1, [&](int64_t y0, int64_t y1) {
       for (int y = int(y0); y < y1; ++y) {
@@ -137,6 +151,10 @@ Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometr
           RunWriter runs;
           for (int k = 0; k < n; ++k) {
             const auto cell = kernel.cell(samplePoint(ray, k));
+            if (blocks && skipBlock[size_t(blocks->index(cell.c.idx))]) {
+              runs.skipped();
+              continue;
+            }
             const float v = kernel.value(cell);
             if (transparent.contains(v)) {
               runs.skipped();

@@ -9,10 +9,12 @@
 // with the same arithmetic a stored float copy and float3 gradient field would use, so the
 // results are bit-identical to that formulation (tests/engine/sampler_test.cpp checks it against
 // a brute-force reference) at no memory beyond the volume itself.
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <memory>
 #include <mutex>
+#include <vector>
 
 #include <glm/glm.hpp>
 
@@ -229,8 +231,22 @@ class Sampler {
   float maxGradientMagnitude() const;
   float minValue() const { return minValue_; }
   float maxValue() const { return maxValue_; }
-  // Memory held beyond the volume: none per voxel.
-  size_t bytes() const { return 0; }
+
+  // Value range per block of cells, for empty-space skipping: block (bx, by, bz) holds the cells
+  // whose lower corner is in [8 b, 8 b + 7] on each axis, so its range covers voxels
+  // [8 b, 8 b + 8] (clipped to the grid), every corner those cells interpolate. Computed once, on
+  // first call (thread-safe): 8 bytes per 512 voxels.
+  struct BlockRanges {
+    static constexpr int kShift = 3;  // 8 cells a side
+    glm::ivec3 blocks{1};
+    std::vector<float> lo, hi;  // per block, x fastest
+    int64_t index(const int idx[3]) const noexcept {
+      return (int64_t(idx[2] >> kShift) * blocks.y + (idx[1] >> kShift)) * blocks.x + (idx[0] >> kShift);
+    }
+  };
+  const BlockRanges& blockRanges() const;
+  // Memory held beyond the volume: nothing per voxel; the block ranges once computed.
+  size_t bytes() const;
 
  private:
   template <typename T, bool S>
@@ -246,8 +262,10 @@ class Sampler {
   int threads_ = 0;
   float inv1_[3] = {0, 0, 0}, inv2_[3] = {0, 0, 0};  // SamplerKernel::inv1, inv2
   struct Lazy {
-    std::once_flag once;
+    std::once_flag once, blocksOnce;
     float maxGradient = 0;
+    BlockRanges blocks;
+    std::atomic<bool> blocksBuilt{false};
   };
   std::unique_ptr<Lazy> lazy_ = std::make_unique<Lazy>();
 };

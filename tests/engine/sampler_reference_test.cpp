@@ -2,6 +2,7 @@
 // The on-demand sampler against the formulation it replaced: a float copy of the volume (NaN/Inf
 // as the finite minimum) and a float3 central-difference gradient per voxel, both interpolated
 // trilinearly. Written out here as the brute-force reference; every result must match bit for bit.
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -9,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "engine/render/sample_cache.h"
 #include "engine/render/sampler.h"
 
 namespace seed {
@@ -174,6 +176,84 @@ TEST(SamplerReference, HoldsNothingPerVoxel) {
   const Sampler s(vol);
   EXPECT_EQ(s.bytes(), 0u);
   EXPECT_EQ(s.volume().bytes().data(), vol->bytes().data());  // reads the volume itself
+  const Sampler::BlockRanges& b = s.blockRanges();
+  EXPECT_EQ(b.blocks, glm::ivec3(4, 4, 4));  // 31 cells a side, 8 per block
+  EXPECT_EQ(s.bytes(), 64u * 8u);            // then the block table, 8 B each
+}
+
+// A volume of mostly empty space: a bright ball in a dark box, with a NaN and a sharp step.
+std::shared_ptr<const Volume> ballVolume(glm::ivec3 d) {
+  VolumeGeometry g;
+  g.dims = d;
+  g.spacingMm = {1.0, 0.8, 1.3};
+  std::vector<float> v(size_t(g.voxelCount()));
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> noise(0, 5);
+  for (int k = 0; k < d.z; ++k)
+    for (int j = 0; j < d.y; ++j)
+      for (int i = 0; i < d.x; ++i) {
+        const glm::vec3 p = (glm::vec3(i, j, k) + 0.5f) / glm::vec3(d) - 0.5f;
+        v[size_t((int64_t(k) * d.y + j) * d.x + i)] = noise(rng) + (glm::length(p) < 0.3f ? 200.0f : 0.0f);
+      }
+  v[5] = NAN;
+  return std::make_shared<const Volume>(Volume::fromFloats(g, v, "ball"));
+}
+
+TEST(SamplerReference, BlockRangesHoldEveryCornerOfTheirCells) {
+  for (glm::ivec3 d : {glm::ivec3(37, 20, 9), glm::ivec3(1, 17, 8), glm::ivec3(9, 9, 1), glm::ivec3(2, 2, 2)}) {
+    const Sampler s(ballVolume(d));
+    const Sampler::BlockRanges& b = s.blockRanges();
+    for (int k = 0; k < std::max(1, d.z - 1); ++k)
+      for (int j = 0; j < std::max(1, d.y - 1); ++j)
+        for (int i = 0; i < std::max(1, d.x - 1); ++i) {
+          const int idx[3] = {i, j, k};
+          const int64_t at = b.index(idx);
+          ASSERT_LT(size_t(at), b.lo.size());
+          for (int n = 0; n < 8; ++n) {
+            const int c[3] = {std::min(d.x - 1, i + (n & 1)), std::min(d.y - 1, j + (n >> 1 & 1)),
+                              std::min(d.z - 1, k + (n >> 2))};
+            const float v = s.voxelValue(c[0], c[1], c[2]);
+            ASSERT_GE(v, b.lo[size_t(at)]);
+            ASSERT_LE(v, b.hi[size_t(at)]);
+          }
+        }
+  }
+}
+
+TEST(SamplerReference, SkippedBlocksKeepExactlyTheSamplesAValueTestKeeps) {
+  // The cache build skips cells of wholly transparent blocks unread; its kept samples per ray
+  // must equal a brute-force classification of every sample by its value.
+  const auto vol = ballVolume({40, 36, 30});
+  const Sampler s(vol, 2);
+  CameraPose pose;
+  pose.width = 48;
+  pose.height = 40;
+  pose.azimuthDeg = 30;
+  pose.elevationDeg = 20;
+  const ViewGeometry view(pose, vol->geometry());
+  Sampling sampling;
+  sampling.stepVoxels = 0.7f;
+  sampling.transparent = {true, -1.0f, 5.0f};  // the noise floor: only the ball is kept
+  auto cache = SampleCache::build(s, view, sampling, Shading{}, {}, {});
+  ASSERT_TRUE(cache.ok()) << cache.error().message();
+  const float step = cache->stepMm();
+  const glm::vec3 inv = 1.0f / s.spacingMm();
+  int64_t kept = 0, total = 0;
+  for (int y = 0; y < pose.height; ++y)
+    for (int x = 0; x < pose.width; ++x) {
+      const Ray r = view.ray(x, y);
+      const int n = sampleCount(r, step);
+      int64_t want = 0;
+      for (int k = 0; k < n; ++k)
+        want += !sampling.transparent.contains(s.value((r.originMm + r.dirMm * (r.tNear + (k + 0.5f) * step)) * inv));
+      const SampleCache::RaySpan span = cache->ray(int64_t(y) * pose.width + x);
+      ASSERT_EQ(int64_t(span.endSample - span.firstSample), want) << x << " " << y;
+      kept += want;
+      total += n;
+    }
+  EXPECT_GT(kept, 1000);
+  EXPECT_LT(kept, total / 4);  // most of the box is skipped space
+  EXPECT_EQ(cache->stats().samplesKept, kept);
 }
 
 }  // namespace
