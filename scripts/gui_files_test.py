@@ -241,7 +241,9 @@ def run(args, tmp, d):
             fails.append("dropping the mask did not open it")
         volume_title = d.title()
         log(f"title with a volume open: {volume_title!r}")
-        if volume_title != "Seedlings - session.json":
+        # The script goes on opening the oblique volume and setting its camera meanwhile, which may
+        # already mark it unsaved (" *"): the file Save points at is what is checked here.
+        if volume_title.removesuffix(" *") != "Seedlings - session.json":
             fails.append("after opening a volume, Save still points at the earlier session file")
         if not (missing["status"].startswith("open failed") and missing["volume"] == dropped["volume"]):
             fails.append("dropping a missing file did not say why or lost the scene")
