@@ -229,6 +229,7 @@ class GuiApp {
     std::string seedlings;
   };
   std::optional<HoverReadout> hover_;
+  std::vector<NamedBytes> shownMemory_;  // the memory panel's rows as last drawn (print-status)
   int frameIndex_ = 0;
 
   // Frame timing.

@@ -281,6 +281,10 @@ void GuiApp::runScript() {
                      {"sagittal", slices_.sliceOf(SliceAxis::Sagittal)},
                      {"axialZoom", slices_.zoomOf(SliceAxis::Axial)},
                      {"axialCentre", {slices_.centreOf(SliceAxis::Axial).x, slices_.centreOf(SliceAxis::Axial).y}}};
+      nlohmann::json memory = nlohmann::json::array();
+      for (const NamedBytes& r : shownMemory_) memory.push_back({{"name", r.name}, {"bytes", r.bytes}});
+      j["memory"] = memory;
+      j["memoryBudget"] = edit_.memoryBudgetBytes;
       if (hover_)
         j["hover"] = {{"pixel", {hover_->pixel.x, hover_->pixel.y}},
                       {"voxel", {hover_->voxel.x, hover_->voxel.y, hover_->voxel.z}},

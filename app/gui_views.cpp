@@ -274,6 +274,7 @@ void GuiApp::drawStats(const WorkerStatus& st) {
   rows.push_back({"textures (GPU)",
                   uint64_t(live_.width()) * uint64_t(live_.height()) * 4 + picker_.gpuBytes() + slices_.gpuBytes()});
   ui::showMemory(rows, edit_.memoryBudgetBytes);
+  shownMemory_ = std::move(rows);
 }
 
 std::string GuiApp::seedlingsHolding(glm::ivec3 voxel) const {

@@ -160,6 +160,15 @@ def run(args, tmp, d):
     d.flag("grown.flag")
     grown = d.wait_lines(5)[4]
     log(f"grown: {grown['shown']} voxels")
+    # The memory panel (Cache statistics) as drawn: every large allocation, all within the budget.
+    rows = {r["name"]: r["bytes"] for r in grown.get("memory", [])}
+    log("memory panel: " + ", ".join(f"{k} {v / 2**20:.1f} MiB" for k, v in rows.items()))
+    wanted = ("volume", "sampler", "growth, seedling 0", "checkpoints, seedling 0", "isosurface", "textures (GPU)")
+    missing = [w for w in wanted if w not in rows]
+    if missing or not any(k.startswith("sample cache") or k.startswith("cache") for k in rows):
+        fails.append(f"the memory panel lacks {missing or 'the sample cache'}: {sorted(rows)}")
+    elif not 0 < sum(rows.values()) < grown["memoryBudget"] or rows["volume"] not in [181 * 217 * 181 * b for b in (1, 2, 4)]:
+        fails.append(f"the memory panel's rows do not add up: {rows}")
     if grown["shown"] < 500:
         fails.append(f"growth gave only {grown['shown']} voxels")
     saved = json.load(open(os.path.join(tmp, "grown.json")))
