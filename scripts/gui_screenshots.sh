@@ -7,6 +7,7 @@
 # workbench runs in, so no machine path appears. Env: SEEDLINGS, SEEDLINGS_CLI.
 set -euo pipefail
 : "${SEEDLINGS:?path of seedlings}" "${SEEDLINGS_CLI:?path of seedlings-cli}"
+SEEDLINGS="$(realpath "$SEEDLINGS")" SEEDLINGS_CLI="$(realpath "$SEEDLINGS_CLI")"  # run from a work folder
 SRC="$(cd "$(dirname "$0")/.." && pwd)"
 out="$SRC/docs/img"
 work="$(mktemp -d /tmp/seedlings-demo.XXXX)"
