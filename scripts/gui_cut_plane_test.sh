@@ -19,6 +19,7 @@ w=$((60 * ${GUI_TIME_SCALE:-1}))
 cat > "$tmp/script.txt" <<SCRIPT
 wait-idle $w
 wait-frames 3
+print-status
 wait-file fixed.flag $w
 wait-idle $w
 wait-frames 3
@@ -44,6 +45,12 @@ click() {  # LABEL: a left click on the item's centre
   read -r cx cy <<< "$(centre "$(gui_rect "$1")")"
   xdotool mousemove "$cx" "$cy" sleep 0.25 mousedown 1 sleep 0.15 mouseup 1 sleep 0.3
 }
+# Clicks only once the first image is up: until then the panels may still move.
+for _ in $(seq 1 $((600 * ${GUI_TIME_SCALE:-1}))); do
+  [ "$(grep -c '^{' "$tmp/status.json" 2>/dev/null || true)" -ge 1 ] && break
+  kill -0 "$gui_pid" 2>/dev/null || { echo "FAIL: the workbench exited early"; exit 1; }
+  sleep 0.1
+done
 window=$(xdotool search --sync --name '^Seedlings' | head -1)
 eval "$(xdotool getwindowgeometry --shell "$window")"  # X, Y: the window's origin on the screen
 xdotool windowfocus "$window" 2>/dev/null || true

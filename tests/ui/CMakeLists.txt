@@ -35,7 +35,7 @@ if(TARGET seedlings)
            COMMAND ${CMAKE_COMMAND} -E env SEEDLINGS=$<TARGET_FILE:seedlings>
                    SEEDLINGS_CLI=$<TARGET_FILE:seedlings-cli>
                    bash ${PROJECT_SOURCE_DIR}/scripts/gui_cut_plane_test.sh)
-  set_tests_properties(gui_cut_plane PROPERTIES LABELS gui TIMEOUT 150 SKIP_RETURN_CODE 77)
+  set_tests_properties(gui_cut_plane PROPERTIES LABELS gui TIMEOUT 300 SKIP_RETURN_CODE 77)
 endif()
 
 # The live image's hover readout with the real mouse over the analytic sphere
