@@ -5,66 +5,30 @@ add_executable(ui_tests ui_panels_test.cpp ui_item_check_test.cpp window_level_p
 target_link_libraries(ui_tests PRIVATE seedlings_ui GTest::gtest_main)
 gtest_discover_tests(ui_tests PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
 
-if(TARGET seedlings)
-  add_test(NAME gui_workbench
-           COMMAND ${CMAKE_COMMAND} -E env SEEDLINGS=$<TARGET_FILE:seedlings>
-                   SEEDLINGS_CLI=$<TARGET_FILE:seedlings-cli>
-                   bash ${PROJECT_SOURCE_DIR}/scripts/gui_test.sh)
-  set_tests_properties(gui_workbench PROPERTIES LABELS gui TIMEOUT 300 SKIP_RETURN_CODE 77)
-  # Undo and redo with real Ctrl+Z / Ctrl+Shift+Z (xdotool).
-  add_test(NAME gui_undo
-           COMMAND ${CMAKE_COMMAND} -E env SEEDLINGS=$<TARGET_FILE:seedlings>
-                   SEEDLINGS_CLI=$<TARGET_FILE:seedlings-cli>
-                   bash ${PROJECT_SOURCE_DIR}/scripts/gui_undo_test.sh)
-  set_tests_properties(gui_undo PROPERTIES LABELS gui TIMEOUT 300 SKIP_RETURN_CODE 77)
-endif()
+# The shell Xvfb tests (scripts/*.sh, scripts/gui_xvfb.sh): each gets the two binaries, label
+# gui, skipped (77) when a tool is missing.
+function(seedlings_shell_gui_test name script timeout)
+  if(TARGET seedlings)
+    add_test(NAME ${name}
+             COMMAND ${CMAKE_COMMAND} -E env SEEDLINGS=$<TARGET_FILE:seedlings>
+                     SEEDLINGS_CLI=$<TARGET_FILE:seedlings-cli> bash ${PROJECT_SOURCE_DIR}/scripts/${script})
+    set_tests_properties(${name} PROPERTIES LABELS gui TIMEOUT ${timeout} SKIP_RETURN_CODE 77)
+  endif()
+endfunction()
 
-# The slice views: right-drag window/level, click to place the seed, wheel (scripts/gui_slices_test.sh).
-if(TARGET seedlings)
-  add_test(NAME gui_slices
-           COMMAND ${CMAKE_COMMAND} -E env SEEDLINGS=$<TARGET_FILE:seedlings>
-                   SEEDLINGS_CLI=$<TARGET_FILE:seedlings-cli>
-                   bash ${PROJECT_SOURCE_DIR}/scripts/gui_slices_test.sh)
-  set_tests_properties(gui_slices PROPERTIES LABELS gui TIMEOUT 120 SKIP_RETURN_CODE 77)
-endif()
-
-# A cut plane of any orientation: the Matte panel's plane controls and the picker's handle
-# dragged with xdotool (scripts/gui_cut_plane_test.sh).
-if(TARGET seedlings)
-  add_test(NAME gui_cut_plane
-           COMMAND ${CMAKE_COMMAND} -E env SEEDLINGS=$<TARGET_FILE:seedlings>
-                   SEEDLINGS_CLI=$<TARGET_FILE:seedlings-cli>
-                   bash ${PROJECT_SOURCE_DIR}/scripts/gui_cut_plane_test.sh)
-  set_tests_properties(gui_cut_plane PROPERTIES LABELS gui TIMEOUT 300 SKIP_RETURN_CODE 77)
-endif()
-
-# The live image's hover readout with the real mouse over the analytic sphere
-# (scripts/gui_hover_test.sh).
-if(TARGET seedlings)
-  add_test(NAME gui_hover
-           COMMAND ${CMAKE_COMMAND} -E env SEEDLINGS=$<TARGET_FILE:seedlings>
-                   SEEDLINGS_CLI=$<TARGET_FILE:seedlings-cli>
-                   bash ${PROJECT_SOURCE_DIR}/scripts/gui_hover_test.sh)
-  set_tests_properties(gui_hover PROPERTIES LABELS gui TIMEOUT 150 SKIP_RETURN_CODE 77)
-endif()
-
-# The frame slider of a 4-D dataset, pressed with xdotool (scripts/gui_frame_test.sh).
-if(TARGET seedlings)
-  add_test(NAME gui_frames
-           COMMAND ${CMAKE_COMMAND} -E env SEEDLINGS=$<TARGET_FILE:seedlings>
-                   SEEDLINGS_CLI=$<TARGET_FILE:seedlings-cli>
-                   bash ${PROJECT_SOURCE_DIR}/scripts/gui_frame_test.sh)
-  set_tests_properties(gui_frames PROPERTIES LABELS gui TIMEOUT 240 SKIP_RETURN_CODE 77)
-endif()
-
-# ParaView presets in the workbench: --tf, the TF panel's import and export (scripts/gui_tf_test.sh).
-if(TARGET seedlings)
-  add_test(NAME gui_tf_presets
-           COMMAND ${CMAKE_COMMAND} -E env SEEDLINGS=$<TARGET_FILE:seedlings>
-                   SEEDLINGS_CLI=$<TARGET_FILE:seedlings-cli>
-                   bash ${PROJECT_SOURCE_DIR}/scripts/gui_tf_test.sh)
-  set_tests_properties(gui_tf_presets PROPERTIES LABELS gui TIMEOUT 90 SKIP_RETURN_CODE 77)
-endif()
+seedlings_shell_gui_test(gui_workbench gui_test.sh 300)
+# Undo and redo with real Ctrl+Z / Ctrl+Shift+Z (xdotool).
+seedlings_shell_gui_test(gui_undo gui_undo_test.sh 300)
+# The slice views: right-drag window/level, click to place the seed, wheel, zoom, pan.
+seedlings_shell_gui_test(gui_slices gui_slices_test.sh 120)
+# A cut plane of any orientation: the Matte panel's plane controls and the picker's handle.
+seedlings_shell_gui_test(gui_cut_plane gui_cut_plane_test.sh 300)
+# The live image's hover readout with the real mouse over the analytic sphere.
+seedlings_shell_gui_test(gui_hover gui_hover_test.sh 150)
+# The frame slider of a 4-D dataset, pressed with xdotool.
+seedlings_shell_gui_test(gui_frames gui_frame_test.sh 240)
+# ParaView presets in the workbench: --tf, the TF panel's import and export.
+seedlings_shell_gui_test(gui_tf_presets gui_tf_test.sh 90)
 
 # The File menu with real X input: the open dialog, mask export (read back by nibabel), the
 # screenshot against seedlings-cli render, Save as onto a read-only folder, drops (a script hook).
