@@ -25,6 +25,7 @@ import sys
 import tempfile
 import time
 
+from gui_driver import Driver
 from gui_xvfb import start_xvfb
 
 COLUMN_PANELS = ["Session", "Transfer function", "Matte", "Priority", "Seedling playback", "Cache statistics"]
@@ -36,11 +37,12 @@ def log(*a):
     print(*a, flush=True)
 
 
-class Workbench:
+class Workbench(Driver):
     """One run of the workbench on the slab scene, in `tmp`, with the config folder of `env`."""
 
     def __init__(self, args, tmp, env, run):
-        self.args, self.tmp, self.env = args, tmp, env
+        super().__init__(tmp, env)  # xdo, read and settle are the driver's (scripts/gui_driver.py)
+        self.args = args
         self.dump = os.path.join(tmp, f"widgets{run}.json")
         self.stderr = open(os.path.join(tmp, f"stderr{run}.txt"), "w")
         self.proc = subprocess.Popen([args.seedlings, "slab", "--dump-widgets", self.dump, "--window-width", "1280",
@@ -59,29 +61,6 @@ class Workbench:
         self.origin = (int(kv.get("X", 0)), int(kv.get("Y", 0)))
         self.xdo("windowfocus", wid[0])
         self.settle(10)
-
-    def xdo(self, *words):
-        subprocess.run(["xdotool", *map(str, words)], check=False, env=self.env, stdout=subprocess.DEVNULL,
-                       stderr=subprocess.DEVNULL)
-
-    def read(self):
-        try:
-            with open(self.dump) as f:
-                return json.load(f)
-        except (OSError, ValueError):
-            return None
-
-    def settle(self, frames=4, timeout=30):
-        start, first = time.time(), self.read()
-        base = first["frame"] if first else -1
-        while time.time() - start < timeout:
-            if self.proc.poll() is not None:
-                raise RuntimeError(f"the workbench exited ({self.proc.returncode})")
-            d = self.read()
-            if d and d["frame"] >= base + 2 + frames:
-                return d
-            time.sleep(0.03)
-        raise RuntimeError("the workbench drew no frames")
 
     def items(self, label, window=None):
         d = self.settle(1)
