@@ -113,9 +113,8 @@ std::optional<SliceClick> SliceViews::drawView(SliceAxis axis, ImVec2 cell, cons
   const bool hovered = ImGui::IsItemHovered(), active = ImGui::IsItemActive();
   ImGuiIO& io = ImGui::GetIO();
   // Screen <-> texture coordinates through the zoom: the view shows [uvMin, uvMin + 1/zoom].
-  const auto uvAt = [&](ImVec2 m) {
-    return v.uvMin() + glm::vec2((m.x - v.min.x) / s.x, (m.y - v.min.y) / s.y) / v.zoom;
-  };
+  const auto fractionAt = [&](ImVec2 m) { return glm::vec2((m.x - v.min.x) / s.x, (m.y - v.min.y) / s.y); };
+  const auto uvAt = [&](ImVec2 m) { return v.uvMin() + fractionAt(m) / v.zoom; };
   const auto pixelUnder = [&](ImVec2 m) {
     const glm::vec2 uv = uvAt(m);
     return glm::clamp(glm::ivec2(int(std::floor(uv.x * float(f.width))), int(std::floor(uv.y * float(f.height)))),
@@ -143,8 +142,7 @@ std::optional<SliceClick> SliceViews::drawView(SliceAxis axis, ImVec2 cell, cons
   if (hovered && io.MouseWheel != 0 && io.KeyCtrl) {  // zoom about the point under the mouse
     const glm::vec2 fixed = uvAt(io.MousePos);
     v.zoom = std::clamp(v.zoom * std::pow(1.25f, io.MouseWheel), 1.0f, kMaxZoom);
-    v.centre =
-        fixed + 0.5f / v.zoom - glm::vec2((io.MousePos.x - v.min.x) / s.x, (io.MousePos.y - v.min.y) / s.y) / v.zoom;
+    v.centre = fixed + (0.5f - fractionAt(io.MousePos)) / v.zoom;  // `fixed` stays under the mouse
     keepCovered();
   } else if (hovered && io.MouseWheel != 0) {
     crosshair[n] = std::clamp(crosshair[n] + f.normalSign * int(std::lround(io.MouseWheel)), 0, f.slices - 1);

@@ -28,13 +28,15 @@ bool editCutPlane(Seed& seed, const CutPlaneFrame& frame) {
     return changed;
   }
   const VolumeGeometry* g = frame.geometry;
+  // Without a world frame the normal is shown and typed along the volume's axes.
+  const auto toMm = [&](glm::vec3 ras) { return g ? volumeMmFromRasDirection(*g, ras) : ras; };
   glm::vec3 shown = g ? rasFromVolumeMmDirection(*g, seed.cutNormalMm) : seed.cutNormalMm;
   const float len = glm::length(shown);
   if (len > 0) shown /= len;
   if (ImGui::DragFloat3(g ? "normal (RAS)" : "normal (i, j, k)", &shown.x, 0.01f, -1.0f, 1.0f, "%.3f")) {
     if (glm::length(shown) > 1e-3f) {
       shown = glm::normalize(shown);
-      seed.cutNormalMm = g ? volumeMmFromRasDirection(*g, shown) : shown;
+      seed.cutNormalMm = toMm(shown);
       changed = true;
     }
   }
@@ -45,7 +47,7 @@ bool editCutPlane(Seed& seed, const CutPlaneFrame& frame) {
   } presets[] = {{"axial", {0, 0, 1}}, {"coronal", {0, 1, 0}}, {"sagittal", {1, 0, 0}}};
   for (const auto& p : presets) {
     if (ImGui::SmallButton(p.label)) {
-      seed.cutNormalMm = g ? volumeMmFromRasDirection(*g, p.ras) : p.ras;
+      seed.cutNormalMm = toMm(p.ras);
       changed = true;
     }
     ImGui::SameLine();
