@@ -25,14 +25,14 @@ bool endsWith(const std::string& s, const char* tail) {
   return s.size() > n && s.compare(s.size() - n, n, tail) == 0;
 }
 
+}  // namespace
+
 bool hasDicomPreamble(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
   std::array<char, 132> head{};
   if (!in.read(head.data(), head.size())) return false;
   return std::memcmp(head.data() + 128, "DICM", 4) == 0;
 }
-
-}  // namespace
 
 bool isVolumeFileName(const fs::path& file) {
   const std::string name = lowerName(file);

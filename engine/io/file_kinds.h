@@ -14,6 +14,8 @@ bool isVolumeFileName(const std::filesystem::path& file);
 bool isSessionFileName(const std::filesystem::path& file);
 // A name writeVolume writes a label map to: .nii, .nii.gz, .nrrd, .mha. No file access.
 bool isMaskFileName(const std::filesystem::path& file);
+// "DICM" at byte 128, the DICOM preamble. False for anything unreadable. Cost: one 132-byte read.
+bool hasDicomPreamble(const std::filesystem::path& file);
 // A folder readVolume may read as a DICOM series: among its first `maxEntries` entries a regular
 // file named *.dcm or DICOMDIR, or one with "DICM" at byte 128 (the DICOM preamble). False for
 // anything unreadable. Cost: one directory scan of at most maxEntries entries, reads of 132 bytes.

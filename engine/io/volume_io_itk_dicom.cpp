@@ -22,6 +22,7 @@
 #include <set>
 #include <sstream>
 
+#include "engine/io/file_kinds.h"
 #include "engine/io/isolated_read.h"
 
 namespace seed {
@@ -153,10 +154,7 @@ Result<std::vector<ScannedSeries>> scanDicomSeries(const fs::path& dir) {
     for (const std::string& f : s.files) placed.insert(fs::weakly_canonical(f, ec));
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
     if (!it->is_regular_file(ec) || placed.count(fs::weakly_canonical(it->path(), ec))) continue;
-    char magic[4] = {};
-    std::ifstream in(it->path(), std::ios::binary);
-    if (!in.seekg(128) || !in.read(magic, 4) || std::string(magic, 4) != "DICM") continue;
-    in.close();
+    if (!hasDicomPreamble(it->path())) continue;
     gdcm::Reader reader;
     reader.SetFileName(it->path().c_str());
     const std::string hint = ": the series would load without it; remove it from " + name + " to read the rest";
