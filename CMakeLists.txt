@@ -29,6 +29,7 @@ find_package(glm REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(OpenCV REQUIRED COMPONENTS core imgcodecs imgproc videoio)
 find_package(CLI11 REQUIRED)
+find_package(hwy REQUIRED)  # Google Highway: the compositor's SIMD loop, dispatched at run time
 # ITK's modules, one list for the engine and for the fuzz tree's copy of the engine (a module
 # missing from one of them links in the other and fails only there).
 set(SEEDLINGS_ITK_COMPONENTS ITKCommon ITKIOImageBase ITKIONIFTI ITKIONRRD ITKIOMeta ITKIOGDCM

@@ -490,6 +490,7 @@ int runBench(const CommonOptions& o, int repeats) {
               measured.end());  // the active one first, on the cache just built
   std::map<std::string, double> recompositeMs;
   std::map<std::string, int64_t> visited;
+  json loops = json::object();
   CacheStats st;
   for (const std::string& name : measured) {
     const TransferFunction& tf = s.transferFunctions.at(name);
@@ -502,6 +503,7 @@ int runBench(const CommonOptions& o, int repeats) {
     Image scratch;
     counter.compositeAll(scratch, s.threads);
     visited[name] = counter.lastSamplesVisited();
+    loops[name] = compositorLoops(*scene->cache(), s.shading, scene->mapSettings(), s.threads, repeats);
     int repeat = 0;
     recompositeMs[name] = medianMs(repeats, [&] {
       edit.transferFunctions[name] = nudged(tf, ++repeat);
@@ -545,6 +547,7 @@ int runBench(const CommonOptions& o, int repeats) {
             {"reference_ms", referenceMs},
             {"visited_samples", visited},
             {"ns_per_visited_sample", nsPerVisited},
+            {"compositor_loops", loops},
             {"speedup", activeMs > 0 ? referenceMs / activeMs : 0.0},
             {"cache_bytes", st.encodedBytes},
             {"raw3_bytes", st.raw3Bytes},

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "engine/base/result.h"
 #include "engine/scene/scene.h"
 #include "engine/scene/tf_preset.h"
@@ -35,6 +37,12 @@ Result<LoadedSession> openInput(const CommonOptions& options);
 Result<std::unique_ptr<Scene>> openScene(LoadedSession loaded, const SceneOptions& options = {});
 
 int runInfo(const CommonOptions& options);
+
+// bench's loop figures for one TF: the scalar loop and each SIMD target this CPU runs, timed in
+// the same run (medians of `repeats`), whether each image is bit-identical to the scalar one,
+// and the bytes read per visited sample against the measured memory bandwidth.
+nlohmann::json compositorLoops(const SampleCache& cache, const Shading& shading, const MapSettings& maps, int threads,
+                               int repeats);
 
 // Label maps from the command line become seedlings (Seedling::fromMask, paths made absolute):
 // `fromMask` the first seedling's grown set (a default seedling when there is none), `cutMask` a

@@ -17,10 +17,14 @@ add_library(seedlings_engine STATIC ${engine_sources} $<TARGET_OBJECTS:seedlings
 target_include_directories(seedlings_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(seedlings_engine
   PUBLIC glm::glm nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE ${OpenCV_LIBS} ${ITK_LIBRARIES} gdcmCommon gdcmMSFF)  # gdcm::Trace, Reader, IPPSorter (io/volume_io_itk_dicom.cpp)
+  PRIVATE hwy::hwy ${OpenCV_LIBS} ${ITK_LIBRARIES} gdcmCommon gdcmMSFF)  # gdcm::Trace, Reader, IPPSorter (io/volume_io_itk_dicom.cpp)
 
 # The alias "phantom" is the shipped phantom session, compiled in (engine/scene/dataset.cpp).
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/assets/sessions/phantom.json)
 file(READ ${PROJECT_SOURCE_DIR}/assets/sessions/phantom.json SEEDLINGS_PHANTOM_SESSION)
 configure_file(scene/builtin_sessions.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/engine/scene/builtin_sessions.h @ONLY)
 target_include_directories(seedlings_engine PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
+
+# The SIMD compositor is compiled once per target; none may fuse a multiply and an add that the
+# scalar path keeps apart (the two paths are bit-identical, tests/engine/compositor_simd_test.cpp).
+set_source_files_properties(render/compositor_simd.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)

@@ -15,6 +15,7 @@ pkgs=(cmake ninja-build g++ pkg-config      # the build
       libinsighttoolkit5-dev                # NIfTI, NRRD, MetaImage, MINC, DICOM reading (engine/io)
       nlohmann-json3-dev libcli11-dev libglm-dev libopencv-dev  # sessions, flags, maths, PNG/MP4
       libgtest-dev                          # tests/ is part of the default build
+      libhwy-dev                            # Google Highway: the SIMD compositor (engine/render)
       libglfw3-dev libimgui-dev libgl-dev   # the workbench (app/gui_*)
       mricron-data libvolpack1-dev)         # the ch2 and brainsmall aliases
 for arg in "$@"; do

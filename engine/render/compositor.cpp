@@ -6,8 +6,17 @@
 
 #include "engine/base/memory_stage.h"
 #include "engine/base/parallel.h"
+#include "engine/render/compositor_simd.h"
 
 namespace seed {
+namespace {
+// Off: on the CPUs measured (docs/benchmarks.md) the loop is bound by its table loads, and a
+// gather costs about one load per lane, so SIMD across rays ran 1.6-4x slower than the scalar
+// loop (which is 4-wide across the colour channels). `bench` times both in every run.
+std::atomic<bool> simdEnabled{false};
+}
+
+void Compositor::enableSimd(bool on) { simdEnabled = on; }
 
 CompositeLuts bakeLuts(const SampleCache& cache, const TransferFunction& tf) {
   CompositeLuts l;
@@ -53,6 +62,42 @@ Compositor::Compositor(const SampleCache& cache, const Shading& shading, const M
     rgb_[c] = V4{luts_.r[c], luts_.g[c], luts_.b[c], 1.0f};
     alpha_[c] = luts_.a[c];
   }
+  // Lanes index samples with 32-bit offsets.
+  simd_ = mode == RenderMode::Composite && !matte_ && seedlingLuts_.empty() && simdEnabled &&
+          cache.samplesKept() < (int64_t(1) << 30);
+}
+
+int64_t Compositor::simdRays(const uint32_t* rays, int64_t b, int64_t e, Image& image) const {
+  SimdCompositeInputs in;
+  in.values = cache_.values();
+  in.normals = cache_.normals();
+  in.gradients = cache_.gradients();
+  in.alpha = alpha_;
+  in.r = luts_.r;
+  in.g = luts_.g;
+  in.b = luts_.b;
+  in.gradientFactor = luts_.useGradient ? luts_.gradientFactor : nullptr;
+  if (!shade_->gray.empty())
+    in.shadeGray = shade_->gray.data();
+  else
+    in.shadeColor = reinterpret_cast<const float*>(shade_->entries.data());
+  in.stopBelow = 1.0f - cache_.sampling().earlyTermination;
+  in.background = shading_.background;
+  constexpr int64_t kBatch = 256;
+  uint32_t first[kBatch], end[kBatch], pixel[kBatch];
+  int64_t visited = 0;
+  for (int64_t i = b; i < e; i += kBatch) {
+    const int64_t m = std::min(kBatch, e - i);
+    for (int64_t j = 0; j < m; ++j) {
+      const uint32_t r = rays ? rays[i + j] : uint32_t(i + j);
+      const SampleCache::RaySpan span = cache_.ray(r);
+      first[j] = uint32_t(span.firstSample);
+      end[j] = uint32_t(span.endSample);
+      pixel[j] = r;
+    }
+    visited += compositeSpansSimd(in, first, end, pixel, size_t(m), image.pixels.data());
+  }
+  return visited;
 }
 
 // Inlined into the hot loop (a call per sample cost 10-20% of a seedling composite).
@@ -130,11 +175,11 @@ glm::vec4 Compositor::compositeRay(int64_t r, int64_t& visited) const noexcept {
       T *= 1.0f - alpha;
       if (T <= stopBelow) {
         visited -= int64_t(end - s - 1);
-        break;
+        goto done;  // only here: a run that ends with T at the bound (early termination 0) goes on
       }
     }
-    if (T <= stopBelow) break;
   }
+done:
   // Lane 3 of every shaded colour is 1, so acc[3] is the opacity summed as sum(T * alpha): exact
   // for tiny opacities where 1 - T cancels (1 - 1e-9 rounds to 1 in float).
   return glm::vec4(acc[0] + T * bg.r, acc[1] + T * bg.g, acc[2] + T * bg.b, std::min(acc[3], 1.0f));
@@ -196,6 +241,10 @@ void Compositor::compositeAll(Image& image, int threads) const {
   std::atomic<int64_t> visited{0};
   parallelFor(view.rayCount(), threads, 2048, [&](int64_t b, int64_t e) {
     int64_t v = 0;
+    if (simd_) {
+      visited += simdRays(nullptr, b, e, image);
+      return;
+    }
     for (int64_t r = b; r < e; ++r) image.pixels[r] = mode_ == RenderMode::Mip ? mipRay(r) : shadeRay(r, v);
     visited += v;
   });
@@ -209,6 +258,10 @@ void Compositor::compositeRays(const std::vector<uint32_t>& rays, Image& image, 
   std::atomic<int64_t> visited{0};
   parallelFor(int64_t(rays.size()), threads, 1024, [&](int64_t b, int64_t e) {
     int64_t v = 0;
+    if (simd_) {
+      visited += simdRays(rays.data(), b, e, image);
+      return;
+    }
     for (int64_t i = b; i < e; ++i) {
       const uint32_t r = rays[i];
       image.pixels[r] = mode_ == RenderMode::Mip ? mipRay(r) : shadeRay(r, v);

@@ -3,7 +3,8 @@
 // Re-renders an image from a SampleCache after any transfer-function, matte or shading change
 // (lights, their count, directions and colours, material, shininess): small LUTs baked per
 // change, then front-to-back compositing of the stored samples in transmittance form with early
-// termination. Whole image or a list of dirty rays; bit-identical for any thread count.
+// termination. Whole image or a list of dirty rays; bit-identical for any thread count, and the
+// SIMD path (compositor_simd.h: no matte, no seedling) is bit-identical to the scalar one.
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -35,6 +36,10 @@ class Compositor {
   void compositeRays(const std::vector<uint32_t>& rays, Image& image, int threads = 0) const;
   // Samples visited in the last call (for statistics; summed across threads).
   int64_t lastSamplesVisited() const { return lastVisited_; }
+  // True when this compositor's rays go through the SIMD loop.
+  bool simd() const { return simd_; }
+  // Process-wide switch (benchmarks and tests compare both paths in one run); off by default.
+  static void enableSimd(bool on);
 
   typedef float V4 __attribute__((vector_size(16)));
 
@@ -43,6 +48,8 @@ class Compositor {
   glm::vec4 compositeRay(int64_t ray, int64_t& visited) const noexcept;
   glm::vec4 shadeRay(int64_t ray, int64_t& visited) const noexcept;
   glm::vec4 mipRay(int64_t ray) const noexcept;
+  // Rays [b, e) of `rays` (null: ray indices b..e-1) through the SIMD loop; returns samples visited.
+  int64_t simdRays(const uint32_t* rays, int64_t b, int64_t e, Image& image) const;
   const SampleCache& cache_;
   Shading shading_;
   MapSettings maps_;
@@ -52,6 +59,7 @@ class Compositor {
   V4 rgb_[256];                              // TF colour per value code, 1 in the fourth lane
   float alpha_[256];                         // step-corrected opacity per value code
   bool matte_ = false;
+  bool simd_ = false;
   // Seedling mattes: per enabled seedling, distance code -> matte and tint weight.
   struct SeedlingLut {
     int channel;

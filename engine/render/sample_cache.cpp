@@ -211,9 +211,9 @@ Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometr
   if (auto e = overBudget(kept, runOffset, cache.records_.size(), words)) return *e;
   try {
     cache.runs_.resize(runOffset);
-    cache.value_.resize(kept);
-    cache.normal_.resize(kept);
-    if (channels.gradientMagnitude) cache.grad_.resize(kept);
+    cache.value_.resize(kept + kChannelPad);
+    cache.normal_.resize(kept + kChannelPad / 2);
+    if (channels.gradientMagnitude) cache.grad_.resize(kept + kChannelPad);
     cache.dist_.assign(channels.seedlings, std::vector<uint8_t>(kept, 255));
     cache.reach_.assign(size_t(channels.seedlings), channels.maxDistanceMm);
   } catch (const std::bad_alloc&) {
@@ -263,7 +263,7 @@ CacheStats SampleCache::stats() const {
   CacheStats st;
   st.rays = view_.rayCount();
   st.samplesTotal = samplesTotal_;
-  st.samplesKept = int64_t(value_.size());
+  st.samplesKept = samplesKept();
   st.runs = int64_t(runs_.size());
   const int bytesPerSample = 3 + (channels_.gradientMagnitude ? 1 : 0) + channels_.seedlings;
   st.encodedBytes = uint64_t(st.samplesKept) * bytesPerSample + runs_.size() * sizeof(CacheRun) +

@@ -146,6 +146,10 @@ class SampleCache {
   }
   int64_t rayCount() const { return view_.rayCount(); }
   const std::vector<CacheRun>& runs() const { return runs_; }
+  int64_t samplesKept() const { return records_.empty() ? 0 : int64_t(records_.back().firstSample); }
+  // The value, normal and gradient channels are readable kChannelPad bytes past their last
+  // sample (the SIMD compositor reads a 32-bit word per sample).
+  static constexpr size_t kChannelPad = 4;
   const uint8_t* values() const { return value_.data(); }
   const uint16_t* normals() const { return normal_.data(); }  // octahedral, kNormalBits per axis
   // The shading table for these lights and material: the last one is kept, so TF changes reuse

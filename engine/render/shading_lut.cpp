@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: MIT
 #include "engine/render/shading_lut.h"
 
+#include <algorithm>
+
 #include "engine/base/parallel.h"
 #include "engine/render/normal_codec.h"
 #include "engine/render/reference_renderer.h"
@@ -33,6 +35,16 @@ ShadingLut bakeShadingLut(const Shading& shading, int threads) {
       lut.entries[code] = ShadingLut::Entry{{scale.r, scale.g, scale.b, 1.0f}, {add.r, add.g, add.b, 0.0f}};
     }
   });
+  const bool gray = std::all_of(lut.entries.begin(), lut.entries.end(), [](const ShadingLut::Entry& e) {
+    return e.scale[0] == e.scale[1] && e.scale[1] == e.scale[2] && e.add[0] == e.add[1] && e.add[1] == e.add[2];
+  });
+  if (gray) {
+    lut.gray.resize(2 * lut.entries.size());
+    for (size_t i = 0; i < lut.entries.size(); ++i) {
+      lut.gray[2 * i] = lut.entries[i].scale[0];
+      lut.gray[2 * i + 1] = lut.entries[i].add[0];
+    }
+  }
   return lut;
 }
 

@@ -12,6 +12,7 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "SEEDLINGS_FUZZ needs clang: CC=clang CXX=clang++ cmake -DSEEDLINGS_FUZZ=ON")
 endif()
 find_package(ITK 5.2 REQUIRED COMPONENTS ${SEEDLINGS_ITK_COMPONENTS})
+find_package(hwy REQUIRED)
 
 set(seed_san -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 # The engine again, with coverage for libFuzzer and ASan+UBSan.
@@ -29,7 +30,9 @@ target_include_directories(seedlings_fuzz_engine PUBLIC ${PROJECT_SOURCE_DIR} ${
 target_compile_options(seedlings_fuzz_engine PRIVATE -fsanitize=fuzzer-no-link ${seed_san} -g -O1)
 target_link_options(seedlings_fuzz_engine INTERFACE ${seed_san})
 target_link_libraries(seedlings_fuzz_engine
-  PUBLIC glm::glm nlohmann_json::nlohmann_json Threads::Threads ${OpenCV_LIBS} ${ITK_LIBRARIES})
+  PUBLIC glm::glm nlohmann_json::nlohmann_json Threads::Threads hwy::hwy ${OpenCV_LIBS} ${ITK_LIBRARIES})
+set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/render/compositor_simd.cpp PROPERTIES COMPILE_OPTIONS
+                            -ffp-contract=off)
 
 foreach(name volume raw session tf_preset nifti_family)
   add_executable(fuzz_${name} ${name}_fuzz.cpp)

@@ -1,0 +1,75 @@
+// SPDX-License-Identifier: MIT
+// `bench`'s compositor loop figures (issue 13): the re-composite of one TF through the scalar loop
+// and through each SIMD target this CPU runs, in the same run, with the bytes the loop reads per
+// visited sample against the memory bandwidth measured here.
+#include <algorithm>
+#include <cstring>
+#include <numeric>
+#include <vector>
+
+#include "app/cli_commands.h"
+
+#include <nlohmann/json.hpp>
+#include "engine/base/parallel.h"
+#include "engine/base/timing.h"
+#include "engine/render/compositor.h"
+#include "engine/render/compositor_simd.h"
+
+namespace seed::cli {
+
+using json = nlohmann::json;
+
+json compositorLoops(const SampleCache& cache, const Shading& shading, const MapSettings& maps, int threads,
+                     int repeats) {
+  json out = json::object();
+  Image scalarImage;
+  Compositor::enableSimd(false);
+  int64_t visited = 0;
+  {
+    const Compositor c(cache, shading, maps);
+    out["scalar_ms"] = medianMs(repeats, [&] { c.compositeAll(scalarImage, threads); });
+    visited = c.lastSamplesVisited();
+  }
+  Compositor::enableSimd(true);
+  json targets = json::object();
+  for (const int64_t t : simdTargets()) {
+    forceSimdTarget(t);
+    const Compositor c(cache, shading, maps);
+    if (!c.simd()) break;  // this scene takes the scalar path (a matte or a seedling)
+    Image image;
+    const double ms = medianMs(repeats, [&] { c.compositeAll(image, threads); });
+    const bool same = image.pixels.size() == scalarImage.pixels.size() &&
+                      std::memcmp(image.pixels.data(), scalarImage.pixels.data(),
+                                  image.pixels.size() * sizeof(glm::vec4)) == 0;
+    targets[simdTargetName(t)] = {{"ms", ms}, {"identical_to_scalar", same}};
+  }
+  forceSimdTarget(0);
+  out["simd"] = targets;
+  out["dispatched"] = targets.empty() ? "scalar" : simdTargetName();
+  out["visited_samples"] = visited;
+  // Bytes read per visited sample from the cache's channels (value u8, normal u16, gradient u8);
+  // the LUTs stay in cache. The bandwidth is a threaded read of a 256 MiB buffer, same run.
+  const double bytesPerSample = 3.0 + (maps.transfer.usesGradient() ? 1.0 : 0.0);
+  std::vector<uint64_t> buffer((256u << 20) / sizeof(uint64_t), 1);
+  std::vector<uint64_t> sums(64, 0);
+  const double readMs = medianMs(5, [&] {
+    parallelFor(int64_t(buffer.size()), threads, 1 << 20, [&](int64_t b, int64_t e) {
+      const uint64_t s = std::accumulate(buffer.begin() + b, buffer.begin() + e, uint64_t(0));
+      sums[size_t(b >> 20) % sums.size()] += s;
+    });
+  });
+  const double bandwidth = double(buffer.size() * sizeof(uint64_t)) / (readMs * 1e-3);  // B/s
+  const double best = targets.empty() ? double(out["scalar_ms"]) : [&] {
+    double m = 1e300;
+    for (const auto& [name, v] : targets.items()) m = std::min(m, double(v["ms"]));
+    return m;
+  }();
+  out["bytes_per_visited_sample"] = bytesPerSample;
+  out["bandwidth_gb_s"] = bandwidth / 1e9;
+  out["bandwidth_floor_ms"] = double(visited) * bytesPerSample / bandwidth * 1e3;
+  out["ns_per_visited_sample"] = visited > 0 ? best * 1e6 / double(visited) : 0.0;
+  out["checksum"] = int(sums[0] & 1);  // keeps the read from being optimised away
+  return out;
+}
+
+}  // namespace seed::cli
