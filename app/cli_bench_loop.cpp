@@ -38,9 +38,9 @@ json compositorLoops(const SampleCache& cache, const Shading& shading, const Map
     if (!c.simd()) break;  // this scene takes the scalar path (a matte or a seedling)
     Image image;
     const double ms = medianMs(repeats, [&] { c.compositeAll(image, threads); });
-    const bool same = image.pixels.size() == scalarImage.pixels.size() &&
-                      std::memcmp(image.pixels.data(), scalarImage.pixels.data(),
-                                  image.pixels.size() * sizeof(glm::vec4)) == 0;
+    const bool same =
+        image.pixels.size() == scalarImage.pixels.size() &&
+        std::memcmp(image.pixels.data(), scalarImage.pixels.data(), image.pixels.size() * sizeof(glm::vec4)) == 0;
     targets[simdTargetName(t)] = {{"ms", ms}, {"identical_to_scalar", same}};
   }
   forceSimdTarget(0);

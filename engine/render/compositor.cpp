@@ -14,7 +14,7 @@ namespace {
 // gather costs about one load per lane, so SIMD across rays ran 1.6-4x slower than the scalar
 // loop (which is 4-wide across the colour channels). `bench` times both in every run.
 std::atomic<bool> simdEnabled{false};
-}
+}  // namespace
 
 void Compositor::enableSimd(bool on) { simdEnabled = on; }
 

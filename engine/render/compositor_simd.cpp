@@ -75,8 +75,8 @@ int64_t spans(const SimdCompositeInputs& in, const uint32_t* first, const uint32
       const VF alphaTf = hn::IfThenElseZero(liveF, hn::GatherIndex(df, in.alpha, code));
       VF alpha = alphaTf;
       if constexpr (kGradient)
-        alpha = hn::Mul(alpha, hn::GatherIndex(df, in.gradientFactor,
-                                               hn::And(hn::GatherOffset(di, gradients, at), byteMask)));
+        alpha = hn::Mul(alpha,
+                        hn::GatherIndex(df, in.gradientFactor, hn::And(hn::GatherOffset(di, gradients, at), byteMask)));
       const VI normal = hn::And(hn::GatherOffset(di, normals, hn::Add(at, at)), shortMask);
       VF cr, cg, cb;
       if constexpr (kGray) {
@@ -128,11 +128,12 @@ int64_t spans(const SimdCompositeInputs& in, const uint32_t* first, const uint32
   return visited;
 }
 
-int64_t CompositeSpans(const SimdCompositeInputs& in, const uint32_t* first, const uint32_t* end,
-                       const uint32_t* pixel, size_t n, glm::vec4* image) {
+int64_t CompositeSpans(const SimdCompositeInputs& in, const uint32_t* first, const uint32_t* end, const uint32_t* pixel,
+                       size_t n, glm::vec4* image) {
   const bool gray = in.shadeGray != nullptr;
-  if (in.gradientFactor) return gray ? spans<true, true>(in, first, end, pixel, n, image)
-                                     : spans<true, false>(in, first, end, pixel, n, image);
+  if (in.gradientFactor)
+    return gray ? spans<true, true>(in, first, end, pixel, n, image)
+                : spans<true, false>(in, first, end, pixel, n, image);
   return gray ? spans<false, true>(in, first, end, pixel, n, image)
               : spans<false, false>(in, first, end, pixel, n, image);
 }

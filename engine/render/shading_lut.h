@@ -23,7 +23,7 @@ struct ShadingLut {
   // When every entry's scale and add are gray (white lights): (scale, add) per code, 512 KiB, for
   // the SIMD compositor (compositor_simd.h); empty otherwise.
   std::vector<float> gray;
-  std::vector<Light> lights;   // what it was baked for
+  std::vector<Light> lights;  // what it was baked for
   Material material;
   bool bakedFor(const Shading& s) const { return lights == s.lights && material == s.material; }
 };
