@@ -14,6 +14,7 @@
 #include "engine/base/timing.h"
 #include "engine/render/compositor.h"
 #include "engine/render/compositor_simd.h"
+#include "engine/render/simd_targets.h"
 
 namespace seed::cli {
 

@@ -152,17 +152,5 @@ int64_t compositeSpansSimd(const SimdCompositeInputs& in, const uint32_t* first,
   return HWY_DYNAMIC_DISPATCH(CompositeSpans)(in, first, end, pixel, n, image);
 }
 
-std::string simdTargetName(int64_t target) { return hwy::TargetName(target); }
-
-std::string simdTargetName() {
-  // The best target this CPU supports among those compiled in (what dispatch picks).
-  const std::vector<int64_t> t = simdTargets();
-  return t.empty() ? "none" : simdTargetName(t.front());
-}
-
-std::vector<int64_t> simdTargets() { return hwy::SupportedAndGeneratedTargets(); }
-
-void forceSimdTarget(int64_t target) { hwy::SetSupportedTargetsForTest(target); }
-
 }  // namespace seed
 #endif

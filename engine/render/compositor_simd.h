@@ -8,9 +8,6 @@
 // no seed matte and no seedling channel (a TF or light edit); the rest stays scalar.
 #include <cstddef>
 #include <cstdint>
-#include <string>
-#include <vector>
-
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
@@ -40,13 +37,5 @@ struct SimdCompositeInputs {
 // the samples visited (each ray up to and including the one that terminated it).
 int64_t compositeSpansSimd(const SimdCompositeInputs& in, const uint32_t* first, const uint32_t* end,
                            const uint32_t* pixel, size_t n, glm::vec4* image);
-
-// The target the dispatcher picks on this CPU ("AVX3", "AVX2", "SSE4", ...), and every target
-// compiled in that this CPU runs (tests run each against the scalar path).
-std::string simdTargetName();
-std::vector<int64_t> simdTargets();
-// Restricts dispatch to one target (tests, benchmarks); 0 restores the automatic choice.
-void forceSimdTarget(int64_t target);
-std::string simdTargetName(int64_t target);
 
 }  // namespace seed

@@ -5,33 +5,7 @@
 #include <cmath>
 
 namespace seed {
-namespace {
-
-inline float signOf(float x) noexcept { return x < 0.0f ? -1.0f : 1.0f; }  // -0 -> +1
-
-}  // namespace
-
-uint32_t encodeNormal(glm::vec3 v, int bits) noexcept {
-  const uint32_t levels = (1u << bits) - 1u;  // odd
-  const float l1 = std::fabs(v.x) + std::fabs(v.y) + std::fabs(v.z);
-  float u = 0.0f, w = 0.0f;  // (0, 0, 1) unless the vector has a direction
-  if (l1 > 1e-30f && std::isfinite(l1)) {
-    u = v.x / l1;
-    w = v.y / l1;
-    if (v.z < 0.0f) {  // unfold the lower half over the corners
-      const float fu = (1.0f - std::fabs(w)) * signOf(u);
-      const float fw = (1.0f - std::fabs(u)) * signOf(w);
-      u = fu;
-      w = fw;
-    }
-  }
-  const float half = float(levels - 1) * 0.5f;
-  auto q = [&](float x) {
-    const float t = std::clamp(x, -1.0f, 1.0f) * half + half;
-    return uint32_t(std::lround(t));
-  };
-  return q(u) << bits | q(w);
-}
+using detail::signOf;
 
 glm::vec3 decodeNormal(uint32_t code, int bits) noexcept {
   const uint32_t levels = (1u << bits) - 1u;

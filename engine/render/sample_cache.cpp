@@ -10,11 +10,13 @@
 #include "engine/base/memory_stage.h"
 #include "engine/base/parallel.h"
 #include "engine/render/normal_codec.h"
+#include "engine/render/ray_values_simd.h"
 
 namespace seed {
 namespace {
 
 constexpr int kRunMax = 65535;
+std::atomic<bool> useSimdRayValues{true};
 
 inline uint8_t quantize(float x) noexcept {  // [0,1] -> 0..255, rounding, clamped
   const float q = x * 255.0f + 0.5f;
@@ -57,6 +59,8 @@ std::string mib(uint64_t bytes) {
 }
 
 }  // namespace
+
+void SampleCache::enableSimdValues(bool on) { useSimdRayValues = on; }
 
 Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometry& view, const Sampling& sampling,
                                        const Shading& shading, CacheChannels channels,
@@ -107,6 +111,9 @@ Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometr
   const uint32_t zeroCode = zeroGradientCode();
   const float zeroGradient =
       1e-6f * std::max(range, 1e-30f) / std::min({cache.spacing_.x, cache.spacing_.y, cache.spacing_.z});
+  float zeroGradient2Hi = float(double(zeroGradient) * zeroGradient * (1.0 + 1e-5));
+  float zeroGradient2Lo = float(double(zeroGradient) * zeroGradient * (1.0 - 1e-5));
+  if (!std::isfinite(zeroGradient2Hi)) zeroGradient2Hi = INFINITY, zeroGradient2Lo = -1.0f;  // always the root
   const float invValue = 1.0f / cache.valueScale_, invGrad = 1.0f / cache.gradScale_;
   struct RowOut {
     std::vector<uint8_t> value, grad;
@@ -125,9 +132,13 @@ Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometr
   // Empty-space skipping: a cell whose block's values all lie in the transparent range gives a
   // transparent sample whatever its fractions (trilinear is a convex blend of the corners), so its
   // sample is skipped unread. The margin covers the blend's rounding (a few ulps).
+  // The values along a ray through the SIMD loop (ray_values_simd.h, bit-identical to the
+  // kernel's), when the volume allows it and a transparent range makes classification worth it;
+  // that loop reads every sample, so it needs no block ranges.
+  const bool simdValues = transparent.enabled && useSimdRayValues && rayValuesSimdSupported(sampler.volume());
   std::vector<uint8_t> skipBlock;
   const Sampler::BlockRanges* blocks = nullptr;
-  if (transparent.enabled) {
+  if (transparent.enabled && !simdValues) {
     blocks = &sampler.blockRanges();
     skipBlock.resize(blocks->lo.size());
     for (size_t b = 0; b < skipBlock.size(); ++b) {
@@ -136,8 +147,15 @@ Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometr
       skipBlock[b] = lo - margin >= transparent.lo && hi + margin <= transparent.hi;
     }
   }
+  RaySamples simdRay;
+  simdRay.data = sampler.volume().bytes().data();
+  simdRay.type = sampler.volume().type();
+  simdRay.dims = sampler.volume().dims();
+  simdRay.invSpacing = invSpacing;
+  simdRay.stepMm = step;
   sampler.visit([&](const auto& kernel) {
     parallelFor(height, options.threads, 1, [&](int64_t y0, int64_t y1) {
+      std::vector<float> rayValues;
       for (int y = int(y0); y < y1; ++y) {
         if (cancelled(options.progress) || tooMany.load(std::memory_order_relaxed)) return;
         RowOut& out = rows[size_t(y)];
@@ -149,13 +167,25 @@ Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometr
           tNear[size_t(r)] = ray.tNear;
           const size_t runs0 = out.runs.size(), kept0 = out.value.size();
           RunWriter runs;
+          if (simdValues) {  // every sample's value at once; the loop below classifies by them
+            rayValues.resize(size_t(n) + kRayValuesPad);
+            RaySamples rs = simdRay;
+            rs.originMm = ray.originMm;
+            rs.dirMm = ray.dirMm;
+            rs.tNear = ray.tNear;
+            rayValuesSimd(rs, n, rayValues.data());
+          }
           for (int k = 0; k < n; ++k) {
+            if (simdValues && transparent.contains(rayValues[size_t(k)])) {
+              runs.skipped();
+              continue;
+            }
             const auto cell = kernel.cell(samplePoint(ray, k));
             if (blocks && skipBlock[size_t(blocks->index(cell.c.idx))]) {
               runs.skipped();
               continue;
             }
-            const float v = kernel.value(cell);
+            const float v = simdValues ? rayValues[size_t(k)] : kernel.value(cell);
             if (transparent.contains(v)) {
               runs.skipped();
               continue;
@@ -165,11 +195,16 @@ Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometr
             out.value.push_back(quantize((v - cache.valueMin_) * invValue / 255.0f));
             // shadingNormal in the view frame, -g (any length; the codec normalises) turned toward
             // the viewer as two-sided shading does; +z for a zero gradient.
-            const float len = glm::length(g);
+            // |g| > zeroGradient, decided on |g|^2 away from the threshold (no square root for
+            // most samples; the same answer as comparing glm::length).
+            const float len2 = glm::dot(g, g);
+            const bool hasDirection = len2 > zeroGradient2Hi    ? true
+                                      : len2 <= zeroGradient2Lo ? false
+                                                                : std::sqrt(len2) > zeroGradient;
             glm::vec3 nv = -glm::vec3(glm::dot(g, right), glm::dot(g, up), glm::dot(g, back));
             if (nv.z < 0.0f) nv = -nv;
-            out.normal.push_back(uint16_t(len > zeroGradient ? encodeNormal(nv) : zeroCode));
-            if (channels.gradientMagnitude) out.grad.push_back(quantize(len * invGrad / 255.0f));
+            out.normal.push_back(uint16_t(hasDirection ? encodeNormal(nv) : zeroCode));
+            if (channels.gradientMagnitude) out.grad.push_back(quantize(glm::length(g) * invGrad / 255.0f));
           }
           runs.finish(emit);
           keptPerRay[size_t(r)] = out.value.size() - kept0;

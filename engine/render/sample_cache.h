@@ -96,6 +96,9 @@ class SampleCache {
   static Result<SampleCache> build(const Sampler& sampler, const ViewGeometry& view, const Sampling& sampling,
                                    const Shading& shading, CacheChannels channels,
                                    const CacheBuildOptions& options = {});
+  // Process-wide: classify through the SIMD ray loop (default) or the scalar kernel; the cache is
+  // the same either way (tests, and `bench` times both).
+  static void enableSimdValues(bool on);
   SampleCache(SampleCache&&) = default;
   SampleCache& operator=(SampleCache&&) = default;
   SampleCache(const SampleCache&) = delete;

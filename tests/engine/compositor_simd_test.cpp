@@ -2,6 +2,7 @@
 // The SIMD compositor (compositor_simd.h) on every target this CPU runs against the scalar loop:
 // bit-identical images and equal visited counts, for the whole image and for dirty rays.
 #include "engine/render/compositor_simd.h"
+#include "engine/render/simd_targets.h"
 
 #include <cstring>
 

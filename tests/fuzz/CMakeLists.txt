@@ -31,7 +31,8 @@ target_compile_options(seedlings_fuzz_engine PRIVATE -fsanitize=fuzzer-no-link $
 target_link_options(seedlings_fuzz_engine INTERFACE ${seed_san})
 target_link_libraries(seedlings_fuzz_engine
   PUBLIC glm::glm nlohmann_json::nlohmann_json Threads::Threads hwy::hwy ${OpenCV_LIBS} ${ITK_LIBRARIES})
-set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/render/compositor_simd.cpp PROPERTIES COMPILE_OPTIONS
+set_source_files_properties(${PROJECT_SOURCE_DIR}/engine/render/compositor_simd.cpp
+                            ${PROJECT_SOURCE_DIR}/engine/render/ray_values_simd.cpp PROPERTIES COMPILE_OPTIONS
                             -ffp-contract=off)
 
 foreach(name volume raw session tf_preset nifti_family)

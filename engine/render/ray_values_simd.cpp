@@ -1,0 +1,120 @@
+// SPDX-License-Identifier: MIT
+// Compiled once per SIMD target (hwy/foreach_target.h re-includes this file); see
+// ray_values_simd.h. Built with -ffp-contract=off: no target may fuse what the scalar sampler
+// computes as a multiply and an add.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "engine/render/ray_values_simd.cpp"
+#include "hwy/foreach_target.h"  // IWYU pragma: keep
+// The include above must come first.
+#include <algorithm>
+#include <cmath>
+
+#include "engine/render/ray_values_simd.h"
+#include "hwy/highway.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace seed {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// Voxel values at element indices `idx` as float. 8- and 16-bit voxels come from the aligned
+// 32-bit word that holds them, so no read crosses the end of the volume's last word.
+template <typename T, class DF, class VI>
+HWY_INLINE hn::Vec<DF> voxels(DF df, const uint8_t* data, VI idx) {
+  const hn::RebindToSigned<DF> di;
+  const hn::RebindToUnsigned<DF> du;
+  if constexpr (std::is_same_v<T, float>) {
+    return hn::GatherIndex(df, reinterpret_cast<const float*>(data), idx);
+  } else if constexpr (sizeof(T) == 1) {
+    const auto word =
+        hn::BitCast(du, hn::GatherIndex(di, reinterpret_cast<const int32_t*>(data), hn::ShiftRight<2>(idx)));
+    const auto shift = hn::BitCast(du, hn::ShiftLeft<3>(hn::And(idx, hn::Set(di, 3))));
+    return hn::ConvertTo(df, hn::BitCast(di, hn::And((word >> shift), hn::Set(du, 0xFFu))));
+  } else {
+    const auto word =
+        hn::BitCast(du, hn::GatherIndex(di, reinterpret_cast<const int32_t*>(data), hn::ShiftRight<1>(idx)));
+    const auto shift = hn::BitCast(du, hn::ShiftLeft<4>(hn::And(idx, hn::Set(di, 1))));
+    const auto half = hn::BitCast(di, (word >> shift));
+    if constexpr (std::is_signed_v<T>) return hn::ConvertTo(df, hn::ShiftRight<16>(hn::ShiftLeft<16>(half)));
+    return hn::ConvertTo(df, hn::And(half, hn::Set(di, 0xFFFF)));
+  }
+}
+
+template <typename T>
+void values(const RaySamples& r, int n, float* out) {
+  const hn::ScalableTag<float> df;
+  const hn::RebindToSigned<decltype(df)> di;
+  using VF = hn::Vec<decltype(df)>;
+  const int lanes = int(hn::Lanes(df));
+  const int dims[3] = {r.dims.x, r.dims.y, r.dims.z};
+  VF o[3], d[3], inv[3], hi[3];
+  hn::Vec<decltype(di)> last[3];
+  for (int a = 0; a < 3; ++a) {
+    o[a] = hn::Set(df, r.originMm[a]);
+    d[a] = hn::Set(df, r.dirMm[a]);
+    inv[a] = hn::Set(df, r.invSpacing[a]);
+    hi[a] = hn::Set(df, float(dims[a] - 1));
+    last[a] = hn::Set(di, std::max(dims[a] - 2, 0));  // the largest lower corner
+  }
+  const auto dimX = hn::Set(di, dims[0]), dimY = hn::Set(di, dims[1]);
+  const int32_t sx = dims[0] > 1 ? 1 : 0, sy = dims[1] > 1 ? dims[0] : 0, sz = dims[2] > 1 ? dims[0] * dims[1] : 0;
+  const VF tNear = hn::Set(df, r.tNear), step = hn::Set(df, r.stepMm), half = hn::Set(df, 0.5f);
+  for (int k0 = 0; k0 < n; k0 += lanes) {
+    const VF t = hn::Add(tNear, hn::Mul(hn::Add(hn::Iota(df, float(k0)), half), step));
+    hn::Vec<decltype(di)> idx[3];
+    VF frac[3];
+    for (int a = 0; a < 3; ++a) {
+      const VF p = hn::Mul(hn::Add(o[a], hn::Mul(d[a], t)), inv[a]);
+      const VF x = hn::IfThenElseZero(p > hn::Zero(df), hn::Min(p, hi[a]));  // NaN -> 0, as corner()
+      idx[a] = hn::Min(hn::ConvertTo(di, x), last[a]);
+      frac[a] = hn::Sub(x, hn::ConvertTo(df, idx[a]));
+    }
+    const auto b = hn::Add(hn::Mul(hn::Add(hn::Mul(idx[2], dimY), idx[1]), dimX), idx[0]);
+    const auto bx = hn::Add(b, hn::Set(di, sx)), by = hn::Add(b, hn::Set(di, sy)), byx = hn::Add(by, hn::Set(di, sx));
+    const auto dz = hn::Set(di, sz);
+    const VF v0 = voxels<T>(df, r.data, b), v1 = voxels<T>(df, r.data, bx);
+    const VF v2 = voxels<T>(df, r.data, by), v3 = voxels<T>(df, r.data, byx);
+    const VF v4 = voxels<T>(df, r.data, hn::Add(b, dz)), v5 = voxels<T>(df, r.data, hn::Add(bx, dz));
+    const VF v6 = voxels<T>(df, r.data, hn::Add(by, dz)), v7 = voxels<T>(df, r.data, hn::Add(byx, dz));
+    // trilinear8, the same order of operations.
+    const VF c00 = hn::Add(v0, hn::Mul(hn::Sub(v1, v0), frac[0]));
+    const VF c10 = hn::Add(v2, hn::Mul(hn::Sub(v3, v2), frac[0]));
+    const VF c01 = hn::Add(v4, hn::Mul(hn::Sub(v5, v4), frac[0]));
+    const VF c11 = hn::Add(v6, hn::Mul(hn::Sub(v7, v6), frac[0]));
+    const VF c0 = hn::Add(c00, hn::Mul(hn::Sub(c10, c00), frac[1]));
+    const VF c1 = hn::Add(c01, hn::Mul(hn::Sub(c11, c01), frac[1]));
+    hn::StoreU(hn::Add(c0, hn::Mul(hn::Sub(c1, c0), frac[2])), df, out + k0);
+  }
+}
+
+void RayValues(const RaySamples& r, int n, float* out) {
+  switch (r.type) {
+    case ScalarType::U8:
+      return values<uint8_t>(r, n, out);
+    case ScalarType::I16:
+      return values<int16_t>(r, n, out);
+    case ScalarType::U16:
+      return values<uint16_t>(r, n, out);
+    case ScalarType::F32:
+      return values<float>(r, n, out);
+  }
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace seed
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace seed {
+
+HWY_EXPORT(RayValues);
+
+void rayValuesSimd(const RaySamples& ray, int n, float* values) { HWY_DYNAMIC_DISPATCH(RayValues)(ray, n, values); }
+
+bool rayValuesSimdSupported(const Volume& volume) {
+  if (volume.bytes().size() >= (size_t(1) << 31) - 64) return false;
+  return volume.type() != ScalarType::F32 || volume.nonFiniteCount() == 0;
+}
+
+}  // namespace seed
+#endif

@@ -1,0 +1,35 @@
+// SPDX-License-Identifier: MIT
+#pragma once
+// The cache build's classification pass, SIMD across the samples of one ray (Google Highway, the
+// best target the CPU offers chosen at run time): each sample's position, cell and trilinear
+// value. Operation for operation the scalar sampler's arithmetic (SamplerKernel::cell and value,
+// no fused multiply-add), so every value is bit-identical to it on every target; the build
+// classifies by these values and pays the gradient only for the samples it keeps.
+#include <cstdint>
+
+#include <glm/vec3.hpp>
+
+#include "engine/io/volume.h"
+
+namespace seed {
+
+struct RaySamples {
+  const uint8_t* data = nullptr;  // the volume's voxels, x fastest
+  ScalarType type = ScalarType::U8;
+  glm::ivec3 dims{1};
+  glm::vec3 originMm{0.0f}, dirMm{0.0f}, invSpacing{1.0f};
+  float tNear = 0.0f, stepMm = 1.0f;
+};
+
+// Output buffers hold at least n + kRayValuesPad floats.
+constexpr int kRayValuesPad = 64;
+
+// values[k] = the trilinear value at sample k, voxel position
+// (originMm + dirMm * (tNear + (k + 0.5) stepMm)) * invSpacing clamped to the grid, for k < n.
+void rayValuesSimd(const RaySamples& ray, int n, float* values);
+
+// Whether rayValuesSimd can read this volume: 32-bit lane offsets cover its bytes, and float
+// voxels are all finite (the scalar sampler replaces NaN/Inf voxels).
+bool rayValuesSimdSupported(const Volume& volume);
+
+}  // namespace seed

@@ -1,0 +1,163 @@
+// SPDX-License-Identifier: MIT
+// The cache build's SIMD classification (ray_values_simd.h) on every target this CPU runs: the
+// values equal the scalar sampler's bit for bit, and so the whole cache (runs, values, normals,
+// gradients) equals a build through the scalar kernel, for every voxel type, odd and
+// one-voxel axes, anisotropic spacing, both projections and a camera inside the volume.
+#include "engine/render/ray_values_simd.h"
+
+#include <cmath>
+#include <cstring>
+
+#include <gtest/gtest.h>
+
+#include "engine/render/sample_cache.h"
+#include "engine/render/sampler.h"
+#include "engine/render/simd_targets.h"
+#include "tests/engine/test_scenes.h"
+
+namespace seed {
+namespace {
+
+// The blob volume converted to `type` (values scaled into the type's range; signed data centred
+// on 0), so every reader path is exercised.
+std::shared_ptr<const Volume> typedVolume(ScalarType type, glm::ivec3 dims, glm::dvec3 spacing) {
+  const auto blobs = testing::blobVolume(dims, spacing);
+  const size_t n = size_t(blobs->geometry().voxelCount());
+  std::vector<uint8_t> bytes(n * scalarTypeBytes(type));
+  for (size_t i = 0; i < n; ++i) {
+    const double v = blobs->at(int64_t(i));  // about [0, 1000]
+    switch (type) {
+      case ScalarType::U8:
+        bytes[i] = uint8_t(std::clamp(v * 0.25, 0.0, 255.0));
+        break;
+      case ScalarType::I16: {
+        const int16_t x = int16_t(std::clamp(v * 60.0 - 30000.0, -32768.0, 32767.0));
+        std::memcpy(&bytes[2 * i], &x, 2);
+        break;
+      }
+      case ScalarType::U16: {
+        const uint16_t x = uint16_t(std::clamp(v * 65.0, 0.0, 65535.0));
+        std::memcpy(&bytes[2 * i], &x, 2);
+        break;
+      }
+      case ScalarType::F32: {
+        const float x = float(v * 1e-3 - 0.25);
+        std::memcpy(&bytes[4 * i], &x, 4);
+        break;
+      }
+    }
+  }
+  return std::make_shared<const Volume>(Volume(blobs->geometry(), type, std::move(bytes), "typed"));
+}
+
+bool sameCache(const SampleCache& a, const SampleCache& b) {
+  const int64_t n = a.samplesKept();
+  if (n != b.samplesKept() || a.runs().size() != b.runs().size()) return false;
+  for (size_t i = 0; i < a.runs().size(); ++i)
+    if (a.runs()[i].skip != b.runs()[i].skip || a.runs()[i].count != b.runs()[i].count) return false;
+  for (int64_t r = 0; r < a.rayCount(); ++r) {
+    const auto x = a.ray(r), y = b.ray(r);
+    if (x.firstSample != y.firstSample || x.endSample != y.endSample || x.tNear != y.tNear) return false;
+  }
+  return std::memcmp(a.values(), b.values(), size_t(n)) == 0 &&
+         std::memcmp(a.normals(), b.normals(), size_t(n) * 2) == 0 &&
+         (a.gradients() == nullptr || std::memcmp(a.gradients(), b.gradients(), size_t(n)) == 0);
+}
+
+class RayValuesSimd : public ::testing::Test {
+ protected:
+  void TearDown() override {
+    forceSimdTarget(0);
+    SampleCache::enableSimdValues(true);
+  }
+};
+
+TEST_F(RayValuesSimd, ValuesEqualTheScalarKernelOnEveryTarget) {
+  for (const ScalarType type : {ScalarType::U8, ScalarType::I16, ScalarType::U16, ScalarType::F32}) {
+    const auto vol = typedVolume(type, {23, 17, 11}, {0.7, 1.3, 2.1});
+    const Sampler sampler(vol, 1);
+    ASSERT_TRUE(rayValuesSimdSupported(*vol));
+    RaySamples r;
+    r.data = vol->bytes().data();
+    r.type = type;
+    r.dims = vol->dims();
+    r.invSpacing = 1.0f / sampler.spacingMm();
+    r.stepMm = 0.37f;
+    // Rays crossing the grid obliquely, leaving it on every side (clamped positions), and one
+    // starting at a NaN-free but far point.
+    const glm::vec3 origins[] = {{-3, -2, -5}, {30, 1, 4}, {8, 25, -9}, {0, 0, 0}};
+    const glm::vec3 dirs[] = {{0.6f, 0.5f, 0.62f}, {-0.9f, 0.3f, 0.3f}, {0.1f, -0.7f, 0.7f}, {0, 0, 1}};
+    for (int o = 0; o < 4; ++o) {
+      r.originMm = origins[o];
+      r.dirMm = glm::normalize(dirs[o]);
+      r.tNear = 0.25f;
+      const int n = 97;  // not a multiple of any lane count
+      std::vector<float> want(n);
+      sampler.visit([&](const auto& k) {
+        for (int i = 0; i < n; ++i)
+          want[size_t(i)] = k.value((r.originMm + r.dirMm * (r.tNear + (i + 0.5f) * r.stepMm)) * r.invSpacing);
+      });
+      for (const int64_t t : simdTargets()) {
+        forceSimdTarget(t);
+        std::vector<float> got(n + kRayValuesPad, -1.0f);
+        rayValuesSimd(r, n, got.data());
+        EXPECT_EQ(0, std::memcmp(got.data(), want.data(), n * sizeof(float)))
+            << scalarTypeName(type) << " ray " << o << " target " << simdTargetName(t);
+      }
+      forceSimdTarget(0);
+    }
+  }
+}
+
+TEST_F(RayValuesSimd, CachesEqualTheScalarBuild) {
+  struct Shape {
+    glm::ivec3 dims;
+    glm::dvec3 spacing;
+  };
+  const Shape shapes[] = {{{40, 36, 32}, {1, 1, 1}}, {{31, 1, 29}, {0.5, 1, 3}}, {{1, 1, 40}, {1, 1, 1}}};
+  for (const ScalarType type : {ScalarType::U8, ScalarType::I16, ScalarType::U16, ScalarType::F32}) {
+    for (const Shape& shape : shapes) {
+      const auto vol = typedVolume(type, shape.dims, shape.spacing);
+      const Sampler sampler(vol, 2);
+      for (const Projection projection : {Projection::Orthographic, Projection::Perspective}) {
+        CameraPose pose = testing::smallPose(37, 29);
+        pose.projection = projection;
+        pose.azimuthDeg = 33;
+        pose.elevationDeg = -21;
+        if (projection == Projection::Perspective) pose.distanceScale = 0.6f;  // inside
+        const ViewGeometry view(pose, vol->geometry());
+        Sampling sampling;
+        sampling.stepVoxels = 0.7f;
+        sampling.transparent = {true, float(vol->minValue()), float(0.5 * (vol->minValue() + vol->maxValue()))};
+        SampleCache::enableSimdValues(false);
+        auto scalar = SampleCache::build(sampler, view, sampling, testing::twoLights(), {true, 0});
+        ASSERT_TRUE(scalar.ok());
+        ASSERT_GT(scalar->samplesKept(), 0);
+        SampleCache::enableSimdValues(true);
+        for (const int64_t t : simdTargets()) {
+          forceSimdTarget(t);
+          auto simd = SampleCache::build(sampler, view, sampling, testing::twoLights(), {true, 0});
+          ASSERT_TRUE(simd.ok());
+          EXPECT_TRUE(sameCache(*scalar, *simd))
+              << scalarTypeName(type) << " dims " << shape.dims.x << "x" << shape.dims.y << "x" << shape.dims.z
+              << " target " << simdTargetName(t);
+        }
+        forceSimdTarget(0);
+      }
+    }
+  }
+}
+
+TEST_F(RayValuesSimd, NonFiniteFloatVolumesUseTheScalarSampler) {
+  VolumeGeometry g;
+  g.dims = {4, 4, 4};
+  std::vector<float> v(64, 1.0f);
+  v[21] = NAN;
+  const Volume withNan = Volume::fromFloats(g, v, "nan");
+  EXPECT_FALSE(rayValuesSimdSupported(withNan));
+  v[21] = 2.0f;
+  EXPECT_TRUE(rayValuesSimdSupported(Volume::fromFloats(g, v, "finite")));
+}
+
+}  // namespace
+}  // namespace seed
