@@ -87,6 +87,85 @@ void values(const RaySamples& r, int n, float* out) {
   }
 }
 
+// Lane positions of samples ks (as `values`): cell index per axis and fractions.
+template <class DF, class VI>
+HWY_INLINE void cells(DF df, const RaySamples& r, VI k, VI idx[3], hn::Vec<DF> frac[3]) {
+  const hn::RebindToSigned<DF> di;
+  const auto t =
+      hn::Add(hn::Set(df, r.tNear), hn::Mul(hn::Add(hn::ConvertTo(df, k), hn::Set(df, 0.5f)), hn::Set(df, r.stepMm)));
+  for (int a = 0; a < 3; ++a) {
+    const auto p =
+        hn::Mul(hn::Add(hn::Set(df, r.originMm[a]), hn::Mul(hn::Set(df, r.dirMm[a]), t)), hn::Set(df, r.invSpacing[a]));
+    const auto x = hn::IfThenElseZero(p > hn::Zero(df), hn::Min(p, hn::Set(df, float(r.dims[a] - 1))));
+    idx[a] = hn::Min(hn::ConvertTo(di, x), hn::Set(di, std::max(r.dims[a] - 2, 0)));
+    frac[a] = hn::Sub(x, hn::ConvertTo(df, idx[a]));
+  }
+}
+
+template <typename T, bool kMultiply>
+void gradients(const RaySamples& r, const int32_t* ks, int m, float* gx, float* gy, float* gz, int32_t* interior) {
+  const hn::ScalableTag<float> df;
+  const hn::RebindToSigned<decltype(df)> di;
+  using VF = hn::Vec<decltype(df)>;
+  using VI = hn::Vec<decltype(di)>;
+  const int lanes = int(hn::Lanes(df));
+  const int32_t sy = r.dims.x, sz = r.dims.x * r.dims.y;
+  const VI one = hn::Set(di, 1), vsy = hn::Set(di, sy), vsz = hn::Set(di, sz);
+  const VI safe = hn::Set(di, 1 + sy + sz);  // voxel (1, 1, 1): every neighbour exists
+  const VF inv[3] = {hn::Set(df, r.inv2.x), hn::Set(df, r.inv2.y), hn::Set(df, r.inv2.z)};
+  const VF den[3] = {hn::Set(df, r.den2.x), hn::Set(df, r.den2.y), hn::Set(df, r.den2.z)};
+  auto scaled = [&](VF num, int a) { return kMultiply ? hn::Mul(num, inv[a]) : hn::Div(num, den[a]); };
+  for (int i0 = 0; i0 < m; i0 += lanes) {
+    VI idx[3];
+    VF frac[3];
+    cells(df, r, hn::LoadU(di, ks + i0), idx, frac);
+    auto inside = hn::And(idx[0] > hn::Zero(di), idx[0] < hn::Set(di, r.dims.x - 2));
+    inside = hn::And(inside, hn::And(idx[1] > hn::Zero(di), idx[1] < hn::Set(di, r.dims.y - 2)));
+    inside = hn::And(inside, hn::And(idx[2] > hn::Zero(di), idx[2] < hn::Set(di, r.dims.z - 2)));
+    const VI b = hn::IfThenElse(
+        inside,
+        hn::Add(hn::Mul(hn::Add(hn::Mul(idx[2], hn::Set(di, r.dims.y)), idx[1]), hn::Set(di, r.dims.x)), idx[0]), safe);
+    VF cx[8], cy[8], cz[8];
+    for (int n = 0; n < 8; ++n) {
+      const VI id = hn::Add(b, hn::Set(di, ((n & 1) ? 1 : 0) + ((n & 2) ? sy : 0) + ((n & 4) ? sz : 0)));
+      cx[n] = scaled(hn::Sub(voxels<T>(df, r.data, hn::Add(id, one)), voxels<T>(df, r.data, hn::Sub(id, one))), 0);
+      cy[n] = scaled(hn::Sub(voxels<T>(df, r.data, hn::Add(id, vsy)), voxels<T>(df, r.data, hn::Sub(id, vsy))), 1);
+      cz[n] = scaled(hn::Sub(voxels<T>(df, r.data, hn::Add(id, vsz)), voxels<T>(df, r.data, hn::Sub(id, vsz))), 2);
+    }
+    auto blend = [&](const VF* v) {  // trilinear8, the same order of operations
+      const VF c00 = hn::Add(v[0], hn::Mul(hn::Sub(v[1], v[0]), frac[0]));
+      const VF c10 = hn::Add(v[2], hn::Mul(hn::Sub(v[3], v[2]), frac[0]));
+      const VF c01 = hn::Add(v[4], hn::Mul(hn::Sub(v[5], v[4]), frac[0]));
+      const VF c11 = hn::Add(v[6], hn::Mul(hn::Sub(v[7], v[6]), frac[0]));
+      const VF c0 = hn::Add(c00, hn::Mul(hn::Sub(c10, c00), frac[1]));
+      const VF c1 = hn::Add(c01, hn::Mul(hn::Sub(c11, c01), frac[1]));
+      return hn::Add(c0, hn::Mul(hn::Sub(c1, c0), frac[2]));
+    };
+    hn::StoreU(blend(cx), df, gx + i0);
+    hn::StoreU(blend(cy), df, gy + i0);
+    hn::StoreU(blend(cz), df, gz + i0);
+    hn::StoreU(hn::VecFromMask(di, inside), di, interior + i0);
+  }
+}
+
+void RayGradients(const RaySamples& r, const int32_t* ks, int m, float* gx, float* gy, float* gz, int32_t* in) {
+  auto run = [&](auto t) {
+    using T = decltype(t);
+    if (r.multiply) return gradients<T, true>(r, ks, m, gx, gy, gz, in);
+    return gradients<T, false>(r, ks, m, gx, gy, gz, in);
+  };
+  switch (r.type) {
+    case ScalarType::U8:
+      return run(uint8_t());
+    case ScalarType::I16:
+      return run(int16_t());
+    case ScalarType::U16:
+      return run(uint16_t());
+    case ScalarType::F32:
+      return run(float());
+  }
+}
+
 void RayValues(const RaySamples& r, int n, float* out) {
   switch (r.type) {
     case ScalarType::U8:
@@ -108,6 +187,17 @@ HWY_AFTER_NAMESPACE();
 namespace seed {
 
 HWY_EXPORT(RayValues);
+HWY_EXPORT(RayGradients);
+
+void rayGradientsSimd(const RaySamples& ray, const int32_t* ks, int m, float* gx, float* gy, float* gz,
+                      int32_t* interior) {
+  // Without a cell that has both neighbours on every axis, every sample is a border one.
+  if (ray.dims.x < 4 || ray.dims.y < 4 || ray.dims.z < 4) {
+    std::fill(interior, interior + m, 0);
+    return;
+  }
+  HWY_DYNAMIC_DISPATCH(RayGradients)(ray, ks, m, gx, gy, gz, interior);
+}
 
 void rayValuesSimd(const RaySamples& ray, int n, float* values) { HWY_DYNAMIC_DISPATCH(RayValues)(ray, n, values); }
 

@@ -155,7 +155,8 @@ Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometr
   simdRay.stepMm = step;
   sampler.visit([&](const auto& kernel) {
     parallelFor(height, options.threads, 1, [&](int64_t y0, int64_t y1) {
-      std::vector<float> rayValues;
+      std::vector<float> rayValues, gx, gy, gz;  // per ray, reused
+      std::vector<int32_t> stored, inside;
       for (int y = int(y0); y < y1; ++y) {
         if (cancelled(options.progress) || tooMany.load(std::memory_order_relaxed)) return;
         RowOut& out = rows[size_t(y)];
@@ -167,36 +168,11 @@ Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometr
           tNear[size_t(r)] = ray.tNear;
           const size_t runs0 = out.runs.size(), kept0 = out.value.size();
           RunWriter runs;
-          if (simdValues) {  // every sample's value at once; the loop below classifies by them
-            rayValues.resize(size_t(n) + kRayValuesPad);
-            RaySamples rs = simdRay;
-            rs.originMm = ray.originMm;
-            rs.dirMm = ray.dirMm;
-            rs.tNear = ray.tNear;
-            rayValuesSimd(rs, n, rayValues.data());
-          }
-          for (int k = 0; k < n; ++k) {
-            if (simdValues && transparent.contains(rayValues[size_t(k)])) {
-              runs.skipped();
-              continue;
-            }
-            const auto cell = kernel.cell(samplePoint(ray, k));
-            if (blocks && skipBlock[size_t(blocks->index(cell.c.idx))]) {
-              runs.skipped();
-              continue;
-            }
-            const float v = simdValues ? rayValues[size_t(k)] : kernel.value(cell);
-            if (transparent.contains(v)) {
-              runs.skipped();
-              continue;
-            }
-            runs.stored(emit);
-            const glm::vec3 g = kernel.gradient(cell);
-            out.value.push_back(quantize((v - cache.valueMin_) * invValue / 255.0f));
-            // shadingNormal in the view frame, -g (any length; the codec normalises) turned toward
-            // the viewer as two-sided shading does; +z for a zero gradient.
-            // |g| > zeroGradient, decided on |g|^2 away from the threshold (no square root for
-            // most samples; the same answer as comparing glm::length).
+          // The normal code (and |g|) of a stored sample from its gradient: shadingNormal in the
+          // view frame, -g (any length; the codec normalises) turned toward the viewer as
+          // two-sided shading does; +z for a zero gradient. |g| > zeroGradient is decided on
+          // |g|^2 away from the threshold (no square root for most samples; the same answer).
+          auto storeNormal = [&](glm::vec3 g) {
             const float len2 = glm::dot(g, g);
             const bool hasDirection = len2 > zeroGradient2Hi    ? true
                                       : len2 <= zeroGradient2Lo ? false
@@ -205,6 +181,54 @@ Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometr
             if (nv.z < 0.0f) nv = -nv;
             out.normal.push_back(uint16_t(hasDirection ? encodeNormal(nv) : zeroCode));
             if (channels.gradientMagnitude) out.grad.push_back(quantize(glm::length(g) * invGrad / 255.0f));
+          };
+          if (simdValues) {
+            // Every sample's value at once, classified; then the stored samples' gradients at
+            // once (border cells through the kernel).
+            rayValues.resize(size_t(n) + kRayValuesPad);
+            RaySamples rs = simdRay;
+            rs.originMm = ray.originMm;
+            rs.dirMm = ray.dirMm;
+            rs.tNear = ray.tNear;
+            rs.multiply = kernel.inv2[0] != 0.0f && kernel.inv2[1] != 0.0f && kernel.inv2[2] != 0.0f;
+            rs.inv2 = glm::vec3(kernel.inv2[0], kernel.inv2[1], kernel.inv2[2]);
+            rs.den2 = 2.0f * kernel.spacing;
+            rayValuesSimd(rs, n, rayValues.data());
+            stored.clear();
+            for (int k = 0; k < n; ++k) {
+              const float v = rayValues[size_t(k)];
+              if (transparent.contains(v)) {
+                runs.skipped();
+                continue;
+              }
+              runs.stored(emit);
+              stored.push_back(k);
+              out.value.push_back(quantize((v - cache.valueMin_) * invValue / 255.0f));
+            }
+            const int m = int(stored.size());
+            stored.resize(size_t(m) + kRayValuesPad, 0);
+            for (std::vector<float>* g : {&gx, &gy, &gz}) g->resize(size_t(m) + kRayValuesPad);
+            inside.resize(size_t(m) + kRayValuesPad);
+            rayGradientsSimd(rs, stored.data(), m, gx.data(), gy.data(), gz.data(), inside.data());
+            for (int i = 0; i < m; ++i)
+              storeNormal(inside[size_t(i)] ? glm::vec3(gx[size_t(i)], gy[size_t(i)], gz[size_t(i)])
+                                            : kernel.gradient(kernel.cell(samplePoint(ray, stored[size_t(i)]))));
+          } else {
+            for (int k = 0; k < n; ++k) {
+              const auto cell = kernel.cell(samplePoint(ray, k));
+              if (blocks && skipBlock[size_t(blocks->index(cell.c.idx))]) {
+                runs.skipped();
+                continue;
+              }
+              const float v = kernel.value(cell);
+              if (transparent.contains(v)) {
+                runs.skipped();
+                continue;
+              }
+              runs.stored(emit);
+              out.value.push_back(quantize((v - cache.valueMin_) * invValue / 255.0f));
+              storeNormal(kernel.gradient(cell));
+            }
           }
           runs.finish(emit);
           keptPerRay[size_t(r)] = out.value.size() - kept0;

@@ -72,7 +72,8 @@ class RayValuesSimd : public ::testing::Test {
   }
 };
 
-TEST_F(RayValuesSimd, ValuesEqualTheScalarKernelOnEveryTarget) {
+TEST_F(RayValuesSimd, ValuesAndGradientsEqualTheScalarKernelOnEveryTarget) {
+  int64_t interiorSeen = 0;
   for (const ScalarType type : {ScalarType::U8, ScalarType::I16, ScalarType::U16, ScalarType::F32}) {
     const auto vol = typedVolume(type, {23, 17, 11}, {0.7, 1.3, 2.1});
     const Sampler sampler(vol, 1);
@@ -97,16 +98,40 @@ TEST_F(RayValuesSimd, ValuesEqualTheScalarKernelOnEveryTarget) {
         for (int i = 0; i < n; ++i)
           want[size_t(i)] = k.value((r.originMm + r.dirMm * (r.tNear + (i + 0.5f) * r.stepMm)) * r.invSpacing);
       });
+      // Gradients at every sample: interior ones equal the kernel's bit for bit.
+      std::vector<int32_t> ks(n + kRayValuesPad, 0);
+      std::vector<glm::vec3> wantG(n);
+      sampler.visit([&](const auto& k) {
+        r.multiply = k.inv2[0] != 0.0f && k.inv2[1] != 0.0f && k.inv2[2] != 0.0f;
+        r.inv2 = glm::vec3(k.inv2[0], k.inv2[1], k.inv2[2]);
+        r.den2 = 2.0f * k.spacing;
+        for (int i = 0; i < n; ++i) {
+          ks[size_t(i)] = i;
+          wantG[size_t(i)] =
+              k.gradient(k.cell((r.originMm + r.dirMm * (r.tNear + (i + 0.5f) * r.stepMm)) * r.invSpacing));
+        }
+      });
       for (const int64_t t : simdTargets()) {
         forceSimdTarget(t);
         std::vector<float> got(n + kRayValuesPad, -1.0f);
         rayValuesSimd(r, n, got.data());
         EXPECT_EQ(0, std::memcmp(got.data(), want.data(), n * sizeof(float)))
             << scalarTypeName(type) << " ray " << o << " target " << simdTargetName(t);
+        std::vector<float> gx(n + kRayValuesPad), gy(n + kRayValuesPad), gz(n + kRayValuesPad);
+        std::vector<int32_t> inside(n + kRayValuesPad);
+        rayGradientsSimd(r, ks.data(), n, gx.data(), gy.data(), gz.data(), inside.data());
+        for (int i = 0; i < n; ++i) {
+          if (!inside[size_t(i)]) continue;
+          ++interiorSeen;
+          const glm::vec3 g(gx[size_t(i)], gy[size_t(i)], gz[size_t(i)]);
+          EXPECT_EQ(0, std::memcmp(&g, &wantG[size_t(i)], sizeof(g)))
+              << scalarTypeName(type) << " ray " << o << " sample " << i << " target " << simdTargetName(t);
+        }
       }
       forceSimdTarget(0);
     }
   }
+  EXPECT_GT(interiorSeen, 1000);
 }
 
 TEST_F(RayValuesSimd, CachesEqualTheScalarBuild) {
