@@ -43,6 +43,20 @@ std::optional<Error> checkSizes(const std::string& name, const std::string& fiel
   return std::nullopt;
 }
 
+// "Key = Value" lines of a MetaImage header.
+std::string metaValue(const std::string& l) {
+  const size_t eq = l.find('=');
+  std::string v = eq == std::string::npos ? std::string() : l.substr(eq + 1);
+  v.erase(0, v.find_first_not_of(" \t"));
+  v.erase(v.find_last_not_of(" \t\r") + 1);
+  return v;
+}
+std::string metaKey(const std::string& l) {
+  std::string k = l.substr(0, l.find('='));
+  k.erase(k.find_last_not_of(" \t") + 1);
+  return k;
+}
+
 }  // namespace
 
 std::optional<Error> checkNiftiDims(const std::string& name, const int64_t dim[8]) {
@@ -101,6 +115,51 @@ std::optional<Error> checkMetaImageHeader(const std::filesystem::path& file) {
     if (key == "ElementDataFile") break;
   }
   return std::nullopt;
+}
+
+std::optional<Error> checkMetaImageData(const std::filesystem::path& file, uint64_t needBytes) {
+  namespace fs = std::filesystem;
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return std::nullopt;
+  std::string line, dataFile;
+  bool compressed = false;
+  int64_t headerSize = 0;
+  auto valueOf = metaValue;
+  auto keyOf = metaKey;
+  for (int lines = 0; lines < 200 && std::getline(in, line); ++lines) {
+    const std::string key = keyOf(line);
+    if (key == "CompressedData") compressed = valueOf(line) == "True";
+    if (key == "HeaderSize") headerSize = std::atoll(valueOf(line).c_str());
+    if (key == "ElementDataFile") {
+      dataFile = valueOf(line);
+      break;
+    }
+  }
+  if (dataFile.empty() || compressed || headerSize < 0) return std::nullopt;
+  std::error_code ec;
+  uint64_t available = 0;
+  std::string where;
+  if (dataFile == "LOCAL") {
+    const std::streamoff start = in.tellg();
+    if (start < 0) return std::nullopt;
+    const uint64_t size = fs::file_size(file, ec);
+    if (ec) return std::nullopt;
+    available = size > uint64_t(start) ? size - uint64_t(start) : 0;
+    where = "after the header";
+  } else {
+    if (dataFile.find(' ') != std::string::npos || dataFile.find('%') != std::string::npos || dataFile == "LIST")
+      return std::nullopt;  // slice lists and patterns: left to MetaIO
+    const fs::path data = fs::path(dataFile).is_absolute() ? fs::path(dataFile) : file.parent_path() / dataFile;
+    const uint64_t size = fs::file_size(data, ec);
+    if (ec) return Error{file.string(), "ElementDataFile", "cannot open data file " + data.string()};
+    available = size;
+    where = "in " + data.string();
+  }
+  if (headerSize > 0) available = available > uint64_t(headerSize) ? available - uint64_t(headerSize) : 0;
+  if (available >= needBytes) return std::nullopt;
+  return Error{file.string(), "voxels",
+               "file truncated: " + std::to_string(needBytes) + " voxel bytes expected " + where + ", file holds " +
+                   std::to_string(available)};
 }
 
 }  // namespace seed::detail

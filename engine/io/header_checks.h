@@ -17,5 +17,9 @@ std::optional<Error> checkNiftiDims(const std::string& name, const int64_t dim[8
 std::optional<Error> checkNrrdSizes(const std::filesystem::path& file);
 // MetaImage "NDims" (1 to 16) and "DimSize" (NDims whole numbers from 1 to 2^31 - 1).
 std::optional<Error> checkMetaImageHeader(const std::filesystem::path& file);
+// An uncompressed MetaImage's data block (LOCAL or a single ElementDataFile) holds `needBytes`:
+// MetaIO reports a short block on stderr and still succeeds. nullopt when it does, or for the
+// cases left to MetaIO (compressed data, slice lists, patterns).
+std::optional<Error> checkMetaImageData(const std::filesystem::path& file, uint64_t needBytes);
 
 }  // namespace seed::detail

@@ -10,6 +10,7 @@
 
 #include <cerrno>
 #include <csignal>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <limits>
@@ -98,11 +99,51 @@ void writeError(Writer& w, const Error& e) {
   w.text(e.reason);
 }
 
+// The reader child's allocator: its first buffer is the memfd the parent maps (sized, then mapped
+// shared), so the reader writes the parent's copy of the voxels itself; a later one (a reader
+// that picks a frame out of a bigger buffer) comes from the heap and the reply copies it.
+class SharedVoxels final : public VoxelAllocator {
+ public:
+  explicit SharedVoxels(int fd) : fd_(fd) {}
+  VoxelBuffer allocate(size_t bytes) override {
+    if (mapped_ != nullptr || fd_ < 0 || bytes == 0) return HeapVoxels().allocate(bytes);
+    if (::ftruncate(fd_, off_t(bytes)) != 0) throw std::bad_alloc();
+    void* p = ::mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_SHARED, fd_, 0);
+    if (p == MAP_FAILED) {  // under RLIMIT_AS, as a vector of this size would fail
+      (void)::ftruncate(fd_, 0);
+      throw std::bad_alloc();
+    }
+    mapped_ = p;
+    size_ = bytes;
+    return VoxelBuffer(std::shared_ptr<void>(p, [bytes](void* q) { ::munmap(q, bytes); }), static_cast<uint8_t*>(p),
+                       bytes);
+  }
+  // True when `v`'s bytes are the shared memory itself: nothing is left to hand over.
+  bool holds(const Volume& v) const {
+    return mapped_ != nullptr && v.bytes().data() == mapped_ && v.bytes().size() == size_;
+  }
+
+ private:
+  int fd_;
+  const void* mapped_ = nullptr;
+  size_t size_ = 0;
+};
+
+// VmRSS or VmHWM of this process, in bytes (0 when /proc does not say).
+uint64_t statusBytes(const char* key) {
+  std::ifstream status("/proc/self/status");
+  const size_t keyLength = std::strlen(key);
+  for (std::string line; std::getline(status, line);)
+    if (line.compare(0, keyLength, key) == 0 && line.size() > keyLength && line[keyLength] == ':')
+      return uint64_t(std::strtoull(line.c_str() + keyLength + 1, nullptr, 10)) * 1024;
+  return 0;
+}
+
 // The child's reply: kind 0 (an Error), 1 (a Volume) or 2 (text), then its fields. A volume's
-// voxels go to `dataFd` (shared memory the parent maps: the one copy of them on the way), not
-// into the reply; write(2) into it does not map the pages, so they count neither in the child's
-// resident set nor against its address-space limit.
-std::string volumeReply(const Result<Volume>& r, int dataFd) {
+// voxels are in `dataFd` (shared memory the parent maps), not in the reply: read into it in
+// place (`voxels` holds them), else copied there now with write(2), which does not map the
+// pages, so they count neither in the child's resident set nor against its address-space limit.
+std::string volumeReply(const Result<Volume>& r, int dataFd, const SharedVoxels& voxels, uint64_t startRss) {
   Writer w;
   if (!r.ok()) {
     writeError(w, r.error());
@@ -122,7 +163,13 @@ std::string volumeReply(const Result<Volume>& r, int dataFd) {
   w.text(r->frames().units);
   w.pod(int32_t(r->frames().chosen));
   w.pod(uint64_t(r->bytes().size()));
-  if (!writeAll(dataFd, reinterpret_cast<const char*>(r->bytes().data()), r->bytes().size())) {
+  const bool inPlace = voxels.holds(*r);
+  w.pod(startRss);
+  w.pod(statusBytes("VmHWM"));
+  w.pod(uint64_t(inPlace ? 0 : r->bytes().size()));
+  if (inPlace) return w.out;
+  if (::ftruncate(dataFd, 0) != 0 ||
+      !writeAll(dataFd, reinterpret_cast<const char*>(r->bytes().data()), r->bytes().size())) {
     Writer failed;
     writeError(failed,
                Error{"", "", std::string("cannot hand the volume over (shared memory): ") + std::strerror(errno)});
@@ -246,14 +293,22 @@ std::optional<Error> replyError(Reader& r, const std::string& name) {
 
 }  // namespace
 
-Result<Volume> readInChildProcess(const std::string& name, const std::function<Result<Volume>()>& read,
-                                  uint64_t addressSpaceBytes, unsigned timeoutSeconds) {
+Result<Volume> readInChildProcess(const std::string& name, const std::function<Result<Volume>(VoxelAllocator&)>& read,
+                                  uint64_t addressSpaceBytes, unsigned timeoutSeconds, ReaderMemory* memory) {
   SharedMemory data;
   data.fd = ::memfd_create("seedlings-volume", MFD_CLOEXEC);
   if (data.fd < 0)
     return Error{name, "", std::string("cannot create shared memory for the reader: ") + std::strerror(errno)};
   Result<std::string> message = runIsolated(
-      name, [&](int fd) { return volumeReply(read(), fd); }, addressSpaceBytes, timeoutSeconds, &data);
+      name,
+      [&](int fd) {
+        { std::ofstream("/proc/self/clear_refs") << "5"; }  // VmHWM from here (Linux >= 4.0)
+        const uint64_t startRss = statusBytes("VmRSS");
+        SharedVoxels voxels(fd);
+        const Result<Volume> volume = read(voxels);
+        return volumeReply(volume, fd, voxels, startRss);
+      },
+      addressSpaceBytes, timeoutSeconds, &data);
   if (!message) return message.error();
   Reader r{*message};
   if (auto e = replyError(r, name)) return *e;
@@ -272,6 +327,10 @@ Result<Volume> readInChildProcess(const std::string& name, const std::function<R
   frames.units = r.text();
   frames.chosen = r.pod<int32_t>();
   const uint64_t n = r.pod<uint64_t>();
+  ReaderMemory used;
+  used.startRssBytes = r.pod<uint64_t>();
+  used.peakRssBytes = r.pod<uint64_t>();
+  used.copiedBytes = r.pod<uint64_t>();
   struct stat st {};
   if (!r.ok || r.at != message->size() || n == 0 || n != g.byteCount(scalarTypeBytes(type)) ||
       ::fstat(data.fd, &st) != 0 || uint64_t(st.st_size) != n)
@@ -283,6 +342,7 @@ Result<Volume> readInChildProcess(const std::string& name, const std::function<R
   std::shared_ptr<const void> owner(p, [n](const void* q) { ::munmap(const_cast<void*>(q), size_t(n)); });
   Volume volume(g, type, std::move(owner), static_cast<const uint8_t*>(p), size_t(n), std::move(volumeName));
   volume.setFrames(std::move(frames));
+  if (memory) *memory = used;
   return volume;
 }
 

@@ -36,10 +36,13 @@
 
 #include "engine/io/header_checks.h"
 #include "engine/io/isolated_read.h"
+#include "engine/io/nifti_voxels.h"
 #include "engine/io/volume_frames.h"
 #include "engine/io/volume_io.h"
+#include "engine/io/volume_io_itk.h"
 #include "engine/io/volume_io_itk_dicom.h"
 #include "engine/io/volume_io_itk_nifti.h"
+#include "engine/io/voxel_buffer.h"
 
 namespace seed::detail {
 namespace {
@@ -99,6 +102,12 @@ bool targetType(IOComponentEnum c, ScalarType& out) {
   }
 }
 
+// The component types a Volume keeps as they are (the others are converted).
+bool keptAsStored(IOComponentEnum c) {
+  return c == IOComponentEnum::UCHAR || c == IOComponentEnum::SHORT || c == IOComponentEnum::USHORT ||
+         c == IOComponentEnum::FLOAT;
+}
+
 template <typename Src, typename Dst>
 void convertInto(const uint8_t* src, uint8_t* dst, size_t n) {
   for (size_t i = 0; i < n; ++i) {
@@ -111,16 +120,8 @@ void convertInto(const uint8_t* src, uint8_t* dst, size_t n) {
 
 // Converts native voxels of component type `c` to `target` (same bytes when no change is needed).
 std::vector<uint8_t> convertVoxels(std::vector<uint8_t> native, IOComponentEnum c, ScalarType target, size_t n) {
+  if (keptAsStored(c)) return native;
   std::vector<uint8_t> out;
-  switch (c) {
-    case IOComponentEnum::UCHAR:
-    case IOComponentEnum::SHORT:
-    case IOComponentEnum::USHORT:
-    case IOComponentEnum::FLOAT:
-      return native;
-    default:
-      break;
-  }
   out.resize(n * scalarTypeBytes(target));
   switch (c) {
     case IOComponentEnum::CHAR:
@@ -152,66 +153,6 @@ std::vector<uint8_t> convertVoxels(std::vector<uint8_t> native, IOComponentEnum 
 bool isNifti(const fs::path& file) {
   const std::string ext = detail::lowerExtension(file);
   return ext == ".nii" || ext == ".nii.gz" || ext == ".hdr" || ext == ".img";
-}
-
-// MetaIO reports a short data block on stderr and still succeeds, so an uncompressed
-// MetaImage's data size is checked here, from the text header, before reading.
-// "Key = Value" lines of a MetaImage header.
-std::string metaValue(const std::string& l) {
-  const size_t eq = l.find('=');
-  std::string v = eq == std::string::npos ? std::string() : l.substr(eq + 1);
-  v.erase(0, v.find_first_not_of(" \t"));
-  v.erase(v.find_last_not_of(" \t\r") + 1);
-  return v;
-}
-std::string metaKey(const std::string& l) {
-  std::string k = l.substr(0, l.find('='));
-  k.erase(k.find_last_not_of(" \t") + 1);
-  return k;
-}
-
-std::optional<Error> checkMetaImageData(const fs::path& file, uint64_t needBytes) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::string line, dataFile;
-  bool compressed = false;
-  int64_t headerSize = 0;
-  auto valueOf = metaValue;
-  auto keyOf = metaKey;
-  for (int lines = 0; lines < 200 && std::getline(in, line); ++lines) {
-    const std::string key = keyOf(line);
-    if (key == "CompressedData") compressed = valueOf(line) == "True";
-    if (key == "HeaderSize") headerSize = std::atoll(valueOf(line).c_str());
-    if (key == "ElementDataFile") {
-      dataFile = valueOf(line);
-      break;
-    }
-  }
-  if (dataFile.empty() || compressed || headerSize < 0) return std::nullopt;
-  std::error_code ec;
-  uint64_t available = 0;
-  std::string where;
-  if (dataFile == "LOCAL") {
-    const std::streamoff start = in.tellg();
-    if (start < 0) return std::nullopt;
-    const uint64_t size = fs::file_size(file, ec);
-    if (ec) return std::nullopt;
-    available = size > uint64_t(start) ? size - uint64_t(start) : 0;
-    where = "after the header";
-  } else {
-    if (dataFile.find(' ') != std::string::npos || dataFile.find('%') != std::string::npos || dataFile == "LIST")
-      return std::nullopt;  // slice lists and patterns: left to MetaIO
-    const fs::path data = fs::path(dataFile).is_absolute() ? fs::path(dataFile) : file.parent_path() / dataFile;
-    const uint64_t size = fs::file_size(data, ec);
-    if (ec) return Error{file.string(), "ElementDataFile", "cannot open data file " + data.string()};
-    available = size;
-    where = "in " + data.string();
-  }
-  if (headerSize > 0) available = available > uint64_t(headerSize) ? available - uint64_t(headerSize) : 0;
-  if (available >= needBytes) return std::nullopt;
-  return Error{file.string(), "voxels",
-               "file truncated: " + std::to_string(needBytes) + " voxel bytes expected " + where + ", file holds " +
-                   std::to_string(available)};
 }
 
 uint64_t saturatingTimes(uint64_t a, uint64_t b) {
@@ -301,14 +242,15 @@ Result<Header> validateHeader(const fs::path& file, itk::ImageIOBase& io, size_t
   // Every frame is read (then one kept, or their maximum).
   const uint64_t nativeBytes = saturatingTimes(h.geometry.byteCount(io.GetComponentSize()), uint64_t(h.frames));
   const uint64_t outBytes = saturatingTimes(h.geometry.byteCount(scalarTypeBytes(h.type)), uint64_t(h.frames));
-  const bool converts = h.component != IOComponentEnum::UCHAR && h.component != IOComponentEnum::SHORT &&
-                        h.component != IOComponentEnum::USHORT && h.component != IOComponentEnum::FLOAT;
+  const bool converts = !keptAsStored(h.component);
   const uint64_t peak = !converts ? outBytes : nativeBytes > kMax - outBytes ? kMax : nativeBytes + outBytes;
   if (auto e = detail::checkBudget(name, h.geometry.dims, h.type, peak, options)) return *e;
   return h;
 }
 
-Result<Volume> readSingleFile(const fs::path& file, const ReadOptions& options) {
+// `voxels` gives the Volume's buffer when it is read as stored (else the heap holds ITK's output).
+Result<Volume> readSingleFile(const fs::path& file, const ReadOptions& options, bool ownNiftiVoxels,
+                              VoxelAllocator& voxels) {
   const std::string name = file.string();
   // The reader the extension names, never ITK's factory: the factory asks every registered IO
   // whether it can read the file, GDCM's included, and GDCM parses any file as DICOM on the way
@@ -399,7 +341,6 @@ Result<Volume> readSingleFile(const fs::path& file, const ReadOptions& options) 
   }
   const size_t frameVoxels = size_t(h.geometry.voxelCount());
   const size_t n = frameVoxels * size_t(h.frames);  // every frame
-  std::vector<uint8_t> native(n * io->GetComponentSize());
   FrameAxis axis;
   axis.count = h.frames;
   axis.chosen = h.frames > 1 ? options.frame : 0;
@@ -414,38 +355,26 @@ Result<Volume> readSingleFile(const fs::path& file, const ReadOptions& options) 
     if (itk::ExposeMetaData<std::string>(io->GetMetaDataDictionary(), "time:units", units))
       axis.units = units == "sec" || units == "seconds" ? "s" : units.substr(0, 16);
   }
-  auto finish = [&](std::vector<uint8_t> all) {
-    Volume v(h.geometry, h.type, pickFrame(std::move(all), h.type, int64_t(frameVoxels), h.frames, options.frame),
-             file.filename().string());
+  auto finish = [&](VoxelBuffer buffer) {
+    Volume v = std::move(buffer).intoVolume(h.geometry, h.type, file.filename().string());
     v.setFrames(axis);
     return v;
   };
   if (nifti) {
-    // All of the voxel block must be present, whatever the type.
-    const uint64_t offset = uint64_t(nifti->voxOffset);
-    const uint64_t need = uint64_t(n) * uint64_t(std::max<int16_t>(nifti->bitpix, 8) / 8);
-    const bool ownFloatRead = nifti->datatype == kNiftiFloat32 && h.component == IOComponentEnum::FLOAT &&
-                              (nifti->sclSlope == 0.0f || (nifti->sclSlope == 1.0f && nifti->sclInter == 0.0f));
-    const int64_t got = readGzAt(name, offset, ownFloatRead ? native.data() : nullptr, need);
-    if (got < 0) return Error{name, "voxels", "corrupt compressed data"};
-    if (uint64_t(got) < need)
-      return Error{name, "voxels",
-                   "file truncated: " + std::to_string(need) + " voxel bytes expected after byte " +
-                       std::to_string(offset) + ", file holds " + std::to_string(got)};
-    if (ownFloatRead) {
-      if (nifti->swapped) {
-        for (size_t i = 0; i < n; ++i) {
-          uint32_t v;
-          std::memcpy(&v, &native[4 * i], 4);
-          v = swapped(v);
-          std::memcpy(&native[4 * i], &v, 4);
-        }
-      }
-      return finish(std::move(native));
+    // Unscaled voxels of a type we keep as stored: read by us, straight into the Volume's buffer
+    // (engine/io/nifti_voxels.h). ITK must agree on the type (it gives scaled data as float).
+    const std::optional<ScalarType> stored = ownNiftiVoxels ? niftiStoredType(*nifti) : std::nullopt;
+    if (stored && *stored == h.type && keptAsStored(h.component)) {
+      Result<VoxelBuffer> read =
+          readNiftiVoxels(name, *nifti, h.type, int64_t(frameVoxels), h.frames, options.frame, voxels);
+      if (!read) return read.error();
+      return finish(std::move(*read));
     }
+    if (auto e = checkNiftiVoxelBlock(name, *nifti, n)) return *e;  // all of it, whatever the type
   }
+  const size_t nativeBytes = n * io->GetComponentSize();
   if (format == "MetaImage") {
-    if (auto e = checkMetaImageData(file, native.size())) return *e;
+    if (auto e = checkMetaImageData(file, nativeBytes)) return *e;
   }
   itk::ImageIORegion region(io->GetNumberOfDimensions());
   for (unsigned d = 0; d < io->GetNumberOfDimensions(); ++d) {
@@ -453,20 +382,25 @@ Result<Volume> readSingleFile(const fs::path& file, const ReadOptions& options) 
     region.SetSize(d, io->GetDimensions(d));
   }
   io->SetIORegion(region);
+  // One frame kept as stored: ITK writes the Volume's own buffer; else the heap, converted below.
+  const bool direct = h.frames == 1 && keptAsStored(h.component) && !mincTime;
+  VoxelBuffer buffer = direct ? voxels.allocate(nativeBytes) : VoxelBuffer();
+  std::vector<uint8_t> native(direct ? 0 : nativeBytes);
   try {
-    io->Read(native.data());
+    io->Read(direct ? buffer.data() : native.data());
   } catch (const itk::ExceptionObject& e) {
     return Error{name, "voxels",
                  std::string("cannot read voxel data (truncated or corrupt file?): ") + e.GetDescription()};
   }
+  if (direct) return finish(std::move(buffer));
   std::vector<uint8_t> all = convertVoxels(std::move(native), h.component, h.type, n);
   if (mincTime) all = framesFromInterleaved(all, h.type, int64_t(frameVoxels), h.frames);
-  return finish(std::move(all));
+  return finish(VoxelBuffer(pickFrame(std::move(all), h.type, int64_t(frameVoxels), h.frames, options.frame)));
 }
 
 template <typename T>
 Result<Volume> readSeriesAs(const fs::path& dir, const std::vector<std::string>& files, ScalarType type,
-                            itk::GDCMImageIO* io) {
+                            itk::GDCMImageIO* io, VoxelAllocator& voxels) {
   using ImageT = itk::Image<T, 3>;
   auto reader = itk::ImageSeriesReader<ImageT>::New();
   reader->SetImageIO(io);
@@ -488,14 +422,15 @@ Result<Volume> readSeriesAs(const fs::path& dir, const std::vector<std::string>&
   }
   g = rasFromLps(g);  // GDCM's IOP/IPP, through ITK, are LPS
   g.frame = WorldFrame::Scanner;
-  std::vector<uint8_t> bytes(size_t(g.voxelCount()) * sizeof(T));
+  VoxelBuffer bytes = voxels.allocate(size_t(g.voxelCount()) * sizeof(T));
   std::memcpy(bytes.data(), image->GetBufferPointer(), bytes.size());
-  return Volume(g, type, std::move(bytes),
-                dir.filename().empty() ? dir.parent_path().filename().string() : dir.filename().string());
+  return std::move(bytes).intoVolume(
+      g, type, dir.filename().empty() ? dir.parent_path().filename().string() : dir.filename().string());
 }
 
 // `dir` names the volume and its errors: the folder, the .dcm file or the DICOMDIR given.
-Result<Volume> readDicomFiles(const fs::path& dir, const std::vector<std::string>& files, const ReadOptions& options) {
+Result<Volume> readDicomFiles(const fs::path& dir, const std::vector<std::string>& files, const ReadOptions& options,
+                              VoxelAllocator& voxels) {
   const std::string name = dir.string();
   auto io = itk::GDCMImageIO::New();
   io->SetFileName(files.front());
@@ -512,13 +447,13 @@ Result<Volume> readDicomFiles(const fs::path& dir, const std::vector<std::string
   try {
     switch (header->type) {
       case ScalarType::U8:
-        return readSeriesAs<uint8_t>(dir, files, ScalarType::U8, io);
+        return readSeriesAs<uint8_t>(dir, files, ScalarType::U8, io, voxels);
       case ScalarType::I16:
-        return readSeriesAs<int16_t>(dir, files, ScalarType::I16, io);
+        return readSeriesAs<int16_t>(dir, files, ScalarType::I16, io, voxels);
       case ScalarType::U16:
-        return readSeriesAs<uint16_t>(dir, files, ScalarType::U16, io);
+        return readSeriesAs<uint16_t>(dir, files, ScalarType::U16, io, voxels);
       case ScalarType::F32:
-        return readSeriesAs<float>(dir, files, ScalarType::F32, io);
+        return readSeriesAs<float>(dir, files, ScalarType::F32, io, voxels);
     }
   } catch (const itk::ExceptionObject& e) {
     return Error{name, "voxels", std::string("cannot read DICOM series: ") + e.GetDescription()};
@@ -526,7 +461,7 @@ Result<Volume> readDicomFiles(const fs::path& dir, const std::vector<std::string
   return Error{name, "", "unreachable"};
 }
 
-Result<Volume> readDicom(const fs::path& file, const ReadOptions& options) {
+Result<Volume> readDicom(const fs::path& file, const ReadOptions& options, VoxelAllocator& voxels) {
   std::error_code ec;
   Result<std::vector<std::string>> files = std::vector<std::string>{};
   if (fs::is_directory(file, ec)) {
@@ -541,20 +476,21 @@ Result<Volume> readDicom(const fs::path& file, const ReadOptions& options) {
     files = dicomSeriesOfFile(file);
   }
   if (!files) return files.error();
-  return readDicomFiles(file, *files, options);
+  return readDicomFiles(file, *files, options, voxels);
 }
 
 }  // namespace
 
 namespace {
 
-Result<Volume> readWithItkHere(const fs::path& file, const ReadOptions& options) {
+Result<Volume> readWithItkHere(const fs::path& file, const ReadOptions& options, bool ownNiftiVoxels,
+                               VoxelAllocator& voxels) {
   try {
     registerItkFactories();
     std::error_code ec;
     if (fs::is_directory(file, ec) || isDicomDir(file) || detail::lowerExtension(file) == ".dcm")
-      return readDicom(file, options);
-    return readSingleFile(file, options);
+      return readDicom(file, options, voxels);
+    return readSingleFile(file, options, ownNiftiVoxels, voxels);
   } catch (const itk::ExceptionObject& e) {
     return Error{file.string(), "", std::string("ITK: ") + e.GetDescription()};
   } catch (const std::bad_alloc&) {
@@ -567,7 +503,14 @@ Result<Volume> readWithItkHere(const fs::path& file, const ReadOptions& options)
 }  // namespace
 
 Result<Volume> readWithItk(const fs::path& file, const ReadOptions& options) {
-  if (!options.isolateItk) return readWithItkHere(file, options);
+  return readWithItk(file, options, ItkReadHooks{});
+}
+
+Result<Volume> readWithItk(const fs::path& file, const ReadOptions& options, const ItkReadHooks& hooks) {
+  if (!options.isolateItk) {
+    HeapVoxels heap;
+    return readWithItkHere(file, options, hooks.ownNiftiVoxels, heap);
+  }
   // ITK's readers run in a child process. Fuzzing found crafted inputs that abort GDCM (Debian
   // builds it with assert on), make vnl abort on NaN, divide by zero in MetaIO, or allocate
   // gigabytes; our own checks stop the ones found, the child contains the rest. It gets the
@@ -576,13 +519,13 @@ Result<Volume> readWithItk(const fs::path& file, const ReadOptions& options) {
   const uint64_t space = budget > (uint64_t(1) << 61) ? 0 : 2 * budget + (uint64_t(1) << 30);
   return readInChildProcess(
       file.string(),
-      [&] {
+      [&](VoxelAllocator& voxels) {
         // One thread, no pool: the parent's pool threads do not exist in the child.
         itk::MultiThreaderBase::SetGlobalDefaultThreader(itk::MultiThreaderBase::ThreaderEnum::Platform);
         itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(1);
-        return readWithItkHere(file, options);
+        return readWithItkHere(file, options, hooks.ownNiftiVoxels, voxels);
       },
-      space, options.itkTimeoutSeconds);
+      space, options.itkTimeoutSeconds, hooks.memory);
 }
 
 }  // namespace seed::detail

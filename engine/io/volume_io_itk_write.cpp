@@ -144,7 +144,7 @@ Status writeDicomSeries(const Volume& v, const fs::path& dir, const DicomSeriesT
   // writes the series (engine/io/isolated_read.h) and sends back an Error or a 1-voxel token.
   Result<Volume> written = readInChildProcess(
       name,
-      [&]() -> Result<Volume> {
+      [&](VoxelAllocator&) -> Result<Volume> {
         itk::MultiThreaderBase::SetGlobalDefaultThreader(itk::MultiThreaderBase::ThreaderEnum::Platform);
         itk::MultiThreaderBase::SetGlobalDefaultNumberOfThreads(1);
         try {

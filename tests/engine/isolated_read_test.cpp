@@ -31,7 +31,7 @@ Volume smallVolume() {
 
 TEST(IsolatedRead, VolumeAndErrorCrossTheProcessBoundaryUnchanged) {
   Result<Volume> v = readInChildProcess(
-      "dir", [] { return Result<Volume>(smallVolume()); }, 1ull << 30);
+      "dir", [](VoxelAllocator&) { return Result<Volume>(smallVolume()); }, 1ull << 30);
   ASSERT_TRUE(v.ok()) << v.error().message();
   const Volume expected = smallVolume();
   EXPECT_EQ(v->geometry(), expected.geometry());
@@ -41,7 +41,7 @@ TEST(IsolatedRead, VolumeAndErrorCrossTheProcessBoundaryUnchanged) {
 
   Result<Volume> e = readInChildProcess(
       "dir",
-      [] {
+      [](VoxelAllocator&) {
         return Result<Volume>(Error{"dir/slice_3.dcm", "spacing", "slices are not evenly spaced"});
       },
       1ull << 30);
@@ -51,14 +51,14 @@ TEST(IsolatedRead, VolumeAndErrorCrossTheProcessBoundaryUnchanged) {
 
 TEST(IsolatedRead, AReaderThatAbortsOrCrashesGivesAnError) {
   Result<Volume> aborted = readInChildProcess(
-      "dir", []() -> Result<Volume> { std::abort(); }, 1ull << 30);
+      "dir", [](VoxelAllocator&) -> Result<Volume> { std::abort(); }, 1ull << 30);
   ASSERT_FALSE(aborted.ok());
   EXPECT_EQ(aborted.error().file, "dir");
   EXPECT_TRUE(contains(aborted.error().reason, "crashed on this input (signal 6")) << aborted.error().reason;
 
   Result<Volume> segv = readInChildProcess(
       "dir",
-      []() -> Result<Volume> {
+      [](VoxelAllocator&) -> Result<Volume> {
         std::raise(SIGSEGV);
         return Error{};
       },
@@ -68,7 +68,7 @@ TEST(IsolatedRead, AReaderThatAbortsOrCrashesGivesAnError) {
 
   // The caller is unharmed and can read again.
   EXPECT_TRUE(readInChildProcess(
-                  "dir", [] { return Result<Volume>(smallVolume()); }, 1ull << 30)
+                  "dir", [](VoxelAllocator&) { return Result<Volume>(smallVolume()); }, 1ull << 30)
                   .ok());
 }
 
@@ -82,7 +82,7 @@ TEST(IsolatedRead, AnAbsurdAllocationFailsInTheChild) {
 #else
   Result<Volume> r = readInChildProcess(
       "dir",
-      []() -> Result<Volume> {
+      [](VoxelAllocator&) -> Result<Volume> {
         std::vector<uint8_t> huge(size_t(8) << 30);  // 8 GiB against a 256 MiB allowance
         huge[12345] = 1;
         return Error{"", "", "allocated " + std::to_string(huge[12345])};
@@ -125,7 +125,7 @@ TEST(IsolatedRead, TheVoxelsComeBackInSharedMemoryCopiedOnce) {
   const double base = peakMiB();
   {
     Result<Volume> v = readInChildProcess(
-        "big", [&] { return Result<Volume>(make()); }, 4ull << 30);
+        "big", [&](VoxelAllocator&) { return Result<Volume>(make()); }, 4ull << 30);
     ASSERT_TRUE(v.ok()) << v.error().message();
     const double grew = peakMiB() - base;
     EXPECT_EQ(sharedMappings(), before + 1);  // the Volume reads the mapping
@@ -137,6 +137,66 @@ TEST(IsolatedRead, TheVoxelsComeBackInSharedMemoryCopiedOnce) {
     if (base > 0) EXPECT_LT(grew, 1.3 * double(n) / (1 << 20)) << "peak grew " << grew << " MiB";
   }
   EXPECT_EQ(sharedMappings(), before);  // unmapped with the Volume
+}
+
+TEST(IsolatedRead, AReaderThatAllocatesFromTheChildWritesTheSharedMemoryInPlace) {
+  VolumeGeometry g;
+  g.dims = {64, 48, 32};
+  const size_t n = size_t(g.voxelCount()) * 2;
+  auto fill = [](uint8_t* p, size_t size, uint8_t salt) {
+    for (size_t i = 0; i < size; ++i) p[i] = uint8_t(i * 31 + salt);
+  };
+  std::vector<uint8_t> expected(n);
+  fill(expected.data(), n, 7);
+  // In place: the first buffer is the shared memory, so nothing is copied after the read.
+  ReaderMemory memory;
+  memory.copiedBytes = 12345;
+  Result<Volume> v = readInChildProcess(
+      "v",
+      [&](VoxelAllocator& voxels) {
+        VoxelBuffer b = voxels.allocate(n);
+        fill(b.data(), b.size(), 7);
+        return Result<Volume>(std::move(b).intoVolume(g, ScalarType::U16, "v"));
+      },
+      1ull << 30, 0, &memory);
+  ASSERT_TRUE(v.ok()) << v.error().message();
+  EXPECT_TRUE(v->bytes() == VoxelBytes(expected.data(), n));
+  EXPECT_EQ(memory.copiedBytes, 0u);
+  EXPECT_GT(memory.peakRssBytes, 0u);
+  // A reader that keeps a second, smaller buffer (a frame picked out of the first): the heap's
+  // bytes are copied into the shared memory, cut to their size.
+  VolumeGeometry half = g;
+  half.dims.z = 16;
+  Result<Volume> second = readInChildProcess(
+      "v",
+      [&](VoxelAllocator& voxels) {
+        VoxelBuffer all = voxels.allocate(n);
+        fill(all.data(), all.size(), 1);
+        VoxelBuffer frame = voxels.allocate(n / 2);
+        fill(frame.data(), frame.size(), 7);
+        return Result<Volume>(std::move(frame).intoVolume(half, ScalarType::U16, "v"));
+      },
+      1ull << 30, 0, &memory);
+  ASSERT_TRUE(second.ok()) << second.error().message();
+  EXPECT_TRUE(second->bytes() == VoxelBytes(expected.data(), n / 2));
+  EXPECT_EQ(memory.copiedBytes, n / 2);
+}
+
+TEST(IsolatedRead, SharedMemoryBeyondTheAllowanceIsOutOfMemory) {
+#ifdef SEEDLINGS_ASAN
+  GTEST_SKIP() << "RLIMIT_AS is not applied under AddressSanitizer";
+#else
+  Result<Volume> r = readInChildProcess(
+      "dir",
+      [](VoxelAllocator& voxels) -> Result<Volume> {
+        VoxelBuffer huge = voxels.allocate(size_t(8) << 30);  // 8 GiB against a 256 MiB allowance
+        return Error{"", "", "allocated " + std::to_string(huge.size())};
+      },
+      256ull << 20);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().file, "dir");
+  EXPECT_TRUE(contains(r.error().reason, "out of memory")) << r.error().reason;
+#endif
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstring>
 #include <string>
+#include <utility>
 
 namespace seed::testing {
 
@@ -65,6 +66,22 @@ inline std::string nifti1Header(const Fields& f) {
   put<int16_t>(b, 254, int16_t(f.sform));
   for (int i = 0; i < 12; ++i) put<float>(b, 280 + 4 * i, float(f.srow[i]));
   std::memcpy(&b[344], f.magic.c_str(), 3);
+  return b;
+}
+
+// A NIfTI-1 header of nifti1Header in the other byte order: every numeric field reversed.
+inline std::string byteSwappedNifti1(std::string b) {
+  struct Run {
+    size_t at, width, count;
+  };
+  // sizeof_hdr, extents, session_error, dim[8], intent_p1..3, intent_code, datatype, bitpix,
+  // slice_start, pixdim[8], vox_offset, scl_slope, scl_inter, slice_end, cal_max, cal_min,
+  // slice_duration, toffset, glmax, glmin, qform_code, sform_code, quatern..srow_z (18 floats).
+  constexpr Run kRuns[] = {{0, 4, 1},   {32, 4, 1},  {36, 2, 1},  {40, 2, 8},  {56, 4, 3},  {68, 2, 4},
+                           {76, 4, 11}, {120, 2, 1}, {124, 4, 4}, {140, 4, 2}, {252, 2, 2}, {256, 4, 18}};
+  for (const Run& r : kRuns)
+    for (size_t i = 0; i < r.count; ++i)
+      for (size_t lo = r.at + i * r.width, hi = lo + r.width - 1; lo < hi; ++lo, --hi) std::swap(b[lo], b[hi]);
   return b;
 }
 
