@@ -6,7 +6,7 @@
 // memory (a memfd the parent maps, and the returned Volume reads the mapping). A reader that
 // takes its buffer from the VoxelAllocator it is given writes them there in place, so they are
 // never copied; a Volume built elsewhere is copied into the memfd once. A child that dies gives
-// an Error naming the signal. Used for every ITK read (engine/io/volume_io_itk.cpp).
+// an Error naming the signal. Every ITK read (engine/io/volume_io_itk.cpp) and DICOM write use it.
 #include <cstdint>
 #include <functional>
 #include <string>
