@@ -30,6 +30,14 @@ void swapEach(uint8_t* p, size_t bytes, size_t width) {
   }
 }
 
+// Where the voxels start: vox_offset, except that nifticlib (under ITK) never reads a single
+// file's voxels from inside its 348-byte header (vox_offset 0, as some writers leave it, reads
+// from byte 348). ANALYZE and pair headers (`pair`) keep theirs.
+uint64_t voxelStart(const NiftiHeader& h) {
+  const uint64_t offset = uint64_t(h.voxOffset);
+  return !h.pair && offset < 348 ? 348 : offset;
+}
+
 }  // namespace
 
 std::optional<ScalarType> niftiStoredType(const NiftiHeader& h) {
@@ -50,7 +58,7 @@ std::optional<ScalarType> niftiStoredType(const NiftiHeader& h) {
 
 Result<VoxelBuffer> readNiftiVoxels(const std::string& name, const NiftiHeader& h, ScalarType type, int64_t frameVoxels,
                                     int frames, int frame, VoxelAllocator& voxels) {
-  const uint64_t offset = uint64_t(h.voxOffset);
+  const uint64_t offset = voxelStart(h);
   const size_t width = scalarTypeBytes(type);
   const uint64_t frameBytes = uint64_t(frameVoxels) * width;
   const uint64_t need = frameBytes * uint64_t(frames);
@@ -75,7 +83,7 @@ Result<VoxelBuffer> readNiftiVoxels(const std::string& name, const NiftiHeader& 
 }
 
 std::optional<Error> checkNiftiVoxelBlock(const std::string& name, const NiftiHeader& h, uint64_t voxelCount) {
-  const uint64_t offset = uint64_t(h.voxOffset);
+  const uint64_t offset = voxelStart(h);
   const uint64_t need = voxelCount * uint64_t(std::max<int16_t>(h.bitpix, 8) / 8);
   return shortRead(name, offset, need, readGzAt(name, offset, nullptr, need));
 }

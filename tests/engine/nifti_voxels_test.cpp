@@ -131,6 +131,39 @@ TEST_F(NiftiVoxels, OwnReadIsBitIdenticalToItksForEveryKeptTypeByteOrderAndCompr
   }
 }
 
+TEST_F(NiftiVoxels, AVoxOffsetInsideTheHeaderStartsWhereItksReaderStarts) {
+  // nifticlib does not read a single file's voxels from inside its 348-byte header: a smaller
+  // vox_offset (0 as some writers leave it, or 100) starts where ITK's reader starts. (Our float32
+  // read, older than the others, read the header's bytes as voxels.)
+  for (const char* ext : {".nii", ".nii.gz"}) {
+    for (double offset : {0.0, 100.0, 347.0, 348.0, 350.0}) {
+      for (const char* magic : {"n+1", ""}) {
+        for (int16_t datatype : {512, 16}) {
+          Fields f;
+          f.dim[0] = 3, f.dim[1] = 6, f.dim[2] = 5, f.dim[3] = 4;
+          f.datatype = datatype, f.bitpix = datatype == 16 ? 32 : 16;
+          f.voxOffset = offset;
+          f.magic = magic;
+          SCOPED_TRACE(std::string(ext) + " vox_offset " + std::to_string(offset) + " magic '" + magic + "' datatype " +
+                       std::to_string(datatype));
+          // The file: header, 4 zero bytes (no extensions), then a ramp of uint16 from 1000.
+          std::string header = nifti1Header(f);
+          header.resize(352, '\0');
+          std::string ramp;
+          for (uint16_t v = 1000; v < 1000 + 2 * 6 * 5 * 4 + 8; ++v) ramp.append(reinterpret_cast<const char*>(&v), 2);
+          Fields at352 = f;
+          at352.voxOffset = 352;  // only where write() pads to
+          const fs::path file = write(std::string("o") + (*magic ? "n" : "a") + ext, header, at352, ramp);
+          Result<Volume> own = read(file, true), itk = read(file, false);
+          ASSERT_EQ(own.ok(), itk.ok()) << (own.ok() ? itk.error().message() : own.error().message());
+          if (!own.ok()) continue;
+          EXPECT_TRUE(own->bytes() == itk->bytes()) << "own first voxel " << own->at(0) << ", ITK's " << itk->at(0);
+        }
+      }
+    }
+  }
+}
+
 TEST_F(NiftiVoxels, OneFrameAndTheTimeMipOfA4dFileMatchItk) {
   Fields f;
   f.dim[0] = 4, f.dim[1] = 4, f.dim[2] = 3, f.dim[3] = 2, f.dim[4] = 3;
