@@ -45,6 +45,7 @@ json compositorLoops(const SampleCache& cache, const Shading& shading, const Map
     targets[simdTargetName(t)] = {{"ms", ms}, {"identical_to_scalar", same}};
   }
   forceSimdTarget(0);
+  Compositor::enableSimd(false);  // the default: what a TF change uses
   out["simd"] = targets;
   out["dispatched"] = targets.empty() ? "scalar" : simdTargetName();
   out["visited_samples"] = visited;
