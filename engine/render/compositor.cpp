@@ -245,7 +245,15 @@ void Compositor::compositeAll(Image& image, int threads) const {
       visited += simdRays(nullptr, b, e, image);
       return;
     }
-    for (int64_t r = b; r < e; ++r) image.pixels[r] = mode_ == RenderMode::Mip ? mipRay(r) : shadeRay(r, v);
+    const glm::vec4 empty(shading_.background, 0.0f);
+    for (int64_t r = b; r < e; ++r) {
+      if ((r & 63) == 0 && r + 64 <= e && cache_.rayWord(r >> 6) == 0) {  // 64 empty rays at once
+        std::fill_n(image.pixels.begin() + r, 64, empty);
+        r += 63;
+        continue;
+      }
+      image.pixels[r] = mode_ == RenderMode::Mip ? mipRay(r) : shadeRay(r, v);
+    }
     visited += v;
   });
   lastVisited_ = visited;

@@ -148,6 +148,8 @@ class SampleCache {
     return RaySpan{a.firstSample, b.firstSample, a.firstRun, b.firstRun - a.firstRun, a.tNear};
   }
   int64_t rayCount() const { return view_.rayCount(); }
+  // Bit r % 64 of word r / 64: ray r has stored samples (a zero word: 64 empty rays).
+  uint64_t rayWord(int64_t word) const noexcept { return rayBits_[size_t(word)]; }
   const std::vector<CacheRun>& runs() const { return runs_; }
   int64_t samplesKept() const { return records_.empty() ? 0 : int64_t(records_.back().firstSample); }
   // The value, normal and gradient channels are readable kChannelPad bytes past their last
