@@ -47,7 +47,7 @@ json compositorLoops(const SampleCache& cache, const Shading& shading, const Map
   forceSimdTarget(0);
   Compositor::enableSimd(false);  // the default: what a TF change uses
   out["simd"] = targets;
-  out["dispatched"] = targets.empty() ? "scalar" : simdTargetName();
+  out["simd_best_target"] = simdTargetName();  // what the SIMD loop would dispatch to here
   out["visited_samples"] = visited;
   // Bytes read per visited sample from the cache's channels (value u8, normal u16, gradient u8);
   // the LUTs stay in cache. The bandwidth is a threaded read of a 256 MiB buffer, same run.
@@ -61,15 +61,11 @@ json compositorLoops(const SampleCache& cache, const Shading& shading, const Map
     });
   });
   const double bandwidth = double(buffer.size() * sizeof(uint64_t)) / (readMs * 1e-3);  // B/s
-  const double best = targets.empty() ? double(out["scalar_ms"]) : [&] {
-    double m = 1e300;
-    for (const auto& [name, v] : targets.items()) m = std::min(m, double(v["ms"]));
-    return m;
-  }();
   out["bytes_per_visited_sample"] = bytesPerSample;
   out["bandwidth_gb_s"] = bandwidth / 1e9;
   out["bandwidth_floor_ms"] = double(visited) * bytesPerSample / bandwidth * 1e3;
-  out["ns_per_visited_sample"] = visited > 0 ? best * 1e6 / double(visited) : 0.0;
+  // Wall time of the default (scalar) loop on the session's threads.
+  out["ns_per_visited_sample"] = visited > 0 ? double(out["scalar_ms"]) * 1e6 / double(visited) : 0.0;
   out["checksum"] = int(sums[0] & 1);  // keeps the read from being optimised away
   return out;
 }

@@ -119,7 +119,7 @@ inline float Compositor::seedlingMatte(uint64_t s, float& tintWeight, const Seed
 // carries no branches for features it does not use. Front to back in transmittance form: the
 // loop-carried chain is one multiply (T *= 1 - alpha), so loads and LUT lookups overlap.
 template <bool kMatte, bool kSeedling, bool kGradient>
-glm::vec4 Compositor::compositeRay(int64_t r, int64_t& visited) const noexcept {
+[[gnu::always_inline]] inline glm::vec4 Compositor::compositeRay(int64_t r, int64_t& visited) const noexcept {
   const SampleCache::RaySpan rec = cache_.ray(r);
   const glm::vec3 bg = shading_.background;
   if (rec.runCount == 0) return glm::vec4(bg, 0.0f);
@@ -185,7 +185,7 @@ done:
   return glm::vec4(acc[0] + T * bg.r, acc[1] + T * bg.g, acc[2] + T * bg.b, std::min(acc[3], 1.0f));
 }
 
-glm::vec4 Compositor::shadeRay(int64_t r, int64_t& visited) const noexcept {
+[[gnu::always_inline]] inline glm::vec4 Compositor::shadeRay(int64_t r, int64_t& visited) const noexcept {
   const bool grad = luts_.useGradient;
   const bool sl = !seedlingLuts_.empty();
   // Dispatch to the 8 specialisations of compositeRay.
@@ -234,6 +234,22 @@ glm::vec4 Compositor::mipRay(int64_t r) const noexcept {
   return glm::vec4(c, 1.0f);
 }
 
+// Compiled for AVX2 too and picked at load time (GCC's target clones): the same operations (no
+// FMA: that needs -mfma), with 3-operand VEX encodings.
+__attribute__((target_clones("avx2", "default"))) void Compositor::shadeRays(const uint32_t* rays, int64_t b, int64_t e,
+                                                                             Image& image, int64_t& v) const noexcept {
+  const glm::vec4 empty(shading_.background, 0.0f);
+  for (int64_t i = b; i < e; ++i) {
+    const int64_t r = rays ? rays[i] : i;
+    if (!rays && (r & 63) == 0 && r + 64 <= e && cache_.rayWord(r >> 6) == 0) {  // 64 empty rays at once
+      std::fill_n(image.pixels.begin() + r, 64, empty);
+      i += 63;
+      continue;
+    }
+    image.pixels[r] = shadeRay(r, v);
+  }
+}
+
 void Compositor::compositeAll(Image& image, int threads) const {
   MemoryStage stage("composite");
   const ViewGeometry& view = cache_.view();
@@ -245,14 +261,10 @@ void Compositor::compositeAll(Image& image, int threads) const {
       visited += simdRays(nullptr, b, e, image);
       return;
     }
-    const glm::vec4 empty(shading_.background, 0.0f);
-    for (int64_t r = b; r < e; ++r) {
-      if ((r & 63) == 0 && r + 64 <= e && cache_.rayWord(r >> 6) == 0) {  // 64 empty rays at once
-        std::fill_n(image.pixels.begin() + r, 64, empty);
-        r += 63;
-        continue;
-      }
-      image.pixels[r] = mode_ == RenderMode::Mip ? mipRay(r) : shadeRay(r, v);
+    if (mode_ == RenderMode::Mip) {
+      for (int64_t r = b; r < e; ++r) image.pixels[r] = mipRay(r);
+    } else {
+      shadeRays(nullptr, b, e, image, v);
     }
     visited += v;
   });
@@ -270,9 +282,10 @@ void Compositor::compositeRays(const std::vector<uint32_t>& rays, Image& image, 
       visited += simdRays(rays.data(), b, e, image);
       return;
     }
-    for (int64_t i = b; i < e; ++i) {
-      const uint32_t r = rays[i];
-      image.pixels[r] = mode_ == RenderMode::Mip ? mipRay(r) : shadeRay(r, v);
+    if (mode_ == RenderMode::Mip) {
+      for (int64_t i = b; i < e; ++i) image.pixels[rays[i]] = mipRay(rays[i]);
+    } else {
+      shadeRays(rays.data(), b, e, image, v);
     }
     visited += v;
   });

@@ -47,6 +47,8 @@ class Compositor {
   template <bool kMatte, bool kSeedling, bool kGradient>
   glm::vec4 compositeRay(int64_t ray, int64_t& visited) const noexcept;
   glm::vec4 shadeRay(int64_t ray, int64_t& visited) const noexcept;
+  // Rays [b, e) of `rays` (null: ray indices b..e-1) through the scalar loop, into image.
+  void shadeRays(const uint32_t* rays, int64_t b, int64_t e, Image& image, int64_t& visited) const noexcept;
   glm::vec4 mipRay(int64_t ray) const noexcept;
   // Rays [b, e) of `rays` (null: ray indices b..e-1) through the SIMD loop; returns samples visited.
   int64_t simdRays(const uint32_t* rays, int64_t b, int64_t e, Image& image) const;
