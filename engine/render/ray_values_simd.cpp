@@ -17,26 +17,24 @@ namespace seed {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-// Voxel values at element indices `idx` as float. 8- and 16-bit voxels come from the aligned
-// 32-bit word that holds them, so no read crosses the end of the volume's last word.
+// Voxel values at element indices `idx` as float. 8- and 16-bit voxels come from a 32-bit word
+// that holds them: the aligned one, or for the volume's last bytes the word that ends at its
+// last byte, so no read leaves the volume's bytes (`bytes` >= 4).
 template <typename T, class DF, class VI>
-HWY_INLINE hn::Vec<DF> voxels(DF df, const uint8_t* data, VI idx) {
+HWY_INLINE hn::Vec<DF> voxels(DF df, const uint8_t* data, int32_t bytes, VI idx) {
   const hn::RebindToSigned<DF> di;
   const hn::RebindToUnsigned<DF> du;
   if constexpr (std::is_same_v<T, float>) {
     return hn::GatherIndex(df, reinterpret_cast<const float*>(data), idx);
-  } else if constexpr (sizeof(T) == 1) {
-    const auto word =
-        hn::BitCast(du, hn::GatherIndex(di, reinterpret_cast<const int32_t*>(data), hn::ShiftRight<2>(idx)));
-    const auto shift = hn::BitCast(du, hn::ShiftLeft<3>(hn::And(idx, hn::Set(di, 3))));
-    return hn::ConvertTo(df, hn::BitCast(di, hn::And((word >> shift), hn::Set(du, 0xFFu))));
   } else {
-    const auto word =
-        hn::BitCast(du, hn::GatherIndex(di, reinterpret_cast<const int32_t*>(data), hn::ShiftRight<1>(idx)));
-    const auto shift = hn::BitCast(du, hn::ShiftLeft<4>(hn::And(idx, hn::Set(di, 1))));
-    const auto half = hn::BitCast(di, (word >> shift));
-    if constexpr (std::is_signed_v<T>) return hn::ConvertTo(df, hn::ShiftRight<16>(hn::ShiftLeft<16>(half)));
-    return hn::ConvertTo(df, hn::And(half, hn::Set(di, 0xFFFF)));
+    const VI at = sizeof(T) == 1 ? idx : hn::Add(idx, idx);  // byte offset
+    const VI start = hn::Min(hn::And(at, hn::Set(di, ~3)), hn::Set(di, bytes - 4));
+    const auto word = hn::BitCast(du, hn::GatherOffset(di, reinterpret_cast<const int32_t*>(data), start));
+    const auto shift = hn::BitCast(du, hn::ShiftLeft<3>(hn::Sub(at, start)));
+    const auto part = hn::BitCast(di, word >> shift);
+    if constexpr (sizeof(T) == 1) return hn::ConvertTo(df, hn::And(part, hn::Set(di, 0xFF)));
+    if constexpr (std::is_signed_v<T>) return hn::ConvertTo(df, hn::ShiftRight<16>(hn::ShiftLeft<16>(part)));
+    return hn::ConvertTo(df, hn::And(part, hn::Set(di, 0xFFFF)));
   }
 }
 
@@ -72,10 +70,11 @@ void values(const RaySamples& r, int n, float* out) {
     const auto b = hn::Add(hn::Mul(hn::Add(hn::Mul(idx[2], dimY), idx[1]), dimX), idx[0]);
     const auto bx = hn::Add(b, hn::Set(di, sx)), by = hn::Add(b, hn::Set(di, sy)), byx = hn::Add(by, hn::Set(di, sx));
     const auto dz = hn::Set(di, sz);
-    const VF v0 = voxels<T>(df, r.data, b), v1 = voxels<T>(df, r.data, bx);
-    const VF v2 = voxels<T>(df, r.data, by), v3 = voxels<T>(df, r.data, byx);
-    const VF v4 = voxels<T>(df, r.data, hn::Add(b, dz)), v5 = voxels<T>(df, r.data, hn::Add(bx, dz));
-    const VF v6 = voxels<T>(df, r.data, hn::Add(by, dz)), v7 = voxels<T>(df, r.data, hn::Add(byx, dz));
+    const VF v0 = voxels<T>(df, r.data, r.bytes, b), v1 = voxels<T>(df, r.data, r.bytes, bx);
+    const VF v2 = voxels<T>(df, r.data, r.bytes, by), v3 = voxels<T>(df, r.data, r.bytes, byx);
+    const VF v4 = voxels<T>(df, r.data, r.bytes, hn::Add(b, dz)), v5 = voxels<T>(df, r.data, r.bytes, hn::Add(bx, dz));
+    const VF v6 = voxels<T>(df, r.data, r.bytes, hn::Add(by, dz)),
+             v7 = voxels<T>(df, r.data, r.bytes, hn::Add(byx, dz));
     // trilinear8, the same order of operations.
     const VF c00 = hn::Add(v0, hn::Mul(hn::Sub(v1, v0), frac[0]));
     const VF c10 = hn::Add(v2, hn::Mul(hn::Sub(v3, v2), frac[0]));
@@ -128,9 +127,15 @@ void gradients(const RaySamples& r, const int32_t* ks, int m, float* gx, float* 
     VF cx[8], cy[8], cz[8];
     for (int n = 0; n < 8; ++n) {
       const VI id = hn::Add(b, hn::Set(di, ((n & 1) ? 1 : 0) + ((n & 2) ? sy : 0) + ((n & 4) ? sz : 0)));
-      cx[n] = scaled(hn::Sub(voxels<T>(df, r.data, hn::Add(id, one)), voxels<T>(df, r.data, hn::Sub(id, one))), 0);
-      cy[n] = scaled(hn::Sub(voxels<T>(df, r.data, hn::Add(id, vsy)), voxels<T>(df, r.data, hn::Sub(id, vsy))), 1);
-      cz[n] = scaled(hn::Sub(voxels<T>(df, r.data, hn::Add(id, vsz)), voxels<T>(df, r.data, hn::Sub(id, vsz))), 2);
+      cx[n] = scaled(
+          hn::Sub(voxels<T>(df, r.data, r.bytes, hn::Add(id, one)), voxels<T>(df, r.data, r.bytes, hn::Sub(id, one))),
+          0);
+      cy[n] = scaled(
+          hn::Sub(voxels<T>(df, r.data, r.bytes, hn::Add(id, vsy)), voxels<T>(df, r.data, r.bytes, hn::Sub(id, vsy))),
+          1);
+      cz[n] = scaled(
+          hn::Sub(voxels<T>(df, r.data, r.bytes, hn::Add(id, vsz)), voxels<T>(df, r.data, r.bytes, hn::Sub(id, vsz))),
+          2);
     }
     auto blend = [&](const VF* v) {  // trilinear8, the same order of operations
       const VF c00 = hn::Add(v[0], hn::Mul(hn::Sub(v[1], v[0]), frac[0]));
@@ -202,7 +207,7 @@ void rayGradientsSimd(const RaySamples& ray, const int32_t* ks, int m, float* gx
 void rayValuesSimd(const RaySamples& ray, int n, float* values) { HWY_DYNAMIC_DISPATCH(RayValues)(ray, n, values); }
 
 bool rayValuesSimdSupported(const Volume& volume) {
-  if (volume.bytes().size() >= (size_t(1) << 31) - 64) return false;
+  if (volume.bytes().size() < 4 || volume.bytes().size() >= (size_t(1) << 31) - 64) return false;
   return volume.type() != ScalarType::F32 || volume.nonFiniteCount() == 0;
 }
 

@@ -15,6 +15,7 @@ namespace seed {
 
 struct RaySamples {
   const uint8_t* data = nullptr;  // the volume's voxels, x fastest
+  int32_t bytes = 0;              // how many (>= 4); no read leaves them
   ScalarType type = ScalarType::U8;
   glm::ivec3 dims{1};
   glm::vec3 originMm{0.0f}, dirMm{0.0f}, invSpacing{1.0f};
@@ -39,8 +40,8 @@ void rayValuesSimd(const RaySamples& ray, int n, float* values);
 void rayGradientsSimd(const RaySamples& ray, const int32_t* ks, int m, float* gx, float* gy, float* gz,
                       int32_t* interior);
 
-// Whether rayValuesSimd can read this volume: 32-bit lane offsets cover its bytes, and float
-// voxels are all finite (the scalar sampler replaces NaN/Inf voxels).
+// Whether rayValuesSimd can read this volume: 32-bit lane offsets cover its bytes (at least 4),
+// and float voxels are all finite (the scalar sampler replaces NaN/Inf voxels).
 bool rayValuesSimdSupported(const Volume& volume);
 
 }  // namespace seed

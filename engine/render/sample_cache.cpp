@@ -149,6 +149,7 @@ Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometr
   }
   RaySamples simdRay;
   simdRay.data = sampler.volume().bytes().data();
+  simdRay.bytes = int32_t(std::min<size_t>(sampler.volume().bytes().size(), INT32_MAX));
   simdRay.type = sampler.volume().type();
   simdRay.dims = sampler.volume().dims();
   simdRay.invSpacing = invSpacing;

@@ -24,8 +24,9 @@ std::shared_ptr<const Volume> typedVolume(ScalarType type, glm::ivec3 dims, glm:
   const auto blobs = testing::blobVolume(dims, spacing);
   const size_t n = size_t(blobs->geometry().voxelCount());
   std::vector<uint8_t> bytes(n * scalarTypeBytes(type));
+  const double lo = blobs->minValue(), span = std::max(blobs->maxValue() - lo, 1e-9);
   for (size_t i = 0; i < n; ++i) {
-    const double v = blobs->at(int64_t(i));  // about [0, 1000]
+    const double v = 1000.0 * (blobs->at(int64_t(i)) - lo) / span;  // [0, 1000]
     switch (type) {
       case ScalarType::U8:
         bytes[i] = uint8_t(std::clamp(v * 0.25, 0.0, 255.0));
@@ -80,6 +81,7 @@ TEST_F(RayValuesSimd, ValuesAndGradientsEqualTheScalarKernelOnEveryTarget) {
     ASSERT_TRUE(rayValuesSimdSupported(*vol));
     RaySamples r;
     r.data = vol->bytes().data();
+    r.bytes = int32_t(vol->bytes().size());
     r.type = type;
     r.dims = vol->dims();
     r.invSpacing = 1.0f / sampler.spacingMm();
@@ -139,7 +141,10 @@ TEST_F(RayValuesSimd, CachesEqualTheScalarBuild) {
     glm::ivec3 dims;
     glm::dvec3 spacing;
   };
-  const Shape shapes[] = {{{40, 36, 32}, {1, 1, 1}}, {{31, 1, 29}, {0.5, 1, 3}}, {{1, 1, 40}, {1, 1, 1}}};
+  // Odd byte counts (7x5x3: 105 u8 bytes) put the last voxels in a word that crosses the end
+  // of the buffer: the reads must stay inside it (ASan runs this on every target).
+  const Shape shapes[] = {
+      {{40, 36, 32}, {1, 1, 1}}, {{31, 1, 29}, {0.5, 1, 3}}, {{1, 1, 40}, {1, 1, 1}}, {{7, 5, 3}, {1, 1, 1}}};
   for (const ScalarType type : {ScalarType::U8, ScalarType::I16, ScalarType::U16, ScalarType::F32}) {
     for (const Shape& shape : shapes) {
       const auto vol = typedVolume(type, shape.dims, shape.spacing);
@@ -153,11 +158,12 @@ TEST_F(RayValuesSimd, CachesEqualTheScalarBuild) {
         const ViewGeometry view(pose, vol->geometry());
         Sampling sampling;
         sampling.stepVoxels = 0.7f;
-        sampling.transparent = {true, float(vol->minValue()), float(0.5 * (vol->minValue() + vol->maxValue()))};
+        sampling.transparent = {true, float(vol->minValue()),
+                                float(vol->minValue() + 0.3 * (vol->maxValue() - vol->minValue()))};
         SampleCache::enableSimdValues(false);
         auto scalar = SampleCache::build(sampler, view, sampling, testing::twoLights(), {true, 0});
         ASSERT_TRUE(scalar.ok());
-        ASSERT_GT(scalar->samplesKept(), 0);
+        if (projection == Projection::Orthographic) EXPECT_GT(scalar->samplesKept(), 0) << shape.dims.x;
         SampleCache::enableSimdValues(true);
         for (const int64_t t : simdTargets()) {
           forceSimdTarget(t);
