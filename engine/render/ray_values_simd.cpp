@@ -38,6 +38,19 @@ HWY_INLINE hn::Vec<DF> voxels(DF df, const uint8_t* data, int32_t bytes, VI idx)
   }
 }
 
+// SamplerKernel's trilinear8 on lanes, the same order of operations: v[a + 2b + 4c] at corner
+// (a, b, c).
+template <class VF>
+HWY_INLINE VF trilinear(const VF* v, VF fx, VF fy, VF fz) {
+  const VF c00 = hn::Add(v[0], hn::Mul(hn::Sub(v[1], v[0]), fx));
+  const VF c10 = hn::Add(v[2], hn::Mul(hn::Sub(v[3], v[2]), fx));
+  const VF c01 = hn::Add(v[4], hn::Mul(hn::Sub(v[5], v[4]), fx));
+  const VF c11 = hn::Add(v[6], hn::Mul(hn::Sub(v[7], v[6]), fx));
+  const VF c0 = hn::Add(c00, hn::Mul(hn::Sub(c10, c00), fy));
+  const VF c1 = hn::Add(c01, hn::Mul(hn::Sub(c11, c01), fy));
+  return hn::Add(c0, hn::Mul(hn::Sub(c1, c0), fz));
+}
+
 template <typename T>
 void values(const RaySamples& r, int n, float* out) {
   const hn::ScalableTag<float> df;
@@ -70,19 +83,15 @@ void values(const RaySamples& r, int n, float* out) {
     const auto b = hn::Add(hn::Mul(hn::Add(hn::Mul(idx[2], dimY), idx[1]), dimX), idx[0]);
     const auto bx = hn::Add(b, hn::Set(di, sx)), by = hn::Add(b, hn::Set(di, sy)), byx = hn::Add(by, hn::Set(di, sx));
     const auto dz = hn::Set(di, sz);
-    const VF v0 = voxels<T>(df, r.data, r.bytes, b), v1 = voxels<T>(df, r.data, r.bytes, bx);
-    const VF v2 = voxels<T>(df, r.data, r.bytes, by), v3 = voxels<T>(df, r.data, r.bytes, byx);
-    const VF v4 = voxels<T>(df, r.data, r.bytes, hn::Add(b, dz)), v5 = voxels<T>(df, r.data, r.bytes, hn::Add(bx, dz));
-    const VF v6 = voxels<T>(df, r.data, r.bytes, hn::Add(by, dz)),
-             v7 = voxels<T>(df, r.data, r.bytes, hn::Add(byx, dz));
-    // trilinear8, the same order of operations.
-    const VF c00 = hn::Add(v0, hn::Mul(hn::Sub(v1, v0), frac[0]));
-    const VF c10 = hn::Add(v2, hn::Mul(hn::Sub(v3, v2), frac[0]));
-    const VF c01 = hn::Add(v4, hn::Mul(hn::Sub(v5, v4), frac[0]));
-    const VF c11 = hn::Add(v6, hn::Mul(hn::Sub(v7, v6), frac[0]));
-    const VF c0 = hn::Add(c00, hn::Mul(hn::Sub(c10, c00), frac[1]));
-    const VF c1 = hn::Add(c01, hn::Mul(hn::Sub(c11, c01), frac[1]));
-    hn::StoreU(hn::Add(c0, hn::Mul(hn::Sub(c1, c0), frac[2])), df, out + k0);
+    const VF v[8] = {voxels<T>(df, r.data, r.bytes, b),
+                     voxels<T>(df, r.data, r.bytes, bx),
+                     voxels<T>(df, r.data, r.bytes, by),
+                     voxels<T>(df, r.data, r.bytes, byx),
+                     voxels<T>(df, r.data, r.bytes, hn::Add(b, dz)),
+                     voxels<T>(df, r.data, r.bytes, hn::Add(bx, dz)),
+                     voxels<T>(df, r.data, r.bytes, hn::Add(by, dz)),
+                     voxels<T>(df, r.data, r.bytes, hn::Add(byx, dz))};
+    hn::StoreU(trilinear(v, frac[0], frac[1], frac[2]), df, out + k0);
   }
 }
 
@@ -137,18 +146,9 @@ void gradients(const RaySamples& r, const int32_t* ks, int m, float* gx, float* 
           hn::Sub(voxels<T>(df, r.data, r.bytes, hn::Add(id, vsz)), voxels<T>(df, r.data, r.bytes, hn::Sub(id, vsz))),
           2);
     }
-    auto blend = [&](const VF* v) {  // trilinear8, the same order of operations
-      const VF c00 = hn::Add(v[0], hn::Mul(hn::Sub(v[1], v[0]), frac[0]));
-      const VF c10 = hn::Add(v[2], hn::Mul(hn::Sub(v[3], v[2]), frac[0]));
-      const VF c01 = hn::Add(v[4], hn::Mul(hn::Sub(v[5], v[4]), frac[0]));
-      const VF c11 = hn::Add(v[6], hn::Mul(hn::Sub(v[7], v[6]), frac[0]));
-      const VF c0 = hn::Add(c00, hn::Mul(hn::Sub(c10, c00), frac[1]));
-      const VF c1 = hn::Add(c01, hn::Mul(hn::Sub(c11, c01), frac[1]));
-      return hn::Add(c0, hn::Mul(hn::Sub(c1, c0), frac[2]));
-    };
-    hn::StoreU(blend(cx), df, gx + i0);
-    hn::StoreU(blend(cy), df, gy + i0);
-    hn::StoreU(blend(cz), df, gz + i0);
+    hn::StoreU(trilinear(cx, frac[0], frac[1], frac[2]), df, gx + i0);
+    hn::StoreU(trilinear(cy, frac[0], frac[1], frac[2]), df, gy + i0);
+    hn::StoreU(trilinear(cz, frac[0], frac[1], frac[2]), df, gz + i0);
     hn::StoreU(hn::VecFromMask(di, inside), di, interior + i0);
   }
 }
