@@ -153,11 +153,17 @@ Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometr
   simdRay.dims = sampler.volume().dims();
   simdRay.invSpacing = invSpacing;
   simdRay.stepMm = step;
+  // Rows coarse to fine when someone watches them (a preview is whole early); rows own their
+  // buffers, so the order changes nothing in the cache.
+  std::vector<int> order;
+  if (options.rowDone) order = coarseToFineRows(height);
+  if (options.start) options.start(cache);
   sampler.visit([&](const auto& kernel) {
     parallelFor(height, options.threads, 1, [&](int64_t y0, int64_t y1) {
       std::vector<float> rayValues, gx, gy, gz;  // per ray, reused
       std::vector<int32_t> stored, inside;
-      for (int y = int(y0); y < y1; ++y) {
+      for (int64_t i = y0; i < y1; ++i) {
+        const int y = order.empty() ? int(i) : order[size_t(i)];
         if (cancelled(options.progress) || tooMany.load(std::memory_order_relaxed)) return;
         RowOut& out = rows[size_t(y)];
         auto emit = [&](CacheRun run) { out.runs.push_back(run); };
@@ -235,6 +241,12 @@ Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometr
           runsPerRay[size_t(r)] = uint32_t(out.runs.size() - runs0);
           out.total += n;
         }
+        if (options.rowDone) {
+          const size_t r0 = size_t(y) * size_t(width);
+          options.rowDone(CacheRow{y, out.value.data(), out.normal.data(),
+                                   channels.gradientMagnitude ? out.grad.data() : nullptr, out.runs.data(),
+                                   keptPerRay.data() + r0, runsPerRay.data() + r0});
+        }
         // A cache over the budget stops early instead of filling memory first.
         if (keptSoFar.fetch_add(out.value.size()) + out.value.size() > keptLimit) tooMany = true;
         reportProgress(options.progress, 0.95 * double(rowsDone.fetch_add(1) + 1) / height);
@@ -300,6 +312,15 @@ Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometr
   });
   reportProgress(options.progress, 1.0);
   return cache;
+}
+
+std::vector<int> coarseToFineRows(int height) {
+  std::vector<int> order;
+  order.reserve(size_t(std::max(0, height)));
+  for (int y = 0; y < height; y += 16) order.push_back(y);
+  for (int stride = 16; stride > 1; stride /= 2)
+    for (int y = stride / 2; y < height; y += stride) order.push_back(y);
+  return order;
 }
 
 bool SampleCache::compatibleWith(const Sampling& sampling, const Shading& shading, const TransferFunction& tf) const {

@@ -14,6 +14,7 @@
 // The cache never stops at opacity 1 (maps change later); the compositor does.
 #include <algorithm>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -61,10 +62,30 @@ struct DirtyRays {
   int64_t samplesChanged = 0;
 };
 
+struct CacheRun;
+// One finished row of a cache under construction (CacheBuildOptions::rowDone): its rays' stored
+// samples in the cache's layout, before they are copied into place. Valid during the call only.
+struct CacheRow {
+  int y = 0;
+  const uint8_t* values = nullptr;     // the row's stored samples, ray after ray
+  const uint16_t* normals = nullptr;   // one per stored sample
+  const uint8_t* gradients = nullptr;  // one per stored sample; null without the gradient channel
+  const CacheRun* runs = nullptr;      // the row's runs, ray after ray
+  const uint64_t* kept = nullptr;      // stored samples of ray x at kept[x], view width entries
+  const uint32_t* runCount = nullptr;  // runs of ray x at runCount[x]
+};
+
+class SampleCache;
 struct CacheBuildOptions {
   uint64_t memoryBudgetBytes = 4ull << 30;  // refuse (Error) a cache that would need more
   int threads = 0;
   Progress* progress = nullptr;
+  // Progressive images (cache_preview.h). start: once, on the calling thread, before the first
+  // row, with the cache's view, scales and settings set but no samples. rowDone: once per
+  // finished row, from the build's threads (distinct rows at once). With rowDone set, rows are
+  // built coarse to fine (coarseToFineRows); the cache is the same either way, bit for bit.
+  std::function<void(const SampleCache& cache)> start;
+  std::function<void(const CacheRow& row)> rowDone;
 };
 
 // One encoded run: `skip` transparent samples, then `count` stored ones. Runs longer than 65535
@@ -73,6 +94,10 @@ struct CacheRun {
   uint16_t skip = 0;
   uint16_t count = 0;
 };
+
+// Every row index of an image `height` rows tall, once: every 16th row from 0, then the rows
+// halfway between those done (8, 24, ...), then halfway again, down to the odd rows.
+std::vector<int> coarseToFineRows(int height);
 
 struct CacheStats {
   int64_t rays = 0, raysHit = 0;

@@ -410,7 +410,7 @@ void Scene::composite(bool all) {
   dirty_.clear();
 }
 
-Result<SceneWork> Scene::update(Progress* progress, bool allowRebuild) {
+Result<SceneWork> Scene::update(Progress* progress, bool allowRebuild, CachePreview* preview) {
   SceneWork work = cache_ ? pending_ : SceneWork::Rebuild;
   if (work == SceneWork::Rebuild) {
     if (!allowRebuild) return SceneWork::Rebuild;
@@ -418,6 +418,10 @@ Result<SceneWork> Scene::update(Progress* progress, bool allowRebuild) {
     options.memoryBudgetBytes = session_.memoryBudgetBytes;
     options.threads = session_.threads;
     options.progress = progress;
+    if (preview) {
+      preview->setMaps(session_.shading, seedMaps(session_), session_.renderMode);
+      preview->attachTo(options);
+    }
     const auto start = Clock::now();
     const ViewGeometry view(session_.camera, loaded_.volume->geometry());
     Result<SampleCache> built =

@@ -20,6 +20,7 @@
 #include "engine/grow/growth_player.h"
 #include "engine/grow/priority.h"
 #include "engine/io/image.h"
+#include "engine/render/cache_preview.h"
 #include "engine/render/sample_cache.h"
 #include "engine/render/sampler.h"
 #include "engine/scene/session.h"
@@ -88,7 +89,10 @@ class Scene {
   SceneWork edit(const Session& next);
   // Does the pending work: with allowRebuild false a needed rebuild waits (returns Rebuild and
   // leaves the image as it was). Errors: the cache over the memory budget, cancel, growth.
-  Result<SceneWork> update(Progress* progress = nullptr, bool allowRebuild = true);
+  // A rebuild with `preview` composites each row into it as the build finishes it, with the
+  // session's shading, TF, seeds and render mode (cache_preview.h: seedlings left out); another
+  // thread may snapshot it meanwhile. It must outlive the call.
+  Result<SceneWork> update(Progress* progress = nullptr, bool allowRebuild = true, CachePreview* preview = nullptr);
   bool needsRebuild() const { return pending_ == SceneWork::Rebuild || !cache_; }
 
   // The map settings the image is composited with (ungrown seedlings' mattes off).
