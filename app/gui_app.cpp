@@ -37,6 +37,8 @@ void GuiApp::adopt(std::unique_ptr<Workbench> wb) {
   picker_.invalidate();
   slices_.reset(*wb_->loaded().volume);
   uploadedVersion_ = uploadedRequest_ = postedVersion_ = 0;
+  live_.clear();  // the old scene's image is not this one's; the new build's rows come soon
+  uploadedPreviewRows_ = 0;
   seedlingMarkers_.clear();
   grownWith_.assign(edit_.seedlings.size(), std::nullopt);
   savedJson_ = toJson(edit_).dump();
@@ -459,10 +461,14 @@ void GuiApp::draw() {
   postedVersion_ = wb_->post(request());
   autoRebuild();
   const PublishedImage img = wb_->latest();
-  if (img.image && img.version != uploadedVersion_) {
-    live_.upload(*img.image);
+  if (img.version != uploadedVersion_) {  // at most one upload a frame, of the newest image
+    if (img.image)
+      live_.upload(*img.image);
+    else
+      live_.clear();  // a cancelled first build: no image, as before it
     uploadedVersion_ = img.version;
     uploadedRequest_ = img.requestVersion;
+    uploadedPreviewRows_ = img.preview ? img.previewRows : 0;
     if (!benchPhases_.empty() && benchPhases_.back().endS == 0)
       benchPhases_.back().imageTimes.push_back(std::chrono::duration<double>(Clock::now().time_since_epoch()).count());
     seedlingMarkers_ = wb_->seedlingVoxels(3000);

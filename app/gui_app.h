@@ -217,6 +217,7 @@ class GuiApp {
   SliceViews slices_;  // the crosshair and window/level, shared with the picker and live image
   Texture live_;
   uint64_t uploadedVersion_ = 0, uploadedRequest_ = 0, postedVersion_ = 0;
+  int uploadedPreviewRows_ = 0;  // finished rows of the building cache's image the live texture holds; 0: final
   ImVec2 liveMin_{0, 0}, liveSize_{0, 0};
   std::vector<glm::ivec3> seedlingMarkers_;
   // The live image's hover readout of the last frame (none when the mouse is off the image or

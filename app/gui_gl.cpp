@@ -32,6 +32,12 @@ void Texture::uploadRgba8(int width, int height, const uint8_t* rgba) {
   }
 }
 
+void Texture::clear() {
+  if (id_) glDeleteTextures(1, &id_);
+  id_ = 0;
+  width_ = height_ = 0;
+}
+
 void Texture::setNearest(bool nearest) {
   if (nearest == nearest_ || !id_) {
     nearest_ = nearest;

@@ -23,6 +23,7 @@ class Texture {
   Texture(const Texture&) = delete;
   void upload(const Image& image);  // linear rgb clamped to [0,1], alpha 1
   void uploadRgba8(int width, int height, const uint8_t* rgba);
+  void clear();  // no texture (id 0) until the next upload
   // Magnification filter: nearest (pixels stay square) or linear.
   void setNearest(bool nearest);
   GLuint id() const { return id_; }

@@ -115,6 +115,22 @@ void GuiApp::runScript() {
       ++pc_;
       continue;
     }
+    if (cmd == "wait-preview") {  // FRACTION [TIMEOUT]: the live image is a building cache's, that far along
+      if (!waiting_) {
+        waiting_ = true;
+        waitStart_ = Clock::now();
+        return;
+      }
+      const WorkerStatus st = wb_->status();
+      if (!(uploadedPreviewRows_ > 0 && st.building && st.buildFraction >= num(1))) {
+        if (std::chrono::duration<double>(Clock::now() - waitStart_).count() > (w.size() > 2 ? num(2) : 60.0))
+          fail(where + ": timed out");
+        return;
+      }
+      waiting_ = false;
+      ++pc_;
+      continue;
+    }
     ++pc_;
     if (cmd == "wait-frames") {
       waitFrames_ = int(num(1));
@@ -269,7 +285,10 @@ void GuiApp::runScript() {
                           {"mode", renderModeName(edit_.renderMode)},
                           {"dirty", dirty()},
                           {"status", status_},
-                          {"error", st.error}};
+                          {"error", st.error},
+                          {"building", st.building},
+                          {"buildFraction", st.buildFraction},
+                          {"livePreviewRows", uploadedPreviewRows_}};
       const glm::ivec3 c = slices_.crosshair;  // the slice views (0-based voxel; -1: not drawn yet)
       const Volume& vol = *wb_->loaded().volume;
       j["slices"] = {{"window", slices_.wl.window},

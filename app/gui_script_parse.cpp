@@ -26,6 +26,7 @@ struct Signature {
 const std::map<std::string, Signature>& commands() {
   static const std::map<std::string, Signature> kCommands = {{"wait-idle", {"n", 1}},
                                                              {"wait-growth", {"n", 1}},
+                                                             {"wait-preview", {"nn", 1}},
                                                              {"wait-frames", {"i", 0}},
                                                              {"wait-open", {"", 0}},
                                                              {"wait-file", {"wn", 1}},

@@ -165,8 +165,7 @@ void GuiApp::drawLive(ImVec2 size) {
                ImVec2(liveMin_.x + s.x, liveMin_.y + s.y));
   const glm::vec3 spacing = wb_->sampler().spacingMm();
   const float scale = s.x / float(std::max(1, live_.width()));
-  const bool preview = wb_->latest().preview;
-  if (!st.view || preview) {
+  if (!st.view || uploadedPreviewRows_ > 0) {  // a new view's rows: the overlays wait for its cache
     ImGui::Text("%dx%d  preview: %s %.0f%%", live_.width(), live_.height(),
                 st.building ? st.task.c_str() : "the cache is rebuilt when the camera stops", 100.0 * st.buildFraction);
     return;

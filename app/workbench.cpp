@@ -125,8 +125,24 @@ Session Workbench::sessionForSave(const Session& edit) const {
   return out;
 }
 
-PublishedImage Workbench::latest() const {
+PublishedImage Workbench::latest() {
+  std::shared_ptr<CachePreview> preview;
+  {
+    std::lock_guard lk(m_);
+    const int rows = building_ ? building_->rowsDone() : 0;
+    if (!building_ || rows == previewRows_ || rows < building_->coarsePassRows()) return published_;
+    preview = building_;
+  }
+  int rows = 0;
+  auto image = std::make_shared<const Image>(preview->snapshot(&rows));  // off the lock: the worker publishes meanwhile
   std::lock_guard lk(m_);
+  if (building_ != preview) return published_;  // the build ended meanwhile: its final image comes next
+  published_.image = std::move(image);
+  ++published_.version;
+  published_.requestVersion = buildRequest_;
+  published_.preview = true;
+  published_.previewRows = rows;
+  previewRows_ = rows;
   return published_;
 }
 
@@ -155,13 +171,14 @@ void Workbench::setError(const std::string& e) {
   status_.error = e;
 }
 
-void Workbench::publish(uint64_t requestVersion, bool preview) {
+void Workbench::publish(uint64_t requestVersion) {
   auto image = std::make_shared<const Image>(work_);
   std::lock_guard lk(m_);
   published_.image = std::move(image);
   ++published_.version;
   published_.requestVersion = requestVersion;
-  published_.preview = preview;
+  published_.preview = false;
+  published_.previewRows = 0;
 }
 
 void Workbench::record(bool start, const std::string& file) {
@@ -218,29 +235,36 @@ Session Workbench::sessionFor(const RenderRequest& r) const {
 }
 
 void Workbench::rebuildScene(const Session& next, uint64_t version) {
-  const bool newView = !scene_->cache() || !(scene_->cache()->view().pose() == next.camera);
   scene_->edit(next);
-  if (newView) {
-    // A quarter-size oracle render: the live view is never blank while the cache builds.
-    const auto start = Clock::now();
-    work_ = scene_->preview();
-    {
-      std::lock_guard lk(m_);
-      status_.castMs = msSince(start);
-    }
-    publish(version, true);
-  }
+  // The live view shows the build's rows as they are done (latest() snapshots them).
+  auto preview = std::make_shared<CachePreview>();
+  // Tests: a build slow enough to catch (ms of sleep per row on the build's threads).
+  if (const char* e = std::getenv("SEEDLINGS_TEST_BUILD_ROW_MS"); e && *e) preview->setRowDelayMs(std::atof(e));
+  PublishedImage before;
   {
     std::lock_guard lk(m_);
     status_.building = true;
     status_.task = "building the sample cache";
     progress_.fraction = 0;
+    building_ = preview;
+    previewRows_ = 0;
+    buildRequest_ = version;
+    before = published_;
   }
-  Result<SceneWork> done = scene_->update(&progress_, true);
+  Result<SceneWork> done = scene_->update(&progress_, true, preview.get());
   std::lock_guard lk(m_);
+  building_.reset();
   status_.building = false;
   status_.task.clear();
   if (!done) {
+    // Cancelled or failed: the image from before the build, not a half preview.
+    if (published_.version != before.version) {
+      published_.image = before.image;
+      published_.requestVersion = before.requestVersion;
+      published_.preview = before.preview;
+      published_.previewRows = before.previewRows;
+      ++published_.version;
+    }
     status_.error = progress_.cancel ? "cache build cancelled" : describe(done.error());
     progress_.cancel = false;
     return;

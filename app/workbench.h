@@ -89,16 +89,17 @@ struct SeedlingMembers {
 };
 
 struct PublishedImage {
-  std::shared_ptr<const Image> image;
-  uint64_t version = 0;         // increases with every publish
-  uint64_t requestVersion = 0;  // the request version this image reflects
-  bool preview = false;         // a low-resolution stand-in while the cache builds
+  std::shared_ptr<const Image> image;  // null before the first image
+  uint64_t version = 0;                // increases with every publish
+  uint64_t requestVersion = 0;         // the request version this image reflects
+  bool preview = false;                // the progressive image of a cache still building
+  int previewRows = 0;                 // its finished rows (the others copy the nearest one)
 };
 
 class Workbench {
  public:
-  // Opens SESSION.json, a volume or an alias ("phantom") and starts the worker (which shows a
-  // preview, then builds the first cache). Blocks while the volume loads: call it off the GUI thread.
+  // Opens SESSION.json, a volume or an alias ("phantom") and starts the worker (which builds the
+  // first cache, its image shown as it grows). Blocks while the volume loads: call it off the GUI thread.
   // `presets` (ParaView presets, engine/scene/tf_preset.h) are added to the session, the first active.
   static Result<std::unique_ptr<Workbench>> open(const std::string& arg, const std::vector<std::string>& overrides = {},
                                                  const std::vector<NamedTransferFunction>& presets = {});
@@ -123,7 +124,11 @@ class Workbench {
   void grow(const GrowRequest& request);
   bool needsRebuild(const RenderRequest& request) const;
 
-  PublishedImage latest() const;
+  // The newest image. While a cache builds, once its coarsest rows are done: a snapshot of the
+  // build's progressive image (cache_preview.h), taken here on the caller's thread when rows
+  // were added since the last call (O(pixels)); the final image replaces it. A cancelled or
+  // failed build leaves the image published before it.
+  PublishedImage latest();
   WorkerStatus status() const;
   // Shown growth voxels of all seedlings (GUI markers), at most maxCount, evenly sampled.
   std::vector<glm::ivec3> seedlingVoxels(int64_t maxCount) const;
@@ -145,7 +150,7 @@ class Workbench {
   void afterGrowth();  // markers and timelines for the GUI thread
   void record(bool start, const std::string& file);
   void exportMask(const std::string& file);
-  void publish(uint64_t requestVersion, bool preview = false);
+  void publish(uint64_t requestVersion);
   void setError(const std::string& e);
 
   LoadedSession loaded_;
@@ -159,6 +164,9 @@ class Workbench {
   std::vector<GrowRequest> growQueue_;
   bool quit_ = false;
   PublishedImage published_;
+  std::shared_ptr<CachePreview> building_;  // the running build's preview, else null
+  int previewRows_ = 0;                     // finished rows in the last snapshot of it
+  uint64_t buildRequest_ = 0;               // the request version the build serves
   WorkerStatus status_;
   Progress progress_;
 

@@ -56,6 +56,7 @@ void CachePreview::start(const SampleCache& cache) {
   image_ = Image(mode_ == RenderMode::SideBySide ? 2 * w : w, h);
   done_ = std::make_unique<std::atomic<uint8_t>[]>(size_t(h));
   rowsDone_.store(0, std::memory_order_release);
+  coarsePass_.store((h + kCoarsestRowStride - 1) / kCoarsestRowStride, std::memory_order_release);
 }
 
 // Compositor::compositeRay for one ray of a row, operation for operation (seedlings left out).

@@ -37,6 +37,9 @@ class CachePreview {
 
   // Any thread, while the build runs (lock-free for the build's threads; a mutex against start).
   int rowsDone() const { return rowsDone_.load(std::memory_order_acquire); }
+  // Rows in the first, coarsest pass (every kCoarsestRowStride-th row): once that many are done,
+  // every row of a snapshot lies within about half a stride of a finished one. 0 before start.
+  int coarsePassRows() const { return coarsePass_.load(std::memory_order_acquire); }
   // Finished rows as composited, each other row a copy of the nearest finished row (the one
   // above on a tie); an empty image before the first row. rowsIncluded: the finished rows it
   // holds. O(pixels).
@@ -63,7 +66,7 @@ class CachePreview {
   mutable std::mutex m_;  // start() against snapshot()
   Image image_;           // row y is written by the one thread that finished it, then flagged
   std::unique_ptr<std::atomic<uint8_t>[]> done_;
-  std::atomic<int> rowsDone_{0};
+  std::atomic<int> rowsDone_{0}, coarsePass_{0};
 };
 
 }  // namespace seed

@@ -95,8 +95,9 @@ struct CacheRun {
   uint16_t count = 0;
 };
 
-// Every row index of an image `height` rows tall, once: every 16th row from 0, then the rows
-// halfway between those done (8, 24, ...), then halfway again, down to the odd rows.
+// Every row index of an image `height` rows tall, once: every kCoarsestRowStride-th row from 0,
+// then the rows halfway between those done (8, 24, ...), then halfway again, down to the odd rows.
+inline constexpr int kCoarsestRowStride = 16;
 std::vector<int> coarseToFineRows(int height);
 
 struct CacheStats {

@@ -41,7 +41,7 @@ enum class SceneWork : uint8_t {
 const char* sceneWorkName(SceneWork work);
 
 struct SceneTimings {
-  double castMs = 0;        // last cache build (or preview)
+  double castMs = 0;        // last cache build
   double vesselnessMs = 0;  // once, when a seedling first weights vesselness
   double compositeMs = 0;   // last update's compositing
   double redistanceMs = 0;  // last re-encoding of the distance channels (Redistance)
@@ -102,8 +102,6 @@ class Scene {
   const Image& image() const {
     return shown_ == RenderMode::Composite ? composite_ : shown_ == RenderMode::Mip ? mip_ : image_;
   }
-  // A quarter-size oracle render upscaled to the view (the live view while a cache builds).
-  Image preview(Progress* progress = nullptr) const;
 
   // Seedling i grows (with its session settings, from its shown step on; vesselness is computed
   // on first need) until it holds `voxels` voxels or stops. Marks the touched rays dirty.
@@ -185,8 +183,5 @@ float distanceRangeMm(const Session& session);
 // thread may call it while a Scene works.
 Scene::Probe probeRay(const Sampler& sampler, const ViewGeometry& view, const Sampling& sampling,
                       const TransferFunction& tf, int x, int y);
-
-// Bilinear upscale (previews keep the view's texture size).
-Image upscale(const Image& small, int width, int height);
 
 }  // namespace seed

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// What a scene shows besides its image: the preview while a cache builds, the probe of a pixel,
-// the shown voxels (markers, overlays) and its memory by stage.
+// What a scene shows besides its image: the probe of a pixel, the shown voxels (markers,
+// overlays) and its memory by stage.
 #include <algorithm>
 #include <cmath>
 
@@ -9,26 +9,6 @@
 #include "engine/scene/scene.h"
 
 namespace seed {
-
-Image upscale(const Image& small, int width, int height) {
-  Image out(width, height);
-  if (small.width <= 0 || small.height <= 0) return out;
-  const float sx = float(small.width) / float(width), sy = float(small.height) / float(height);
-  for (int y = 0; y < height; ++y) {
-    const float fy = std::clamp((float(y) + 0.5f) * sy - 0.5f, 0.0f, float(small.height - 1));
-    const int y0 = int(fy), y1 = std::min(y0 + 1, small.height - 1);
-    const float ty = fy - float(y0);
-    for (int x = 0; x < width; ++x) {
-      const float fx = std::clamp((float(x) + 0.5f) * sx - 0.5f, 0.0f, float(small.width - 1));
-      const int x0 = int(fx), x1 = std::min(x0 + 1, small.width - 1);
-      const float tx = fx - float(x0);
-      const glm::vec4 top = glm::mix(small.at(x0, y0), small.at(x1, y0), tx);
-      const glm::vec4 bottom = glm::mix(small.at(x0, y1), small.at(x1, y1), tx);
-      out.at(x, y) = glm::mix(top, bottom, ty);
-    }
-  }
-  return out;
-}
 
 std::vector<NamedBytes> Scene::memory() const {
   std::vector<NamedBytes> rows;
@@ -75,22 +55,6 @@ std::vector<uint32_t> Scene::shownVoxelIndices(int i) const {
   out.reserve(size_t(shown));
   for (int64_t s = 0; s < shown; ++s) out.push_back(g->timeline()[size_t(s)].index);
   return out;
-}
-
-Image Scene::preview(Progress* progress) const {
-  CameraPose small = session_.camera;
-  small.width = std::max(1, session_.camera.width / 4);
-  small.height = std::max(1, session_.camera.height / 4);
-  const ViewGeometry view(small, loaded_.volume->geometry());
-  const MapSettings m{session_.activeTf(), session_.seeds, {}};
-  const RenderMode mode = session_.renderMode == RenderMode::Mip ? RenderMode::Mip : RenderMode::Composite;
-  const Image img =
-      renderReference(*sampler_, view, session_.sampling, session_.shading, m, mode, session_.threads, progress);
-  Image full = upscale(img, session_.camera.width, session_.camera.height);
-  if (session_.renderMode != RenderMode::SideBySide) return full;
-  const Image mip = renderReference(*sampler_, view, session_.sampling, session_.shading, m, RenderMode::Mip,
-                                    session_.threads, progress);
-  return hconcat(full, upscale(mip, session_.camera.width, session_.camera.height));
 }
 
 Scene::Probe Scene::probe(int x, int y) const {

@@ -166,6 +166,7 @@ TEST(CachePreview, RowsArriveCoarseToFine) {
   };
   ASSERT_TRUE(SampleCache::build(s.sampler, s.view, s.sampling, s.shading, {}, options).ok());
   EXPECT_EQ(seen, coarseToFineRows(s.view.height()));
+  EXPECT_EQ(preview.coarsePassRows(), (s.view.height() + 15) / 16);
   for (size_t i = 0; i < doneBefore.size(); ++i) EXPECT_EQ(doneBefore[i], int(i));
 }
 

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: MIT
-// The scene's two pixel helpers against analytic answers: probeRay (value and depth under the
-// cursor) on a ball of known radius, and the bilinear upscale of previews.
+// The scene's pixel probe against analytic answers: probeRay (value and depth under the cursor)
+// on a ball of known radius.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -138,50 +138,6 @@ TEST(ProbeRay, PixelsOutsideTheViewOrMissingTheBoxDoNotHit) {
   const ViewGeometry small(far, volume->geometry());
   ASSERT_FALSE(small.ray(0, 0).hits());
   EXPECT_FALSE(probeRay(sampler, small, Sampling{}, opaqueAbove(100), 0, 0).hit);
-}
-
-Image pattern(int w, int h) {
-  Image img(w, h);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) img.at(x, y) = glm::vec4(0.1f * x, 0.2f * y, 0.5f, 1.0f);
-  return img;
-}
-
-TEST(Upscale, SameSizeIsTheIdentity) {
-  const Image in = pattern(7, 5);
-  const Image out = upscale(in, 7, 5);
-  for (int y = 0; y < 5; ++y)
-    for (int x = 0; x < 7; ++x) EXPECT_EQ(out.at(x, y), in.at(x, y));
-}
-
-TEST(Upscale, ConstantStaysConstantAndOnePixelFills) {
-  Image one(1, 1);
-  one.at(0, 0) = glm::vec4(0.25f, 0.5f, 0.75f, 1.0f);
-  const Image out = upscale(one, 9, 4);
-  ASSERT_EQ(out.width, 9);
-  ASSERT_EQ(out.height, 4);
-  for (int y = 0; y < 4; ++y)
-    for (int x = 0; x < 9; ++x) EXPECT_EQ(out.at(x, y), one.at(0, 0));
-}
-
-TEST(Upscale, LinearRampsStayLinearInsideAndClampAtTheBorder) {
-  // A 4x upscale of a ramp: pixel centres map to (x + 0.5) / 4 - 0.5 of the source.
-  const Image in = pattern(6, 3);
-  const Image out = upscale(in, 24, 12);
-  for (int y = 0; y < 12; ++y)
-    for (int x = 0; x < 24; ++x) {
-      const float fx = std::clamp((x + 0.5f) / 4.0f - 0.5f, 0.0f, 5.0f);
-      const float fy = std::clamp((y + 0.5f) / 4.0f - 0.5f, 0.0f, 2.0f);
-      EXPECT_NEAR(out.at(x, y).r, 0.1f * fx, 1e-5f) << x << "," << y;
-      EXPECT_NEAR(out.at(x, y).g, 0.2f * fy, 1e-5f) << x << "," << y;
-      EXPECT_FLOAT_EQ(out.at(x, y).b, 0.5f);
-    }
-}
-
-TEST(Upscale, EmptySourceGivesTheRequestedSize) {
-  const Image out = upscale(Image(0, 0), 3, 2);
-  EXPECT_EQ(out.width, 3);
-  EXPECT_EQ(out.height, 2);
 }
 
 }  // namespace
