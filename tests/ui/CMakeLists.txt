@@ -50,6 +50,15 @@ if(TARGET seedlings)
   endif()
 endif()
 
+# The live image while the cache builds (scripts/gui_preview_test.py): a slowed build's
+# progressive image against seedlings-cli render, the final image, and cancel with the real mouse.
+if(TARGET seedlings AND Python3_EXECUTABLE)
+  add_test(NAME gui_preview
+           COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/gui_preview_test.py
+                   --seedlings $<TARGET_FILE:seedlings> --cli $<TARGET_FILE:seedlings-cli>)
+  set_tests_properties(gui_preview PROPERTIES LABELS gui TIMEOUT 180 SKIP_RETURN_CODE 77)
+endif()
+
 # A new user's first session on ch2 with real input: open by the dialog, window/level, plant in
 # white matter, material from the seed, grow, side by side, export the mask, undo a TF switch
 # (scripts/gui_first_session_test.py; skipped without mricron-data or nibabel).
