@@ -69,7 +69,8 @@ void expectSameRows(const Image& preview, const Image& final, const std::string&
   for (size_t i = 0; i < final.pixels.size(); ++i) identical += preview.pixels[i] == final.pixels[i];
   EXPECT_LE(d.fractionOver, 0.002) << what;
   EXPECT_LT(d.maxAbs, 0.02) << what;
-  ::testing::Test::RecordProperty(what, std::to_string(identical) + " of " + std::to_string(final.pixels.size()) + " bit-identical");
+  ::testing::Test::RecordProperty(
+      what, std::to_string(identical) + " of " + std::to_string(final.pixels.size()) + " bit-identical");
 }
 
 TEST(CachePreview, FinishedRowsEqualTheFinalComposite) {
@@ -131,8 +132,8 @@ TEST(CachePreview, SceneRebuildsFeedIt) {
   ASSERT_TRUE(scene.update(nullptr, true, &second).ok());
   const Image withSeedling = scene.image();
   const Image preview = second.snapshot();
-  const Image withoutSeedling = finalImage(*scene.cache(), scene.session().shading, seedMaps(scene.session()),
-                                           RenderMode::SideBySide);
+  const Image withoutSeedling =
+      finalImage(*scene.cache(), scene.session().shading, seedMaps(scene.session()), RenderMode::SideBySide);
   expectSameRows(preview, withoutSeedling, "phantom after a rebuild, the seedling's matte left out");
   EXPECT_GT(compareImages(preview, withSeedling).maxAbs, 0.05) << "the seedling's matte shows in the final image";
 }
@@ -261,8 +262,7 @@ TEST(CachePreview, TheCacheIsTheSameWithOrWithoutIt) {
       preview.attachTo(options);
       auto watched = SampleCache::build(s.sampler, s.view, s.sampling, s.shading, {gradient}, options);
       ASSERT_TRUE(watched.ok());
-      expectSameCache(*plain, *watched,
-                      std::to_string(threads) + " threads" + (gradient ? ", gradient channel" : ""));
+      expectSameCache(*plain, *watched, std::to_string(threads) + " threads" + (gradient ? ", gradient channel" : ""));
     }
     auto three = SampleCache::build(s.sampler, s.view, s.sampling, s.shading, {gradient}, threadsOnly(3));
     ASSERT_TRUE(three.ok());
