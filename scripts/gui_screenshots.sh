@@ -2,7 +2,7 @@
 # SPDX-License-Identifier: MIT
 # Regenerates the workbench screenshots of docs/img/ under Xvfb with the app's own `screenshot`
 # script command (issue 10: the seed model and playback, the render-mode combo, the quit and
-# overwrite confirmations, the preview that follows the camera), the slice views on ch2 and the
+# overwrite confirmations, the live image filling in while the cache builds), the slice views on ch2 and the
 # first session's steps (when mricron-data is installed). Paths show relative to the folder the
 # workbench runs in, so no machine path appears. Env: SEEDLINGS, SEEDLINGS_CLI.
 set -euo pipefail
@@ -31,9 +31,6 @@ screenshot workbench_mip.png
 wait-frames 2
 mode composite
 set /camera/azimuthDeg 60
-wait-frames 3
-screenshot workbench_preview.png
-wait-frames 2
 wait-idle 120
 press-record growth.mp4
 wait-frames 3
@@ -46,6 +43,19 @@ wait-frames 2
 quit
 SCRIPT
 (cd "$work" && timeout 300 "$SEEDLINGS" phantom.json --script script.txt)
+# The live image filling in while a camera change rebuilds the cache: each row is slowed by 3 ms
+# (a test hook) so the screenshot catches the build an eighth done.
+cat > "$work/preview.txt" <<'SCRIPT'
+wait-idle 120
+grow 9000
+wait-idle 120
+set /camera/azimuthDeg 60
+wait-preview 0.12 120
+screenshot workbench_preview.png
+wait-frames 2
+quit
+SCRIPT
+(cd "$work" && SEEDLINGS_TEST_BUILD_ROW_MS=3 timeout 300 "$SEEDLINGS" phantom.json --script preview.txt)
 for f in workbench workbench_mip workbench_preview; do
   convert "$work/$f.png" -resize 1200x "$out/$f.png"
 done

@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include "engine/base/parallel.h"
 #include "engine/io/volume_io.h"
 #include "engine/render/cache_preview.h"
 #include "engine/render/compositor.h"
@@ -40,7 +41,7 @@ TEST(CachePreviewBench, Ch2BuildWithAndWithoutThePreview) {
   const ViewGeometry view(s.camera, ls->volume->geometry());
   const CacheChannels channels = sceneChannels(s, false);
   const int threads = s.threads;
-  std::vector<double> off, on, firstWhole;
+  std::vector<double> off, orderOnly, on, firstWhole;
   std::optional<SampleCache> plain;
   for (int rep = 0; rep < 5; ++rep) {
     CacheBuildOptions o;
@@ -50,6 +51,13 @@ TEST(CachePreviewBench, Ch2BuildWithAndWithoutThePreview) {
     off.push_back(msSince(t0));
     ASSERT_TRUE(a.ok());
     if (!plain) plain.emplace(std::move(*a));
+
+    CacheBuildOptions q;  // the coarse-to-fine row order with an empty hook: the order's own cost
+    q.threads = threads;
+    q.rowDone = [](const CacheRow&) {};
+    t0 = Clock::now();
+    ASSERT_TRUE(SampleCache::build(scene.sampler(), view, s.sampling, s.shading, channels, q).ok());
+    orderOnly.push_back(msSince(t0));
 
     CachePreview preview;
     preview.setMaps(s.shading, seedMaps(s), s.renderMode);
@@ -76,11 +84,13 @@ TEST(CachePreviewBench, Ch2BuildWithAndWithoutThePreview) {
       EXPECT_EQ(compareImages(preview.snapshot(), final).maxAbs, 0.0) << "ch2's preview is its final image";
     }
   }
-  const double a = median(off), b = median(on);
+  const double a = median(off), b = median(on), c = median(orderOnly);
   std::printf(
-      "ch2 %dx%d cache build, medians of 5 (interleaved): without preview %.1f ms, with %.1f ms (x%.3f, %+.1f%%); "
-      "preview whole (every 16th row) after %.1f ms\n",
-      view.width(), view.height(), a, b, b / a, 100.0 * (b / a - 1.0), median(firstWhole));
+      "ch2 %dx%d cache build, %d threads, medians of 5 (interleaved): without preview %.1f ms, coarse-to-fine "
+      "order alone %.1f ms (x%.3f), with preview %.1f ms (x%.3f, %+.1f%%); preview whole (every 16th row) after "
+      "%.1f ms\n",
+      view.width(), view.height(), threads > 0 ? threads : defaultThreadCount(), a, c, c / a, b, b / a,
+      100.0 * (b / a - 1.0), median(firstWhole));
 }
 
 }  // namespace
