@@ -99,6 +99,9 @@ TEST(CachePreview, FinishedRowsEqualTheFinalComposite) {
         EXPECT_EQ(rows, s.view.height()) << what;
         EXPECT_EQ(preview.rowsDone(), s.view.height()) << what;
         expectSameRows(snap, finalImage(*cache, s.shading, maps, mode), what);
+        Compositor::enableSimd(true);  // the SIMD loop where it applies (no matte)
+        expectSameRows(snap, finalImage(*cache, s.shading, maps, mode), what + ", SIMD compositor");
+        Compositor::enableSimd(false);
       }
 }
 
