@@ -26,7 +26,9 @@ import sys
 
 from gui_driver import SCALE, log, run_with_xvfb
 
-ROW_MS = 25  # sleep per row: 256 rows on 2 threads, about 3 s a build
+# Sleep per row: 256 rows on 2 threads, about 4 s a build, so the click on cancel lands inside
+# one (stretched by GUI_TIME_SCALE like every wait: slower frames, a slower driver).
+ROW_MS = 30 * SCALE
 
 # Image checks with numpy (Debian's python3): prints a JSON summary.
 ANALYSE = r"""
