@@ -130,12 +130,15 @@ PublishedImage Workbench::latest() {
   {
     std::lock_guard lk(m_);
     const int rows = building_ ? building_->rowsDone() : 0;
-    if (!building_ || rows == previewRows_ || rows < building_->coarsePassRows()) return published_;
+    if (!building_ || rows == previewRows_ || rows < building_->coarsePassRows() || Clock::now() < nextSnapshot_)
+      return published_;
     preview = building_;
   }
   int rows = 0;
+  const auto start = Clock::now();
   auto image = std::make_shared<const Image>(preview->snapshot(&rows));  // off the lock: the worker publishes meanwhile
   std::lock_guard lk(m_);
+  nextSnapshot_ = Clock::now() + 8 * (Clock::now() - start);
   if (building_ != preview) return published_;  // the build ended meanwhile: its final image comes next
   published_.image = std::move(image);
   ++published_.version;

@@ -5,6 +5,7 @@
 // thread posts value snapshots (versioned requests) and commands and polls results; it never
 // waits for the worker. Images are published by swapping a shared_ptr<const Image>.
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <memory>
@@ -126,8 +127,9 @@ class Workbench {
 
   // The newest image. While a cache builds, once its coarsest rows are done: a snapshot of the
   // build's progressive image (cache_preview.h), taken here on the caller's thread when rows
-  // were added since the last call (O(pixels)); the final image replaces it. A cancelled or
-  // failed build leaves the image published before it.
+  // were added since the last call (O(pixels); for big images at most one snapshot per 8 times
+  // its own cost, so snapshot and upload stay a small part of the frames); the final image
+  // replaces it. A cancelled or failed build leaves the image published before it.
   PublishedImage latest();
   WorkerStatus status() const;
   // Shown growth voxels of all seedlings (GUI markers), at most maxCount, evenly sampled.
@@ -166,6 +168,7 @@ class Workbench {
   PublishedImage published_;
   std::shared_ptr<CachePreview> building_;  // the running build's preview, else null
   int previewRows_ = 0;                     // finished rows in the last snapshot of it
+  std::chrono::steady_clock::time_point nextSnapshot_;  // none before (big images: see latest())
   uint64_t buildRequest_ = 0;               // the request version the build serves
   WorkerStatus status_;
   Progress progress_;
