@@ -166,10 +166,10 @@ class Workbench {
   std::vector<GrowRequest> growQueue_;
   bool quit_ = false;
   PublishedImage published_;
-  std::shared_ptr<CachePreview> building_;  // the running build's preview, else null
-  int previewRows_ = 0;                     // finished rows in the last snapshot of it
+  std::shared_ptr<CachePreview> building_;              // the running build's preview, else null
+  int previewRows_ = 0;                                 // finished rows in the last snapshot of it
   std::chrono::steady_clock::time_point nextSnapshot_;  // none before (big images: see latest())
-  uint64_t buildRequest_ = 0;               // the request version the build serves
+  uint64_t buildRequest_ = 0;                           // the request version the build serves
   WorkerStatus status_;
   Progress progress_;
 
