@@ -39,12 +39,7 @@ d = json.loads(sys.argv[1])
 def load(name):
     return np.asarray(Image.open(name).convert("RGB")).astype(int)
 def order(h):  # coarseToFineRows (engine/render/sample_cache.cpp)
-    rows = list(range(0, h, 16))
-    stride = 16
-    while stride > 1:
-        rows += list(range(stride // 2, h, stride))
-        stride //= 2
-    return rows
+    return list(range(0, h, 16)) + [y for y in range(h) if y % 16]
 out = {}
 for early, ref, rows in d["pairs"]:
     e, r = load(early), load(ref)

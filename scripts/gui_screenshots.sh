@@ -44,13 +44,13 @@ quit
 SCRIPT
 (cd "$work" && timeout 300 "$SEEDLINGS" phantom.json --script script.txt)
 # The live image filling in while a camera change rebuilds the cache: each row is slowed by 3 ms
-# (a test hook) so the screenshot catches the build an eighth done.
+# (a test hook) so the screenshot catches the build about half done.
 cat > "$work/preview.txt" <<'SCRIPT'
 wait-idle 120
 grow 9000
 wait-idle 120
 set /camera/azimuthDeg 60
-wait-preview 0.12 120
+wait-preview 0.45 120
 screenshot workbench_preview.png
 wait-frames 2
 quit

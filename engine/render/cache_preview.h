@@ -4,8 +4,9 @@
 // composited right away from that row's own samples (value and normal codes, gradients) with the
 // maps' TF tables (bakeLuts), the shading table (SampleCache::shadingLut) and the seed mattes
 // (evalMatte), front to back with the same early termination, so a finished preview row equals
-// the final composite's row. Rows arrive coarse to fine (coarseToFineRows); a snapshot fills
-// each unfinished row from the nearest finished one, so the picture is whole early.
+// the final composite's row. Rows arrive coarse to fine (coarseToFineRows: every 16th, then the
+// rest top to bottom); a snapshot fills each unfinished row from the nearest finished one, so
+// the picture is whole early.
 // Left out: seedling mattes and tints (a new cache's distance channels are empty until the scene
 // replays the timelines), so with grown seedlings the preview is the image without them.
 #include <atomic>

@@ -318,8 +318,8 @@ std::vector<int> coarseToFineRows(int height) {
   std::vector<int> order;
   order.reserve(size_t(std::max(0, height)));
   for (int y = 0; y < height; y += kCoarsestRowStride) order.push_back(y);
-  for (int stride = kCoarsestRowStride; stride > 1; stride /= 2)
-    for (int y = stride / 2; y < height; y += stride) order.push_back(y);
+  for (int y = 0; y < height; ++y)
+    if (y % kCoarsestRowStride) order.push_back(y);
   return order;
 }
 

@@ -95,8 +95,10 @@ struct CacheRun {
   uint16_t count = 0;
 };
 
-// Every row index of an image `height` rows tall, once: every kCoarsestRowStride-th row from 0,
-// then the rows halfway between those done (8, 24, ...), then halfway again, down to the odd rows.
+// Every row index of an image `height` rows tall, once: every kCoarsestRowStride-th row from 0
+// (a whole picture after a sixteenth of the build), then the others top to bottom. Halving the
+// stride pass by pass instead cost 9-13% of ch2's build under load (neighbouring rows share the
+// volume's cache lines), this order 0-2% (same runs).
 inline constexpr int kCoarsestRowStride = 16;
 std::vector<int> coarseToFineRows(int height);
 

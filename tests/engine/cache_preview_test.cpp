@@ -149,9 +149,12 @@ TEST(CachePreview, RowsArriveCoarseToFine) {
     std::vector<int> all(static_cast<size_t>(h));
     std::iota(all.begin(), all.end(), 0);
     EXPECT_EQ(sorted, all) << "every row once, h " << h;
-    // Level of a row: 16 for multiples of 16, else its lowest set bit. Levels never increase.
-    auto level = [](int y) { return y % 16 == 0 ? 16 : y & -y; };
-    for (size_t i = 1; i < order.size(); ++i) EXPECT_LE(level(order[i]), level(order[i - 1])) << "h " << h;
+    // Every 16th row first, top to bottom, then the others top to bottom.
+    const size_t coarse = size_t((h + 15) / 16);
+    for (size_t i = 0; i < order.size(); ++i) {
+      EXPECT_EQ(order[i] % 16 == 0, i < coarse) << "h " << h << ", position " << i;
+      if (i > 0 && i != coarse) EXPECT_GT(order[i], order[i - 1]) << "h " << h << ", position " << i;
+    }
   }
   // One thread: the build hands rows out exactly in that order.
   const BlobScene s = blobSetup();
