@@ -87,6 +87,12 @@ struct CacheBuildOptions {
   std::function<void(const SampleCache& cache)> start;
   std::function<void(const CacheRow& row)> rowDone;
 };
+inline CacheBuildOptions cacheBuildOptions(uint64_t memoryBudgetBytes, int threads) {
+  CacheBuildOptions o;
+  o.memoryBudgetBytes = memoryBudgetBytes;
+  o.threads = threads;
+  return o;
+}
 
 // One encoded run: `skip` transparent samples, then `count` stored ones. Runs longer than 65535
 // are split (a run may have count 0).

@@ -134,7 +134,8 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
     report.points.push_back({knob, setting, x, ms, d.rmse, d.psnrDb, d.maxAbs, isDefault});
   };
   auto buildCache = [&](const Sampling& sampling) {
-    return SampleCache::build(sampler, view, sampling, s.shading, channels, {s.memoryBudgetBytes, o.threads, nullptr});
+    return SampleCache::build(sampler, view, sampling, s.shading, channels,
+                              cacheBuildOptions(s.memoryBudgetBytes, o.threads));
   };
 
   // Step size: reference (direct) and cache re-composite.
@@ -310,8 +311,10 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
     CacheChannels ch = channels;
     ch.seedlings = 1;
     ch.maxDistanceMm = s.seedlingMaxDistanceMm;
-    auto inc = SampleCache::build(sampler, view, s.sampling, s.shading, ch, {s.memoryBudgetBytes, o.threads, nullptr});
-    auto full = SampleCache::build(sampler, view, s.sampling, s.shading, ch, {s.memoryBudgetBytes, o.threads, nullptr});
+    auto inc =
+        SampleCache::build(sampler, view, s.sampling, s.shading, ch, cacheBuildOptions(s.memoryBudgetBytes, o.threads));
+    auto full =
+        SampleCache::build(sampler, view, s.sampling, s.shading, ch, cacheBuildOptions(s.memoryBudgetBytes, o.threads));
     if (growth.ok() && inc.ok() && full.ok()) {
       const std::vector<GrownVoxel> grown = growth->advance(4000);
       std::vector<glm::ivec3> voxels;
@@ -320,14 +323,17 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
       std::vector<double> incMs, fullMs;
       for (size_t b = 0; b < voxels.size(); b += frame) {
         const size_t e = std::min(voxels.size(), b + frame);
-        DistanceUpdates up{0, std::vector<glm::ivec3>(voxels.begin() + b, voxels.begin() + e)};
+        DistanceUpdates up{
+            .seedling = 0, .voxels = std::vector<glm::ivec3>(voxels.begin() + b, voxels.begin() + e), .neighbours = {}};
         auto t0 = Clock::now();
         inc->applyDistances(up, o.threads);
         incMs.push_back(msSince(t0));
         if (b % (10 * frame) == 0 || e == voxels.size()) {  // from scratch every 10th frame (it is slow)
           t0 = Clock::now();
           full->clearDistances(0);
-          full->applyDistances(DistanceUpdates{0, std::vector<glm::ivec3>(voxels.begin(), voxels.begin() + e)},
+          full->applyDistances(DistanceUpdates{.seedling = 0,
+                                               .voxels = std::vector<glm::ivec3>(voxels.begin(), voxels.begin() + e),
+                                               .neighbours = {}},
                                o.threads);
           fullMs.push_back(msSince(t0));
         }

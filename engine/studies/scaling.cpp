@@ -98,7 +98,7 @@ Result<ScalingReport> measureScaling(const ScalingOptions& o) {
     p.buildMs = medianMs(1, [&] {
       sampler = std::make_unique<Sampler>(ls->volume, o.threads);
       auto c = SampleCache::build(*sampler, ViewGeometry(s.camera, ls->volume->geometry()), s.sampling, s.shading, {},
-                                  {s.memoryBudgetBytes, o.threads, nullptr});
+                                  cacheBuildOptions(s.memoryBudgetBytes, o.threads));
       if (c.ok()) cache = std::make_unique<SampleCache>(std::move(c.value()));
     });
     if (!cache) return Error{"", "scaling", "cache build failed at " + sweep + " " + fmt(x, 0)};
@@ -131,7 +131,7 @@ Result<ScalingReport> measureScaling(const ScalingOptions& o) {
     ch.seedlings = 1;
     ch.maxDistanceMm = s.seedlingMaxDistanceMm;
     auto cache = SampleCache::build(sampler, ViewGeometry(s.camera, ls->volume->geometry()), s.sampling, s.shading, ch,
-                                    {s.memoryBudgetBytes, o.threads, nullptr});
+                                    cacheBuildOptions(s.memoryBudgetBytes, o.threads));
     if (!cache.ok()) return cache.error();
     GrowthSettings gs;
     gs.seedVoxel = ls->volume->dims() / 2;
