@@ -25,7 +25,7 @@ import sys
 import tempfile
 import time
 
-from gui_driver import Driver
+from gui_driver import Driver, missing
 from gui_xvfb import start_xvfb
 
 COLUMN_PANELS = ["Session", "Transfer function", "Matte", "Priority", "Seedling playback", "Cache statistics"]
@@ -269,10 +269,9 @@ def main():
     p.add_argument("--seedlings", default=os.environ.get("SEEDLINGS"))
     p.add_argument("--keep", help="copy the work folder here")
     args = p.parse_args()
-    for tool in ("Xvfb", "xdotool"):
-        if not shutil.which(tool):
-            print(f"{tool} missing: skipped")
-            return 77
+    skip = missing()
+    if skip:
+        return skip
     if not args.seedlings:
         print("set SEEDLINGS (or --seedlings)")
         return 2

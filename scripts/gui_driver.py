@@ -150,6 +150,21 @@ class Driver:
         return self.settle()
 
 
+def missing(tools=("Xvfb", "xdotool"), python=None, modules=()):
+    """What a GUI test needs and the machine lacks: prints it and returns 77 (ctest's skip code),
+    or None when everything is there. `modules` are imported by the `python` interpreter."""
+    for tool in tools:
+        if not shutil.which(tool):
+            print(f"{tool} missing: skipped")
+            return 77
+    if modules:
+        code = "import " + ", ".join(modules)
+        if subprocess.run([python, "-c", code], capture_output=True).returncode != 0:
+            print(f"{python} has no {' or '.join(modules)}: skipped")
+            return 77
+    return None
+
+
 def run_with_xvfb(args, prefix, body, name, screen="1280x860x24"):
     """The frame of a test: a fresh folder, an Xvfb on a free display, a Driver; `body(args, tmp,
     driver)` returns the failures. The workbench is killed if still running; on failure its

@@ -22,12 +22,11 @@ file says why and keeps the scene. Exit 77 (skipped) without Xvfb, xdotool, Imag
 import argparse
 import json
 import os
-import shutil
 import subprocess
 import sys
 import time
 
-from gui_driver import log, run_with_xvfb
+from gui_driver import log, missing, run_with_xvfb
 
 NIBABEL_CHECK = r"""
 import json, sys
@@ -317,13 +316,9 @@ def main():
     p.add_argument("--keep", help="copy the work folder here")
     p.add_argument("--xdnd", help="the xdnd_drop helper (tests/tools/xdnd_drop.cpp): real drops, else a script hook")
     args = p.parse_args()
-    for tool in ("Xvfb", "xdotool", "compare"):
-        if not shutil.which(tool):
-            print(f"{tool} missing: skipped")
-            return 77
-    if subprocess.run([args.python, "-c", "import nibabel"], capture_output=True).returncode != 0:
-        print(f"{args.python} has no nibabel: skipped")
-        return 77
+    skip = missing(("Xvfb", "xdotool", "compare"), args.python, ("nibabel",))
+    if skip:
+        return skip
     args.seedlings, args.cli = os.path.abspath(args.seedlings), os.path.abspath(args.cli)
     return run_with_xvfb(args, "seedlings-files-", run, "files")
 

@@ -25,11 +25,10 @@ Xvfb, xdotool, ImageMagick, nibabel or ch2 (mricron-data).
 import argparse
 import json
 import os
-import shutil
 import subprocess
 import sys
 
-from gui_driver import SCALE, log, run_with_xvfb
+from gui_driver import SCALE, log, missing, run_with_xvfb
 
 CH2 = "/usr/share/mricron/templates/ch2.nii.gz"
 
@@ -262,15 +261,11 @@ def main():
     p.add_argument("--shots", help="copy the step screenshots here (docs/img)")
     p.add_argument("--keep", help="copy the work folder here")
     args = p.parse_args()
-    for tool in ("Xvfb", "xdotool", "compare", "convert", "ffprobe"):
-        if not shutil.which(tool):
-            print(f"{tool} missing: skipped")
-            return 77
+    skip = missing(("Xvfb", "xdotool", "compare", "convert", "ffprobe"), args.python, ("nibabel",))
+    if skip:
+        return skip
     if not os.path.exists(CH2):
         print(f"{CH2} missing (mricron-data): skipped")
-        return 77
-    if subprocess.run([args.python, "-c", "import nibabel"], capture_output=True).returncode != 0:
-        print(f"{args.python} has no nibabel: skipped")
         return 77
     args.seedlings, args.cli = os.path.abspath(args.seedlings), os.path.abspath(args.cli)
     return run_with_xvfb(args, "seedlings-first-", run, "first session", screen="1600x1000x24")

@@ -20,11 +20,10 @@ a python3 with numpy and PIL.
 import argparse
 import json
 import os
-import shutil
 import subprocess
 import sys
 
-from gui_driver import SCALE, log, run_with_xvfb
+from gui_driver import SCALE, log, missing, run_with_xvfb
 
 # Sleep per row: 256 rows on 2 threads, about 4 s a build, so the click on cancel lands inside
 # one (stretched by GUI_TIME_SCALE like every wait: slower frames, a slower driver).
@@ -147,13 +146,9 @@ def main():
     p.add_argument("--src", default=os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
     p.add_argument("--keep", help="copy the work folder here")
     args = p.parse_args()
-    for tool in ("Xvfb", "xdotool"):
-        if not shutil.which(tool):
-            print(f"{tool} missing: skipped")
-            return 77
-    if subprocess.run([args.python, "-c", "import numpy, PIL"], capture_output=True).returncode != 0:
-        print(f"{args.python} has no numpy or PIL: skipped")
-        return 77
+    skip = missing(python=args.python, modules=("numpy", "PIL"))
+    if skip:
+        return skip
     args.seedlings, args.cli = os.path.abspath(args.seedlings), os.path.abspath(args.cli)
     return run_with_xvfb(args, "seedlings-preview-", run, "preview")
 
