@@ -235,9 +235,15 @@ glm::vec4 Compositor::mipRay(int64_t r) const noexcept {
 }
 
 // Compiled for AVX2 too and picked at load time (GCC's target clones): the same operations (no
-// FMA: that needs -mfma), with 3-operand VEX encodings.
-__attribute__((target_clones("avx2", "default"))) void Compositor::shadeRays(const uint32_t* rays, int64_t b, int64_t e,
-                                                                             Image& image, int64_t& v) const noexcept {
+// FMA: that needs -mfma), with 3-operand VEX encodings. Not under ThreadSanitizer: the clones'
+// resolver runs during relocation, before TSan's runtime, and crashes there.
+#if defined(__SANITIZE_THREAD__)
+#define SEED_AVX2_CLONE
+#else
+#define SEED_AVX2_CLONE __attribute__((target_clones("avx2", "default")))
+#endif
+SEED_AVX2_CLONE void Compositor::shadeRays(const uint32_t* rays, int64_t b, int64_t e, Image& image,
+                                           int64_t& v) const noexcept {
   const glm::vec4 empty(shading_.background, 0.0f);
   for (int64_t i = b; i < e; ++i) {
     const int64_t r = rays ? rays[i] : i;
