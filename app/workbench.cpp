@@ -138,7 +138,9 @@ PublishedImage Workbench::latest() {
   const auto start = Clock::now();
   auto image = std::make_shared<const Image>(preview->snapshot(&rows));  // off the lock: the worker publishes meanwhile
   std::lock_guard lk(m_);
-  nextSnapshot_ = Clock::now() + 8 * (Clock::now() - start);
+  // At most ten a second, and at most 1/8 of the time: each costs the GUI thread a copy and a
+  // texture upload, and frames must stay under 33 ms while the cache builds.
+  nextSnapshot_ = Clock::now() + std::max<Clock::duration>(8 * (Clock::now() - start), std::chrono::milliseconds(100));
   if (building_ != preview) return published_;  // the build ended meanwhile: its final image comes next
   published_.image = std::move(image);
   ++published_.version;
