@@ -150,6 +150,21 @@ class Driver:
         return self.settle()
 
 
+def test_arguments(doc, python_help, src=True):
+    """The arguments every workbench test takes: the two binaries (default: $SEEDLINGS,
+    $SEEDLINGS_CLI), the python that checks the outputs, the source tree (src) and --keep.
+    Returns the parser, for a test to add its own."""
+    import argparse
+    p = argparse.ArgumentParser(description=doc.splitlines()[0])
+    p.add_argument("--seedlings", default=os.environ.get("SEEDLINGS"))
+    p.add_argument("--cli", default=os.environ.get("SEEDLINGS_CLI"))
+    p.add_argument("--python", default="/usr/bin/python3", help=python_help)
+    if src:
+        p.add_argument("--src", default=os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    p.add_argument("--keep", help="copy the work folder here")
+    return p
+
+
 def missing(tools=("Xvfb", "xdotool"), python=None, modules=()):
     """What a GUI test needs and the machine lacks: prints it and returns 77 (ctest's skip code),
     or None when everything is there. `modules` are imported by the `python` interpreter."""

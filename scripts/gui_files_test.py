@@ -19,14 +19,13 @@ the scene and the unsaved-changes state; Save as writes the file and the title l
 the recent list holds what was opened and saved; dropping the mask opens it, dropping a missing
 file says why and keeps the scene. Exit 77 (skipped) without Xvfb, xdotool, ImageMagick or nibabel.
 """
-import argparse
 import json
 import os
 import subprocess
 import sys
 import time
 
-from gui_driver import log, missing, run_with_xvfb
+from gui_driver import log, missing, run_with_xvfb, test_arguments
 
 NIBABEL_CHECK = r"""
 import json, sys
@@ -308,12 +307,7 @@ def run(args, tmp, d):
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--seedlings", default=os.environ.get("SEEDLINGS"))
-    p.add_argument("--cli", default=os.environ.get("SEEDLINGS_CLI"))
-    p.add_argument("--python", default="/usr/bin/python3", help="a python3 with nibabel (Debian's)")
-    p.add_argument("--src", default=os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-    p.add_argument("--keep", help="copy the work folder here")
+    p = test_arguments(__doc__, "a python3 with nibabel (Debian's)")
     p.add_argument("--xdnd", help="the xdnd_drop helper (tests/tools/xdnd_drop.cpp): real drops, else a script hook")
     args = p.parse_args()
     skip = missing(("Xvfb", "xdotool", "compare"), args.python, ("nibabel",))

@@ -22,13 +22,12 @@ holds the shown voxels; after Ctrl+Z the active TF is the first again and the li
 are copied there (docs/img/first_*.png, scripts/gui_screenshots.sh). Exit 77 (skipped) without
 Xvfb, xdotool, ImageMagick, nibabel or ch2 (mricron-data).
 """
-import argparse
 import json
 import os
 import subprocess
 import sys
 
-from gui_driver import SCALE, log, missing, run_with_xvfb
+from gui_driver import SCALE, log, missing, run_with_xvfb, test_arguments
 
 CH2 = "/usr/share/mricron/templates/ch2.nii.gz"
 
@@ -254,12 +253,8 @@ def run(args, tmp, d):
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--seedlings", default=os.environ.get("SEEDLINGS"))
-    p.add_argument("--cli", default=os.environ.get("SEEDLINGS_CLI"))
-    p.add_argument("--python", default="/usr/bin/python3", help="a python3 with nibabel (Debian's)")
+    p = test_arguments(__doc__, "a python3 with nibabel (Debian's)", src=False)
     p.add_argument("--shots", help="copy the step screenshots here (docs/img)")
-    p.add_argument("--keep", help="copy the work folder here")
     args = p.parse_args()
     skip = missing(("Xvfb", "xdotool", "compare", "convert", "ffprobe"), args.python, ("nibabel",))
     if skip:

@@ -17,13 +17,12 @@ build the done rows equal the render of the turned session, not the old image; c
 live image is the one from before that build again. Exit 77 (skipped) without Xvfb, xdotool or
 a python3 with numpy and PIL.
 """
-import argparse
 import json
 import os
 import subprocess
 import sys
 
-from gui_driver import SCALE, log, missing, run_with_xvfb
+from gui_driver import SCALE, log, missing, run_with_xvfb, test_arguments
 
 # Sleep per row: 256 rows on 2 threads, about 4 s a build, so the click on cancel lands inside
 # one (stretched by GUI_TIME_SCALE like every wait: slower frames, a slower driver).
@@ -139,12 +138,7 @@ def run(args, tmp, d):
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--seedlings", default=os.environ.get("SEEDLINGS"))
-    p.add_argument("--cli", default=os.environ.get("SEEDLINGS_CLI"))
-    p.add_argument("--python", default="/usr/bin/python3", help="a python3 with numpy and PIL (Debian's)")
-    p.add_argument("--src", default=os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
-    p.add_argument("--keep", help="copy the work folder here")
+    p = test_arguments(__doc__, "a python3 with numpy and PIL (Debian's)")
     args = p.parse_args()
     skip = missing(python=args.python, modules=("numpy", "PIL"))
     if skip:
