@@ -44,12 +44,12 @@ enum class GrowCommand { None, Grow, Pause, Step, Reset, Scrub, Add, Remove, Rec
 
 struct GrowRequest {
   GrowCommand command = GrowCommand::None;
-  int seedling = 0;         // index into the session's seedlings (not for Add / Record*)
-  GrowthSettings settings;  // Grow, Step: the seedling's current settings
-  int voxelsPerStep = 200;  // Grow: voxels per image; Step: one batch of this many
-  int64_t scrubStep = 0;    // Scrub: voxels to show; Step: grow until this many (0: one batch)
-  std::string videoFile;    // RecordStart
-  std::string maskFile;     // ExportMask
+  int seedling = 0;           // index into the session's seedlings (not for Add / Record*)
+  GrowthSettings settings{};  // Grow, Step: the seedling's current settings
+  int voxelsPerStep = 200;    // Grow: voxels per image; Step: one batch of this many
+  int64_t scrubStep = 0;      // Scrub: voxels to show; Step: grow until this many (0: one batch)
+  std::string videoFile{};    // RecordStart
+  std::string maskFile{};     // ExportMask
 };
 
 struct SeedlingStatus {
