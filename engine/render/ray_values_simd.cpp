@@ -184,6 +184,47 @@ void RayValues(const RaySamples& r, int n, float* out) {
   }
 }
 
+// normalCode on lanes, operation for operation: the dot products in glm's order, the flip toward
+// the viewer, encodeNormal's L1 fold (its lower-half unfold cannot happen after the flip: z >= 0
+// or NaN, and a NaN fails the finite test first) and its rounding.
+void NormalCodes(const NormalFrame& f, const float* gx, const float* gy, const float* gz, int m, uint16_t* codes) {
+  const hn::ScalableTag<float> df;
+  const hn::RebindToSigned<decltype(df)> di;
+  const hn::Rebind<uint16_t, decltype(df)> d16;
+  using VF = hn::Vec<decltype(df)>;
+  const int lanes = int(hn::Lanes(df));
+  auto dot = [&](VF x, VF y, VF z, glm::vec3 a) {
+    return hn::Add(hn::Add(hn::Mul(x, hn::Set(df, a.x)), hn::Mul(y, hn::Set(df, a.y))), hn::Mul(z, hn::Set(df, a.z)));
+  };
+  const float half = float((1u << kNormalBits) - 2u) * 0.5f;
+  const VF vhalf = hn::Set(df, half), one = hn::Set(df, 1.0f), zero = hn::Zero(df);
+  auto q = [&](VF x) {
+    const VF t = hn::Add(hn::Mul(hn::Min(hn::Max(x, hn::Neg(one)), one), vhalf), vhalf);
+    const auto i = hn::ConvertTo(di, t);  // truncates; t in [0, 2 half]
+    const auto roundUp = hn::RebindMask(di, hn::Ge(hn::Sub(t, hn::ConvertTo(df, i)), hn::Set(df, 0.5f)));
+    return hn::IfThenElse(roundUp, hn::Add(i, hn::Set(di, 1)), i);
+  };
+  for (int i0 = 0; i0 < m; i0 += lanes) {
+    const VF x = hn::LoadU(df, gx + i0), y = hn::LoadU(df, gy + i0), z = hn::LoadU(df, gz + i0);
+    const VF len2 = hn::Add(hn::Add(hn::Mul(x, x), hn::Mul(y, y)), hn::Mul(z, z));
+    const auto direction =
+        hn::Or(hn::Gt(len2, hn::Set(df, f.zero2Hi)),
+               hn::AndNot(hn::Le(len2, hn::Set(df, f.zero2Lo)), hn::Gt(hn::Sqrt(len2), hn::Set(df, f.zero))));
+    VF nx = hn::Neg(dot(x, y, z, f.right)), ny = hn::Neg(dot(x, y, z, f.up)), nz = hn::Neg(dot(x, y, z, f.back));
+    const auto flip = hn::Lt(nz, zero);
+    nx = hn::IfThenElse(flip, hn::Neg(nx), nx);
+    ny = hn::IfThenElse(flip, hn::Neg(ny), ny);
+    nz = hn::IfThenElse(flip, hn::Neg(nz), nz);
+    const VF l1 = hn::Add(hn::Add(hn::Abs(nx), hn::Abs(ny)), hn::Abs(nz));
+    const auto folds = hn::And(hn::Gt(l1, hn::Set(df, 1e-30f)), hn::Lt(l1, hn::Set(df, INFINITY)));
+    // Lanes that do not fold divide anyway (by whatever l1 is); their quotient is discarded.
+    const VF u = hn::IfThenElseZero(folds, hn::Div(nx, l1)), w = hn::IfThenElseZero(folds, hn::Div(ny, l1));
+    const auto code = hn::Or(hn::ShiftLeft<kNormalBits>(q(u)), q(w));
+    const auto out = hn::IfThenElse(hn::RebindMask(di, direction), code, hn::Set(di, int32_t(f.zeroCode)));
+    hn::StoreU(hn::DemoteTo(d16, out), d16, codes + i0);
+  }
+}
+
 }  // namespace HWY_NAMESPACE
 }  // namespace seed
 HWY_AFTER_NAMESPACE();
@@ -193,6 +234,11 @@ namespace seed {
 
 HWY_EXPORT(RayValues);
 HWY_EXPORT(RayGradients);
+HWY_EXPORT(NormalCodes);
+
+void normalCodesSimd(const NormalFrame& f, const float* gx, const float* gy, const float* gz, int m, uint16_t* codes) {
+  HWY_DYNAMIC_DISPATCH(NormalCodes)(f, gx, gy, gz, m, codes);
+}
 
 void rayGradientsSimd(const RaySamples& ray, const int32_t* ks, int m, float* gx, float* gy, float* gz,
                       int32_t* interior) {

@@ -107,13 +107,15 @@ Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometr
   // One pass over every in-box sample: classify by the value, and where the sample is stored,
   // take the gradient from the same cell (the sampler computes it on demand). Rows write their
   // own buffers (sizes are known only afterwards); they are then copied into place.
-  const glm::vec3 right = view.rightMm(), up = view.upMm(), back = view.towardEyeMm();
-  const uint32_t zeroCode = zeroGradientCode();
-  const float zeroGradient =
-      1e-6f * std::max(range, 1e-30f) / std::min({cache.spacing_.x, cache.spacing_.y, cache.spacing_.z});
-  float zeroGradient2Hi = float(double(zeroGradient) * zeroGradient * (1.0 + 1e-5));
-  float zeroGradient2Lo = float(double(zeroGradient) * zeroGradient * (1.0 - 1e-5));
-  if (!std::isfinite(zeroGradient2Hi)) zeroGradient2Hi = INFINITY, zeroGradient2Lo = -1.0f;  // always the root
+  NormalFrame frame;
+  frame.right = view.rightMm();
+  frame.up = view.upMm();
+  frame.back = view.towardEyeMm();
+  frame.zeroCode = uint16_t(zeroGradientCode());
+  frame.zero = 1e-6f * std::max(range, 1e-30f) / std::min({cache.spacing_.x, cache.spacing_.y, cache.spacing_.z});
+  frame.zero2Hi = float(double(frame.zero) * frame.zero * (1.0 + 1e-5));
+  frame.zero2Lo = float(double(frame.zero) * frame.zero * (1.0 - 1e-5));
+  if (!std::isfinite(frame.zero2Hi)) frame.zero2Hi = INFINITY, frame.zero2Lo = -1.0f;  // always the root
   const float invValue = 1.0f / cache.valueScale_, invGrad = 1.0f / cache.gradScale_;
   struct RowOut {
     std::vector<uint8_t> value, grad;
@@ -175,18 +177,9 @@ Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometr
           tNear[size_t(r)] = ray.tNear;
           const size_t runs0 = out.runs.size(), kept0 = out.value.size();
           RunWriter runs;
-          // The normal code (and |g|) of a stored sample from its gradient: shadingNormal in the
-          // view frame, -g (any length; the codec normalises) turned toward the viewer as
-          // two-sided shading does; +z for a zero gradient. |g| > zeroGradient is decided on
-          // |g|^2 away from the threshold (no square root for most samples; the same answer).
-          auto storeNormal = [&](glm::vec3 g) {
-            const float len2 = glm::dot(g, g);
-            const bool hasDirection = len2 > zeroGradient2Hi    ? true
-                                      : len2 <= zeroGradient2Lo ? false
-                                                                : std::sqrt(len2) > zeroGradient;
-            glm::vec3 nv = -glm::vec3(glm::dot(g, right), glm::dot(g, up), glm::dot(g, back));
-            if (nv.z < 0.0f) nv = -nv;
-            out.normal.push_back(uint16_t(hasDirection ? encodeNormal(nv) : zeroCode));
+          // The normal code (and |g|) of a stored sample from its gradient (normalCode: the
+          // shading normal in the view frame turned toward the viewer; +z for a zero gradient).
+          auto storeGradient = [&](glm::vec3 g) {
             if (channels.gradientMagnitude) out.grad.push_back(quantize(glm::length(g) * invGrad / 255.0f));
           };
           if (simdValues) {
@@ -217,9 +210,18 @@ Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometr
             for (std::vector<float>* g : {&gx, &gy, &gz}) g->resize(size_t(m) + kRayValuesPad);
             inside.resize(size_t(m) + kRayValuesPad);
             rayGradientsSimd(rs, stored.data(), m, gx.data(), gy.data(), gz.data(), inside.data());
-            for (int i = 0; i < m; ++i)
-              storeNormal(inside[size_t(i)] ? glm::vec3(gx[size_t(i)], gy[size_t(i)], gz[size_t(i)])
-                                            : kernel.gradient(kernel.cell(samplePoint(ray, stored[size_t(i)]))));
+            for (int i = 0; i < m; ++i) {
+              if (!inside[size_t(i)]) {  // a border cell: one-sided differences, through the kernel
+                const glm::vec3 g = kernel.gradient(kernel.cell(samplePoint(ray, stored[size_t(i)])));
+                gx[size_t(i)] = g.x, gy[size_t(i)] = g.y, gz[size_t(i)] = g.z;
+              }
+              storeGradient(glm::vec3(gx[size_t(i)], gy[size_t(i)], gz[size_t(i)]));
+            }
+            // Then their normal codes at once, straight into the row's channel.
+            const size_t at = out.normal.size();
+            out.normal.resize(at + size_t(m) + kRayValuesPad);
+            normalCodesSimd(frame, gx.data(), gy.data(), gz.data(), m, out.normal.data() + at);
+            out.normal.resize(at + size_t(m));
           } else {
             for (int k = 0; k < n; ++k) {
               const auto cell = kernel.cell(samplePoint(ray, k));
@@ -234,7 +236,9 @@ Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometr
               }
               runs.stored(emit);
               out.value.push_back(quantize((v - cache.valueMin_) * invValue / 255.0f));
-              storeNormal(kernel.gradient(cell));
+              const glm::vec3 g = kernel.gradient(cell);
+              out.normal.push_back(normalCode(frame, g));
+              storeGradient(g);
             }
           }
           runs.finish(emit);
@@ -260,13 +264,19 @@ Result<SampleCache> SampleCache::build(const Sampler& sampler, const ViewGeometr
   // Bitmap of non-empty rays, rank counts and dense records (with a sentinel at the end).
   const size_t words = size_t((rayCount + 63) / 64);
   cache.rayBits_.assign(words, 0);
-  cache.rayRank_.assign(words, 0);
+  cache.wordRank_.assign(words, 0);
+  cache.blockRank_.assign((words >> kRankBlockShift) + 1, 0);
   int64_t nonEmpty = 0;
   for (int64_t r = 0; r < rayCount; ++r) nonEmpty += keptPerRay[size_t(r)] > 0;
   cache.records_.reserve(size_t(nonEmpty) + 1);
   uint64_t sampleOffset = 0, runOffset = 0;
   for (int64_t r = 0; r < rayCount; ++r) {
-    if ((r & 63) == 0) cache.rayRank_[size_t(r) >> 6] = uint32_t(cache.records_.size());
+    if ((r & 63) == 0) {
+      const size_t w = size_t(r) >> 6;
+      const uint32_t before = uint32_t(cache.records_.size());
+      if ((w & ((size_t(1) << kRankBlockShift) - 1)) == 0) cache.blockRank_[w >> kRankBlockShift] = before;
+      cache.wordRank_[w] = uint16_t(before - cache.blockRank_[w >> kRankBlockShift]);
+    }
     if (keptPerRay[size_t(r)] == 0) continue;
     cache.rayBits_[size_t(r) >> 6] |= uint64_t(1) << (r & 63);
     cache.records_.push_back({uint32_t(sampleOffset), uint32_t(runOffset), tNear[size_t(r)]});
@@ -349,13 +359,14 @@ CacheStats SampleCache::stats() const {
   const int bytesPerSample = 3 + (channels_.gradientMagnitude ? 1 : 0) + channels_.seedlings;
   st.encodedBytes = uint64_t(st.samplesKept) * bytesPerSample + runs_.size() * sizeof(CacheRun) +
                     records_.size() * sizeof(RayRecord) + rayBits_.size() * sizeof(uint64_t) +
-                    rayRank_.size() * sizeof(uint32_t);
+                    wordRank_.size() * sizeof(uint16_t) + blockRank_.size() * sizeof(uint32_t);
   const uint64_t kept = uint64_t(st.samplesKept);
   st.parts = {{"value", kept}, {"normal", 2 * kept}};
   if (channels_.gradientMagnitude) st.parts.push_back({"gradient", kept});
   for (int i = 0; i < channels_.seedlings; ++i) st.parts.push_back({"distance, seedling " + std::to_string(i), kept});
   st.parts.push_back({"runs and rays", runs_.size() * sizeof(CacheRun) + records_.size() * sizeof(RayRecord) +
-                                           rayBits_.size() * sizeof(uint64_t) + rayRank_.size() * sizeof(uint32_t)});
+                                           rayBits_.size() * sizeof(uint64_t) + wordRank_.size() * sizeof(uint16_t) +
+                                           blockRank_.size() * sizeof(uint32_t)});
   st.raw3Bytes = uint64_t(samplesTotal_) * 3;
   st.ratio = st.encodedBytes ? double(st.raw3Bytes) / st.encodedBytes : 0;
   int64_t lo = INT64_MAX, hi = 0, hitKept = 0;

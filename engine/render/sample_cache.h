@@ -172,15 +172,21 @@ class SampleCache {
     uint32_t firstRun = 0, runCount = 0;
     float tNear = 0;  // the ray's entry into the box (ViewGeometry::ray(x, y).tNear)
   };
-  RaySpan ray(int64_t r) const noexcept {
+  RaySpan ray(int64_t r) const noexcept { return hasSamples(r) ? storedRay(recordsBefore(r)) : RaySpan{}; }
+  // The same span walked in ray order without a rank per ray: recordsBefore(r) is the number of
+  // rays before r with stored samples, and stored ray number i (0-based, < storedRayCount())
+  // has storedRay(i).
+  uint32_t recordsBefore(int64_t r) const noexcept {
     const uint64_t word = rayBits_[size_t(r) >> 6];
-    const uint64_t bit = uint64_t(1) << (r & 63);
-    if (!(word & bit)) return RaySpan{};
-    const uint32_t i = rayRank_[size_t(r) >> 6] + uint32_t(__builtin_popcountll(word & (bit - 1)));
+    return rank(size_t(r) >> 6) + uint32_t(__builtin_popcountll(word & ((uint64_t(1) << (r & 63)) - 1)));
+  }
+  RaySpan storedRay(uint32_t i) const noexcept {
     const RayRecord& a = records_[i];
     const RayRecord& b = records_[i + 1];
     return RaySpan{a.firstSample, b.firstSample, a.firstRun, b.firstRun - a.firstRun, a.tNear};
   }
+  uint32_t storedRayCount() const noexcept { return records_.empty() ? 0 : uint32_t(records_.size() - 1); }
+  bool hasSamples(int64_t r) const noexcept { return (rayBits_[size_t(r) >> 6] >> (r & 63)) & 1; }
   int64_t rayCount() const { return view_.rayCount(); }
   // Bit r % 64 of word r / 64: ray r has stored samples (a zero word: 64 empty rays).
   uint64_t rayWord(int64_t word) const noexcept { return rayBits_[size_t(word)]; }
@@ -226,8 +232,13 @@ class SampleCache {
   // bitmap word by word (empty rays cost nothing).
   template <typename F>
   void forEachStoredRay(int y, int x0, int x1, F&& f) const;
-  std::vector<uint64_t> rayBits_;   // bit r: ray r has stored samples
-  std::vector<uint32_t> rayRank_;   // records before word w
+  std::vector<uint64_t> rayBits_;  // bit r: ray r has stored samples
+  // Records before bitmap word w, in two levels so the rank costs 2 B per 64 rays: per block of
+  // 2^kRankBlockShift words (at most 32704 records apart, so a u16 holds the rest) and per word.
+  static constexpr int kRankBlockShift = 9;
+  uint32_t rank(size_t w) const noexcept { return blockRank_[w >> kRankBlockShift] + wordRank_[w]; }
+  std::vector<uint32_t> blockRank_;
+  std::vector<uint16_t> wordRank_;
   std::vector<RayRecord> records_;  // one per non-empty ray, plus a sentinel
   std::vector<CacheRun> runs_;
   std::vector<uint8_t> value_, grad_;
@@ -248,8 +259,7 @@ void SampleCache::forEachStoredRay(int y, int x0, int x1, F&& f) const {
     const int64_t wordEnd = std::min<int64_t>(end, int64_t(w + 1) << 6);
     const int shift = int(r & 63);
     // Rank once per word; then records are consecutive in bit order.
-    uint32_t i =
-        rayRank_[w] + (shift ? uint32_t(__builtin_popcountll(rayBits_[w] & ((uint64_t(1) << shift) - 1))) : 0u);
+    uint32_t i = rank(w) + (shift ? uint32_t(__builtin_popcountll(rayBits_[w] & ((uint64_t(1) << shift) - 1))) : 0u);
     uint64_t bits = rayBits_[w] >> shift;
     const int64_t span = wordEnd - r;
     if (span < 64) bits &= (uint64_t(1) << span) - 1;

@@ -179,6 +179,63 @@ TEST_F(RayValuesSimd, CachesEqualTheScalarBuild) {
   }
 }
 
+// The normal codes on lanes against normalCode, bit for bit on every target: random gradients of
+// every scale, and the hostile ones (zero, -0, just either side of the zero-gradient threshold,
+// denormal, huge, Inf, NaN, axes and poles, exactly opposite the eye), in a turned view frame and
+// with the always-take-the-root thresholds.
+TEST_F(RayValuesSimd, NormalCodesEqualTheScalarCodeOnEveryTarget) {
+  std::vector<glm::vec3> g;
+  uint32_t state = 12345;
+  auto rnd = [&] {
+    state = state * 1664525u + 1013904223u;
+    return float(int32_t(state)) / 2147483648.0f;
+  };
+  NormalFrame f;
+  const float c = std::cos(0.7f), s = std::sin(0.7f);
+  f.right = {c, 0, -s};
+  f.up = {0.1f, 0.99498744f, 0.0f};
+  f.back = glm::cross(f.right, f.up);
+  f.zero = 1e-3f;
+  f.zero2Hi = float(1e-6 * (1 + 1e-5));
+  f.zero2Lo = float(1e-6 * (1 - 1e-5));
+  f.zeroCode = uint16_t(zeroGradientCode());
+  for (int i = 0; i < 3000; ++i) {
+    const float scale = std::ldexp(1.0f, int(rnd() * 60.0f));
+    g.push_back(glm::vec3(rnd(), rnd(), rnd()) * scale);
+  }
+  const float t = f.zero / std::sqrt(3.0f);
+  for (float k : {0.99999f, 0.999999f, 1.0f, 1.000001f, 1.00001f}) g.push_back(glm::vec3(t * k));
+  g.push_back(glm::vec3(f.zero, 0, 0));
+  g.push_back(glm::vec3(std::nextafter(f.zero, 0.0f), 0, 0));
+  for (glm::vec3 v : {glm::vec3(0), glm::vec3(-0.0f), glm::vec3(1e-40f, 0, 0), glm::vec3(3e38f, 3e38f, 1),
+                      glm::vec3(INFINITY, 0, 0), glm::vec3(NAN, 1, 1), glm::vec3(1, 0, 0), glm::vec3(0, -1, 0),
+                      glm::vec3(0, 0, 1), f.back, -f.back, f.right + f.up})
+    g.push_back(v);
+  const int m = int(g.size());
+  std::vector<float> gx(size_t(m) + kRayValuesPad), gy(gx.size()), gz(gx.size());
+  for (int i = 0; i < m; ++i)
+    gx[size_t(i)] = g[size_t(i)].x, gy[size_t(i)] = g[size_t(i)].y, gz[size_t(i)] = g[size_t(i)].z;
+  for (const bool alwaysRoot : {false, true}) {
+    if (alwaysRoot) f.zero2Hi = INFINITY, f.zero2Lo = -1.0f;
+    for (const int64_t target : simdTargets()) {
+      forceSimdTarget(target);
+      std::vector<uint16_t> codes(gx.size(), 0xABCD);
+      normalCodesSimd(f, gx.data(), gy.data(), gz.data(), m, codes.data());
+      int wrong = 0;
+      for (int i = 0; i < m; ++i)
+        if (codes[size_t(i)] != normalCode(f, g[size_t(i)]) && ++wrong < 5)
+          ADD_FAILURE() << simdTargetName(target) << " gradient " << i << " (" << g[size_t(i)].x << ", "
+                        << g[size_t(i)].y << ", " << g[size_t(i)].z << "): " << codes[size_t(i)] << " vs "
+                        << normalCode(f, g[size_t(i)]);
+      EXPECT_EQ(wrong, 0) << simdTargetName(target);
+    }
+    forceSimdTarget(0);
+  }
+  // The threshold cases do land on both sides.
+  EXPECT_EQ(normalCode(f, glm::vec3(t * 0.99999f)), f.zeroCode);
+  EXPECT_NE(normalCode(f, glm::vec3(t * 1.00001f)), f.zeroCode);
+}
+
 TEST_F(RayValuesSimd, NonFiniteFloatVolumesUseTheScalarSampler) {
   VolumeGeometry g;
   g.dims = {4, 4, 4};

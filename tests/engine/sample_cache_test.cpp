@@ -17,9 +17,13 @@ using testing::smallPose;
 
 // Decodes the runs of every ray back into a stored/skipped pattern and compares it with a
 // brute-force classification of each sample position.
-TEST(SampleCache, RunLengthEncodingRoundTrips) {
+// At 48x40 and at 400x300 (120,000 rays: several blocks of the two-level ray rank).
+class SampleCacheViews : public ::testing::TestWithParam<std::pair<int, int>> {};
+INSTANTIATE_TEST_SUITE_P(Sizes, SampleCacheViews, ::testing::Values(std::pair{48, 40}, std::pair{400, 300}));
+
+TEST_P(SampleCacheViews, RunLengthEncodingRoundTrips) {
   Sampler sampler(blobVolume(), 2);
-  const ViewGeometry view(smallPose(), sampler.volume().geometry());
+  const ViewGeometry view(smallPose(GetParam().first, GetParam().second), sampler.volume().geometry());
   Sampling sampling;
   sampling.stepVoxels = 0.7f;
   sampling.transparent = {true, -1e9f, 200.0f};
@@ -52,6 +56,21 @@ TEST(SampleCache, RunLengthEncodingRoundTrips) {
       EXPECT_EQ(decoded, expected) << "ray " << x << "," << y;
       stored += std::count(expected.begin(), expected.end(), true);
     }
+  // Walking the records in ray order (the compositor's whole-image path) finds the same spans.
+  uint32_t i = 0;
+  for (int64_t r = 0; r < view.rayCount(); ++r) {
+    ASSERT_EQ(cache->recordsBefore(r), i) << "ray " << r;
+    const auto rec = cache->ray(r);
+    ASSERT_EQ(cache->hasSamples(r), rec.runCount > 0);
+    if (!cache->hasSamples(r)) continue;
+    const auto walked = cache->storedRay(i++);
+    ASSERT_EQ(walked.firstSample, rec.firstSample);
+    ASSERT_EQ(walked.endSample, rec.endSample);
+    ASSERT_EQ(walked.firstRun, rec.firstRun);
+    ASSERT_EQ(walked.runCount, rec.runCount);
+  }
+  EXPECT_EQ(cache->storedRayCount(), i);
+  if (view.rayCount() > 64 * 512) EXPECT_GT(i, 4096u);  // records in several rank blocks
   const CacheStats st = cache->stats();
   EXPECT_EQ(st.samplesKept, stored);
   EXPECT_EQ(st.samplesTotal, total);
