@@ -25,7 +25,7 @@ file(READ ${PROJECT_SOURCE_DIR}/assets/sessions/phantom.json SEEDLINGS_PHANTOM_S
 configure_file(scene/builtin_sessions.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/engine/scene/builtin_sessions.h @ONLY)
 target_include_directories(seedlings_engine PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
-# The SIMD loops (and the compositor's target clones) are compiled once per target; none may fuse a multiply and an add that the
-# scalar path keeps apart (the two paths are bit-identical, tests/engine/compositor_simd_test.cpp).
-set_source_files_properties(render/compositor.cpp render/compositor_simd.cpp render/ray_values_simd.cpp PROPERTIES COMPILE_OPTIONS
+# The SIMD loops (and the compositor's F16C loop) are compiled once per target; none may fuse a multiply and an add that the
+# scalar path keeps apart (the paths are bit-identical, tests/engine/compositor_simd_test.cpp).
+set_source_files_properties(render/compositor.cpp render/compositor_f16c.cpp render/compositor_simd.cpp render/ray_values_simd.cpp PROPERTIES COMPILE_OPTIONS
                             -ffp-contract=off)

@@ -31,7 +31,7 @@ status=0
 # Timing reports and the biggest floods (5-12 min each under TSan, no thread the others lack)
 # are left out: the selection takes about 15 test-minutes on an idle 2-core machine.
 (cd "$build" && ctest --output-on-failure -j "${JOBS:-$(nproc)}" -L unit \
-  -R '^(AtomicFile|ParallelFor|Sampler|SampleCache|CachePreview|RayValuesSimd|Compositor|Growth|Isosurface|Tuning|Accuracy|Priority|Session|VolumeIo|Scene|CliGrow|CliMemory|CliWrites)' \
+  -R '^(AtomicFile|ParallelFor|Sampler|SampleCache|CachePreview|RayValuesSimd|SimdTargets|ShadingLut|HalfFloat|Sizes/SampleCacheViews|Compositor|Growth|Isosurface|Tuning|Accuracy|Priority|Session|VolumeIo|Scene|CliGrow|CliMemory|CliWrites)' \
   -E '(Timing|Timed|GrowthBench|CachePreviewBench|AllEligible256Cubed|TuneShards|IncrementalSeedlingDistancesMatchFromScratch)' \
   "$@") || status=$?
 # The workbench test itself (not through ctest, whose 300 s timeout is for Release), its waits

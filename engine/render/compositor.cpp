@@ -4,8 +4,11 @@
 #include <algorithm>
 #include <atomic>
 
+#include <cpuid.h>
+
 #include "engine/base/memory_stage.h"
 #include "engine/base/parallel.h"
+#include "engine/render/compositor_loop.h"
 #include "engine/render/compositor_simd.h"
 
 namespace seed {
@@ -14,9 +17,20 @@ namespace {
 // gather costs about one load per lane, so SIMD across rays ran 1.6-4x slower than the scalar
 // loop (which is 4-wide across the colour channels). `bench` times both in every run.
 std::atomic<bool> simdEnabled{false};
+std::atomic<bool> halfEnabled{true};
+// AVX2 (with the OS saving its registers: __builtin_cpu_supports checks that) and F16C (CPUID
+// leaf 1, ECX bit 29), asked once.
+bool cpuRunsHalfLoop() {
+  static const bool runs = [] {
+    unsigned a = 0, b = 0, c = 0, d = 0;
+    return __builtin_cpu_supports("avx2") && __get_cpuid(1, &a, &b, &c, &d) && (c & bit_F16C);
+  }();
+  return runs;
+}
 }  // namespace
 
 void Compositor::enableSimd(bool on) { simdEnabled = on; }
+void Compositor::enableHalfShading(bool on) { halfEnabled = on; }
 
 CompositeLuts bakeLuts(const SampleCache& cache, const TransferFunction& tf) {
   CompositeLuts l;
@@ -62,6 +76,7 @@ Compositor::Compositor(const SampleCache& cache, const Shading& shading, const M
     rgb_[c] = V4{luts_.r[c], luts_.g[c], luts_.b[c], 1.0f};
     alpha_[c] = luts_.a[c];
   }
+  half_ = shade_ && halfEnabled && cpuRunsHalfLoop();
   // Lanes index samples with 32-bit offsets.
   simd_ = mode == RenderMode::Composite && !matte_ && seedlingLuts_.empty() && simdEnabled &&
           cache.samplesKept() < (int64_t(1) << 30);
@@ -100,109 +115,6 @@ int64_t Compositor::simdRays(const uint32_t* rays, int64_t b, int64_t e, Image& 
   return visited;
 }
 
-// Inlined into the hot loop (a call per sample cost 10-20% of a seedling composite).
-inline float Compositor::seedlingMatte(uint64_t s, float& tintWeight, const SeedlingLut*& tintLut) const noexcept {
-  float best = 0.0f;
-  for (const SeedlingLut& lut : seedlingLuts_) {
-    const uint8_t code = cache_.distances(lut.channel)[s];
-    const float m = lut.matte[code];
-    if (m > best || tintLut == nullptr) {
-      best = std::max(best, m);
-      tintWeight = lut.tint[code];
-      tintLut = &lut;
-    }
-  }
-  return best;
-}
-
-// The hot loop: one specialisation per (matte, seedlings, gradient factor) so the common case
-// carries no branches for features it does not use. Front to back in transmittance form: the
-// loop-carried chain is one multiply (T *= 1 - alpha), so loads and LUT lookups overlap.
-template <bool kMatte, bool kSeedling, bool kGradient>
-[[gnu::always_inline]] inline glm::vec4 Compositor::compositeRay(int64_t r, int64_t& visited) const noexcept {
-  const SampleCache::RaySpan rec = cache_.ray(r);
-  const glm::vec3 bg = shading_.background;
-  if (rec.runCount == 0) return glm::vec4(bg, 0.0f);
-  const CacheRun* run = cache_.runs().data() + rec.firstRun;
-  const CacheRun* runEnd = run + rec.runCount;
-  const uint8_t* val = cache_.values();
-  const uint8_t* grad = cache_.gradients();
-  const uint16_t* nrm = cache_.normals();
-  const ShadingLut::Entry* shade = shade_->entries.data();
-  const float stopBelow = 1.0f - cache_.sampling().earlyTermination;
-
-  Ray ray;  // sample positions are needed only for mattes
-  if constexpr (kMatte) {
-    const int w = cache_.view().width();
-    ray = cache_.view().ray(int(r % w), int(r / w));
-  }
-  const float step = cache_.stepMm();
-  const glm::vec3 toEye = cache_.view().towardEyeMm();
-  const glm::vec3 spacing = cache_.spacingMm();
-
-  V4 acc = {0, 0, 0, 0};  // premultiplied colour; lane 3 the accumulated opacity
-  float T = 1.0f;         // transmittance so far
-  uint64_t s = rec.firstSample;
-  [[maybe_unused]] int64_t k = 0;
-  for (; run != runEnd; ++run) {
-    if constexpr (kMatte) k += run->skip;
-    const uint64_t end = s + run->count;
-    visited += run->count;
-    for (; s < end; ++s) {
-      const uint8_t code = val[s];
-      float alpha = alpha_[code];
-      [[maybe_unused]] float tintWeight = 0.0f;
-      [[maybe_unused]] const SeedlingLut* tintLut = nullptr;
-      if constexpr (kMatte) {
-        const float kk = float(k++);
-        if (alpha <= 0.0f) continue;
-        float other = -1.0f;
-        if constexpr (kSeedling) other = seedlingMatte(s, tintWeight, tintLut);
-        const glm::vec3 p = ray.originMm + ray.dirMm * (ray.tNear + (kk + 0.5f) * step);
-        alpha *= evalMatte(maps_.seeds, spacing, p, toEye, other);
-      } else if constexpr (kSeedling) {
-        if (alpha <= 0.0f) continue;
-        alpha *= seedlingMatte(s, tintWeight, tintLut);
-      }
-      if (alpha <= 0.0f) continue;
-      if constexpr (kGradient) alpha *= luts_.gradientFactor[grad[s]];
-      const ShadingLut::Entry& e = shade[nrm[s]];
-      V4 c = rgb_[code] * e.scale + e.add;
-      if constexpr (kSeedling) {
-        if (tintWeight > 0.0f) c = c + tintWeight * (tintLut->tintColor * e.scale + e.add - c);
-      }
-      acc += (T * alpha) * c;
-      T *= 1.0f - alpha;
-      if (T <= stopBelow) {
-        visited -= int64_t(end - s - 1);
-        goto done;  // only here: a run that ends with T at the bound (early termination 0) goes on
-      }
-    }
-  }
-done:
-  // Lane 3 of every shaded colour is 1, so acc[3] is the opacity summed as sum(T * alpha): exact
-  // for tiny opacities where 1 - T cancels (1 - 1e-9 rounds to 1 in float).
-  return glm::vec4(acc[0] + T * bg.r, acc[1] + T * bg.g, acc[2] + T * bg.b, std::min(acc[3], 1.0f));
-}
-
-[[gnu::always_inline]] inline glm::vec4 Compositor::shadeRay(int64_t r, int64_t& visited) const noexcept {
-  const bool grad = luts_.useGradient;
-  const bool sl = !seedlingLuts_.empty();
-  // Dispatch to the 8 specialisations of compositeRay.
-#define SEED_DISPATCH(M, S) return grad ? compositeRay<M, S, true>(r, visited) : compositeRay<M, S, false>(r, visited);
-  if (matte_) {
-    if (sl) {
-      SEED_DISPATCH(true, true)
-    }
-    SEED_DISPATCH(true, false)
-  }
-  if (sl) {
-    SEED_DISPATCH(false, true)
-  }
-  SEED_DISPATCH(false, false)
-#undef SEED_DISPATCH
-}
-
 glm::vec4 Compositor::mipRay(int64_t r) const noexcept {
   const SampleCache::RaySpan rec = cache_.ray(r);
   const uint64_t b = rec.firstSample, e = rec.endSample;
@@ -234,26 +146,23 @@ glm::vec4 Compositor::mipRay(int64_t r) const noexcept {
   return glm::vec4(c, 1.0f);
 }
 
-// Compiled for AVX2 too and picked at load time (GCC's target clones): the same operations (no
-// FMA: that needs -mfma), with 3-operand VEX encodings. Not under ThreadSanitizer: the clones'
-// resolver runs during relocation, before TSan's runtime, and crashes there.
-#if defined(__SANITIZE_THREAD__)
-#define SEED_AVX2_CLONE
-#else
-#define SEED_AVX2_CLONE __attribute__((target_clones("avx2", "default")))
-#endif
-SEED_AVX2_CLONE void Compositor::shadeRays(const uint32_t* rays, int64_t b, int64_t e, Image& image,
-                                           int64_t& v) const noexcept {
-  const glm::vec4 empty(shading_.background, 0.0f);
-  for (int64_t i = b; i < e; ++i) {
-    const int64_t r = rays ? rays[i] : i;
-    if (!rays && (r & 63) == 0 && r + 64 <= e && cache_.rayWord(r >> 6) == 0) {  // 64 empty rays at once
-      std::fill_n(image.pixels.begin() + r, 64, empty);
-      i += 63;
-      continue;
-    }
-    image.pixels[r] = shadeRay(r, v);
+namespace {
+// The float shading table: CPUs without AVX2 and F16C (compositor_f16c.cpp has the half one).
+struct FloatShade {
+  const ShadingLut::Entry* entries;
+  explicit FloatShade(const ShadingLut& lut) : entries(lut.entries.data()) {}
+  [[gnu::always_inline]] void operator()(uint16_t code, Compositor::V4& scale, Compositor::V4& add) const noexcept {
+    scale = entries[code].scale;
+    add = entries[code].add;
   }
+};
+}  // namespace
+
+void Compositor::shadeRays(const uint32_t* rays, int64_t b, int64_t e, Image& image, int64_t& v) const noexcept {
+  if (half_)
+    shadeRaysHalf(rays, b, e, image, v);
+  else
+    shadeRaysWith<FloatShade>(rays, b, e, image, v);
 }
 
 void Compositor::compositeAll(Image& image, int threads) const {

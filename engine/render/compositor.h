@@ -40,15 +40,28 @@ class Compositor {
   bool simd() const { return simd_; }
   // Process-wide switch (benchmarks and tests compare both paths in one run); off by default.
   static void enableSimd(bool on);
+  // True when the scalar loop reads the half shading table (shading_lut.h): a CPU with AVX2 and
+  // F16C, unless switched off (process-wide; tests and `bench` compare both tables, which give
+  // the same image bit for bit).
+  bool halfShading() const { return half_; }
+  static void enableHalfShading(bool on);
 
   typedef float V4 __attribute__((vector_size(16)));
 
  private:
-  template <bool kMatte, bool kSeedling, bool kGradient>
-  glm::vec4 compositeRay(int64_t ray, int64_t& visited) const noexcept;
-  glm::vec4 shadeRay(int64_t ray, int64_t& visited) const noexcept;
-  // Rays [b, e) of `rays` (null: ray indices b..e-1) through the scalar loop, into image.
+  // The per-ray loop (compositor_loop.h), over a shading-table fetch (Shade).
+  template <class Shade, bool kMatte, bool kSeedling, bool kGradient>
+  glm::vec4 compositeRay(const Shade& shade, int64_t ray, const SampleCache::RaySpan& span,
+                         int64_t& visited) const noexcept;
+  template <class Shade>
+  glm::vec4 shadeRay(const Shade& shade, int64_t ray, const SampleCache::RaySpan& span,
+                     int64_t& visited) const noexcept;
+  // Rays [b, e) of `rays` (null: ray indices b..e-1) through the scalar loop, into image: the
+  // half table's (shadeRaysHalf, compositor_f16c.cpp) where half_, else the float table's.
   void shadeRays(const uint32_t* rays, int64_t b, int64_t e, Image& image, int64_t& visited) const noexcept;
+  template <class Shade>
+  void shadeRaysWith(const uint32_t* rays, int64_t b, int64_t e, Image& image, int64_t& visited) const noexcept;
+  void shadeRaysHalf(const uint32_t* rays, int64_t b, int64_t e, Image& image, int64_t& visited) const noexcept;
   glm::vec4 mipRay(int64_t ray) const noexcept;
   // Rays [b, e) of `rays` (null: ray indices b..e-1) through the SIMD loop; returns samples visited.
   int64_t simdRays(const uint32_t* rays, int64_t b, int64_t e, Image& image) const;
@@ -62,6 +75,7 @@ class Compositor {
   float alpha_[256];                         // step-corrected opacity per value code
   bool matte_ = false;
   bool simd_ = false;
+  bool half_ = false;
   // Seedling mattes: per enabled seedling, distance code -> matte and tint weight.
   struct SeedlingLut {
     int channel;
@@ -71,6 +85,7 @@ class Compositor {
     V4 tintColor;        // tint rgb, 1
   };
   std::vector<SeedlingLut> seedlingLuts_;
+  template <class Shade>
   float seedlingMatte(uint64_t sample, float& tintWeight, const SeedlingLut*& tintLut) const noexcept;
   mutable int64_t lastVisited_ = 0;
 };

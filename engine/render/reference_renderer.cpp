@@ -7,6 +7,7 @@
 #include "engine/base/memory_stage.h"
 #include "engine/base/parallel.h"
 #include "engine/render/normal_codec.h"
+#include "engine/render/shading_lut.h"
 
 namespace seed {
 
@@ -41,6 +42,7 @@ Image renderReference(const Sampler& sampler, const ViewGeometry& view, const Sa
       if (cancelled(progress)) return;
       for (int x = 0; x < view.width(); ++x) {
         const Ray ray = view.ray(x, y);
+        const glm::vec3 eye = q.eyePerRay ? -glm::normalize(ray.dirMm) : toEye;
         const int n = sampleCount(ray, step);
         glm::vec3 c(0.0f);
         float a = 0.0f;
@@ -60,7 +62,7 @@ Image renderReference(const Sampler& sampler, const ViewGeometry& view, const Sa
           if (maps.transfer.usesGradient()) alpha *= evalGradientFactor(maps.transfer, glm::length(g));
           if (matte) alpha *= evalMatte(maps.seeds, spacing, p, toEye, -1.0f, distanceQuantum);
           if (!(alpha > 0.0f)) continue;
-          const glm::vec3 normal = shadingNormal(g, toEye, zeroGradient);
+          const glm::vec3 normal = shadingNormal(g, eye, zeroGradient);
           // Emulated normal codes (the cache's): -g in the view frame turned toward the viewer,
           // encoded, decoded, shaded in the view frame (the eye at +z).
           glm::vec3 codedNormal(0.0f, 0.0f, 1.0f);
@@ -78,7 +80,7 @@ Image renderReference(const Sampler& sampler, const ViewGeometry& view, const Sa
               phongTerms(codedNormal, glm::normalize(shading.lights[l].directionView), glm::vec3(0.0f, 0.0f, 1.0f),
                          mat.shininess, d, s);
             } else {
-              phongTerms(normal, toLight[l], toEye, mat.shininess, d, s);
+              phongTerms(normal, toLight[l], eye, mat.shininess, d, s);
             }
             d = roundTo(d, 0.0f, 1.0f, q.illuminationBits);
             s = roundTo(s, 0.0f, 1.0f, q.illuminationBits);
@@ -87,7 +89,13 @@ Image renderReference(const Sampler& sampler, const ViewGeometry& view, const Sa
             specular += lc * s;
           }
           const glm::vec3 rgb = evalColor(maps.transfer, v);
-          const glm::vec3 shaded = rgb * (mat.ambient + mat.diffuse * diffuse) + mat.specular * specular;
+          glm::vec3 scale = mat.ambient + mat.diffuse * diffuse, add = mat.specular * specular;
+          if (q.halfShading)
+            for (int i = 0; i < 3; ++i) {
+              scale[i] = halfToFloat(floatToHalf(scale[i]));
+              add[i] = halfToFloat(floatToHalf(add[i]));
+            }
+          const glm::vec3 shaded = rgb * scale + add;
           c += (1.0f - a) * alpha * shaded;
           a += (1.0f - a) * alpha;
           if (a >= term) break;

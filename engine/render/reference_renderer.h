@@ -20,12 +20,19 @@ namespace seed {
 // maxDistanceMm / (2^bits - 2) steps, the shading normal to an octahedral code of `normalBits`
 // per axis (normal_codec.h, in the view frame). The cache stores value 8, normal 8 (a 16-bit
 // code, shading from it in float) and distance 8 bits; illuminationBits emulates the former
-// layout (8-bit diffuse and specular per light).
+// layout (8-bit diffuse and specular per light). halfShading rounds the summed shading terms
+// (ka + kd * diffuse, ks * specular, per channel) to IEEE half, as the cache's shading table does.
 struct Quantization {
   int valueBits = 0;
   int illuminationBits = 0;
   int normalBits = 0;
   int distanceBits = 0;
+  bool halfShading = false;
+  // Perspective views: the float path shades with each ray's own direction to the eye (the half
+  // vector, the two-sided flip) instead of the view's one toward-eye direction, which is what the
+  // cache's per-code table needs and what the reference does otherwise. For measuring that
+  // approximation (the accuracy study); orthographic rays all have the view's direction.
+  bool eyePerRay = false;
   float maxDistanceMm = 12.0f;
   bool operator==(const Quantization&) const = default;
 };

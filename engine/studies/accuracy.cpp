@@ -217,6 +217,32 @@ Result<AccuracyReport> measureAccuracy(const LoadedSession& loaded, const std::s
       add(which, std::to_string(bits), bits, ms, img, distance ? floatRefSeeded : floatRef, bits == 8);
     }
   }
+  {  // Perspective: one eye direction for every ray (the per-code table's, and the reference's)
+    // against each ray's own, on this view made perspective (an orthographic session gets the
+    // default field of view at its distance).
+    CameraPose pose = s.camera;
+    pose.projection = Projection::Perspective;
+    const ViewGeometry persp(pose, loaded.volume->geometry());
+    Quantization perRay;
+    perRay.eyePerRay = true;
+    const Image one = renderReference(sampler, persp, sameStep, s.shading, maps, RenderMode::Composite, o.threads);
+    const Image own =
+        renderReference(sampler, persp, sameStep, s.shading, maps, RenderMode::Composite, o.threads, nullptr, perRay);
+    const ImageDifference d = compareImages(one, own);
+    report.notes.push_back("Perspective shading (" + fmt(pose.fovDeg) +
+                           " degree field of view): one eye direction for every ray, as the cache's per-code shading "
+                           "table needs, against each ray's own direction to the eye: RMSE " +
+                           fmt(d.rmse) + ", max " + fmt(d.maxAbs) + ".");
+  }
+  {  // The shading table's precision alone: the cache's holds halves (shading_lut.h).
+    Quantization q;
+    q.halfShading = true;
+    Image img;
+    const double ms = warmMedianMs(1, [&] {
+      img = renderReference(sampler, view, sameStep, s.shading, maps, RenderMode::Composite, o.threads, nullptr, q);
+    });
+    add("shading table bits", "11 (half)", 11, ms, img, floatRef, true);  // significant bits
+  }
 
   // Cached re-composite vs direct rendering at the session's settings.
   reportProgress(o.progress, 0.75);

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // The SIMD compositor (compositor_simd.h) on every target this CPU runs against the scalar loop:
-// bit-identical images and equal visited counts, for the whole image and for dirty rays.
+// bit-identical images and equal visited counts, for the whole image and for dirty rays. And the
+// scalar loop's two shading tables (half, float: compositor_f16c.cpp) against each other.
 #include "engine/render/compositor_simd.h"
 #include "engine/render/simd_targets.h"
 
@@ -26,6 +27,7 @@ class SimdTargets : public ::testing::Test {
   void TearDown() override {
     forceSimdTarget(0);
     Compositor::enableSimd(false);
+    Compositor::enableHalfShading(true);
   }
 };
 
@@ -83,6 +85,63 @@ TEST_F(SimdTargets, EveryTargetIsBitIdenticalToTheScalarLoop) {
       EXPECT_EQ(v.lastSamplesVisited(), scalarVisited) << "case " << ci << " target " << simdTargetName(t);
     }
     forceSimdTarget(0);
+  }
+}
+
+// Every specialisation of the scalar loop (seed matte, seedling mattes and tints, gradient TF,
+// early termination 0 and 1, dirty rays) reads the half table on this CPU and the float one when
+// that is switched off: the same image, bit for bit, and the same samples visited.
+TEST_F(SimdTargets, HalfAndFloatShadingTablesGiveTheSameBits) {
+  const auto vol = testing::blobVolume();
+  Sampler sampler(vol, 2);
+  const ViewGeometry view(testing::smallPose(53, 41), vol->geometry());
+  Sampling sampling;
+  sampling.transparent = {true, -1e9f, 120.0f};
+  TransferFunction withGradient = testing::blobTf(true);
+  withGradient.gradientOpacity = {{0, 0.1f}, {30, 1.0f}};
+  Seed cut;
+  cut.positionVoxel = {20, 18, 16};
+  cut.radiusMm = 9;
+  cut.mn = 0.05f;
+  SeedlingMatte grown;
+  grown.tintStrength = 0.6f;
+  grown.tint = {0.9f, 0.2f, 0.1f};
+  for (const float term : {0.99f, 0.0f, 1.0f}) {
+    sampling.earlyTermination = term;
+    auto cache = SampleCache::build(sampler, view, sampling, testing::twoLights(), {true, 1});
+    ASSERT_TRUE(cache.ok());
+    DistanceUpdates u;
+    u.voxels = {{18, 18, 16}, {19, 18, 16}, {20, 19, 16}};
+    cache->applyDistances(u, 2);
+    std::vector<MapSettings> maps = {MapSettings{testing::blobTf(false), {}}, MapSettings{testing::blobTf(true), {}},
+                                     MapSettings{withGradient, {}}, MapSettings{testing::blobTf(true), {cut}}};
+    for (int i : {1, 3}) {
+      MapSettings m = maps[size_t(i)];
+      m.seedlings.push_back(grown);
+      maps.push_back(m);
+    }
+    std::vector<uint32_t> dirty;
+    for (uint32_t r = 1; r < uint32_t(view.rayCount()); r += 4) dirty.push_back(r);
+    for (size_t mi = 0; mi < maps.size(); ++mi) {
+      Image images[2], parts[2];
+      int64_t visited[2], partVisited[2];
+      for (int half : {1, 0}) {
+        Compositor::enableHalfShading(half);
+        const Compositor c(*cache, testing::twoLights(), maps[mi]);
+        if (half && !c.halfShading()) GTEST_SKIP() << "this CPU lacks AVX2 or F16C: only the float table runs";
+        ASSERT_EQ(c.halfShading(), bool(half));
+        c.compositeAll(images[half], 2);
+        visited[half] = c.lastSamplesVisited();
+        parts[half] = Image(view.width(), view.height());
+        c.compositeRays(dirty, parts[half], 2);
+        partVisited[half] = c.lastSamplesVisited();
+      }
+      EXPECT_TRUE(sameImage(images[0], images[1])) << "term " << term << " maps " << mi;
+      EXPECT_TRUE(sameImage(parts[0], parts[1])) << "term " << term << " maps " << mi;
+      EXPECT_EQ(visited[0], visited[1]);
+      EXPECT_EQ(partVisited[0], partVisited[1]);
+      EXPECT_GT(visited[0], 0);
+    }
   }
 }
 

@@ -57,8 +57,8 @@ TEST(Compositor, MatchesTheReferenceForSeveralTfsWithoutRebuilding) {
   }
 }
 
-// Oracle for the quantization itself: the reference with the cache's widths (8-bit value and
-// 8+8-bit normal codes) must reproduce the cache path to float rounding.
+// Oracle for the quantization itself: the reference with the cache's widths (8-bit value, 8+8-bit
+// normal codes, shading terms rounded to half) must reproduce the cache path to float rounding.
 TEST(Compositor, EqualsTheReferenceWithTheSameQuantization) {
   Scene s = makeScene(blobVolume(), smallPose(64, 56));
   auto cache = SampleCache::build(s.sampler, s.view, s.sampling, s.shading, {});
@@ -72,9 +72,10 @@ TEST(Compositor, EqualsTheReferenceWithTheSameQuantization) {
     Quantization q;
     q.valueBits = 8;
     q.normalBits = 8;
+    q.halfShading = true;
     const Image ref =
         renderReference(s.sampler, s.view, s.sampling, s.shading, maps, RenderMode::Composite, 2, nullptr, q);
-    EXPECT_LT(compareImages(img, ref).maxAbs, 2e-4);
+    EXPECT_LT(compareImages(img, ref).maxAbs, 1e-5);  // measured 2.4e-7; 1.5e-4 without the half rounding
     // ... while the float reference differs by the quantization error.
     const Image exact = renderReference(s.sampler, s.view, s.sampling, s.shading, maps);
     EXPECT_GT(compareImages(img, exact).maxAbs, 2e-4);
@@ -105,6 +106,7 @@ TEST(Compositor, LightEditsWithoutRebuildMatchTheReference) {
     Quantization q;
     q.valueBits = 8;
     q.normalBits = 8;
+    q.halfShading = true;
     Image before;
     Compositor(*cache, s.shading, maps).compositeAll(before, 2);
     for (const Shading& shading : {moved, three, none, backLit}) {
@@ -113,7 +115,7 @@ TEST(Compositor, LightEditsWithoutRebuildMatchTheReference) {
       Compositor(*cache, shading, maps).compositeAll(img, 2);
       const Image same =
           renderReference(s.sampler, s.view, s.sampling, shading, maps, RenderMode::Composite, 2, nullptr, q);
-      EXPECT_LT(compareImages(img, same).maxAbs, 2e-4);
+      EXPECT_LT(compareImages(img, same).maxAbs, 1e-5);
       const ImageDifference d = compareImages(img, renderReference(s.sampler, s.view, s.sampling, shading, maps));
       EXPECT_GT(d.psnrDb, 40.0) << "rmse " << d.rmse;
       EXPECT_LT(d.maxAbs, 0.05);

@@ -108,5 +108,34 @@ TEST(ReferenceRenderer, EarlyTerminationChangesLittle) {
   EXPECT_GT(d.maxAbs, 0.0);     // and it did stop early somewhere
 }
 
+// The per-ray eye (Quantization::eyePerRay): the same image for orthographic rays, which all
+// have the view's direction; a different one in a wide perspective with a shiny surface (the
+// approximation the cache's shading table makes, measured by the accuracy study).
+TEST(ReferenceRenderer, PerRayEyeMattersOnlyInPerspective) {
+  auto vol = std::make_shared<const Volume>(makeSphereVolume({32, 32, 32}, {1, 1, 1}, 12));
+  Sampler sampler(vol);
+  AnalyticSetup s = analyticSetup(1.0f, 0.5f);
+  s.shading.material = Material{0.1f, 0.5f, 0.8f, 30.0f};
+  s.shading.lights = {Light{{0.3f, 0.4f, 1.0f}, {1, 1, 1}, 1.0f}};
+  Quantization perRay;
+  perRay.eyePerRay = true;
+  CameraPose pose;
+  pose.width = pose.height = 40;
+  const ViewGeometry ortho(pose, vol->geometry());
+  const ImageDifference same = compareImages(
+      renderReference(sampler, ortho, s.sampling, s.shading, s.maps),
+      renderReference(sampler, ortho, s.sampling, s.shading, s.maps, RenderMode::Composite, 0, nullptr, perRay));
+  EXPECT_LT(same.maxAbs, 1e-5);
+  pose.projection = Projection::Perspective;
+  pose.fovDeg = 60;
+  pose.distanceScale = 1.2f;
+  const ViewGeometry wide(pose, vol->geometry());
+  const ImageDifference d = compareImages(
+      renderReference(sampler, wide, s.sampling, s.shading, s.maps),
+      renderReference(sampler, wide, s.sampling, s.shading, s.maps, RenderMode::Composite, 0, nullptr, perRay));
+  EXPECT_GT(d.maxAbs, 0.01);  // the highlight moves
+  EXPECT_TRUE(d.finite);
+}
+
 }  // namespace
 }  // namespace seed
