@@ -20,16 +20,34 @@ namespace seed::cli {
 
 using json = nlohmann::json;
 
+namespace {
+bool sameImage(const Image& a, const Image& b) {
+  return a.pixels.size() == b.pixels.size() &&
+         std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(glm::vec4)) == 0;
+}
+}  // namespace
+
 json compositorLoops(const SampleCache& cache, const Shading& shading, const MapSettings& maps, int threads,
                      int repeats) {
   json out = json::object();
   Image scalarImage;
   Compositor::enableSimd(false);
   int64_t visited = 0;
+  bool half = false;
   {
     const Compositor c(cache, shading, maps);
     out["scalar_ms"] = medianMs(repeats, [&] { c.compositeAll(scalarImage, threads); });
+    half = c.halfShading();
+    out["scalar_shading_table"] = half ? "half" : "float";
     visited = c.lastSamplesVisited();
+  }
+  if (half) {  // the same loop over the float table
+    Compositor::enableHalfShading(false);
+    const Compositor c(cache, shading, maps);
+    Image image;
+    const double ms = medianMs(repeats, [&] { c.compositeAll(image, threads); });
+    Compositor::enableHalfShading(true);
+    out["float_table"] = {{"ms", ms}, {"identical_to_scalar", sameImage(image, scalarImage)}};
   }
   Compositor::enableSimd(true);
   json targets = json::object();
@@ -39,10 +57,7 @@ json compositorLoops(const SampleCache& cache, const Shading& shading, const Map
     if (!c.simd()) break;  // this scene takes the scalar path (a matte or a seedling)
     Image image;
     const double ms = medianMs(repeats, [&] { c.compositeAll(image, threads); });
-    const bool same =
-        image.pixels.size() == scalarImage.pixels.size() &&
-        std::memcmp(image.pixels.data(), scalarImage.pixels.data(), image.pixels.size() * sizeof(glm::vec4)) == 0;
-    targets[simdTargetName(t)] = {{"ms", ms}, {"identical_to_scalar", same}};
+    targets[simdTargetName(t)] = {{"ms", ms}, {"identical_to_scalar", sameImage(image, scalarImage)}};
   }
   forceSimdTarget(0);
   Compositor::enableSimd(false);  // the default: what a TF change uses

@@ -64,15 +64,19 @@ def main():
     loops = ours[-1].get("compositor_loops", {})
     if loops:
         print()
-        print("| TF | visited samples | scalar loop (ms) | wall ns per visited sample (2 threads) | " +
+        print("| TF | visited samples | scalar loop (ms) | its shading table | same loop, float table (ms) | "
+              "wall ns per visited sample (2 threads) | " +
               " | ".join("SIMD %s (ms)" % t for t in next(iter(loops.values()))["simd"]) +
               " | bytes read / bandwidth floor |")
-        print("|---|---|---|---|" + "---|" * len(next(iter(loops.values()))["simd"]) + "---|")
+        print("|---|---|---|---|---|---|" + "---|" * len(next(iter(loops.values()))["simd"]) + "---|")
         for name, l in sorted(loops.items()):
             simd = " | ".join("%.2f%s" % (v["ms"], "" if v["identical_to_scalar"] else " (differs!)")
                               for v in l["simd"].values())
-            print("| %s | %d | %.2f | %.2f | %s | %.0f B/sample, %.2f ms at %.1f GB/s |" %
-                  (name, l["visited_samples"], l["scalar_ms"], l["scalar_ms"] * 1e6 / max(1, l["visited_samples"]),
+            ft = l.get("float_table")
+            ftext = "-" if not ft else "%.2f%s" % (ft["ms"], "" if ft["identical_to_scalar"] else " (differs!)")
+            print("| %s | %d | %.2f | %s | %s | %.2f | %s | %.0f B/sample, %.2f ms at %.1f GB/s |" %
+                  (name, l["visited_samples"], l["scalar_ms"], l.get("scalar_shading_table", "float"), ftext,
+                   l["scalar_ms"] * 1e6 / max(1, l["visited_samples"]),
                    simd, l["bytes_per_visited_sample"], l["bandwidth_floor_ms"], l["bandwidth_gb_s"]))
     if args.json:
         with open(args.json, "w") as f:
