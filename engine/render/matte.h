@@ -27,10 +27,10 @@ struct Seed {
   glm::vec3 cutNormalMm{0.0f};
   // A session's "cutNormalRas" (a RAS direction) until the volume is known: resolveRasPositions
   // turns it into cutNormalMm and clears it. Never read when rendering.
-  std::optional<glm::vec3> cutNormalRas;
+  std::optional<glm::vec3> cutNormalRas{};
   // A session's "positionRas" (RAS mm) until the volume is known: resolveRasPositions
   // (engine/scene/session.h) turns it into positionVoxel and clears it. Never read when rendering.
-  std::optional<glm::vec3> positionRas;
+  std::optional<glm::vec3> positionRas{};
   bool operator==(const Seed&) const = default;
 };
 

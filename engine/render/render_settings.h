@@ -21,8 +21,7 @@ struct Light {
   bool operator==(const Light&) const = default;
 };
 
-// Phong coefficients. ambient/diffuse/specular are applied at composite time (no rebuild);
-// shininess is baked into the cached specular term (rebuild).
+// Phong coefficients, all applied at composite time through the shading table (no rebuild).
 struct Material {
   float ambient = 0.25f;
   float diffuse = 0.65f;
@@ -48,8 +47,8 @@ struct Sampling {
 };
 
 struct Shading {
-  std::vector<Light> lights{Light{}};
-  Material material;
+  std::vector<Light> lights = std::vector<Light>(1);  // one headlight (not {Light{}}: GCC 12 warns)
+  Material material{};
   glm::vec3 background{0.0f};
   bool operator==(const Shading&) const = default;
 };
@@ -62,9 +61,9 @@ const char* renderModeName(RenderMode mode);  // "composite", "mip", "side-by-si
 
 // Everything a re-composite may change without rebuilding a cache.
 struct MapSettings {
-  TransferFunction transfer;
-  std::vector<Seed> seeds;
-  std::vector<SeedlingMatte> seedlings;  // one per distance channel of the cache
+  TransferFunction transfer{};
+  std::vector<Seed> seeds{};
+  std::vector<SeedlingMatte> seedlings{};  // one per distance channel of the cache
   bool operator==(const MapSettings&) const = default;
 };
 

@@ -46,8 +46,8 @@ struct CacheChannels {
 // clipped updates equals the min over full balls.
 struct DistanceUpdates {
   int seedling = 0;
-  std::vector<glm::ivec3> voxels;
-  std::vector<uint32_t> neighbours;
+  std::vector<glm::ivec3> voxels{};
+  std::vector<uint32_t> neighbours{};
 };
 // The 26 neighbour offsets: dz, then dy, then dx from -1 to 1, the centre left out.
 inline glm::ivec3 neighbourOffset(int n) {
@@ -84,8 +84,8 @@ struct CacheBuildOptions {
   // row, with the cache's view, scales and settings set but no samples. rowDone: once per
   // finished row, from the build's threads (distinct rows at once). With rowDone set, rows are
   // built coarse to fine (coarseToFineRows); the cache is the same either way, bit for bit.
-  std::function<void(const SampleCache& cache)> start;
-  std::function<void(const CacheRow& row)> rowDone;
+  std::function<void(const SampleCache& cache)> start{};
+  std::function<void(const CacheRow& row)> rowDone{};
 };
 inline CacheBuildOptions cacheBuildOptions(uint64_t memoryBudgetBytes, int threads) {
   CacheBuildOptions o;

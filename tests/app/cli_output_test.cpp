@@ -106,8 +106,9 @@ TEST(CliOutput, EachSubcommandHelpListsOnlyOptionsItTakes) {
       for (std::sregex_iterator it(line.begin(), line.end(), optionToken), end; it != end; ++it)
         options.insert((*it)[2]);
     }
-    if (help.out.find("SESSION") != std::string::npos)
+    if (help.out.find("SESSION") != std::string::npos) {
       EXPECT_TRUE(takesSession) << "help mentions SESSION, which " << sub << " does not take:\n" << help.out;
+    }
     options.erase("--help");
     EXPECT_FALSE(options.empty());
     for (const std::string& option : options) {

@@ -149,7 +149,9 @@ TEST(CliMemory, ShippedSessionsUnderUlimit) {
     SCOPED_TRACE(args);
     const CliRun r = runLimited(dir, 400000, args);
     EXPECT_TRUE(r.code == 0 || r.code == 2) << r.err;
-    if (r.code == 2) EXPECT_TRUE(contains(r.err, "out of memory")) << r.err;
+    if (r.code == 2) {
+      EXPECT_TRUE(contains(r.err, "out of memory")) << r.err;
+    }
     EXPECT_FALSE(contains(r.err, "terminate called")) << r.err;
   }
 }

@@ -71,8 +71,9 @@ TEST(GuiScriptParse, AnyBytesGiveAScriptOrAnError) {
       text += char(state >> 24);
     }
     const auto r = parseScript(text, "fuzz");
-    if (r.ok())
+    if (r.ok()) {
       for (const ScriptLine& l : *r) EXPECT_FALSE(l.words.empty());
+    }
   }
 }
 

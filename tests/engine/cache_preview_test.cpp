@@ -153,7 +153,9 @@ TEST(CachePreview, RowsArriveCoarseToFine) {
     const size_t coarse = size_t((h + 15) / 16);
     for (size_t i = 0; i < order.size(); ++i) {
       EXPECT_EQ(order[i] % 16 == 0, i < coarse) << "h " << h << ", position " << i;
-      if (i > 0 && i != coarse) EXPECT_GT(order[i], order[i - 1]) << "h " << h << ", position " << i;
+      if (i > 0 && i != coarse) {
+        EXPECT_GT(order[i], order[i - 1]) << "h " << h << ", position " << i;
+      }
     }
   }
   // One thread: the build hands rows out exactly in that order.

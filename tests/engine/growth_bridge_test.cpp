@@ -126,7 +126,9 @@ TEST(GrowthBridge, FillLinesLeaveTheGapsRimWhereFewerLinesEncloseIt) {
     for (int j = 7; j <= 12; ++j)
       for (int i = 7; i <= 12; ++i) {
         const bool interior = i >= 8 && i <= 11 && j >= 8 && j <= 11, grown = got.count(rod.index(i, j, k)) > 0;
-        if (interior) EXPECT_TRUE(grown) << i << " " << j << " " << k;
+        if (interior) {
+          EXPECT_TRUE(grown) << i << " " << j << " " << k;
+        }
         stray += !interior && grown;
       }
   EXPECT_LE(stray, 2);

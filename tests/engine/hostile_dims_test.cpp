@@ -58,8 +58,9 @@ Volume smallVolume() {
 }
 
 std::string withInt16(std::string bytes, size_t offset, int16_t v) {
-  std::memcpy(&bytes[offset], &v, 2);
-  return bytes;
+  char b[2];
+  std::memcpy(b, &v, 2);
+  return bytes.replace(offset, 2, b, 2);  // (a memcpy into the short string: GCC 12 false -Wstringop-overflow)
 }
 
 TEST_F(HostileDims, Nifti) {
@@ -189,7 +190,9 @@ TEST_F(HostileDims, Dicom) {
     }
     Result<Volume> v = readVolume(dir);
     EXPECT_FALSE(v.ok()) << "read as " << v->dims().x << "x" << v->dims().y << "x" << v->dims().z;
-    if (!v.ok()) EXPECT_EQ(v.error().file.rfind(dir.string(), 0), 0u) << v.error().message();
+    if (!v.ok()) {
+      EXPECT_EQ(v.error().file.rfind(dir.string(), 0), 0u) << v.error().message();
+    }
     return v.ok() ? Error{"", "", ""} : v.error();
   };
   // Zero: GDCM's series scan skips such a slice, so the folder holds no series.

@@ -134,7 +134,9 @@ TEST(IsolatedRead, TheVoxelsComeBackInSharedMemoryCopiedOnce) {
     EXPECT_TRUE(v->bytes() == expected.bytes());
     EXPECT_EQ(v->minValue(), expected.minValue());
     EXPECT_EQ(v->histogram().counts, expected.histogram().counts);
-    if (base > 0) EXPECT_LT(grew, 1.3 * double(n) / (1 << 20)) << "peak grew " << grew << " MiB";
+    if (base > 0) {
+      EXPECT_LT(grew, 1.3 * double(n) / (1 << 20)) << "peak grew " << grew << " MiB";
+    }
   }
   EXPECT_EQ(sharedMappings(), before);  // unmapped with the Volume
 }

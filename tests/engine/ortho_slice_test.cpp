@@ -165,7 +165,9 @@ TEST(OrthoSlice, SeedlingVoxelsAreTintedOnTheirPlaneOnly) {
   EXPECT_EQ(tinted[at + 1], 51);  // 50.5 rounded away from zero
   EXPECT_EQ(tinted[at + 2], 51);
   for (size_t i = 0; i < plain.size(); ++i)
-    if (i / 4 != at / 4) EXPECT_EQ(tinted[i], plain[i]) << i;
+    if (i / 4 != at / 4) {
+      EXPECT_EQ(tinted[i], plain[i]) << i;
+    }
   // A later overlay lies over an earlier one.
   const std::vector<uint8_t> both =
       renderSlice(v, f, 2, kIdentity,

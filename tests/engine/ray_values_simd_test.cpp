@@ -163,7 +163,9 @@ TEST_F(RayValuesSimd, CachesEqualTheScalarBuild) {
         SampleCache::enableSimdValues(false);
         auto scalar = SampleCache::build(sampler, view, sampling, testing::twoLights(), {true, 0});
         ASSERT_TRUE(scalar.ok());
-        if (projection == Projection::Orthographic) EXPECT_GT(scalar->samplesKept(), 0) << shape.dims.x;
+        if (projection == Projection::Orthographic) {
+          EXPECT_GT(scalar->samplesKept(), 0) << shape.dims.x;
+        }
         SampleCache::enableSimdValues(true);
         for (const int64_t t : simdTargets()) {
           forceSimdTarget(t);

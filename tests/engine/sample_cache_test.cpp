@@ -70,7 +70,9 @@ TEST_P(SampleCacheViews, RunLengthEncodingRoundTrips) {
     ASSERT_EQ(walked.runCount, rec.runCount);
   }
   EXPECT_EQ(cache->storedRayCount(), i);
-  if (view.rayCount() > 64 * 512) EXPECT_GT(i, 4096u);  // records in several rank blocks
+  if (view.rayCount() > 64 * 512) {
+    EXPECT_GT(i, 4096u);
+  }  // records in several rank blocks
   const CacheStats st = cache->stats();
   EXPECT_EQ(st.samplesKept, stored);
   EXPECT_EQ(st.samplesTotal, total);

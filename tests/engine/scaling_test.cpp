@@ -36,7 +36,9 @@ TEST(Scaling, SweepsReportGrowingWorkAndWriteTheirFiles) {
   for (const auto& p : r->points) {  // per stage: phantom, build, composite
     if (p.sweep == "seedling") continue;
     for (double m : {p.peakLoadMiB, p.peakBuildMiB, p.peakCompositeMiB}) EXPECT_TRUE(m == -1 || m > 1) << p.sweep;
-    if (p.peakMiB > 0) EXPECT_EQ(p.peakMiB, std::max(p.peakBuildMiB, p.peakCompositeMiB));
+    if (p.peakMiB > 0) {
+      EXPECT_EQ(p.peakMiB, std::max(p.peakBuildMiB, p.peakCompositeMiB));
+    }
     EXPECT_GT(p.loadMs, 0.0);
   }
   EXPECT_EQ(r->fits.size(), 7u);

@@ -82,7 +82,9 @@ TEST(ProbeRay, TransparentTfGivesTheRayMaximum) {
   EXPECT_FLOAT_EQ(centre.value, 200.0f);  // nothing opaque: the brightest sample along the ray
   // A corner pixel's ray misses the ball: its maximum is the field's 0.
   const Scene::Probe corner = probeRay(sampler, view, Sampling{}, TransferFunction{}, 0, 0);
-  if (corner.hit) EXPECT_FLOAT_EQ(corner.value, 0.0f);
+  if (corner.hit) {
+    EXPECT_FLOAT_EQ(corner.value, 0.0f);
+  }
 }
 
 TEST(ProbeRay, AccumulatedOpacityIsTheRaysAsTheTransferFunctionGivesIt) {

@@ -115,8 +115,12 @@ TEST(Slice, PicksLieOnThePlaneAndKnowTheBox) {
                              glm::all(glm::lessThanEqual(p.pointMm, view.boxMaxMm() + 1e-3f));
           const bool wellInside = glm::all(glm::greaterThan(p.pointMm, view.boxMinMm() + 1e-3f)) &&
                                   glm::all(glm::lessThan(p.pointMm, view.boxMaxMm() - 1e-3f));
-          if (wellInside) EXPECT_TRUE(p.inside);
-          if (!inBox) EXPECT_FALSE(p.inside);
+          if (wellInside) {
+            EXPECT_TRUE(p.inside);
+          }
+          if (!inBox) {
+            EXPECT_FALSE(p.inside);
+          }
         }
     }
   }
