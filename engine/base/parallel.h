@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #pragma once
-// Synchronous data-parallel loop: blocks until done, spawns no lasting threads. Work is handed out
+// Synchronous data-parallel loop: blocks until done. Its helper threads are kept per calling
+// thread between calls (and joined when that thread ends). Work is handed out
 // in fixed chunks; every index is processed exactly once, so results that depend only on the
 // index are bit-identical for any thread count.
 #include <cstdint>
