@@ -15,6 +15,16 @@
 
 #include <gtest/gtest.h>
 
+// ThreadSanitizer kills a child that starts threads after a multi-threaded fork (its
+// die_after_fork), which is what the fork test does.
+#if defined(__SANITIZE_THREAD__)
+#define SEED_UNDER_TSAN 1
+#elif defined(__has_feature)
+#if __has_feature(thread_sanitizer)
+#define SEED_UNDER_TSAN 1
+#endif
+#endif
+
 namespace seed {
 namespace {
 
@@ -92,6 +102,9 @@ TEST(ParallelFor, NestedCallsOnEveryThreadFinish) {
 TEST(ParallelFor, AForkedChildStartsItsOwnHelpers) {
   // The parent's helpers do not exist in a child (the volume reader forks): the child's call
   // must not wait for them.
+#ifdef SEED_UNDER_TSAN
+  GTEST_SKIP() << "ThreadSanitizer's die_after_fork ends a child that starts threads";
+#endif
   std::atomic<int64_t> sum{0};
   parallelFor(100, 2, 1, [&](int64_t b, int64_t) { sum += b; });
   ASSERT_EQ(sum.load(), 4950);
