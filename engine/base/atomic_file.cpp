@@ -2,6 +2,7 @@
 #include "engine/base/atomic_file.h"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/stat.h>
 #include <sys/statvfs.h>
 #include <unistd.h>
@@ -12,9 +13,12 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <map>
+#include <mutex>
 #include <random>
 #include <system_error>
 #include <utility>
+#include <vector>
 
 namespace seed {
 namespace {
@@ -30,13 +34,19 @@ std::atomic<uint64_t> gFaultBytesBefore{0};
 
 fs::path folderOf(const fs::path& file) { return file.parent_path().empty() ? fs::path(".") : file.parent_path(); }
 
-// NAME.tmp.PID.RANDOM + extension, where NAME is the file name without `extension`.
-fs::path temporaryNameFor(const fs::path& file, const std::string& extension) {
-  static std::atomic<uint64_t> counter{0};
+// The file name without `extension`: NAME of NAME.tmp.PID.RANDOM + extension.
+std::string nameWithout(const fs::path& file, const std::string& extension) {
   std::string name = file.filename().string();
   if (!extension.empty() && name.size() > extension.size() &&
       name.compare(name.size() - extension.size(), extension.size(), extension) == 0)
     name.resize(name.size() - extension.size());
+  return name;
+}
+
+// NAME.tmp.PID.RANDOM + extension, where NAME is the file name without `extension`.
+fs::path temporaryNameFor(const fs::path& file, const std::string& extension) {
+  static std::atomic<uint64_t> counter{0};
+  const std::string name = nameWithout(file, extension);
   std::random_device device;
   const uint64_t mix = (uint64_t(device()) << 32) ^ device() ^ (counter.fetch_add(1) * 0x9e3779b97f4a7c15ull);
   char random[17];
@@ -44,8 +54,77 @@ fs::path temporaryNameFor(const fs::path& file, const std::string& extension) {
   return file.parent_path() / (name + ".tmp." + std::to_string(::getpid()) + "." + random + extension);
 }
 
+// A temporary a killed writer left: NAME.tmp.PID.RANDOM + EXT, split into its parts.
+struct LeftTemporary {
+  fs::path path;
+  std::string name, extension;
+};
+
+// Parses NAME.tmp.PID.RANDOM[EXT] (PID digits, RANDOM 8 hex digits, EXT empty or ".xyz...") and
+// keeps it when it is stale: PID is not this process and runs nowhere on this machine (ESRCH:
+// a live or reused PID keeps it), and nobody has touched it for kStaleTemporarySeconds (a writer
+// on another machine sharing the folder has a PID this one does not know).
+bool parseStale(const fs::directory_entry& entry, int64_t now, LeftTemporary& out) {
+  const std::string file = entry.path().filename().string();
+  for (size_t at = file.find(".tmp."); at != std::string::npos; at = file.find(".tmp.", at + 1)) {
+    size_t i = at + 5, digits = 0;
+    long long pid = 0;
+    while (i < file.size() && std::isdigit(static_cast<unsigned char>(file[i])) && digits < 10)
+      pid = pid * 10 + (file[i++] - '0'), ++digits;
+    if (digits == 0 || i + 9 > file.size() || file[i] != '.') continue;
+    if (!std::all_of(file.begin() + long(i) + 1, file.begin() + long(i) + 9,
+                     [](char c) { return std::isxdigit(static_cast<unsigned char>(c)); }))
+      continue;
+    const std::string extension = file.substr(i + 9);
+    if (!extension.empty() && extension[0] != '.') continue;
+    if (pid <= 0 || pid == ::getpid() || pid > INT32_MAX) return false;
+    if (::kill(pid_t(pid), 0) == 0 || errno != ESRCH) return false;
+    struct stat st {};
+    if (::lstat(entry.path().c_str(), &st) != 0 || now - int64_t(st.st_mtime) < kStaleTemporarySeconds) return false;
+    out = {entry.path(), file.substr(0, at), extension};
+    return true;
+  }
+  return false;
+}
+
+// Removes the stale temporaries of `file` (same NAME and EXT) that killed writers left in its
+// folder. A folder is listed at most once per kStaleTemporarySeconds per process (a frame
+// sequence does not list it per frame); writes in between only match that list.
+void removeStaleTemporaries(const fs::path& file, const std::string& extension) {
+  struct Listing {
+    int64_t listedAt = 0;
+    std::vector<LeftTemporary> stale;
+  };
+  static std::mutex mutex;
+  static std::map<fs::path, Listing> byFolder;
+  const std::lock_guard<std::mutex> lock(mutex);
+  const fs::path folder = folderOf(file);
+  const int64_t now = int64_t(::time(nullptr));
+  auto [it, fresh] = byFolder.try_emplace(folder);
+  if (fresh || now - it->second.listedAt >= kStaleTemporarySeconds) {
+    it->second = {now, {}};
+    std::error_code ec;
+    for (fs::directory_iterator entry(folder, ec), end; !ec && entry != end; entry.increment(ec)) {
+      LeftTemporary left;
+      if (parseStale(*entry, now, left)) it->second.stale.push_back(std::move(left));
+    }
+  }
+  const std::string name = nameWithout(file, extension);
+  std::vector<LeftTemporary>& left = it->second.stale;
+  for (auto l = left.begin(); l != left.end();) {
+    if (l->name != name || l->extension != extension) {
+      ++l;
+      continue;
+    }
+    std::error_code ignored;
+    fs::remove_all(l->path, ignored);
+    l = left.erase(l);
+  }
+}
+
 // Creates a fresh temporary (O_EXCL: never someone else's) and returns its descriptor.
 Result<int> createTemporary(const fs::path& file, const std::string& extension, fs::path& temporary) {
+  removeStaleTemporaries(file, extension);
   for (int attempt = 0; attempt < 16; ++attempt) {
     temporary = temporaryNameFor(file, extension);
     const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
@@ -254,6 +333,7 @@ Status AtomicPath::commit(const std::function<std::string(const fs::path&)>& ver
 }
 
 Result<fs::path> reserveTemporaryDirectory(const fs::path& dir) {
+  removeStaleTemporaries(dir, "");
   for (int attempt = 0; attempt < 16; ++attempt) {
     const fs::path temporary = temporaryNameFor(dir, "");
     if (::mkdir(temporary.c_str(), 0777) == 0) return temporary;

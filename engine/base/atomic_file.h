@@ -5,6 +5,8 @@
 // target, the folder fsync'd. On any failure the temporary is removed, the earlier file is kept
 // and the Error carries the errno text: {"out/m.nii.gz", "", "no space left on device"}.
 // Two processes writing the same name never mix: each has its own temporary, the last rename wins.
+// A writer that was killed leaves its temporary; the next write of the same name removes it once
+// its PID runs no more and it is kStaleTemporarySeconds old (folders are listed once per process).
 #include <cstdint>
 #include <filesystem>
 #include <functional>
@@ -14,6 +16,9 @@
 #include "engine/base/result.h"
 
 namespace seed {
+
+// How long a dead writer's temporary is left alone before a later write of its name removes it.
+constexpr int64_t kStaleTemporarySeconds = 15 * 60;
 
 // Writes `bytes` to `file` atomically (see above). Thread-safe; blocks for the fsyncs.
 Status writeFileAtomic(const std::filesystem::path& file, std::string_view bytes);

@@ -1,9 +1,15 @@
 // SPDX-License-Identifier: MIT
-// seedlings-cli on a full disk (a 64 KiB tmpfs, root only), under `ulimit -v`, and two processes
-// writing the same output name at once.
+// seedlings-cli on a full disk (a 64 KiB tmpfs, root only), under `ulimit -v`, killed in the
+// middle of a recording, and two processes writing the same output name at once.
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
 #include <filesystem>
 #include <set>
 #include <string>
+#include <thread>
 
 #include <gtest/gtest.h>
 
@@ -98,6 +104,51 @@ TEST(CliWrites, TwoProcessesWritingOneNameNeverMix) {
     for (const auto& e : fs::directory_iterator(dir))
       EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
   }
+}
+
+// The `.tmp.` names in `dir`.
+std::set<std::string> temporariesIn(const fs::path& dir) {
+  std::set<std::string> out;
+  for (const auto& e : fs::directory_iterator(dir))
+    if (e.path().filename().string().find(".tmp.") != std::string::npos) out.insert(e.path().filename().string());
+  return out;
+}
+
+TEST(CliWrites, AKilledRecordingKeepsTheEarlierVideoAndTheNextOneClearsItsTemporary) {
+  // `kill -9` in the middle of `grow --video`: the earlier g.mp4 is kept byte for byte and only
+  // the recording's temporary is left; once it is old (15 min, aged here) and its PID gone, the
+  // next recording of g.mp4 removes it and leaves a good video.
+  const fs::path dir = testDir();
+  const fs::path video = dir / "g.mp4";
+  testing::writeText(video, "earlier");
+  const std::string args = "grow phantom" + testing::smallPhantomFlags(128, 128, 96) + " --steps 1000000 --video \"" +
+                           video.string() + "\" >/dev/null 2>&1";
+  const pid_t cli = ::fork();
+  ASSERT_GE(cli, 0);
+  if (cli == 0) {
+    ::execl("/bin/sh", "sh", "-c", ("exec \"" + std::string(SEEDLINGS_CLI) + "\" " + args).c_str(), nullptr);
+    ::_exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  bool recording = false;
+  while (!recording && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    for (const std::string& name : temporariesIn(dir)) recording |= fs::file_size(dir / name) > 0;
+  }
+  ::kill(cli, SIGKILL);
+  int status = 0;
+  ASSERT_EQ(::waitpid(cli, &status, 0), cli);
+  ASSERT_TRUE(recording) << "no frame was written in 120 s";
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the recording ended before the kill: " << status;
+  EXPECT_EQ(testing::readText(video), "earlier");
+  const std::set<std::string> left = temporariesIn(dir);
+  ASSERT_EQ(left.size(), 1u);
+  EXPECT_EQ(left.begin()->rfind("g.tmp." + std::to_string(cli) + ".", 0), 0u) << *left.begin();
+  fs::last_write_time(dir / *left.begin(), fs::file_time_type::clock::now() - std::chrono::hours(1));
+  const CliRun again = testing::runCli(dir, "grow phantom" + kSmall + " --steps 50 --video \"" + video.string() + "\"");
+  ASSERT_EQ(again.code, 0) << again.err;
+  EXPECT_NE(testing::readText(video), "earlier");
+  EXPECT_EQ(temporariesIn(dir), std::set<std::string>{});
 }
 
 #if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)

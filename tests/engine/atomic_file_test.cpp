@@ -5,14 +5,19 @@
 #include "engine/base/atomic_file.h"
 
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <chrono>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <memory>
 #include <random>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -128,6 +133,77 @@ TEST(AtomicFile, TwoInterleavedWritersOfOneNameNeverMix) {
   ASSERT_TRUE(fa->commit().ok());
   EXPECT_EQ(readText(dir / "x"), a);  // the last rename wins, whole
   EXPECT_EQ(namesIn(dir), std::set<std::string>{"x"});
+}
+
+// Runs `work` in a child process, which `work` ends with killSelf(): SIGKILL, as a user's
+// `kill -9` or the OOM killer sends it, so no destructor runs and its temporaries stay.
+void runAndKill(const std::function<void()>& work) {
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    work();
+    ::_exit(3);  // work() did not reach killSelf()
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "child status " << status;
+}
+
+void killSelf() { ::kill(::getpid(), SIGKILL); }
+
+void age(const fs::path& path, std::chrono::seconds by) {
+  fs::last_write_time(path, fs::file_time_type::clock::now() - by);
+}
+
+TEST(AtomicFile, AKilledWritersTemporariesGoWithTheNextWriteOfTheirName) {
+  const fs::path dir = freshDir("killed");
+  writeText(dir / "a.txt", "earlier");
+  runAndKill([&] {
+    Result<AtomicFile> a = AtomicFile::create(dir / "a.txt");
+    Result<AtomicFile> b = AtomicFile::create(dir / "b.txt");
+    Result<AtomicPath> nifti = AtomicPath::reserve(dir / "m.nii.gz", ".nii.gz");
+    Result<fs::path> series = reserveTemporaryDirectory(dir / "series");
+    if (!a || !b || !nifti || !series || !a->write("half of the new").ok()) return;
+    std::ofstream(*series / "IM0001.dcm") << "slice";
+    killSelf();  // mid-write: a's temporary is open
+  });
+  EXPECT_EQ(readText(dir / "a.txt"), "earlier") << "a killed writer never touches the target";
+  std::set<std::string> left = namesIn(dir);
+  ASSERT_EQ(left.size(), 5u);  // a.txt and the four temporaries
+  for (const std::string& name : left) age(dir / name, std::chrono::hours(1));
+  // Not a killed writer's: a live writer's (the parent of this test), a fresh one of a dead PID,
+  // and names that only look alike.
+  const std::string live = "a.txt.tmp." + std::to_string(::getppid()) + ".0badcafe";
+  std::string young;
+  runAndKill([&] {
+    Result<AtomicFile> a = AtomicFile::create(dir / "a.txt");
+    if (a) killSelf();
+  });
+  for (const std::string& name : namesIn(dir))
+    if (!left.count(name)) young = name;
+  ASSERT_FALSE(young.empty());
+  for (const std::string& name : {live, std::string("a.txt.tmp.1.nothex00"), std::string("a.txt.tmp.txt"),
+                                  std::string("a.txt.tmp.77.0badcafe~")}) {
+    writeText(dir / name, "not stale");
+    age(dir / name, std::chrono::hours(1));
+  }
+  const std::set<std::string> kept = {live, young, "a.txt.tmp.1.nothex00", "a.txt.tmp.txt", "a.txt.tmp.77.0badcafe~"};
+
+  ASSERT_TRUE(writeFileAtomic(dir / "a.txt", "new").ok());
+  EXPECT_EQ(readText(dir / "a.txt"), "new");
+  ASSERT_TRUE(AtomicPath::reserve(dir / "m.nii.gz", ".nii.gz").ok());  // gone again with its object
+  Result<fs::path> series = reserveTemporaryDirectory(dir / "series");
+  ASSERT_TRUE(series.ok());
+  fs::remove(*series);
+  std::set<std::string> expected = kept;
+  expected.insert("a.txt");
+  for (const std::string& name : left)
+    if (name.rfind("b.txt", 0) == 0) expected.insert(name);  // b.txt was not written again
+  EXPECT_EQ(namesIn(dir), expected);
+  ASSERT_TRUE(writeFileAtomic(dir / "b.txt", "b").ok());
+  expected.erase(std::find_if(expected.begin(), expected.end(), [](auto& n) { return n.rfind("b.txt.", 0) == 0; }));
+  expected.insert("b.txt");
+  EXPECT_EQ(namesIn(dir), expected) << "b.txt's own write removes its temporary from the listing";
 }
 
 TEST(AtomicFile, MissingFolderNamesTheFile) {
