@@ -96,11 +96,11 @@ void removeStaleTemporaries(const fs::path& file, const std::string& extension) 
     std::vector<LeftTemporary> stale;
   };
   static std::mutex mutex;
-  static std::map<fs::path, Listing> byFolder;
+  static auto* byFolder = new std::map<fs::path, Listing>;  // never destroyed: writers may outlive main()
   const std::lock_guard<std::mutex> lock(mutex);
   const fs::path folder = folderOf(file);
   const int64_t now = int64_t(::time(nullptr));
-  auto [it, fresh] = byFolder.try_emplace(folder);
+  auto [it, fresh] = byFolder->try_emplace(folder);
   if (fresh || now - it->second.listedAt >= kStaleTemporarySeconds) {
     it->second = {now, {}};
     std::error_code ec;
