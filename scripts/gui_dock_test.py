@@ -25,8 +25,14 @@ import sys
 import tempfile
 import time
 
-from gui_driver import Driver, missing
+from gui_driver import SCALE, Driver, missing
 from gui_xvfb import start_xvfb
+
+
+def pause(seconds):
+    """An xdotool sleep, stretched by GUI_TIME_SCALE."""
+    return f"{seconds * SCALE:.2f}"
+
 
 COLUMN_PANELS = ["Session", "Transfer function", "Matte", "Priority", "Seedling playback", "Cache statistics"]
 DEFAULT = {"left": ["Session", "Transfer function", "Matte"], "right": ["Priority", "Seedling playback",
@@ -60,6 +66,12 @@ class Workbench(Driver):
         kv = dict(l.split("=", 1) for l in geo.split() if "=" in l)
         self.origin = (int(kv.get("X", 0)), int(kv.get("Y", 0)))
         self.xdo("windowfocus", wid[0])
+        # A first click on the menu bar's empty middle, as a user's first click focuses a new
+        # window: without it, the first drag's press was seen landing on no item (ASan build,
+        # 1 run in 3; Xvfb has no window manager to give the window the focus).
+        self.xdo("mousemove", *self.screen(640, 5))
+        self.settle(2)
+        self.xdo("click", 1)
         self.settle(10)
 
     def items(self, label, window=None):
@@ -78,16 +90,24 @@ class Workbench(Driver):
     def click(self, label, window=None, settle=True):
         r = self.rect(label, window)
         x, y = self.screen(0.5 * (r[0] + r[2]), 0.5 * (r[1] + r[3]))
-        self.xdo("mousemove", x, y, "sleep", "0.15", "mousedown", 1, "sleep", "0.15", "mouseup", 1)
+        self.xdo("mousemove", x, y, "sleep", pause(0.15), "mousedown", 1, "sleep", pause(0.15), "mouseup", 1)
         return self.settle() if settle else None
 
     def drag(self, fx, fy, tx, ty, steps=8):
-        """A user's drag: press, move a frame or more per step, hold on the target, release."""
-        words = ["mousemove", *self.screen(fx, fy), "sleep", "0.2", "mousedown", 1, "sleep", "0.2"]
+        """A user's drag: press, move a frame or more per step, hold on the target, release. Each
+        step waits for frames drawn after it (ImGui takes the press where the mouse is in the
+        first frame that sees it; a sanitizer build's frame can outlast a fixed pause)."""
+        self.xdo("mousemove", *self.screen(fx, fy))
+        self.settle(2)
+        self.xdo("mousedown", 1)
+        self.settle(2)
         for k in range(1, steps + 1):
-            words += ["mousemove", *self.screen(fx + (tx - fx) * k / steps, fy + (ty - fy) * k / steps), "sleep", "0.1"]
-        words += ["sleep", "0.4", "mouseup", 1, "sleep", "0.2", "mousemove", *self.screen(640, 5)]
-        self.xdo(*words)
+            self.xdo("mousemove", *self.screen(fx + (tx - fx) * k / steps, fy + (ty - fy) * k / steps))
+            self.settle(1)
+        self.settle(4)
+        self.xdo("mouseup", 1)
+        self.settle(2)
+        self.xdo("mousemove", *self.screen(640, 5))
         return self.settle(6)
 
     def drag_header(self, label, tx, ty):
